@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(robstrided VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(ROBSTRIDE_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (address+undefined) or 'thread'")
+set_property(CACHE ROBSTRIDE_SANITIZE PROPERTY STRINGS "" address thread)
+option(ROBSTRIDE_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+
+include(cmake/ProjectOptions.cmake)
+
+add_subdirectory(lib)
+
+if(ROBSTRIDE_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

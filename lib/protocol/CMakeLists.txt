@@ -1,0 +1,16 @@
+find_package(fmt REQUIRED)
+
+# The RobStride codec: values to frames and back. Pure: no I/O, and no
+# allocation on encode or decode (describe() and version_string() build text).
+add_library(robstride_protocol
+  src/codec.cpp
+  src/describe.cpp
+  src/faults.cpp
+  src/identifier.cpp
+  src/models.cpp
+  src/names.cpp
+  src/parameters.cpp
+  src/scaling.cpp)
+add_library(robstride::protocol ALIAS robstride_protocol)
+target_include_directories(robstride_protocol PUBLIC include)
+target_link_libraries(robstride_protocol PUBLIC fmt::fmt PRIVATE robstride_project_options)

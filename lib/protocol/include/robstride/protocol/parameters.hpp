@@ -1,0 +1,88 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "robstride/protocol/models.hpp"
+#include "robstride/protocol/result.hpp"
+
+namespace robstride::protocol {
+
+// How a parameter's value sits in bytes 4..7 of a type-17/18 frame (little-endian).
+enum class ParamType : std::uint8_t { u8, u16, u32, i16, f32 };
+
+enum class ParamAccess : std::uint8_t { read_only, read_write };
+
+// Where a parameter's valid range comes from: fixed numbers, or the motor
+// model's scaling ranges (which differ per model and per override).
+enum class RangeRule : std::uint8_t {
+  none,             // no documented range (gains, measured values)
+  fixed,            // [fixed_min, fixed_max]
+  velocity_signed,  // ±velocity_max
+  velocity_limit,   // 0..velocity_max
+  torque_limit,     // 0..torque_max
+  current_signed,   // ±current_max
+  current_limit,    // 0..current_max
+};
+
+struct ParamInfo {
+  std::uint16_t index;
+  std::string_view name;
+  ParamType type;
+  ParamAccess access;
+  std::string_view unit;
+  RangeRule range;
+  double fixed_min;
+  double fixed_max;
+  std::span<const double> allowed;  // non-empty: the only valid values (enumerations)
+  std::string_view default_text;
+  std::string_view description;
+  bool cybergear_only;
+};
+
+struct ValueRange {
+  double min;
+  double max;
+};
+
+// Every entry of the 0x7005..0x702E "protocol" table (manual §4.1.13), in index order.
+std::span<const ParamInfo> parameter_table() noexcept;
+
+const ParamInfo* find_parameter(std::uint16_t index) noexcept;
+// Case-insensitive; also accepts the spellings other tools print
+// ("cur_filter_gain", "mechpos", "vbus").
+const ParamInfo* find_parameter(std::string_view name) noexcept;
+
+std::string_view param_type_name(ParamType type) noexcept;  // "u8", "u16", "u32", "i16", "f32"
+std::optional<ParamType> param_type_from_name(std::string_view name) noexcept;
+std::string_view param_access_name(ParamAccess access) noexcept;  // "r", "rw"
+
+// The range that applies to `info` on a motor with `spec`, if it has one.
+std::optional<ValueRange> param_range(const ParamInfo& info, const ModelSpec& spec) noexcept;
+
+enum class ParamValueError : std::uint8_t {
+  not_finite,    // NaN or infinity
+  not_integer,   // fractional value for an integer type
+  out_of_type,   // does not fit the type (e.g. 300 for u8)
+  out_of_range,  // outside the parameter's documented range
+  not_allowed,   // not one of the enumerated values
+  read_only,     // the parameter cannot be written
+};
+
+std::string_view describe(ParamValueError error) noexcept;
+
+using ParamBytes = std::array<std::uint8_t, 4>;
+
+// Packs `value` as `type` into the 4 value bytes (unused bytes 0).
+Result<ParamBytes, ParamValueError> pack_param_value(ParamType type, double value) noexcept;
+// Reads a value of `type` from the 4 value bytes; every bit pattern has a value.
+double unpack_param_value(ParamType type, const ParamBytes& bytes) noexcept;
+
+// Checks that `value` may be written to `info` on a motor with `spec`, then packs it.
+Result<ParamBytes, ParamValueError> pack_param_write(const ParamInfo& info, const ModelSpec& spec,
+                                                     double value) noexcept;
+
+}  // namespace robstride::protocol

@@ -1,0 +1,10 @@
+robstride_add_test_binary(protocol_tests
+  SOURCES
+    golden_vectors_test.cpp
+    identifier_test.cpp
+    malformed_input_test.cpp
+    models_test.cpp
+    parameters_test.cpp
+    roundtrip_test.cpp
+    scaling_test.cpp
+  LIBS robstride::protocol)

@@ -1,0 +1,17 @@
+robstride_add_test_binary(robstridectl_tests
+  SOURCES decode_command_test.cpp
+  LIBS robstridectl_commands)
+
+# The issue's acceptance commands, run through the real binary.
+add_test(NAME "robstridectl cli: decode param_read_reply"
+  COMMAND sh -c "echo '11007FFD#1E7000000000F041' | $<TARGET_FILE:robstridectl> decode --json")
+set_tests_properties("robstridectl cli: decode param_read_reply" PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"type\":\"param_read_reply\",\"motor_id\":127,\"host_id\":253,\"index\":28702,\"param\":\"loc_kp\",\"status\":\"ok\",\"value\":30.0")
+add_test(NAME "robstridectl cli: decode rs-03 feedback"
+  COMMAND sh -c "echo '02000AFD#A6D4808C7FFF0140' | $<TARGET_FILE:robstridectl> decode --model rs-03 --json")
+set_tests_properties("robstridectl cli: decode rs-03 feedback" PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"type\":\"feedback\",\"motor_id\":10,\"host_id\":253,\"mode\":\"reset\",\"faults\":\\[\\],\"position\":3\\.81[0-9]*,\"velocity\":0\\.08[0-9]*,\"torque\":-0\\.000[0-9]*,\"temperature\":32\\.0")
+add_test(NAME "robstridectl cli: a bad line fails the run but not the decoding"
+  COMMAND sh -c "printf 'nonsense\\n0300FD01#0000000000000000\\n' | $<TARGET_FILE:robstridectl> decode; echo exit=$?")
+set_tests_properties("robstridectl cli: a bad line fails the run but not the decoding" PROPERTIES
+  PASS_REGULAR_EXPRESSION "enable.*motor_id=1.*exit=1")

@@ -1,0 +1,14 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# Everything but main(), so the tests drive the same code the tool runs.
+add_library(robstridectl_commands STATIC
+  decode_command.cpp
+  message_json.cpp)
+target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robstridectl_commands
+  PUBLIC robstride::protocol robstride::can nlohmann_json::nlohmann_json
+  PRIVATE robstride_project_options)
+
+add_executable(robstridectl main.cpp)
+target_link_libraries(robstridectl PRIVATE robstridectl_commands CLI11::CLI11 robstride_project_options)

@@ -1,0 +1,164 @@
+#include "decode_command.hpp"
+
+#include <fmt/format.h>
+
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "message_json.hpp"
+#include "robstride/can/frame_text.hpp"
+#include "robstride/protocol/codec.hpp"
+
+namespace robstridectl {
+
+namespace {
+
+namespace rp = robstride::protocol;
+using Json = nlohmann::ordered_json;
+
+rp::Model parse_model(const std::string& name) {
+  const auto model = rp::model_from_name(name);
+  if (!model) {
+    throw std::invalid_argument(fmt::format("unknown motor model '{}'; known models: {}", name, rp::model_name_list()));
+  }
+  return *model;
+}
+
+class Decoder {
+ public:
+  Decoder(const DecodeOptions& options, std::ostream& out, std::ostream& err)
+      : options_(options), out_(out), err_(err) {
+    if (options_.host_ids.empty()) {
+      host_ids_.assign(rp::kCommonHostIds.begin(), rp::kCommonHostIds.end());
+    } else {
+      host_ids_ = options_.host_ids;
+    }
+  }
+
+  void line(const std::string& where, const std::string& text) {
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+      return;
+    }
+    const auto parsed = robstride::can::parse_frame_text(text);
+    if (!parsed) {
+      fail(where, text, parsed.error());
+      return;
+    }
+    const robstride::can::TextFrame& tf = parsed.value();
+    if (tf.error_frame) {
+      emit(can_error_json(tf));
+      return;
+    }
+    const rp::Direction direction = rp::guess_direction(tf.frame, host_ids_);
+    const std::uint8_t motor = rp::motor_id_of(tf.frame, direction);
+    const rp::Model model = model_for(motor);
+    const rp::ModelSpec spec = rp::model_spec(model);
+    const auto decoded =
+        direction == rp::Direction::to_motor ? rp::decode_request(tf.frame, spec) : rp::decode_reply(tf.frame, spec);
+    if (!decoded) {
+      fail(where, text, rp::describe(decoded.error()));
+      return;
+    }
+    Json j = message_to_json(decoded.value(), model);
+    add_frame_fields(j, tf, model);
+    emit(j);
+  }
+
+  [[nodiscard]] int exit_code() const { return failures_ == 0 ? 0 : 1; }
+
+ private:
+  rp::Model model_for(std::uint8_t motor) const {
+    const auto found = options_.model_by_motor.find(motor);
+    return found == options_.model_by_motor.end() ? options_.default_model : found->second;
+  }
+
+  static void add_frame_fields(Json& j, const robstride::can::TextFrame& tf, rp::Model model) {
+    j["model"] = rp::model_name(model);
+    j["can_id"] = fmt::format("{:08X}", tf.frame.id);
+    j["data"] = robstride::can::format_cansend(tf.frame).substr(9);
+    if (!tf.interface.empty()) {
+      j["interface"] = tf.interface;
+    }
+    if (tf.timestamp) {
+      j["timestamp"] = *tf.timestamp;
+    }
+  }
+
+  static Json can_error_json(const robstride::can::TextFrame& tf) {
+    Json j;
+    j["type"] = "can_error_frame";
+    j["error_class"] = fmt::format("0x{:08X}", tf.frame.id);
+    j["data"] = robstride::can::format_cansend(tf.frame).substr(9);
+    if (!tf.interface.empty()) {
+      j["interface"] = tf.interface;
+    }
+    return j;
+  }
+
+  void emit(const Json& j) {
+    if (options_.json) {
+      out_ << j.dump() << '\n';
+    } else {
+      out_ << json_to_text_line(j) << '\n';
+    }
+    out_.flush();  // live annotation of candump output: one line as each frame arrives
+  }
+
+  void fail(const std::string& where, const std::string& text, const std::string& why) {
+    ++failures_;
+    err_ << "robstridectl decode: " << where << ": cannot decode '" << text << "': " << why << '\n';
+  }
+
+  const DecodeOptions& options_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::vector<std::uint8_t> host_ids_;
+  int failures_ = 0;
+};
+
+}  // namespace
+
+std::uint8_t parse_byte_value(const std::string& text, const char* what) {
+  std::size_t used = 0;
+  unsigned long value = 0;
+  try {
+    value = std::stoul(text, &used, 0);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || value > 0xFF) {
+    throw std::invalid_argument(fmt::format("{} '{}' is not a number from 0 to 255 (0x00 to 0xFF)", what, text));
+  }
+  return static_cast<std::uint8_t>(value);
+}
+
+void apply_model_option(DecodeOptions& options, const std::string& value) {
+  const auto equals = value.find('=');
+  if (equals == std::string::npos) {
+    options.default_model = parse_model(value);
+    return;
+  }
+  const std::uint8_t motor = parse_byte_value(value.substr(0, equals), "motor id in --model");
+  options.model_by_motor[motor] = parse_model(value.substr(equals + 1));
+}
+
+int run_decode(const DecodeOptions& options, std::istream& in, std::ostream& out, std::ostream& err) {
+  Decoder decoder(options, out, err);
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    decoder.line(fmt::format("line {}", number), text);
+  }
+  return decoder.exit_code();
+}
+
+int run_decode(const DecodeOptions& options, const std::vector<std::string>& frames, std::ostream& out,
+               std::ostream& err) {
+  Decoder decoder(options, out, err);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    decoder.line(fmt::format("argument {}", i + 1), frames[i]);
+  }
+  return decoder.exit_code();
+}
+
+}  // namespace robstridectl

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "robstride/protocol/messages.hpp"
+#include "robstride/protocol/models.hpp"
+
+namespace robstridectl {
+
+// The decoded fields of a message as JSON: comm_type, type, motor_id, host_id
+// (null where the frame does not carry one) and the fields that apply.
+nlohmann::ordered_json message_to_json(const robstride::protocol::Message& message, robstride::protocol::Model model);
+
+// One line for a person: the same fields as key=value pairs with units.
+std::string json_to_text_line(const nlohmann::ordered_json& fields);
+
+}  // namespace robstridectl

@@ -328,9 +328,7 @@ DecodeResult decode_status_frame(const CanFrame& frame, const FrameId& id, const
 
 }  // namespace
 
-EncodeResult encode(const Message& message, const Ranges& ranges) {
-  return std::visit(Encoder{ranges}, message);
-}
+EncodeResult encode(const Message& message, const Ranges& ranges) { return std::visit(Encoder{ranges}, message); }
 
 DecodeResult decode_request(const CanFrame& frame, const ModelSpec& spec) noexcept {
   if (const auto shape = check_frame_shape(frame)) {

@@ -25,7 +25,7 @@ void for_each_feedback_fault(std::uint8_t bits, Model model, Visitor&& visit) {
   static constexpr std::string_view kNames[] = {"under_voltage", "over_current", "over_temperature",
                                                 "encoder",       "stall",        "uncalibrated"};
   for (unsigned bit = 0; bit < 6; ++bit) {
-    if ((bits >> bit) & 1U) {
+    if (((static_cast<unsigned>(bits) >> bit) & 1U) != 0U) {
       visit(bit == 4 && model == Model::cybergear ? std::string_view{"hall_encoder"} : kNames[bit]);
     }
   }
@@ -43,7 +43,7 @@ std::string_view warning_word_bit_name(unsigned bit) noexcept;
 template <typename Visitor, typename UnknownVisitor>
 void for_each_word_bit(std::uint32_t word, bool warning, Model model, Visitor&& visit, UnknownVisitor&& visit_unknown) {
   for (unsigned bit = 0; bit < 32; ++bit) {
-    if ((word >> bit) & 1U) {
+    if (((word >> bit) & 1U) != 0U) {
       const std::string_view name = warning ? warning_word_bit_name(bit) : fault_word_bit_name(bit, model);
       if (name.empty()) {
         visit_unknown(bit);

@@ -1,2 +1,3 @@
+add_subdirectory(clock)
 add_subdirectory(protocol)
 add_subdirectory(can)

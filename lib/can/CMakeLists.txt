@@ -1,8 +1,15 @@
 find_package(fmt REQUIRED)
 
-# CAN transport. For now: frames as text (candump / cansend forms).
+# CAN transport: the Port interface, the SocketCAN backend, the bus lock, the
+# in-process memory bus (the simulator's backend), and frames as text.
 add_library(robstride_can
-  src/frame_text.cpp)
+  src/bus_lock.cpp
+  src/error_frame.cpp
+  src/frame_text.cpp
+  src/interfaces.cpp
+  src/memory_bus.cpp
+  src/names.cpp
+  src/socketcan_port.cpp)
 add_library(robstride::can ALIAS robstride_can)
 target_include_directories(robstride_can PUBLIC include)
-target_link_libraries(robstride_can PUBLIC robstride::protocol fmt::fmt PRIVATE robstride_project_options)
+target_link_libraries(robstride_can PUBLIC robstride::protocol robstride::clock fmt::fmt PRIVATE robstride_project_options)

@@ -15,3 +15,7 @@ add_test(NAME "robstridectl cli: a bad line fails the run but not the decoding"
   COMMAND sh -c "printf 'nonsense\\n0300FD01#0000000000000000\\n' | $<TARGET_FILE:robstridectl> decode; echo exit=$?")
 set_tests_properties("robstridectl cli: a bad line fails the run but not the decoding" PROPERTIES
   PASS_REGULAR_EXPRESSION "enable.*motor_id=1.*exit=1")
+add_test(NAME "robstridectl cli: bus-check explains an interface it cannot open"
+  COMMAND sh -c "$<TARGET_FILE:robstridectl> bus-check robstride-none0 2>&1; echo exit=$?")
+set_tests_properties("robstridectl cli: bus-check explains an interface it cannot open" PROPERTIES
+  PASS_REGULAR_EXPRESSION "(this kernel has no CAN support|'robstride-none0' does not exist).*exit=1")

@@ -3,6 +3,7 @@ find_package(nlohmann_json REQUIRED)
 
 # Everything but main(), so the tests drive the same code the tool runs.
 add_library(robstridectl_commands STATIC
+  bus_check_command.cpp
   decode_command.cpp
   message_json.cpp)
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "bus_check_command.hpp"
 #include "decode_command.hpp"
 
 namespace {
@@ -32,7 +33,16 @@ int run(int argc, char** argv) {
   std::vector<std::string> host_ids;
   add_decode(app, decode_options, frames, models, host_ids);
 
+  std::vector<std::string> interfaces;
+  CLI::App* bus_check = app.add_subcommand(
+      "bus-check", "Open CAN interfaces as the daemon would and say what is wrong (no interface lists them)");
+  bus_check->add_option("interfaces", interfaces, "CAN interfaces, e.g. can0");
+
   CLI11_PARSE(app, argc, argv);
+
+  if (bus_check->parsed()) {
+    return robstridectl::run_bus_check(interfaces, std::cout, std::cerr);
+  }
 
   try {
     for (const auto& model : models) {

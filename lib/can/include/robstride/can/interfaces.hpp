@@ -1,0 +1,19 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace robstride::can {
+
+// Names of the CAN network interfaces this machine has (can0, vcan0, slcan0…),
+// read from /sys/class/net; sorted.
+std::vector<std::string> list_can_interfaces();
+
+// "vcan0, can1", or "none" when there is none.
+std::string describe_can_interfaces();
+
+// True for virtual CAN interfaces, which take no bitrate.
+bool is_virtual_can(std::string_view name);
+
+}  // namespace robstride::can

@@ -1,0 +1,97 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "robstride/protocol/can_frame.hpp"
+
+namespace robstride::can {
+
+struct ReceivedFrame {
+  protocol::CanFrame frame;
+  std::int64_t kernel_time_ns = 0;  // CLOCK_REALTIME stamped by the kernel on arrival; 0 when unavailable
+  std::int64_t monotonic_ns = 0;    // CLOCK_MONOTONIC (or the sim bus clock) when the port read it
+};
+
+// The controller's fault-confinement state, from CAN error frames.
+enum class BusState : std::uint8_t { error_active, error_warning, error_passive, bus_off, down };
+
+enum class BusEventKind : std::uint8_t {
+  state_changed,       // detail: the new BusState
+  restarted,           // the controller left bus-off
+  rx_overflow,         // the controller (or the kernel queue, detail 1) dropped received frames
+  tx_overflow,         // the controller's transmit buffer overflowed
+  tx_timeout,          // the driver gave up on a frame
+  no_ack,              // nobody acknowledged a frame: no motor powered, or a wiring fault
+  protocol_violation,  // detail: the error frame's protocol-error type byte
+  transceiver,         // detail: the transceiver status byte
+  arbitration_lost,
+  interface_down,
+  interface_up,
+  interface_gone,  // the adapter disappeared (unplugged)
+  reopened,        // the adapter came back and the port reopened it
+};
+
+struct BusEvent {
+  BusEventKind kind;
+  std::uint32_t detail = 0;
+  std::int64_t monotonic_ns = 0;
+};
+
+enum class SendStatus : std::uint8_t {
+  sent,
+  queue_full,  // transmit queue full (ENOBUFS / EAGAIN): nothing sent, nothing blocked
+  bus_down,    // interface down or gone
+  failed,      // any other error, counted in send_errors
+};
+
+struct PortStats {
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_received = 0;
+  std::uint64_t tx_queue_full = 0;
+  std::uint64_t send_errors = 0;
+  std::uint64_t error_frames = 0;
+  std::uint64_t rx_dropped = 0;  // frames the kernel dropped because the socket buffer was full
+  std::uint64_t events_dropped = 0;
+  std::uint64_t reopens = 0;
+};
+
+// Accepts frames whose (id & mask) == (filter id & mask).
+struct CanFilter {
+  std::uint32_t id = 0;
+  std::uint32_t mask = 0;
+  bool extended = true;
+};
+
+// One CAN bus as a bus thread sees it. Nothing here blocks or allocates after
+// the port is open: the bus thread waits on wait_fd() itself.
+class Port {
+ public:
+  Port() = default;
+  Port(const Port&) = delete;
+  Port& operator=(const Port&) = delete;
+  Port(Port&&) = delete;
+  Port& operator=(Port&&) = delete;
+  virtual ~Port() = default;
+
+  virtual SendStatus send(const protocol::CanFrame& frame) noexcept = 0;
+  // Moves received frames into `out` (up to its size) and returns how many.
+  // Also processes error frames and interface changes into events.
+  virtual std::size_t receive(std::span<ReceivedFrame> out) noexcept = 0;
+  // Moves pending bus events into `out` and returns how many.
+  virtual std::size_t take_events(std::span<BusEvent> out) noexcept = 0;
+  // Replaces the receive filters; an empty list receives everything.
+  virtual bool set_filters(std::span<const CanFilter> filters) noexcept = 0;
+  // Readable while frames or events are pending.
+  [[nodiscard]] virtual int wait_fd() const noexcept = 0;
+  [[nodiscard]] virtual BusState state() const noexcept = 0;
+  [[nodiscard]] virtual PortStats stats() const noexcept = 0;
+  [[nodiscard]] virtual std::string_view name() const noexcept = 0;
+};
+
+std::string_view bus_state_name(BusState state) noexcept;
+std::string_view bus_event_name(BusEventKind kind) noexcept;
+
+}  // namespace robstride::can

@@ -5,6 +5,7 @@ find_package(fmt REQUIRED)
 add_library(robstride_can
   src/bus_lock.cpp
   src/error_frame.cpp
+  src/frame_bits.cpp
   src/frame_text.cpp
   src/interfaces.cpp
   src/memory_bus.cpp

@@ -2,6 +2,7 @@ robstride_add_test_binary(can_tests
   SOURCES
     bus_lock_test.cpp
     error_frame_test.cpp
+    frame_bits_test.cpp
     frame_text_test.cpp
     memory_bus_test.cpp
     socketcan_open_test.cpp

@@ -1,19 +1,19 @@
 #include "robstride/can/memory_bus.hpp"
 
 #include <fmt/format.h>
-#include <readerwriterqueue/readerwriterqueue.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <stdexcept>
 
 #include "robstride/can/event_ring.hpp"
+#include "spsc_queue.hpp"
 
 namespace robstride::can {
 
 struct MemoryBus::Link {
   explicit Link(std::size_t capacity) : frames(capacity) {}
-  moodycamel::ReaderWriterQueue<ReceivedFrame> frames;
+  SpscQueue<ReceivedFrame> frames;
 };
 
 class MemoryPort final : public Port {
@@ -51,7 +51,7 @@ class MemoryPort final : public Port {
       if (peer == index_) {
         continue;
       }
-      if (bus_.link(index_, peer).frames.try_enqueue(stamped)) {
+      if (bus_.link(index_, peer).frames.try_push(stamped)) {
         bus_.endpoints_[peer]->wake();
       } else {
         any_full = true;
@@ -77,12 +77,12 @@ class MemoryPort final : public Port {
         continue;
       }
       auto& queue = bus_.link(peer, index_).frames;
-      while (n < out.size() && queue.try_dequeue(out[n])) {
+      while (n < out.size() && queue.try_pop(out[n])) {
         if (filter_count_ == 0 || passes(out[n].frame)) {
           ++n;
         }
       }
-      more = more || queue.peek() != nullptr;
+      more = more || !queue.empty();
     }
     stats_.frames_received += n;
     if (more) {
@@ -118,7 +118,7 @@ class MemoryPort final : public Port {
   }
 
   bool inject(const BusEvent& event) noexcept {
-    const bool queued = injected_.try_enqueue(event);
+    const bool queued = injected_.try_push(event);
     wake();
     return queued;
   }
@@ -136,7 +136,7 @@ class MemoryPort final : public Port {
 
   void drain_injected() noexcept {
     BusEvent event{};
-    while (injected_.try_dequeue(event)) {
+    while (injected_.try_pop(event)) {
       if (event.kind == BusEventKind::state_changed) {
         state_ = static_cast<BusState>(event.detail);
       }
@@ -151,7 +151,7 @@ class MemoryPort final : public Port {
   BusState state_ = BusState::error_active;
   PortStats stats_;
   EventRing events_;
-  moodycamel::ReaderWriterQueue<BusEvent> injected_;
+  SpscQueue<BusEvent> injected_;
   std::array<CanFilter, 64> filters_{};
   std::size_t filter_count_ = 0;
 };

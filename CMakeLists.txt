@@ -17,6 +17,8 @@ option(ROBSTRIDE_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 
 include(cmake/ProjectOptions.cmake)
 
+find_package(fmt REQUIRED)
+
 add_subdirectory(lib)
 
 if(ROBSTRIDE_FUZZ)

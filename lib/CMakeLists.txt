@@ -1,3 +1,5 @@
 add_subdirectory(clock)
 add_subdirectory(protocol)
 add_subdirectory(can)
+add_subdirectory(sim)
+add_subdirectory(simconfig)

@@ -14,4 +14,6 @@ endfunction()
 
 add_subdirectory(protocol)
 add_subdirectory(can)
+add_subdirectory(sim)
+add_subdirectory(simconfig)
 add_subdirectory(tools)

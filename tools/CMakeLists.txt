@@ -1,1 +1,2 @@
 add_subdirectory(robstridectl)
+add_subdirectory(robstride-sim)

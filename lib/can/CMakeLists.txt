@@ -1,4 +1,3 @@
-find_package(fmt REQUIRED)
 
 # CAN transport: the Port interface, the SocketCAN backend, the bus lock, the
 # in-process memory bus (the simulator's backend), and frames as text.

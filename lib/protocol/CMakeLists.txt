@@ -1,4 +1,3 @@
-find_package(fmt REQUIRED)
 
 # The RobStride codec: values to frames and back. Pure: no I/O, and no
 # allocation on encode or decode (describe() and version_string() build text).

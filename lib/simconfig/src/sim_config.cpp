@@ -1,0 +1,335 @@
+#include "robstride/simconfig/sim_config.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string_view>
+
+#include "robstride/protocol/models.hpp"
+
+namespace robstride::simconfig {
+
+namespace {
+
+// Reads one YAML document with every mistake reported as file:line:column,
+// the key's path, and what was expected.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what) const {
+    const YAML::Mark mark = node.Mark();
+    throw ConfigError(fmt::format("{}:{}:{}: {}: {}", source_, mark.line + 1, mark.column + 1, path, what));
+  }
+
+  void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<std::string_view> keys) const {
+    if (!map.IsMap()) {
+      fail(map, path, "expected a mapping of keys to values");
+    }
+    for (const auto& entry : map) {
+      const auto key = entry.first.as<std::string>();
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        std::string known;
+        for (const auto k : keys) {
+          known += known.empty() ? "" : ", ";
+          known += k;
+        }
+        fail(entry.first, path.empty() ? key : fmt::format("{}.{}", path, key),
+             fmt::format("unknown key (known keys: {})", known));
+      }
+    }
+  }
+
+  template <typename T>
+  T value(const YAML::Node& node, const std::string& path, const char* expected) const {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(node, path, fmt::format("expected {}, got '{}'", expected, node.Scalar()));
+    }
+  }
+
+  double number(const YAML::Node& map, const char* key, const std::string& path, double fallback) const {
+    const YAML::Node n = map[key];
+    return n ? value<double>(n, path + "." + key, "a number") : fallback;
+  }
+
+  bool flag(const YAML::Node& map, const char* key, const std::string& path, bool fallback) const {
+    const YAML::Node n = map[key];
+    return n ? value<bool>(n, path + "." + key, "true or false") : fallback;
+  }
+
+  double probability(const YAML::Node& map, const char* key, const std::string& path) const {
+    const double p = number(map, key, path, 0.0);
+    if (p < 0.0 || p > 1.0) {
+      fail(map[key], path + "." + key, fmt::format("a probability must be from 0 to 1, got {}", p));
+    }
+    return p;
+  }
+
+ private:
+  std::string source_;
+};
+
+sim::InjectedFault fault_from_name(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const auto name = r.value<std::string>(node, path, "a fault name");
+  static constexpr std::pair<std::string_view, sim::InjectedFault> kFaults[] = {
+      {"over_temperature", sim::InjectedFault::over_temperature}, {"under_voltage", sim::InjectedFault::under_voltage},
+      {"over_current", sim::InjectedFault::over_current},         {"encoder", sim::InjectedFault::encoder},
+      {"uncalibrated", sim::InjectedFault::uncalibrated},         {"stall", sim::InjectedFault::stall},
+  };
+  for (const auto& [known, fault] : kFaults) {
+    if (name == known) {
+      return fault;
+    }
+  }
+  r.fail(node, path,
+         fmt::format("unknown fault '{}' (over_temperature, under_voltage, over_current, encoder, uncalibrated, "
+                     "stall)",
+                     name));
+}
+
+FaultAction action_from_name(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const auto name = r.value<std::string>(node, path, "an action");
+  static constexpr std::pair<std::string_view, FaultAction> kActions[] = {
+      {"inject", FaultAction::inject},           {"silent", FaultAction::silent},
+      {"power_cycle", FaultAction::power_cycle}, {"temperature", FaultAction::temperature},
+      {"bus_voltage", FaultAction::bus_voltage}, {"load_torque", FaultAction::load_torque},
+      {"bus_off", FaultAction::bus_off},
+  };
+  for (const auto& [known, action] : kActions) {
+    if (name == known) {
+      return action;
+    }
+  }
+  r.fail(node, path,
+         fmt::format("unknown action '{}' (inject, silent, power_cycle, temperature, bus_voltage, load_torque, "
+                     "bus_off)",
+                     name));
+}
+
+void read_quirks(const Reader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
+  r.only_keys(
+      node, path,
+      {"ignore_run_mode_while_enabled", "ignore_zero_in_pp", "save_replies_with_type0", "active_report_single_shot",
+       "announce_at_boot", "old_firmware_feedback", "pp_separate_deceleration", "reply_latency_us"});
+  q.ignore_run_mode_while_enabled =
+      r.flag(node, "ignore_run_mode_while_enabled", path, q.ignore_run_mode_while_enabled);
+  q.ignore_zero_in_pp = r.flag(node, "ignore_zero_in_pp", path, q.ignore_zero_in_pp);
+  q.save_replies_with_type0 = r.flag(node, "save_replies_with_type0", path, q.save_replies_with_type0);
+  q.active_report_single_shot = r.flag(node, "active_report_single_shot", path, q.active_report_single_shot);
+  q.announce_at_boot = r.flag(node, "announce_at_boot", path, q.announce_at_boot);
+  q.old_firmware_feedback = r.flag(node, "old_firmware_feedback", path, q.old_firmware_feedback);
+  q.pp_separate_deceleration = r.flag(node, "pp_separate_deceleration", path, q.pp_separate_deceleration);
+  const double latency_us = r.number(node, "reply_latency_us", path, static_cast<double>(q.reply_latency_ns) / 1e3);
+  if (latency_us < 0) {
+    r.fail(node["reply_latency_us"], path + ".reply_latency_us", "must not be negative");
+  }
+  q.reply_latency_ns = static_cast<std::int64_t>(latency_us * 1e3);
+}
+
+void read_physics(const Reader& r, const YAML::Node& node, const std::string& path, sim::PhysicsParams& p) {
+  r.only_keys(node, path,
+              {"inertia", "viscous_damping", "coulomb_friction", "winding_resistance", "thermal_resistance",
+               "thermal_capacity", "ambient_temperature", "load_torque"});
+  p.inertia = r.number(node, "inertia", path, p.inertia);
+  p.viscous_damping = r.number(node, "viscous_damping", path, p.viscous_damping);
+  p.coulomb_friction = r.number(node, "coulomb_friction", path, p.coulomb_friction);
+  p.winding_resistance = r.number(node, "winding_resistance", path, p.winding_resistance);
+  p.thermal_resistance = r.number(node, "thermal_resistance", path, p.thermal_resistance);
+  p.thermal_capacity = r.number(node, "thermal_capacity", path, p.thermal_capacity);
+  p.ambient_temperature = r.number(node, "ambient_temperature", path, p.ambient_temperature);
+  p.load_torque = r.number(node, "load_torque", path, p.load_torque);
+  if (p.inertia <= 0 || p.thermal_capacity <= 0 || p.thermal_resistance <= 0) {
+    r.fail(node, path, "inertia, thermal_capacity and thermal_resistance must be positive");
+  }
+}
+
+std::uint8_t motor_id(const Reader& r, const YAML::Node& node, const std::string& path) {
+  const int id = r.value<int>(node, path, "a motor id from 1 to 127");
+  if (id < 1 || id > 127) {
+    r.fail(node, path, fmt::format("motor id {} is outside 1..127", id));
+  }
+  return static_cast<std::uint8_t>(id);
+}
+
+ScheduledFault read_fault(const Reader& r, const YAML::Node& node, const std::string& path, std::uint8_t motor) {
+  r.only_keys(node, path, {"at", "inject", "action", "value", "duration"});
+  ScheduledFault f;
+  f.motor_id = motor;
+  if (!node["at"]) {
+    r.fail(node, path, "missing 'at' (seconds after start)");
+  }
+  f.at_s = r.number(node, "at", path, 0.0);
+  f.duration_s = r.number(node, "duration", path, 0.0);
+  f.value = r.number(node, "value", path, 0.0);
+  if (node["inject"]) {
+    f.action = FaultAction::inject;
+    f.fault = fault_from_name(r, node["inject"], path + ".inject");
+  } else if (node["action"]) {
+    f.action = action_from_name(r, node["action"], path + ".action");
+  } else {
+    r.fail(node, path, "needs 'inject: FAULT' or 'action: ACTION'");
+  }
+  if (f.at_s < 0 || f.duration_s < 0) {
+    r.fail(node, path, "'at' and 'duration' must not be negative");
+  }
+  return f;
+}
+
+SimSetup read_setup(const Reader& r, const YAML::Node& root) {
+  SimSetup setup;
+  r.only_keys(root, "", {"name", "bitrate", "seed", "tx_queue_frames", "wire_faults", "motors"});
+  if (root["name"]) {
+    setup.bus.name = r.value<std::string>(root["name"], "name", "a name");
+  }
+  const double bitrate = r.number(root, "bitrate", "", 1'000'000);
+  if (bitrate != 1'000'000 && bitrate != 500'000 && bitrate != 250'000 && bitrate != 125'000) {
+    r.fail(root["bitrate"], "bitrate", "RobStride motors run at 1000000, 500000, 250000 or 125000 bit/s");
+  }
+  setup.bus.bitrate = static_cast<std::uint32_t>(bitrate);
+  setup.bus.seed = static_cast<std::uint64_t>(r.number(root, "seed", "", 1));
+  setup.bus.tx_queue_frames = static_cast<std::size_t>(r.number(root, "tx_queue_frames", "", 32));
+  if (const YAML::Node wire = root["wire_faults"]) {
+    r.only_keys(wire, "wire_faults", {"drop", "corrupt", "duplicate", "delay", "delay_ms"});
+    setup.wire.drop = r.probability(wire, "drop", "wire_faults");
+    setup.wire.corrupt = r.probability(wire, "corrupt", "wire_faults");
+    setup.wire.duplicate = r.probability(wire, "duplicate", "wire_faults");
+    setup.wire.delay = r.probability(wire, "delay", "wire_faults");
+    setup.wire.delay_ns = static_cast<std::int64_t>(r.number(wire, "delay_ms", "wire_faults", 2.0) * 1e6);
+  }
+  const YAML::Node motors = root["motors"];
+  if (!motors || !motors.IsSequence() || motors.size() == 0) {
+    r.fail(motors ? motors : root, "motors", "expected a list of at least one motor");
+  }
+  for (std::size_t i = 0; i < motors.size(); ++i) {
+    const YAML::Node m = motors[i];
+    const std::string path = fmt::format("motors[{}]", i);
+    r.only_keys(m, path, {"id", "model", "bus_voltage", "quirks", "physics", "faults", "ranges"});
+    if (!m["id"] || !m["model"]) {
+      r.fail(m, path, "every motor needs 'id' and 'model'");
+    }
+    const std::uint8_t id = motor_id(r, m["id"], path + ".id");
+    const auto model_name = r.value<std::string>(m["model"], path + ".model", "a model name");
+    const auto model = protocol::model_from_name(model_name);
+    if (!model) {
+      r.fail(m["model"], path + ".model",
+             fmt::format("unknown model '{}' (known: {})", model_name, protocol::model_name_list()));
+    }
+    for (const auto& other : setup.motors) {
+      if (other.id == id) {
+        r.fail(m["id"], path + ".id", fmt::format("motor id {} is used twice on this bus", id));
+      }
+    }
+    sim::MotorConfig config = sim::default_motor_config(*model, id);
+    config.bus_voltage = r.number(m, "bus_voltage", path, config.bus_voltage);
+    if (const YAML::Node q = m["quirks"]) {
+      read_quirks(r, q, path + ".quirks", config.quirks);
+    }
+    if (const YAML::Node p = m["physics"]) {
+      read_physics(r, p, path + ".physics", config.physics);
+    }
+    if (const YAML::Node ranges = m["ranges"]) {
+      const std::string rp = path + ".ranges";
+      r.only_keys(ranges, rp, {"position", "velocity", "torque", "kp", "kd", "current"});
+      protocol::Ranges& g = config.spec.ranges;
+      g.position_max = static_cast<float>(r.number(ranges, "position", rp, g.position_max));
+      g.velocity_max = static_cast<float>(r.number(ranges, "velocity", rp, g.velocity_max));
+      g.torque_max = static_cast<float>(r.number(ranges, "torque", rp, g.torque_max));
+      g.kp_max = static_cast<float>(r.number(ranges, "kp", rp, g.kp_max));
+      g.kd_max = static_cast<float>(r.number(ranges, "kd", rp, g.kd_max));
+      g.current_max = static_cast<float>(r.number(ranges, "current", rp, g.current_max));
+    }
+    if (const YAML::Node faults = m["faults"]) {
+      if (!faults.IsSequence()) {
+        r.fail(faults, path + ".faults", "expected a list of scheduled faults");
+      }
+      for (std::size_t k = 0; k < faults.size(); ++k) {
+        setup.faults.push_back(read_fault(r, faults[k], fmt::format("{}.faults[{}]", path, k), id));
+      }
+    }
+    setup.motors.push_back(config);
+  }
+  return setup;
+}
+
+}  // namespace
+
+SimSetup parse_sim_setup(const std::string& yaml_text, const std::string& source_name) {
+  const Reader reader(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(
+        fmt::format("{}:{}:{}: not valid YAML: {}", source_name, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  return read_setup(reader, root);
+}
+
+SimSetup load_sim_setup(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError(fmt::format("cannot read simulator configuration '{}'", path));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_sim_setup(text.str(), path);
+}
+
+void schedule_faults(sim::SimBus& bus, const std::vector<ScheduledFault>& faults, std::int64_t start_ns) {
+  for (const ScheduledFault& f : faults) {
+    const auto at = start_ns + static_cast<std::int64_t>(f.at_s * 1e9);
+    const auto duration = static_cast<std::int64_t>(f.duration_s * 1e9);
+    bus.post(
+        [f, duration](sim::SimBus& b, std::int64_t now) {
+          sim::Motor* m = b.motor(f.motor_id);
+          switch (f.action) {
+            case FaultAction::bus_off:
+              b.bus_off(duration);
+              return;
+            case FaultAction::inject:
+              if (m != nullptr) {
+                m->inject_fault(f.fault, now);
+              }
+              return;
+            case FaultAction::silent:
+              if (m != nullptr) {
+                m->set_silent(true);
+                if (duration > 0) {
+                  b.post([id = f.motor_id](sim::SimBus& bb, std::int64_t) { bb.motor(id)->set_silent(false); },
+                         now + duration);
+                }
+              }
+              return;
+            case FaultAction::power_cycle:
+              if (m != nullptr) {
+                m->power_cycle(now);
+              }
+              return;
+            case FaultAction::temperature:
+              if (m != nullptr) {
+                m->set_temperature(f.value);
+              }
+              return;
+            case FaultAction::bus_voltage:
+              if (m != nullptr) {
+                m->set_bus_voltage(f.value);
+              }
+              return;
+            case FaultAction::load_torque:
+              if (m != nullptr) {
+                m->set_load_torque(f.value);
+              }
+              return;
+          }
+        },
+        at);
+  }
+}
+
+}  // namespace robstride::simconfig

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# robstride-sim on vcan0 with can-utils as the peer: two motors (1 rs-03,
+# 2 rs-00) answer a type-0 ping and a type-17 read of loc_kp, as candump sees
+# them, and the sim stops cleanly on SIGTERM. Exit 77 (skipped) without vcan0,
+# unless ROBSTRIDE_REQUIRE_CAN=1.
+set -euo pipefail
+sim=$1
+if [[ ! -e /sys/class/net/vcan0 ]]; then
+  if [[ "${ROBSTRIDE_REQUIRE_CAN:-}" == 1 ]]; then
+    echo "FAILED: robstride-sim vcan test required but there is no vcan0" >&2
+    exit 1
+  fi
+  echo "SKIPPED: robstride-sim vcan test needs vcan0 (runs for real in CI inside ../shared/vcan-vm)"
+  exit 77
+fi
+
+work=$(mktemp -d)
+trap 'kill "${dump_pid:-}" "${sim_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
+cat >"$work/motors.yaml" <<'YAML'
+motors:
+  - {id: 1, model: rs-03}
+  - {id: 2, model: rs-00}
+YAML
+
+candump -L vcan0 >"$work/dump" &
+dump_pid=$!
+"$sim" --config "$work/motors.yaml" --interface vcan0 --log "$work/sim.log" >"$work/sim.out" 2>&1 &
+sim_pid=$!
+
+# Wait (bounded) for a condition, polling: the timeout only ends a failing run.
+wait_for() {
+  for _ in $(seq 1 100); do
+    if eval "$1"; then return 0; fi
+    sleep 0.05
+  done
+  echo "FAILED: timed out waiting for: $1" >&2
+  echo "--- candump:" >&2; cat "$work/dump" >&2
+  echo "--- robstride-sim:" >&2; cat "$work/sim.out" >&2
+  return 1
+}
+
+wait_for 'grep -q "motor(s) on vcan0" "$work/sim.out"'
+# candump may start listening after the first ping: repeat it until answered.
+for _ in $(seq 1 20); do
+  cansend vcan0 0000FD01#0000000000000000
+  grep -q " 000001FE#" "$work/dump" && break
+  sleep 0.1
+done
+wait_for 'grep -q " 000001FE#" "$work/dump"'
+cansend vcan0 1100FD02#1E70000000000000
+# loc_kp of an RS-00 defaults to 40.0 = 0x42200000, little-endian in bytes 4..7.
+wait_for 'grep -q " 110002FD#1E70000000002042" "$work/dump"'
+
+kill -TERM "$sim_pid"
+status=0
+wait "$sim_pid" || status=$?
+sim_pid=
+[[ $status -eq 0 ]] || { echo "FAILED: robstride-sim exited $status on SIGTERM" >&2; cat "$work/sim.out" >&2; exit 1; }
+grep -q "stopped by signal 15" "$work/sim.out" || { echo "FAILED: no clean-stop message" >&2; exit 1; }
+# The --log file holds the same traffic in candump -L form.
+grep -q " 110002FD#1E70000000002042" "$work/sim.log" || { echo "FAILED: reply missing from --log" >&2; exit 1; }
+grep -q " 1100FD02#1E70000000000000" "$work/sim.log" || { echo "FAILED: request missing from --log" >&2; exit 1; }
+echo "robstride-sim answered the ping from motor 1 and loc_kp = 40.0 from motor 2; clean stop on SIGTERM"

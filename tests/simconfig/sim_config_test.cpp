@@ -1,0 +1,70 @@
+#include <catch2/catch.hpp>
+
+#include "robstride/simconfig/sim_config.hpp"
+
+using robstride::simconfig::FaultAction;
+using robstride::simconfig::parse_sim_setup;
+
+TEST_CASE("the shipped sim-motors.yaml loads") {
+  const auto setup = robstride::simconfig::load_sim_setup(ROBSTRIDE_SOURCE_DIR "/config/sim-motors.yaml");
+  REQUIRE(setup.motors.size() == 2);
+  CHECK(setup.motors[0].id == 1);
+  CHECK(setup.motors[0].spec.model == robstride::protocol::Model::rs03);
+  CHECK(setup.motors[1].spec.model == robstride::protocol::Model::rs00);
+  CHECK(setup.bus.bitrate == 1'000'000);
+}
+
+TEST_CASE("motors, quirks, physics, ranges and scheduled faults are read") {
+  const auto setup = parse_sim_setup(R"(
+bitrate: 500000
+seed: 7
+wire_faults: {drop: 0.01, duplicate: 0.02}
+motors:
+  - id: 3
+    model: RS06
+    quirks: {save_replies_with_type0: true, reply_latency_us: 400}
+    physics: {load_torque: -1.5}
+    ranges: {velocity: 20}
+    faults:
+      - {at: 1.5, inject: over_temperature}
+      - {at: 2, action: silent, duration: 0.5}
+)",
+                                     "test.yaml");
+  CHECK(setup.bus.bitrate == 500'000);
+  CHECK(setup.bus.seed == 7);
+  CHECK(setup.wire.drop == 0.01);
+  CHECK(setup.wire.duplicate == 0.02);
+  REQUIRE(setup.motors.size() == 1);
+  const auto& m = setup.motors[0];
+  CHECK(m.quirks.save_replies_with_type0);
+  CHECK(m.quirks.reply_latency_ns == 400'000);
+  CHECK(m.physics.load_torque == -1.5);
+  CHECK(m.spec.ranges.velocity_max == 20.0F);
+  CHECK(m.spec.ranges.torque_max == 36.0F);
+  REQUIRE(setup.faults.size() == 2);
+  CHECK(setup.faults[0].motor_id == 3);
+  CHECK(setup.faults[0].action == FaultAction::inject);
+  CHECK(setup.faults[1].action == FaultAction::silent);
+  CHECK(setup.faults[1].duration_s == 0.5);
+}
+
+TEST_CASE("mistakes name file, line, column and key, and say what was expected") {
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - id: 1\n    modle: rs-00\n", "m.yaml"),
+                    Catch::Contains("m.yaml:3:5: motors[0].modle: unknown key"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-09}\n", "m.yaml"),
+                    Catch::Contains("unknown model 'rs-09'") && Catch::Contains("rs-00, rs-01"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-00}\n  - {id: 1, model: rs-03}\n", "m.yaml"),
+                    Catch::Contains("motor id 1 is used twice"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 200, model: rs-00}\n", "m.yaml"),
+                    Catch::Contains("outside 1..127"));
+  CHECK_THROWS_WITH(parse_sim_setup("wire_faults: {drop: 2}\nmotors:\n  - {id: 1, model: rs-00}\n", "m.yaml"),
+                    Catch::Contains("wire_faults.drop") && Catch::Contains("from 0 to 1"));
+  CHECK_THROWS_WITH(parse_sim_setup("bitrate: 800000\nmotors:\n  - {id: 1, model: rs-00}\n", "m.yaml"),
+                    Catch::Contains("bitrate"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors: []\n", "m.yaml"), Catch::Contains("at least one motor"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-00, faults: [{at: 1, inject: melt}]}\n", "m.yaml"),
+                    Catch::Contains("unknown fault 'melt'"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors: [\n", "m.yaml"), Catch::Contains("not valid YAML"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: one, model: rs-00}\n", "m.yaml"),
+                    Catch::Contains("expected a motor id"));
+}

@@ -239,6 +239,24 @@ std::optional<CodecError> check_frame_shape(const CanFrame& frame) noexcept {
   return std::nullopt;
 }
 
+struct CheckedFrame {
+  FrameId id;
+  CommType type;
+};
+
+// What both directions check first: the frame's shape and a documented type.
+Result<CheckedFrame, CodecError> check_frame(const CanFrame& frame) noexcept {
+  if (const auto shape = check_frame_shape(frame)) {
+    return *shape;
+  }
+  const FrameId id = unpack_id(frame.id);
+  const auto type = comm_type_from_int(id.type);
+  if (!type) {
+    return CodecError{CodecErrorCode::unknown_type, id.type};
+  }
+  return CheckedFrame{id, *type};
+}
+
 DecodeResult bad_payload(CommType type) noexcept {
   return CodecError{CodecErrorCode::bad_payload, static_cast<std::uint32_t>(type)};
 }
@@ -331,18 +349,15 @@ DecodeResult decode_status_frame(const CanFrame& frame, const FrameId& id, const
 EncodeResult encode(const Message& message, const Ranges& ranges) { return std::visit(Encoder{ranges}, message); }
 
 DecodeResult decode_request(const CanFrame& frame, const ModelSpec& spec) noexcept {
-  if (const auto shape = check_frame_shape(frame)) {
-    return *shape;
+  const auto checked = check_frame(frame);
+  if (!checked.ok()) {
+    return checked.error();
   }
-  const FrameId id = unpack_id(frame.id);
-  const auto type = comm_type_from_int(id.type);
-  if (!type) {
-    return CodecError{CodecErrorCode::unknown_type, id.type};
-  }
+  const auto [id, type] = checked.value();
   const std::uint8_t host = id.bits15_8();
   const std::uint8_t motor = id.low8;
   const Ranges& ranges = spec.ranges;
-  switch (*type) {
+  switch (type) {
     case CommType::get_device_id:
       if (motor == kDeviceIdReplyMarker) {
         return CodecError{CodecErrorCode::not_a_request, id.type};
@@ -360,7 +375,7 @@ DecodeResult decode_request(const CanFrame& frame, const ModelSpec& spec) noexce
       return decode_stop_family(frame, host, motor);
     case CommType::set_zero:
       if (frame.data[0] != 1) {
-        return bad_payload(*type);
+        return bad_payload(type);
       }
       return Message{SetZero{host, motor}};
     case CommType::set_can_id:
@@ -374,7 +389,7 @@ DecodeResult decode_request(const CanFrame& frame, const ModelSpec& spec) noexce
     case CommType::set_baud:
     case CommType::active_report:
     case CommType::set_protocol:
-      return decode_command_pattern(frame, *type, host, motor);
+      return decode_command_pattern(frame, type, host, motor);
     case CommType::feedback:
     case CommType::fault_report:
       return CodecError{CodecErrorCode::not_a_request, id.type};
@@ -383,17 +398,14 @@ DecodeResult decode_request(const CanFrame& frame, const ModelSpec& spec) noexce
 }
 
 DecodeResult decode_reply(const CanFrame& frame, const ModelSpec& spec) noexcept {
-  if (const auto shape = check_frame_shape(frame)) {
-    return *shape;
+  const auto checked = check_frame(frame);
+  if (!checked.ok()) {
+    return checked.error();
   }
-  const FrameId id = unpack_id(frame.id);
-  const auto type = comm_type_from_int(id.type);
-  if (!type) {
-    return CodecError{CodecErrorCode::unknown_type, id.type};
-  }
+  const auto [id, type] = checked.value();
   const std::uint8_t motor = id.bits15_8();
   const std::uint8_t host = id.low8;
-  switch (*type) {
+  switch (type) {
     case CommType::get_device_id:
       if (host != kDeviceIdReplyMarker) {
         return CodecError{CodecErrorCode::not_a_reply, id.type};

@@ -75,42 +75,33 @@ class Reader {
   std::string source_;
 };
 
-sim::InjectedFault fault_from_name(const Reader& r, const YAML::Node& node, const std::string& path) {
-  const auto name = r.value<std::string>(node, path, "a fault name");
-  static constexpr std::pair<std::string_view, sim::InjectedFault> kFaults[] = {
-      {"over_temperature", sim::InjectedFault::over_temperature}, {"under_voltage", sim::InjectedFault::under_voltage},
-      {"over_current", sim::InjectedFault::over_current},         {"encoder", sim::InjectedFault::encoder},
-      {"uncalibrated", sim::InjectedFault::uncalibrated},         {"stall", sim::InjectedFault::stall},
-  };
-  for (const auto& [known, fault] : kFaults) {
-    if (name == known) {
-      return fault;
+template <typename T, std::size_t N>
+T from_name(const Reader& r, const YAML::Node& node, const std::string& path, const char* what,
+            const std::pair<std::string_view, T> (&names)[N]) {
+  const auto name = r.value<std::string>(node, path, what);
+  std::string known;
+  for (const auto& [candidate, value] : names) {
+    if (name == candidate) {
+      return value;
     }
+    known += known.empty() ? "" : ", ";
+    known += candidate;
   }
-  r.fail(node, path,
-         fmt::format("unknown fault '{}' (over_temperature, under_voltage, over_current, encoder, uncalibrated, "
-                     "stall)",
-                     name));
+  r.fail(node, path, fmt::format("unknown {} '{}' (known: {})", what, name, known));
 }
 
-FaultAction action_from_name(const Reader& r, const YAML::Node& node, const std::string& path) {
-  const auto name = r.value<std::string>(node, path, "an action");
-  static constexpr std::pair<std::string_view, FaultAction> kActions[] = {
-      {"inject", FaultAction::inject},           {"silent", FaultAction::silent},
-      {"power_cycle", FaultAction::power_cycle}, {"temperature", FaultAction::temperature},
-      {"bus_voltage", FaultAction::bus_voltage}, {"load_torque", FaultAction::load_torque},
-      {"bus_off", FaultAction::bus_off},
-  };
-  for (const auto& [known, action] : kActions) {
-    if (name == known) {
-      return action;
-    }
-  }
-  r.fail(node, path,
-         fmt::format("unknown action '{}' (inject, silent, power_cycle, temperature, bus_voltage, load_torque, "
-                     "bus_off)",
-                     name));
-}
+constexpr std::pair<std::string_view, sim::InjectedFault> kFaultNames[] = {
+    {"over_temperature", sim::InjectedFault::over_temperature}, {"under_voltage", sim::InjectedFault::under_voltage},
+    {"over_current", sim::InjectedFault::over_current},         {"encoder", sim::InjectedFault::encoder},
+    {"uncalibrated", sim::InjectedFault::uncalibrated},         {"stall", sim::InjectedFault::stall},
+};
+
+constexpr std::pair<std::string_view, FaultAction> kActionNames[] = {
+    {"inject", FaultAction::inject},           {"silent", FaultAction::silent},
+    {"power_cycle", FaultAction::power_cycle}, {"temperature", FaultAction::temperature},
+    {"bus_voltage", FaultAction::bus_voltage}, {"load_torque", FaultAction::load_torque},
+    {"bus_off", FaultAction::bus_off},
+};
 
 void read_quirks(const Reader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
   r.only_keys(
@@ -169,9 +160,9 @@ ScheduledFault read_fault(const Reader& r, const YAML::Node& node, const std::st
   f.value = r.number(node, "value", path, 0.0);
   if (node["inject"]) {
     f.action = FaultAction::inject;
-    f.fault = fault_from_name(r, node["inject"], path + ".inject");
+    f.fault = from_name(r, node["inject"], path + ".inject", "fault", kFaultNames);
   } else if (node["action"]) {
-    f.action = action_from_name(r, node["action"], path + ".action");
+    f.action = from_name(r, node["action"], path + ".action", "action", kActionNames);
   } else {
     r.fail(node, path, "needs 'inject: FAULT' or 'action: ACTION'");
   }

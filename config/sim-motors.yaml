@@ -26,6 +26,7 @@ motors:
       reply_latency_us: 250
     physics:              # defaults scale with the model
       load_torque: 0.0    # N·m, a constant external load such as gravity
+    wire_faults: {drop: 0.0}   # faults on the frames this motor sends (keys as above)
     faults: []            # e.g. - {at: 5.0, inject: over_temperature}
                           #      - {at: 8.0, action: silent, duration: 2.0}
                           #      - {at: 12.0, action: power_cycle}

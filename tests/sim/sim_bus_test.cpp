@@ -163,6 +163,21 @@ TEST_CASE("injected wire faults: drop, duplicate, corrupt, delay") {
   }
 }
 
+TEST_CASE("one motor's wire faults touch only the frames it sends") {
+  Harness h;
+  h.add(Model::rs00, 1);
+  h.add(Model::rs00, 2);
+  h.run(1 * kMs);
+  REQUIRE(h.bus().set_motor_wire_faults(2, rs::WireFaults{1.0, 0, 0, 0, 0}));
+  CHECK_FALSE(h.bus().set_motor_wire_faults(9, rs::WireFaults{}));
+  h.send(rp::GetDeviceId{kHost, 1});
+  h.send(rp::GetDeviceId{kHost, 2});
+  const auto replies = h.replies_of<rp::DeviceIdReply>(5 * kMs);
+  REQUIRE(replies.size() == 1);
+  CHECK(replies[0].motor_id == 1);
+  CHECK(h.bus().stats().dropped == 1);
+}
+
 TEST_CASE("bus-off: frames are lost and the host sees bus_off, then restarted") {
   Harness h;
   h.add(Model::rs00, 1);

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "robstride/protocol/codec.hpp"
 #include "robstride/simconfig/sim_config.hpp"
 
 using robstride::simconfig::FaultAction;
@@ -25,6 +26,7 @@ motors:
     quirks: {save_replies_with_type0: true, reply_latency_us: 400}
     physics: {load_torque: -1.5}
     ranges: {velocity: 20}
+    wire_faults: {duplicate: 0.5}
     faults:
       - {at: 1.5, inject: over_temperature}
       - {at: 2, action: silent, duration: 0.5}
@@ -41,6 +43,9 @@ motors:
   CHECK(m.physics.load_torque == -1.5);
   CHECK(m.spec.ranges.velocity_max == 20.0F);
   CHECK(m.spec.ranges.torque_max == 36.0F);
+  REQUIRE(setup.motor_wire.size() == 1);
+  CHECK(setup.motor_wire[0].motor_id == 3);
+  CHECK(setup.motor_wire[0].faults.duplicate == 0.5);
   REQUIRE(setup.faults.size() == 2);
   CHECK(setup.faults[0].motor_id == 3);
   CHECK(setup.faults[0].action == FaultAction::inject);
@@ -67,4 +72,38 @@ TEST_CASE("mistakes name file, line, column and key, and say what was expected")
   CHECK_THROWS_WITH(parse_sim_setup("motors: [\n", "m.yaml"), Catch::Contains("not valid YAML"));
   CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: one, model: rs-00}\n", "m.yaml"),
                     Catch::Contains("expected a motor id"));
+}
+
+TEST_CASE("scheduled faults from the configuration fire at their times") {
+  const auto setup = parse_sim_setup(R"(
+motors:
+  - id: 1
+    model: rs-00
+    quirks: {announce_at_boot: false}
+    faults:
+      - {at: 0.5, inject: uncalibrated}
+      - {at: 1.0, action: silent, duration: 0.5}
+)",
+                                     "faults.yaml");
+  robstride::ManualClock clock;
+  robstride::sim::SimBus bus(setup.bus, clock);
+  robstride::simconfig::add_motors(bus, setup);
+  auto port = bus.connect("host");
+  robstride::simconfig::schedule_faults(bus, setup.faults, 0);
+  bus.run_until(400'000'000);
+  CHECK(bus.motor(1)->fault_word() == 0);
+  bus.run_until(600'000'000);
+  CHECK(bus.motor(1)->fault_word() == (1U << 7));
+  const auto ping = robstride::protocol::encode(robstride::protocol::GetDeviceId{0xFD, 1},
+                                                robstride::protocol::manual_ranges(robstride::protocol::Model::rs00));
+  std::array<robstride::can::ReceivedFrame, 8> got{};
+  bus.run_until(1'100'000'000);
+  port->receive(got);
+  REQUIRE(port->send(ping.value()) == robstride::can::SendStatus::sent);
+  bus.run_until(1'200'000'000);
+  CHECK(port->receive(got) == 0);  // silent
+  bus.run_until(1'600'000'000);
+  REQUIRE(port->send(ping.value()) == robstride::can::SendStatus::sent);
+  bus.run_until(1'700'000'000);
+  CHECK(port->receive(got) == 1);  // speaking again
 }

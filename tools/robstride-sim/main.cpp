@@ -98,10 +98,7 @@ int run(int argc, char** argv) {
   const robstride::MonotonicClock clock;
   setup.bus.name = interface;
   robstride::sim::SimBus bus(setup.bus, clock);
-  bus.set_wire_faults(setup.wire);
-  for (const auto& motor : setup.motors) {
-    bus.add_motor(motor);
-  }
+  robstride::simconfig::add_motors(bus, setup);
   bus.attach(*port.value());
   if (log) {
     bus.set_frame_observer([&log](const robstride::protocol::CanFrame& f, std::int64_t t) { log->write(f, t); });

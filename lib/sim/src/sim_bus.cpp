@@ -40,7 +40,7 @@ Motor& SimBus::add_motor(const MotorConfig& config) {
     throw std::logic_error("sim bus: add motors before start()");
   }
   motors_.push_back(std::make_unique<Motor>(config, now_));
-  nodes_.push_back(Node{motors_.back().get(), nullptr, {}});
+  nodes_.push_back(Node{motors_.back().get(), nullptr, {}, {}});
   return *motors_.back();
 }
 
@@ -56,7 +56,7 @@ std::unique_ptr<can::Port> SimBus::connect(std::string endpoint_name) {
   return links_.back()->attach(std::move(endpoint_name));
 }
 
-void SimBus::attach(can::Port& external) { nodes_.push_back(Node{nullptr, &external, {}}); }
+void SimBus::attach(can::Port& external) { nodes_.push_back(Node{nullptr, &external, {}, {}}); }
 
 void SimBus::post(Command command, std::int64_t at_ns) {
   const std::lock_guard lock(commands_mutex_);
@@ -194,28 +194,45 @@ void SimBus::finish_transmission() {
   if (observer_) {
     observer_(wire_frame_, now_ns());
   }
+  // The bus-wide faults, then those of the sending node.
+  const std::array<const WireFaults*, 2> fault_sets{&faults_, &nodes_[wire_from_].faults};
   std::uniform_real_distribution<double> chance(0.0, 1.0);
-  if (faults_.drop > 0 && chance(rng_) < faults_.drop) {
-    ++stats_.dropped;
-    return;
-  }
+  const auto happens = [&](double probability) { return probability > 0 && chance(rng_) < probability; };
   protocol::CanFrame frame = wire_frame_;
-  if (faults_.corrupt > 0 && chance(rng_) < faults_.corrupt && frame.dlc > 0) {
-    std::uniform_int_distribution<unsigned> bit(0, frame.dlc * 8U - 1U);
-    const unsigned b = bit(rng_);
-    frame.data[b / 8] = static_cast<std::uint8_t>(frame.data[b / 8] ^ (1U << (b % 8)));
-    ++stats_.corrupted;
-  }
-  if (faults_.delay > 0 && chance(rng_) < faults_.delay) {
-    delayed_.push_back(Delayed{frame, wire_from_, now_ + faults_.delay_ns});
-    ++stats_.delayed;
-    return;
+  bool duplicate = false;
+  for (const WireFaults* f : fault_sets) {
+    if (happens(f->drop)) {
+      ++stats_.dropped;
+      return;
+    }
+    if (happens(f->corrupt) && frame.dlc > 0) {
+      std::uniform_int_distribution<unsigned> bit(0, frame.dlc * 8U - 1U);
+      const unsigned b = bit(rng_);
+      frame.data[b / 8] = static_cast<std::uint8_t>(frame.data[b / 8] ^ (1U << (b % 8)));
+      ++stats_.corrupted;
+    }
+    if (happens(f->delay)) {
+      delayed_.push_back(Delayed{frame, wire_from_, now_ + f->delay_ns});
+      ++stats_.delayed;
+      return;
+    }
+    duplicate = duplicate || happens(f->duplicate);
   }
   deliver(frame, wire_from_);
-  if (faults_.duplicate > 0 && chance(rng_) < faults_.duplicate) {
+  if (duplicate) {
     deliver(frame, wire_from_);
     ++stats_.duplicated;
   }
+}
+
+bool SimBus::set_motor_wire_faults(std::uint8_t motor_id, const WireFaults& faults) noexcept {
+  for (Node& node : nodes_) {
+    if (node.motor != nullptr && node.motor->id() == motor_id) {
+      node.faults = faults;
+      return true;
+    }
+  }
+  return false;
 }
 
 void SimBus::deliver(const protocol::CanFrame& frame, std::size_t from) {

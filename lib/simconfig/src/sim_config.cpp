@@ -172,6 +172,17 @@ ScheduledFault read_fault(const Reader& r, const YAML::Node& node, const std::st
   return f;
 }
 
+sim::WireFaults read_wire_faults(const Reader& r, const YAML::Node& wire, const std::string& path) {
+  r.only_keys(wire, path, {"drop", "corrupt", "duplicate", "delay", "delay_ms"});
+  sim::WireFaults f;
+  f.drop = r.probability(wire, "drop", path);
+  f.corrupt = r.probability(wire, "corrupt", path);
+  f.duplicate = r.probability(wire, "duplicate", path);
+  f.delay = r.probability(wire, "delay", path);
+  f.delay_ns = static_cast<std::int64_t>(r.number(wire, "delay_ms", path, 2.0) * 1e6);
+  return f;
+}
+
 SimSetup read_setup(const Reader& r, const YAML::Node& root) {
   SimSetup setup;
   r.only_keys(root, "", {"name", "bitrate", "seed", "tx_queue_frames", "wire_faults", "motors"});
@@ -186,12 +197,7 @@ SimSetup read_setup(const Reader& r, const YAML::Node& root) {
   setup.bus.seed = static_cast<std::uint64_t>(r.number(root, "seed", "", 1));
   setup.bus.tx_queue_frames = static_cast<std::size_t>(r.number(root, "tx_queue_frames", "", 32));
   if (const YAML::Node wire = root["wire_faults"]) {
-    r.only_keys(wire, "wire_faults", {"drop", "corrupt", "duplicate", "delay", "delay_ms"});
-    setup.wire.drop = r.probability(wire, "drop", "wire_faults");
-    setup.wire.corrupt = r.probability(wire, "corrupt", "wire_faults");
-    setup.wire.duplicate = r.probability(wire, "duplicate", "wire_faults");
-    setup.wire.delay = r.probability(wire, "delay", "wire_faults");
-    setup.wire.delay_ns = static_cast<std::int64_t>(r.number(wire, "delay_ms", "wire_faults", 2.0) * 1e6);
+    setup.wire = read_wire_faults(r, wire, "wire_faults");
   }
   const YAML::Node motors = root["motors"];
   if (!motors || !motors.IsSequence() || motors.size() == 0) {
@@ -200,7 +206,7 @@ SimSetup read_setup(const Reader& r, const YAML::Node& root) {
   for (std::size_t i = 0; i < motors.size(); ++i) {
     const YAML::Node m = motors[i];
     const std::string path = fmt::format("motors[{}]", i);
-    r.only_keys(m, path, {"id", "model", "bus_voltage", "quirks", "physics", "faults", "ranges"});
+    r.only_keys(m, path, {"id", "model", "bus_voltage", "quirks", "physics", "faults", "ranges", "wire_faults"});
     if (!m["id"] || !m["model"]) {
       r.fail(m, path, "every motor needs 'id' and 'model'");
     }
@@ -234,6 +240,9 @@ SimSetup read_setup(const Reader& r, const YAML::Node& root) {
       g.kp_max = static_cast<float>(r.number(ranges, "kp", rp, g.kp_max));
       g.kd_max = static_cast<float>(r.number(ranges, "kd", rp, g.kd_max));
       g.current_max = static_cast<float>(r.number(ranges, "current", rp, g.current_max));
+    }
+    if (const YAML::Node wire = m["wire_faults"]) {
+      setup.motor_wire.push_back(MotorWireFaults{id, read_wire_faults(r, wire, path + ".wire_faults")});
     }
     if (const YAML::Node faults = m["faults"]) {
       if (!faults.IsSequence()) {
@@ -270,6 +279,16 @@ SimSetup load_sim_setup(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return parse_sim_setup(text.str(), path);
+}
+
+void add_motors(sim::SimBus& bus, const SimSetup& setup) {
+  for (const auto& motor : setup.motors) {
+    bus.add_motor(motor);
+  }
+  bus.set_wire_faults(setup.wire);
+  for (const auto& [id, faults] : setup.motor_wire) {
+    bus.set_motor_wire_faults(id, faults);
+  }
 }
 
 void schedule_faults(sim::SimBus& bus, const std::vector<ScheduledFault>& faults, std::int64_t start_ns) {

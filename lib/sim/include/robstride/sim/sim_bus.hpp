@@ -89,6 +89,9 @@ class SimBus {
 
   // Valid from the bus thread or a command, or when the bus is not running.
   void set_wire_faults(const WireFaults& faults) noexcept { faults_ = faults; }
+  // Faults on the frames one motor sends (its replies lost, doubled, garbled,
+  // late), on top of the bus-wide ones. False when no such motor.
+  bool set_motor_wire_faults(std::uint8_t motor_id, const WireFaults& faults) noexcept;
   void bus_off(std::int64_t duration_ns) noexcept;
   Motor* motor(std::uint8_t id) noexcept;
   std::vector<Motor*> motors();
@@ -101,6 +104,7 @@ class SimBus {
     Motor* motor = nullptr;
     can::Port* port = nullptr;
     std::deque<protocol::CanFrame> tx;
+    WireFaults faults;
   };
   struct Delayed {
     protocol::CanFrame frame;

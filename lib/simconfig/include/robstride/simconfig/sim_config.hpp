@@ -30,9 +30,15 @@ struct ScheduledFault {
   double duration_s = 0;
 };
 
+struct MotorWireFaults {
+  std::uint8_t motor_id;
+  sim::WireFaults faults;
+};
+
 struct SimSetup {
   sim::SimBusConfig bus;
   sim::WireFaults wire;
+  std::vector<MotorWireFaults> motor_wire;  // faults on what one motor sends
   std::vector<sim::MotorConfig> motors;
   std::vector<ScheduledFault> faults;
 };
@@ -45,6 +51,9 @@ class ConfigError : public std::runtime_error {
 
 SimSetup load_sim_setup(const std::string& path);
 SimSetup parse_sim_setup(const std::string& yaml_text, const std::string& source_name);
+
+// Adds the motors of `setup` to `bus` with their wire faults.
+void add_motors(sim::SimBus& bus, const SimSetup& setup);
 
 // Schedules every fault of `setup` on `bus`, `start_ns` being time 0.
 void schedule_faults(sim::SimBus& bus, const std::vector<ScheduledFault>& faults, std::int64_t start_ns);

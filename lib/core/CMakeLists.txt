@@ -1,0 +1,10 @@
+# The control core: per-bus real-time loops, per-motor state machines, limits,
+# watchdogs and admin operations. Configured by plain structs; knows nothing
+# of YAML or DDS.
+add_library(robstride_core
+  src/bus_budget.cpp
+  src/limits.cpp)
+add_library(robstride::core ALIAS robstride_core)
+target_include_directories(robstride_core PUBLIC include)
+target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock
+  PRIVATE fmt::fmt robstride_project_options)

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace robstride::core {
+
+// Every motor period costs one command frame and its reply.
+inline constexpr unsigned kFramesPerPeriod = 2;
+
+struct BudgetMotor {
+  std::string name;
+  double rate_hz = 0;
+};
+
+struct BudgetInput {
+  std::string bus;
+  std::uint32_t bitrate = 1'000'000;
+  double max_load = 0.8;  // fraction of the bitrate the schedule may use
+  std::vector<BudgetMotor> motors;
+};
+
+struct BusBudget {
+  double bits_per_second = 0;
+  double load = 0;  // fraction of the bitrate
+  bool fits = false;
+  std::string arithmetic;  // the sum, line by line, for --check and for the refusal
+};
+
+// Worst case: every frame an extended 8-byte frame with maximal stuffing
+// (160 bits with intermission). What is left is room for admin frames.
+BusBudget compute_budget(const BudgetInput& input);
+
+}  // namespace robstride::core

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "robstride/core/setpoint.hpp"
+#include "robstride/protocol/models.hpp"
+
+namespace robstride::core {
+
+// A motor's configured envelope. Every setpoint is checked against it before
+// it reaches the bus thread.
+struct MotorLimits {
+  float position_min = -12.57F;
+  float position_max = 12.57F;
+  float velocity = 0;  // |v| ≤ velocity
+  float torque = 0;
+  float current = 0;
+  float kp = 0;
+  float kd = 0;
+};
+
+// The manual's ranges of `spec`, as limits: the widest a user may configure.
+MotorLimits limits_from_ranges(const protocol::Ranges& ranges) noexcept;
+
+// Why a configured limit is not acceptable, or empty when it is.
+std::string check_limits(const MotorLimits& limits, const protocol::Ranges& ranges);
+
+enum class LimitOutcome : std::uint8_t { accepted, clamped, rejected };
+
+// Which fields a limit changed.
+namespace clamped_field {
+inline constexpr std::uint16_t position = 1U << 0;
+inline constexpr std::uint16_t velocity = 1U << 1;
+inline constexpr std::uint16_t torque = 1U << 2;
+inline constexpr std::uint16_t current = 1U << 3;
+inline constexpr std::uint16_t kp = 1U << 4;
+inline constexpr std::uint16_t kd = 1U << 5;
+inline constexpr std::uint16_t velocity_limit = 1U << 6;
+inline constexpr std::uint16_t current_limit = 1U << 7;
+}  // namespace clamped_field
+
+struct LimitResult {
+  LimitOutcome outcome = LimitOutcome::accepted;
+  Setpoint setpoint;                     // clamped when outcome is clamped
+  std::uint16_t clamped = 0;             // clamped_field bits
+  const char* rejected_field = nullptr;  // the non-finite field, when rejected
+};
+
+// Clamps each field the mode uses into `limits`; refuses a setpoint with a
+// NaN or infinite field (no safe value can be guessed for it).
+LimitResult apply_limits(const Setpoint& setpoint, const MotorLimits& limits) noexcept;
+
+// "position 3.2 clamped to 2.0, torque …" for a report.
+std::string describe_limit_result(const Setpoint& requested, const LimitResult& result);
+
+}  // namespace robstride::core

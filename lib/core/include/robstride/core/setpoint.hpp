@@ -1,0 +1,27 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace robstride::core {
+
+// What a client can ask a motor to do. `damp` is MIT with kp = 0 and the
+// configured kd; `hold` keeps the position measured when it was asked.
+enum class ControlMode : std::uint8_t { mit, position, velocity, current, damp, hold };
+
+std::string_view control_mode_name(ControlMode mode) noexcept;
+
+struct Setpoint {
+  ControlMode mode = ControlMode::damp;
+  float position = 0;        // rad: mit, position (CSP)
+  float velocity = 0;        // rad/s: mit, velocity
+  float kp = 0;              // mit
+  float kd = 0;              // mit
+  float torque = 0;          // N·m feed-forward: mit
+  float current = 0;         // A: current (iq_ref)
+  float velocity_limit = 0;  // rad/s: position (limit_spd)
+  float current_limit = 0;   // A: velocity (limit_cur)
+  std::uint64_t sequence = 0;
+};
+
+}  // namespace robstride::core

@@ -1,0 +1,44 @@
+#include <catch2/catch.hpp>
+
+#include "robstride/core/bus_budget.hpp"
+
+using namespace robstride::core;
+
+TEST_CASE("eight motors at 1 kHz do not fit one 1 Mbit/s bus, and the refusal shows the sum") {
+  BudgetInput input;
+  input.bus = "can0";
+  for (int i = 0; i < 8; ++i) {
+    input.motors.push_back({"joint" + std::to_string(i), 1000.0});
+  }
+  const BusBudget b = compute_budget(input);
+  CHECK(b.bits_per_second == 8 * 1000.0 * 2 * 160);
+  CHECK(b.load == Approx(2.56));
+  CHECK_FALSE(b.fits);
+  CHECK_THAT(b.arithmetic, Catch::Contains("1000 Hz x 2 x 160 bits =    320000 bit/s") &&
+                               Catch::Contains("total 2560000 bit/s = 256.0 % of 1000000 bit/s; limit 80 %") &&
+                               Catch::Contains("over by 1760000 bit/s"));
+}
+
+TEST_CASE("four motors at 500 Hz fit, with the room left for admin frames") {
+  BudgetInput input;
+  input.bus = "sim0";
+  for (int i = 0; i < 4; ++i) {
+    input.motors.push_back({"m" + std::to_string(i), 500.0});
+  }
+  const BusBudget b = compute_budget(input);
+  CHECK(b.load == Approx(0.64));
+  CHECK(b.fits);
+  CHECK_THAT(b.arithmetic, Catch::Contains("fits, 160000 bit/s left"));
+}
+
+TEST_CASE("the load limit and the bitrate are the input's") {
+  BudgetInput input;
+  input.bitrate = 500'000;
+  input.max_load = 0.5;
+  input.motors.push_back({"m", 500.0});
+  const BusBudget b = compute_budget(input);
+  CHECK(b.load == Approx(0.32));
+  CHECK(b.fits);
+  input.motors.push_back({"n", 500.0});
+  CHECK_FALSE(compute_budget(input).fits);
+}

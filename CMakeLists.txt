@@ -19,12 +19,16 @@ include(cmake/ProjectOptions.cmake)
 
 find_package(fmt REQUIRED)
 
-add_subdirectory(lib)
-
 if(ROBSTRIDE_FUZZ)
+  # Only what the fuzz targets link.
+  add_subdirectory(lib/clock)
+  add_subdirectory(lib/protocol)
+  add_subdirectory(lib/can)
   add_subdirectory(tests/fuzz)
   return()
 endif()
+
+add_subdirectory(lib)
 
 add_subdirectory(tools)
 

@@ -3,7 +3,6 @@
 #include <poll.h>
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 
 #include "robstride/can/frame_bits.hpp"
@@ -12,7 +11,6 @@ namespace robstride::sim {
 
 namespace {
 
-constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 // The motors' physics and fault checks run at least this often.
 constexpr std::int64_t kHousekeepingNs = 1'000'000;
 constexpr std::size_t kReceiveBatch = 64;

@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
 
 add_executable(robstride-sim main.cpp)
-target_link_libraries(robstride-sim PRIVATE robstride::simconfig robstride::can CLI11::CLI11 fmt::fmt
+target_link_libraries(robstride-sim PRIVATE robstride::config robstride::can CLI11::CLI11 fmt::fmt
   robstride_project_options)

@@ -12,8 +12,8 @@
 #include "robstride/can/frame_text.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/clock/clock.hpp"
+#include "robstride/config/sim_setup.hpp"
 #include "robstride/protocol/models.hpp"
-#include "robstride/simconfig/sim_config.hpp"
 
 namespace {
 
@@ -67,10 +67,10 @@ int run(int argc, char** argv) {
   app.add_option("--log", log_path, "Write every frame on the bus to FILE in candump -L format");
   CLI11_PARSE(app, argc, argv);
 
-  robstride::simconfig::SimSetup setup;
+  robstride::config::SimSetup setup;
   try {
-    setup = robstride::simconfig::load_sim_setup(config_path);
-  } catch (const robstride::simconfig::ConfigError& e) {
+    setup = robstride::config::load_sim_setup(config_path);
+  } catch (const robstride::config::ConfigError& e) {
     std::cerr << "robstride-sim: " << e.what() << '\n';
     return 2;
   }
@@ -98,12 +98,12 @@ int run(int argc, char** argv) {
   const robstride::MonotonicClock clock;
   setup.bus.name = interface;
   robstride::sim::SimBus bus(setup.bus, clock);
-  robstride::simconfig::add_motors(bus, setup);
+  robstride::config::add_motors(bus, setup);
   bus.attach(*port.value());
   if (log) {
     bus.set_frame_observer([&log](const robstride::protocol::CanFrame& f, std::int64_t t) { log->write(f, t); });
   }
-  robstride::simconfig::schedule_faults(bus, setup.faults, clock.now_ns());
+  robstride::config::schedule_faults(bus, setup.faults, clock.now_ns());
   bus.start();
   std::string summary;
   for (const auto& motor : setup.motors) {

@@ -1,5 +1,7 @@
 #include "robstride/core/limits.hpp"
 
+#include "robstride/core/config.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -35,6 +37,18 @@ constexpr FieldRef kFields[] = {
 };
 
 }  // namespace
+
+std::string_view timeout_action_name(TimeoutAction action) noexcept {
+  switch (action) {
+    case TimeoutAction::damp:
+      return "damp";
+    case TimeoutAction::hold:
+      return "hold";
+    case TimeoutAction::disable:
+      return "disable";
+  }
+  return "unknown";
+}
 
 std::string_view control_mode_name(ControlMode mode) noexcept {
   switch (mode) {

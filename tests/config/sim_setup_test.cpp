@@ -1,13 +1,13 @@
 #include <catch2/catch.hpp>
 
+#include "robstride/config/sim_setup.hpp"
 #include "robstride/protocol/codec.hpp"
-#include "robstride/simconfig/sim_config.hpp"
 
-using robstride::simconfig::FaultAction;
-using robstride::simconfig::parse_sim_setup;
+using robstride::config::FaultAction;
+using robstride::config::parse_sim_setup;
 
 TEST_CASE("the shipped sim-motors.yaml loads") {
-  const auto setup = robstride::simconfig::load_sim_setup(ROBSTRIDE_SOURCE_DIR "/config/sim-motors.yaml");
+  const auto setup = robstride::config::load_sim_setup(ROBSTRIDE_SOURCE_DIR "/config/sim-motors.yaml");
   REQUIRE(setup.motors.size() == 2);
   CHECK(setup.motors[0].id == 1);
   CHECK(setup.motors[0].spec.model == robstride::protocol::Model::rs03);
@@ -87,9 +87,9 @@ motors:
                                      "faults.yaml");
   robstride::ManualClock clock;
   robstride::sim::SimBus bus(setup.bus, clock);
-  robstride::simconfig::add_motors(bus, setup);
+  robstride::config::add_motors(bus, setup);
   auto port = bus.connect("host");
-  robstride::simconfig::schedule_faults(bus, setup.faults, 0);
+  robstride::config::schedule_faults(bus, setup.faults, 0);
   bus.run_until(400'000'000);
   CHECK(bus.motor(1)->fault_word() == 0);
   bus.run_until(600'000'000);

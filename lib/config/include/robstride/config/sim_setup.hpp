@@ -1,14 +1,14 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "robstride/config/yaml_reader.hpp"
 #include "robstride/sim/motor_config.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
-namespace robstride::simconfig {
+namespace robstride::config {
 
 // What a scheduled fault does to a motor (or the wire) at a given time.
 enum class FaultAction : std::uint8_t {
@@ -43,12 +43,6 @@ struct SimSetup {
   std::vector<ScheduledFault> faults;
 };
 
-// A configuration mistake, located: "sim-motors.yaml:12:5: motors[1].modle: unknown key …".
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 SimSetup load_sim_setup(const std::string& path);
 SimSetup parse_sim_setup(const std::string& yaml_text, const std::string& source_name);
 
@@ -58,4 +52,4 @@ void add_motors(sim::SimBus& bus, const SimSetup& setup);
 // Schedules every fault of `setup` on `bus`, `start_ns` being time 0.
 void schedule_faults(sim::SimBus& bus, const std::vector<ScheduledFault>& faults, std::int64_t start_ns);
 
-}  // namespace robstride::simconfig
+}  // namespace robstride::config

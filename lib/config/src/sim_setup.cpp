@@ -1,94 +1,14 @@
-#include "robstride/simconfig/sim_config.hpp"
+#include "robstride/config/sim_setup.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
-#include <fstream>
-#include <initializer_list>
-#include <sstream>
-#include <string_view>
-
 #include "robstride/protocol/models.hpp"
+#include "sim_schema.hpp"
 
-namespace robstride::simconfig {
+namespace robstride::config {
 
 namespace {
-
-// Reads one YAML document with every mistake reported as file:line:column,
-// the key's path, and what was expected.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what) const {
-    const YAML::Mark mark = node.Mark();
-    throw ConfigError(fmt::format("{}:{}:{}: {}: {}", source_, mark.line + 1, mark.column + 1, path, what));
-  }
-
-  void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<std::string_view> keys) const {
-    if (!map.IsMap()) {
-      fail(map, path, "expected a mapping of keys to values");
-    }
-    for (const auto& entry : map) {
-      const auto key = entry.first.as<std::string>();
-      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-        std::string known;
-        for (const auto k : keys) {
-          known += known.empty() ? "" : ", ";
-          known += k;
-        }
-        fail(entry.first, path.empty() ? key : fmt::format("{}.{}", path, key),
-             fmt::format("unknown key (known keys: {})", known));
-      }
-    }
-  }
-
-  template <typename T>
-  T value(const YAML::Node& node, const std::string& path, const char* expected) const {
-    try {
-      return node.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(node, path, fmt::format("expected {}, got '{}'", expected, node.Scalar()));
-    }
-  }
-
-  double number(const YAML::Node& map, const char* key, const std::string& path, double fallback) const {
-    const YAML::Node n = map[key];
-    return n ? value<double>(n, path + "." + key, "a number") : fallback;
-  }
-
-  bool flag(const YAML::Node& map, const char* key, const std::string& path, bool fallback) const {
-    const YAML::Node n = map[key];
-    return n ? value<bool>(n, path + "." + key, "true or false") : fallback;
-  }
-
-  double probability(const YAML::Node& map, const char* key, const std::string& path) const {
-    const double p = number(map, key, path, 0.0);
-    if (p < 0.0 || p > 1.0) {
-      fail(map[key], path + "." + key, fmt::format("a probability must be from 0 to 1, got {}", p));
-    }
-    return p;
-  }
-
- private:
-  std::string source_;
-};
-
-template <typename T, std::size_t N>
-T from_name(const Reader& r, const YAML::Node& node, const std::string& path, const char* what,
-            const std::pair<std::string_view, T> (&names)[N]) {
-  const auto name = r.value<std::string>(node, path, what);
-  std::string known;
-  for (const auto& [candidate, value] : names) {
-    if (name == candidate) {
-      return value;
-    }
-    known += known.empty() ? "" : ", ";
-    known += candidate;
-  }
-  r.fail(node, path, fmt::format("unknown {} '{}' (known: {})", what, name, known));
-}
 
 constexpr std::pair<std::string_view, sim::InjectedFault> kFaultNames[] = {
     {"over_temperature", sim::InjectedFault::over_temperature}, {"under_voltage", sim::InjectedFault::under_voltage},
@@ -103,7 +23,7 @@ constexpr std::pair<std::string_view, FaultAction> kActionNames[] = {
     {"bus_off", FaultAction::bus_off},
 };
 
-void read_quirks(const Reader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
+void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
   r.only_keys(
       node, path,
       {"ignore_run_mode_while_enabled", "ignore_zero_in_pp", "save_replies_with_type0", "active_report_single_shot",
@@ -123,7 +43,7 @@ void read_quirks(const Reader& r, const YAML::Node& node, const std::string& pat
   q.reply_latency_ns = static_cast<std::int64_t>(latency_us * 1e3);
 }
 
-void read_physics(const Reader& r, const YAML::Node& node, const std::string& path, sim::PhysicsParams& p) {
+void read_physics(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::PhysicsParams& p) {
   r.only_keys(node, path,
               {"inertia", "viscous_damping", "coulomb_friction", "winding_resistance", "thermal_resistance",
                "thermal_capacity", "ambient_temperature", "load_torque"});
@@ -140,15 +60,7 @@ void read_physics(const Reader& r, const YAML::Node& node, const std::string& pa
   }
 }
 
-std::uint8_t motor_id(const Reader& r, const YAML::Node& node, const std::string& path) {
-  const int id = r.value<int>(node, path, "a motor id from 1 to 127");
-  if (id < 1 || id > 127) {
-    r.fail(node, path, fmt::format("motor id {} is outside 1..127", id));
-  }
-  return static_cast<std::uint8_t>(id);
-}
-
-ScheduledFault read_fault(const Reader& r, const YAML::Node& node, const std::string& path, std::uint8_t motor) {
+ScheduledFault read_fault(const YamlReader& r, const YAML::Node& node, const std::string& path, std::uint8_t motor) {
   r.only_keys(node, path, {"at", "inject", "action", "value", "duration"});
   ScheduledFault f;
   f.motor_id = motor;
@@ -160,9 +72,9 @@ ScheduledFault read_fault(const Reader& r, const YAML::Node& node, const std::st
   f.value = r.number(node, "value", path, 0.0);
   if (node["inject"]) {
     f.action = FaultAction::inject;
-    f.fault = from_name(r, node["inject"], path + ".inject", "fault", kFaultNames);
+    f.fault = r.choice(node["inject"], path + ".inject", "fault", kFaultNames);
   } else if (node["action"]) {
-    f.action = from_name(r, node["action"], path + ".action", "action", kActionNames);
+    f.action = r.choice(node["action"], path + ".action", "action", kActionNames);
   } else {
     r.fail(node, path, "needs 'inject: FAULT' or 'action: ACTION'");
   }
@@ -172,7 +84,40 @@ ScheduledFault read_fault(const Reader& r, const YAML::Node& node, const std::st
   return f;
 }
 
-sim::WireFaults read_wire_faults(const Reader& r, const YAML::Node& wire, const std::string& path) {
+}  // namespace
+
+std::uint8_t read_motor_id(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  const int id = r.value<int>(node, path, "a motor id from 1 to 127");
+  if (id < 1 || id > 127) {
+    r.fail(node, path, fmt::format("motor id {} is outside 1..127", id));
+  }
+  return static_cast<std::uint8_t>(id);
+}
+
+protocol::Model read_model(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  const auto name = r.value<std::string>(node, path, "a model name");
+  const auto model = protocol::model_from_name(name);
+  if (!model) {
+    r.fail(node, path, fmt::format("unknown model '{}' (known: {})", name, protocol::model_name_list()));
+  }
+  return *model;
+}
+
+void read_ranges(const YamlReader& r, const YAML::Node& node, const std::string& path, protocol::Ranges& ranges) {
+  r.only_keys(node, path, {"position", "velocity", "torque", "kp", "kd", "current"});
+  ranges.position_max = static_cast<float>(r.number(node, "position", path, ranges.position_max));
+  ranges.velocity_max = static_cast<float>(r.number(node, "velocity", path, ranges.velocity_max));
+  ranges.torque_max = static_cast<float>(r.number(node, "torque", path, ranges.torque_max));
+  ranges.kp_max = static_cast<float>(r.number(node, "kp", path, ranges.kp_max));
+  ranges.kd_max = static_cast<float>(r.number(node, "kd", path, ranges.kd_max));
+  ranges.current_max = static_cast<float>(r.number(node, "current", path, ranges.current_max));
+  if (!(ranges.position_max > 0 && ranges.velocity_max > 0 && ranges.torque_max > 0 && ranges.kp_max > 0 &&
+        ranges.kd_max > 0 && ranges.current_max > 0)) {
+    r.fail(node, path, "every range must be a positive number");
+  }
+}
+
+sim::WireFaults read_wire_faults(const YamlReader& r, const YAML::Node& wire, const std::string& path) {
   r.only_keys(wire, path, {"drop", "corrupt", "duplicate", "delay", "delay_ms"});
   sim::WireFaults f;
   f.drop = r.probability(wire, "drop", path);
@@ -183,22 +128,55 @@ sim::WireFaults read_wire_faults(const Reader& r, const YAML::Node& wire, const 
   return f;
 }
 
-SimSetup read_setup(const Reader& r, const YAML::Node& root) {
+void read_motor_sim(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::MotorConfig& config,
+                    SimSetup& setup) {
+  config.bus_voltage = r.number(node, "bus_voltage", path, config.bus_voltage);
+  if (const YAML::Node q = node["quirks"]) {
+    read_quirks(r, q, path + ".quirks", config.quirks);
+  }
+  if (const YAML::Node p = node["physics"]) {
+    read_physics(r, p, path + ".physics", config.physics);
+  }
+  if (const YAML::Node wire = node["wire_faults"]) {
+    setup.motor_wire.push_back(MotorWireFaults{config.id, read_wire_faults(r, wire, path + ".wire_faults")});
+  }
+  if (const YAML::Node faults = node["faults"]) {
+    if (!faults.IsSequence()) {
+      r.fail(faults, path + ".faults", "expected a list of scheduled faults");
+    }
+    for (std::size_t k = 0; k < faults.size(); ++k) {
+      setup.faults.push_back(read_fault(r, faults[k], fmt::format("{}.faults[{}]", path, k), config.id));
+    }
+  }
+}
+
+void read_bus_sim(const YamlReader& r, const YAML::Node& node, const std::string& path, SimSetup& setup) {
+  if (node["bitrate"]) {
+    const double bitrate = r.number(node, "bitrate", path, 1'000'000);
+    if (bitrate != 1'000'000 && bitrate != 500'000 && bitrate != 250'000 && bitrate != 125'000) {
+      r.fail(node["bitrate"], child_path(path, "bitrate"),
+             "RobStride motors run at 1000000, 500000, 250000 or 125000 bit/s");
+    }
+    setup.bus.bitrate = static_cast<std::uint32_t>(bitrate);
+  }
+  setup.bus.seed = static_cast<std::uint64_t>(r.number(node, "seed", path, 1));
+  const double queue = r.number(node, "tx_queue_frames", path, 32);
+  if (queue < 1 || queue > 4096) {
+    r.fail(node["tx_queue_frames"], child_path(path, "tx_queue_frames"), "must be from 1 to 4096");
+  }
+  setup.bus.tx_queue_frames = static_cast<std::size_t>(queue);
+  if (const YAML::Node wire = node["wire_faults"]) {
+    setup.wire = read_wire_faults(r, wire, child_path(path, "wire_faults"));
+  }
+}
+
+namespace {
+
+SimSetup read_setup(const YamlReader& r, const YAML::Node& root) {
   SimSetup setup;
   r.only_keys(root, "", {"name", "bitrate", "seed", "tx_queue_frames", "wire_faults", "motors"});
-  if (root["name"]) {
-    setup.bus.name = r.value<std::string>(root["name"], "name", "a name");
-  }
-  const double bitrate = r.number(root, "bitrate", "", 1'000'000);
-  if (bitrate != 1'000'000 && bitrate != 500'000 && bitrate != 250'000 && bitrate != 125'000) {
-    r.fail(root["bitrate"], "bitrate", "RobStride motors run at 1000000, 500000, 250000 or 125000 bit/s");
-  }
-  setup.bus.bitrate = static_cast<std::uint32_t>(bitrate);
-  setup.bus.seed = static_cast<std::uint64_t>(r.number(root, "seed", "", 1));
-  setup.bus.tx_queue_frames = static_cast<std::size_t>(r.number(root, "tx_queue_frames", "", 32));
-  if (const YAML::Node wire = root["wire_faults"]) {
-    setup.wire = read_wire_faults(r, wire, "wire_faults");
-  }
+  setup.bus.name = r.text(root, "name", "", setup.bus.name);
+  read_bus_sim(r, root, "", setup);
   const YAML::Node motors = root["motors"];
   if (!motors || !motors.IsSequence() || motors.size() == 0) {
     r.fail(motors ? motors : root, "motors", "expected a list of at least one motor");
@@ -210,48 +188,18 @@ SimSetup read_setup(const Reader& r, const YAML::Node& root) {
     if (!m["id"] || !m["model"]) {
       r.fail(m, path, "every motor needs 'id' and 'model'");
     }
-    const std::uint8_t id = motor_id(r, m["id"], path + ".id");
-    const auto model_name = r.value<std::string>(m["model"], path + ".model", "a model name");
-    const auto model = protocol::model_from_name(model_name);
-    if (!model) {
-      r.fail(m["model"], path + ".model",
-             fmt::format("unknown model '{}' (known: {})", model_name, protocol::model_name_list()));
-    }
+    const std::uint8_t id = read_motor_id(r, m["id"], path + ".id");
+    const protocol::Model model = read_model(r, m["model"], path + ".model");
     for (const auto& other : setup.motors) {
       if (other.id == id) {
         r.fail(m["id"], path + ".id", fmt::format("motor id {} is used twice on this bus", id));
       }
     }
-    sim::MotorConfig config = sim::default_motor_config(*model, id);
-    config.bus_voltage = r.number(m, "bus_voltage", path, config.bus_voltage);
-    if (const YAML::Node q = m["quirks"]) {
-      read_quirks(r, q, path + ".quirks", config.quirks);
-    }
-    if (const YAML::Node p = m["physics"]) {
-      read_physics(r, p, path + ".physics", config.physics);
-    }
+    sim::MotorConfig config = sim::default_motor_config(model, id);
     if (const YAML::Node ranges = m["ranges"]) {
-      const std::string rp = path + ".ranges";
-      r.only_keys(ranges, rp, {"position", "velocity", "torque", "kp", "kd", "current"});
-      protocol::Ranges& g = config.spec.ranges;
-      g.position_max = static_cast<float>(r.number(ranges, "position", rp, g.position_max));
-      g.velocity_max = static_cast<float>(r.number(ranges, "velocity", rp, g.velocity_max));
-      g.torque_max = static_cast<float>(r.number(ranges, "torque", rp, g.torque_max));
-      g.kp_max = static_cast<float>(r.number(ranges, "kp", rp, g.kp_max));
-      g.kd_max = static_cast<float>(r.number(ranges, "kd", rp, g.kd_max));
-      g.current_max = static_cast<float>(r.number(ranges, "current", rp, g.current_max));
+      read_ranges(r, ranges, path + ".ranges", config.spec.ranges);
     }
-    if (const YAML::Node wire = m["wire_faults"]) {
-      setup.motor_wire.push_back(MotorWireFaults{id, read_wire_faults(r, wire, path + ".wire_faults")});
-    }
-    if (const YAML::Node faults = m["faults"]) {
-      if (!faults.IsSequence()) {
-        r.fail(faults, path + ".faults", "expected a list of scheduled faults");
-      }
-      for (std::size_t k = 0; k < faults.size(); ++k) {
-        setup.faults.push_back(read_fault(r, faults[k], fmt::format("{}.faults[{}]", path, k), id));
-      }
-    }
+    read_motor_sim(r, m, path, config, setup);
     setup.motors.push_back(config);
   }
   return setup;
@@ -260,25 +208,11 @@ SimSetup read_setup(const Reader& r, const YAML::Node& root) {
 }  // namespace
 
 SimSetup parse_sim_setup(const std::string& yaml_text, const std::string& source_name) {
-  const Reader reader(source_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(
-        fmt::format("{}:{}:{}: not valid YAML: {}", source_name, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
-  return read_setup(reader, root);
+  return read_setup(YamlReader(source_name), parse_yaml(yaml_text, source_name));
 }
 
 SimSetup load_sim_setup(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError(fmt::format("cannot read simulator configuration '{}'", path));
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_sim_setup(text.str(), path);
+  return parse_sim_setup(read_text_file(path, "simulator configuration"), path);
 }
 
 void add_motors(sim::SimBus& bus, const SimSetup& setup) {
@@ -342,4 +276,4 @@ void schedule_faults(sim::SimBus& bus, const std::vector<ScheduledFault>& faults
   }
 }
 
-}  // namespace robstride::simconfig
+}  // namespace robstride::config

@@ -1,0 +1,55 @@
+# robstrided reference configuration: every key, its default and its meaning.
+# Unknown keys are errors, so a typo never passes silently. Check a file with
+#   robstrided --config FILE --check
+# which validates it and prints each bus's budget.
+
+dds:
+  domain: 0                  # DDS domain id, 0..232
+  topic_prefix: rt/robstride/  # topics are PREFIX + state, command, …; ROS 2 sees /robstride/...
+                             # (several daemons in one domain need different prefixes)
+
+realtime:                    # opt-in; without the privileges the daemon warns and runs on
+  priority: 0                # SCHED_FIFO priority 1..99 for the bus threads; 0 = normal scheduling
+  cpus: []                   # CPUs the bus threads may run on, e.g. [2, 3]
+  lock_memory: false         # mlockall: no page faults on the real-time path
+
+buses:                       # one real-time thread per bus
+  - name: left_leg           # a-z, 0-9, _: names DDS fields; unique
+    interface: can0          # a SocketCAN interface, or "sim" for an in-process simulated bus
+    bitrate: 1000000         # 1000000 (default), 500000, 250000 or 125000; must match the motors
+    host_id: 0xFD            # the id this daemon uses as host (bits 15..8 of requests); default 0xFD
+    max_load: 0.8            # refuse schedules above this fraction of the bitrate; the rest is for admin frames
+    # sim:                   # interface: sim only
+    #   seed: 1              # wire-fault generator seed
+    #   tx_queue_frames: 32
+    #   wire_faults: {drop: 0.0, corrupt: 0.0, duplicate: 0.0, delay: 0.0, delay_ms: 2}
+    motors:
+      - name: hip_pitch      # unique across all buses; clients address motors by name
+        id: 1                # CAN id 1..127 (factory default 127); unique on the bus
+        model: rs-03         # rs-00 … rs-06, el-05, cybergear: sets the scaling ranges
+        # ranges: {position: 12.57, velocity: 20, torque: 60, kp: 5000, kd: 100, current: 43}
+        #                    # override the model's manual ranges (old firmware, other tables)
+        rate_hz: 500         # command/feedback frames per second, 1..2000; default 100
+        mode: mit            # mode at start: mit, position (CSP), velocity, current, damp, hold; default mit
+        limits:              # every setpoint is clamped into these (reported); defaults: the model's ranges
+          position: [-1.5, 1.5]  # rad
+          velocity: 10       # rad/s, ±
+          torque: 30         # N·m, ±
+          current: 20        # A, ±
+          kp: 200
+          kd: 5
+        command_timeout_ms: 100   # no fresh setpoint for this long → on_timeout; ≥ two periods; default 100
+        on_timeout: damp     # damp (kp = 0, kd = damp_kd), hold (hold the measured position), disable (stop)
+        latch_timeout: false # true: after a timeout wait for an explicit clear, not just a new setpoint
+        damp_kd: 1.0         # kd used by damp; ≤ limits.kd; default 1.0 (or limits.kd if lower)
+        motor_can_timeout_ms: 200 # written to the motor's canTimeout (0x7028) at start and read back:
+                             # the motor stops by itself when the daemon goes quiet; 0 = off; ≥ three periods
+        params:              # written at start and read back; drift from these is reported
+          loc_kp: 60         # any writable 0x70xx parameter but run_mode, canTimeout and the setpoint refs
+        enable_on_start: false    # default false: motors are enabled only on request
+        # sim:               # interface: sim only: the simulated motor behind this one
+        #   bus_voltage: 48
+        #   quirks: {ignore_run_mode_while_enabled: true, save_replies_with_type0: false}
+        #   physics: {load_torque: 0.0}
+        #   wire_faults: {drop: 0.0}
+        #   faults: [{at: 5.0, inject: over_temperature}]

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "robstride/config/sim_setup.hpp"
+#include "robstride/core/bus_budget.hpp"
+#include "robstride/core/config.hpp"
+
+namespace robstride::config {
+
+struct DdsSettings {
+  int domain = 0;
+  std::string topic_prefix = "rt/robstride/";
+};
+
+// robstrided's whole configuration, checked: every value is in range, names
+// and ids are unique, every bus fits its budget.
+struct DaemonConfig {
+  DdsSettings dds;
+  core::RealtimeSettings realtime;
+  std::vector<core::BusSettings> buses;
+  std::map<std::string, SimSetup> sim_buses;  // by bus name, for interface: sim
+  std::vector<core::BusBudget> budgets;       // one per bus, in order
+};
+
+DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string& source_name);
+DaemonConfig load_daemon_config(const std::string& path);
+
+}  // namespace robstride::config

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace robstride::config {
+
+// A configuration mistake, located: "robstrided.yaml:12:5: buses[0].motors[1].modle: unknown key (…)".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "a.b" from "a" and "b"; "b" at the top level.
+std::string child_path(const std::string& path, std::string_view key);
+
+// Reads YAML strictly: every mistake is a ConfigError naming the source,
+// line, column and key path, and saying what was expected. Unknown keys are
+// errors: a typo must never be ignored.
+class YamlReader {
+ public:
+  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what) const;
+  void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<std::string_view> keys) const;
+
+  template <typename T>
+  T value(const YAML::Node& node, const std::string& path, const char* expected) const {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(node, path, std::string("expected ") + expected + ", got '" + node.Scalar() + "'");
+    }
+  }
+
+  double number(const YAML::Node& map, const char* key, const std::string& path, double fallback) const;
+  int integer(const YAML::Node& map, const char* key, const std::string& path, int fallback) const;
+  bool flag(const YAML::Node& map, const char* key, const std::string& path, bool fallback) const;
+  std::string text(const YAML::Node& map, const char* key, const std::string& path, std::string fallback) const;
+  double probability(const YAML::Node& map, const char* key, const std::string& path) const;
+
+  // One of `names`, or a failure listing them.
+  template <typename T, std::size_t N>
+  T choice(const YAML::Node& node, const std::string& path, const char* what,
+           const std::pair<std::string_view, T> (&names)[N]) const {
+    const auto name = value<std::string>(node, path, what);
+    std::string known;
+    for (const auto& [candidate, result] : names) {
+      if (name == candidate) {
+        return result;
+      }
+      known += known.empty() ? "" : ", ";
+      known += candidate;
+    }
+    fail(node, path, "unknown " + std::string(what) + " '" + name + "' (known: " + known + ")");
+  }
+
+  [[nodiscard]] const std::string& source() const noexcept { return source_; }
+
+ private:
+  std::string source_;
+};
+
+// Parses `text` (named `source` in messages), or reads and parses a file.
+YAML::Node parse_yaml(const std::string& text, const std::string& source);
+std::string read_text_file(const std::string& path, const char* what);
+
+}  // namespace robstride::config

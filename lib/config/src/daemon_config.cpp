@@ -1,0 +1,328 @@
+#include "robstride/config/daemon_config.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+
+#include "robstride/protocol/identifier.hpp"
+#include "robstride/protocol/parameters.hpp"
+#include "sim_schema.hpp"
+
+namespace robstride::config {
+
+namespace {
+
+using core::ControlMode;
+using core::TimeoutAction;
+
+constexpr std::pair<std::string_view, ControlMode> kModes[] = {
+    {"mit", ControlMode::mit},         {"position", ControlMode::position}, {"velocity", ControlMode::velocity},
+    {"current", ControlMode::current}, {"damp", ControlMode::damp},         {"hold", ControlMode::hold},
+};
+
+constexpr std::pair<std::string_view, TimeoutAction> kTimeoutActions[] = {
+    {"damp", TimeoutAction::damp},
+    {"hold", TimeoutAction::hold},
+    {"disable", TimeoutAction::disable},
+};
+
+// Parameters the daemon sets itself from other keys; configuring them in
+// `params` would fight it.
+constexpr std::pair<std::string_view, std::string_view> kOwnedParams[] = {
+    {"run_mode", "set 'mode' instead"},
+    {"canTimeout", "set 'motor_can_timeout_ms' instead"},
+    {"iq_ref", "it is a setpoint, sent by clients"},
+    {"spd_ref", "it is a setpoint, sent by clients"},
+    {"loc_ref", "it is a setpoint, sent by clients"},
+};
+
+// Bus and motor names become DDS topic and field names: keep them to the
+// characters ROS 2 names allow.
+bool valid_name(const std::string& name) {
+  return !name.empty() && std::islower(static_cast<unsigned char>(name[0])) != 0 &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return std::islower(static_cast<unsigned char>(c)) != 0 ||
+                  std::isdigit(static_cast<unsigned char>(c)) != 0 || c == '_';
+         });
+}
+
+std::string read_name(const YamlReader& r, const YAML::Node& map, const std::string& path) {
+  if (!map["name"]) {
+    r.fail(map, path, "missing 'name'");
+  }
+  std::string name = r.text(map, "name", path, "");
+  if (!valid_name(name)) {
+    r.fail(map["name"], child_path(path, "name"),
+           fmt::format("'{}' must start with a lower-case letter and hold only a-z, 0-9 and _ (it names DDS topics)",
+                       name));
+  }
+  return name;
+}
+
+std::uint8_t read_host_id(const YamlReader& r, const YAML::Node& bus, const std::string& path) {
+  if (!bus["host_id"]) {
+    return protocol::kDefaultHostId;
+  }
+  const int id = r.value<int>(bus["host_id"], child_path(path, "host_id"), "a host id from 0 to 255 (e.g. 0xFD)");
+  if (id < 0 || id > 255 || id == protocol::kDeviceIdReplyMarker) {
+    r.fail(bus["host_id"], child_path(path, "host_id"),
+           fmt::format("host id {} must be 0..255 and not 0xFE (the device-id reply marker)", id));
+  }
+  return static_cast<std::uint8_t>(id);
+}
+
+void read_limits(const YamlReader& r, const YAML::Node& node, const std::string& path, core::MotorSettings& m) {
+  r.only_keys(node, path, {"position", "velocity", "torque", "current", "kp", "kd"});
+  core::MotorLimits& l = m.limits;
+  if (const YAML::Node pos = node["position"]) {
+    if (!pos.IsSequence() || pos.size() != 2) {
+      r.fail(pos, child_path(path, "position"), "expected [min, max] in rad");
+    }
+    l.position_min = r.value<float>(pos[0], child_path(path, "position") + "[0]", "a number");
+    l.position_max = r.value<float>(pos[1], child_path(path, "position") + "[1]", "a number");
+  }
+  l.velocity = static_cast<float>(r.number(node, "velocity", path, l.velocity));
+  l.torque = static_cast<float>(r.number(node, "torque", path, l.torque));
+  l.current = static_cast<float>(r.number(node, "current", path, l.current));
+  l.kp = static_cast<float>(r.number(node, "kp", path, l.kp));
+  l.kd = static_cast<float>(r.number(node, "kd", path, l.kd));
+  if (const std::string why = core::check_limits(l, m.spec.ranges); !why.empty()) {
+    r.fail(node, path, why);
+  }
+}
+
+void read_params(const YamlReader& r, const YAML::Node& node, const std::string& path, core::MotorSettings& m) {
+  if (!node.IsMap()) {
+    r.fail(node, path, "expected a mapping of parameter names to values, e.g. {loc_kp: 30}");
+  }
+  for (const auto& entry : node) {
+    const auto name = entry.first.as<std::string>();
+    const std::string param_path = child_path(path, name);
+    const protocol::ParamInfo* info = protocol::find_parameter(name);
+    if (info == nullptr) {
+      r.fail(entry.first, param_path, "unknown parameter (robstridectl param list shows them)");
+    }
+    const bool repeated =
+        std::any_of(m.params.begin(), m.params.end(), [info](const auto& p) { return p.first == info->name; });
+    if (repeated) {
+      r.fail(entry.first, param_path, "the parameter appears twice; keep one");
+    }
+    for (const auto& [owned, why] : kOwnedParams) {
+      if (info->name == owned) {
+        r.fail(entry.first, param_path, fmt::format("the daemon sets {} itself: {}", owned, why));
+      }
+    }
+    const auto value = r.value<double>(entry.second, param_path, "a number");
+    const auto packed = protocol::pack_param_write(*info, m.spec, value);
+    if (!packed.ok()) {
+      std::string range;
+      if (const auto bounds = protocol::param_range(*info, m.spec)) {
+        range = fmt::format(" (range {} to {} {})", bounds->min, bounds->max, info->unit);
+      }
+      r.fail(entry.second, param_path, fmt::format("{} {}{}", value, protocol::describe(packed.error()), range));
+    }
+    m.params.emplace_back(std::string(info->name), value);
+  }
+}
+
+core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                               const core::BusSettings& bus, SimSetup* sim) {
+  r.only_keys(node, path,
+              {"name", "id", "model", "ranges", "rate_hz", "mode", "limits", "command_timeout_ms", "on_timeout",
+               "latch_timeout", "damp_kd", "motor_can_timeout_ms", "params", "enable_on_start", "sim"});
+  core::MotorSettings m;
+  m.name = read_name(r, node, path);
+  if (!node["id"] || !node["model"]) {
+    r.fail(node, path, "every motor needs 'id' and 'model'");
+  }
+  m.id = read_motor_id(r, node["id"], child_path(path, "id"));
+  m.spec = protocol::model_spec(read_model(r, node["model"], child_path(path, "model")));
+  if (const YAML::Node ranges = node["ranges"]) {
+    read_ranges(r, ranges, child_path(path, "ranges"), m.spec.ranges);
+  }
+  m.limits = core::limits_from_ranges(m.spec.ranges);
+  m.rate_hz = r.number(node, "rate_hz", path, m.rate_hz);
+  if (m.rate_hz < 1 || m.rate_hz > 2000) {
+    r.fail(node["rate_hz"], child_path(path, "rate_hz"), fmt::format("{} Hz must be from 1 to 2000", m.rate_hz));
+  }
+  if (node["mode"]) {
+    m.mode = r.choice(node["mode"], child_path(path, "mode"), "mode", kModes);
+  }
+  if (const YAML::Node limits = node["limits"]) {
+    read_limits(r, limits, child_path(path, "limits"), m);
+  }
+  const double period_ms = 1000.0 / m.rate_hz;
+  m.command_timeout_ms = r.integer(node, "command_timeout_ms", path, m.command_timeout_ms);
+  if (m.command_timeout_ms < 2 * period_ms) {
+    r.fail(node["command_timeout_ms"], child_path(path, "command_timeout_ms"),
+           fmt::format("{} ms is shorter than two periods at {} Hz ({:.1f} ms): it would fire between setpoints",
+                       m.command_timeout_ms, m.rate_hz, 2 * period_ms));
+  }
+  if (node["on_timeout"]) {
+    m.on_timeout = r.choice(node["on_timeout"], child_path(path, "on_timeout"), "timeout action", kTimeoutActions);
+  }
+  m.latch_timeout = r.flag(node, "latch_timeout", path, m.latch_timeout);
+  m.damp_kd = static_cast<float>(r.number(node, "damp_kd", path, std::min(m.damp_kd, m.limits.kd)));
+  if (!(m.damp_kd >= 0 && m.damp_kd <= m.limits.kd)) {
+    r.fail(node["damp_kd"], child_path(path, "damp_kd"),
+           fmt::format("{} must be from 0 to the kd limit {}", m.damp_kd, m.limits.kd));
+  }
+  m.motor_can_timeout_ms = r.integer(node, "motor_can_timeout_ms", path, m.motor_can_timeout_ms);
+  if (m.motor_can_timeout_ms != 0 && (m.motor_can_timeout_ms < 3 * period_ms || m.motor_can_timeout_ms > 100'000)) {
+    r.fail(node["motor_can_timeout_ms"], child_path(path, "motor_can_timeout_ms"),
+           fmt::format("{} ms must be 0 (off) or from three periods ({:.1f} ms) to 100000", m.motor_can_timeout_ms,
+                       3 * period_ms));
+  }
+  if (const YAML::Node params = node["params"]) {
+    read_params(r, params, child_path(path, "params"), m);
+  }
+  m.enable_on_start = r.flag(node, "enable_on_start", path, m.enable_on_start);
+  if (m.id == bus.host_id) {
+    r.fail(node["id"], child_path(path, "id"), fmt::format("motor id {} is the bus's host_id", m.id));
+  }
+  if (const YAML::Node sim_node = node["sim"]) {
+    if (sim == nullptr) {
+      r.fail(sim_node, child_path(path, "sim"), "only motors on an 'interface: sim' bus take a 'sim' block");
+    }
+    r.only_keys(sim_node, child_path(path, "sim"), {"bus_voltage", "quirks", "physics", "wire_faults", "faults"});
+  }
+  if (sim != nullptr) {
+    sim::MotorConfig motor = sim::default_motor_config(m.spec.model, m.id);
+    motor.spec = m.spec;
+    if (const YAML::Node sim_node = node["sim"]) {
+      read_motor_sim(r, sim_node, child_path(path, "sim"), motor, *sim);
+    }
+    sim->motors.push_back(motor);
+  }
+  return m;
+}
+
+core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const std::string& path, DaemonConfig& out) {
+  r.only_keys(node, path, {"name", "interface", "bitrate", "host_id", "max_load", "sim", "motors"});
+  core::BusSettings bus;
+  bus.name = read_name(r, node, path);
+  if (!node["interface"]) {
+    r.fail(node, path, "missing 'interface' (sim, or a SocketCAN interface such as can0)");
+  }
+  bus.interface = r.text(node, "interface", path, "");
+  const double bitrate = r.number(node, "bitrate", path, bus.bitrate);
+  if (bitrate != 1'000'000 && bitrate != 500'000 && bitrate != 250'000 && bitrate != 125'000) {
+    r.fail(node["bitrate"], child_path(path, "bitrate"), "RobStride motors run at 1000000, 500000, 250000 or 125000");
+  }
+  bus.bitrate = static_cast<std::uint32_t>(bitrate);
+  bus.host_id = read_host_id(r, node, path);
+  bus.max_load = r.number(node, "max_load", path, bus.max_load);
+  if (!(bus.max_load > 0 && bus.max_load <= 1)) {
+    r.fail(node["max_load"], child_path(path, "max_load"), "must be a fraction above 0 and at most 1, e.g. 0.8");
+  }
+  SimSetup* sim = nullptr;
+  if (bus.interface == "sim") {
+    sim = &out.sim_buses[bus.name];
+    sim->bus.name = bus.name;
+    sim->bus.bitrate = bus.bitrate;
+    if (const YAML::Node sim_node = node["sim"]) {
+      r.only_keys(sim_node, child_path(path, "sim"), {"seed", "tx_queue_frames", "wire_faults"});
+      read_bus_sim(r, sim_node, child_path(path, "sim"), *sim);
+    }
+  } else if (node["sim"]) {
+    r.fail(node["sim"], child_path(path, "sim"), "only an 'interface: sim' bus takes a 'sim' block");
+  }
+  const YAML::Node motors = node["motors"];
+  if (!motors || !motors.IsSequence() || motors.size() == 0) {
+    r.fail(motors ? motors : node, child_path(path, "motors"), "expected a list of at least one motor");
+  }
+  std::set<int> ids;
+  for (std::size_t i = 0; i < motors.size(); ++i) {
+    const std::string motor_path = fmt::format("{}.motors[{}]", path, i);
+    core::MotorSettings m = read_motor(r, motors[i], motor_path, bus, sim);
+    if (!ids.insert(m.id).second) {
+      r.fail(motors[i]["id"], motor_path + ".id", fmt::format("motor id {} is used twice on bus {}", m.id, bus.name));
+    }
+    bus.motors.push_back(std::move(m));
+  }
+  return bus;
+}
+
+DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
+  DaemonConfig config;
+  r.only_keys(root, "", {"dds", "realtime", "buses"});
+  if (const YAML::Node dds = root["dds"]) {
+    r.only_keys(dds, "dds", {"domain", "topic_prefix"});
+    config.dds.domain = r.integer(dds, "domain", "dds", config.dds.domain);
+    if (config.dds.domain < 0 || config.dds.domain > 232) {
+      r.fail(dds["domain"], "dds.domain", "a DDS domain id is from 0 to 232");
+    }
+    config.dds.topic_prefix = r.text(dds, "topic_prefix", "dds", config.dds.topic_prefix);
+    if (config.dds.topic_prefix.empty() || config.dds.topic_prefix.back() != '/') {
+      r.fail(dds["topic_prefix"], "dds.topic_prefix", "must end with '/', e.g. rt/robstride/");
+    }
+  }
+  if (const YAML::Node rt = root["realtime"]) {
+    r.only_keys(rt, "realtime", {"priority", "cpus", "lock_memory"});
+    config.realtime.priority = r.integer(rt, "priority", "realtime", 0);
+    if (config.realtime.priority < 0 || config.realtime.priority > 99) {
+      r.fail(rt["priority"], "realtime.priority", "SCHED_FIFO priority is 1..99 (0: not real-time)");
+    }
+    if (const YAML::Node cpus = rt["cpus"]) {
+      if (!cpus.IsSequence()) {
+        r.fail(cpus, "realtime.cpus", "expected a list of CPU numbers, e.g. [2, 3]");
+      }
+      for (std::size_t i = 0; i < cpus.size(); ++i) {
+        const int cpu = r.value<int>(cpus[i], fmt::format("realtime.cpus[{}]", i), "a CPU number");
+        if (cpu < 0) {
+          r.fail(cpus[i], fmt::format("realtime.cpus[{}]", i), "a CPU number is 0 or more");
+        }
+        config.realtime.cpus.push_back(cpu);
+      }
+    }
+    config.realtime.lock_memory = r.flag(rt, "lock_memory", "realtime", false);
+  }
+  const YAML::Node buses = root["buses"];
+  if (!buses || !buses.IsSequence() || buses.size() == 0) {
+    r.fail(buses ? buses : root, "buses", "expected a list of at least one bus");
+  }
+  std::set<std::string> bus_names;
+  std::set<std::string> motor_names;
+  std::set<std::string> interfaces;
+  for (std::size_t i = 0; i < buses.size(); ++i) {
+    const std::string path = fmt::format("buses[{}]", i);
+    core::BusSettings bus = read_bus(r, buses[i], path, config);
+    if (!bus_names.insert(bus.name).second) {
+      r.fail(buses[i]["name"], path + ".name", fmt::format("bus name '{}' is used twice", bus.name));
+    }
+    if (bus.interface != "sim" && !interfaces.insert(bus.interface).second) {
+      r.fail(buses[i]["interface"], path + ".interface",
+             fmt::format("interface '{}' is used by two buses", bus.interface));
+    }
+    for (std::size_t k = 0; k < bus.motors.size(); ++k) {
+      if (!motor_names.insert(bus.motors[k].name).second) {
+        r.fail(buses[i]["motors"][k]["name"], fmt::format("{}.motors[{}].name", path, k),
+               fmt::format("motor name '{}' is used twice (names are unique across buses)", bus.motors[k].name));
+      }
+    }
+    core::BudgetInput budget{bus.name, bus.bitrate, bus.max_load, {}};
+    for (const auto& m : bus.motors) {
+      budget.motors.push_back({m.name, m.rate_hz});
+    }
+    config.budgets.push_back(core::compute_budget(budget));
+    if (!config.budgets.back().fits) {
+      r.fail(buses[i], path, "the motors' rates do not fit the bus:\n" + config.budgets.back().arithmetic);
+    }
+    config.buses.push_back(std::move(bus));
+  }
+  return config;
+}
+
+}  // namespace
+
+DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string& source_name) {
+  return read_config(YamlReader(source_name), parse_yaml(yaml_text, source_name));
+}
+
+DaemonConfig load_daemon_config(const std::string& path) {
+  return parse_daemon_config(read_text_file(path, "configuration"), path);
+}
+
+}  // namespace robstride::config

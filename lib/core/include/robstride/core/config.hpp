@@ -1,0 +1,54 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "robstride/core/limits.hpp"
+#include "robstride/core/setpoint.hpp"
+#include "robstride/protocol/models.hpp"
+
+namespace robstride::core {
+
+// What a motor does when its command watchdog fires.
+enum class TimeoutAction : std::uint8_t {
+  damp,     // MIT with kp = 0 and damp_kd: the joint can be moved by hand, slowly
+  hold,     // hold the position measured when the watchdog fired
+  disable,  // stop (type 4): the motor goes limp
+};
+
+struct MotorSettings {
+  std::string name;
+  std::uint8_t id = 0;
+  protocol::ModelSpec spec;
+  double rate_hz = 100;
+  ControlMode mode = ControlMode::mit;  // the mode at start
+  MotorLimits limits;
+  int command_timeout_ms = 100;
+  TimeoutAction on_timeout = TimeoutAction::damp;
+  bool latch_timeout = false;  // after a timeout, wait for an explicit clear, not just a new setpoint
+  float damp_kd = 1.0F;
+  int motor_can_timeout_ms = 200;  // written to canTimeout (0x7028); 0 turns the motor's watchdog off
+  std::vector<std::pair<std::string, double>> params;  // applied and verified at start
+  bool enable_on_start = false;
+};
+
+struct BusSettings {
+  std::string name;
+  std::string interface;  // "sim" or a SocketCAN interface
+  std::uint32_t bitrate = 1'000'000;
+  std::uint8_t host_id = 0xFD;
+  double max_load = 0.8;
+  std::vector<MotorSettings> motors;
+};
+
+struct RealtimeSettings {
+  int priority = 0;  // SCHED_FIFO 1..99 for bus threads; 0 leaves them SCHED_OTHER
+  std::vector<int> cpus;
+  bool lock_memory = false;  // mlockall
+};
+
+std::string_view timeout_action_name(TimeoutAction action) noexcept;
+
+}  // namespace robstride::core

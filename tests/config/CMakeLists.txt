@@ -1,0 +1,6 @@
+robstride_add_test_binary(config_tests
+  SOURCES
+    daemon_config_test.cpp
+    sim_setup_test.cpp
+  LIBS robstride::config)
+target_compile_definitions(config_tests PRIVATE ROBSTRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,127 @@
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "robstride/config/daemon_config.hpp"
+
+using robstride::config::parse_daemon_config;
+
+namespace {
+
+std::string one_motor(const std::string& motor_extra, const std::string& bus_extra = "") {
+  return "buses:\n"
+         "  - name: leg\n"
+         "    interface: sim\n" +
+         bus_extra +
+         "    motors:\n"
+         "      - name: hip\n"
+         "        id: 1\n"
+         "        model: rs-03\n" +
+         motor_extra;
+}
+
+}  // namespace
+
+TEST_CASE("the shipped configurations load and fit their buses") {
+  const auto sim = robstride::config::load_daemon_config(ROBSTRIDE_SOURCE_DIR "/config/sim.yaml");
+  REQUIRE(sim.buses.size() == 1);
+  CHECK(sim.buses[0].motors.size() == 4);
+  CHECK(sim.sim_buses.at("sim_arm").motors.size() == 4);
+  CHECK(sim.budgets[0].fits);
+  const auto reference = robstride::config::load_daemon_config(ROBSTRIDE_SOURCE_DIR "/config/robstrided.yaml");
+  REQUIRE(reference.buses.size() == 1);
+  const auto& m = reference.buses[0].motors[0];
+  CHECK(m.name == "hip_pitch");
+  CHECK(m.rate_hz == 500);
+  CHECK(m.limits.position_min == -1.5F);
+  CHECK(m.params.size() == 1);
+  CHECK(reference.buses[0].host_id == 0xFD);
+}
+
+TEST_CASE("defaults: limits are the model's ranges, damp on timeout, not enabled at start") {
+  const auto c = parse_daemon_config(one_motor(""), "c.yaml");
+  const auto& m = c.buses[0].motors[0];
+  CHECK(m.limits.torque == 60.0F);
+  CHECK(m.limits.kp == 5000.0F);
+  CHECK(m.on_timeout == robstride::core::TimeoutAction::damp);
+  CHECK_FALSE(m.enable_on_start);
+  CHECK(m.command_timeout_ms == 100);
+  CHECK(m.motor_can_timeout_ms == 200);
+  CHECK(c.dds.topic_prefix == "rt/robstride/");
+}
+
+TEST_CASE("bad configurations are refused with file, line, column, key and what was expected") {
+  struct Case {
+    std::string yaml;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {one_motor("        modle: mit\n"), "c.yaml:8:9: buses[0].motors[0].modle: unknown key"},
+      {"dds: {domian: 3}\nbuses: []\n", "c.yaml:1:7: dds.domian: unknown key"},
+      {"buses: []\n", "buses: expected a list of at least one bus"},
+      {one_motor("        mode: torque\n"), "buses[0].motors[0].mode: unknown mode 'torque' (known: mit, position"},
+      {one_motor("        rate_hz: 5000\n"), "buses[0].motors[0].rate_hz: 5000 Hz must be from 1 to 2000"},
+      {one_motor("        limits: {torque: 80}\n"), "torque limit 80 must be from 0 to the model's 60"},
+      {one_motor("        limits: {position: [1, -1]}\n"), "must have min < max"},
+      {one_motor("        limits: {position: 1}\n"), "limits.position: expected [min, max] in rad"},
+      {one_motor("        command_timeout_ms: 2\n        rate_hz: 500\n"),
+       "2 ms is shorter than two periods at 500 Hz (4.0 ms)"},
+      {one_motor("        motor_can_timeout_ms: 5\n"), "motor_can_timeout_ms: 5 ms must be 0 (off) or from three"},
+      {one_motor("        on_timeout: brake\n"), "unknown timeout action 'brake' (known: damp, hold, disable)"},
+      {one_motor("        params: {loc_kpp: 3}\n"), "params.loc_kpp: unknown parameter"},
+      {one_motor("        params: {run_mode: 1}\n"), "the daemon sets run_mode itself: set 'mode' instead"},
+      {one_motor("        params: {limit_spd: 50}\n"), "params.limit_spd: 50 value is outside the parameter's range"},
+      {one_motor("        params: {mechPos: 1}\n"), "params.mechPos: 1 parameter is read-only"},
+      {one_motor("        params: {loc_kp: 1, LOC_KP: 2}\n"), "params.LOC_KP: the parameter appears twice"},
+      {one_motor("        damp_kd: 500\n"), "damp_kd: 500 must be from 0 to the kd limit 100"},
+      {one_motor("        rate_hz: 100\n        rate_hz: 200\n"), "buses[0].motors[0].rate_hz: the key appears twice"},
+      {one_motor("", "    host_id: 0xFE\n"), "host id 254 must be 0..255 and not 0xFE"},
+      {one_motor("", "    bitrate: 800000\n"), "RobStride motors run at 1000000, 500000, 250000 or 125000"},
+      {one_motor("", "    max_load: 1.5\n"), "max_load: must be a fraction above 0 and at most 1"},
+      {one_motor("").replace(one_motor("").find("name: hip"), 9, "name: Hip"),
+       "'Hip' must start with a lower-case letter"},
+      {"buses:\n  - name: leg\n    interface: can0\n    sim: {seed: 1}\n    motors:\n      - {name: a, id: 1, model: "
+       "rs-00}\n",
+       "only an 'interface: sim' bus takes a 'sim' block"},
+      {"buses:\n  - name: leg\n    interface: sim\n    motors:\n      - {name: a, id: 1, model: rs-00}\n      - {name: "
+       "b, id: 1, model: rs-00}\n",
+       "motor id 1 is used twice on bus leg"},
+      {"buses:\n  - name: a\n    interface: sim\n    motors:\n      - {name: m, id: 1, model: rs-00}\n  - name: b\n  "
+       "  interface: sim\n    motors:\n      - {name: m, id: 2, model: rs-00}\n",
+       "motor name 'm' is used twice (names are unique across buses)"},
+      {"buses:\n  - name: a\n    interface: can0\n    motors:\n      - {name: m, id: 1, model: rs-00}\n  - name: b\n  "
+       "  interface: can0\n    motors:\n      - {name: n, id: 2, model: rs-00}\n",
+       "interface 'can0' is used by two buses"},
+      {"buses:\n  - name: leg\n    interface: sim\n    motors:\n      - {name: a, id: 253, model: rs-00}\n",
+       "outside 1..127"},
+      {"buses: [\n", "not valid YAML"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.yaml);
+    CHECK_THROWS_WITH(parse_daemon_config(c.yaml, "c.yaml"), Catch::Contains(c.message));
+  }
+}
+
+TEST_CASE("eight motors at 1 kHz on one 1 Mbit/s bus are refused with the arithmetic") {
+  std::string yaml = "buses:\n  - name: legs\n    interface: can0\n    motors:\n";
+  for (int i = 1; i <= 8; ++i) {
+    yaml += "      - {name: m" + std::to_string(i) + ", id: " + std::to_string(i) + ", model: rs-00, rate_hz: 1000}\n";
+  }
+  CHECK_THROWS_WITH(parse_daemon_config(yaml, "legs.yaml"),
+                    Catch::Contains("legs.yaml:2:5: buses[0]: the motors' rates do not fit the bus:") &&
+                        Catch::Contains("total 2560000 bit/s = 256.0 % of 1000000 bit/s; limit 80 %"));
+}
+
+TEST_CASE("a sim bus gets simulated motors with the bus's ids, models and per-motor sim settings") {
+  const auto c = parse_daemon_config(
+      one_motor("        sim: {bus_voltage: 40, quirks: {save_replies_with_type0: true}}\n", "    sim: {seed: 9}\n"),
+      "c.yaml");
+  const auto& setup = c.sim_buses.at("leg");
+  REQUIRE(setup.motors.size() == 1);
+  CHECK(setup.motors[0].id == 1);
+  CHECK(setup.motors[0].spec.model == robstride::protocol::Model::rs03);
+  CHECK(setup.motors[0].bus_voltage == 40.0);
+  CHECK(setup.motors[0].quirks.save_replies_with_type0);
+  CHECK(setup.bus.seed == 9);
+}

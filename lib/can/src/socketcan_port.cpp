@@ -6,6 +6,7 @@
 #include <linux/netlink.h>
 #include <linux/rtnetlink.h>
 #include <net/if.h>
+#include <net/if_arp.h>
 #include <sys/epoll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -19,16 +20,13 @@
 #include "errno_text.hpp"
 #include "robstride/can/error_frame.hpp"
 #include "robstride/can/interfaces.hpp"
+#include "robstride/clock/clock.hpp"
 
 namespace robstride::can {
 
 namespace {
 
-std::int64_t monotonic_now() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+std::int64_t monotonic_now() noexcept { return MonotonicClock{}.now_ns(); }
 
 std::string bring_up_hint(std::string_view name, std::uint32_t bitrate) {
   if (is_virtual_can(name)) {
@@ -58,11 +56,6 @@ OpenError socket_error(int error, std::string_view name) {
   }
   return {OpenErrorKind::system_error,
           fmt::format("cannot open CAN interface '{}': socket(PF_CAN) failed: {}", name, errno_text(error))};
-}
-
-bool interface_is_can(std::string_view name) {
-  const auto names = list_can_interfaces();
-  return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 can_frame to_kernel(const protocol::CanFrame& frame) noexcept {
@@ -182,8 +175,8 @@ Result<std::unique_ptr<SocketCanPort>, OpenError> SocketCanPort::open(std::strin
                                                               options.filters.size(), interface, kMaxFilters)};
   }
   std::unique_ptr<SocketCanPort> port(new SocketCanPort(std::string(interface), options));
-  if (auto error = port->open_can_socket()) {
-    return *error;
+  if (const auto failure = port->bind_socket()) {
+    return port->describe_failure(*failure);
   }
   port->epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
   port->netlink_fd_ = socket(AF_NETLINK, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, NETLINK_ROUTE);
@@ -207,31 +200,26 @@ Result<std::unique_ptr<SocketCanPort>, OpenError> SocketCanPort::open(std::strin
   return port;
 }
 
-std::optional<OpenError> SocketCanPort::open_can_socket() {
+std::optional<SocketCanPort::SocketFailure> SocketCanPort::bind_socket() noexcept {
   const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
-    return socket_error(errno, name_);
+    return SocketFailure{Failure::socket, errno};
   }
-  const auto fail = [fd](OpenError error) {
+  const auto fail = [fd](Failure what, int error) {
     ::close(fd);
-    return std::optional<OpenError>(std::move(error));
+    return std::optional<SocketFailure>(SocketFailure{what, error});
   };
   const unsigned index = if_nametoindex(name_.c_str());
   if (index == 0) {
-    return fail({OpenErrorKind::no_such_interface,
-                 fmt::format("CAN interface '{}' does not exist (adapter unplugged or misnamed?); CAN interfaces on "
-                             "this machine: {}",
-                             name_, describe_can_interfaces())});
-  }
-  if (!interface_is_can(name_)) {
-    return fail({OpenErrorKind::not_can, fmt::format("'{}' is not a CAN interface; CAN interfaces on this machine: {}",
-                                                     name_, describe_can_interfaces())});
+    return fail(Failure::no_such_interface, errno);
   }
   ifreq request{};
   std::strncpy(request.ifr_name, name_.c_str(), IFNAMSIZ - 1);
+  if (ioctl(fd, SIOCGIFHWADDR, &request) == 0 && request.ifr_hwaddr.sa_family != ARPHRD_CAN) {
+    return fail(Failure::not_can, 0);
+  }
   if (ioctl(fd, SIOCGIFFLAGS, &request) == 0 && (request.ifr_flags & IFF_UP) == 0) {
-    return fail({OpenErrorKind::interface_down, fmt::format("CAN interface '{}' is down; bring it up with: {}", name_,
-                                                            bring_up_hint(name_, options_.bitrate))});
+    return fail(Failure::interface_down, 0);
   }
   const can_err_mask_t error_mask = CAN_ERR_MASK;
   const int on = 1;
@@ -251,18 +239,42 @@ std::optional<OpenError> SocketCanPort::open_can_socket() {
   address.can_family = AF_CAN;
   address.can_ifindex = static_cast<int>(index);
   if (bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0) {
-    const int error = errno;
-    return fail({error == EPERM || error == EACCES ? OpenErrorKind::permission_denied : OpenErrorKind::system_error,
-                 fmt::format("cannot bind to CAN interface '{}': {}", name_, errno_text(error))});
+    return fail(Failure::bind, errno);
   }
   can_fd_ = fd;
   ifindex_ = static_cast<int>(index);
   if (!apply_filters()) {
+    const int error = errno;
     close_can_socket();
-    return OpenError{OpenErrorKind::system_error,
-                     fmt::format("cannot set receive filters on '{}': {}", name_, errno_text(errno))};
+    return SocketFailure{Failure::filters, error};
   }
   return std::nullopt;
+}
+
+OpenError SocketCanPort::describe_failure(const SocketFailure& failure) const {
+  switch (failure.what) {
+    case Failure::socket:
+      return socket_error(failure.error, name_);
+    case Failure::no_such_interface:
+      return {OpenErrorKind::no_such_interface,
+              fmt::format("CAN interface '{}' does not exist (adapter unplugged or misnamed?); CAN interfaces on "
+                          "this machine: {}",
+                          name_, describe_can_interfaces())};
+    case Failure::not_can:
+      return {OpenErrorKind::not_can, fmt::format("'{}' is not a CAN interface; CAN interfaces on this machine: {}",
+                                                  name_, describe_can_interfaces())};
+    case Failure::interface_down:
+      return {OpenErrorKind::interface_down, fmt::format("CAN interface '{}' is down; bring it up with: {}", name_,
+                                                         bring_up_hint(name_, options_.bitrate))};
+    case Failure::bind:
+      return {failure.error == EPERM || failure.error == EACCES ? OpenErrorKind::permission_denied
+                                                                : OpenErrorKind::system_error,
+              fmt::format("cannot bind to CAN interface '{}': {}", name_, errno_text(failure.error))};
+    case Failure::filters:
+      return {OpenErrorKind::system_error,
+              fmt::format("cannot set receive filters on '{}': {}", name_, errno_text(failure.error))};
+  }
+  return {OpenErrorKind::system_error, fmt::format("cannot open CAN interface '{}'", name_)};
 }
 
 void SocketCanPort::close_can_socket() noexcept {
@@ -415,7 +427,7 @@ void SocketCanPort::handle_link(unsigned type, int index, unsigned flags, std::s
   const bool up = (flags & IFF_UP) != 0U;
   if (can_fd_ < 0) {
     // The adapter is back (same name, maybe a new index): reopen when it is up.
-    if (up && !open_can_socket().has_value()) {
+    if (up && !bind_socket().has_value()) {
       epoll_event watch{};
       watch.events = EPOLLIN;
       watch.data.fd = can_fd_;

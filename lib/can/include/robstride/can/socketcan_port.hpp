@@ -61,8 +61,17 @@ class SocketCanPort final : public Port {
   static constexpr std::size_t kMaxFilters = 256;
   static constexpr std::size_t kControlBytes = 64;
 
+  enum class Failure : std::uint8_t { socket, no_such_interface, not_can, interface_down, bind, filters };
+  struct SocketFailure {
+    Failure what;
+    int error;
+  };
+
   SocketCanPort(std::string name, const SocketCanOptions& options);
-  std::optional<OpenError> open_can_socket();
+  // Opens and binds the socket without allocating: it also runs on the bus
+  // thread when an adapter comes back. Messages are built by describe_failure.
+  std::optional<SocketFailure> bind_socket() noexcept;
+  [[nodiscard]] OpenError describe_failure(const SocketFailure& failure) const;
   void close_can_socket() noexcept;
   bool apply_filters() noexcept;
   void drain_netlink(std::int64_t now) noexcept;

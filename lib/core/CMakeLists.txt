@@ -3,7 +3,8 @@
 # of YAML or DDS.
 add_library(robstride_core
   src/bus_budget.cpp
-  src/limits.cpp)
+  src/limits.cpp
+  src/schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)
 target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock

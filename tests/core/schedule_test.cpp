@@ -1,0 +1,61 @@
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "robstride/core/schedule.hpp"
+
+using robstride::core::Schedule;
+
+namespace {
+
+std::vector<std::size_t> due_at(Schedule& s, std::int64_t now) {
+  std::vector<std::size_t> out;
+  s.take_due(now, [&out](std::size_t motor, std::int64_t) { out.push_back(motor); });
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("equal rates are spread evenly over the period") {
+  const std::vector<double> rates{500, 500, 500, 500};
+  Schedule s(rates, 1'000'000);
+  CHECK(s.period_ns(0) == 2'000'000);
+  CHECK(s.offset_ns(0) == 0);
+  CHECK(s.offset_ns(1) == 500'000);
+  CHECK(s.offset_ns(2) == 1'000'000);
+  CHECK(s.offset_ns(3) == 1'500'000);
+  CHECK(due_at(s, 1'000'000) == std::vector<std::size_t>{0});
+  CHECK(due_at(s, 1'499'999).empty());
+  CHECK(due_at(s, 1'500'000) == std::vector<std::size_t>{1});
+  CHECK(s.next_due_ns() == 2'000'000);
+}
+
+TEST_CASE("over one second each motor is served exactly at its rate") {
+  const std::vector<double> rates{1000, 500, 250, 100};
+  Schedule s(rates, 0);
+  std::vector<int> served(4, 0);
+  for (std::int64_t t = 0; t < 1'000'000'000; t += 50'000) {
+    s.take_due(t, [&served](std::size_t motor, std::int64_t lateness) {
+      ++served[motor];
+      CHECK(lateness < 50'000);
+    });
+  }
+  CHECK(served == std::vector<int>{1000, 500, 250, 100});
+  for (std::size_t i = 0; i < 4; ++i) {
+    CHECK(s.overruns(i) == 0);
+  }
+}
+
+TEST_CASE("a late thread serves each motor once, counts the missed slots, and stays on the grid") {
+  const std::vector<double> rates{1000, 1000};
+  Schedule s(rates, 0);
+  due_at(s, 0);
+  // 10.2 ms late: motor 1 (due at 0.5 ms) comes first, then motor 0 (due at 1 ms);
+  // each missed the nine slots after that.
+  const auto late = due_at(s, 10'200'000);
+  CHECK(late == std::vector<std::size_t>{1, 0});
+  CHECK(s.overruns(0) == 9);
+  CHECK(s.overruns(1) == 9);
+  CHECK(s.due_ns(0) == 11'000'000);
+  CHECK(s.due_ns(1) == 10'500'000);
+}

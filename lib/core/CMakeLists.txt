@@ -3,7 +3,9 @@
 # of YAML or DDS.
 add_library(robstride_core
   src/bus_budget.cpp
+  src/bus_loop.cpp
   src/limits.cpp
+  src/motor_channel.cpp
   src/schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)

@@ -1,7 +1,13 @@
 robstride_add_test_binary(core_tests
   SOURCES
     bus_budget_test.cpp
+    bus_loop_test.cpp
     limits_test.cpp
     schedule_test.cpp
     triple_buffer_test.cpp
-  LIBS robstride::core)
+  LIBS robstride::core robstride::sim)
+
+# Its own binary: it replaces the global operator new to count allocations.
+robstride_add_test_binary(core_allocation_tests
+  SOURCES bus_loop_allocation_test.cpp
+  LIBS robstride::core robstride::sim)

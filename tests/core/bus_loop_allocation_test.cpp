@@ -1,0 +1,98 @@
+// After start the bus thread allocates nothing: every allocation made while
+// the counter is armed on this thread is counted, and the loop's steps, with
+// frames flowing both ways, must leave the count at zero.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <new>
+
+#include "robstride/core/bus_loop.hpp"
+#include "robstride/sim/sim_bus.hpp"
+
+namespace {
+thread_local bool armed = false;
+thread_local std::size_t allocations = 0;
+}  // namespace
+
+namespace {
+void* counted_allocation(std::size_t size) noexcept {
+  if (armed) {
+    ++allocations;
+  }
+  return std::malloc(size == 0 ? 1 : size);  // NOLINT(cppcoreguidelines-no-malloc)
+}
+}  // namespace
+
+// Every non-aligned form, so that no allocation escapes the count and every
+// delete matches its new (AddressSanitizer checks that).
+void* operator new(std::size_t size) {
+  if (void* p = counted_allocation(size)) {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  if (void* p = counted_allocation(size)) {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return counted_allocation(size); }
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return counted_allocation(size); }
+void operator delete(void* p) noexcept { std::free(p); }                           // NOLINT
+void operator delete[](void* p) noexcept { std::free(p); }                         // NOLINT
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }              // NOLINT
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }            // NOLINT
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }    // NOLINT
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }  // NOLINT
+
+using namespace robstride;
+
+TEST_CASE("the bus loop's steps allocate nothing, enabled and streaming or idle") {
+  ManualClock clock;
+  sim::SimBus bus(sim::SimBusConfig{}, clock);
+  core::BusSettings settings;
+  settings.name = "leg";
+  for (std::uint8_t id = 1; id <= 4; ++id) {
+    core::MotorSettings m;
+    m.name = "m" + std::to_string(id);
+    m.id = id;
+    m.spec = protocol::model_spec(protocol::Model::rs00);
+    m.rate_hz = 500;  // 4 x 500 Hz: 64 % of the bus in the worst case
+    m.limits = core::limits_from_ranges(m.spec.ranges);
+    settings.motors.push_back(m);
+    bus.add_motor(sim::default_motor_config(protocol::Model::rs00, id));
+  }
+  auto port = bus.connect("daemon");
+  core::BusLoop loop(settings, *port, 0);
+  loop.channel(0).request_enable();
+  loop.channel(1).request_enable();
+
+  std::size_t counted = 0;
+  std::uint64_t steps = 0;
+  for (std::int64_t now = 50'000; now <= 200'000'000; now += 50'000) {
+    bus.run_until(now);
+    if (now % 10'000'000 == 0) {
+      core::Setpoint s;
+      s.mode = core::ControlMode::mit;
+      s.position = 0.3F;
+      s.kp = 10.0F;
+      s.kd = 0.5F;
+      s.sequence = static_cast<std::uint64_t>(now);
+      loop.mailbox(0).write(s);
+    }
+    armed = true;
+    allocations = 0;
+    loop.step(now);
+    armed = false;
+    counted += allocations;
+    ++steps;
+  }
+  REQUIRE(loop.snapshots().update());
+  const auto& stats = loop.snapshots().read_slot().stats;
+  CHECK(stats.frames_sent >= 400U);
+  CHECK(stats.frames_received >= 396U);
+  CHECK(loop.channel(0).status().lifecycle == core::Lifecycle::enabled);
+  CHECK(steps == 4000);
+  CHECK(counted == 0);
+}

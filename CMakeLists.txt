@@ -30,6 +30,7 @@ endif()
 
 add_subdirectory(lib)
 
+add_subdirectory(daemon)
 add_subdirectory(tools)
 
 enable_testing()

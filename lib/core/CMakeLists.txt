@@ -4,10 +4,12 @@
 add_library(robstride_core
   src/bus_budget.cpp
   src/bus_loop.cpp
+  src/bus_thread.cpp
   src/limits.cpp
   src/motor_channel.cpp
   src/schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)
-target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock
+find_package(Threads REQUIRED)
+target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock Threads::Threads
   PRIVATE fmt::fmt robstride_project_options)

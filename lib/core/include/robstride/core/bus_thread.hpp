@@ -1,0 +1,49 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "robstride/core/bus_loop.hpp"
+
+namespace robstride::core {
+
+struct ShutdownReport {
+  std::size_t motors = 0;
+  std::size_t confirmed = 0;             // answered in reset mode after the stop
+  std::vector<std::string> unconfirmed;  // names of the others (offline, or no answer in time)
+};
+
+// Runs one BusLoop on its own thread, paced with absolute monotonic sleeps.
+// Shutdown stops every motor (type 4 in each slot) and waits, up to
+// `stop_timeout_ns`, for each to answer in reset mode.
+class BusThread {
+ public:
+  BusThread(BusLoop& loop, std::int64_t stop_timeout_ns = 500'000'000);
+  ~BusThread();
+  BusThread(const BusThread&) = delete;
+  BusThread& operator=(const BusThread&) = delete;
+  BusThread(BusThread&&) = delete;
+  BusThread& operator=(BusThread&&) = delete;
+
+  void start();
+  // Asks the thread to stop every motor and end; join() waits and reports.
+  void request_shutdown() noexcept { shutdown_.store(true, std::memory_order_release); }
+  ShutdownReport join();
+
+  [[nodiscard]] bool running() const noexcept { return running_.load(std::memory_order_acquire); }
+
+ private:
+  void run() noexcept;
+
+  BusLoop& loop_;
+  std::int64_t stop_timeout_ns_;
+  std::atomic<bool> shutdown_{false};
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+  ShutdownReport report_;
+};
+
+}  // namespace robstride::core

@@ -1,0 +1,79 @@
+#include "robstride/core/bus_thread.hpp"
+
+#include <sys/prctl.h>
+
+#include <ctime>
+
+#include "robstride/clock/clock.hpp"
+
+namespace robstride::core {
+
+namespace {
+
+void sleep_until(std::int64_t ns) noexcept {
+  timespec at{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace
+
+BusThread::BusThread(BusLoop& loop, std::int64_t stop_timeout_ns) : loop_(loop), stop_timeout_ns_(stop_timeout_ns) {}
+
+BusThread::~BusThread() {
+  if (thread_.joinable()) {
+    request_shutdown();
+    thread_.join();
+  }
+}
+
+void BusThread::start() {
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread([this] { run(); });
+}
+
+ShutdownReport BusThread::join() {
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+  return report_;
+}
+
+void BusThread::run() noexcept {
+  // Without SCHED_FIFO every sleep may end 50 µs late; ask for 1 ns of slack.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  const MonotonicClock clock;
+  std::int64_t stop_started = 0;
+  while (true) {
+    const std::int64_t now = clock.now_ns();
+    const std::int64_t next = loop_.step(now);
+    if (shutdown_.load(std::memory_order_acquire)) {
+      if (stop_started == 0) {
+        loop_.set_estop(true);
+        stop_started = now;
+      } else {
+        bool all = true;
+        for (std::size_t i = 0; i < loop_.motor_count(); ++i) {
+          const MotorStatus& s = loop_.channel(i).status();
+          all = all && s.feedback_ns > stop_started && s.motor_mode == protocol::MotorMode::reset;
+        }
+        if (all || now - stop_started > stop_timeout_ns_) {
+          break;
+        }
+      }
+    }
+    sleep_until(next);
+  }
+  report_.motors = loop_.motor_count();
+  for (std::size_t i = 0; i < loop_.motor_count(); ++i) {
+    const MotorStatus& s = loop_.channel(i).status();
+    if (s.feedback_ns > stop_started && s.motor_mode == protocol::MotorMode::reset) {
+      ++report_.confirmed;
+    } else {
+      report_.unconfirmed.push_back(loop_.channel(i).settings().name);
+    }
+  }
+  running_.store(false, std::memory_order_release);
+}
+
+}  // namespace robstride::core

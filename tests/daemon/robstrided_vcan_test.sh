@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# robstrided on vcan0 against robstride-sim: the bus lock refuses a second
+# daemon naming the first one's PID, and SIGTERM stops both motors with
+# confirmation. Exit 77 (skipped) without vcan0, unless ROBSTRIDE_REQUIRE_CAN=1.
+set -euo pipefail
+daemon=$1
+sim=$2
+if [[ ! -e /sys/class/net/vcan0 ]]; then
+  if [[ "${ROBSTRIDE_REQUIRE_CAN:-}" == 1 ]]; then
+    echo "FAILED: robstrided vcan test required but there is no vcan0" >&2
+    exit 1
+  fi
+  echo "SKIPPED: robstrided vcan test needs vcan0 (runs for real in CI inside ../shared/vcan-vm)"
+  exit 77
+fi
+work=$(mktemp -d)
+trap 'kill "${daemon_pid:-}" "${sim_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
+fail() { echo "FAILED: $*" >&2; exit 1; }
+export ROBSTRIDE_LOCK_DIR="$work/locks"
+
+cat >"$work/motors.yaml" <<'YAML'
+motors:
+  - {id: 1, model: rs-03}
+  - {id: 2, model: rs-00}
+YAML
+cat >"$work/daemon.yaml" <<'YAML'
+buses:
+  - name: arm
+    interface: vcan0
+    motors:
+      - {name: shoulder, id: 1, model: rs-03, rate_hz: 200}
+      - {name: elbow, id: 2, model: rs-00, rate_hz: 200}
+YAML
+
+"$sim" --config "$work/motors.yaml" --interface vcan0 >"$work/sim.out" 2>&1 &
+sim_pid=$!
+for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; sleep 0.05; done
+"$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
+daemon_pid=$!
+for _ in $(seq 1 100); do grep -q "robstrided: running" "$work/daemon.out" && break; sleep 0.05; done
+grep -q "running 1 bus(es), 2 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "daemon did not start"; }
+
+status=0
+"$daemon" --config "$work/daemon.yaml" 2>"$work/second.err" || status=$?
+[[ $status -eq 1 ]] || fail "a second daemon on vcan0 exited $status, not 1"
+grep -q "CAN interface 'vcan0' is owned by robstrided (PID $daemon_pid" "$work/second.err" ||
+  { cat "$work/second.err"; fail "the second daemon did not name the owner"; }
+
+kill -TERM "$daemon_pid"
+status=0
+wait "$daemon_pid" || status=$?
+daemon_pid=
+[[ $status -eq 0 ]] || { cat "$work/daemon.out"; fail "daemon exited $status after SIGTERM"; }
+grep -q "stopped 2 of 2 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "stops not confirmed"; }
+echo "robstrided on vcan0: lock refused a second daemon with the owner's PID; SIGTERM stopped 2 of 2 motors"

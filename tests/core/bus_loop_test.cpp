@@ -2,6 +2,8 @@
 // states, never wall-clock timings.
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/protocol/codec.hpp"
 #include "robstride/sim/sim_bus.hpp"
@@ -127,6 +129,27 @@ TEST_CASE("enable, then MIT setpoints move the motor to the target") {
   CHECK(rig.status(0).applied_sequence == 100);
   CHECK(rig.status(0).position == Approx(1.0).margin(0.02));
   CHECK(rig.status(1).lifecycle == Lifecycle::disabled);
+}
+
+TEST_CASE("setpoints are limited on the way to the motor; a NaN setpoint is dropped") {
+  Rig rig;
+  rig.settings.motors[0].limits.position_max = 0.4F;
+  rig.loop = std::make_unique<core::BusLoop>(rig.settings, *rig.port, rig.now);
+  rig.loop->channel(0).request_enable();
+  rig.run(10 * kMs);
+  for (std::uint64_t seq = 1; seq <= 100; ++seq) {
+    rig.setpoint(0, mit(1.0F, 20.0F, 1.0F, seq));
+    rig.run(10 * kMs);
+  }
+  CHECK(rig.status(0).position == Approx(0.4).margin(0.02));
+  CHECK(rig.status(0).clamped_setpoints == 100);
+  core::Setpoint bad = mit(0.0F, 20.0F, 1.0F, 101);
+  bad.torque = std::numeric_limits<float>::quiet_NaN();
+  rig.setpoint(0, bad);
+  rig.run(10 * kMs);
+  CHECK(rig.status(0).rejected_setpoints == 1);
+  CHECK(rig.status(0).applied_sequence == 100);
+  CHECK(rig.status(0).position == Approx(0.4).margin(0.02));
 }
 
 TEST_CASE("no fresh setpoint within the timeout: the motor damps, and a new setpoint resumes it") {

@@ -74,8 +74,14 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
     }
   }
   awaiting_reply_ = true;
-  if (fresh != nullptr && streams_in_operation_control(fresh->mode)) {
-    setpoint_ = *fresh;
+  // Limits are applied here, whoever wrote the mailbox: no path reaches the
+  // motor unlimited. A non-finite setpoint is dropped and the last one stands.
+  const LimitResult limited = fresh != nullptr ? apply_limits(*fresh, settings_.limits) : LimitResult{};
+  if (fresh != nullptr && limited.outcome == LimitOutcome::rejected) {
+    ++status_.rejected_setpoints;
+  } else if (fresh != nullptr && streams_in_operation_control(fresh->mode)) {
+    status_.clamped_setpoints += limited.outcome == LimitOutcome::clamped ? 1U : 0U;
+    setpoint_ = limited.setpoint;
     have_setpoint_ = true;
     setpoint_ns_ = now_ns;
     status_.mode = fresh->mode;

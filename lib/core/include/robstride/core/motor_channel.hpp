@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "robstride/core/config.hpp"
+#include "robstride/core/limits.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/protocol/messages.hpp"
 
@@ -31,6 +32,8 @@ struct MotorStatus {
   std::uint64_t missed_replies = 0;
   std::uint64_t replies = 0;
   std::uint64_t timeouts = 0;
+  std::uint64_t clamped_setpoints = 0;   // setpoints the limits changed
+  std::uint64_t rejected_setpoints = 0;  // setpoints with a non-finite field, dropped
 };
 
 // One motor's state machine on the bus thread. Pure logic: it is told what
@@ -43,7 +46,7 @@ class MotorChannel {
   MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept;
 
   // The frame for this motor's slot at `now_ns`. `fresh` is a setpoint that
-  // arrived since the last slot (already limited), or null.
+  // arrived since the last slot, or null; it is limited here.
   protocol::Message command(std::int64_t now_ns, const Setpoint* fresh) noexcept;
   // A reply from this motor (feedback, fault report, device id).
   void on_reply(const protocol::Message& reply, std::int64_t now_ns) noexcept;

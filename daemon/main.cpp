@@ -116,13 +116,6 @@ int run(int argc, char** argv) {
       return 1;
     }
     buses[i].loop = std::make_unique<core::BusLoop>(config.buses[i], *buses[i].port, clock.now_ns());
-    for (std::size_t m = 0; m < config.buses[i].motors.size(); ++m) {
-      if (config.buses[i].motors[m].enable_on_start && !buses[i].loop->channel(m).request_enable()) {
-        std::cerr << fmt::format("robstrided: motor {}: enable_on_start refused in mode {} (not supported yet)\n",
-                                 config.buses[i].motors[m].name,
-                                 core::control_mode_name(config.buses[i].motors[m].mode));
-      }
-    }
     buses[i].thread = std::make_unique<core::BusThread>(*buses[i].loop);
     buses[i].thread->start();
   }

@@ -2,11 +2,14 @@
 # watchdogs and admin operations. Configured by plain structs; knows nothing
 # of YAML or DDS.
 add_library(robstride_core
+  src/admin.cpp
+  src/admin_engine.cpp
   src/bus_budget.cpp
   src/bus_loop.cpp
   src/bus_thread.cpp
   src/limits.cpp
   src/motor_channel.cpp
+  src/motor_event.cpp
   src/schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)

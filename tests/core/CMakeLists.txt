@@ -1,8 +1,10 @@
 robstride_add_test_binary(core_tests
   SOURCES
+    admin_test.cpp
     bus_budget_test.cpp
     bus_loop_test.cpp
     limits_test.cpp
+    mode_switch_test.cpp
     schedule_test.cpp
     triple_buffer_test.cpp
   LIBS robstride::core robstride::sim)

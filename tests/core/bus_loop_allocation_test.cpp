@@ -3,6 +3,12 @@
 // frames flowing both ways, must leave the count at zero.
 #include <catch2/catch.hpp>
 
+// The replaced operators below pair malloc with free on purpose; GCC's check
+// sees the standard new inlined at a call site and the free here, and objects.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 #include <cstdlib>
 #include <new>
 
@@ -48,7 +54,23 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); 
 
 using namespace robstride;
 
-TEST_CASE("the bus loop's steps allocate nothing, enabled and streaming or idle") {
+namespace {
+
+core::AdminRequest request(core::AdminOp op, std::uint8_t motor) {
+  core::AdminRequest r;
+  r.op = op;
+  r.motor = motor;
+  r.param = 0x701E;  // loc_kp
+  r.value = 35.0;
+  r.verify = true;
+  r.scan_first = 1;
+  r.scan_last = 8;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the bus loop's steps allocate nothing: configuring, streaming, switching modes, admin operations") {
   ManualClock clock;
   sim::SimBus bus(sim::SimBusConfig{}, clock);
   core::BusSettings settings;
@@ -60,18 +82,27 @@ TEST_CASE("the bus loop's steps allocate nothing, enabled and streaming or idle"
     m.spec = protocol::model_spec(protocol::Model::rs00);
     m.rate_hz = 500;  // 4 x 500 Hz: 64 % of the bus in the worst case
     m.limits = core::limits_from_ranges(m.spec.ranges);
+    m.params = {{"loc_kp", 30.0}};
     settings.motors.push_back(m);
     bus.add_motor(sim::default_motor_config(protocol::Model::rs00, id));
   }
   auto port = bus.connect("daemon");
   core::BusLoop loop(settings, *port, 0);
-  loop.channel(0).request_enable();
-  loop.channel(1).request_enable();
 
   std::size_t counted = 0;
   std::uint64_t steps = 0;
-  for (std::int64_t now = 50'000; now <= 200'000'000; now += 50'000) {
+  std::size_t results = 0;
+  for (std::int64_t now = 50'000; now <= 400'000'000; now += 50'000) {
     bus.run_until(now);
+    // The producer side, outside the counted region, as another thread would.
+    if (now == 100'000'000) {
+      loop.submit(request(core::AdminOp::enable, 0));
+      loop.submit(request(core::AdminOp::enable, 1));
+      loop.submit(request(core::AdminOp::write_param, 2));
+      loop.submit(request(core::AdminOp::read_param, 3));
+      loop.submit(request(core::AdminOp::version, 3));
+      loop.submit(request(core::AdminOp::scan, 0));
+    }
     if (now % 10'000'000 == 0) {
       core::Setpoint s;
       s.mode = core::ControlMode::mit;
@@ -80,6 +111,11 @@ TEST_CASE("the bus loop's steps allocate nothing, enabled and streaming or idle"
       s.kd = 0.5F;
       s.sequence = static_cast<std::uint64_t>(now);
       loop.mailbox(0).write(s);
+      core::Setpoint v;
+      v.mode = core::ControlMode::velocity;
+      v.velocity = 2.0F;
+      v.sequence = static_cast<std::uint64_t>(now);
+      loop.mailbox(1).write(v);
     }
     armed = true;
     allocations = 0;
@@ -87,12 +123,19 @@ TEST_CASE("the bus loop's steps allocate nothing, enabled and streaming or idle"
     armed = false;
     counted += allocations;
     ++steps;
+    core::AdminResult r;
+    while (loop.take_result(r)) {
+      results += r.status == core::AdminStatus::ok ? 1 : 0;
+    }
   }
   REQUIRE(loop.snapshots().update());
   const auto& stats = loop.snapshots().read_slot().stats;
-  CHECK(stats.frames_sent >= 400U);
-  CHECK(stats.frames_received >= 396U);
+  CHECK(stats.frames_sent >= 800U);
+  CHECK(stats.scan_probes >= 8U);
   CHECK(loop.channel(0).status().lifecycle == core::Lifecycle::enabled);
-  CHECK(steps == 4000);
+  CHECK(loop.channel(1).status().lifecycle == core::Lifecycle::enabled);
+  CHECK(loop.channel(1).status().run_mode == core::run_mode::velocity);
+  CHECK(results == 4 + 6);  // four configurations, six requests
+  CHECK(steps == 8000);
   CHECK(counted == 0);
 }

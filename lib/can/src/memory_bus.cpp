@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "robstride/can/event_ring.hpp"
-#include "spsc_queue.hpp"
+#include "robstride/can/spsc_queue.hpp"
 
 namespace robstride::can {
 

@@ -49,7 +49,7 @@ void BusThread::run() noexcept {
     const std::int64_t next = loop_.step(now);
     if (shutdown_.load(std::memory_order_acquire)) {
       if (stop_started == 0) {
-        loop_.set_estop(true);
+        loop_.request_estop(true);
         stop_started = now;
       } else {
         bool all = true;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace robstride::core {
 
@@ -34,6 +35,7 @@ constexpr FieldRef kFields[] = {
     {"current", &Setpoint::current},
     {"velocity_limit", &Setpoint::velocity_limit},
     {"current_limit", &Setpoint::current_limit},
+    {"acceleration", &Setpoint::acceleration},
 };
 
 }  // namespace
@@ -126,6 +128,7 @@ LimitResult apply_limits(const Setpoint& setpoint, const MotorLimits& l) noexcep
     case ControlMode::velocity:
       clamp_field(s.velocity, -l.velocity, l.velocity, clamped_field::velocity, c);
       clamp_field(s.current_limit, 0.0F, l.current, clamped_field::current_limit, c);
+      clamp_field(s.acceleration, 0.0F, std::numeric_limits<float>::max(), clamped_field::acceleration, c);
       break;
     case ControlMode::current:
       clamp_field(s.current, -l.current, l.current, clamped_field::current, c);

@@ -1,27 +1,39 @@
 #include "robstride/core/motor_channel.hpp"
 
+#include "robstride/protocol/parameters.hpp"
+
 namespace robstride::core {
 
 namespace rp = protocol;
 
-std::string_view lifecycle_name(Lifecycle lifecycle) noexcept {
-  switch (lifecycle) {
-    case Lifecycle::disabled:
-      return "disabled";
-    case Lifecycle::enabling:
-      return "enabling";
-    case Lifecycle::enabled:
-      return "enabled";
-    case Lifecycle::fault:
-      return "fault";
-    case Lifecycle::timeout:
-      return "timeout";
-    case Lifecycle::offline:
-      return "offline";
-    case Lifecycle::estop:
-      return "estop";
+namespace {
+
+namespace index {
+constexpr std::uint16_t run_mode = 0x7005;
+constexpr std::uint16_t iq_ref = 0x7006;
+constexpr std::uint16_t spd_ref = 0x700A;
+constexpr std::uint16_t loc_ref = 0x7016;
+constexpr std::uint16_t limit_spd = 0x7017;
+constexpr std::uint16_t limit_cur = 0x7018;
+constexpr std::uint16_t acc_rad = 0x7022;
+}  // namespace index
+
+}  // namespace
+
+std::int32_t run_mode_of(ControlMode mode) noexcept {
+  switch (mode) {
+    case ControlMode::position:
+      return run_mode::csp;
+    case ControlMode::velocity:
+      return run_mode::velocity;
+    case ControlMode::current:
+      return run_mode::current;
+    case ControlMode::mit:
+    case ControlMode::damp:
+    case ControlMode::hold:
+      break;
   }
-  return "unknown";
+  return run_mode::operation_control;
 }
 
 MotorChannel::MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept
@@ -29,20 +41,78 @@ MotorChannel::MotorChannel(const MotorSettings& settings, std::uint8_t host_id) 
   status_.mode = settings.mode;
 }
 
-bool MotorChannel::request_enable() noexcept {
-  if (!streams_in_operation_control(status_.mode)) {
-    return false;
+void MotorChannel::set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns) noexcept {
+  if (to == status_.lifecycle) {
+    return;
   }
-  if (status_.lifecycle == Lifecycle::disabled || status_.lifecycle == Lifecycle::timeout) {
-    status_.lifecycle = Lifecycle::enabling;
+  events_.push(MotorEvent{status_.lifecycle, to, reason, status_.mode, run_mode::unknown, now_ns});
+  status_.lifecycle = to;
+}
+
+EnableRefusal MotorChannel::request_enable() noexcept {
+  switch (status_.lifecycle) {
+    case Lifecycle::fault:
+      return EnableRefusal::fault;
+    case Lifecycle::estop:
+      return EnableRefusal::estop;
+    case Lifecycle::offline:
+      return EnableRefusal::offline;
+    case Lifecycle::enabling:
+    case Lifecycle::enabled:
+    case Lifecycle::switching:
+      return EnableRefusal::none;
+    case Lifecycle::disabled:
+    case Lifecycle::timeout:
+      break;
   }
-  return status_.lifecycle == Lifecycle::enabling || status_.lifecycle == Lifecycle::enabled;
+  if (!status_.configured) {
+    return EnableRefusal::not_configured;
+  }
+  if (run_mode_of(status_.mode) != status_.run_mode) {
+    begin_switch(status_.mode, true, status_.feedback_ns);
+  } else {
+    begin_enabling();
+    set_lifecycle(Lifecycle::enabling, Reason::requested, status_.feedback_ns);
+  }
+  return EnableRefusal::none;
 }
 
 void MotorChannel::request_disable() noexcept {
-  if (status_.lifecycle == Lifecycle::enabling || status_.lifecycle == Lifecycle::enabled ||
-      status_.lifecycle == Lifecycle::timeout) {
-    status_.lifecycle = Lifecycle::disabled;
+  switch (status_.lifecycle) {
+    case Lifecycle::enabling:
+    case Lifecycle::enabled:
+    case Lifecycle::timeout:
+    case Lifecycle::switching:
+      set_lifecycle(Lifecycle::disabled, Reason::requested, status_.feedback_ns);
+      break;
+    default:
+      break;
+  }
+}
+
+void MotorChannel::request_mode(ControlMode mode) noexcept {
+  const bool other_firmware_mode = run_mode_of(mode) != status_.run_mode;
+  status_.mode = mode;
+  switch (status_.lifecycle) {
+    case Lifecycle::enabling:
+    case Lifecycle::enabled:
+    case Lifecycle::timeout:
+      if (other_firmware_mode) {
+        begin_switch(mode, true, status_.feedback_ns);
+      }
+      break;
+    case Lifecycle::switching:
+      if (run_mode_of(mode) != run_mode_of(switch_mode_)) {
+        begin_switch(mode, switch_resume_, status_.feedback_ns);
+      }
+      break;
+    case Lifecycle::disabled:
+      if (other_firmware_mode && status_.configured) {
+        begin_switch(mode, false, status_.feedback_ns);
+      }
+      break;
+    default:
+      break;  // fault, estop, offline: the switch happens at the next enable
   }
 }
 
@@ -56,43 +126,55 @@ void MotorChannel::clear_fault() noexcept {
 void MotorChannel::set_estop(bool on) noexcept {
   estop_ = on;
   if (on) {
-    status_.lifecycle = Lifecycle::estop;
+    set_lifecycle(Lifecycle::estop, Reason::estop, status_.feedback_ns);
   } else if (status_.lifecycle == Lifecycle::estop) {
-    status_.lifecycle = status_.fault_bits != 0 || status_.fault_word != 0 ? Lifecycle::fault : Lifecycle::disabled;
+    const bool faulted = status_.fault_bits != 0 || status_.fault_word != 0;
+    set_lifecycle(faulted ? Lifecycle::fault : Lifecycle::disabled, Reason::estop_released, status_.feedback_ns);
   }
 }
 
-bool MotorChannel::streams_in_operation_control(ControlMode mode) noexcept {
-  return mode == ControlMode::mit || mode == ControlMode::damp || mode == ControlMode::hold;
+void MotorChannel::begin_switch(ControlMode mode, bool resume, std::int64_t now_ns) noexcept {
+  switch_mode_ = mode;
+  switch_step_ = SwitchStep::stop;
+  switch_attempts_ = 0;
+  switch_resume_ = resume;
+  set_lifecycle(Lifecycle::switching, Reason::requested, now_ns);
 }
+
+void MotorChannel::begin_enabling() noexcept {
+  // A setpoint from before the motor was enabled is stale: start soft.
+  have_setpoint_ = false;
+  prime_step_ = 0;
+  written_limit_ = -1;
+  written_acceleration_ = -1;
+  hold_position_ = status_.position;
+}
+
+bool MotorChannel::can_lend_slot() const noexcept {
+  if (clear_pending_ || clearing_) {
+    return false;
+  }
+  switch (status_.lifecycle) {
+    case Lifecycle::enabled:
+    case Lifecycle::timeout:
+      return true;
+    case Lifecycle::disabled:
+    case Lifecycle::fault:
+    case Lifecycle::estop:
+      // Only once the stop is confirmed: the poll it replaces changes nothing then.
+      return status_.motor_mode == rp::MotorMode::reset;
+    case Lifecycle::enabling:
+    case Lifecycle::switching:
+    case Lifecycle::offline:
+      break;
+  }
+  return false;
+}
+
+void MotorChannel::lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept { begin_slot(now_ns, fresh); }
 
 rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) noexcept {
-  if (awaiting_reply_) {
-    ++status_.missed_replies;
-    if (++status_.missed_in_a_row >= kOfflineAfterMissed && status_.lifecycle != Lifecycle::offline) {
-      status_.lifecycle = Lifecycle::offline;
-    }
-  }
-  awaiting_reply_ = true;
-  // Limits are applied here, whoever wrote the mailbox: no path reaches the
-  // motor unlimited. A non-finite setpoint is dropped and the last one stands.
-  const LimitResult limited = fresh != nullptr ? apply_limits(*fresh, settings_.limits) : LimitResult{};
-  if (fresh != nullptr && limited.outcome == LimitOutcome::rejected) {
-    ++status_.rejected_setpoints;
-  } else if (fresh != nullptr && streams_in_operation_control(fresh->mode)) {
-    status_.clamped_setpoints += limited.outcome == LimitOutcome::clamped ? 1U : 0U;
-    setpoint_ = limited.setpoint;
-    have_setpoint_ = true;
-    setpoint_ns_ = now_ns;
-    status_.mode = fresh->mode;
-    status_.applied_sequence = fresh->sequence;
-    if (fresh->mode == ControlMode::hold) {
-      hold_position_ = status_.position;
-    }
-    if (status_.lifecycle == Lifecycle::timeout && !settings_.latch_timeout) {
-      status_.lifecycle = Lifecycle::enabled;
-    }
-  }
+  begin_slot(now_ns, fresh);
   if (estop_) {
     return stop();
   }
@@ -108,32 +190,182 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
         return rp::ClearFault{host_id_, settings_.id};
       }
       return stop();
+    case Lifecycle::switching:
+      return switch_frame(now_ns);
     case Lifecycle::enabling:
-      return rp::Enable{host_id_, settings_.id};
-    case Lifecycle::enabled: {
-      const std::int64_t timeout_ns = static_cast<std::int64_t>(settings_.command_timeout_ms) * 1'000'000;
-      if (now_ns - setpoint_ns_ <= timeout_ns) {
-        return streaming_command();
-      }
-      status_.lifecycle = Lifecycle::timeout;
-      ++status_.timeouts;
-      hold_position_ = status_.position;
-      [[fallthrough]];
-    }
+      return enabling_frame();
+    case Lifecycle::enabled:
+      return streaming_frame();
     case Lifecycle::timeout:
-      switch (settings_.on_timeout) {
-        case TimeoutAction::damp:
-          return damp();
-        case TimeoutAction::hold:
-          return hold(hold_position_);
-        case TimeoutAction::disable:
-          return stop();
-      }
+      return timeout_frame();
   }
   return stop();
 }
 
-rp::Message MotorChannel::streaming_command() const noexcept {
+void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
+  if (awaiting_reply_) {
+    ++status_.missed_replies;
+    if (++status_.missed_in_a_row >= kOfflineAfterMissed && status_.lifecycle != Lifecycle::offline) {
+      status_.configured = false;  // it may come back rebooted, with its RAM parameters lost
+      set_lifecycle(Lifecycle::offline, Reason::missed_replies, now_ns);
+    }
+  }
+  awaiting_reply_ = true;
+  // Limits are applied here, whoever wrote the mailbox: no path reaches the
+  // motor unlimited. A non-finite setpoint is dropped and the last one stands.
+  if (fresh != nullptr) {
+    const LimitResult limited = apply_limits(*fresh, settings_.limits);
+    if (limited.outcome == LimitOutcome::rejected) {
+      ++status_.rejected_setpoints;
+    } else {
+      status_.clamped_setpoints += limited.outcome == LimitOutcome::clamped ? 1U : 0U;
+      take_setpoint(limited.setpoint, now_ns);
+    }
+  }
+  const std::int64_t timeout_ns = static_cast<std::int64_t>(settings_.command_timeout_ms) * 1'000'000;
+  if (status_.lifecycle == Lifecycle::enabled && now_ns - setpoint_ns_ > timeout_ns) {
+    ++status_.timeouts;
+    hold_position_ = status_.position;
+    set_lifecycle(Lifecycle::timeout, Reason::command_timeout, now_ns);
+  }
+}
+
+void MotorChannel::take_setpoint(const Setpoint& limited, std::int64_t now_ns) noexcept {
+  const Setpoint& s = limited;
+  const bool latched = status_.lifecycle == Lifecycle::timeout && settings_.latch_timeout;
+  const bool other_firmware_mode = run_mode_of(s.mode) != status_.run_mode;
+  if (!latched) {
+    if (status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout ||
+        status_.lifecycle == Lifecycle::enabling) {
+      if (other_firmware_mode) {
+        begin_switch(s.mode, true, now_ns);
+      } else if (status_.lifecycle == Lifecycle::timeout) {  // same firmware mode: resume
+        if (settings_.on_timeout == TimeoutAction::disable) {
+          begin_enabling();  // the timeout stopped the motor: it needs enabling again
+          set_lifecycle(Lifecycle::enabling, Reason::setpoint_resumed, now_ns);
+        } else {
+          set_lifecycle(Lifecycle::enabled, Reason::setpoint_resumed, now_ns);
+        }
+      }
+    } else if (status_.lifecycle == Lifecycle::switching && run_mode_of(s.mode) != run_mode_of(switch_mode_)) {
+      begin_switch(s.mode, switch_resume_, now_ns);
+    }
+  }
+  if (s.mode == ControlMode::hold && (!have_setpoint_ || setpoint_.mode != ControlMode::hold)) {
+    hold_position_ = status_.position;
+  }
+  setpoint_ = s;
+  have_setpoint_ = true;
+  setpoint_ns_ = now_ns;
+  status_.mode = s.mode;
+  status_.applied_sequence = s.sequence;
+}
+
+rp::Message MotorChannel::switch_frame(std::int64_t now_ns) noexcept {
+  const std::int32_t target = run_mode_of(switch_mode_);
+  switch (switch_step_) {
+    case SwitchStep::stop:
+      switch_step_ = SwitchStep::write;
+      return stop();
+    case SwitchStep::write:
+      switch_step_ = SwitchStep::read;
+      return write(index::run_mode, static_cast<float>(target));
+    case SwitchStep::read:
+      switch_step_ = SwitchStep::verify;
+      run_mode_read_ = run_mode::unknown;
+      return rp::ParamRead{host_id_, settings_.id, index::run_mode};
+    case SwitchStep::verify:
+      break;
+  }
+  if (run_mode_read_ == target) {
+    status_.run_mode = target;
+    status_.mode = switch_mode_;
+    ++status_.mode_switches;
+    if (switch_resume_) {
+      begin_enabling();
+      set_lifecycle(Lifecycle::enabling, Reason::mode_switched, now_ns);
+      return enabling_frame();
+    }
+    set_lifecycle(Lifecycle::disabled, Reason::mode_switched, now_ns);
+    return stop();
+  }
+  // Firmware may drop the write while it still thinks it is enabled: stop again, write again.
+  if (++switch_attempts_ < kModeSwitchAttempts) {
+    switch_step_ = SwitchStep::write;
+    return stop();
+  }
+  status_.run_mode = run_mode_read_;
+  events_.push(MotorEvent{status_.lifecycle, Lifecycle::disabled, Reason::mode_switch_failed, status_.mode,
+                          run_mode_read_, now_ns});
+  status_.lifecycle = Lifecycle::disabled;
+  return stop();
+}
+
+rp::Message MotorChannel::enabling_frame() noexcept {
+  // Before type 3, set the firmware mode's references to "stay where you are",
+  // so the motor does not chase a stale loc_ref or spd_ref when it wakes.
+  const int step = prime_step_++;
+  switch (status_.run_mode) {
+    case run_mode::csp:
+      if (step == 0) {
+        written_limit_ = velocity_limit();
+        return write(index::limit_spd, written_limit_);
+      }
+      if (step == 1) {
+        return write(index::loc_ref, hold_position_);
+      }
+      break;
+    case run_mode::velocity:
+      if (step == 0) {
+        written_limit_ = current_limit();
+        return write(index::limit_cur, written_limit_);
+      }
+      if (step == 1) {
+        return write(index::spd_ref, 0.0F);
+      }
+      break;
+    case run_mode::current:
+      if (step == 0) {
+        return write(index::iq_ref, 0.0F);
+      }
+      break;
+    default:
+      break;
+  }
+  return rp::Enable{host_id_, settings_.id};
+}
+
+rp::Message MotorChannel::streaming_frame() noexcept {
+  switch (status_.run_mode) {
+    case run_mode::csp: {
+      const float limit = velocity_limit();
+      if (limit != written_limit_) {
+        written_limit_ = limit;
+        return write(index::limit_spd, limit);
+      }
+      const bool tracking = have_setpoint_ && setpoint_.mode == ControlMode::position;
+      return write(index::loc_ref, tracking ? setpoint_.position : hold_position_);
+    }
+    case run_mode::velocity: {
+      const bool tracking = have_setpoint_ && setpoint_.mode == ControlMode::velocity;
+      const float limit = current_limit();
+      if (limit != written_limit_) {
+        written_limit_ = limit;
+        return write(index::limit_cur, limit);
+      }
+      if (tracking && setpoint_.acceleration > 0 && setpoint_.acceleration != written_acceleration_) {
+        written_acceleration_ = setpoint_.acceleration;
+        return write(index::acc_rad, written_acceleration_);
+      }
+      return write(index::spd_ref, tracking ? setpoint_.velocity : 0.0F);
+    }
+    case run_mode::current: {
+      const bool tracking = have_setpoint_ && setpoint_.mode == ControlMode::current;
+      return write(index::iq_ref, tracking ? setpoint_.current : 0.0F);
+    }
+    default:
+      break;
+  }
   if (!have_setpoint_) {
     return damp();  // enabled, no setpoint yet: soft until told otherwise
   }
@@ -142,13 +374,37 @@ rp::Message MotorChannel::streaming_command() const noexcept {
       return rp::MitCommand{settings_.id, setpoint_.position, setpoint_.velocity,
                             setpoint_.kp, setpoint_.kd,       setpoint_.torque};
     case ControlMode::hold:
-      return hold(hold_position_);
+      return mit_hold(hold_position_);
     default:
       return damp();
   }
 }
 
-rp::Message MotorChannel::hold(float position) const noexcept {
+rp::Message MotorChannel::timeout_frame() noexcept {
+  if (settings_.on_timeout == TimeoutAction::disable) {
+    return stop();
+  }
+  // A safety action never switches the firmware mode (that passes through
+  // stop): position holds where it was, velocity and current go to zero.
+  switch (status_.run_mode) {
+    case run_mode::csp:
+      return write(index::loc_ref, hold_position_);
+    case run_mode::velocity:
+      return write(index::spd_ref, 0.0F);
+    case run_mode::current:
+      return write(index::iq_ref, 0.0F);
+    default:
+      break;
+  }
+  return settings_.on_timeout == TimeoutAction::hold ? mit_hold(hold_position_) : damp();
+}
+
+rp::Message MotorChannel::damp() const noexcept {
+  const bool own_kd = have_setpoint_ && setpoint_.mode == ControlMode::damp && setpoint_.kd > 0;
+  return rp::MitCommand{settings_.id, 0.0F, 0.0F, 0.0F, own_kd ? setpoint_.kd : settings_.damp_kd, 0.0F};
+}
+
+rp::Message MotorChannel::mit_hold(float position) const noexcept {
   // Holding needs stiffness: the last MIT gains when there were any, else damping only.
   const bool have_gains = have_setpoint_ && setpoint_.mode == ControlMode::mit && setpoint_.kp > 0;
   if (!have_gains) {
@@ -157,56 +413,78 @@ rp::Message MotorChannel::hold(float position) const noexcept {
   return rp::MitCommand{settings_.id, position, 0.0F, setpoint_.kp, setpoint_.kd, 0.0F};
 }
 
+rp::Message MotorChannel::write(std::uint16_t param, float value) const noexcept {
+  const rp::ParamInfo* info = rp::find_parameter(param);
+  const auto bytes = rp::pack_param_value(info->type, value);
+  return rp::ParamWrite{host_id_, settings_.id, param, bytes.value_or(rp::ParamBytes{})};
+}
+
+float MotorChannel::velocity_limit() const noexcept {
+  const bool own = have_setpoint_ && setpoint_.mode == ControlMode::position && setpoint_.velocity_limit > 0;
+  return own ? setpoint_.velocity_limit : settings_.limits.velocity;
+}
+
+float MotorChannel::current_limit() const noexcept {
+  const bool own = have_setpoint_ && setpoint_.mode == ControlMode::velocity && setpoint_.current_limit > 0;
+  return own ? setpoint_.current_limit : settings_.limits.current;
+}
+
+void MotorChannel::alive(std::int64_t now_ns) noexcept {
+  awaiting_reply_ = false;
+  status_.missed_in_a_row = 0;
+  ++status_.replies;
+  status_.feedback_ns = now_ns;
+  if (status_.lifecycle == Lifecycle::offline) {
+    set_lifecycle(Lifecycle::disabled, Reason::answered_again, now_ns);
+  }
+}
+
 void MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexcept {
   if (const auto* fb = std::get_if<rp::Feedback>(&reply)) {
-    awaiting_reply_ = false;
-    status_.missed_in_a_row = 0;
-    ++status_.replies;
-    status_.feedback_ns = now_ns;
+    alive(now_ns);
     status_.motor_mode = fb->mode;
     status_.position = fb->position;
     status_.velocity = fb->velocity;
     status_.torque = fb->torque;
     status_.temperature = fb->temperature;
-    if (status_.lifecycle == Lifecycle::offline) {
-      status_.lifecycle = Lifecycle::disabled;
-    }
     if (clearing_) {
       clearing_ = false;
       if (fb->faults == 0 && status_.lifecycle == Lifecycle::fault) {
         status_.fault_bits = 0;
         status_.fault_word = 0;
-        status_.lifecycle = Lifecycle::disabled;
+        set_lifecycle(Lifecycle::disabled, Reason::fault_cleared, now_ns);
         return;
       }
     }
+    const bool stopped_by_timeout =
+        status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
     if (fb->faults != 0) {
       status_.fault_bits |= fb->faults;
       if (status_.lifecycle != Lifecycle::estop) {
-        status_.lifecycle = Lifecycle::fault;
+        set_lifecycle(Lifecycle::fault, Reason::fault_reported, now_ns);
       }
     } else if (status_.lifecycle == Lifecycle::enabling && fb->mode == rp::MotorMode::run) {
-      status_.lifecycle = Lifecycle::enabled;
+      set_lifecycle(Lifecycle::enabled, Reason::motor_confirmed, now_ns);
       setpoint_ns_ = now_ns;  // the command watchdog starts now
     } else if ((status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout) &&
-               fb->mode == rp::MotorMode::reset) {
+               !stopped_by_timeout && fb->mode == rp::MotorMode::reset) {
       // The motor left run mode by itself (its own canTimeout, a reboot): say so, do not re-enable.
-      status_.lifecycle = Lifecycle::disabled;
+      set_lifecycle(Lifecycle::disabled, Reason::left_run_mode, now_ns);
     }
   } else if (const auto* report = std::get_if<rp::FaultReport>(&reply)) {
     status_.fault_word |= report->faults;
     status_.warning_word = report->warnings;
     if (report->faults != 0 && status_.lifecycle != Lifecycle::estop) {
-      status_.lifecycle = Lifecycle::fault;
+      set_lifecycle(Lifecycle::fault, Reason::fault_reported, now_ns);
     }
-  } else if (std::holds_alternative<rp::DeviceIdReply>(reply)) {
-    awaiting_reply_ = false;
-    status_.missed_in_a_row = 0;
-    ++status_.replies;
-    status_.feedback_ns = now_ns;
-    if (status_.lifecycle == Lifecycle::offline) {
-      status_.lifecycle = Lifecycle::disabled;
+  } else if (const auto* read = std::get_if<rp::ParamReadReply>(&reply)) {
+    alive(now_ns);
+    if (read->index == index::run_mode && read->ok() && status_.lifecycle == Lifecycle::switching &&
+        switch_step_ == SwitchStep::verify) {
+      run_mode_read_ = read->value[0];
     }
+  } else if (std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply)) {
+    alive(now_ns);
   }
 }
 

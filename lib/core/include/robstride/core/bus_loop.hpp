@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -8,7 +9,10 @@
 #include <vector>
 
 #include "robstride/can/port.hpp"
+#include "robstride/can/spsc_queue.hpp"
+#include "robstride/core/admin_engine.hpp"
 #include "robstride/core/config.hpp"
+#include "robstride/core/lateness_stats.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/triple_buffer.hpp"
@@ -23,8 +27,14 @@ struct BusLoopStats {
   std::uint64_t frames_received = 0;
   std::uint64_t foreign_frames = 0;  // frames from ids not configured on this bus
   std::uint64_t decode_errors = 0;
-  std::uint64_t overruns = 0;        // schedule slots missed by a late thread
-  std::int64_t max_lateness_ns = 0;  // worst slot lateness seen
+  std::uint64_t overruns = 0;     // schedule slots missed by a late thread
+  std::uint64_t admin_slots = 0;  // slots lent to admin operations
+  std::uint64_t scan_probes = 0;
+  std::uint64_t events_dropped = 0;
+  std::uint64_t results_dropped = 0;
+  std::int64_t max_lateness_ns = 0;  // worst slot lateness since start
+  LatenessSummary lateness;          // over the last complete window
+  double bus_load = 0;               // wire bits sent and received over the last window ÷ bitrate
 };
 
 struct BusSnapshot {
@@ -34,31 +44,53 @@ struct BusSnapshot {
   BusLoopStats stats;
 };
 
-// One bus's control loop, driven by step(now): read what arrived, send each
-// motor's frame when its slot comes, publish a snapshot. The real-time thread
-// calls it between absolute sleeps; tests call it on simulated time. After
-// construction it allocates nothing and takes no lock.
+// A state change of motor `motor`, for the event log and the DDS events topic.
+struct BusEvent {
+  std::uint8_t motor = 0;
+  MotorEvent event;
+};
+
+// One bus's control loop, driven by step(now): read what arrived, run the
+// admin engine, send each motor's frame when its slot comes, publish a
+// snapshot and the motors' events. The real-time thread calls it between
+// absolute sleeps; tests call it on simulated time. After construction it
+// allocates nothing and takes no lock.
 class BusLoop {
  public:
+  static constexpr std::size_t kEventCapacity = 256;
+  static constexpr std::int64_t kStatsWindowNs = 1'000'000'000;
+
   BusLoop(const BusSettings& settings, can::Port& port, std::int64_t start_ns);
 
   // Does what is due at `now_ns`; returns when it is next due.
   std::int64_t step(std::int64_t now_ns) noexcept;
 
+  [[nodiscard]] const BusSettings& settings() const noexcept { return settings_; }
   [[nodiscard]] std::size_t motor_count() const noexcept { return channels_.size(); }
   // The index of the motor called `name`, or motor_count() when none.
   [[nodiscard]] std::size_t motor_index(std::string_view name) const noexcept;
+
+  // ---- other threads: one writer or reader each ----
   // The setpoint mailbox of a motor: one writer (the command side), read here.
   TripleBuffer<Setpoint>& mailbox(std::size_t motor) noexcept { return *mailboxes_[motor]; }
   // The snapshot of the bus after each step: read by one publisher.
   TripleBuffer<BusSnapshot>& snapshots() noexcept { return *snapshots_; }
-  // Direct access for the bus thread's own requests (and tests).
+  // False when the request queue is full: answer the client "busy".
+  bool submit(const AdminRequest& request) noexcept { return admin_->submit(request); }
+  bool take_result(AdminResult& out) noexcept { return admin_->take_result(out); }
+  bool take_event(BusEvent& out) noexcept { return events_->try_pop(out); }
+  // Any thread: takes effect at the next step, ahead of everything queued.
+  void request_estop(bool on) noexcept { estop_wanted_.store(on, std::memory_order_release); }
+
+  // ---- the stepping thread only ----
   MotorChannel& channel(std::size_t motor) noexcept { return channels_[motor]; }
-  void set_estop(bool on) noexcept;
 
  private:
+  void apply_estop() noexcept;
   void receive(std::int64_t now_ns) noexcept;
   void send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness_ns) noexcept;
+  void send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
+  void drain_events(std::size_t motor) noexcept;
   void publish(std::int64_t now_ns) noexcept;
 
   BusSettings settings_;
@@ -67,9 +99,16 @@ class BusLoop {
   std::vector<MotorChannel> channels_;
   std::vector<std::unique_ptr<TripleBuffer<Setpoint>>> mailboxes_;
   std::unique_ptr<TripleBuffer<BusSnapshot>> snapshots_;
+  std::unique_ptr<can::SpscQueue<BusEvent>> events_;
+  std::unique_ptr<AdminEngine> admin_;
+  std::atomic<bool> estop_wanted_{false};
+  bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
   std::array<can::ReceivedFrame, 64> received_{};
   BusLoopStats stats_;
+  LatenessStats window_lateness_;
+  std::uint64_t window_bits_ = 0;
+  std::int64_t window_start_ns_ = 0;
 };
 
 }  // namespace robstride::core

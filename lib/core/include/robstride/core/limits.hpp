@@ -38,6 +38,7 @@ inline constexpr std::uint16_t kp = 1U << 4;
 inline constexpr std::uint16_t kd = 1U << 5;
 inline constexpr std::uint16_t velocity_limit = 1U << 6;
 inline constexpr std::uint16_t current_limit = 1U << 7;
+inline constexpr std::uint16_t acceleration = 1U << 8;
 }  // namespace clamped_field
 
 struct LimitResult {

@@ -5,20 +5,31 @@
 
 #include "robstride/core/config.hpp"
 #include "robstride/core/limits.hpp"
+#include "robstride/core/motor_event.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/protocol/messages.hpp"
 
 namespace robstride::core {
 
-enum class Lifecycle : std::uint8_t { disabled, enabling, enabled, fault, timeout, offline, estop };
+// run_mode (0x7005) values of the firmware.
+namespace run_mode {
+inline constexpr std::int32_t operation_control = 0;  // type-1 MIT frames
+inline constexpr std::int32_t velocity = 2;
+inline constexpr std::int32_t current = 3;
+inline constexpr std::int32_t csp = 5;
+inline constexpr std::int32_t unknown = -1;
+}  // namespace run_mode
 
-std::string_view lifecycle_name(Lifecycle lifecycle) noexcept;
+// The firmware mode that streams `mode`: mit, damp and hold are all type-1 frames.
+std::int32_t run_mode_of(ControlMode mode) noexcept;
 
 // What the bus thread knows of one motor, copied into each bus snapshot.
 struct MotorStatus {
   Lifecycle lifecycle = Lifecycle::disabled;
-  ControlMode mode = ControlMode::mit;
+  ControlMode mode = ControlMode::mit;        // the mode asked for
+  std::int32_t run_mode = run_mode::unknown;  // the firmware mode last confirmed
   protocol::MotorMode motor_mode = protocol::MotorMode::reset;
+  bool configured = false;         // start-up parameters applied and verified
   std::uint8_t fault_bits = 0;     // type-2 bits, latched
   std::uint32_t fault_word = 0;    // type-21 word, latched
   std::uint32_t warning_word = 0;  // type-21 warnings, current
@@ -34,46 +45,77 @@ struct MotorStatus {
   std::uint64_t timeouts = 0;
   std::uint64_t clamped_setpoints = 0;   // setpoints the limits changed
   std::uint64_t rejected_setpoints = 0;  // setpoints with a non-finite field, dropped
+  std::uint64_t mode_switches = 0;
 };
+
+// Why an enable request was not taken.
+enum class EnableRefusal : std::uint8_t { none, fault, estop, offline, not_configured };
 
 // One motor's state machine on the bus thread. Pure logic: it is told what
 // arrived and asked what to send, so it runs the same on the sim and on
 // hardware and in tests without threads. Nothing allocates.
+//
+// Every slot carries exactly one frame: the mode's command while enabled,
+// the safe poll (type 4 stop) otherwise, or a step of a sequence (enable
+// priming, mode switch). An admin operation may borrow a quiet slot.
 class MotorChannel {
  public:
   static constexpr std::uint32_t kOfflineAfterMissed = 3;
+  static constexpr int kModeSwitchAttempts = 3;
 
   MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept;
 
   // The frame for this motor's slot at `now_ns`. `fresh` is a setpoint that
   // arrived since the last slot, or null; it is limited here.
   protocol::Message command(std::int64_t now_ns, const Setpoint* fresh) noexcept;
-  // A reply from this motor (feedback, fault report, device id).
+  // True when no sequence of the channel's own needs this slot.
+  [[nodiscard]] bool can_lend_slot() const noexcept;
+  // The slot's bookkeeping (setpoint intake, watchdog, missed replies) when an
+  // admin operation sends its frame in it instead.
+  void lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept;
+  // A reply from this motor (feedback, fault report, device id, parameter read).
   void on_reply(const protocol::Message& reply, std::int64_t now_ns) noexcept;
 
-  // False when the motor cannot be enabled in its mode yet: this channel
-  // streams the operation-control modes (mit, damp, hold); the position,
-  // velocity and current modes need the run_mode switch sequence (to come).
-  bool request_enable() noexcept;
+  EnableRefusal request_enable() noexcept;
   void request_disable() noexcept;
+  // Switches to `mode` now (for a motor that is enabled, through stop and
+  // back); a setpoint of another firmware mode does the same.
+  void request_mode(ControlMode mode) noexcept;
   void clear_fault() noexcept;
   void set_estop(bool on) noexcept;
+  // Start-up configuration: set by the admin engine once applied and verified,
+  // cleared when the motor may have lost it (it went offline: perhaps a reboot).
+  void set_configured(bool configured) noexcept { status_.configured = configured; }
+  void set_run_mode(std::int32_t mode) noexcept { status_.run_mode = mode; }
 
   [[nodiscard]] const MotorStatus& status() const noexcept { return status_; }
   [[nodiscard]] const MotorSettings& settings() const noexcept { return settings_; }
+  [[nodiscard]] MotorEventBuffer& events() noexcept { return events_; }
 
  private:
-  static bool streams_in_operation_control(ControlMode mode) noexcept;
-  [[nodiscard]] protocol::Message streaming_command() const noexcept;
-  [[nodiscard]] protocol::Message hold(float position) const noexcept;
-  protocol::Message stop() const noexcept { return protocol::Stop{host_id_, settings_.id}; }
-  protocol::Message damp() const noexcept {
-    return protocol::MitCommand{settings_.id, 0.0F, 0.0F, 0.0F, settings_.damp_kd, 0.0F};
-  }
+  enum class SwitchStep : std::uint8_t { stop, write, read, verify };
+
+  void begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept;
+  void take_setpoint(const Setpoint& limited, std::int64_t now_ns) noexcept;
+  void set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns) noexcept;
+  void begin_switch(ControlMode mode, bool resume, std::int64_t now_ns) noexcept;
+  void begin_enabling() noexcept;
+  void alive(std::int64_t now_ns) noexcept;
+  protocol::Message switch_frame(std::int64_t now_ns) noexcept;
+  protocol::Message enabling_frame() noexcept;
+  protocol::Message streaming_frame() noexcept;
+  protocol::Message timeout_frame() noexcept;
+  [[nodiscard]] protocol::Message mit_hold(float position) const noexcept;
+  [[nodiscard]] protocol::Message write(std::uint16_t param, float value) const noexcept;
+  [[nodiscard]] protocol::Message stop() const noexcept { return protocol::Stop{host_id_, settings_.id}; }
+  [[nodiscard]] protocol::Message damp() const noexcept;
+  [[nodiscard]] float velocity_limit() const noexcept;
+  [[nodiscard]] float current_limit() const noexcept;
 
   MotorSettings settings_;
   std::uint8_t host_id_;
   MotorStatus status_;
+  MotorEventBuffer events_;
   Setpoint setpoint_;
   bool have_setpoint_ = false;
   std::int64_t setpoint_ns_ = 0;
@@ -82,6 +124,17 @@ class MotorChannel {
   bool estop_ = false;
   bool clear_pending_ = false;
   bool clearing_ = false;  // a clear was sent; its answer decides
+  // Enabling: the writes that make the firmware mode safe to enable, then type 3.
+  int prime_step_ = 0;
+  // Streaming writes of limits go out only when they change.
+  float written_limit_ = -1;
+  float written_acceleration_ = -1;
+  // Mode switch: stop → write run_mode → read back, retried; then enable when resuming.
+  ControlMode switch_mode_ = ControlMode::mit;
+  SwitchStep switch_step_ = SwitchStep::stop;
+  int switch_attempts_ = 0;
+  bool switch_resume_ = false;
+  std::int32_t run_mode_read_ = run_mode::unknown;
 };
 
 }  // namespace robstride::core

@@ -19,8 +19,9 @@ struct Setpoint {
   float kd = 0;              // mit
   float torque = 0;          // N·m feed-forward: mit
   float current = 0;         // A: current (iq_ref)
-  float velocity_limit = 0;  // rad/s: position (limit_spd)
-  float current_limit = 0;   // A: velocity (limit_cur)
+  float velocity_limit = 0;  // rad/s: position (limit_spd); 0 takes the configured velocity limit
+  float current_limit = 0;   // A: velocity (limit_cur); 0 takes the configured current limit
+  float acceleration = 0;    // rad/s²: velocity (acc_rad); 0 leaves the motor's value
   std::uint64_t sequence = 0;
 };
 

@@ -20,6 +20,15 @@ class Result {
   [[nodiscard]] T& value() & { return std::get<0>(state_); }
   [[nodiscard]] T&& value() && { return std::get<0>(std::move(state_)); }
   [[nodiscard]] const E& error() const& { return std::get<1>(state_); }
+  // For noexcept code (the bus thread), where a throwing accessor cannot be used.
+  [[nodiscard]] T value_or(const T& fallback) const noexcept {
+    const T* v = std::get_if<0>(&state_);
+    return v != nullptr ? *v : fallback;
+  }
+  [[nodiscard]] E error_or(const E& fallback) const noexcept {
+    const E* e = std::get_if<1>(&state_);
+    return e != nullptr ? *e : fallback;
+  }
 
   const T& operator*() const& { return value(); }
   const T* operator->() const { return &value(); }

@@ -1,0 +1,109 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "robstride/core/setpoint.hpp"
+#include "robstride/protocol/messages.hpp"
+#include "robstride/protocol/parameters.hpp"
+
+namespace robstride::core {
+
+// The operations a client (or the daemon itself) can ask a bus for, besides setpoints.
+enum class AdminOp : std::uint8_t {
+  read_param,
+  write_param,  // + verify by read-back, + store (type 22)
+  zero,         // type 6, then zero_sta = 1, + store
+  save,         // type 22
+  enable,
+  disable,
+  clear_fault,
+  set_mode,
+  set_id,     // type 7
+  version,    // type 4 with 0xC4
+  scan,       // type 0 to each id × host id
+  configure,  // start-up: canTimeout, params (drift reported), run_mode; by the daemon itself
+};
+
+std::string_view admin_op_name(AdminOp op) noexcept;
+
+// Fixed-size, so it crosses to the bus thread without allocating.
+struct AdminRequest {
+  std::uint64_t tag = 0;  // the submitter's correlation key, returned in the result
+  AdminOp op = AdminOp::read_param;
+  std::uint8_t motor = 0;  // index on the bus (not the CAN id)
+  std::uint16_t param = 0;
+  double value = 0;
+  bool verify = false;
+  bool store = false;
+  std::uint8_t new_id = 0;
+  ControlMode mode = ControlMode::mit;
+  std::uint8_t scan_first = 1;
+  std::uint8_t scan_last = 127;
+  std::array<std::uint8_t, 8> host_ids{0xFD};
+  std::uint8_t host_id_count = 1;
+};
+
+enum class AdminStatus : std::uint8_t {
+  ok,
+  timeout,      // the motor did not answer in time, after the retries
+  rejected,     // not attempted: the detail says why
+  motor_error,  // the motor answered, and the answer is a failure
+  progress,     // not the end: a scan's progress
+};
+
+std::string_view admin_status_name(AdminStatus status) noexcept;
+
+enum class AdminDetail : std::uint8_t {
+  none,
+  unknown_motor,
+  unknown_parameter,
+  invalid_value,    // param_error says how
+  owned_by_daemon,  // run_mode: the daemon owns it (use set_mode)
+  invalid_id,       // set_id: outside 1..127 or taken on this bus
+  motor_offline,
+  motor_enabled,  // zero, save, set_id need a disabled motor
+  motor_fault,
+  estop_active,
+  not_configured,
+  read_failed,      // the type-17 reply carried a failure status
+  verify_mismatch,  // the read-back differs from what was written
+  no_reply,
+  mode_switch_failed,
+  fault_persists,  // the motor still reports a fault after the clear
+  config_drift,    // configure: the motor's value differed from the config (then written)
+  queue_full,      // the bus had too many requests waiting
+};
+
+std::string_view admin_detail_text(AdminDetail detail) noexcept;
+
+struct ScanFound {
+  std::uint8_t id = 0;
+  std::uint8_t host_id = 0;  // the host id it answered
+  protocol::Uid uid{};
+};
+
+struct AdminResult {
+  std::uint64_t tag = 0;
+  AdminOp op = AdminOp::read_param;
+  AdminStatus status = AdminStatus::ok;
+  AdminDetail detail = AdminDetail::none;
+  std::uint8_t motor = 0;
+  std::uint16_t param = 0;
+  protocol::ParamValueError param_error = protocol::ParamValueError::not_finite;
+  double value = 0;     // read: the value; verify mismatch, drift: the motor's value
+  double expected = 0;  // verify mismatch, drift: the value asked for
+  protocol::FirmwareVersion version;
+  std::uint8_t new_id = 0;
+  std::uint16_t probed = 0;  // scan: probes sent so far
+  std::uint16_t to_probe = 0;
+  std::uint8_t found_count = 0;
+  std::array<ScanFound, 127> found{};
+};
+
+// "loc_kp read back 30, expected 40" and the like, for logs and replies.
+std::string describe(const AdminResult& result, std::string_view motor_name);
+
+}  // namespace robstride::core

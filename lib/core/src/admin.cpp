@@ -1,0 +1,145 @@
+#include "robstride/core/admin.hpp"
+
+#include <fmt/format.h>
+
+namespace robstride::core {
+
+namespace rp = protocol;
+
+std::string_view admin_op_name(AdminOp op) noexcept {
+  switch (op) {
+    case AdminOp::read_param:
+      return "param get";
+    case AdminOp::write_param:
+      return "param set";
+    case AdminOp::zero:
+      return "zero";
+    case AdminOp::save:
+      return "save";
+    case AdminOp::enable:
+      return "enable";
+    case AdminOp::disable:
+      return "disable";
+    case AdminOp::clear_fault:
+      return "clear-fault";
+    case AdminOp::set_mode:
+      return "set-mode";
+    case AdminOp::set_id:
+      return "set-id";
+    case AdminOp::version:
+      return "version";
+    case AdminOp::scan:
+      return "scan";
+    case AdminOp::configure:
+      return "configure";
+  }
+  return "unknown";
+}
+
+std::string_view admin_status_name(AdminStatus status) noexcept {
+  switch (status) {
+    case AdminStatus::ok:
+      return "ok";
+    case AdminStatus::timeout:
+      return "timeout";
+    case AdminStatus::rejected:
+      return "rejected";
+    case AdminStatus::motor_error:
+      return "motor error";
+    case AdminStatus::progress:
+      return "progress";
+  }
+  return "unknown";
+}
+
+std::string_view admin_detail_text(AdminDetail detail) noexcept {
+  switch (detail) {
+    case AdminDetail::none:
+      return "";
+    case AdminDetail::unknown_motor:
+      return "no such motor on this bus";
+    case AdminDetail::unknown_parameter:
+      return "no such parameter (see `robstridectl param list`)";
+    case AdminDetail::invalid_value:
+      return "the value does not fit the parameter";
+    case AdminDetail::owned_by_daemon:
+      return "run_mode belongs to the daemon's mode switch; send a setpoint of the mode, or use set-mode";
+    case AdminDetail::invalid_id:
+      return "ids must be 1..127 and not taken on this bus";
+    case AdminDetail::motor_offline:
+      return "the motor is offline (check power and wiring)";
+    case AdminDetail::motor_enabled:
+      return "the motor is enabled; disable it first";
+    case AdminDetail::motor_fault:
+      return "the motor has a fault; clear-fault first";
+    case AdminDetail::estop_active:
+      return "the e-stop is active; release it first";
+    case AdminDetail::not_configured:
+      return "the motor's start-up configuration has not been applied (see the daemon's log), or failed";
+    case AdminDetail::read_failed:
+      return "the motor answered that it cannot read this parameter";
+    case AdminDetail::verify_mismatch:
+      return "the value read back differs from the value written";
+    case AdminDetail::no_reply:
+      return "no answer from the motor after 3 attempts";
+    case AdminDetail::mode_switch_failed:
+      return "run_mode did not read back after 3 attempts; the motor stays disabled";
+    case AdminDetail::fault_persists:
+      return "the motor still reports the fault after the clear; remove its cause";
+    case AdminDetail::config_drift:
+      return "the motor's value differed from the configuration";
+    case AdminDetail::queue_full:
+      return "too many requests waiting for this bus; try again";
+  }
+  return "";
+}
+
+std::string describe(const AdminResult& r, std::string_view motor_name) {
+  const rp::ParamInfo* info = rp::find_parameter(r.param);
+  const std::string param =
+      info != nullptr ? fmt::format("{} (0x{:04X})", info->name, r.param) : fmt::format("0x{:04X}", r.param);
+  std::string text = fmt::format("{} {}: {}", admin_op_name(r.op), motor_name, admin_status_name(r.status));
+  switch (r.detail) {
+    case AdminDetail::none:
+      break;
+    case AdminDetail::verify_mismatch:
+      text += fmt::format(": {} read back {}, expected {}", param, r.value, r.expected);
+      break;
+    case AdminDetail::config_drift:
+      return fmt::format("{}: config drift: {} was {} on the motor, the configuration says {}; writing it", motor_name,
+                         param, r.value, r.expected);
+    case AdminDetail::invalid_value:
+      text += fmt::format(": {} {}: {}", param, admin_detail_text(r.detail), rp::describe(r.param_error));
+      break;
+    case AdminDetail::read_failed:
+    case AdminDetail::unknown_parameter:
+      text += fmt::format(": {}: {}", param, admin_detail_text(r.detail));
+      break;
+    default:
+      text += fmt::format(": {}", admin_detail_text(r.detail));
+      break;
+  }
+  if (r.status == AdminStatus::ok) {
+    switch (r.op) {
+      case AdminOp::read_param:
+        text += fmt::format(": {} = {}", param, r.value);
+        break;
+      case AdminOp::version:
+        text += fmt::format(": firmware {}.{}.{}.{}", r.version.parts[0], r.version.parts[1], r.version.parts[2],
+                            r.version.parts[3]);
+        break;
+      case AdminOp::set_id:
+        text +=
+            fmt::format(": the motor now answers as id {}; change its id in the configuration and restart", r.new_id);
+        break;
+      case AdminOp::scan:
+        text += fmt::format(": {} motor(s) found in {} probes", r.found_count, r.probed);
+        break;
+      default:
+        break;
+    }
+  }
+  return text;
+}
+
+}  // namespace robstride::core

@@ -1,0 +1,231 @@
+// Admin operations on the bus thread, against simulated motors: each ends
+// with ok, timeout, rejected (with the reason) or a motor error.
+#include <catch2/catch.hpp>
+
+#include "sim_rig.hpp"
+
+using namespace robstride;
+using core::AdminDetail;
+using core::AdminOp;
+using core::AdminStatus;
+using core::Lifecycle;
+using rig::kMs;
+
+namespace {
+
+core::AdminRequest param_request(AdminOp op, std::uint8_t motor, std::uint16_t param, double value = 0) {
+  core::AdminRequest r;
+  r.op = op;
+  r.motor = motor;
+  r.param = param;
+  r.value = value;
+  return r;
+}
+
+constexpr std::uint16_t kLocKp = 0x701E;
+
+}  // namespace
+
+TEST_CASE("param get reads the motor's value") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  const auto r = rig.request(param_request(AdminOp::read_param, 1, kLocKp));
+  REQUIRE(r);
+  CHECK(r->status == AdminStatus::ok);
+  CHECK(r->value == Approx(60.0));  // the rs-03 default
+  CHECK(core::describe(*r, "knee") == "param get knee: ok: loc_kp (0x701E) = 60");
+}
+
+TEST_CASE("param set with verify and store: written, read back, saved to flash") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  auto request = param_request(AdminOp::write_param, 0, kLocKp, 35.5);
+  request.verify = true;
+  request.store = true;
+  const auto r = rig.request(request);
+  REQUIRE(r);
+  CHECK(r->status == AdminStatus::ok);
+  CHECK(r->value == Approx(35.5));
+  CHECK(rig.bus.motor(1)->parameters().get(kLocKp) == Approx(35.5));
+  CHECK(rig.bus.motor(1)->parameters().flash_value(kLocKp) == Approx(35.5));
+}
+
+TEST_CASE("save is acknowledged by either documented reply") {
+  const bool type0 = GENERATE(false, true);
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
+               [type0](sim::MotorConfig& c) { c.quirks.save_replies_with_type0 = type0; });
+  REQUIRE(rig.ready());
+  CHECK(rig.simple(AdminOp::save, 0)->status == AdminStatus::ok);
+}
+
+TEST_CASE("bad parameter requests are rejected before anything is sent, with the reason") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  const auto too_fast = rig.request(param_request(AdminOp::write_param, 0, 0x7017, 1000.0));  // limit_spd
+  REQUIRE(too_fast);
+  CHECK(too_fast->status == AdminStatus::rejected);
+  CHECK(too_fast->detail == AdminDetail::invalid_value);
+  CHECK(core::describe(*too_fast, "hip").find("limit_spd (0x7017)") != std::string::npos);
+  CHECK(rig.request(param_request(AdminOp::write_param, 0, 0x7005, 2))->detail == AdminDetail::owned_by_daemon);
+  CHECK(rig.request(param_request(AdminOp::write_param, 0, 0x7019, 1))->detail == AdminDetail::invalid_value);
+  CHECK(rig.request(param_request(AdminOp::read_param, 0, 0x1234))->detail == AdminDetail::unknown_parameter);
+  CHECK(rig.request(param_request(AdminOp::read_param, 7, kLocKp))->detail == AdminDetail::unknown_motor);
+}
+
+TEST_CASE("zero needs a disabled motor; then the position reads zero and zero_sta is 1") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  rig.setpoint(0, rig::mit(1.0F, 20.0F, 1.0F, 1));
+  rig.run(300 * kMs);
+  CHECK(rig.simple(AdminOp::zero, 0)->detail == AdminDetail::motor_enabled);
+  REQUIRE(rig.simple(AdminOp::disable, 0)->status == AdminStatus::ok);
+  const auto zeroed = rig.simple(AdminOp::zero, 0);
+  REQUIRE(zeroed);
+  CHECK(zeroed->status == AdminStatus::ok);
+  rig.run(10 * kMs);
+  CHECK(rig.status(0).position == Approx(0.0).margin(0.01));
+  CHECK(rig.bus.motor(1)->parameters().get(0x7029) == 1);
+}
+
+TEST_CASE("version returns the firmware version") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  const auto r = rig.simple(AdminOp::version, 1);
+  REQUIRE(r);
+  CHECK(r->status == AdminStatus::ok);
+  CHECK(r->version == rig.bus.motor(2)->config().version);
+}
+
+TEST_CASE("scan finds every motor on the bus, configured or not, with its uid and host id") {
+  rig::Rig rig;
+  sim::MotorConfig stranger = sim::default_motor_config(protocol::Model::rs02, 9);
+  stranger.quirks.announce_at_boot = false;
+  rig.bus.add_motor(stranger);
+  REQUIRE(rig.ready());
+  core::AdminRequest r;
+  r.op = AdminOp::scan;
+  r.scan_first = 1;
+  r.scan_last = 20;
+  r.host_ids = {0xFD, 0xFF};
+  r.host_id_count = 2;
+  const auto found = rig.request(r);
+  REQUIRE(found);
+  CHECK(found->status == AdminStatus::ok);
+  REQUIRE(found->found_count == 3);
+  CHECK(found->found[0].id == 1);
+  CHECK(found->found[1].id == 2);
+  CHECK(found->found[2].id == 9);
+  CHECK(found->found[2].uid == stranger.uid);
+  CHECK(found->found[2].host_id == 0xFD);
+  CHECK(found->probed == 3 + 17 * 2);  // the silent ids are tried with both host ids
+  const auto progress = std::count_if(rig.results.begin(), rig.results.end(), [](const core::AdminResult& x) {
+    return x.op == AdminOp::scan && x.status == AdminStatus::progress;
+  });
+  CHECK(progress == found->probed / 16);
+  CHECK(rig.status(0).missed_replies == 0);
+}
+
+TEST_CASE("set-id moves a motor to a free id; taken ids are refused") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  core::AdminRequest r;
+  r.op = AdminOp::set_id;
+  r.motor = 0;
+  r.new_id = 2;
+  CHECK(rig.request(r)->detail == AdminDetail::invalid_id);
+  r.new_id = 5;
+  const auto moved = rig.request(r);
+  REQUIRE(moved);
+  CHECK(moved->status == AdminStatus::ok);
+  CHECK(rig.bus.motor(5) != nullptr);
+  rig.run(20 * kMs);
+  CHECK(rig.status(0).lifecycle == Lifecycle::offline);  // the configured id 1 no longer answers
+}
+
+TEST_CASE("an operation on a motor that stops answering ends in a timeout") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  rig.bus.motor(1)->set_silent(true);
+  const auto r = rig.request(param_request(AdminOp::read_param, 0, kLocKp));
+  REQUIRE(r);
+  CHECK(r->status == AdminStatus::timeout);
+  CHECK(r->detail == AdminDetail::motor_offline);
+}
+
+TEST_CASE("start-up configuration writes canTimeout and params, verifies them, and reports drift") {
+  auto hip = rig::motor("hip", 1, protocol::Model::rs00);
+  hip.motor_can_timeout_ms = 150;
+  hip.params = {{"loc_kp", 30.0}, {"limit_torque", 10.0}};
+  rig::Rig rig({hip});
+  REQUIRE(rig.ready());
+  const auto& params = rig.bus.motor(1)->parameters();
+  CHECK(params.get(0x7028) == 3000);  // 150 ms in 1/20000 s
+  CHECK(params.get(kLocKp) == Approx(30.0));
+  CHECK(params.get(0x700B) == Approx(10.0));
+  std::vector<core::AdminResult> drift;
+  std::copy_if(rig.results.begin(), rig.results.end(), std::back_inserter(drift),
+               [](const core::AdminResult& x) { return x.detail == AdminDetail::config_drift; });
+  REQUIRE(drift.size() == 2);
+  CHECK(drift[0].param == kLocKp);
+  CHECK(drift[0].value == Approx(40.0));
+  CHECK(drift[0].expected == Approx(30.0));
+  CHECK(core::describe(drift[0], "hip") ==
+        "hip: config drift: loc_kp (0x701E) was 40 on the motor, the configuration says 30; writing it");
+  // Restarted on the same motors: nothing drifted any more.
+  rig.results.clear();
+  rig.restart_loop();
+  REQUIRE(rig.ready());
+  CHECK(std::none_of(rig.results.begin(), rig.results.end(),
+                     [](const core::AdminResult& x) { return x.detail == AdminDetail::config_drift; }));
+}
+
+TEST_CASE("a full request queue says so instead of growing") {
+  rig::Rig rig;
+  core::AdminRequest r = param_request(AdminOp::read_param, 0, kLocKp);
+  std::size_t accepted = 0;
+  for (int i = 0; i < 40; ++i) {
+    accepted += rig.loop->submit(r) ? 1U : 0U;
+  }
+  CHECK(accepted == core::AdminEngine::kRequestCapacity);
+}
+
+TEST_CASE("admin operations interleaved with a 1 kHz loop cost no slot, no reply and no period") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00, 1000), rig::motor("knee", 2, protocol::Model::rs03, 1000)});
+  REQUIRE(rig.ready());
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  REQUIRE(rig.simple(AdminOp::enable, 1)->status == AdminStatus::ok);
+  REQUIRE(rig.loop->snapshots().update());
+  const core::BusLoopStats before = rig.loop->snapshots().read_slot().stats;
+  const std::uint64_t missed_before = rig.status(0).missed_replies + rig.status(1).missed_replies;
+  const std::int64_t start = rig.now;
+  std::size_t ok = 0;
+  std::uint64_t seq = 0;
+  for (int i = 0; i < 40; ++i) {
+    auto write = param_request(AdminOp::write_param, static_cast<std::uint8_t>(i % 2), kLocKp, 30.0 + i);
+    write.verify = true;
+    REQUIRE(rig.loop->submit(write));
+    REQUIRE(rig.loop->submit(param_request(AdminOp::read_param, static_cast<std::uint8_t>(i % 2), 0x7019)));
+    for (int k = 0; k < 10; ++k) {
+      rig.setpoint(0, rig::mit(0.2F, 10.0F, 0.5F, ++seq));
+      rig.setpoint(1, rig::mit(-0.2F, 10.0F, 0.5F, seq));
+      rig.run(kMs);
+    }
+  }
+  rig.run(20 * kMs);
+  for (const auto& r : rig.results) {
+    ok += r.status == AdminStatus::ok && (r.op == AdminOp::write_param || r.op == AdminOp::read_param) ? 1U : 0U;
+  }
+  REQUIRE(rig.loop->snapshots().update());
+  const core::BusLoopStats& after = rig.loop->snapshots().read_slot().stats;
+  const auto slots = static_cast<std::uint64_t>((rig.now - start) / kMs) * 2;
+  CHECK(ok == 80);
+  CHECK(after.overruns == before.overruns);
+  CHECK(after.frames_sent - before.frames_sent >= slots - 2);  // one frame per slot, never more
+  CHECK(after.frames_sent - before.frames_sent <= slots + 2);
+  CHECK(after.admin_slots - before.admin_slots == 40 * 2 + 40);  // write + read-back, read
+  CHECK(rig.status(0).missed_replies + rig.status(1).missed_replies == missed_before);
+  CHECK(rig.status(0).lifecycle == Lifecycle::enabled);
+  CHECK(rig.status(1).lifecycle == Lifecycle::enabled);
+  CHECK(rig.status(0).timeouts == 0);
+}

@@ -1,5 +1,7 @@
 find_package(CLI11 REQUIRED)
 
-add_executable(robstrided main.cpp)
+find_package(spdlog REQUIRED)
+
+add_executable(robstrided main.cpp bus_monitor.cpp logging.cpp)
 target_link_libraries(robstrided PRIVATE robstride::config robstride::core robstride::sim robstride::can CLI11::CLI11
-  fmt::fmt robstride_project_options)
+  spdlog::spdlog fmt::fmt robstride_project_options)

@@ -1,21 +1,27 @@
 // robstrided: wires the libraries together. Parses the configuration, opens
 // each bus (SocketCAN with its lock, or an in-process simulated bus), runs one
-// bus thread per bus, and on SIGINT/SIGTERM stops every motor and exits.
+// bus thread per bus, logs what the buses report, and on SIGINT/SIGTERM stops
+// every motor and exits.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "bus_monitor.hpp"
+#include "logging.hpp"
 #include "robstride/can/bus_lock.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/config/daemon_config.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/core/bus_thread.hpp"
+#include "robstride/core/realtime.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -29,7 +35,17 @@ struct Bus {
   std::unique_ptr<can::Port> port;
   std::unique_ptr<core::BusLoop> loop;
   std::unique_ptr<core::BusThread> thread;
+  std::unique_ptr<robstrided::BusMonitor> monitor;
 };
+
+constexpr std::int64_t kStatsPeriodNs = 60'000'000'000;  // one statistics line per bus a minute at info
+
+// Waits up to 20 ms for a stop signal; the number, or 0.
+int wait_for_stop_signal(const sigset_t& signals) {
+  const timespec timeout{0, 20'000'000};
+  const int signal_number = sigtimedwait(&signals, nullptr, &timeout);
+  return signal_number > 0 ? signal_number : 0;
+}
 
 void print_check(const config::DaemonConfig& config, const std::string& path) {
   fmt::print("{}: valid; {} bus(es)\n", path, config.buses.size());
@@ -87,9 +103,19 @@ int run(int argc, char** argv) {
   CLI::App app{"robstrided: real-time control daemon for RobStride actuators"};
   std::string config_path;
   bool check = false;
+  std::string log_level = "info";
   app.add_option("-c,--config", config_path, "Configuration file (see config/robstrided.yaml)")->required();
   app.add_flag("--check", check, "Validate the configuration, print each bus's budget, and exit");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  const auto level = robstrided::parse_log_level(log_level);
+  if (!level) {
+    std::cerr << fmt::format(
+        "robstrided: --log-level {}: unknown level; use trace, debug, info, warn, error, "
+        "critical or off\n",
+        log_level);
+    return 1;
+  }
 
   config::DaemonConfig config;
   try {
@@ -109,6 +135,10 @@ int run(int argc, char** argv) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  const auto log = robstrided::make_logger(*level);
+  for (const auto& problem : core::apply_memory_lock(config.realtime)) {
+    log->warn("realtime: {}", problem);
+  }
   const MonotonicClock clock;
   std::vector<Bus> buses(config.buses.size());
   for (std::size_t i = 0; i < config.buses.size(); ++i) {
@@ -117,18 +147,24 @@ int run(int argc, char** argv) {
     }
     buses[i].loop = std::make_unique<core::BusLoop>(config.buses[i], *buses[i].port, clock.now_ns());
     buses[i].thread = std::make_unique<core::BusThread>(*buses[i].loop);
-    buses[i].thread->start();
+    buses[i].monitor = std::make_unique<robstrided::BusMonitor>(*buses[i].loop, *log, kStatsPeriodNs);
+    for (const auto& problem : buses[i].thread->start(config.realtime)) {
+      log->warn("realtime: bus {}: {}", config.buses[i].name, problem);
+    }
   }
   std::size_t motors = 0;
   for (const auto& bus : config.buses) {
     motors += bus.motors.size();
   }
-  std::cout << fmt::format("robstrided: running {} bus(es), {} motor(s); stop with SIGINT or SIGTERM", buses.size(),
-                           motors)
-            << std::endl;
+  log->info("running {} bus(es), {} motor(s); stop with SIGINT or SIGTERM", buses.size(), motors);
 
   int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
+  while (signal_number == 0) {
+    signal_number = wait_for_stop_signal(stop_signals);
+    for (auto& bus : buses) {
+      bus.monitor->poll(clock.now_ns());
+    }
+  }
   for (auto& bus : buses) {
     bus.thread->request_shutdown();
   }
@@ -138,15 +174,18 @@ int run(int argc, char** argv) {
     const core::ShutdownReport report = bus.thread->join();
     confirmed += report.confirmed;
     unconfirmed.insert(unconfirmed.end(), report.unconfirmed.begin(), report.unconfirmed.end());
+    bus.monitor->poll(clock.now_ns());
     if (bus.sim) {
       bus.sim->stop();
     }
   }
-  std::cout << fmt::format("robstrided: signal {}: stopped {} of {} motor(s)", signal_number, confirmed, motors);
-  if (!unconfirmed.empty()) {
-    std::cout << fmt::format("; no stop confirmation from: {}", fmt::join(unconfirmed, ", "));
+  if (unconfirmed.empty()) {
+    log->info("signal {}: stopped {} of {} motor(s)", signal_number, confirmed, motors);
+  } else {
+    log->error("signal {}: stopped {} of {} motor(s); no stop confirmation from: {}", signal_number, confirmed, motors,
+               fmt::join(unconfirmed, ", "));
   }
-  std::cout << std::endl;
+  spdlog::shutdown();
   return unconfirmed.empty() ? 0 : 3;
 }
 

@@ -10,6 +10,7 @@ add_library(robstride_core
   src/limits.cpp
   src/motor_channel.cpp
   src/motor_event.cpp
+  src/realtime.cpp
   src/schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)

@@ -5,6 +5,7 @@ robstride_add_test_binary(core_tests
     bus_loop_test.cpp
     limits_test.cpp
     mode_switch_test.cpp
+    realtime_test.cpp
     schedule_test.cpp
     triple_buffer_test.cpp
   LIBS robstride::core robstride::sim)

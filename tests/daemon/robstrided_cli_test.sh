@@ -33,11 +33,20 @@ status=0
 grep -q "total 2560000 bit/s = 256.0 % of 1000000 bit/s; limit 80 %: over by 1760000 bit/s" "$work/eight.err" ||
   { cat "$work/eight.err"; fail "no arithmetic in the refusal"; }
 
+# An unknown log level: exit 1, naming the levels.
+status=0
+"$daemon" --config "$source_dir/config/sim.yaml" --log-level chatty 2>"$work/level.err" || status=$?
+[[ $status -eq 1 ]] || fail "--log-level chatty exited $status, not 1"
+grep -q "unknown level; use trace, debug, info" "$work/level.err" || { cat "$work/level.err"; fail "no level list"; }
+
 # Run on the sim bus, then SIGTERM: every motor stopped and confirmed, exit 0.
 "$daemon" --config "$source_dir/config/sim.yaml" >"$work/run" 2>&1 &
 pid=$!
-for _ in $(seq 1 100); do grep -q "robstrided: running" "$work/run" && break; sleep 0.05; done
-grep -q "robstrided: running 1 bus(es), 4 motor(s)" "$work/run" || { cat "$work/run"; fail "daemon did not start"; }
+for _ in $(seq 1 100); do grep -q "running " "$work/run" && break; sleep 0.05; done
+grep -q "running 1 bus(es), 4 motor(s)" "$work/run" || { cat "$work/run"; fail "daemon did not start"; }
+# Every motor gets its start-up configuration before anything else.
+for _ in $(seq 1 100); do [[ $(grep -c "configure .*: ok" "$work/run") -eq 4 ]] && break; sleep 0.05; done
+[[ $(grep -c "configure .*: ok" "$work/run") -eq 4 ]] || { cat "$work/run"; fail "not every motor configured"; }
 kill -TERM "$pid"
 status=0
 wait "$pid" || status=$?

@@ -37,7 +37,7 @@ sim_pid=$!
 for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; sleep 0.05; done
 "$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
 daemon_pid=$!
-for _ in $(seq 1 100); do grep -q "robstrided: running" "$work/daemon.out" && break; sleep 0.05; done
+for _ in $(seq 1 100); do grep -q "running " "$work/daemon.out" && break; sleep 0.05; done
 grep -q "running 1 bus(es), 2 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "daemon did not start"; }
 
 status=0

@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "robstride/clock/clock.hpp"
+#include "robstride/core/realtime.hpp"
 
 namespace robstride::core {
 
@@ -27,9 +28,10 @@ BusThread::~BusThread() {
   }
 }
 
-void BusThread::start() {
+std::vector<std::string> BusThread::start(const RealtimeSettings& realtime) {
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
+  return apply_thread_realtime(thread_, realtime);
 }
 
 ShutdownReport BusThread::join() {
@@ -44,6 +46,7 @@ void BusThread::run() noexcept {
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const MonotonicClock clock;
   std::int64_t stop_started = 0;
+  loop_.begin(clock.now_ns());
   while (true) {
     const std::int64_t now = clock.now_ns();
     const std::int64_t next = loop_.step(now);

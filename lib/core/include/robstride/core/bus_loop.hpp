@@ -62,6 +62,9 @@ class BusLoop {
 
   BusLoop(const BusSettings& settings, can::Port& port, std::int64_t start_ns);
 
+  // Starts the schedule's grid at `now_ns`: called by the thread that runs the
+  // loop, so the first slots are not late by the time it took to start.
+  void begin(std::int64_t now_ns) noexcept { schedule_.rebase(now_ns); }
   // Does what is due at `now_ns`; returns when it is next due.
   std::int64_t step(std::int64_t now_ns) noexcept;
 

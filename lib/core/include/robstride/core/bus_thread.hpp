@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/core/config.hpp"
 
 namespace robstride::core {
 
@@ -28,7 +29,9 @@ class BusThread {
   BusThread(BusThread&&) = delete;
   BusThread& operator=(BusThread&&) = delete;
 
-  void start();
+  // Starts the loop's thread with `realtime` applied to it; returns what of
+  // `realtime` could not be applied (the thread runs on regardless).
+  std::vector<std::string> start(const RealtimeSettings& realtime = {});
   // Asks the thread to stop every motor and end; join() waits and reports.
   void request_shutdown() noexcept { shutdown_.store(true, std::memory_order_release); }
   ShutdownReport join();

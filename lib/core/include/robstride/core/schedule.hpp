@@ -24,6 +24,13 @@ class Schedule {
   [[nodiscard]] std::int64_t offset_ns(std::size_t motor) const noexcept { return slots_[motor].offset_ns; }
   [[nodiscard]] std::int64_t due_ns(std::size_t motor) const noexcept { return slots_[motor].due_ns; }
   [[nodiscard]] std::uint64_t overruns(std::size_t motor) const noexcept { return slots_[motor].overruns; }
+  // Moves every slot to the grid that starts at `start_ns` (the thread that
+  // runs the schedule starts later than it was built), keeping the counts.
+  void rebase(std::int64_t start_ns) noexcept {
+    for (std::size_t i = 0; i < count_; ++i) {
+      slots_[i].due_ns = start_ns + slots_[i].offset_ns;
+    }
+  }
   // The earliest slot over all motors.
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
 

@@ -19,6 +19,10 @@ void BusMonitor::poll(std::int64_t now_ns) {
   while (loop_.take_event(event)) {
     log_event(event, now_ns);
   }
+  robstride::can::BusEvent port_event;
+  while (loop_.take_port_event(port_event)) {
+    log_port_event(port_event, now_ns);
+  }
   core::AdminResult result;
   while (loop_.take_result(result)) {
     log_result(result, now_ns);
@@ -52,6 +56,27 @@ void BusMonitor::log_event(const core::BusEvent& e, std::int64_t now_ns) {
   log_.log(bad ? spdlog::level::warn : spdlog::level::info, line);
 }
 
+void BusMonitor::log_port_event(const robstride::can::BusEvent& e, std::int64_t now_ns) {
+  namespace can = robstride::can;
+  std::uint64_t suppressed = 0;
+  if (!limiter_.allow(now_ns, suppressed)) {
+    return;
+  }
+  std::string line =
+      fmt::format("bus {} ({}): {}", loop_.settings().name, loop_.settings().interface, can::bus_event_name(e.kind));
+  if (e.kind == can::BusEventKind::state_changed) {
+    line += fmt::format(": {}", can::bus_state_name(static_cast<can::BusState>(e.detail)));
+  }
+  if (suppressed > 0) {
+    line += fmt::format(" [{} earlier lines suppressed]", suppressed);
+  }
+  const bool recovered = e.kind == can::BusEventKind::restarted || e.kind == can::BusEventKind::interface_up ||
+                         e.kind == can::BusEventKind::reopened ||
+                         (e.kind == can::BusEventKind::state_changed &&
+                          static_cast<can::BusState>(e.detail) == can::BusState::error_active);
+  log_.log(recovered ? spdlog::level::info : spdlog::level::warn, line);
+}
+
 void BusMonitor::log_result(const core::AdminResult& r, std::int64_t now_ns) {
   if (r.status == core::AdminStatus::progress && r.detail != core::AdminDetail::config_drift) {
     return;  // scan progress is for the client that asked
@@ -83,10 +108,11 @@ void BusMonitor::log_stats(const core::BusSnapshot& s) {
   const auto& st = s.stats;
   log_.info(
       "bus {}: {}/{} online, {} enabled, {} faulted; load {:.1f} %; period error min/avg/p99/max "
-      "{}/{}/{}/{} us; overruns {}; frames sent {} received {} dropped {} failed {}",
+      "{}/{}/{}/{} us; overruns {}; frames sent {} received {} dropped {} failed {}; {}, {} error frames",
       loop_.settings().name, online, s.count, enabled, faulted, st.bus_load * 100.0, st.lateness.min_ns / 1000,
       st.lateness.avg_ns / 1000, st.lateness.p99_ns / 1000, st.lateness.max_ns / 1000, st.overruns, st.frames_sent,
-      st.frames_received, st.send_queue_full, st.send_failed);
+      st.frames_received, st.send_queue_full, st.send_failed, robstride::can::bus_state_name(st.bus_state),
+      st.error_frames);
 }
 
 }  // namespace robstrided

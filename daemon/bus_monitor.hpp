@@ -20,6 +20,7 @@ class BusMonitor {
 
  private:
   void log_event(const robstride::core::BusEvent& event, std::int64_t now_ns);
+  void log_port_event(const robstride::can::BusEvent& event, std::int64_t now_ns);
   void log_result(const robstride::core::AdminResult& result, std::int64_t now_ns);
   void log_stats(const robstride::core::BusSnapshot& snapshot);
   [[nodiscard]] std::string motor_label(std::size_t motor) const;

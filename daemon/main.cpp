@@ -22,6 +22,7 @@
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/core/bus_thread.hpp"
 #include "robstride/core/realtime.hpp"
+#include "robstride/core/reply_filters.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -62,14 +63,6 @@ void print_check(const config::DaemonConfig& config, const std::string& path) {
   }
 }
 
-std::vector<can::CanFilter> reply_filters(const core::BusSettings& bus) {
-  std::vector<can::CanFilter> filters;
-  for (const auto& m : bus.motors) {
-    filters.push_back(can::CanFilter{static_cast<std::uint32_t>(m.id) << 8, 0xFF00, true});
-  }
-  return filters;
-}
-
 // Opens the bus behind `settings`, or says what is wrong.
 bool open_bus(const core::BusSettings& settings, const config::DaemonConfig& config, const Clock& clock, Bus& bus) {
   if (settings.interface == "sim") {
@@ -88,7 +81,7 @@ bool open_bus(const core::BusSettings& settings, const config::DaemonConfig& con
   }
   bus.lock.emplace(std::move(lock).value());
   can::SocketCanOptions options;
-  options.filters = reply_filters(settings);
+  options.filters = core::reply_filters(settings);
   options.bitrate = settings.bitrate;
   auto port = can::SocketCanPort::open(settings.interface, options);
   if (!port.ok()) {

@@ -197,3 +197,22 @@ TEST_CASE("a motor that drops to reset by itself is reported disabled, not re-en
   CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
   CHECK_FALSE(rig.bus.motor(1)->enabled());
 }
+
+TEST_CASE("bus-off and its recovery reach the monitor side as port events and in the snapshot") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  rig.bus.post([](sim::SimBus& b, std::int64_t) { b.bus_off(20 * kMs); });
+  rig.run(5 * kMs);
+  REQUIRE(rig.loop->snapshots().update());
+  CHECK(rig.loop->snapshots().read_slot().stats.bus_state == can::BusState::bus_off);
+  rig.run(100 * kMs);
+  std::vector<can::BusEventKind> kinds;
+  can::BusEvent e;
+  while (rig.loop->take_port_event(e)) {
+    kinds.push_back(e.kind);
+  }
+  CHECK(std::find(kinds.begin(), kinds.end(), can::BusEventKind::restarted) != kinds.end());
+  REQUIRE(rig.loop->snapshots().update());
+  CHECK(rig.loop->snapshots().read_slot().stats.bus_state == can::BusState::error_active);
+  CHECK(rig.status(0).lifecycle == Lifecycle::disabled);  // offline during the bus-off, back by itself
+}

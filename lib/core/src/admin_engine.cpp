@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "robstride/can/frame_bits.hpp"
+#include "robstride/core/reply_filters.hpp"
 #include "robstride/protocol/codec.hpp"
 
 namespace robstride::core {
@@ -53,7 +54,13 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
       probe_interval_ns_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
                                                    (bitrate * std::max(spare_load, 0.05)))),
       requests_(kRequestCapacity),
-      results_(kResultCapacity) {}
+      results_(kResultCapacity) {
+  for (std::size_t i = 0; i < channels_.size() && i < reply_filters_.size(); ++i) {
+    reply_filters_[i] = reply_filter(channels_[i].settings().id);
+  }
+}
+
+void AdminEngine::listen_to_every_id() noexcept { listening_to_every_id_ = port_.set_filters({}); }
 
 std::int64_t AdminEngine::reply_timeout_ns(std::size_t motor) const noexcept {
   // The reply to a frame sent in a slot is due before the next slot; allow two.
@@ -145,6 +152,7 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns) noexce
       return;
     }
     kind_ = Kind::scan;
+    listen_to_every_id();
     scan_id_ = request.scan_first;
     scan_host_ = 0;
     next_probe_ns_ = now_ns;
@@ -263,6 +271,7 @@ void AdminEngine::plan(const AdminRequest& request) noexcept {
         finish(AdminStatus::rejected, AdminDetail::invalid_id);
         return;
       }
+      listen_to_every_id();  // the answer comes from the new id
       add_frame(rp::SetCanId{host, id, request.new_id, rp::Uid{}}, Expect::device_id, timeout);
       return;
     }
@@ -528,6 +537,11 @@ void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
     } else {
       setup_blocked_[op_.motor] = true;  // until it goes offline, or a clear-fault asks again
     }
+  }
+  if (listening_to_every_id_) {
+    port_.set_filters(
+        std::span<const can::CanFilter>(reply_filters_.data(), std::min(channels_.size(), reply_filters_.size())));
+    listening_to_every_id_ = false;
   }
   emit(result_);
   kind_ = Kind::idle;

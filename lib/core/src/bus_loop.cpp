@@ -27,6 +27,7 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
       schedule_(rates_of(settings), start_ns),
       snapshots_(std::make_unique<TripleBuffer<BusSnapshot>>()),
       events_(std::make_unique<can::SpscQueue<BusEvent>>(kEventCapacity)),
+      port_events_(std::make_unique<can::SpscQueue<can::BusEvent>>(kEventCapacity)),
       window_start_ns_(start_ns) {
   channels_.reserve(settings.motors.size());
   std::vector<std::int64_t> periods;
@@ -68,6 +69,7 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   ++stats_.steps;
   apply_estop();
   receive(now_ns);
+  take_port_events();
   admin_->step(now_ns);
   schedule_.take_due(now_ns,
                      [this, now_ns](std::size_t motor, std::int64_t lateness) { send(motor, now_ns, lateness); });
@@ -103,6 +105,16 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
         channels_[slot - 1U].on_reply(decoded.value(), now_ns);
       }
       admin_->on_reply(id, decoded.value(), now_ns);
+    }
+  }
+}
+
+void BusLoop::take_port_events() noexcept {
+  for (std::size_t n = port_.take_events(port_event_buffer_); n > 0; n = port_.take_events(port_event_buffer_)) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!port_events_->try_push(port_event_buffer_[k])) {
+        ++stats_.port_events_dropped;
+      }
     }
   }
 }
@@ -177,6 +189,11 @@ void BusLoop::publish(std::int64_t now_ns) noexcept {
   stats_.overruns = overruns;
   stats_.scan_probes = admin_->probes_sent();
   stats_.results_dropped = admin_->results_dropped();
+  const can::PortStats port = port_.stats();
+  stats_.bus_state = port_.state();
+  stats_.error_frames = port.error_frames;
+  stats_.rx_dropped = port.rx_dropped;
+  stats_.reopens = port.reopens;
   s.stats = stats_;
   s.stats.events_dropped += dropped_events;
   snapshots_->publish();

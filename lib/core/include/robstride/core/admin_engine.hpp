@@ -79,6 +79,8 @@ class AdminEngine {
   void finish(AdminStatus status, AdminDetail detail) noexcept;
   void emit(const AdminResult& result) noexcept;
   [[nodiscard]] std::int64_t reply_timeout_ns(std::size_t motor) const noexcept;
+  // Scan and set-id listen to ids the port's filters would drop.
+  void listen_to_every_id() noexcept;
 
   std::vector<MotorChannel>& channels_;
   std::vector<std::int64_t> periods_ns_;
@@ -104,6 +106,8 @@ class AdminEngine {
   std::int64_t next_probe_ns_ = 0;
   std::array<bool, kMaxMotorsPerBus> setup_blocked_{};
   std::array<bool, kMaxMotorsPerBus> started_once_{};
+  std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};
+  bool listening_to_every_id_ = false;
   std::uint64_t probes_sent_ = 0;
   std::uint64_t results_dropped_ = 0;
 };

@@ -32,6 +32,11 @@ struct BusLoopStats {
   std::uint64_t scan_probes = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t results_dropped = 0;
+  can::BusState bus_state = can::BusState::error_active;
+  std::uint64_t error_frames = 0;  // CAN error frames the controller reported
+  std::uint64_t rx_dropped = 0;    // frames the kernel dropped (socket buffer full)
+  std::uint64_t reopens = 0;       // times the adapter came back and was reopened
+  std::uint64_t port_events_dropped = 0;
   std::int64_t max_lateness_ns = 0;  // worst slot lateness since start
   LatenessSummary lateness;          // over the last complete window
   double bus_load = 0;               // wire bits sent and received over the last window ÷ bitrate
@@ -82,6 +87,8 @@ class BusLoop {
   bool submit(const AdminRequest& request) noexcept { return admin_->submit(request); }
   bool take_result(AdminResult& out) noexcept { return admin_->take_result(out); }
   bool take_event(BusEvent& out) noexcept { return events_->try_pop(out); }
+  // Bus-state changes, error frames, adapter loss and return, from the port.
+  bool take_port_event(can::BusEvent& out) noexcept { return port_events_->try_pop(out); }
   // Any thread: takes effect at the next step, ahead of everything queued.
   void request_estop(bool on) noexcept { estop_wanted_.store(on, std::memory_order_release); }
 
@@ -91,6 +98,7 @@ class BusLoop {
  private:
   void apply_estop() noexcept;
   void receive(std::int64_t now_ns) noexcept;
+  void take_port_events() noexcept;
   void send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness_ns) noexcept;
   void send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
   void drain_events(std::size_t motor) noexcept;
@@ -103,6 +111,8 @@ class BusLoop {
   std::vector<std::unique_ptr<TripleBuffer<Setpoint>>> mailboxes_;
   std::unique_ptr<TripleBuffer<BusSnapshot>> snapshots_;
   std::unique_ptr<can::SpscQueue<BusEvent>> events_;
+  std::unique_ptr<can::SpscQueue<can::BusEvent>> port_events_;
+  std::array<can::BusEvent, 16> port_event_buffer_{};
   std::unique_ptr<AdminEngine> admin_;
   std::atomic<bool> estop_wanted_{false};
   bool estop_ = false;

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(robstrided VERSION 0.1.0 LANGUAGES CXX)
+project(robstrided VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +28,7 @@ if(ROBSTRIDE_FUZZ)
   return()
 endif()
 
+add_subdirectory(idl)
 add_subdirectory(lib)
 
 add_subdirectory(daemon)

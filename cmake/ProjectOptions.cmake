@@ -4,9 +4,8 @@
 add_library(robstride_project_options INTERFACE)
 target_compile_options(robstride_project_options INTERFACE
   -Wall -Wextra -Wpedantic -Werror
-  -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
-  -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wimplicit-fallthrough)
+  -Wshadow -Wconversion -Wsign-conversion -Wcast-align -Wimplicit-fallthrough
+  $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual>)
 
 if(ROBSTRIDE_SANITIZE STREQUAL "address")
   set(robstride_sanitizer_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -7,6 +7,8 @@ dds:
   domain: 0                  # DDS domain id, 0..232
   topic_prefix: rt/robstride/  # topics are PREFIX + state, command, …; ROS 2 sees /robstride/...
                              # (several daemons in one domain need different prefixes)
+  state_rate_hz: 0           # state samples per bus per second; 0 = the fastest motor's rate
+  diagnostics_rate_hz: 1     # per-bus and per-motor statistics on PREFIX + diagnostics
 
 realtime:                    # opt-in; without the privileges the daemon warns and runs on
   priority: 0                # SCHED_FIFO priority 1..99 for the bus threads; 0 = normal scheduling

@@ -2,101 +2,90 @@
 
 #include <fmt/format.h>
 
+#include <ctime>
+
 namespace robstrided {
 
 namespace core = robstride::core;
+namespace can = robstride::can;
 
-BusMonitor::BusMonitor(core::BusLoop& loop, spdlog::logger& log, std::int64_t stats_period_ns)
-    : loop_(loop), log_(log), stats_period_ns_(stats_period_ns) {}
+namespace {
 
-std::string BusMonitor::motor_label(std::size_t motor) const {
-  const auto& m = loop_.settings().motors.at(motor);
-  return fmt::format("{} ({}:{})", m.name, loop_.settings().name, m.id);
+std::int64_t monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
-void BusMonitor::poll(std::int64_t now_ns) {
-  core::BusEvent event;
-  while (loop_.take_event(event)) {
-    log_event(event, now_ns);
-  }
-  robstride::can::BusEvent port_event;
-  while (loop_.take_port_event(port_event)) {
-    log_port_event(port_event, now_ns);
-  }
-  core::AdminResult result;
-  while (loop_.take_result(result)) {
-    log_result(result, now_ns);
-  }
-  if (next_stats_ns_ == 0) {
-    next_stats_ns_ = now_ns + 2 * core::BusLoop::kStatsWindowNs;  // the first line with a whole window in it
-  }
-  if (loop_.snapshots().update() && now_ns >= next_stats_ns_) {
-    next_stats_ns_ = now_ns + stats_period_ns_;
-    log_stats(loop_.snapshots().read_slot());
-  }
+}  // namespace
+
+BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns)
+    : buses_(std::move(buses)), log_(log), stats_period_ns_(stats_period_ns), next_stats_ns_(buses_.size(), 0) {}
+
+std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
+  const auto& m = buses_.at(bus)->motors.at(motor);
+  return fmt::format("{} ({}:{})", m.name, buses_[bus]->name, m.id);
 }
 
-void BusMonitor::log_event(const core::BusEvent& e, std::int64_t now_ns) {
-  std::uint64_t suppressed = 0;
-  if (!limiter_.allow(now_ns, suppressed)) {
+void BusMonitor::log_limited(spdlog::level::level_enum level, std::string line) {
+  std::uint64_t held_back = 0;
+  if (!limiter_.allow(monotonic_ns(), held_back)) {
     return;
   }
+  if (held_back > 0) {
+    line += fmt::format(" [{} earlier lines held back]", held_back);
+  }
+  log_.log(level, line);
+}
+
+void BusMonitor::on_event(std::size_t bus, const core::BusEvent& e) {
   const bool bad = e.event.to == core::Lifecycle::fault || e.event.to == core::Lifecycle::timeout ||
                    e.event.to == core::Lifecycle::offline || e.event.to == core::Lifecycle::estop ||
                    e.event.reason == core::Reason::mode_switch_failed;
-  std::string line = fmt::format("{}: {} -> {} ({}), mode {}", motor_label(e.motor), core::lifecycle_name(e.event.from),
-                                 core::lifecycle_name(e.event.to), core::reason_name(e.event.reason),
-                                 core::control_mode_name(e.event.mode));
+  std::string line = fmt::format("{}: {} -> {} ({}), mode {}", motor_label(bus, e.motor),
+                                 core::lifecycle_name(e.event.from), core::lifecycle_name(e.event.to),
+                                 core::reason_name(e.event.reason), core::control_mode_name(e.event.mode));
   if (e.event.reason == core::Reason::mode_switch_failed) {
     line += fmt::format("; run_mode read back {}", e.event.run_mode_read);
   }
-  if (suppressed > 0) {
-    line += fmt::format(" [{} earlier lines suppressed]", suppressed);
-  }
-  log_.log(bad ? spdlog::level::warn : spdlog::level::info, line);
+  log_limited(bad ? spdlog::level::warn : spdlog::level::info, std::move(line));
 }
 
-void BusMonitor::log_port_event(const robstride::can::BusEvent& e, std::int64_t now_ns) {
-  namespace can = robstride::can;
-  std::uint64_t suppressed = 0;
-  if (!limiter_.allow(now_ns, suppressed)) {
-    return;
-  }
+void BusMonitor::on_port_event(std::size_t bus, const can::BusEvent& e) {
   std::string line =
-      fmt::format("bus {} ({}): {}", loop_.settings().name, loop_.settings().interface, can::bus_event_name(e.kind));
+      fmt::format("bus {} ({}): {}", buses_.at(bus)->name, buses_[bus]->interface, can::bus_event_name(e.kind));
   if (e.kind == can::BusEventKind::state_changed) {
     line += fmt::format(": {}", can::bus_state_name(static_cast<can::BusState>(e.detail)));
-  }
-  if (suppressed > 0) {
-    line += fmt::format(" [{} earlier lines suppressed]", suppressed);
   }
   const bool recovered = e.kind == can::BusEventKind::restarted || e.kind == can::BusEventKind::interface_up ||
                          e.kind == can::BusEventKind::reopened ||
                          (e.kind == can::BusEventKind::state_changed &&
                           static_cast<can::BusState>(e.detail) == can::BusState::error_active);
-  log_.log(recovered ? spdlog::level::info : spdlog::level::warn, line);
+  log_limited(recovered ? spdlog::level::info : spdlog::level::warn, std::move(line));
 }
 
-void BusMonitor::log_result(const core::AdminResult& r, std::int64_t now_ns) {
+void BusMonitor::on_result(std::size_t bus, const core::AdminResult& r) {
   if (r.status == core::AdminStatus::progress && r.detail != core::AdminDetail::config_drift) {
     return;  // scan progress is for the client that asked
   }
-  std::uint64_t suppressed = 0;
-  if (!limiter_.allow(now_ns, suppressed)) {
-    return;
-  }
-  const std::string name = r.op == core::AdminOp::scan ? loop_.settings().name : motor_label(r.motor);
-  std::string line = core::describe(r, name);
-  if (suppressed > 0) {
-    line += fmt::format(" [{} earlier lines suppressed]", suppressed);
-  }
+  const std::string name = r.op == core::AdminOp::scan ? buses_.at(bus)->name : motor_label(bus, r.motor);
   const bool failed = r.status != core::AdminStatus::ok && r.status != core::AdminStatus::progress;
-  log_.log(failed ? spdlog::level::err
-                  : (r.detail == core::AdminDetail::config_drift ? spdlog::level::warn : spdlog::level::info),
-           line);
+  const auto level = failed ? spdlog::level::err
+                            : (r.detail == core::AdminDetail::config_drift ? spdlog::level::warn : spdlog::level::info);
+  log_limited(level, core::describe(r, name));
 }
 
-void BusMonitor::log_stats(const core::BusSnapshot& s) {
+void BusMonitor::on_refused(const std::string& what) { log_limited(spdlog::level::warn, what); }
+
+void BusMonitor::on_snapshot(std::size_t bus, const core::BusSnapshot& s) {
+  const std::int64_t now = monotonic_ns();
+  if (next_stats_ns_.at(bus) == 0) {
+    next_stats_ns_[bus] = now + 2 * core::BusLoop::kStatsWindowNs;  // the first line with a whole window in it
+  }
+  if (now < next_stats_ns_[bus]) {
+    return;
+  }
+  next_stats_ns_[bus] = now + stats_period_ns_;
   std::size_t online = 0;
   std::size_t enabled = 0;
   std::size_t faulted = 0;
@@ -109,10 +98,9 @@ void BusMonitor::log_stats(const core::BusSnapshot& s) {
   log_.info(
       "bus {}: {}/{} online, {} enabled, {} faulted; load {:.1f} %; period error min/avg/p99/max "
       "{}/{}/{}/{} us; overruns {}; frames sent {} received {} dropped {} failed {}; {}, {} error frames",
-      loop_.settings().name, online, s.count, enabled, faulted, st.bus_load * 100.0, st.lateness.min_ns / 1000,
+      buses_[bus]->name, online, s.count, enabled, faulted, st.bus_load * 100.0, st.lateness.min_ns / 1000,
       st.lateness.avg_ns / 1000, st.lateness.p99_ns / 1000, st.lateness.max_ns / 1000, st.overruns, st.frames_sent,
-      st.frames_received, st.send_queue_full, st.send_failed, robstride::can::bus_state_name(st.bus_state),
-      st.error_frames);
+      st.frames_received, st.send_queue_full, st.send_failed, can::bus_state_name(st.bus_state), st.error_frames);
 }
 
 }  // namespace robstrided

@@ -3,33 +3,38 @@
 #include <spdlog/logger.h>
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
-#include "logging.hpp"
+#include "robstride/clock/rate_limiter.hpp"
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/dds/bridge.hpp"
 
 namespace robstrided {
 
-// The non-real-time side of one bus: takes its events, admin results and
-// snapshots off the lock-free hand-offs and logs them, rate-limited, with a
-// statistics line every `stats_period_ns`.
-class BusMonitor {
+// The daemon's log of what the buses report, as the DDS bridge hands it on:
+// state changes, admin results, port events, refused client input, and a
+// statistics line per bus every `stats_period_ns`. Rate-limited: at most 20
+// lines a second, with the number held back said on the next line.
+class BusMonitor : public robstride::dds::BusObserver {
  public:
-  BusMonitor(robstride::core::BusLoop& loop, spdlog::logger& log, std::int64_t stats_period_ns);
+  BusMonitor(std::vector<const robstride::core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns);
 
-  void poll(std::int64_t now_ns);
+  void on_event(std::size_t bus, const robstride::core::BusEvent& event) override;
+  void on_port_event(std::size_t bus, const robstride::can::BusEvent& event) override;
+  void on_result(std::size_t bus, const robstride::core::AdminResult& result) override;
+  void on_snapshot(std::size_t bus, const robstride::core::BusSnapshot& snapshot) override;
+  void on_refused(const std::string& what) override;
 
  private:
-  void log_event(const robstride::core::BusEvent& event, std::int64_t now_ns);
-  void log_port_event(const robstride::can::BusEvent& event, std::int64_t now_ns);
-  void log_result(const robstride::core::AdminResult& result, std::int64_t now_ns);
-  void log_stats(const robstride::core::BusSnapshot& snapshot);
-  [[nodiscard]] std::string motor_label(std::size_t motor) const;
+  void log_limited(spdlog::level::level_enum level, std::string line);
+  [[nodiscard]] std::string motor_label(std::size_t bus, std::size_t motor) const;
 
-  robstride::core::BusLoop& loop_;
+  std::vector<const robstride::core::BusSettings*> buses_;
   spdlog::logger& log_;
   std::int64_t stats_period_ns_;
-  std::int64_t next_stats_ns_ = 0;
-  LogLimiter limiter_{20.0, 50.0};
+  std::vector<std::int64_t> next_stats_ns_;
+  robstride::RateLimiter limiter_{20.0, 50.0};
 };
 
 }  // namespace robstrided

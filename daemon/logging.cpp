@@ -3,8 +3,6 @@
 #include <spdlog/async.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
-#include <algorithm>
-
 namespace robstrided {
 
 std::optional<spdlog::level::level_enum> parse_log_level(const std::string& name) {
@@ -27,21 +25,6 @@ std::shared_ptr<spdlog::logger> make_logger(spdlog::level::level_enum level) {
   spdlog::set_default_logger(logger);
   spdlog::flush_every(std::chrono::seconds(1));
   return logger;
-}
-
-bool LogLimiter::allow(std::int64_t now_ns, std::uint64_t& suppressed) {
-  if (last_ns_ != 0) {
-    tokens_ = std::min(burst_, tokens_ + static_cast<double>(now_ns - last_ns_) * 1e-9 * per_second_);
-  }
-  last_ns_ = now_ns;
-  if (tokens_ < 1.0) {
-    ++held_back_;
-    return false;
-  }
-  tokens_ -= 1.0;
-  suppressed = held_back_;
-  held_back_ = 0;
-  return true;
 }
 
 }  // namespace robstrided

@@ -6,8 +6,8 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
-#include <ctime>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -23,6 +23,7 @@
 #include "robstride/core/bus_thread.hpp"
 #include "robstride/core/realtime.hpp"
 #include "robstride/core/reply_filters.hpp"
+#include "robstride/dds/bridge.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -36,16 +37,22 @@ struct Bus {
   std::unique_ptr<can::Port> port;
   std::unique_ptr<core::BusLoop> loop;
   std::unique_ptr<core::BusThread> thread;
-  std::unique_ptr<robstrided::BusMonitor> monitor;
 };
 
 constexpr std::int64_t kStatsPeriodNs = 60'000'000'000;  // one statistics line per bus a minute at info
 
-// Waits up to 20 ms for a stop signal; the number, or 0.
-int wait_for_stop_signal(const sigset_t& signals) {
-  const timespec timeout{0, 20'000'000};
-  const int signal_number = sigtimedwait(&signals, nullptr, &timeout);
-  return signal_number > 0 ? signal_number : 0;
+// State samples per second: as configured, or the fastest motor's rate.
+double state_rate(const config::DaemonConfig& config) {
+  if (config.dds.state_rate_hz > 0) {
+    return config.dds.state_rate_hz;
+  }
+  double fastest = 1;
+  for (const auto& bus : config.buses) {
+    for (const auto& m : bus.motors) {
+      fastest = std::max(fastest, m.rate_hz);
+    }
+  }
+  return fastest;
 }
 
 void print_check(const config::DaemonConfig& config, const std::string& path) {
@@ -140,7 +147,6 @@ int run(int argc, char** argv) {
     }
     buses[i].loop = std::make_unique<core::BusLoop>(config.buses[i], *buses[i].port, clock.now_ns());
     buses[i].thread = std::make_unique<core::BusThread>(*buses[i].loop);
-    buses[i].monitor = std::make_unique<robstrided::BusMonitor>(*buses[i].loop, *log, kStatsPeriodNs);
     for (const auto& problem : buses[i].thread->start(config.realtime)) {
       log->warn("realtime: bus {}: {}", config.buses[i].name, problem);
     }
@@ -149,15 +155,25 @@ int run(int argc, char** argv) {
   for (const auto& bus : config.buses) {
     motors += bus.motors.size();
   }
-  log->info("running {} bus(es), {} motor(s); stop with SIGINT or SIGTERM", buses.size(), motors);
+  std::vector<core::BusLoop*> loops;
+  std::vector<const core::BusSettings*> settings;
+  for (auto& bus : buses) {
+    loops.push_back(bus.loop.get());
+    settings.push_back(&bus.loop->settings());
+  }
+  robstrided::BusMonitor monitor(settings, *log, kStatsPeriodNs);
+  dds::BridgeSettings bridge_settings;
+  bridge_settings.domain = config.dds.domain;
+  bridge_settings.topic_prefix = config.dds.topic_prefix;
+  bridge_settings.state_rate_hz = state_rate(config);
+  bridge_settings.diagnostics_rate_hz = config.dds.diagnostics_rate_hz;
+  dds::Bridge bridge(bridge_settings, loops, &monitor);
+  bridge.start();
+  log->info("running {} bus(es), {} motor(s); DDS domain {}, topics {}*, state at {} Hz; stop with SIGINT or SIGTERM",
+            buses.size(), motors, config.dds.domain, config.dds.topic_prefix, bridge_settings.state_rate_hz);
 
   int signal_number = 0;
-  while (signal_number == 0) {
-    signal_number = wait_for_stop_signal(stop_signals);
-    for (auto& bus : buses) {
-      bus.monitor->poll(clock.now_ns());
-    }
-  }
+  sigwait(&stop_signals, &signal_number);
   for (auto& bus : buses) {
     bus.thread->request_shutdown();
   }
@@ -167,11 +183,11 @@ int run(int argc, char** argv) {
     const core::ShutdownReport report = bus.thread->join();
     confirmed += report.confirmed;
     unconfirmed.insert(unconfirmed.end(), report.unconfirmed.begin(), report.unconfirmed.end());
-    bus.monitor->poll(clock.now_ns());
     if (bus.sim) {
       bus.sim->stop();
     }
   }
+  bridge.stop();  // after the bus threads: the last events and the final state go out
   if (unconfirmed.empty()) {
     log->info("signal {}: stopped {} of {} motor(s)", signal_number, confirmed, motors);
   } else {

@@ -249,7 +249,7 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
   DaemonConfig config;
   r.only_keys(root, "", {"dds", "realtime", "buses"});
   if (const YAML::Node dds = root["dds"]) {
-    r.only_keys(dds, "dds", {"domain", "topic_prefix"});
+    r.only_keys(dds, "dds", {"domain", "topic_prefix", "state_rate_hz", "diagnostics_rate_hz"});
     config.dds.domain = r.integer(dds, "domain", "dds", config.dds.domain);
     if (config.dds.domain < 0 || config.dds.domain > 232) {
       r.fail(dds["domain"], "dds.domain", "a DDS domain id is from 0 to 232");
@@ -257,6 +257,15 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     config.dds.topic_prefix = r.text(dds, "topic_prefix", "dds", config.dds.topic_prefix);
     if (config.dds.topic_prefix.empty() || config.dds.topic_prefix.back() != '/') {
       r.fail(dds["topic_prefix"], "dds.topic_prefix", "must end with '/', e.g. rt/robstride/");
+    }
+    config.dds.state_rate_hz = r.number(dds, "state_rate_hz", "dds", config.dds.state_rate_hz);
+    if (config.dds.state_rate_hz < 0 || config.dds.state_rate_hz > 2000) {
+      r.fail(dds["state_rate_hz"], "dds.state_rate_hz", "from 1 to 2000 Hz, or 0 for the fastest motor's rate");
+    }
+    config.dds.diagnostics_rate_hz =
+        r.number(dds, "diagnostics_rate_hz", "dds", config.dds.diagnostics_rate_hz);
+    if (config.dds.diagnostics_rate_hz <= 0 || config.dds.diagnostics_rate_hz > 100) {
+      r.fail(dds["diagnostics_rate_hz"], "dds.diagnostics_rate_hz", "from 0.01 to 100 Hz");
     }
   }
   if (const YAML::Node rt = root["realtime"]) {

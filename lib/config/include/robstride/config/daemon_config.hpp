@@ -13,6 +13,8 @@ namespace robstride::config {
 struct DdsSettings {
   int domain = 0;
   std::string topic_prefix = "rt/robstride/";
+  double state_rate_hz = 0;  // state samples per bus per second; 0: the fastest motor's rate
+  double diagnostics_rate_hz = 1;
 };
 
 // robstrided's whole configuration, checked: every value is in range, names

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robstride/core/bus_loop.hpp"
+
+namespace robstride::dds {
+
+struct BridgeSettings {
+  int domain = 0;
+  std::string topic_prefix = "rt/robstride/";
+  double state_rate_hz = 500;  // state samples per bus per second
+  double diagnostics_rate_hz = 1;
+};
+
+// What the bridge takes off each bus, passed on (for the log) after it is published.
+class BusObserver {
+ public:
+  BusObserver() = default;
+  BusObserver(const BusObserver&) = delete;
+  BusObserver& operator=(const BusObserver&) = delete;
+  BusObserver(BusObserver&&) = delete;
+  BusObserver& operator=(BusObserver&&) = delete;
+  virtual ~BusObserver() = default;
+  virtual void on_event(std::size_t bus, const core::BusEvent& event) = 0;
+  virtual void on_port_event(std::size_t bus, const can::BusEvent& event) = 0;
+  virtual void on_result(std::size_t bus, const core::AdminResult& result) = 0;
+  virtual void on_snapshot(std::size_t bus, const core::BusSnapshot& snapshot) = 0;
+  // A command or request from a client that was refused before reaching a bus.
+  virtual void on_refused(const std::string& what) = 0;
+};
+
+struct BridgeStats {
+  std::uint64_t commands = 0;           // command samples taken
+  std::uint64_t setpoints = 0;          // setpoints handed to a motor's mailbox
+  std::uint64_t refused_setpoints = 0;  // unknown motor, bad mode, non-finite, unused field, stale sequence
+  std::uint64_t requests = 0;
+  std::uint64_t refused_requests = 0;  // answered without reaching a bus (unknown motor, busy, …)
+  std::uint64_t replies = 0;
+  std::uint64_t state_samples = 0;
+  std::uint64_t write_failures = 0;
+};
+
+// Robstrided's DDS side: the topics under the prefix, a reader thread that
+// fills the buses' setpoint mailboxes and request queues, and a publisher
+// thread that reads their snapshots, events and results. The real-time bus
+// threads never see DDS; these two threads are the only single readers and
+// writers of the lock-free hand-offs.
+class Bridge {
+ public:
+  // `buses` outlive the bridge; `observer` may be null.
+  Bridge(const BridgeSettings& settings, std::vector<core::BusLoop*> buses, BusObserver* observer);
+  ~Bridge();
+  Bridge(const Bridge&) = delete;
+  Bridge& operator=(const Bridge&) = delete;
+  Bridge(Bridge&&) = delete;
+  Bridge& operator=(Bridge&&) = delete;
+
+  void start();
+  // Publishes what is left, then ends both threads.
+  void stop();
+  [[nodiscard]] BridgeStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace robstride::dds

@@ -1,0 +1,155 @@
+#pragma once
+
+// The one thin C++ layer over Cyclone DDS's C API: every dds_* call of the
+// project is here or in this library's sources. Entities are move-only
+// handles deleted with their owner; failures throw DdsError naming the call.
+
+#include <dds/dds.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace robstride::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Returns `result` when it is a valid entity or return code; throws naming `what` otherwise.
+dds_entity_t check(dds_entity_t result, const char* what);
+
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) noexcept : handle_(handle) {}
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept;
+  ~Entity();
+
+  [[nodiscard]] dds_entity_t handle() const noexcept { return handle_; }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+// Quality of service, built fluently: Qos().reliable().keep_last(1).
+class Qos {
+ public:
+  Qos();
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  Qos(Qos&& other) noexcept : qos_(std::exchange(other.qos_, nullptr)) {}
+  Qos& operator=(Qos&&) = delete;
+  ~Qos();
+
+  // A Qos set up by `profile(Qos&)`, e.g. Qos::with(qos::state).
+  template <typename Profile>
+  static Qos with(Profile&& profile) {
+    Qos q;
+    profile(q);
+    return q;
+  }
+
+  Qos& reliable(dds_duration_t max_blocking = DDS_MSECS(100));
+  Qos& best_effort();
+  Qos& keep_last(int32_t depth);
+  Qos& transient_local();
+  [[nodiscard]] const dds_qos_t* get() const noexcept { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+class Participant : public Entity {
+ public:
+  explicit Participant(dds_domainid_t domain);
+};
+
+class Topic : public Entity {
+ public:
+  Topic(const Participant& participant, const dds_topic_descriptor_t& descriptor, const std::string& name,
+        const Qos& qos);
+};
+
+// A writer of samples of the generated C type T.
+template <typename T>
+class Writer : public Entity {
+ public:
+  Writer(const Participant& participant, const Topic& topic, const Qos& qos)
+      : Entity(
+            check(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr), "dds_create_writer")) {}
+
+  // False when DDS refused the sample (the error is counted by the caller).
+  bool write(const T& sample) noexcept { return dds_write(handle(), &sample) >= 0; }
+
+  [[nodiscard]] std::uint32_t matched_readers() const noexcept {
+    dds_publication_matched_status_t status{};
+    return dds_get_publication_matched_status(handle(), &status) >= 0 ? status.current_count : 0;
+  }
+};
+
+// A reader of samples of the generated C type T; take() lends them without copying.
+template <typename T>
+class Reader : public Entity {
+ public:
+  static constexpr std::size_t kBatch = 32;
+
+  Reader(const Participant& participant, const Topic& topic, const Qos& qos)
+      : Entity(
+            check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr), "dds_create_reader")) {}
+
+  // Calls visit(const T&) for each valid sample taken; returns how many.
+  template <typename Visitor>
+  std::size_t take(Visitor&& visit) {
+    std::size_t total = 0;
+    while (true) {
+      void* samples[kBatch] = {};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n = dds_take(handle(), samples, infos, kBatch, kBatch);
+      if (n <= 0) {
+        return total;
+      }
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) {
+          visit(*static_cast<const T*>(samples[i]));
+          ++total;
+        }
+      }
+      dds_return_loan(handle(), samples, n);
+    }
+  }
+
+  [[nodiscard]] std::uint32_t matched_writers() const noexcept {
+    dds_subscription_matched_status_t status{};
+    return dds_get_subscription_matched_status(handle(), &status) >= 0 ? status.current_count : 0;
+  }
+};
+
+class GuardCondition : public Entity {
+ public:
+  explicit GuardCondition(const Participant& participant);
+  void trigger();
+};
+
+// Waits, on a non-real-time thread, until a reader has data or a guard fires.
+class WaitSet : public Entity {
+ public:
+  explicit WaitSet(const Participant& participant);
+  void attach(const Entity& entity);
+  // Waits up to `timeout`; returns how many attached entities triggered.
+  int wait(dds_duration_t timeout);
+};
+
+// Triggers a waitset while `reader` holds samples not yet taken.
+class ReadCondition : public Entity {
+ public:
+  explicit ReadCondition(const Entity& reader);
+};
+
+}  // namespace robstride::dds

@@ -1,0 +1,78 @@
+#pragma once
+
+// Short C++ names for the types idlc generates from idl/robstride_msgs.idl,
+// their topic descriptors, the topic names and the QoS of each topic.
+
+#include <robstride_msgs.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "robstride/dds/entity.hpp"
+
+namespace robstride::dds {
+
+namespace msg {
+using MotorState = robstride_msgs_msg_dds__MotorState_;
+using BusState = robstride_msgs_msg_dds__BusState_;
+using MotorSetpoint = robstride_msgs_msg_dds__MotorSetpoint_;
+using Command = robstride_msgs_msg_dds__Command_;
+using Request = robstride_msgs_msg_dds__Request_;
+using FoundMotor = robstride_msgs_msg_dds__FoundMotor_;
+using Reply = robstride_msgs_msg_dds__Reply_;
+using ParameterValue = robstride_msgs_msg_dds__ParameterValue_;
+using MotorParameters = robstride_msgs_msg_dds__MotorParameters_;
+using Parameters = robstride_msgs_msg_dds__Parameters_;
+using MotorDiagnostics = robstride_msgs_msg_dds__MotorDiagnostics_;
+using BusDiagnostics = robstride_msgs_msg_dds__BusDiagnostics_;
+using Event = robstride_msgs_msg_dds__Event_;
+}  // namespace msg
+
+// Request_.op values beyond the core's admin operations.
+inline constexpr std::uint8_t kOpEstop = 100;
+inline constexpr std::uint8_t kOpEstopRelease = 101;
+// Reply_.status beyond core::AdminStatus: the bus's request queue was full.
+inline constexpr std::uint8_t kStatusBusy = 5;
+
+// Topic names under a prefix such as "rt/robstride/".
+struct TopicNames {
+  explicit TopicNames(const std::string& prefix)
+      : state(prefix + "state"),
+        command(prefix + "command"),
+        request(prefix + "request"),
+        reply(prefix + "reply"),
+        parameters(prefix + "parameters"),
+        diagnostics(prefix + "diagnostics"),
+        events(prefix + "events") {}
+  std::string state, command, request, reply, parameters, diagnostics, events;
+};
+
+// The QoS of each topic (docs/dds-interface.md says why). Writers and readers
+// of a topic use the same profile unless noted.
+namespace qos {
+// Reliable keep-last 1: matches default (reliable) and sensor-data (best-effort) ROS 2 subscribers.
+inline void state(Qos& q) { q.reliable().keep_last(1); }
+// The daemon reads best-effort so that reliable and best-effort client writers both match,
+// and keeps 32 so that samples from several clients between two takes are all seen.
+inline void command_reader(Qos& q) { q.best_effort().keep_last(32); }
+inline void command_writer(Qos& q) { q.reliable().keep_last(1); }
+inline void request_reply(Qos& q) { q.reliable().keep_last(32); }
+inline void parameters(Qos& q) { q.reliable().transient_local().keep_last(1); }
+inline void diagnostics(Qos& q) { q.reliable().keep_last(1); }
+inline void events(Qos& q) { q.reliable().transient_local().keep_last(64); }
+}  // namespace qos
+
+// Points a generated sequence at `items` (which must outlive the write).
+template <typename Sequence, typename T>
+void point_at(Sequence& sequence, std::vector<T>& items) noexcept {
+  sequence._maximum = static_cast<std::uint32_t>(items.size());
+  sequence._length = static_cast<std::uint32_t>(items.size());
+  sequence._buffer = items.data();
+  sequence._release = false;
+}
+
+// A generated string field pointing at `text` (which must outlive the write).
+inline char* text_field(const std::string& text) noexcept { return const_cast<char*>(text.c_str()); }
+
+}  // namespace robstride::dds

@@ -1,0 +1,651 @@
+#include "robstride/dds/bridge.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cmath>
+#include <ctime>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <unordered_map>
+
+#include "command_check.hpp"
+#include "robstride/clock/rate_limiter.hpp"
+#include "robstride/dds/messages.hpp"
+#include "robstride/protocol/parameters.hpp"
+
+namespace robstride::dds {
+
+namespace {
+
+std::int64_t clock_ns(clockid_t clock) noexcept {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+void sleep_until(std::int64_t monotonic_ns) noexcept {
+  const timespec at{static_cast<time_t>(monotonic_ns / 1'000'000'000), static_cast<long>(monotonic_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
+  }
+}
+
+std::optional<core::AdminOp> admin_op_of(std::uint8_t op) noexcept {
+  if (op <= static_cast<std::uint8_t>(core::AdminOp::scan)) {
+    return static_cast<core::AdminOp>(op);
+  }
+  return std::nullopt;
+}
+
+std::string event_kind(const core::MotorEvent& e) {
+  if (e.reason == core::Reason::mode_switched || e.reason == core::Reason::mode_switch_failed) {
+    return "mode_switch";
+  }
+  if (e.from == core::Lifecycle::offline) {
+    return "online";
+  }
+  switch (e.to) {
+    case core::Lifecycle::fault:
+      return "fault";
+    case core::Lifecycle::timeout:
+      return "timeout";
+    case core::Lifecycle::offline:
+      return "offline";
+    case core::Lifecycle::estop:
+      return "estop";
+    case core::Lifecycle::enabled:
+      return "enabled";
+    case core::Lifecycle::disabled:
+      return "disabled";
+    default:
+      return "state";
+  }
+}
+
+struct MotorRef {
+  std::size_t bus = 0;
+  std::size_t motor = 0;
+};
+
+struct Pending {
+  std::string client_id;
+  std::uint64_t request_id = 0;
+  core::AdminRequest request;
+};
+
+}  // namespace
+
+struct Bridge::Impl {
+  Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, BusObserver* obs);
+
+  void read_loop();
+  void publish_loop();
+  void publish_once(std::int64_t now_ns, bool diagnostics_due);
+  void handle_command(const msg::Command& command);
+  void handle_request(const msg::Request& request);
+  void reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t status, const std::string& message);
+  void reply_result(std::size_t bus, const Pending& pending, const core::AdminResult& result);
+  void refuse(const std::string& bus, const std::string& motor, const std::string& what);
+  void publish_event(const std::string& bus, const std::string& motor, const std::string& kind,
+                     const std::string& message);
+  void publish_state(std::size_t bus, const core::BusSnapshot& snapshot);
+  void publish_diagnostics(std::size_t bus, const core::BusSnapshot& snapshot);
+  void publish_parameters();
+  void learn_parameters(std::size_t bus, const core::AdminResult& result, const Pending* pending);
+  std::optional<MotorRef> find_motor(const std::string& name) const;
+  [[nodiscard]] std::string motor_name(std::size_t bus, std::size_t motor) const {
+    return buses[bus]->settings().motors[motor].name;
+  }
+
+  BridgeSettings settings;
+  std::vector<core::BusLoop*> buses;
+  BusObserver* observer;
+  TopicNames names;
+  Participant participant;
+  Topic state_topic, command_topic, request_topic, reply_topic, parameters_topic, diagnostics_topic, events_topic;
+  Writer<msg::BusState> state_writer;
+  Reader<msg::Command> command_reader;
+  Reader<msg::Request> request_reader;
+  Writer<msg::Reply> reply_writer;
+  Writer<msg::Parameters> parameters_writer;
+  Writer<msg::BusDiagnostics> diagnostics_writer;
+  Writer<msg::Event> events_writer;
+  GuardCondition wake;
+  ReadCondition commands_ready;
+  ReadCondition requests_ready;
+  WaitSet waitset;
+
+  std::atomic<bool> stopping{false};
+  std::thread reader_thread;
+  std::thread publisher_thread;
+
+  // Reader thread only.
+  std::unordered_map<std::string, std::uint64_t> last_sequence_by_client;
+  RateLimiter refusal_limiter{20.0, 50.0};
+  std::mutex events_mutex;  // both threads publish events and replies
+
+  // Shared by the reader (inserts) and the publisher (takes); neither is real-time.
+  std::mutex pending_mutex;
+  std::unordered_map<std::uint64_t, Pending> pending;
+  std::uint64_t next_tag = 1;
+
+  // Publisher thread only.
+  std::vector<std::uint64_t> state_sequence;
+  std::vector<std::vector<std::map<std::uint16_t, double>>> known_parameters;
+  bool parameters_dirty = true;
+
+  std::atomic<std::uint64_t> commands{0}, setpoints{0}, refused_setpoints{0}, requests{0}, refused_requests{0},
+      replies{0}, state_samples{0}, write_failures{0};
+};
+
+Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, BusObserver* obs)
+    : settings(s),
+      buses(std::move(loops)),
+      observer(obs),
+      names(s.topic_prefix),
+      participant(static_cast<dds_domainid_t>(s.domain)),
+      state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, Qos()),
+      command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, Qos()),
+      request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, Qos()),
+      reply_topic(participant, robstride_msgs_msg_dds__Reply__desc, names.reply, Qos()),
+      parameters_topic(participant, robstride_msgs_msg_dds__Parameters__desc, names.parameters, Qos()),
+      diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics, Qos()),
+      events_topic(participant, robstride_msgs_msg_dds__Event__desc, names.events, Qos()),
+      state_writer(participant, state_topic, Qos::with(qos::state)),
+      command_reader(participant, command_topic, Qos::with(qos::command_reader)),
+      request_reader(participant, request_topic, Qos::with(qos::request_reply)),
+      reply_writer(participant, reply_topic, Qos::with(qos::request_reply)),
+      parameters_writer(participant, parameters_topic, Qos::with(qos::parameters)),
+      diagnostics_writer(participant, diagnostics_topic, Qos::with(qos::diagnostics)),
+      events_writer(participant, events_topic, Qos::with(qos::events)),
+      wake(participant),
+      commands_ready(command_reader),
+      requests_ready(request_reader),
+      waitset(participant),
+      state_sequence(buses.size(), 0) {
+  waitset.attach(wake);
+  waitset.attach(commands_ready);
+  waitset.attach(requests_ready);
+  for (const core::BusLoop* loop : buses) {
+    known_parameters.emplace_back(loop->motor_count());
+  }
+}
+
+std::optional<MotorRef> Bridge::Impl::find_motor(const std::string& name) const {
+  const auto colon = name.find(':');
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    const core::BusSettings& bus = buses[b]->settings();
+    for (std::size_t m = 0; m < bus.motors.size(); ++m) {
+      const bool by_name = bus.motors[m].name == name;
+      const bool by_bus_id = colon != std::string::npos && name.substr(0, colon) == bus.name &&
+                             name.substr(colon + 1) == std::to_string(bus.motors[m].id);
+      if (by_name || by_bus_id) {
+        return MotorRef{b, m};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+void Bridge::Impl::read_loop() {
+  while (!stopping.load(std::memory_order_acquire)) {
+    waitset.wait(DDS_MSECS(100));
+    command_reader.take([this](const msg::Command& c) { handle_command(c); });
+    request_reader.take([this](const msg::Request& r) { handle_request(r); });
+  }
+}
+
+void Bridge::Impl::refuse(const std::string& bus, const std::string& motor, const std::string& what) {
+  std::uint64_t held_back = 0;
+  if (!refusal_limiter.allow(clock_ns(CLOCK_MONOTONIC), held_back)) {
+    return;  // counted in the stats; the next one that passes says how many were held back
+  }
+  const std::string message = held_back > 0 ? fmt::format("{} [{} more refused]", what, held_back) : what;
+  publish_event(bus, motor, "rejected_command", message);
+  if (observer != nullptr) {
+    observer->on_refused(message);
+  }
+}
+
+void Bridge::Impl::handle_command(const msg::Command& command) {
+  ++commands;
+  const std::string client = command.client_id != nullptr ? command.client_id : "";
+  std::uint64_t& last = last_sequence_by_client[client];
+  if (last != 0 && command.sequence_number <= last) {
+    refused_setpoints += command.setpoints._length;
+    refuse("", "",
+           fmt::format("command from client '{}': sequence {} is not newer than {}; dropped", client,
+                       command.sequence_number, last));
+    return;
+  }
+  last = command.sequence_number;
+  for (std::uint32_t i = 0; i < command.setpoints._length; ++i) {
+    const msg::MotorSetpoint& wire = command.setpoints._buffer[i];
+    const std::string name = wire.motor != nullptr ? wire.motor : "";
+    const auto ref = find_motor(name);
+    if (!ref) {
+      ++refused_setpoints;
+      refuse("", name, fmt::format("command from client '{}': unknown motor '{}'", client, name));
+      continue;
+    }
+    core::BusLoop& loop = *buses[ref->bus];
+    const auto checked = check_setpoint(wire, loop.settings().motors[ref->motor].limits, command.sequence_number);
+    if (!checked.ok()) {
+      ++refused_setpoints;
+      refuse(loop.settings().name, name,
+             fmt::format("command from client '{}' for {}: {}", client, name, checked.error()));
+      continue;
+    }
+    loop.mailbox(ref->motor).write(checked.value());
+    ++setpoints;
+  }
+}
+
+void Bridge::Impl::reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t status,
+                         const std::string& message) {
+  msg::Reply out{};
+  out.client_id = text_field(client_id);
+  out.request_id = request_id;
+  out.status = status;
+  out.message = text_field(message);
+  const std::lock_guard lock(events_mutex);
+  if (!reply_writer.write(out)) {
+    ++write_failures;
+  }
+  ++replies;
+}
+
+void Bridge::Impl::handle_request(const msg::Request& r) {
+  ++requests;
+  const std::string client = r.client_id != nullptr ? r.client_id : "";
+  const std::string motor = r.motor != nullptr ? r.motor : "";
+  const auto rejected = [&](const std::string& why) {
+    ++refused_requests;
+    reply(client, r.request_id, static_cast<std::uint8_t>(core::AdminStatus::rejected), why);
+  };
+  if (r.op == kOpEstop || r.op == kOpEstopRelease) {
+    const bool on = r.op == kOpEstop;
+    for (core::BusLoop* loop : buses) {
+      loop->request_estop(on);
+    }
+    const std::string what = on ? fmt::format("e-stop set by client '{}' on {} bus(es)", client, buses.size())
+                                : fmt::format("e-stop released by client '{}'", client);
+    publish_event("", "", "estop", what);
+    reply(client, r.request_id, static_cast<std::uint8_t>(core::AdminStatus::ok), what);
+    return;
+  }
+  const auto op = admin_op_of(r.op);
+  if (!op) {
+    rejected(fmt::format("unknown op {}; see idl/robstride_msgs.idl for the list", r.op));
+    return;
+  }
+  core::AdminRequest request;
+  request.op = *op;
+  std::size_t bus = 0;
+  if (*op == core::AdminOp::scan) {
+    const std::string bus_name = r.bus != nullptr ? r.bus : "";
+    bool found = false;
+    for (std::size_t b = 0; b < buses.size(); ++b) {
+      found = found || buses[b]->settings().name == bus_name;
+      bus = buses[b]->settings().name == bus_name ? b : bus;
+    }
+    if (!found) {
+      rejected(fmt::format("scan: unknown bus '{}'", bus_name));
+      return;
+    }
+    request.scan_first = r.scan_first;
+    request.scan_last = r.scan_last;
+    request.host_id_count = static_cast<std::uint8_t>(std::min<std::size_t>(r.host_ids._length, 8));
+    for (std::size_t k = 0; k < request.host_id_count; ++k) {
+      request.host_ids[k] = r.host_ids._buffer[k];
+    }
+    if (request.host_id_count == 0) {
+      request.host_ids[0] = buses[bus]->settings().host_id;
+      request.host_id_count = 1;
+    }
+  } else {
+    const auto ref = find_motor(motor);
+    if (!ref) {
+      rejected(fmt::format("{}: unknown motor '{}'", core::admin_op_name(*op), motor));
+      return;
+    }
+    bus = ref->bus;
+    request.motor = static_cast<std::uint8_t>(ref->motor);
+  }
+  request.param = r.param;
+  const std::string param_name = r.param_name != nullptr ? r.param_name : "";
+  if (request.param == 0 && !param_name.empty()) {
+    const protocol::ParamInfo* info = protocol::find_parameter(std::string_view(param_name));
+    if (info == nullptr) {
+      rejected(fmt::format("{}: unknown parameter '{}' (robstridectl param list shows them)", core::admin_op_name(*op),
+                           param_name));
+      return;
+    }
+    request.param = info->index;
+  }
+  request.value = r.value;
+  request.verify = r.verify;
+  request.store = r.store;
+  request.new_id = r.new_id;
+  if (*op == core::AdminOp::set_mode) {
+    if (r.mode > static_cast<std::uint8_t>(core::ControlMode::hold)) {
+      rejected(fmt::format("set-mode: mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", r.mode));
+      return;
+    }
+    request.mode = static_cast<core::ControlMode>(r.mode);
+  }
+  {
+    const std::lock_guard lock(pending_mutex);
+    request.tag = next_tag++;
+    pending[request.tag] = Pending{client, r.request_id, request};
+  }
+  if (!buses[bus]->submit(request)) {
+    {
+      const std::lock_guard lock(pending_mutex);
+      pending.erase(request.tag);
+    }
+    ++refused_requests;
+    reply(client, r.request_id, kStatusBusy,
+          fmt::format("bus {} has {} requests waiting; try again", buses[bus]->settings().name,
+                      core::AdminEngine::kRequestCapacity));
+  }
+}
+
+void Bridge::Impl::reply_result(std::size_t bus, const Pending& p, const core::AdminResult& r) {
+  const std::string name = r.op == core::AdminOp::scan ? buses[bus]->settings().name : motor_name(bus, r.motor);
+  const std::string message = core::describe(r, name);
+  std::vector<msg::FoundMotor> found(r.found_count);
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    found[k].id = r.found[k].id;
+    found[k].host_id = r.found[k].host_id;
+    std::copy(r.found[k].uid.begin(), r.found[k].uid.end(), std::begin(found[k].uid));
+  }
+  msg::Reply out{};
+  out.client_id = text_field(p.client_id);
+  out.request_id = p.request_id;
+  out.status = static_cast<std::uint8_t>(r.status);
+  out.message = text_field(message);
+  out.param = r.param;
+  out.value = r.value;
+  out.expected = r.expected;
+  std::copy(r.version.parts.begin(), r.version.parts.end(), std::begin(out.version));
+  out.probed = r.probed;
+  out.to_probe = r.to_probe;
+  point_at(out.found, found);
+  const std::lock_guard lock(events_mutex);
+  if (!reply_writer.write(out)) {
+    ++write_failures;
+  }
+  ++replies;
+}
+
+void Bridge::Impl::publish_event(const std::string& bus, const std::string& motor, const std::string& kind,
+                                 const std::string& message) {
+  msg::Event out{};
+  out.bus = text_field(bus);
+  out.motor = text_field(motor);
+  out.kind = text_field(kind);
+  out.message = text_field(message);
+  out.wall_ns = clock_ns(CLOCK_REALTIME);
+  const std::lock_guard lock(events_mutex);
+  if (!events_writer.write(out)) {
+    ++write_failures;
+  }
+}
+
+void Bridge::Impl::learn_parameters(std::size_t bus, const core::AdminResult& r, const Pending* p) {
+  if (r.status != core::AdminStatus::ok || r.motor >= known_parameters[bus].size()) {
+    return;
+  }
+  auto& known = known_parameters[bus][r.motor];
+  switch (r.op) {
+    case core::AdminOp::read_param:
+      known[r.param] = r.value;
+      break;
+    case core::AdminOp::write_param:
+      known[r.param] = p != nullptr ? p->request.value : r.value;
+      break;
+    case core::AdminOp::zero:
+      known[0x7029] = 1;  // zero_sta
+      break;
+    case core::AdminOp::configure: {
+      const core::MotorSettings& m = buses[bus]->settings().motors[r.motor];
+      known[0x7028] = m.motor_can_timeout_ms * 20.0;  // canTimeout, 1/20000 s
+      known[0x7005] = core::run_mode_of(m.mode);
+      for (const auto& [param_name, value] : m.params) {
+        if (const protocol::ParamInfo* info = protocol::find_parameter(std::string_view(param_name))) {
+          known[info->index] = value;
+        }
+      }
+      break;
+    }
+    default:
+      return;
+  }
+  parameters_dirty = true;
+}
+
+void Bridge::Impl::publish_parameters() {
+  std::vector<std::vector<msg::ParameterValue>> values;
+  std::vector<msg::MotorParameters> motors;
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    for (std::size_t m = 0; m < known_parameters[b].size(); ++m) {
+      auto& list = values.emplace_back();
+      for (const auto& [index, value] : known_parameters[b][m]) {
+        const protocol::ParamInfo* info = protocol::find_parameter(index);
+        msg::ParameterValue v{};
+        v.index = index;
+        v.name = const_cast<char*>(info != nullptr ? info->name.data() : "");
+        v.value = value;
+        list.push_back(v);
+      }
+    }
+  }
+  std::size_t k = 0;
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    for (std::size_t m = 0; m < known_parameters[b].size(); ++m, ++k) {
+      msg::MotorParameters mp{};
+      mp.bus = text_field(buses[b]->settings().name);
+      mp.motor = text_field(buses[b]->settings().motors[m].name);
+      point_at(mp.values, values[k]);
+      motors.push_back(mp);
+    }
+  }
+  msg::Parameters out{};
+  point_at(out.motors, motors);
+  if (!parameters_writer.write(out)) {
+    ++write_failures;
+  }
+  parameters_dirty = false;
+}
+
+void Bridge::Impl::publish_state(std::size_t bus, const core::BusSnapshot& s) {
+  const core::BusSettings& settings_of_bus = buses[bus]->settings();
+  std::vector<msg::MotorState> motors(s.count);
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const core::MotorStatus& m = s.motors[i];
+    msg::MotorState& out = motors[i];
+    out.name = text_field(settings_of_bus.motors[i].name);
+    out.id = settings_of_bus.motors[i].id;
+    out.mode = static_cast<std::uint8_t>(m.mode);
+    out.lifecycle = static_cast<std::uint8_t>(m.lifecycle);
+    out.run_mode = static_cast<std::int8_t>(m.run_mode);
+    out.configured = m.configured;
+    out.fault_bits = m.fault_bits;
+    out.fault_word = m.fault_word;
+    out.warning_word = m.warning_word;
+    out.position = m.position;
+    out.velocity = m.velocity;
+    out.torque = m.torque;
+    out.temperature = m.temperature;
+    out.feedback_age_ns = m.feedback_ns == 0 ? -1 : s.time_ns - m.feedback_ns;
+    out.applied_sequence = m.applied_sequence;
+  }
+  msg::BusState out{};
+  out.bus = text_field(settings_of_bus.name);
+  out.sequence_number = ++state_sequence[bus];
+  out.monotonic_ns = s.time_ns;
+  out.wall_ns = clock_ns(CLOCK_REALTIME);
+  point_at(out.motors, motors);
+  if (!state_writer.write(out)) {
+    ++write_failures;
+  }
+  ++state_samples;
+}
+
+void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot& s) {
+  const core::BusSettings& settings_of_bus = buses[bus]->settings();
+  std::vector<msg::MotorDiagnostics> motors(s.count);
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const core::MotorStatus& m = s.motors[i];
+    msg::MotorDiagnostics& out = motors[i];
+    out.name = text_field(settings_of_bus.motors[i].name);
+    out.replies = m.replies;
+    out.missed_replies = m.missed_replies;
+    out.timeouts = m.timeouts;
+    out.clamped_setpoints = m.clamped_setpoints;
+    out.rejected_setpoints = m.rejected_setpoints;
+    out.mode_switches = m.mode_switches;
+    out.feedback_age_ns = m.feedback_ns == 0 ? -1 : s.time_ns - m.feedback_ns;
+  }
+  const std::string state_name(can::bus_state_name(s.stats.bus_state));
+  msg::BusDiagnostics out{};
+  out.bus = text_field(settings_of_bus.name);
+  out.interface = text_field(settings_of_bus.interface);
+  out.wall_ns = clock_ns(CLOCK_REALTIME);
+  out.bus_load = static_cast<float>(s.stats.bus_load);
+  out.period_error_min_ns = s.stats.lateness.min_ns;
+  out.period_error_avg_ns = s.stats.lateness.avg_ns;
+  out.period_error_p99_ns = s.stats.lateness.p99_ns;
+  out.period_error_max_ns = s.stats.lateness.max_ns;
+  out.overruns = s.stats.overruns;
+  out.frames_sent = s.stats.frames_sent;
+  out.frames_received = s.stats.frames_received;
+  out.frames_dropped = s.stats.send_queue_full;
+  out.send_failed = s.stats.send_failed;
+  out.error_frames = s.stats.error_frames;
+  out.decode_errors = s.stats.decode_errors;
+  out.bus_state = text_field(state_name);
+  point_at(out.motors, motors);
+  if (!diagnostics_writer.write(out)) {
+    ++write_failures;
+  }
+}
+
+void Bridge::Impl::publish_once(std::int64_t now_ns, bool diagnostics_due) {
+  static_cast<void>(now_ns);
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    core::BusLoop& loop = *buses[b];
+    const std::string& bus_name = loop.settings().name;
+    core::BusEvent event;
+    while (loop.take_event(event)) {
+      std::string text = fmt::format("{} -> {}: {}", core::lifecycle_name(event.event.from),
+                                     core::lifecycle_name(event.event.to), core::reason_name(event.event.reason));
+      if (event.event.reason == core::Reason::mode_switch_failed) {
+        text += fmt::format(" (run_mode read back {})", event.event.run_mode_read);
+      }
+      publish_event(bus_name, motor_name(b, event.motor), event_kind(event.event), text);
+      if (observer != nullptr) {
+        observer->on_event(b, event);
+      }
+    }
+    can::BusEvent port_event;
+    while (loop.take_port_event(port_event)) {
+      publish_event(bus_name, "", "bus", std::string(can::bus_event_name(port_event.kind)));
+      if (observer != nullptr) {
+        observer->on_port_event(b, port_event);
+      }
+    }
+    core::AdminResult result;
+    while (loop.take_result(result)) {
+      std::optional<Pending> p;
+      if (result.tag != 0) {
+        const std::lock_guard lock(pending_mutex);
+        const auto it = pending.find(result.tag);
+        if (it != pending.end()) {
+          p = it->second;
+          if (result.status != core::AdminStatus::progress) {
+            pending.erase(it);
+          }
+        }
+      }
+      if (p) {
+        reply_result(b, *p, result);
+      }
+      if (result.detail == core::AdminDetail::config_drift) {
+        publish_event(bus_name, motor_name(b, result.motor), "config_drift",
+                      core::describe(result, motor_name(b, result.motor)));
+      }
+      learn_parameters(b, result, p ? &*p : nullptr);
+      if (observer != nullptr) {
+        observer->on_result(b, result);
+      }
+    }
+    if (loop.snapshots().update()) {
+      const core::BusSnapshot& snapshot = loop.snapshots().read_slot();
+      publish_state(b, snapshot);
+      if (diagnostics_due) {
+        publish_diagnostics(b, snapshot);
+      }
+      if (observer != nullptr) {
+        observer->on_snapshot(b, snapshot);
+      }
+    }
+  }
+  if (parameters_dirty) {
+    publish_parameters();
+  }
+}
+
+void Bridge::Impl::publish_loop() {
+  const auto period = static_cast<std::int64_t>(1e9 / settings.state_rate_hz);
+  const auto diagnostics_period = static_cast<std::int64_t>(1e9 / settings.diagnostics_rate_hz);
+  std::int64_t next = clock_ns(CLOCK_MONOTONIC);
+  std::int64_t next_diagnostics = next + diagnostics_period;
+  while (!stopping.load(std::memory_order_acquire)) {
+    const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
+    const bool diagnostics_due = now >= next_diagnostics;
+    if (diagnostics_due) {
+      next_diagnostics += diagnostics_period * (1 + (now - next_diagnostics) / diagnostics_period);
+    }
+    publish_once(now, diagnostics_due);
+    next += period;
+    if (next < now) {
+      next = now + period;  // late: skip, never catch up in a burst
+    }
+    sleep_until(next);
+  }
+  publish_once(clock_ns(CLOCK_MONOTONIC), true);
+}
+
+Bridge::Bridge(const BridgeSettings& settings, std::vector<core::BusLoop*> buses, BusObserver* observer)
+    : impl_(std::make_unique<Impl>(settings, std::move(buses), observer)) {}
+
+Bridge::~Bridge() { stop(); }
+
+void Bridge::start() {
+  impl_->reader_thread = std::thread([this] { impl_->read_loop(); });
+  impl_->publisher_thread = std::thread([this] { impl_->publish_loop(); });
+}
+
+void Bridge::stop() {
+  impl_->stopping.store(true, std::memory_order_release);
+  if (impl_->reader_thread.joinable()) {
+    impl_->wake.trigger();
+    impl_->reader_thread.join();
+  }
+  if (impl_->publisher_thread.joinable()) {
+    impl_->publisher_thread.join();
+  }
+}
+
+BridgeStats Bridge::stats() const {
+  const Impl& i = *impl_;
+  return BridgeStats{i.commands.load(),      i.setpoints.load(),        i.refused_setpoints.load(),
+                     i.requests.load(),      i.refused_requests.load(), i.replies.load(),
+                     i.state_samples.load(), i.write_failures.load()};
+}
+
+}  // namespace robstride::dds

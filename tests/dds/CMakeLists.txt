@@ -1,0 +1,6 @@
+robstride_add_test_binary(dds_tests
+  SOURCES bridge_test.cpp
+  LIBS robstride::dds robstride::sim)
+# Loopback only, like the daemon's own configuration.
+target_compile_definitions(dds_tests PRIVATE
+  ROBSTRIDE_CYCLONEDDS_XML="file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")

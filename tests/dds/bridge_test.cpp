@@ -1,0 +1,209 @@
+// End to end through DDS: a client's setpoints and requests reach the
+// simulated motors through robstrided's bridge, and state, replies, events
+// and parameters come back. Everything asserted is a state or a count.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "dds_rig.hpp"
+
+using namespace robstride;
+using core::AdminOp;
+using core::ControlMode;
+using ddsrig::eventually;
+
+namespace {
+
+constexpr std::uint8_t kOk = 0;
+constexpr std::uint8_t kRejected = 2;
+constexpr std::uint8_t kEnabled = 2;
+
+bool configured(ddsrig::Client& client, const char* motor) {
+  return eventually([&] {
+    const auto v = client.latest(motor);
+    return v && v->configured;
+  });
+}
+
+}  // namespace
+
+TEST_CASE("a setpoint goes in, the simulated motor moves, and the state comes out") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  const auto enabled = client.ask(ddsrig::request(AdminOp::enable, "hip"));
+  REQUIRE(enabled);
+  CHECK(enabled->status == kOk);
+  std::uint64_t seq = 0;
+  const bool arrived = eventually([&] {
+    auto s = ddsrig::setpoint("hip", ControlMode::mit);
+    s.position = 0.5F;
+    s.kp = 20.0F;
+    s.kd = 1.0F;
+    client.send({s}, ++seq);
+    const auto v = client.latest("hip");
+    return v && v->lifecycle == kEnabled && std::fabs(v->position - 0.5F) < 0.02F && v->applied_sequence > 0;
+  });
+  CHECK(arrived);
+  CHECK(daemon.bus.motor(1)->enabled());
+  CHECK(std::fabs(daemon.bus.motor(1)->position() - 0.5) < 0.05);
+}
+
+TEST_CASE("every admin operation answers over request/reply") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  REQUIRE(configured(client, "knee"));
+
+  auto get = ddsrig::request(AdminOp::read_param, "knee");
+  get.param_name = const_cast<char*>("loc_kp");
+  const auto got = client.ask(get);
+  REQUIRE(got);
+  CHECK(got->status == kOk);
+  CHECK(got->value == Approx(60.0));
+  CHECK(got->message == "param get knee: ok: loc_kp (0x701E) = 60");
+
+  auto set = ddsrig::request(AdminOp::write_param, "leg:1");  // BUS:ID names a motor too
+  set.param = 0x701E;
+  set.value = 33.0;
+  set.verify = true;
+  set.store = true;
+  CHECK(client.ask(set)->status == kOk);
+  CHECK(daemon.bus.motor(1)->parameters().flash_value(0x701E) == Approx(33.0));
+
+  CHECK(client.ask(ddsrig::request(AdminOp::save, "hip"))->status == kOk);
+  CHECK(client.ask(ddsrig::request(AdminOp::zero, "hip"))->status == kOk);
+  const auto version = client.ask(ddsrig::request(AdminOp::version, "knee"));
+  CHECK(version->status == kOk);
+  CHECK(version->version == daemon.bus.motor(2)->config().version.parts);
+  CHECK(client.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
+  CHECK(client.ask(ddsrig::request(AdminOp::disable, "hip"))->status == kOk);
+  CHECK(client.ask(ddsrig::request(AdminOp::clear_fault, "hip"))->status == kOk);
+  auto mode = ddsrig::request(AdminOp::set_mode, "hip");
+  mode.mode = static_cast<std::uint8_t>(ControlMode::velocity);
+  CHECK(client.ask(mode)->status == kOk);
+  CHECK(daemon.bus.motor(1)->parameters().get(0x7005) == 2);
+
+  auto scan = ddsrig::request(AdminOp::scan, "");
+  scan.bus = const_cast<char*>("leg");
+  scan.scan_first = 1;
+  scan.scan_last = 5;
+  const auto found = client.ask(scan);
+  REQUIRE(found);
+  CHECK(found->status == kOk);
+  CHECK(found->found_ids == std::vector<std::uint8_t>{1, 2});
+
+  dds::msg::Request estop{};
+  estop.op = dds::kOpEstop;
+  CHECK(client.ask(estop)->status == kOk);
+  CHECK(eventually([&] {
+    const auto v = client.latest("knee");
+    return v && v->lifecycle == static_cast<std::uint8_t>(core::Lifecycle::estop);
+  }));
+  CHECK(client.ask(ddsrig::request(AdminOp::enable, "knee"))->status == kRejected);
+  estop.op = dds::kOpEstopRelease;
+  CHECK(client.ask(estop)->status == kOk);
+
+  auto move = ddsrig::request(AdminOp::set_id, "knee");
+  move.new_id = 9;
+  CHECK(client.ask(move)->status == kOk);
+  CHECK(daemon.bus.motor(9) != nullptr);
+}
+
+TEST_CASE("a late joiner gets every motor's known parameters at once") {
+  ddsrig::Daemon daemon;
+  {
+    ddsrig::Client early(daemon.prefix);
+    REQUIRE(early.connected());
+    REQUIRE(configured(early, "hip"));
+    REQUIRE(configured(early, "knee"));
+  }
+  ddsrig::Client late(daemon.prefix, "late");
+  dds::Reader<dds::msg::Parameters> parameters(late.participant, late.parameters_topic,
+                                               dds::Qos::with(dds::qos::parameters));
+  std::map<std::string, double> can_timeout;
+  CHECK(eventually([&] {
+    parameters.take([&](const dds::msg::Parameters& p) {
+      for (std::uint32_t m = 0; m < p.motors._length; ++m) {
+        for (std::uint32_t k = 0; k < p.motors._buffer[m].values._length; ++k) {
+          if (p.motors._buffer[m].values._buffer[k].index == 0x7028) {
+            can_timeout[p.motors._buffer[m].motor] = p.motors._buffer[m].values._buffer[k].value;
+          }
+        }
+      }
+    });
+    return can_timeout.size() == 2;
+  }));
+  CHECK(can_timeout["hip"] == 4000);  // 200 ms in 1/20000 s
+}
+
+TEST_CASE("bad input from clients is refused with a reason and stalls nothing") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  std::uint64_t seq = 100;
+
+  auto nan = ddsrig::setpoint("hip", ControlMode::mit);
+  nan.torque = std::numeric_limits<float>::quiet_NaN();
+  client.send({nan}, ++seq);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "torque is not a finite number"); }));
+
+  client.send({ddsrig::setpoint("shoulder", ControlMode::damp)}, ++seq);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "unknown motor 'shoulder'"); }));
+
+  auto misfit = ddsrig::setpoint("hip", ControlMode::velocity);
+  misfit.kp = 5.0F;
+  client.send({misfit}, ++seq);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "kp is not used in velocity mode"); }));
+
+  auto bad_mode = ddsrig::setpoint("hip", ControlMode::damp);
+  bad_mode.mode = 42;
+  client.send({bad_mode}, ++seq);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "mode 42 is not 0..5"); }));
+
+  client.send({ddsrig::setpoint("hip", ControlMode::damp)}, seq - 2);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "is not newer than"); }));
+
+  std::vector<dds::msg::MotorSetpoint> oversized(65, ddsrig::setpoint("hip", ControlMode::damp));
+  CHECK_FALSE(client.send(oversized, ++seq));  // the bound of 64 is enforced on the way out
+
+  dds::msg::Request unknown_op{};
+  unknown_op.op = 77;
+  const auto refused = client.ask(unknown_op);
+  REQUIRE(refused);
+  CHECK(refused->status == kRejected);
+  CHECK(refused->message.find("unknown op 77") != std::string::npos);
+  const auto nobody = client.ask(ddsrig::request(AdminOp::enable, "shoulder"));
+  CHECK(nobody->status == kRejected);
+  CHECK(nobody->message == "enable: unknown motor 'shoulder'");
+  auto out_of_range = ddsrig::request(AdminOp::write_param, "hip");
+  out_of_range.param_name = const_cast<char*>("limit_spd");
+  out_of_range.value = 1e6;
+  const auto range = client.ask(out_of_range);
+  CHECK(range->status == kRejected);
+  CHECK(range->message.find("limit_spd (0x7017)") != std::string::npos);
+
+  // A flood from three clients: ten thousand samples a second for half a second.
+  std::vector<std::unique_ptr<ddsrig::Client>> flooders;
+  for (int i = 0; i < 3; ++i) {
+    flooders.push_back(std::make_unique<ddsrig::Client>(daemon.prefix, "flood" + std::to_string(i)));
+    REQUIRE(flooders.back()->connected());
+  }
+  const auto commands_before = daemon.bridge->stats().commands;
+  for (std::uint64_t n = 1; n <= 5000; ++n) {
+    auto s = ddsrig::setpoint("hip", ControlMode::damp);
+    flooders[n % 3]->send({s}, n);
+    if (n % 100 == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  CHECK(eventually([&] { return daemon.bridge->stats().commands > commands_before + 100; }));
+  // The daemon still answers, and state keeps coming.
+  CHECK(client.ask(ddsrig::request(AdminOp::version, "hip"))->status == kOk);
+  const auto samples = daemon.bridge->stats().state_samples;
+  CHECK(eventually([&] { return daemon.bridge->stats().state_samples > samples + 10; }));
+}

@@ -1,0 +1,250 @@
+// robstrided's core and DDS bridge in this process, on a simulated bus running
+// in real time, and a DDS client on the same topics (a prefix of its own per
+// rig, so tests never see each other). Waits poll a condition up to a
+// deadline; the deadline only ends a failing test.
+#pragma once
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "robstride/clock/clock.hpp"
+#include "robstride/core/bus_thread.hpp"
+#include "robstride/dds/bridge.hpp"
+#include "robstride/dds/messages.hpp"
+#include "robstride/sim/sim_bus.hpp"
+
+namespace ddsrig {
+
+using namespace robstride;
+
+inline core::MotorSettings motor(std::string name, std::uint8_t id, protocol::Model model) {
+  core::MotorSettings m;
+  m.name = std::move(name);
+  m.id = id;
+  m.spec = protocol::model_spec(model);
+  m.rate_hz = 200;
+  m.limits = core::limits_from_ranges(m.spec.ranges);
+  m.command_timeout_ms = 200;
+  return m;
+}
+
+// Polls `condition` every millisecond for up to `seconds`.
+inline bool eventually(const std::function<bool()>& condition, double seconds = 10.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (condition()) {
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return condition();
+}
+
+inline std::string unique_prefix() {
+  static std::atomic<int> count{0};
+  return "rt/test" + std::to_string(getpid()) + "_" + std::to_string(++count) + "/";
+}
+
+// Keeps the tests' DDS traffic on loopback, as the daemon's shipped configuration does.
+inline void use_loopback_config() { setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0); }
+
+struct Daemon {
+  explicit Daemon(std::vector<core::MotorSettings> motors = {motor("hip", 1, protocol::Model::rs00),
+                                                             motor("knee", 2, protocol::Model::rs03)})
+      : prefix(unique_prefix()) {
+    use_loopback_config();
+    settings.name = "leg";
+    settings.motors = std::move(motors);
+    for (const auto& m : settings.motors) {
+      sim::MotorConfig c = sim::default_motor_config(m.spec.model, m.id);
+      c.quirks.announce_at_boot = false;
+      bus.add_motor(c);
+    }
+    port = bus.connect("robstrided");
+    bus.start();
+    loop = std::make_unique<core::BusLoop>(settings, *port, clock.now_ns());
+    thread = std::make_unique<core::BusThread>(*loop);
+    thread->start();
+    dds::BridgeSettings b;
+    b.topic_prefix = prefix;
+    b.state_rate_hz = 100;
+    b.diagnostics_rate_hz = 10;
+    bridge = std::make_unique<dds::Bridge>(b, std::vector<core::BusLoop*>{loop.get()}, nullptr);
+    bridge->start();
+  }
+
+  ~Daemon() {
+    bridge->stop();
+    thread->request_shutdown();
+    thread->join();
+    bus.stop();
+  }
+
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+  Daemon(Daemon&&) = delete;
+  Daemon& operator=(Daemon&&) = delete;
+
+  std::string prefix;
+  MonotonicClock clock;
+  sim::SimBus bus{sim::SimBusConfig{}, clock};
+  core::BusSettings settings;
+  std::unique_ptr<can::Port> port;
+  std::unique_ptr<core::BusLoop> loop;
+  std::unique_ptr<core::BusThread> thread;
+  std::unique_ptr<dds::Bridge> bridge;
+};
+
+// A client of the daemon's topics, with what it has received.
+struct Client {
+  explicit Client(const std::string& prefix, std::string id = "test-client")
+      : names(prefix),
+        client_id(std::move(id)),
+        participant(0),
+        state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos()),
+        command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos()),
+        request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, dds::Qos()),
+        reply_topic(participant, robstride_msgs_msg_dds__Reply__desc, names.reply, dds::Qos()),
+        parameters_topic(participant, robstride_msgs_msg_dds__Parameters__desc, names.parameters, dds::Qos()),
+        events_topic(participant, robstride_msgs_msg_dds__Event__desc, names.events, dds::Qos()),
+        diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics, dds::Qos()),
+        state(participant, state_topic, dds::Qos::with(dds::qos::state)),
+        commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
+        requests(participant, request_topic, dds::Qos::with(dds::qos::request_reply)),
+        replies(participant, reply_topic, dds::Qos::with(dds::qos::request_reply)),
+        events(participant, events_topic, dds::Qos::with(dds::qos::events)),
+        diagnostics(participant, diagnostics_topic, dds::Qos::with(dds::qos::diagnostics)) {}
+
+  // Waits until the daemon's readers and writers are matched.
+  bool connected() {
+    return eventually([&] {
+      return commands.matched_readers() > 0 && requests.matched_readers() > 0 && replies.matched_writers() > 0 &&
+             state.matched_writers() > 0 && events.matched_writers() > 0;
+    });
+  }
+
+  struct MotorView {
+    std::string name;
+    std::uint8_t lifecycle = 0;
+    std::uint8_t mode = 0;
+    float position = 0;
+    std::uint64_t applied_sequence = 0;
+    bool configured = false;
+  };
+
+  // Takes state samples; returns the newest view of `motor`, if any arrived.
+  std::optional<MotorView> latest(const std::string& motor) {
+    state.take([&](const dds::msg::BusState& s) {
+      ++state_samples;
+      for (std::uint32_t i = 0; i < s.motors._length; ++i) {
+        const auto& m = s.motors._buffer[i];
+        views[m.name] = MotorView{m.name, m.lifecycle, m.mode, m.position, m.applied_sequence, m.configured};
+      }
+    });
+    const auto it = views.find(motor);
+    return it == views.end() ? std::nullopt : std::optional<MotorView>(it->second);
+  }
+
+  struct ReplyView {
+    std::uint8_t status = 0;
+    std::string message;
+    double value = 0;
+    std::vector<std::uint8_t> found_ids;
+    std::array<std::uint8_t, 4> version{};
+  };
+
+  // Sends `r` (client id and request id filled in) and waits for its final reply.
+  std::optional<ReplyView> ask(dds::msg::Request r, double seconds = 10.0) {
+    r.client_id = dds::text_field(client_id);
+    r.request_id = ++last_request;
+    if (r.motor == nullptr) {
+      r.motor = dds::text_field(empty);
+    }
+    if (r.bus == nullptr) {
+      r.bus = dds::text_field(empty);
+    }
+    if (r.param_name == nullptr) {
+      r.param_name = dds::text_field(empty);
+    }
+    if (!requests.write(r)) {
+      return std::nullopt;
+    }
+    std::optional<ReplyView> got;
+    eventually(
+        [&] {
+          replies.take([&](const dds::msg::Reply& reply) {
+            if (client_id != reply.client_id || reply.request_id != r.request_id || reply.status == 4) {
+              return;  // another client's, another request's, or progress
+            }
+            ReplyView v{reply.status, reply.message, reply.value, {}, {}};
+            for (std::uint32_t k = 0; k < reply.found._length; ++k) {
+              v.found_ids.push_back(reply.found._buffer[k].id);
+            }
+            std::copy(std::begin(reply.version), std::end(reply.version), v.version.begin());
+            got = v;
+          });
+          return got.has_value();
+        },
+        seconds);
+    return got;
+  }
+
+  bool send(const std::vector<dds::msg::MotorSetpoint>& setpoints, std::uint64_t sequence) {
+    std::vector<dds::msg::MotorSetpoint> copy = setpoints;
+    dds::msg::Command c{};
+    c.client_id = dds::text_field(client_id);
+    c.sequence_number = sequence;
+    dds::point_at(c.setpoints, copy);
+    return commands.write(c);
+  }
+
+  // Takes events; true once one of `kind` whose message contains `text` has arrived.
+  bool saw_event(const std::string& kind, const std::string& text) {
+    events.take([&](const dds::msg::Event& e) { event_log.emplace_back(std::string(e.kind) + ": " + e.message); });
+    return std::any_of(event_log.begin(), event_log.end(), [&](const std::string& line) {
+      return line.rfind(kind + ": ", 0) == 0 && line.find(text) != std::string::npos;
+    });
+  }
+
+  dds::TopicNames names;
+  std::string client_id;
+  std::string empty;
+  dds::Participant participant;
+  dds::Topic state_topic, command_topic, request_topic, reply_topic, parameters_topic, events_topic, diagnostics_topic;
+  dds::Reader<dds::msg::BusState> state;
+  dds::Writer<dds::msg::Command> commands;
+  dds::Writer<dds::msg::Request> requests;
+  dds::Reader<dds::msg::Reply> replies;
+  dds::Reader<dds::msg::Event> events;
+  dds::Reader<dds::msg::BusDiagnostics> diagnostics;
+  std::map<std::string, MotorView> views;
+  std::vector<std::string> event_log;
+  std::uint64_t state_samples = 0;
+  std::uint64_t last_request = 0;
+};
+
+// `motor` is a string literal: the sample points at it.
+inline dds::msg::MotorSetpoint setpoint(const char* motor, core::ControlMode mode) {
+  dds::msg::MotorSetpoint s{};
+  s.motor = const_cast<char*>(motor);
+  s.mode = static_cast<std::uint8_t>(mode);
+  return s;
+}
+
+inline dds::msg::Request request(core::AdminOp op, const char* motor) {
+  dds::msg::Request r{};
+  r.op = static_cast<std::uint8_t>(op);
+  r.motor = const_cast<char*>(motor);
+  return r;
+}
+
+}  // namespace ddsrig

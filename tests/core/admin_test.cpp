@@ -139,7 +139,7 @@ TEST_CASE("set-id moves a motor to a free id; taken ids are refused") {
   REQUIRE(moved);
   CHECK(moved->status == AdminStatus::ok);
   CHECK(rig.bus.motor(5) != nullptr);
-  rig.run(20 * kMs);
+  rig.run(60 * kMs);
   CHECK(rig.status(0).lifecycle == Lifecycle::offline);  // the configured id 1 no longer answers
 }
 
@@ -150,7 +150,7 @@ TEST_CASE("an operation on a motor that stops answering ends in a timeout") {
   const auto r = rig.request(param_request(AdminOp::read_param, 0, kLocKp));
   REQUIRE(r);
   CHECK(r->status == AdminStatus::timeout);
-  CHECK(r->detail == AdminDetail::motor_offline);
+  CHECK(r->detail == AdminDetail::no_reply);  // 3 attempts, before the motor is even called offline
 }
 
 TEST_CASE("start-up configuration writes canTimeout and params, verifies them, and reports drift") {

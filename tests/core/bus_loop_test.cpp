@@ -138,12 +138,15 @@ TEST_CASE("a latched timeout waits for an explicit clear") {
   CHECK(rig.bus.motor(1)->enabled());
 }
 
-TEST_CASE("a silent motor goes offline after three missed replies and comes back by itself, disabled") {
+TEST_CASE("a motor silent for three slots and 50 ms goes offline and comes back by itself, disabled") {
   rig::Rig rig;
   REQUIRE(rig.ready());
   REQUIRE(rig.simple(AdminOp::enable, 1)->status == AdminStatus::ok);
   rig.bus.motor(2)->set_silent(true);
-  rig.run(10 * kMs);
+  rig.run(40 * kMs);
+  CHECK(rig.status(1).lifecycle != Lifecycle::offline);  // a short silence is not offline yet
+  CHECK(rig.status(1).missed_in_a_row >= 3);
+  rig.run(20 * kMs);
   CHECK(rig.status(1).lifecycle == Lifecycle::offline);
   CHECK(rig.status(1).missed_replies >= 3);
   CHECK_FALSE(rig.status(1).configured);

@@ -205,7 +205,8 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
 void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
   if (awaiting_reply_) {
     ++status_.missed_replies;
-    if (++status_.missed_in_a_row >= kOfflineAfterMissed && status_.lifecycle != Lifecycle::offline) {
+    const bool silent_long = now_ns - status_.feedback_ns >= kOfflineSilenceNs;
+    if (++status_.missed_in_a_row >= kOfflineAfterMissed && silent_long && status_.lifecycle != Lifecycle::offline) {
       status_.configured = false;  // it may come back rebooted, with its RAM parameters lost
       set_lifecycle(Lifecycle::offline, Reason::missed_replies, now_ns);
     }

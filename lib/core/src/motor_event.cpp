@@ -39,7 +39,7 @@ std::string_view reason_name(Reason reason) noexcept {
     case Reason::fault_cleared:
       return "the fault was cleared";
     case Reason::missed_replies:
-      return "no reply to 3 frames in a row";
+      return "no reply to 3 frames in a row, for 50 ms or more";
     case Reason::answered_again:
       return "the motor answered again";
     case Reason::left_run_mode:

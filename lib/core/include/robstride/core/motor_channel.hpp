@@ -60,7 +60,10 @@ enum class EnableRefusal : std::uint8_t { none, fault, estop, offline, not_confi
 // priming, mode switch). An admin operation may borrow a quiet slot.
 class MotorChannel {
  public:
+  // Offline after this many slots without a reply, and at least this long
+  // without one: a USB adapter or a loaded host can stall for a few ms.
   static constexpr std::uint32_t kOfflineAfterMissed = 3;
+  static constexpr std::int64_t kOfflineSilenceNs = 50'000'000;
   static constexpr int kModeSwitchAttempts = 3;
 
   MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept;

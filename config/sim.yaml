@@ -1,6 +1,8 @@
 # The demo's configuration: one in-process simulated bus with four motors of
 # mixed models. Nothing here touches CAN hardware.
 #   build/bin/robstrided --config config/sim.yaml
+dds:
+  topic_prefix: rt/robstride/
 buses:
   - name: sim_arm
     interface: sim

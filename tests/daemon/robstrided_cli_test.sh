@@ -18,7 +18,7 @@ sed 's/rate_hz: 250/rate_hx: 250/' "$source_dir/config/sim.yaml" >"$work/typo.ya
 status=0
 "$daemon" --config "$work/typo.yaml" --check 2>"$work/typo.err" || status=$?
 [[ $status -eq 1 ]] || fail "a misspelled key exited $status, not 1"
-grep -q "typo.yaml:26:9: buses\[0\].motors\[2\].rate_hx: unknown key" "$work/typo.err" || { cat "$work/typo.err"; fail "typo not located"; }
+grep -q "typo.yaml:28:9: buses\[0\].motors\[2\].rate_hx: unknown key" "$work/typo.err" || { cat "$work/typo.err"; fail "typo not located"; }
 
 # Eight motors at 1 kHz on one 1 Mbit/s bus: refused with the arithmetic.
 {

@@ -55,7 +55,10 @@ inline std::string unique_prefix() {
 }
 
 // Keeps the tests' DDS traffic on loopback, as the daemon's shipped configuration does.
-inline void use_loopback_config() { setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0); }
+// Called before the first participant, when no DDS thread exists yet.
+inline void use_loopback_config() {
+  setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
+}
 
 struct Daemon {
   explicit Daemon(std::vector<core::MotorSettings> motors = {motor("hip", 1, protocol::Model::rs00),
@@ -125,7 +128,7 @@ struct Client {
         diagnostics(participant, diagnostics_topic, dds::Qos::with(dds::qos::diagnostics)) {}
 
   // Waits until the daemon's readers and writers are matched.
-  bool connected() {
+  [[nodiscard]] bool connected() const {
     return eventually([&] {
       return commands.matched_readers() > 0 && requests.matched_readers() > 0 && replies.matched_writers() > 0 &&
              state.matched_writers() > 0 && events.matched_writers() > 0;

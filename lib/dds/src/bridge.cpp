@@ -430,14 +430,14 @@ void Bridge::Impl::learn_parameters(std::size_t bus, const core::AdminResult& r,
 void Bridge::Impl::publish_parameters() {
   std::vector<std::vector<msg::ParameterValue>> values;
   std::vector<msg::MotorParameters> motors;
-  for (std::size_t b = 0; b < buses.size(); ++b) {
-    for (std::size_t m = 0; m < known_parameters[b].size(); ++m) {
+  for (const auto& bus_parameters : known_parameters) {
+    for (const auto& motor_parameters : bus_parameters) {
       auto& list = values.emplace_back();
-      for (const auto& [index, value] : known_parameters[b][m]) {
+      for (const auto& [index, value] : motor_parameters) {
         const protocol::ParamInfo* info = protocol::find_parameter(index);
         msg::ParameterValue v{};
         v.index = index;
-        v.name = const_cast<char*>(info != nullptr ? info->name.data() : "");
+        v.name = const_cast<char*>(info != nullptr ? info->name.data() : "");  // table names are literals
         v.value = value;
         list.push_back(v);
       }

@@ -1,0 +1,6 @@
+# Mirrors robstride_msgs::msg::dds_::BusState_ in idl/robstride_msgs.idl field for field.
+string bus
+uint64 sequence_number
+int64 monotonic_ns
+int64 wall_ns
+MotorState[<=32] motors

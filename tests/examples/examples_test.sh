@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The example clients against robstrided on config/sim.yaml (its own topic
+# prefix, so parallel tests do not meet): the C client prints state of every
+# configured motor; the C++ client enables a motor, drives it along a sine and
+# disables it. Conditions are polled; timeouts only end a failing run.
+set -euo pipefail
+daemon=$1 print_state=$2 sine_client=$3 source_dir=$4
+work=$(mktemp -d)
+trap 'kill "${pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
+fail() { echo "FAILED: $*" >&2; cat "$work/daemon.out" >&2 || true; exit 1; }
+export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+prefix="rt/examples_test_$$/"
+
+sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
+grep -q "topic_prefix: $prefix" "$work/sim.yaml" || fail "config/sim.yaml has no dds.topic_prefix to replace"
+"$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
+
+"$print_state" 3 "$prefix" >"$work/state.out" || fail "print_state exited $?"
+for motor in shoulder elbow wrist gripper; do
+  grep -q "^sim_arm #[0-9]* $motor id " "$work/state.out" || { cat "$work/state.out"; fail "no state of $motor"; }
+done
+
+"$sine_client" --prefix "$prefix" --motor shoulder --duration 2 >"$work/sine.out" || { cat "$work/sine.out"; fail "sine_client exited $?"; }
+grep -q "^enable shoulder: ok" "$work/sine.out" || { cat "$work/sine.out"; fail "no enable"; }
+grep -q "position" "$work/sine.out" || { cat "$work/sine.out"; fail "no state printed"; }
+grep -q "^disable shoulder: ok" "$work/sine.out" || { cat "$work/sine.out"; fail "no disable"; }
+
+kill -TERM "$pid"
+wait "$pid" || fail "daemon exited $? after SIGTERM"
+pid=
+echo "examples: print_state saw every motor; sine_client drove shoulder and stopped it"

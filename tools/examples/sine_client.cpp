@@ -1,0 +1,148 @@
+// Drives one motor of robstrided along a sine position (MIT mode) and prints
+// its state ten times a second: the C++ side of the DDS interface, through
+// lib/dds's thin RAII layer.
+//
+//   sine_client --motor shoulder --amplitude 0.5 --frequency 0.5 --duration 5
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "robstride/dds/messages.hpp"
+
+namespace {
+
+using namespace robstride;
+using Clock = std::chrono::steady_clock;
+
+struct Session {
+  explicit Session(const std::string& prefix)
+      : names(prefix),
+        participant(DDS_DOMAIN_DEFAULT),
+        state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos()),
+        command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos()),
+        request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, dds::Qos()),
+        reply_topic(participant, robstride_msgs_msg_dds__Reply__desc, names.reply, dds::Qos()),
+        state(participant, state_topic, dds::Qos::with(dds::qos::state)),
+        commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
+        requests(participant, request_topic, dds::Qos::with(dds::qos::request_reply)),
+        replies(participant, reply_topic, dds::Qos::with(dds::qos::request_reply)) {}
+
+  // Sends `op` for `motor` and waits up to 5 s for its answer; the message, or nothing.
+  std::optional<std::string> ask(std::uint8_t op, const std::string& motor, bool& ok) {
+    const auto end = Clock::now() + std::chrono::seconds(5);
+    while (requests.matched_readers() == 0 || replies.matched_writers() == 0) {
+      if (Clock::now() > end) {
+        return std::nullopt;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    dds::msg::Request r{};
+    r.client_id = dds::text_field(client_id);
+    r.request_id = ++request_id;
+    r.op = op;
+    r.motor = dds::text_field(motor);
+    r.bus = dds::text_field(empty);
+    r.param_name = dds::text_field(empty);
+    requests.write(r);
+    std::optional<std::string> answer;
+    while (!answer && Clock::now() < end) {
+      replies.take([&](const dds::msg::Reply& reply) {
+        if (client_id == reply.client_id && reply.request_id == request_id && reply.status != 4) {
+          ok = reply.status == 0;
+          answer = reply.message;
+        }
+      });
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return answer;
+  }
+
+  dds::TopicNames names;
+  std::string client_id = "sine_client";
+  std::string empty;
+  std::uint64_t request_id = 0;
+  dds::Participant participant;
+  dds::Topic state_topic, command_topic, request_topic, reply_topic;
+  dds::Reader<dds::msg::BusState> state;
+  dds::Writer<dds::msg::Command> commands;
+  dds::Writer<dds::msg::Request> requests;
+  dds::Reader<dds::msg::Reply> replies;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sine_client: drive one robstrided motor along a sine position and print its state"};
+  std::string motor = "shoulder";
+  std::string prefix = "rt/robstride/";
+  double amplitude = 0.5;
+  double frequency = 0.5;
+  double duration = 5.0;
+  double rate = 100.0;
+  float kp = 20.0F;
+  float kd = 1.0F;
+  app.add_option("--motor", motor, "Motor name, or BUS:ID")->capture_default_str();
+  app.add_option("--amplitude", amplitude, "rad")->capture_default_str()->check(CLI::Range(0.0, 3.0));
+  app.add_option("--frequency", frequency, "Hz")->capture_default_str()->check(CLI::Range(0.01, 5.0));
+  app.add_option("--duration", duration, "s")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--rate", rate, "setpoints per second")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--kp", kp, "MIT stiffness")->capture_default_str();
+  app.add_option("--kd", kd, "MIT damping")->capture_default_str();
+  app.add_option("--prefix", prefix, "Topic prefix of the daemon")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  Session session(prefix);
+  bool ok = false;
+  const auto enabled = session.ask(4, motor, ok);
+  if (!enabled || !ok) {
+    fmt::print(stderr, "sine_client: enable {}: {}\n", motor,
+               enabled ? *enabled
+                       : "no answer from robstrided within 5 s; is it running, with the same "
+                         "CYCLONEDDS_URI and topic prefix?");
+    return 1;
+  }
+  fmt::print("{}\n", *enabled);
+
+  std::string motor_name = motor;
+  dds::msg::MotorSetpoint setpoint{};
+  setpoint.motor = dds::text_field(motor_name);
+  setpoint.mode = 0;  // mit
+  setpoint.kp = kp;
+  setpoint.kd = kd;
+  dds::msg::Command command{};
+  command.client_id = dds::text_field(session.client_id);
+  command.setpoints = {1, 1, &setpoint, false};
+
+  const auto start = Clock::now();
+  const auto period = std::chrono::duration<double>(1.0 / rate);
+  auto next = start;
+  auto next_print = start;
+  std::uint64_t seen = 0;
+  while (Clock::now() - start < std::chrono::duration<double>(duration)) {
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    setpoint.position = static_cast<float>(amplitude * std::sin(2.0 * M_PI * frequency * t));
+    ++command.sequence_number;
+    session.commands.write(command);
+    session.state.take([&](const dds::msg::BusState& s) {
+      for (std::uint32_t i = 0; i < s.motors._length; ++i) {
+        const auto& m = s.motors._buffer[i];
+        if (motor_name == m.name && Clock::now() >= next_print) {
+          next_print += std::chrono::milliseconds(100);
+          ++seen;
+          fmt::print("t {:6.2f} s  target {:+.3f}  position {:+.3f} rad  velocity {:+.3f} rad/s  torque {:+.3f} N·m\n",
+                     t, setpoint.position, m.position, m.velocity, m.torque);
+        }
+      }
+    });
+    next += std::chrono::duration_cast<Clock::duration>(period);
+    std::this_thread::sleep_until(next);
+  }
+  const auto disabled = session.ask(5, motor, ok);
+  fmt::print("{}\n", disabled ? *disabled : std::string("disable: no answer"));
+  return seen > 0 && ok ? 0 : 1;
+}

@@ -47,8 +47,8 @@ TEST_CASE("a setpoint goes in, the simulated motor moves, and the state comes ou
     return v && v->lifecycle == kEnabled && std::fabs(v->position - 0.5F) < 0.02F && v->applied_sequence > 0;
   });
   CHECK(arrived);
-  CHECK(daemon.bus.motor(1)->enabled());
-  CHECK(std::fabs(daemon.bus.motor(1)->position() - 0.5) < 0.05);
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->enabled(); }));
+  CHECK(std::fabs(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->position(); }) - 0.5) < 0.05);
 }
 
 TEST_CASE("every admin operation answers over request/reply") {
@@ -72,20 +72,20 @@ TEST_CASE("every admin operation answers over request/reply") {
   set.verify = true;
   set.store = true;
   CHECK(client.ask(set)->status == kOk);
-  CHECK(daemon.bus.motor(1)->parameters().flash_value(0x701E) == Approx(33.0));
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->parameters().flash_value(0x701E); }) == Approx(33.0));
 
   CHECK(client.ask(ddsrig::request(AdminOp::save, "hip"))->status == kOk);
   CHECK(client.ask(ddsrig::request(AdminOp::zero, "hip"))->status == kOk);
   const auto version = client.ask(ddsrig::request(AdminOp::version, "knee"));
   CHECK(version->status == kOk);
-  CHECK(version->version == daemon.bus.motor(2)->config().version.parts);
+  CHECK(version->version == daemon.on_sim([](sim::SimBus& b) { return b.motor(2)->config().version.parts; }));
   CHECK(client.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
   CHECK(client.ask(ddsrig::request(AdminOp::disable, "hip"))->status == kOk);
   CHECK(client.ask(ddsrig::request(AdminOp::clear_fault, "hip"))->status == kOk);
   auto mode = ddsrig::request(AdminOp::set_mode, "hip");
   mode.mode = static_cast<std::uint8_t>(ControlMode::velocity);
   CHECK(client.ask(mode)->status == kOk);
-  CHECK(daemon.bus.motor(1)->parameters().get(0x7005) == 2);
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->parameters().get(0x7005); }) == 2);
 
   auto scan = ddsrig::request(AdminOp::scan, "");
   scan.bus = const_cast<char*>("leg");
@@ -110,7 +110,7 @@ TEST_CASE("every admin operation answers over request/reply") {
   auto move = ddsrig::request(AdminOp::set_id, "knee");
   move.new_id = 9;
   CHECK(client.ask(move)->status == kOk);
-  CHECK(daemon.bus.motor(9) != nullptr);
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(9) != nullptr; }));
 }
 
 TEST_CASE("a late joiner gets every motor's known parameters at once") {

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -90,6 +91,16 @@ struct Daemon {
     thread->request_shutdown();
     thread->join();
     bus.stop();
+  }
+
+  // Runs `read` on the simulator's own thread and returns what it returned:
+  // the sim runs concurrently, so tests look at its motors only from there.
+  template <typename Read>
+  auto on_sim(Read read) -> decltype(read(std::declval<sim::SimBus&>())) {
+    std::promise<decltype(read(std::declval<sim::SimBus&>()))> answer;
+    auto future = answer.get_future();
+    bus.post([&](sim::SimBus& b, std::int64_t) { answer.set_value(read(b)); });
+    return future.get();
   }
 
   Daemon(const Daemon&) = delete;

@@ -340,13 +340,8 @@ rp::Message AdminEngine::take_slot(std::int64_t now_ns) noexcept {
 
 void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::int64_t now_ns) noexcept {
   if (kind_ == Kind::scan) {
-    const auto* found = std::get_if<rp::DeviceIdReply>(&reply);
-    if (waiting_ && found != nullptr && can_id == scan_id_ && result_.found_count < result_.found.size()) {
-      result_.found[result_.found_count++] = ScanFound{scan_id_, op_.host_ids[scan_host_], found->uid};
-      waiting_ = false;
-      scan_host_ = 0;
-      ++scan_id_;
-      next_probe_ns_ = std::max(next_probe_ns_, now_ns);
+    if (const auto* found = std::get_if<rp::DeviceIdReply>(&reply)) {
+      record_found(can_id, found->uid, now_ns);
     }
     return;
   }
@@ -388,6 +383,28 @@ void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::i
         on_read(*read);
       }
       return;
+  }
+}
+
+void AdminEngine::record_found(std::uint8_t can_id, const rp::Uid& uid, std::int64_t now_ns) noexcept {
+  // A late answer (after its probe timed out) still counts: the host waited too little, not the motor.
+  if (can_id < op_.scan_first || can_id > op_.scan_last || can_id > scan_id_) {
+    return;
+  }
+  for (std::size_t k = 0; k < result_.found_count; ++k) {
+    if (result_.found[k].id == can_id) {
+      return;
+    }
+  }
+  if (result_.found_count < result_.found.size()) {
+    const std::uint8_t host = can_id == scan_id_ ? op_.host_ids[scan_host_] : op_.host_ids[0];
+    result_.found[result_.found_count++] = ScanFound{can_id, host, uid};
+  }
+  if (can_id == scan_id_ && waiting_) {
+    waiting_ = false;
+    scan_host_ = 0;
+    ++scan_id_;
+    next_probe_ns_ = std::max(next_probe_ns_, now_ns);
   }
 }
 
@@ -505,6 +522,8 @@ void AdminEngine::scan_step(std::int64_t now_ns) noexcept {
     return;
   }
   if (scan_id_ > op_.scan_last) {
+    std::sort(result_.found.begin(), result_.found.begin() + result_.found_count,
+              [](const ScanFound& a, const ScanFound& b) { return a.id < b.id; });
     finish(AdminStatus::ok, AdminDetail::none);
     return;
   }

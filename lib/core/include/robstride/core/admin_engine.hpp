@@ -29,7 +29,7 @@ class AdminEngine {
   static constexpr std::size_t kMaxParamsPerMotor = (kMaxSteps - 4) / 3;
   static constexpr int kAttempts = 3;
   static constexpr std::int64_t kSaveAckTimeoutNs = 500'000'000;
-  static constexpr std::int64_t kProbeTimeoutNs = 2'000'000;
+  static constexpr std::int64_t kProbeTimeoutNs = 5'000'000;
   static constexpr std::int64_t kEnableTimeoutNs = 1'000'000'000;
   static constexpr std::int64_t kDisableTimeoutNs = 500'000'000;
 
@@ -75,6 +75,7 @@ class AdminEngine {
   void check_condition(std::int64_t now_ns) noexcept;
   void scan_step(std::int64_t now_ns) noexcept;
   void on_read(const protocol::ParamReadReply& reply) noexcept;
+  void record_found(std::uint8_t can_id, const protocol::Uid& uid, std::int64_t now_ns) noexcept;
   void advance() noexcept;
   void finish(AdminStatus status, AdminDetail detail) noexcept;
   void emit(const AdminResult& result) noexcept;

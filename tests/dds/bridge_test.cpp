@@ -179,7 +179,7 @@ TEST_CASE("bad input from clients is refused with a reason and stalls nothing") 
   CHECK(refused->message.find("unknown op 77") != std::string::npos);
   const auto nobody = client.ask(ddsrig::request(AdminOp::enable, "shoulder"));
   CHECK(nobody->status == kRejected);
-  CHECK(nobody->message == "enable: unknown motor 'shoulder'");
+  CHECK(nobody->message == "enable: unknown motor 'shoulder'; the daemon has: hip, knee");
   auto out_of_range = ddsrig::request(AdminOp::write_param, "hip");
   out_of_range.param_name = const_cast<char*>("limit_spd");
   out_of_range.value = 1e6;

@@ -19,3 +19,7 @@ add_test(NAME "robstridectl cli: bus-check explains an interface it cannot open"
   COMMAND sh -c "$<TARGET_FILE:robstridectl> bus-check robstride-none0 2>&1; echo exit=$?")
 set_tests_properties("robstridectl cli: bus-check explains an interface it cannot open" PROPERTIES
   PASS_REGULAR_EXPRESSION "(this kernel has no CAN support|'robstride-none0' does not exist).*exit=1")
+
+add_test(NAME "robstridectl: every daemon command against robstrided on config/sim.yaml"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
+    ${PROJECT_SOURCE_DIR})

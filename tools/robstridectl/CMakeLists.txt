@@ -4,12 +4,14 @@ find_package(nlohmann_json REQUIRED)
 # Everything but main(), so the tests drive the same code the tool runs.
 add_library(robstridectl_commands STATIC
   bus_check_command.cpp
+  daemon_client.cpp
+  daemon_commands.cpp
   decode_command.cpp
   message_json.cpp)
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstridectl_commands
-  PUBLIC robstride::protocol robstride::can nlohmann_json::nlohmann_json
-  PRIVATE robstride_project_options)
+  PUBLIC robstride::protocol robstride::can robstride::dds nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt robstride_project_options)
 
 add_executable(robstridectl main.cpp)
-target_link_libraries(robstridectl PRIVATE robstridectl_commands CLI11::CLI11 robstride_project_options)
+target_link_libraries(robstridectl PRIVATE robstridectl_commands CLI11::CLI11 fmt::fmt robstride_project_options)

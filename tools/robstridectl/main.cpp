@@ -1,8 +1,12 @@
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 
 #include "bus_check_command.hpp"
+#include "daemon_commands.hpp"
 #include "decode_command.hpp"
 
 namespace {
@@ -23,9 +27,135 @@ void add_decode(CLI::App& app, robstridectl::DecodeOptions& options, std::vector
   decode->add_flag("--json", options.json, "Print one JSON object per frame");
 }
 
+// The commands that talk to a running robstrided, and what they were given.
+struct DaemonCommands {
+  robstridectl::DaemonOptions options;
+  std::vector<std::string> motors;
+  std::string motor;
+  std::string param;
+  double duration = 0;
+  bool release = false;
+  bool confirm = false;
+  bool store = false;
+  int new_id = 0;
+  robstridectl::ParamSetOptions set;
+  robstridectl::ScanOptions scan;
+  bool param_list_json = false;
+  std::map<std::string, CLI::App*> apps;
+};
+
+void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
+  app.add_option("--domain", c.options.domain, "DDS domain of the daemon")->capture_default_str();
+  app.add_option("--prefix", c.options.prefix, "Topic prefix of the daemon")->capture_default_str();
+  app.add_option("--timeout", c.options.timeout_s, "Seconds to wait for the daemon")->capture_default_str();
+  const auto json_flag = [&](CLI::App* sub) { sub->add_flag("--json", c.options.json, "Print JSON"); };
+
+  auto* list = c.apps["list"] = app.add_subcommand("list", "List the daemon's buses and motors (robstridectl list)");
+  json_flag(list);
+  auto* status = c.apps["status"] =
+      app.add_subcommand("status", "One state line per motor (robstridectl status shoulder elbow)");
+  status->add_option("motors", c.motors, "Motor names or BUS:ID (default: all)");
+  json_flag(status);
+  auto* watch = c.apps["watch"] =
+      app.add_subcommand("watch", "A live table of every motor and bus, refreshed in place (robstridectl watch)");
+  watch->add_option("motors", c.motors, "Motor names or BUS:ID (default: all)");
+  watch->add_option("--duration", c.duration, "Stop after S seconds (default: until Ctrl-C)");
+  json_flag(watch);
+  for (const char* op : {"enable", "disable", "stop", "clear-fault", "save", "version"}) {
+    auto* sub = c.apps[op] = app.add_subcommand(op, fmt::format("{} motors (robstridectl {} shoulder)", op, op));
+    sub->add_option("motors", c.motors, "Motor names or BUS:ID")->required();
+    if (std::string(op) == "version") {
+      json_flag(sub);
+    }
+  }
+  auto* estop = c.apps["estop"] =
+      app.add_subcommand("estop", "Stop every motor on every bus, latched (robstridectl estop; --release ends it)");
+  estop->add_flag("--release", c.release, "Release the e-stop");
+
+  auto* param = app.add_subcommand("param", "Motor parameters: list, get, set");
+  param->require_subcommand(1);
+  auto* plist = c.apps["param list"] = param->add_subcommand("list", "The parameter table (robstridectl param list)");
+  plist->add_flag("--json", c.param_list_json, "Print JSON");
+  auto* get = c.apps["param get"] =
+      param->add_subcommand("get", "Read a parameter (robstridectl param get shoulder loc_kp)");
+  get->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  get->add_option("param", c.param, "Parameter name or 0xINDEX")->required();
+  json_flag(get);
+  auto* set = c.apps["param set"] =
+      param->add_subcommand("set", "Write a parameter (robstridectl param set shoulder limit_spd 3.5 --verify)");
+  set->add_option("motor", c.set.motor, "Motor name or BUS:ID")->required();
+  set->add_option("param", c.set.param, "Parameter name or 0xINDEX")->required();
+  set->add_option("value", c.set.value, "Value")->required();
+  set->add_option("--type", c.set.type, "u8, u16, u32, i16 or f32; must agree with the table");
+  set->add_flag("--verify", c.set.verify, "Read it back and compare");
+  set->add_flag("--store", c.set.store, "Save to flash afterwards (type 22)");
+
+  auto* zero = c.apps["zero"] =
+      app.add_subcommand("zero", "Make the current position zero (robstridectl zero shoulder --confirm)");
+  zero->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  zero->add_flag("--confirm", c.confirm, "Needed: without it nothing is sent");
+  zero->add_flag("--store", c.store, "Save to flash afterwards");
+  auto* set_id = c.apps["set-id"] =
+      app.add_subcommand("set-id", "Change a motor's CAN id (robstridectl set-id shoulder 5 --confirm)");
+  set_id->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  set_id->add_option("new_id", c.new_id, "1..127")->required();
+  set_id->add_flag("--confirm", c.confirm, "Needed: without it nothing is sent");
+  auto* scan = c.apps["scan"] =
+      app.add_subcommand("scan", "Find the motors on a bus (robstridectl scan left_leg --end-id 20)");
+  scan->add_option("bus", c.scan.bus, "Bus name from the daemon's configuration")->required();
+  scan->add_option("--start-id", c.scan.first, "First id")->capture_default_str();
+  scan->add_option("--end-id", c.scan.last, "Last id")->capture_default_str();
+  scan->add_option("--host-ids", c.scan.host_ids, "Host ids to try, e.g. 0xFD,0xFF,0xFE,0x00,0xAA")->delimiter(',');
+  json_flag(scan);
+}
+
+int run_daemon_command(DaemonCommands& c) {
+  namespace ctl = robstridectl;
+  if (c.apps["param list"]->parsed()) {
+    return ctl::run_param_list(c.param_list_json, std::cout);
+  }
+  ctl::DaemonClient client(c.options.domain, c.options.prefix, c.options.timeout_s);
+  auto& out = std::cout;
+  auto& err = std::cerr;
+  if (c.apps["list"]->parsed()) {
+    return ctl::run_list(client, c.options, out, err);
+  }
+  if (c.apps["status"]->parsed()) {
+    return ctl::run_status(client, c.options, c.motors, out, err);
+  }
+  if (c.apps["watch"]->parsed()) {
+    return ctl::run_watch(client, c.options, c.motors, c.duration, out, err);
+  }
+  for (const char* op : {"enable", "disable", "stop", "clear-fault", "save", "version"}) {
+    if (c.apps[op]->parsed()) {
+      return ctl::run_motor_op(client, c.options, op, c.motors, out, err);
+    }
+  }
+  if (c.apps["estop"]->parsed()) {
+    return ctl::run_estop(client, c.release, out, err);
+  }
+  if (c.apps["param get"]->parsed()) {
+    return ctl::run_param_get(client, c.options, c.motor, c.param, out, err);
+  }
+  if (c.apps["param set"]->parsed()) {
+    return ctl::run_param_set(client, c.set, out, err);
+  }
+  if (c.apps["zero"]->parsed()) {
+    return ctl::run_zero(client, c.motor, c.confirm, c.store, out, err);
+  }
+  if (c.apps["set-id"]->parsed()) {
+    return ctl::run_set_id(client, c.motor, c.new_id, c.confirm, out, err);
+  }
+  if (c.apps["scan"]->parsed()) {
+    return ctl::run_scan(client, c.options, c.scan, out, err);
+  }
+  return ctl::kExitUsage;
+}
+
 int run(int argc, char** argv) {
-  CLI::App app{"robstridectl: admin and diagnostic tool for RobStride actuators"};
+  CLI::App app{"robstridectl: admin and operator tool for RobStride actuators and robstrided"};
   app.require_subcommand(1);
+  app.fallthrough();
 
   robstridectl::DecodeOptions decode_options;
   std::vector<std::string> frames;
@@ -38,10 +168,21 @@ int run(int argc, char** argv) {
       "bus-check", "Open CAN interfaces as the daemon would and say what is wrong (no interface lists them)");
   bus_check->add_option("interfaces", interfaces, "CAN interfaces, e.g. can0");
 
-  CLI11_PARSE(app, argc, argv);
+  DaemonCommands daemon_commands;
+  add_daemon_commands(app, daemon_commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : robstridectl::kExitUsage;
+  }
 
   if (bus_check->parsed()) {
     return robstridectl::run_bus_check(interfaces, std::cout, std::cerr);
+  }
+  if (!app.get_subcommand("decode")->parsed()) {
+    return run_daemon_command(daemon_commands);
   }
 
   try {

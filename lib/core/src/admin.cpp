@@ -124,6 +124,9 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       case AdminOp::read_param:
         text += fmt::format(": {} = {}", param, r.value);
         break;
+      case AdminOp::write_param:
+        text += fmt::format(": {} = {}{}", param, r.value, r.verified ? ", read back" : " (not read back)");
+        break;
       case AdminOp::version:
         text += fmt::format(": firmware {}.{}.{}.{}", r.version.parts[0], r.version.parts[1], r.version.parts[2],
                             r.version.parts[3]);

@@ -243,6 +243,7 @@ void AdminEngine::plan(const AdminRequest& request) noexcept {
         return;
       }
       add_write(request.param, request.value);
+      result_.value = request.value;
       if (request.verify) {
         add_read(request.param, Check::verify, request.value);
       }
@@ -429,6 +430,7 @@ void AdminEngine::on_read(const rp::ParamReadReply& reply) noexcept {
         finish(AdminStatus::motor_error, AdminDetail::verify_mismatch);
         return;
       }
+      result_.verified = true;
       if (step.check == Check::adopt_run_mode) {
         channels_[op_.motor].set_run_mode(static_cast<std::int32_t>(value));
       }

@@ -95,6 +95,15 @@ struct Bridge::Impl {
   void publish_parameters();
   void learn_parameters(std::size_t bus, const core::AdminResult& result, const Pending* pending);
   std::optional<MotorRef> find_motor(const std::string& name) const;
+  [[nodiscard]] std::string known_motors() const {
+    std::vector<std::string> motor_names;
+    for (const core::BusLoop* loop : buses) {
+      for (const auto& m : loop->settings().motors) {
+        motor_names.push_back(m.name);
+      }
+    }
+    return fmt::format("{}", fmt::join(motor_names, ", "));
+  }
   [[nodiscard]] std::string motor_name(std::size_t bus, std::size_t motor) const {
     return buses[bus]->settings().motors[motor].name;
   }
@@ -227,7 +236,9 @@ void Bridge::Impl::handle_command(const msg::Command& command) {
     const auto ref = find_motor(name);
     if (!ref) {
       ++refused_setpoints;
-      refuse("", name, fmt::format("command from client '{}': unknown motor '{}'", client, name));
+      refuse("", name,
+             fmt::format("command from client '{}': unknown motor '{}'; the daemon has: {}", client, name,
+                         known_motors()));
       continue;
     }
     core::BusLoop& loop = *buses[ref->bus];
@@ -308,7 +319,8 @@ void Bridge::Impl::handle_request(const msg::Request& r) {
   } else {
     const auto ref = find_motor(motor);
     if (!ref) {
-      rejected(fmt::format("{}: unknown motor '{}'", core::admin_op_name(*op), motor));
+      rejected(
+          fmt::format("{}: unknown motor '{}'; the daemon has: {}", core::admin_op_name(*op), motor, known_motors()));
       return;
     }
     bus = ref->bus;

@@ -93,8 +93,10 @@ struct AdminResult {
   std::uint8_t motor = 0;
   std::uint16_t param = 0;
   protocol::ParamValueError param_error = protocol::ParamValueError::not_finite;
-  double value = 0;     // read: the value; verify mismatch, drift: the motor's value
-  double expected = 0;  // verify mismatch, drift: the value asked for
+  double value =
+      0;  // read: the value; write: the value written (read back when verified); mismatch, drift: the motor's
+  bool verified = false;  // write: the value was read back and matched
+  double expected = 0;    // verify mismatch, drift: the value asked for
   protocol::FirmwareVersion version;
   std::uint8_t new_id = 0;
   std::uint16_t probed = 0;  // scan: probes sent so far

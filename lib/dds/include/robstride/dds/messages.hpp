@@ -59,7 +59,8 @@ inline void command_reader(Qos& q) { q.best_effort().keep_last(32); }
 inline void command_writer(Qos& q) { q.reliable().keep_last(1); }
 inline void request_reply(Qos& q) { q.reliable().keep_last(32); }
 inline void parameters(Qos& q) { q.reliable().transient_local().keep_last(1); }
-inline void diagnostics(Qos& q) { q.reliable().keep_last(1); }
+// Transient-local with room for 16 buses: a tool that starts sees every bus's latest at once.
+inline void diagnostics(Qos& q) { q.reliable().transient_local().keep_last(16); }
 inline void events(Qos& q) { q.reliable().transient_local().keep_last(64); }
 }  // namespace qos
 

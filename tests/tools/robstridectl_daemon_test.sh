@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# robstridectl's daemon commands end to end against robstrided on
+# config/sim.yaml (a topic prefix of its own). Conditions are polled;
+# timeouts only end a failing run.
+set -euo pipefail
+daemon=$1 ctl=$2 source_dir=$3
+work=$(mktemp -d)
+trap 'kill "${pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
+fail() { echo "FAILED: $*" >&2; cat "$work/daemon.out" >&2 || true; exit 1; }
+export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+prefix="rt/ctl_test_$$/"
+ctl() { "$ctl" --prefix "$prefix" "$@"; }
+# expect PATTERN ARGS…: runs robstridectl ARGS (exit 0) and greps its whole output (-E).
+expect() {
+  local pattern=$1 out
+  shift
+  out=$(ctl "$@") || fail "robstridectl $* exited $?"
+  grep -Eq "$pattern" <<<"$out" || fail "robstridectl $*: $out"
+}
+
+sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
+"$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
+
+# status --json lists every configured motor.
+ctl status --json >"$work/status.json" || fail "status --json exited $?"
+for motor in shoulder elbow wrist gripper; do
+  grep -q "\"name\":\"$motor\"" "$work/status.json" || fail "status --json has no $motor"
+done
+expect "shoulder +sim_arm:1" list
+
+# The acceptance pair: set with --verify, then get --json returns the value.
+ctl param set shoulder limit_spd 3.5 --verify >"$work/set.out" || fail "param set exited $?"
+grep -q "param set shoulder: ok: limit_spd (0x7017) = 3.5, read back" "$work/set.out" || fail "param set: $(cat "$work/set.out")"
+ctl param get shoulder limit_spd --json >"$work/get.json" || fail "param get exited $?"
+grep -q '"value":3.5' "$work/get.json" || fail "param get --json: $(cat "$work/get.json")"
+expect "loc_kp \(0x701E\) = " param get sim_arm:2 0x701E
+status=0; ctl param set shoulder limit_spd 3.5 --type u8 2>"$work/type.err" || status=$?
+[[ $status -eq 2 ]] && grep -q "disagrees with the table: limit_spd (0x7017) is f32" "$work/type.err" || fail "--type mismatch"
+expect "^0x7017  limit_spd" param list
+
+# zero and set-id refuse without --confirm, and nothing reaches the bus.
+status=0; ctl zero shoulder 2>"$work/zero.err" || status=$?
+[[ $status -eq 2 ]] && grep -q "nothing was sent" "$work/zero.err" || fail "zero without --confirm exited $status"
+status=0; ctl set-id shoulder 9 2>/dev/null || status=$?
+[[ $status -eq 2 ]] || fail "set-id without --confirm exited $status"
+! grep -q "zero shoulder\|set-id shoulder" "$work/daemon.out" || fail "an unconfirmed zero or set-id reached the daemon"
+expect "zero shoulder: ok" zero shoulder --confirm
+
+# Motor operations, estop, version, scan.
+expect "enable shoulder: ok" enable shoulder
+expect "shoulder +1 mit +(enabled|timeout) " status shoulder
+expect "disable shoulder: ok" disable shoulder
+expect "disable elbow: ok" stop elbow
+expect "clear-fault wrist: ok" clear-fault wrist
+expect "save gripper: ok" save gripper
+expect '"version":"0\.3\.3\.41"' version shoulder --json
+expect "e-stop set" estop
+status=0; ctl enable shoulder 2>"$work/estop.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "e-stop is active" "$work/estop.err" || fail "enable during e-stop exited $status"
+expect "e-stop released" estop --release
+expect '"id":4' scan sim_arm --end-id 6 --json
+ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
+grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
+
+# Errors: an unknown motor lists the known ones (exit 1 from the daemon, 2 locally); no daemon: exit 3.
+status=0; ctl enable nosuch 2>"$work/unknown.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "unknown motor 'nosuch'; the daemon has: shoulder, elbow, wrist, gripper" "$work/unknown.err" ||
+  fail "unknown motor: $status $(cat "$work/unknown.err")"
+status=0; "$ctl" --prefix rt/nobody_here/ --timeout 0.5 status 2>"$work/none.err" || status=$?
+[[ $status -eq 3 ]] && grep -q "no robstrided answered on DDS domain 0" "$work/none.err" || fail "no daemon exited $status"
+
+kill -TERM "$pid"
+wait "$pid" || fail "daemon exited $? after SIGTERM"
+pid=
+echo "robstridectl: every daemon command answered as expected"

@@ -1,0 +1,167 @@
+#include "daemon_client.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include "robstride/core/admin.hpp"
+
+namespace robstridectl {
+
+namespace dds = robstride::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::chrono::duration<double> seconds(double s) { return std::chrono::duration<double>(s); }
+
+}  // namespace
+
+std::string_view mode_name(int mode) {
+  static constexpr std::string_view kNames[] = {"mit", "position", "velocity", "current", "damp", "hold"};
+  return mode >= 0 && mode < 6 ? kNames[mode] : "?";
+}
+
+std::string_view lifecycle_name(int lifecycle) {
+  static constexpr std::string_view kNames[] = {"disabled", "enabling", "enabled", "switching",
+                                                "fault",    "timeout",  "offline", "estop"};
+  return lifecycle >= 0 && lifecycle < 8 ? kNames[lifecycle] : "?";
+}
+
+DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s)
+    : domain_(domain),
+      prefix_(prefix),
+      timeout_s_(timeout_s),
+      client_id_(fmt::format("robstridectl-{}", getpid())),
+      names_(prefix),
+      participant_(static_cast<dds_domainid_t>(domain)),
+      state_topic_(participant_, robstride_msgs_msg_dds__BusState__desc, names_.state, dds::Qos()),
+      command_topic_(participant_, robstride_msgs_msg_dds__Command__desc, names_.command, dds::Qos()),
+      request_topic_(participant_, robstride_msgs_msg_dds__Request__desc, names_.request, dds::Qos()),
+      reply_topic_(participant_, robstride_msgs_msg_dds__Reply__desc, names_.reply, dds::Qos()),
+      diagnostics_topic_(participant_, robstride_msgs_msg_dds__BusDiagnostics__desc, names_.diagnostics, dds::Qos()),
+      state_(participant_, state_topic_, dds::Qos::with(dds::qos::state)),
+      commands_(participant_, command_topic_, dds::Qos::with(dds::qos::command_writer)),
+      requests_(participant_, request_topic_, dds::Qos::with(dds::qos::request_reply)),
+      replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::request_reply)),
+      diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)) {}
+
+std::string DaemonClient::unreachable_message() const {
+  return fmt::format(
+      "no robstrided answered on DDS domain {} with topic prefix {} within {} s; is it running "
+      "(systemctl status robstrided), and do both use the same CYCLONEDDS_URI, --domain and --prefix?",
+      domain_, prefix_, timeout_s_);
+}
+
+bool DaemonClient::wait_matched() {
+  const auto end = Clock::now() + seconds(timeout_s_);
+  while (requests_.matched_readers() == 0 || replies_.matched_writers() == 0) {
+    if (Clock::now() > end) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+std::vector<BusView> DaemonClient::buses() {
+  std::map<std::string, BusView> seen;
+  const auto end = Clock::now() + seconds(timeout_s_);
+  std::optional<Clock::time_point> first;
+  // After the first sample, listen a little longer: every bus publishes at its own rate.
+  while (Clock::now() < end && (!first || Clock::now() - *first < std::chrono::milliseconds(300))) {
+    state_.take([&](const dds::msg::BusState& s) {
+      BusView view;
+      view.bus = s.bus;
+      view.sequence = s.sequence_number;
+      for (std::uint32_t i = 0; i < s.motors._length; ++i) {
+        const auto& m = s.motors._buffer[i];
+        view.motors.push_back(MotorView{s.bus, m.name, m.id, m.mode, m.lifecycle, m.run_mode, m.configured,
+                                        m.fault_bits, m.fault_word, m.warning_word, m.position, m.velocity, m.torque,
+                                        m.temperature, m.feedback_age_ns, m.applied_sequence});
+      }
+      seen[view.bus] = std::move(view);
+      if (!first) {
+        first = Clock::now();
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::vector<BusView> out;
+  for (auto& [name, view] : seen) {
+    out.push_back(std::move(view));
+  }
+  return out;
+}
+
+std::optional<DiagnosticsView> DaemonClient::diagnostics(const std::string& bus) {
+  diagnostics_.take([&](const dds::msg::BusDiagnostics& d) {
+    latest_diagnostics_[d.bus] = DiagnosticsView{
+        d.bus,      d.interface,    d.bus_state,      d.bus_load,   d.period_error_p99_ns, d.period_error_max_ns,
+        d.overruns, d.error_frames, d.frames_dropped, d.send_failed};
+  });
+  const auto it = latest_diagnostics_.find(bus);
+  return it == latest_diagnostics_.end() ? std::nullopt : std::optional<DiagnosticsView>(it->second);
+}
+
+std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::function<void(const ReplyView&)>& progress) {
+  if (!wait_matched()) {
+    return std::nullopt;
+  }
+  r.client_id = dds::text_field(client_id_);
+  r.request_id = ++request_id_;
+  for (char** field : {&r.motor, &r.bus, &r.param_name}) {
+    if (*field == nullptr) {
+      *field = dds::text_field(empty_);
+    }
+  }
+  if (!requests_.write(r)) {
+    return std::nullopt;
+  }
+  // Scans report progress; their final reply may take the whole id range.
+  const double wait = r.op == static_cast<std::uint8_t>(robstride::core::AdminOp::scan) ? 120.0 : timeout_s_ + 2.0;
+  const auto end = Clock::now() + seconds(wait);
+  std::optional<ReplyView> final_reply;
+  while (!final_reply && Clock::now() < end) {
+    replies_.take([&](const dds::msg::Reply& reply) {
+      if (client_id_ != reply.client_id || reply.request_id != r.request_id) {
+        return;
+      }
+      ReplyView v;
+      v.status = reply.status;
+      v.message = reply.message;
+      v.value = reply.value;
+      v.expected = reply.expected;
+      std::copy(std::begin(reply.version), std::end(reply.version), v.version.begin());
+      for (std::uint32_t k = 0; k < reply.found._length; ++k) {
+        ReplyView::Found f;
+        f.id = reply.found._buffer[k].id;
+        f.host_id = reply.found._buffer[k].host_id;
+        std::copy(std::begin(reply.found._buffer[k].uid), std::end(reply.found._buffer[k].uid), f.uid.begin());
+        v.found.push_back(f);
+      }
+      if (v.status == static_cast<int>(robstride::core::AdminStatus::progress)) {
+        if (progress) {
+          progress(v);
+        }
+      } else {
+        final_reply = std::move(v);
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return final_reply;
+}
+
+bool DaemonClient::send(dds::msg::MotorSetpoint setpoint) {
+  dds::msg::Command c{};
+  c.client_id = dds::text_field(client_id_);
+  c.sequence_number = ++sequence_;
+  c.setpoints = {1, 1, &setpoint, false};
+  return commands_.write(c);
+}
+
+}  // namespace robstridectl

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robstride/dds/messages.hpp"
+
+namespace robstridectl {
+
+// Exit codes shared by every command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitMotorError = 1;  // the daemon answered: timeout, rejected, motor error
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitNoDaemon = 3;  // no daemon answered on this domain and prefix
+
+struct MotorView {
+  std::string bus;
+  std::string name;
+  int id = 0;
+  int mode = 0;
+  int lifecycle = 0;
+  int run_mode = -1;
+  bool configured = false;
+  unsigned fault_bits = 0;
+  std::uint32_t fault_word = 0;
+  std::uint32_t warning_word = 0;
+  double position = 0, velocity = 0, torque = 0, temperature = 0;
+  std::int64_t feedback_age_ns = -1;
+  std::uint64_t applied_sequence = 0;
+};
+
+struct BusView {
+  std::string bus;
+  std::uint64_t sequence = 0;
+  std::vector<MotorView> motors;
+};
+
+struct DiagnosticsView {
+  std::string bus, interface, bus_state;
+  double bus_load = 0;
+  std::int64_t error_p99_ns = 0, error_max_ns = 0;
+  std::uint64_t overruns = 0, error_frames = 0, frames_dropped = 0, send_failed = 0;
+};
+
+struct ReplyView {
+  int status = 0;
+  std::string message;
+  double value = 0;
+  double expected = 0;
+  std::array<std::uint8_t, 4> version{};
+  struct Found {
+    int id = 0;
+    int host_id = 0;
+    std::array<std::uint8_t, 8> uid{};
+  };
+  std::vector<Found> found;
+};
+
+std::string_view mode_name(int mode);
+std::string_view lifecycle_name(int lifecycle);
+
+// robstridectl's side of the daemon's topics.
+class DaemonClient {
+ public:
+  DaemonClient(int domain, const std::string& prefix, double timeout_s);
+
+  // One state sample of every bus the daemon runs; empty when none came in time.
+  std::vector<BusView> buses();
+  std::optional<DiagnosticsView> diagnostics(const std::string& bus);
+  // Sends `request` and waits for its final reply; `progress` sees the others.
+  std::optional<ReplyView> ask(robstride::dds::msg::Request request,
+                               const std::function<void(const ReplyView&)>& progress = {});
+  bool send(robstride::dds::msg::MotorSetpoint setpoint);
+
+  [[nodiscard]] std::string unreachable_message() const;
+  [[nodiscard]] const std::string& prefix() const { return prefix_; }
+
+ private:
+  bool wait_matched();
+
+  int domain_;
+  std::string prefix_;
+  double timeout_s_;
+  std::string client_id_;
+  std::string empty_;
+  std::uint64_t request_id_ = 0;
+  std::uint64_t sequence_ = 0;
+  robstride::dds::TopicNames names_;
+  robstride::dds::Participant participant_;
+  robstride::dds::Topic state_topic_, command_topic_, request_topic_, reply_topic_, diagnostics_topic_;
+  robstride::dds::Reader<robstride::dds::msg::BusState> state_;
+  robstride::dds::Writer<robstride::dds::msg::Command> commands_;
+  robstride::dds::Writer<robstride::dds::msg::Request> requests_;
+  robstride::dds::Reader<robstride::dds::msg::Reply> replies_;
+  robstride::dds::Reader<robstride::dds::msg::BusDiagnostics> diagnostics_;
+  std::map<std::string, DiagnosticsView> latest_diagnostics_;
+};
+
+}  // namespace robstridectl

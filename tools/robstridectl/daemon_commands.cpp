@@ -1,0 +1,430 @@
+#include "daemon_commands.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <thread>
+
+#include "decode_command.hpp"
+#include "robstride/core/admin.hpp"
+#include "robstride/protocol/parameters.hpp"
+
+namespace robstridectl {
+
+namespace dds = robstride::dds;
+namespace core = robstride::core;
+namespace rp = robstride::protocol;
+using nlohmann::json;
+
+namespace {
+
+dds::msg::Request request_for(core::AdminOp op, const std::string& motor) {
+  dds::msg::Request r{};
+  r.op = static_cast<std::uint8_t>(op);
+  r.motor = dds::text_field(motor);
+  return r;
+}
+
+// Prints the reply's sentence; the exit code for it.
+int report(const std::optional<ReplyView>& reply, DaemonClient& client, std::ostream& out, std::ostream& err) {
+  if (!reply) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  if (reply->status != static_cast<int>(core::AdminStatus::ok)) {
+    err << "robstridectl: " << reply->message << '\n';
+    return kExitMotorError;
+  }
+  out << reply->message << '\n';
+  return kExitOk;
+}
+
+json motor_json(const MotorView& m) {
+  return json{{"bus", m.bus},
+              {"name", m.name},
+              {"id", m.id},
+              {"mode", mode_name(m.mode)},
+              {"state", lifecycle_name(m.lifecycle)},
+              {"run_mode", m.run_mode},
+              {"configured", m.configured},
+              {"fault_bits", m.fault_bits},
+              {"fault_word", m.fault_word},
+              {"warning_word", m.warning_word},
+              {"position", m.position},
+              {"velocity", m.velocity},
+              {"torque", m.torque},
+              {"temperature", m.temperature},
+              {"feedback_age_us", m.feedback_age_ns < 0 ? -1 : m.feedback_age_ns / 1000},
+              {"applied_sequence", m.applied_sequence}};
+}
+
+std::string faults_text(const MotorView& m) {
+  if (m.fault_bits == 0 && m.fault_word == 0) {
+    return "-";
+  }
+  return fmt::format("0x{:02X}/0x{:08X}", m.fault_bits, m.fault_word);
+}
+
+std::string age_text(std::int64_t ns) { return ns < 0 ? "never" : fmt::format("{} ms", ns / 1'000'000); }
+
+void print_table(const std::vector<BusView>& buses, const std::vector<std::string>& only, std::ostream& out) {
+  out << fmt::format("{:<10} {:<12} {:>3} {:<9} {:<9} {:>9} {:>9} {:>8} {:>6} {:<22} {:>8}\n", "bus", "motor", "id",
+                     "mode", "state", "pos rad", "vel rad/s", "torque", "temp", "faults", "feedback");
+  for (const auto& bus : buses) {
+    for (const auto& m : bus.motors) {
+      const bool wanted = only.empty() || std::find(only.begin(), only.end(), m.name) != only.end() ||
+                          std::find(only.begin(), only.end(), fmt::format("{}:{}", m.bus, m.id)) != only.end();
+      if (!wanted) {
+        continue;
+      }
+      out << fmt::format("{:<10} {:<12} {:>3} {:<9} {:<9} {:>9.3f} {:>9.3f} {:>8.3f} {:>6.1f} {:<22} {:>8}\n", m.bus,
+                         m.name, m.id, mode_name(m.mode), lifecycle_name(m.lifecycle), m.position, m.velocity, m.torque,
+                         m.temperature, faults_text(m), age_text(m.feedback_age_ns));
+    }
+  }
+}
+
+// Motor names asked for that no bus has: said, with the known ones.
+bool check_known(const std::vector<BusView>& buses, const std::vector<std::string>& wanted, std::ostream& err) {
+  std::vector<std::string> known;
+  for (const auto& bus : buses) {
+    for (const auto& m : bus.motors) {
+      known.push_back(m.name);
+      known.push_back(fmt::format("{}:{}", m.bus, m.id));
+    }
+  }
+  bool ok = true;
+  for (const auto& name : wanted) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::vector<std::string> names;
+      for (const auto& bus : buses) {
+        for (const auto& m : bus.motors) {
+          names.push_back(m.name);
+        }
+      }
+      err << fmt::format("robstridectl: unknown motor '{}'; the daemon has: {}\n", name, fmt::join(names, ", "));
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// A parameter by name or 0xINDEX, from the table.
+const rp::ParamInfo* find_param(const std::string& text, std::ostream& err) {
+  const rp::ParamInfo* info = nullptr;
+  if (text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0) {
+    try {
+      info = rp::find_parameter(static_cast<std::uint16_t>(std::stoul(text, nullptr, 16)));
+    } catch (const std::exception&) {
+      info = nullptr;
+    }
+  } else {
+    info = rp::find_parameter(std::string_view(text));
+  }
+  if (info == nullptr) {
+    err << fmt::format("robstridectl: unknown parameter '{}'; `robstridectl param list` shows them\n", text);
+  }
+  return info;
+}
+
+}  // namespace
+
+int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& out, std::ostream& err) {
+  const auto buses = client.buses();
+  if (buses.empty()) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  if (options.json) {
+    json all = json::array();
+    for (const auto& bus : buses) {
+      for (const auto& m : bus.motors) {
+        all.push_back(json{{"bus", m.bus}, {"name", m.name}, {"id", m.id}, {"mode", mode_name(m.mode)}});
+      }
+    }
+    out << all.dump() << '\n';
+    return kExitOk;
+  }
+  for (const auto& bus : buses) {
+    out << fmt::format("bus {}: {} motor(s)\n", bus.bus, bus.motors.size());
+    for (const auto& m : bus.motors) {
+      out << fmt::format("  {:<12} {}:{:<3} mode {}\n", m.name, m.bus, m.id, mode_name(m.mode));
+    }
+  }
+  return kExitOk;
+}
+
+int run_status(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
+               std::ostream& out, std::ostream& err) {
+  const auto buses = client.buses();
+  if (buses.empty()) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  if (!check_known(buses, motors, err)) {
+    return kExitUsage;
+  }
+  if (options.json) {
+    json all = json::array();
+    for (const auto& bus : buses) {
+      for (const auto& m : bus.motors) {
+        const bool wanted = motors.empty() || std::find(motors.begin(), motors.end(), m.name) != motors.end() ||
+                            std::find(motors.begin(), motors.end(), fmt::format("{}:{}", m.bus, m.id)) != motors.end();
+        if (wanted) {
+          all.push_back(motor_json(m));
+        }
+      }
+    }
+    out << all.dump() << '\n';
+    return kExitOk;
+  }
+  print_table(buses, motors, out);
+  return kExitOk;
+}
+
+int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
+              double duration_s, std::ostream& out, std::ostream& err) {
+  const bool terminal = isatty(STDOUT_FILENO) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  bool first = true;
+  while (duration_s <= 0 || std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration_s)) {
+    const auto buses = client.buses();
+    if (buses.empty()) {
+      err << "robstridectl: " << client.unreachable_message() << '\n';
+      return kExitNoDaemon;
+    }
+    if (first && !check_known(buses, motors, err)) {
+      return kExitUsage;
+    }
+    if (terminal) {
+      out << "\x1b[H\x1b[2J";  // home and clear: the table refreshes in place
+    }
+    if (options.json) {
+      json all = json::array();
+      for (const auto& bus : buses) {
+        for (const auto& m : bus.motors) {
+          all.push_back(motor_json(m));
+        }
+      }
+      out << all.dump() << '\n';
+    } else {
+      print_table(buses, motors, out);
+      for (const auto& bus : buses) {
+        if (const auto d = client.diagnostics(bus.bus)) {
+          out << fmt::format(
+              "bus {} ({}): load {:.1f} %, period error p99 {} us max {} us, overruns {}, {}, "
+              "{} error frames, {} dropped, {} failed\n",
+              d->bus, d->interface, d->bus_load * 100.0, d->error_p99_ns / 1000, d->error_max_ns / 1000, d->overruns,
+              d->bus_state, d->error_frames, d->frames_dropped, d->send_failed);
+        }
+      }
+    }
+    out.flush();
+    first = false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return kExitOk;
+}
+
+int run_motor_op(DaemonClient& client, const DaemonOptions& options, const std::string& op,
+                 const std::vector<std::string>& motors, std::ostream& out, std::ostream& err) {
+  core::AdminOp admin_op = core::AdminOp::enable;
+  if (op == "enable") {
+    admin_op = core::AdminOp::enable;
+  } else if (op == "disable" || op == "stop") {
+    admin_op = core::AdminOp::disable;
+  } else if (op == "clear-fault") {
+    admin_op = core::AdminOp::clear_fault;
+  } else if (op == "save") {
+    admin_op = core::AdminOp::save;
+  } else if (op == "version") {
+    admin_op = core::AdminOp::version;
+  }
+  int worst = kExitOk;
+  json all = json::array();
+  for (const auto& motor : motors) {
+    const auto reply = client.ask(request_for(admin_op, motor));
+    if (options.json && reply && admin_op == core::AdminOp::version) {
+      all.push_back(json{{"motor", motor},
+                         {"status", reply->status},
+                         {"message", reply->message},
+                         {"version", fmt::format("{}.{}.{}.{}", reply->version[0], reply->version[1], reply->version[2],
+                                                 reply->version[3])}});
+      worst = std::max(worst, reply->status == 0 ? kExitOk : kExitMotorError);
+      continue;
+    }
+    worst = std::max(worst, report(reply, client, out, err));
+  }
+  if (options.json && admin_op == core::AdminOp::version) {
+    out << all.dump() << '\n';
+  }
+  return worst;
+}
+
+int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostream& err) {
+  dds::msg::Request r{};
+  r.op = release ? dds::kOpEstopRelease : dds::kOpEstop;
+  return report(client.ask(r), client, out, err);
+}
+
+int run_param_get(DaemonClient& client, const DaemonOptions& options, const std::string& motor,
+                  const std::string& param, std::ostream& out, std::ostream& err) {
+  const rp::ParamInfo* info = find_param(param, err);
+  if (info == nullptr) {
+    return kExitUsage;
+  }
+  auto r = request_for(core::AdminOp::read_param, motor);
+  r.param = info->index;
+  const auto reply = client.ask(r);
+  if (options.json && reply && reply->status == 0) {
+    out << json{{"motor", motor},
+                {"param", info->name},
+                {"index", fmt::format("0x{:04X}", info->index)},
+                {"type", rp::param_type_name(info->type)},
+                {"unit", info->unit},
+                {"value", reply->value}}
+               .dump()
+        << '\n';
+    return kExitOk;
+  }
+  return report(reply, client, out, err);
+}
+
+int run_param_set(DaemonClient& client, const ParamSetOptions& o, std::ostream& out, std::ostream& err) {
+  const rp::ParamInfo* info = find_param(o.param, err);
+  if (info == nullptr) {
+    return kExitUsage;
+  }
+  if (!o.type.empty() && rp::param_type_from_name(o.type) != info->type) {
+    err << fmt::format("robstridectl: --type {} disagrees with the table: {} (0x{:04X}) is {}; drop --type or fix it\n",
+                       o.type, info->name, info->index, rp::param_type_name(info->type));
+    return kExitUsage;
+  }
+  auto r = request_for(core::AdminOp::write_param, o.motor);
+  r.param = info->index;
+  r.value = o.value;
+  r.verify = o.verify;
+  r.store = o.store;
+  return report(client.ask(r), client, out, err);
+}
+
+int run_zero(DaemonClient& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
+             std::ostream& err) {
+  if (!confirm) {
+    err << fmt::format(
+        "robstridectl: zero makes where {} stands now its new zero position; nothing was sent. "
+        "Disable the motor, place the joint, then run: robstridectl zero {} --confirm\n",
+        motor, motor);
+    return kExitUsage;
+  }
+  auto r = request_for(core::AdminOp::zero, motor);
+  r.store = store;
+  return report(client.ask(r), client, out, err);
+}
+
+int run_set_id(DaemonClient& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
+               std::ostream& err) {
+  if (new_id < 1 || new_id > 127) {
+    err << fmt::format("robstridectl: new id {} is outside 1..127\n", new_id);
+    return kExitUsage;
+  }
+  if (!confirm) {
+    err << fmt::format(
+        "robstridectl: set-id changes the CAN id {} answers to (the configuration must follow); nothing was sent. "
+        "Run: robstridectl set-id {} {} --confirm\n",
+        motor, motor, new_id);
+    return kExitUsage;
+  }
+  auto r = request_for(core::AdminOp::set_id, motor);
+  r.new_id = static_cast<std::uint8_t>(new_id);
+  return report(client.ask(r), client, out, err);
+}
+
+int run_scan(DaemonClient& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
+             std::ostream& err) {
+  if (scan.first < 1 || scan.last > 127 || scan.first > scan.last) {
+    err << fmt::format("robstridectl: scan ids {}..{}: use 1 <= --start-id <= --end-id <= 127\n", scan.first,
+                       scan.last);
+    return kExitUsage;
+  }
+  std::vector<std::uint8_t> hosts;
+  try {
+    for (const auto& h : scan.host_ids) {
+      hosts.push_back(parse_byte_value(h, "--host-ids"));
+    }
+  } catch (const std::invalid_argument& e) {
+    err << "robstridectl: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  if (hosts.size() > 8) {
+    err << "robstridectl: at most 8 --host-ids\n";
+    return kExitUsage;
+  }
+  std::string bus = scan.bus;
+  dds::msg::Request r{};
+  r.op = static_cast<std::uint8_t>(core::AdminOp::scan);
+  r.bus = dds::text_field(bus);
+  r.scan_first = static_cast<std::uint8_t>(scan.first);
+  r.scan_last = static_cast<std::uint8_t>(scan.last);
+  r.host_ids = {static_cast<std::uint32_t>(hosts.size()), static_cast<std::uint32_t>(hosts.size()), hosts.data(),
+                false};
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  const auto reply = client.ask(r, [&](const ReplyView& progress) {
+    if (terminal) {
+      err << fmt::format("\rscanning {}: {} found so far", bus, progress.found.size()) << std::flush;
+    }
+  });
+  if (terminal) {
+    err << '\n';
+  }
+  if (!reply || reply->status != 0) {
+    return report(reply, client, out, err);
+  }
+  if (options.json) {
+    json all = json::array();
+    for (const auto& f : reply->found) {
+      all.push_back(json{{"id", f.id}, {"host_id", f.host_id}, {"uid", fmt::format("{:02X}", fmt::join(f.uid, ""))}});
+    }
+    out << all.dump() << '\n';
+    return kExitOk;
+  }
+  out << reply->message << '\n';
+  for (const auto& f : reply->found) {
+    out << fmt::format("  id {:>3}  answered host id 0x{:02X}  uid {:02X}\n", f.id, f.host_id, fmt::join(f.uid, ""));
+  }
+  return kExitOk;
+}
+
+int run_param_list(bool json_output, std::ostream& out) {
+  const rp::ModelSpec spec = rp::model_spec(rp::Model::rs00);
+  if (json_output) {
+    json all = json::array();
+    for (const auto& p : rp::parameter_table()) {
+      all.push_back(json{{"index", fmt::format("0x{:04X}", p.index)},
+                         {"name", p.name},
+                         {"type", rp::param_type_name(p.type)},
+                         {"unit", p.unit},
+                         {"access", rp::param_access_name(p.access)},
+                         {"default", p.default_text},
+                         {"description", p.description}});
+    }
+    out << all.dump() << '\n';
+    return kExitOk;
+  }
+  out << fmt::format("{:<7} {:<15} {:<4} {:<10} {:<3} {:<22} {}\n", "index", "name", "type", "unit", "rw",
+                     "range (rs-00)", "description");
+  for (const auto& p : rp::parameter_table()) {
+    std::string range = "-";
+    if (const auto r = rp::param_range(p, spec)) {
+      range = fmt::format("{} .. {}", r->min, r->max);
+    }
+    out << fmt::format("0x{:04X}  {:<15} {:<4} {:<10} {:<3} {:<22} {}\n", p.index, p.name, rp::param_type_name(p.type),
+                       p.unit, rp::param_access_name(p.access), range, p.description);
+  }
+  return kExitOk;
+}
+
+}  // namespace robstridectl

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "daemon_client.hpp"
+
+namespace robstridectl {
+
+// Options every command that talks to the daemon shares.
+struct DaemonOptions {
+  int domain = 0;
+  std::string prefix = "rt/robstride/";
+  double timeout_s = 3.0;
+  bool json = false;
+};
+
+struct ParamSetOptions {
+  std::string motor;
+  std::string param;  // name or 0xINDEX
+  double value = 0;
+  std::string type;  // optional; must agree with the table
+  bool verify = false;
+  bool store = false;
+};
+
+struct ScanOptions {
+  std::string bus;
+  int first = 1;
+  int last = 127;
+  std::vector<std::string> host_ids;
+};
+
+// Each returns the process exit code (kExit*); output to `out`, problems to `err`.
+int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& out, std::ostream& err);
+int run_status(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
+               std::ostream& out, std::ostream& err);
+int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
+              double duration_s, std::ostream& out, std::ostream& err);
+// enable, disable, stop (= disable: type 4), clear-fault, save, version: one request per motor.
+int run_motor_op(DaemonClient& client, const DaemonOptions& options, const std::string& op,
+                 const std::vector<std::string>& motors, std::ostream& out, std::ostream& err);
+int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostream& err);
+int run_param_get(DaemonClient& client, const DaemonOptions& options, const std::string& motor,
+                  const std::string& param, std::ostream& out, std::ostream& err);
+int run_param_set(DaemonClient& client, const ParamSetOptions& options, std::ostream& out, std::ostream& err);
+int run_zero(DaemonClient& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
+             std::ostream& err);
+int run_set_id(DaemonClient& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
+               std::ostream& err);
+int run_scan(DaemonClient& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
+             std::ostream& err);
+
+// The parameter table (no daemon needed).
+int run_param_list(bool json, std::ostream& out);
+
+}  // namespace robstridectl

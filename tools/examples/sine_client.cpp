@@ -12,6 +12,8 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 #include "robstride/dds/messages.hpp"
 
 namespace {
@@ -63,7 +65,7 @@ struct Session {
   }
 
   dds::TopicNames names;
-  std::string client_id = "sine_client";
+  std::string client_id = fmt::format("sine_client-{}", getpid());  // unique: sequences are per client
   std::string empty;
   std::uint64_t request_id = 0;
   dds::Participant participant;

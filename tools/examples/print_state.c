@@ -27,11 +27,14 @@ int main(int argc, char** argv) {
   const long count = argc > 1 ? strtol(argv[1], NULL, 10) : 10;
   const char* prefix = argc > 2 ? argv[2] : "rt/robstride/";
   char topic_name[256];
-  snprintf(topic_name, sizeof topic_name, "%sstate", prefix);
+  if (snprintf(topic_name, sizeof topic_name, "%sstate", prefix) >= (int)sizeof topic_name) {
+    (void)fprintf(stderr, "print_state: topic prefix '%s' is too long\n", prefix);
+    return 2;
+  }
 
   const dds_entity_t participant = dds_create_participant(DDS_DOMAIN_DEFAULT, NULL, NULL);
   if (participant < 0) {
-    fprintf(stderr, "print_state: dds_create_participant: %s\n", dds_strretcode(participant));
+    (void)fprintf(stderr, "print_state: dds_create_participant: %s\n", dds_strretcode(participant));
     return 1;
   }
   const dds_entity_t topic =
@@ -48,10 +51,10 @@ int main(int argc, char** argv) {
   long printed = 0;
   while (printed < count) {
     if (dds_waitset_wait(waitset, NULL, 0, DDS_SECS(10)) <= 0) {
-      fprintf(stderr,
-              "print_state: no state sample on %s within 10 s; is robstrided running (same domain, same "
-              "CYCLONEDDS_URI)?\n",
-              topic_name);
+      (void)fprintf(stderr,
+                    "print_state: no state sample on %s within 10 s; is robstrided running (same domain, same "
+                    "CYCLONEDDS_URI)?\n",
+                    topic_name);
       dds_delete(participant);
       return 1;
     }
@@ -72,7 +75,7 @@ int main(int argc, char** argv) {
       dds_return_loan(reader, samples, 1);
     }
   }
-  fflush(stdout);
+  (void)fflush(stdout);
   dds_delete(participant);
   return 0;
 }

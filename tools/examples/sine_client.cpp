@@ -76,9 +76,7 @@ struct Session {
   dds::Reader<dds::msg::Reply> replies;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"sine_client: drive one robstrided motor along a sine position and print its state"};
   std::string motor = "shoulder";
   std::string prefix = "rt/robstride/";
@@ -147,4 +145,15 @@ int main(int argc, char** argv) {
   const auto disabled = session.ask(5, motor, ok);
   fmt::print("{}\n", disabled ? *disabled : std::string("disable: no answer"));
   return seen > 0 && ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sine_client: {}\n", e.what());
+    return 1;
+  }
 }

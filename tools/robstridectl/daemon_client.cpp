@@ -91,6 +91,7 @@ std::vector<BusView> DaemonClient::buses() {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   std::vector<BusView> out;
+  out.reserve(seen.size());
   for (auto& [name, view] : seen) {
     out.push_back(std::move(view));
   }

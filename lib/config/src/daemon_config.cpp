@@ -262,8 +262,7 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     if (config.dds.state_rate_hz < 0 || config.dds.state_rate_hz > 2000) {
       r.fail(dds["state_rate_hz"], "dds.state_rate_hz", "from 1 to 2000 Hz, or 0 for the fastest motor's rate");
     }
-    config.dds.diagnostics_rate_hz =
-        r.number(dds, "diagnostics_rate_hz", "dds", config.dds.diagnostics_rate_hz);
+    config.dds.diagnostics_rate_hz = r.number(dds, "diagnostics_rate_hz", "dds", config.dds.diagnostics_rate_hz);
     if (config.dds.diagnostics_rate_hz <= 0 || config.dds.diagnostics_rate_hz > 100) {
       r.fail(dds["diagnostics_rate_hz"], "dds.diagnostics_rate_hz", "from 0.01 to 100 Hz");
     }

@@ -49,6 +49,8 @@ TEST_CASE("defaults: limits are the model's ranges, damp on timeout, not enabled
   CHECK(m.command_timeout_ms == 100);
   CHECK(m.motor_can_timeout_ms == 200);
   CHECK(c.dds.topic_prefix == "rt/robstride/");
+  CHECK(c.dds.state_rate_hz == 0.0);  // the fastest motor's rate
+  CHECK(c.dds.diagnostics_rate_hz == 1.0);
 }
 
 TEST_CASE("bad configurations are refused with file, line, column, key and what was expected") {
@@ -59,6 +61,8 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
   const std::vector<Case> cases{
       {one_motor("        modle: mit\n"), "c.yaml:8:9: buses[0].motors[0].modle: unknown key"},
       {"dds: {domian: 3}\nbuses: []\n", "c.yaml:1:7: dds.domian: unknown key"},
+      {"dds: {state_rate_hz: 5000}\nbuses: []\n", "dds.state_rate_hz: from 1 to 2000 Hz, or 0 for the fastest"},
+      {"dds: {diagnostics_rate_hz: 0}\nbuses: []\n", "dds.diagnostics_rate_hz: from 0.01 to 100 Hz"},
       {"buses: []\n", "buses: expected a list of at least one bus"},
       {one_motor("        mode: torque\n"), "buses[0].motors[0].mode: unknown mode 'torque' (known: mit, position"},
       {one_motor("        rate_hz: 5000\n"), "buses[0].motors[0].rate_hz: 5000 Hz must be from 1 to 2000"},

@@ -9,7 +9,8 @@ trap 'kill "${pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; cat "$work/daemon.out" >&2 || true; exit 1; }
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/ctl_test_$$/"
-ctl() { "$ctl" --prefix "$prefix" "$@"; }
+# A generous --timeout: it only bounds a failing wait (DDS discovery on a loaded CI machine).
+ctl() { "$ctl" --prefix "$prefix" --timeout 20 "$@"; }
 # expect PATTERN ARGS…: runs robstridectl ARGS (exit 0) and greps its whole output (-E).
 expect() {
   local pattern=$1 out
@@ -63,6 +64,22 @@ expect "e-stop released" estop --release
 expect '"id":4' scan sim_arm --end-id 6 --json
 ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
 grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
+
+# Bring-up: move, record, param dump and load.
+expect "wrist after 1 s of velocity: enabled, position [0-9.]+ rad, velocity 2\.[0-9]+ rad/s" \
+  move wrist --mode velocity --velocity 2 --duration 1
+expect "disable elbow: ok" move elbow --mode position --position 0.5 --velocity-limit 3 --duration 0.5
+expect "[0-9]+ rows written to $work/rec.csv" record shoulder -o "$work/rec.csv" --duration 0.5
+head -n 1 "$work/rec.csv" | grep -q "^wall_time_s,bus,motor,id,state,mode,position" || fail "record header"
+! grep -v "^wall_time_s" "$work/rec.csv" | grep -qv ",shoulder," || fail "record wrote other motors"
+expect "parameters of gripper written to $work/gripper.yaml" param dump gripper -o "$work/gripper.yaml"
+grep -q "^  limit_spd: 3.5" "$work/gripper.yaml" && fail "dump of gripper shows shoulder's value"
+sed -i 's/^  loc_kp: .*/  loc_kp: 42/' "$work/gripper.yaml"
+expect "parameters of gripper written and read back from $work/gripper.yaml" param load gripper "$work/gripper.yaml" --store
+expect "loc_kp \(0x701E\) = 42" param get gripper loc_kp
+printf 'params: {run_mode: 2}\n' >"$work/bad.yaml"
+status=0; ctl param load gripper "$work/bad.yaml" 2>"$work/bad.err" || status=$?
+[[ $status -eq 2 ]] && grep -q "nothing was written" "$work/bad.err" || fail "param load of a daemon-owned parameter exited $status"
 
 # Errors: an unknown motor lists the known ones (exit 1 from the daemon, 2 locally); no daemon: exit 3.
 status=0; ctl enable nosuch 2>"$work/unknown.err" || status=$?

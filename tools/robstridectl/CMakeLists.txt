@@ -1,8 +1,10 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # Everything but main(), so the tests drive the same code the tool runs.
 add_library(robstridectl_commands STATIC
+  bringup_commands.cpp
   bus_check_command.cpp
   daemon_client.cpp
   daemon_commands.cpp
@@ -11,7 +13,7 @@ add_library(robstridectl_commands STATIC
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstridectl_commands
   PUBLIC robstride::protocol robstride::can robstride::dds nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt robstride_project_options)
+  PRIVATE fmt::fmt yaml-cpp robstride_project_options)
 
 add_executable(robstridectl main.cpp)
 target_link_libraries(robstridectl PRIVATE robstridectl_commands CLI11::CLI11 fmt::fmt robstride_project_options)

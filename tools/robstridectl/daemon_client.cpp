@@ -67,23 +67,30 @@ bool DaemonClient::wait_matched() {
   return true;
 }
 
+std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& visit) {
+  return state_.take([&](const dds::msg::BusState& s) {
+    BusView view;
+    view.bus = s.bus;
+    view.sequence = s.sequence_number;
+    view.wall_ns = s.wall_ns;
+    for (std::uint32_t i = 0; i < s.motors._length; ++i) {
+      const auto& m = s.motors._buffer[i];
+      view.motors.push_back(MotorView{s.bus, m.name, m.id, m.mode, m.lifecycle, m.run_mode, m.configured, m.fault_bits,
+                                      m.fault_word, m.warning_word, m.position, m.velocity, m.torque, m.temperature,
+                                      m.feedback_age_ns, m.applied_sequence});
+    }
+    visit(view);
+  });
+}
+
 std::vector<BusView> DaemonClient::buses() {
   std::map<std::string, BusView> seen;
   const auto end = Clock::now() + seconds(timeout_s_);
   std::optional<Clock::time_point> first;
   // After the first sample, listen a little longer: every bus publishes at its own rate.
   while (Clock::now() < end && (!first || Clock::now() - *first < std::chrono::milliseconds(300))) {
-    state_.take([&](const dds::msg::BusState& s) {
-      BusView view;
-      view.bus = s.bus;
-      view.sequence = s.sequence_number;
-      for (std::uint32_t i = 0; i < s.motors._length; ++i) {
-        const auto& m = s.motors._buffer[i];
-        view.motors.push_back(MotorView{s.bus, m.name, m.id, m.mode, m.lifecycle, m.run_mode, m.configured,
-                                        m.fault_bits, m.fault_word, m.warning_word, m.position, m.velocity, m.torque,
-                                        m.temperature, m.feedback_age_ns, m.applied_sequence});
-      }
-      seen[view.bus] = std::move(view);
+    take_state([&](const BusView& view) {
+      seen[view.bus] = view;
       if (!first) {
         first = Clock::now();
       }

@@ -37,6 +37,7 @@ struct MotorView {
 struct BusView {
   std::string bus;
   std::uint64_t sequence = 0;
+  std::int64_t wall_ns = 0;
   std::vector<MotorView> motors;
 };
 
@@ -71,6 +72,8 @@ class DaemonClient {
 
   // One state sample of every bus the daemon runs; empty when none came in time.
   std::vector<BusView> buses();
+  // Every state sample that has arrived since the last call, without waiting.
+  std::size_t take_state(const std::function<void(const BusView&)>& visit);
   std::optional<DiagnosticsView> diagnostics(const std::string& bus);
   // Sends `request` and waits for its final reply; `progress` sees the others.
   std::optional<ReplyView> ask(robstride::dds::msg::Request request,

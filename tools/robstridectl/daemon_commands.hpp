@@ -12,7 +12,7 @@ namespace robstridectl {
 struct DaemonOptions {
   int domain = 0;
   std::string prefix = "rt/robstride/";
-  double timeout_s = 3.0;
+  double timeout_s = 5.0;
   bool json = false;
 };
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "bringup_commands.hpp"
 #include "bus_check_command.hpp"
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
@@ -40,6 +41,8 @@ struct DaemonCommands {
   int new_id = 0;
   robstridectl::ParamSetOptions set;
   robstridectl::ScanOptions scan;
+  robstridectl::MoveOptions move;
+  std::string file;
   bool param_list_json = false;
   std::map<std::string, CLI::App*> apps;
 };
@@ -90,6 +93,39 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   set->add_flag("--verify", c.set.verify, "Read it back and compare");
   set->add_flag("--store", c.set.store, "Save to flash afterwards (type 22)");
 
+  auto* dump = c.apps["param dump"] =
+      param->add_subcommand("dump", "Back up a motor's parameters (robstridectl param dump shoulder -o shoulder.yaml)");
+  dump->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  dump->add_option("-o,--output", c.file, "YAML file (default: standard output)");
+  auto* load = c.apps["param load"] =
+      param->add_subcommand("load", "Restore a backup (robstridectl param load shoulder shoulder.yaml --store)");
+  load->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  load->add_option("file", c.file, "YAML file written by param dump")->required()->check(CLI::ExistingFile);
+  load->add_flag("--store", c.store, "Save to flash afterwards");
+
+  auto* move = c.apps["move"] =
+      app.add_subcommand("move",
+                         "Bring-up setpoints for a while, then disable (robstridectl move shoulder --mode position "
+                         "--position 0.5 --duration 2)");
+  move->add_option("motor", c.move.motor, "Motor name or BUS:ID")->required();
+  move->add_option("--mode", c.move.mode, "mit, position, velocity, current, damp or hold")->capture_default_str();
+  move->add_option("--position", c.move.position, "rad (mit, position)");
+  move->add_option("--velocity", c.move.velocity, "rad/s (mit, velocity)");
+  move->add_option("--kp", c.move.kp, "mit");
+  move->add_option("--kd", c.move.kd, "mit, damp");
+  move->add_option("--torque", c.move.torque, "N·m feed-forward (mit)");
+  move->add_option("--current", c.move.current, "A (current)");
+  move->add_option("--velocity-limit", c.move.velocity_limit, "rad/s (position)");
+  move->add_option("--current-limit", c.move.current_limit, "A (velocity)");
+  move->add_option("--acceleration", c.move.acceleration, "rad/s² (velocity)");
+  move->add_option("--duration", c.move.duration_s, "s")->capture_default_str()->check(CLI::Range(0.01, 600.0));
+  move->add_option("--rate", c.move.rate_hz, "setpoints/s")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  auto* record = c.apps["record"] =
+      app.add_subcommand("record", "State samples to CSV (robstridectl record shoulder -o run.csv --duration 10)");
+  record->add_option("motors", c.motors, "Motor names (default: all)");
+  record->add_option("-o,--output", c.file, "CSV file")->required();
+  record->add_option("--duration", c.duration, "s")->required()->check(CLI::Range(0.01, 86400.0));
+
   auto* zero = c.apps["zero"] =
       app.add_subcommand("zero", "Make the current position zero (robstridectl zero shoulder --confirm)");
   zero->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
@@ -139,6 +175,18 @@ int run_daemon_command(DaemonCommands& c) {
   }
   if (c.apps["param set"]->parsed()) {
     return ctl::run_param_set(client, c.set, out, err);
+  }
+  if (c.apps["param dump"]->parsed()) {
+    return ctl::run_param_dump(client, c.motor, c.file, out, err);
+  }
+  if (c.apps["param load"]->parsed()) {
+    return ctl::run_param_load(client, c.motor, c.file, c.store, out, err);
+  }
+  if (c.apps["move"]->parsed()) {
+    return ctl::run_move(client, c.move, out, err);
+  }
+  if (c.apps["record"]->parsed()) {
+    return ctl::run_record(client, c.motors, c.file, c.duration, out, err);
   }
   if (c.apps["zero"]->parsed()) {
     return ctl::run_zero(client, c.motor, c.confirm, c.store, out, err);

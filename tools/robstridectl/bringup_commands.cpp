@@ -1,0 +1,230 @@
+#include "bringup_commands.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <fstream>
+#include <optional>
+#include <ostream>
+#include <thread>
+
+#include "robstride/core/admin.hpp"
+#include "robstride/protocol/parameters.hpp"
+
+namespace robstridectl {
+
+namespace dds = robstride::dds;
+namespace core = robstride::core;
+namespace rp = robstride::protocol;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// The daemon sets these itself (from the configuration and the setpoints):
+// a backup must not carry them back.
+bool owned_by_daemon(std::string_view name) {
+  return name == "run_mode" || name == "canTimeout" || name == "iq_ref" || name == "spd_ref" || name == "loc_ref";
+}
+
+std::optional<ReplyView> ask_param(DaemonClient& client, core::AdminOp op, const std::string& motor,
+                                   std::uint16_t index, double value, bool verify) {
+  dds::msg::Request r{};
+  r.op = static_cast<std::uint8_t>(op);
+  r.motor = dds::text_field(motor);
+  r.param = index;
+  r.value = value;
+  r.verify = verify;
+  return client.ask(r);
+}
+
+std::optional<ReplyView> ask_simple(DaemonClient& client, core::AdminOp op, const std::string& motor) {
+  dds::msg::Request r{};
+  r.op = static_cast<std::uint8_t>(op);
+  r.motor = dds::text_field(motor);
+  return client.ask(r);
+}
+
+int failed(const std::optional<ReplyView>& reply, DaemonClient& client, std::ostream& err) {
+  err << "robstridectl: " << (reply ? reply->message : client.unreachable_message()) << '\n';
+  return reply ? kExitMotorError : kExitNoDaemon;
+}
+
+}  // namespace
+
+int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std::ostream& err) {
+  static constexpr std::string_view kModes[] = {"mit", "position", "velocity", "current", "damp", "hold"};
+  const auto mode = std::find(std::begin(kModes), std::end(kModes), o.mode);
+  if (mode == std::end(kModes)) {
+    err << fmt::format("robstridectl: move --mode {}: use mit, position, velocity, current, damp or hold\n", o.mode);
+    return kExitUsage;
+  }
+  std::string motor = o.motor;
+  dds::msg::MotorSetpoint s{};
+  s.motor = dds::text_field(motor);
+  s.mode = static_cast<std::uint8_t>(mode - std::begin(kModes));
+  s.position = static_cast<float>(o.position);
+  s.velocity = static_cast<float>(o.velocity);
+  s.kp = static_cast<float>(o.kp);
+  s.kd = static_cast<float>(o.kd);
+  s.torque = static_cast<float>(o.torque);
+  s.current = static_cast<float>(o.current);
+  s.velocity_limit = static_cast<float>(o.velocity_limit);
+  s.current_limit = static_cast<float>(o.current_limit);
+  s.acceleration = static_cast<float>(o.acceleration);
+  // The setpoint goes first, so the motor switches to its mode before it is enabled.
+  client.send(s);
+  const auto enabled = ask_simple(client, core::AdminOp::enable, motor);
+  if (!enabled || enabled->status != 0) {
+    return failed(enabled, client, err);
+  }
+  out << enabled->message << '\n';
+  const auto start = Clock::now();
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate_hz));
+  auto next = start;
+  std::optional<MotorView> last;
+  while (Clock::now() - start < std::chrono::duration<double>(o.duration_s)) {
+    client.send(s);
+    client.take_state([&](const BusView& bus) {
+      for (const auto& m : bus.motors) {
+        if (m.name == motor || fmt::format("{}:{}", m.bus, m.id) == motor) {
+          last = m;
+        }
+      }
+    });
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  if (last) {
+    out << fmt::format("{} after {} s of {}: {}, position {:.3f} rad, velocity {:.3f} rad/s, torque {:.3f} N·m\n",
+                       last->name, o.duration_s, o.mode, lifecycle_name(last->lifecycle), last->position,
+                       last->velocity, last->torque);
+  }
+  const auto disabled = ask_simple(client, core::AdminOp::disable, motor);
+  if (!disabled || disabled->status != 0) {
+    return failed(disabled, client, err);
+  }
+  out << disabled->message << '\n';
+  return kExitOk;
+}
+
+int run_record(DaemonClient& client, const std::vector<std::string>& motors, const std::string& file, double duration_s,
+               std::ostream& out, std::ostream& err) {
+  std::ofstream csv(file);
+  if (!csv) {
+    err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
+    return kExitUsage;
+  }
+  csv << "wall_time_s,bus,motor,id,state,mode,position,velocity,torque,temperature,feedback_age_us\n";
+  std::size_t rows = 0;
+  const auto start = Clock::now();
+  while (Clock::now() - start < std::chrono::duration<double>(duration_s)) {
+    client.take_state([&](const BusView& bus) {
+      for (const auto& m : bus.motors) {
+        const bool wanted = motors.empty() || std::find(motors.begin(), motors.end(), m.name) != motors.end();
+        if (wanted) {
+          csv << fmt::format("{:.6f},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.2f},{}\n",
+                             static_cast<double>(bus.wall_ns) * 1e-9, m.bus, m.name, m.id, lifecycle_name(m.lifecycle),
+                             mode_name(m.mode), m.position, m.velocity, m.torque, m.temperature,
+                             m.feedback_age_ns < 0 ? -1 : m.feedback_age_ns / 1000);
+          ++rows;
+        }
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (rows == 0) {
+    err << "robstridectl: no state recorded: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  out << fmt::format("{} rows written to {}\n", rows, file);
+  return kExitOk;
+}
+
+int run_param_dump(DaemonClient& client, const std::string& motor, const std::string& file, std::ostream& out,
+                   std::ostream& err) {
+  YAML::Emitter yaml;
+  yaml.SetFloatPrecision(7);  // what a 32-bit float holds, so 0.17 reads 0.17
+  yaml << YAML::Comment(fmt::format("robstridectl param dump {}: restore with robstridectl param load", motor));
+  yaml << YAML::BeginMap << YAML::Key << "motor" << YAML::Value << motor << YAML::Key << "params" << YAML::Value
+       << YAML::BeginMap;
+  std::size_t written = 0;
+  for (const auto& p : rp::parameter_table()) {
+    if (p.access != rp::ParamAccess::read_write || owned_by_daemon(p.name)) {
+      continue;
+    }
+    const auto reply = ask_param(client, core::AdminOp::read_param, motor, p.index, 0, false);
+    if (!reply) {
+      return failed(reply, client, err);
+    }
+    if (reply->status != 0) {
+      err << fmt::format("robstridectl: {} skipped: {}\n", p.name, reply->message);  // e.g. a CyberGear-only one
+      continue;
+    }
+    // Every parameter is at most a 32-bit float on the wire: print it at that precision.
+    yaml << YAML::Key << std::string(p.name) << YAML::Value << static_cast<float>(reply->value);
+    ++written;
+  }
+  yaml << YAML::EndMap << YAML::EndMap;
+  if (file.empty()) {
+    out << yaml.c_str() << '\n';
+    return kExitOk;
+  }
+  std::ofstream f(file);
+  if (!(f << yaml.c_str() << '\n')) {
+    err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
+    return kExitUsage;
+  }
+  out << fmt::format("{} parameters of {} written to {}\n", written, motor, file);
+  return kExitOk;
+}
+
+int run_param_load(DaemonClient& client, const std::string& motor, const std::string& file, bool store,
+                   std::ostream& out, std::ostream& err) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    err << fmt::format("robstridectl: {}: {}\n", file, e.what());
+    return kExitUsage;
+  }
+  const YAML::Node params = root["params"];
+  if (!params || !params.IsMap()) {
+    err << fmt::format("robstridectl: {}: expected a 'params' mapping (as param dump writes)\n", file);
+    return kExitUsage;
+  }
+  // Check the whole file before writing anything.
+  std::vector<std::pair<const rp::ParamInfo*, double>> writes;
+  for (const auto& entry : params) {
+    const auto name = entry.first.as<std::string>();
+    const rp::ParamInfo* info = rp::find_parameter(std::string_view(name));
+    if (info == nullptr || info->access != rp::ParamAccess::read_write || owned_by_daemon(info->name)) {
+      err << fmt::format("robstridectl: {}: '{}' is not a parameter a backup can restore; nothing was written\n", file,
+                         name);
+      return kExitUsage;
+    }
+    try {
+      writes.emplace_back(info, entry.second.as<double>());
+    } catch (const YAML::Exception&) {
+      err << fmt::format("robstridectl: {}: {} must be a number; nothing was written\n", file, name);
+      return kExitUsage;
+    }
+  }
+  for (const auto& [info, value] : writes) {
+    const auto reply = ask_param(client, core::AdminOp::write_param, motor, info->index, value, true);
+    if (!reply || reply->status != 0) {
+      return failed(reply, client, err);
+    }
+  }
+  out << fmt::format("{} parameters of {} written and read back from {}\n", writes.size(), motor, file);
+  if (store) {
+    const auto saved = ask_simple(client, core::AdminOp::save, motor);
+    if (!saved || saved->status != 0) {
+      return failed(saved, client, err);
+    }
+    out << saved->message << '\n';
+  }
+  return kExitOk;
+}
+
+}  // namespace robstridectl

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "daemon_client.hpp"
+
+namespace robstridectl {
+
+struct MoveOptions {
+  std::string motor;
+  std::string mode = "mit";  // mit, position, velocity, current, damp, hold
+  double position = 0, velocity = 0, kp = 0, kd = 0, torque = 0, current = 0;
+  double velocity_limit = 0, current_limit = 0, acceleration = 0;
+  double duration_s = 1.0;
+  double rate_hz = 100.0;
+};
+
+// Enables MOTOR, streams one setpoint for the duration, then disables it.
+int run_move(DaemonClient& client, const MoveOptions& options, std::ostream& out, std::ostream& err);
+// State samples of MOTORs (all when empty) as CSV for the duration.
+int run_record(DaemonClient& client, const std::vector<std::string>& motors, const std::string& file, double duration_s,
+               std::ostream& out, std::ostream& err);
+// Every writable parameter of MOTOR (that the daemon does not own) to YAML: a backup.
+int run_param_dump(DaemonClient& client, const std::string& motor, const std::string& file, std::ostream& out,
+                   std::ostream& err);
+// Writes (and reads back) every parameter of a dump file; --store saves to flash at the end.
+int run_param_load(DaemonClient& client, const std::string& motor, const std::string& file, bool store,
+                   std::ostream& out, std::ostream& err);
+
+}  // namespace robstridectl

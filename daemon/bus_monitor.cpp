@@ -1,23 +1,13 @@
 #include "bus_monitor.hpp"
 
-#include <fmt/format.h>
+#include "robstride/clock/clock.hpp"
 
-#include <ctime>
+#include <fmt/format.h>
 
 namespace robstrided {
 
 namespace core = robstride::core;
 namespace can = robstride::can;
-
-namespace {
-
-std::int64_t monotonic_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-}  // namespace
 
 BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns)
     : buses_(std::move(buses)), log_(log), stats_period_ns_(stats_period_ns), next_stats_ns_(buses_.size(), 0) {}
@@ -29,7 +19,7 @@ std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
 
 void BusMonitor::log_limited(spdlog::level::level_enum level, std::string line) {
   std::uint64_t held_back = 0;
-  if (!limiter_.allow(monotonic_ns(), held_back)) {
+  if (!limiter_.allow(robstride::MonotonicClock().now_ns(), held_back)) {
     return;
   }
   if (held_back > 0) {
@@ -78,7 +68,7 @@ void BusMonitor::on_result(std::size_t bus, const core::AdminResult& r) {
 void BusMonitor::on_refused(const std::string& what) { log_limited(spdlog::level::warn, what); }
 
 void BusMonitor::on_snapshot(std::size_t bus, const core::BusSnapshot& s) {
-  const std::int64_t now = monotonic_ns();
+  const std::int64_t now = robstride::MonotonicClock().now_ns();
   if (next_stats_ns_.at(bus) == 0) {
     next_stats_ns_[bus] = now + 2 * core::BusLoop::kStatsWindowNs;  // the first line with a whole window in it
   }

@@ -2,22 +2,10 @@
 
 #include <sys/prctl.h>
 
-#include <ctime>
-
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/realtime.hpp"
 
 namespace robstride::core {
-
-namespace {
-
-void sleep_until(std::int64_t ns) noexcept {
-  timespec at{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
-  }
-}
-
-}  // namespace
 
 BusThread::BusThread(BusLoop& loop, std::int64_t stop_timeout_ns) : loop_(loop), stop_timeout_ns_(stop_timeout_ns) {}
 
@@ -65,7 +53,7 @@ void BusThread::run() noexcept {
         }
       }
     }
-    sleep_until(next);
+    sleep_until_ns(next);
   }
   report_.motors = loop_.motor_count();
   for (std::size_t i = 0; i < loop_.motor_count(); ++i) {

@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <cmath>
-#include <ctime>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -12,6 +11,7 @@
 #include <unordered_map>
 
 #include "command_check.hpp"
+#include "robstride/clock/clock.hpp"
 #include "robstride/clock/rate_limiter.hpp"
 #include "robstride/dds/messages.hpp"
 #include "robstride/protocol/parameters.hpp"
@@ -19,18 +19,6 @@
 namespace robstride::dds {
 
 namespace {
-
-std::int64_t clock_ns(clockid_t clock) noexcept {
-  timespec t{};
-  clock_gettime(clock, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-void sleep_until(std::int64_t monotonic_ns) noexcept {
-  const timespec at{static_cast<time_t>(monotonic_ns / 1'000'000'000), static_cast<long>(monotonic_ns % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
-  }
-}
 
 std::optional<core::AdminOp> admin_op_of(std::uint8_t op) noexcept {
   if (op <= static_cast<std::uint8_t>(core::AdminOp::scan)) {
@@ -208,7 +196,7 @@ void Bridge::Impl::read_loop() {
 
 void Bridge::Impl::refuse(const std::string& bus, const std::string& motor, const std::string& what) {
   std::uint64_t held_back = 0;
-  if (!refusal_limiter.allow(clock_ns(CLOCK_MONOTONIC), held_back)) {
+  if (!refusal_limiter.allow(MonotonicClock().now_ns(), held_back)) {
     return;  // counted in the stats; the next one that passes says how many were held back
   }
   const std::string message = held_back > 0 ? fmt::format("{} [{} more refused]", what, held_back) : what;
@@ -400,7 +388,7 @@ void Bridge::Impl::publish_event(const std::string& bus, const std::string& moto
   out.motor = text_field(motor);
   out.kind = text_field(kind);
   out.message = text_field(message);
-  out.wall_ns = clock_ns(CLOCK_REALTIME);
+  out.wall_ns = wall_clock_ns();
   const std::lock_guard lock(events_mutex);
   if (!events_writer.write(out)) {
     ++write_failures;
@@ -499,7 +487,7 @@ void Bridge::Impl::publish_state(std::size_t bus, const core::BusSnapshot& s) {
   out.bus = text_field(settings_of_bus.name);
   out.sequence_number = ++state_sequence[bus];
   out.monotonic_ns = s.time_ns;
-  out.wall_ns = clock_ns(CLOCK_REALTIME);
+  out.wall_ns = wall_clock_ns();
   point_at(out.motors, motors);
   if (!state_writer.write(out)) {
     ++write_failures;
@@ -526,7 +514,7 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
   msg::BusDiagnostics out{};
   out.bus = text_field(settings_of_bus.name);
   out.interface = text_field(settings_of_bus.interface);
-  out.wall_ns = clock_ns(CLOCK_REALTIME);
+  out.wall_ns = wall_clock_ns();
   out.bus_load = static_cast<float>(s.stats.bus_load);
   out.period_error_min_ns = s.stats.lateness.min_ns;
   out.period_error_avg_ns = s.stats.lateness.avg_ns;
@@ -614,10 +602,10 @@ void Bridge::Impl::publish_once(std::int64_t now_ns, bool diagnostics_due) {
 void Bridge::Impl::publish_loop() {
   const auto period = static_cast<std::int64_t>(1e9 / settings.state_rate_hz);
   const auto diagnostics_period = static_cast<std::int64_t>(1e9 / settings.diagnostics_rate_hz);
-  std::int64_t next = clock_ns(CLOCK_MONOTONIC);
+  std::int64_t next = MonotonicClock().now_ns();
   std::int64_t next_diagnostics = next + diagnostics_period;
   while (!stopping.load(std::memory_order_acquire)) {
-    const std::int64_t now = clock_ns(CLOCK_MONOTONIC);
+    const std::int64_t now = MonotonicClock().now_ns();
     const bool diagnostics_due = now >= next_diagnostics;
     if (diagnostics_due) {
       next_diagnostics += diagnostics_period * (1 + (now - next_diagnostics) / diagnostics_period);
@@ -627,9 +615,9 @@ void Bridge::Impl::publish_loop() {
     if (next < now) {
       next = now + period;  // late: skip, never catch up in a burst
     }
-    sleep_until(next);
+    sleep_until_ns(next);
   }
-  publish_once(clock_ns(CLOCK_MONOTONIC), true);
+  publish_once(MonotonicClock().now_ns(), true);
 }
 
 Bridge::Bridge(const BridgeSettings& settings, std::vector<core::BusLoop*> buses, BusObserver* observer)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <cerrno>
 #include <cstdint>
 #include <ctime>
 
@@ -27,6 +28,21 @@ class MonotonicClock final : public Clock {
     return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
   }
 };
+
+// CLOCK_REALTIME nanoseconds: for published timestamps only, never for periods.
+inline std::int64_t wall_clock_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Sleeps until CLOCK_MONOTONIC reaches `monotonic_ns` (absolute, so lateness
+// never accumulates), through signal interruptions.
+inline void sleep_until_ns(std::int64_t monotonic_ns) noexcept {
+  const timespec at{static_cast<time_t>(monotonic_ns / 1'000'000'000), static_cast<long>(monotonic_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
+  }
+}
 
 // Safe to read from any thread while one thread advances it.
 class ManualClock final : public Clock {

@@ -70,7 +70,7 @@ struct Bridge::Impl {
 
   void read_loop();
   void publish_loop();
-  void publish_once(std::int64_t now_ns, bool diagnostics_due);
+  void publish_once(bool diagnostics_due);
   void handle_command(const msg::Command& command);
   void handle_request(const msg::Request& request);
   void reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t status, const std::string& message);
@@ -534,8 +534,7 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
   }
 }
 
-void Bridge::Impl::publish_once(std::int64_t now_ns, bool diagnostics_due) {
-  static_cast<void>(now_ns);
+void Bridge::Impl::publish_once(bool diagnostics_due) {
   for (std::size_t b = 0; b < buses.size(); ++b) {
     core::BusLoop& loop = *buses[b];
     const std::string& bus_name = loop.settings().name;
@@ -610,14 +609,14 @@ void Bridge::Impl::publish_loop() {
     if (diagnostics_due) {
       next_diagnostics += diagnostics_period * (1 + (now - next_diagnostics) / diagnostics_period);
     }
-    publish_once(now, diagnostics_due);
+    publish_once(diagnostics_due);
     next += period;
     if (next < now) {
       next = now + period;  // late: skip, never catch up in a burst
     }
     sleep_until_ns(next);
   }
-  publish_once(MonotonicClock().now_ns(), true);
+  publish_once(true);
 }
 
 Bridge::Bridge(const BridgeSettings& settings, std::vector<core::BusLoop*> buses, BusObserver* observer)

@@ -113,6 +113,29 @@ TEST_CASE("every admin operation answers over request/reply") {
   CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(9) != nullptr; }));
 }
 
+TEST_CASE("a reply written before the daemon matched the asking reader still reaches it") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  dds::msg::Request estop{};
+  estop.op = dds::kOpEstop;
+  estop.client_id = dds::text_field(client.client_id);
+  estop.request_id = 77;
+  estop.motor = estop.bus = estop.param_name = dds::text_field(client.empty);
+  REQUIRE(client.requests.write(estop));
+  REQUIRE(eventually([&] { return client.saw_event("estop", "e-stop set"); }));
+
+  // This reader did not exist when the daemon answered: only the replies' durability can bring it.
+  dds::Reader<dds::msg::Reply> late(client.participant, client.reply_topic, dds::Qos::with(dds::qos::reply));
+  bool answered = false;
+  CHECK(eventually([&] {
+    late.take([&](const dds::msg::Reply& r) {
+      answered = answered || (client.client_id == r.client_id && r.request_id == 77 && r.status == kOk);
+    });
+    return answered;
+  }));
+}
+
 TEST_CASE("a late joiner gets every motor's known parameters at once") {
   ddsrig::Daemon daemon;
   {

@@ -133,8 +133,8 @@ struct Client {
         diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics, dds::Qos()),
         state(participant, state_topic, dds::Qos::with(dds::qos::state)),
         commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
-        requests(participant, request_topic, dds::Qos::with(dds::qos::request_reply)),
-        replies(participant, reply_topic, dds::Qos::with(dds::qos::request_reply)),
+        requests(participant, request_topic, dds::Qos::with(dds::qos::request)),
+        replies(participant, reply_topic, dds::Qos::with(dds::qos::reply)),
         events(participant, events_topic, dds::Qos::with(dds::qos::events)),
         diagnostics(participant, diagnostics_topic, dds::Qos::with(dds::qos::diagnostics)) {}
 

@@ -12,8 +12,7 @@
 #include <string>
 #include <thread>
 
-#include <unistd.h>
-
+#include "robstride/dds/client_id.hpp"
 #include "robstride/dds/messages.hpp"
 
 namespace {
@@ -31,8 +30,8 @@ struct Session {
         reply_topic(participant, robstride_msgs_msg_dds__Reply__desc, names.reply, dds::Qos()),
         state(participant, state_topic, dds::Qos::with(dds::qos::state)),
         commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
-        requests(participant, request_topic, dds::Qos::with(dds::qos::request_reply)),
-        replies(participant, reply_topic, dds::Qos::with(dds::qos::request_reply)) {}
+        requests(participant, request_topic, dds::Qos::with(dds::qos::request)),
+        replies(participant, reply_topic, dds::Qos::with(dds::qos::reply)) {}
 
   // Sends `op` for `motor` and waits up to 5 s for its answer; the message, or nothing.
   std::optional<std::string> ask(std::uint8_t op, const std::string& motor, bool& ok) {
@@ -65,7 +64,7 @@ struct Session {
   }
 
   dds::TopicNames names;
-  std::string client_id = fmt::format("sine_client-{}", getpid());  // unique: sequences are per client
+  std::string client_id = dds::unique_client_id("sine_client");  // sequences are per client
   std::string empty;
   std::uint64_t request_id = 0;
   dds::Participant participant;

@@ -1,13 +1,13 @@
 #include "daemon_client.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <map>
 #include <thread>
 
 #include "robstride/core/admin.hpp"
+#include "robstride/dds/client_id.hpp"
 
 namespace robstridectl {
 
@@ -35,7 +35,7 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
     : domain_(domain),
       prefix_(prefix),
       timeout_s_(timeout_s),
-      client_id_(fmt::format("robstridectl-{}", getpid())),
+      client_id_(dds::unique_client_id("robstridectl")),
       names_(prefix),
       participant_(static_cast<dds_domainid_t>(domain)),
       state_topic_(participant_, robstride_msgs_msg_dds__BusState__desc, names_.state, dds::Qos()),
@@ -45,8 +45,8 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
       diagnostics_topic_(participant_, robstride_msgs_msg_dds__BusDiagnostics__desc, names_.diagnostics, dds::Qos()),
       state_(participant_, state_topic_, dds::Qos::with(dds::qos::state)),
       commands_(participant_, command_topic_, dds::Qos::with(dds::qos::command_writer)),
-      requests_(participant_, request_topic_, dds::Qos::with(dds::qos::request_reply)),
-      replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::request_reply)),
+      requests_(participant_, request_topic_, dds::Qos::with(dds::qos::request)),
+      replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::reply)),
       diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)) {}
 
 std::string DaemonClient::unreachable_message() const {

@@ -57,7 +57,11 @@ inline void state(Qos& q) { q.reliable().keep_last(1); }
 // and keeps 32 so that samples from several clients between two takes are all seen.
 inline void command_reader(Qos& q) { q.best_effort().keep_last(32); }
 inline void command_writer(Qos& q) { q.reliable().keep_last(1); }
-inline void request_reply(Qos& q) { q.reliable().keep_last(32); }
+// Requests are volatile: a daemon that starts must never act on an old client's zero or set-id.
+inline void request(Qos& q) { q.reliable().keep_last(32); }
+// Replies are transient-local: discovery is not symmetric, so the daemon can answer before it has
+// matched the asking client's reader; the reader still gets the reply once it matches.
+inline void reply(Qos& q) { q.reliable().transient_local().keep_last(64); }
 inline void parameters(Qos& q) { q.reliable().transient_local().keep_last(1); }
 // Transient-local with room for 16 buses: a tool that starts sees every bus's latest at once.
 inline void diagnostics(Qos& q) { q.reliable().transient_local().keep_last(16); }

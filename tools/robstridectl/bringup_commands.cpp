@@ -27,7 +27,7 @@ bool owned_by_daemon(std::string_view name) {
   return name == "run_mode" || name == "canTimeout" || name == "iq_ref" || name == "spd_ref" || name == "loc_ref";
 }
 
-std::optional<ReplyView> ask_param(DaemonClient& client, core::AdminOp op, const std::string& motor,
+std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const std::string& motor,
                                    std::uint16_t index, double value, bool verify) {
   dds::msg::Request r{};
   r.op = static_cast<std::uint8_t>(op);
@@ -38,14 +38,14 @@ std::optional<ReplyView> ask_param(DaemonClient& client, core::AdminOp op, const
   return client.ask(r);
 }
 
-std::optional<ReplyView> ask_simple(DaemonClient& client, core::AdminOp op, const std::string& motor) {
+std::optional<ReplyView> ask_simple(Requester& client, core::AdminOp op, const std::string& motor) {
   dds::msg::Request r{};
   r.op = static_cast<std::uint8_t>(op);
   r.motor = dds::text_field(motor);
   return client.ask(r);
 }
 
-int failed(const std::optional<ReplyView>& reply, DaemonClient& client, std::ostream& err) {
+int failed(const std::optional<ReplyView>& reply, Requester& client, std::ostream& err) {
   err << "robstridectl: " << (reply ? reply->message : client.unreachable_message()) << '\n';
   return reply ? kExitMotorError : kExitNoDaemon;
 }
@@ -141,7 +141,7 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
   return kExitOk;
 }
 
-int run_param_dump(DaemonClient& client, const std::string& motor, const std::string& file, std::ostream& out,
+int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err) {
   YAML::Emitter yaml;
   yaml.SetFloatPrecision(7);  // what a 32-bit float holds, so 0.17 reads 0.17
@@ -179,7 +179,7 @@ int run_param_dump(DaemonClient& client, const std::string& motor, const std::st
   return kExitOk;
 }
 
-int run_param_load(DaemonClient& client, const std::string& motor, const std::string& file, bool store,
+int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store,
                    std::ostream& out, std::ostream& err) {
   YAML::Node root;
   try {

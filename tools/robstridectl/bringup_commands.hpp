@@ -23,10 +23,10 @@ int run_move(DaemonClient& client, const MoveOptions& options, std::ostream& out
 int run_record(DaemonClient& client, const std::vector<std::string>& motors, const std::string& file, double duration_s,
                std::ostream& out, std::ostream& err);
 // Every writable parameter of MOTOR (that the daemon does not own) to YAML: a backup.
-int run_param_dump(DaemonClient& client, const std::string& motor, const std::string& file, std::ostream& out,
+int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err);
 // Writes (and reads back) every parameter of a dump file; --store saves to flash at the end.
-int run_param_load(DaemonClient& client, const std::string& motor, const std::string& file, bool store,
+int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store,
                    std::ostream& out, std::ostream& err);
 
 }  // namespace robstridectl

@@ -8,15 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "requester.hpp"
 #include "robstride/dds/messages.hpp"
 
 namespace robstridectl {
-
-// Exit codes shared by every command.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitMotorError = 1;  // the daemon answered: timeout, rejected, motor error
-inline constexpr int kExitUsage = 2;
-inline constexpr int kExitNoDaemon = 3;  // no daemon answered on this domain and prefix
 
 struct MotorView {
   std::string bus;
@@ -48,25 +43,11 @@ struct DiagnosticsView {
   std::uint64_t overruns = 0, error_frames = 0, frames_dropped = 0, send_failed = 0;
 };
 
-struct ReplyView {
-  int status = 0;
-  std::string message;
-  double value = 0;
-  double expected = 0;
-  std::array<std::uint8_t, 4> version{};
-  struct Found {
-    int id = 0;
-    int host_id = 0;
-    std::array<std::uint8_t, 8> uid{};
-  };
-  std::vector<Found> found;
-};
-
 std::string_view mode_name(int mode);
 std::string_view lifecycle_name(int lifecycle);
 
 // robstridectl's side of the daemon's topics.
-class DaemonClient {
+class DaemonClient final : public Requester {
  public:
   DaemonClient(int domain, const std::string& prefix, double timeout_s);
 
@@ -77,10 +58,11 @@ class DaemonClient {
   std::optional<DiagnosticsView> diagnostics(const std::string& bus);
   // Sends `request` and waits for its final reply; `progress` sees the others.
   std::optional<ReplyView> ask(robstride::dds::msg::Request request,
-                               const std::function<void(const ReplyView&)>& progress = {});
+                               const std::function<void(const ReplyView&)>& progress) override;
+  using Requester::ask;
   bool send(robstride::dds::msg::MotorSetpoint setpoint);
 
-  [[nodiscard]] std::string unreachable_message() const;
+  [[nodiscard]] std::string unreachable_message() const override;
   [[nodiscard]] const std::string& prefix() const { return prefix_; }
 
  private:

@@ -29,7 +29,7 @@ dds::msg::Request request_for(core::AdminOp op, const std::string& motor) {
 }
 
 // Prints the reply's sentence; the exit code for it.
-int report(const std::optional<ReplyView>& reply, DaemonClient& client, std::ostream& out, std::ostream& err) {
+int report(const std::optional<ReplyView>& reply, Requester& client, std::ostream& out, std::ostream& err) {
   if (!reply) {
     err << "robstridectl: " << client.unreachable_message() << '\n';
     return kExitNoDaemon;
@@ -229,7 +229,7 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
   return kExitOk;
 }
 
-int run_motor_op(DaemonClient& client, const DaemonOptions& options, const std::string& op,
+int run_motor_op(Requester& client, const DaemonOptions& options, const std::string& op,
                  const std::vector<std::string>& motors, std::ostream& out, std::ostream& err) {
   core::AdminOp admin_op = core::AdminOp::enable;
   if (op == "enable") {
@@ -270,7 +270,7 @@ int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostrea
   return report(client.ask(r), client, out, err);
 }
 
-int run_param_get(DaemonClient& client, const DaemonOptions& options, const std::string& motor,
+int run_param_get(Requester& client, const DaemonOptions& options, const std::string& motor,
                   const std::string& param, std::ostream& out, std::ostream& err) {
   const rp::ParamInfo* info = find_param(param, err);
   if (info == nullptr) {
@@ -293,7 +293,7 @@ int run_param_get(DaemonClient& client, const DaemonOptions& options, const std:
   return report(reply, client, out, err);
 }
 
-int run_param_set(DaemonClient& client, const ParamSetOptions& o, std::ostream& out, std::ostream& err) {
+int run_param_set(Requester& client, const ParamSetOptions& o, std::ostream& out, std::ostream& err) {
   const rp::ParamInfo* info = find_param(o.param, err);
   if (info == nullptr) {
     return kExitUsage;
@@ -311,7 +311,7 @@ int run_param_set(DaemonClient& client, const ParamSetOptions& o, std::ostream& 
   return report(client.ask(r), client, out, err);
 }
 
-int run_zero(DaemonClient& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
+int run_zero(Requester& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
              std::ostream& err) {
   if (!confirm) {
     err << fmt::format(
@@ -325,7 +325,7 @@ int run_zero(DaemonClient& client, const std::string& motor, bool confirm, bool 
   return report(client.ask(r), client, out, err);
 }
 
-int run_set_id(DaemonClient& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
+int run_set_id(Requester& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
                std::ostream& err) {
   if (new_id < 1 || new_id > 127) {
     err << fmt::format("robstridectl: new id {} is outside 1..127\n", new_id);
@@ -343,8 +343,13 @@ int run_set_id(DaemonClient& client, const std::string& motor, int new_id, bool 
   return report(client.ask(r), client, out, err);
 }
 
-int run_scan(DaemonClient& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
+int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
              std::ostream& err) {
+  if (scan.bus.empty()) {
+    err << "robstridectl: scan: which bus? e.g. robstridectl scan left_leg (robstridectl list shows them), or "
+           "robstridectl --direct can0 scan without a daemon\n";
+    return kExitUsage;
+  }
   if (scan.first < 1 || scan.last > 127 || scan.first > scan.last) {
     err << fmt::format("robstridectl: scan ids {}..{}: use 1 <= --start-id <= --end-id <= 127\n", scan.first,
                        scan.last);

@@ -39,17 +39,17 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
 int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
               double duration_s, std::ostream& out, std::ostream& err);
 // enable, disable, stop (= disable: type 4), clear-fault, save, version: one request per motor.
-int run_motor_op(DaemonClient& client, const DaemonOptions& options, const std::string& op,
+int run_motor_op(Requester& client, const DaemonOptions& options, const std::string& op,
                  const std::vector<std::string>& motors, std::ostream& out, std::ostream& err);
 int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostream& err);
-int run_param_get(DaemonClient& client, const DaemonOptions& options, const std::string& motor,
+int run_param_get(Requester& client, const DaemonOptions& options, const std::string& motor,
                   const std::string& param, std::ostream& out, std::ostream& err);
-int run_param_set(DaemonClient& client, const ParamSetOptions& options, std::ostream& out, std::ostream& err);
-int run_zero(DaemonClient& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
+int run_param_set(Requester& client, const ParamSetOptions& options, std::ostream& out, std::ostream& err);
+int run_zero(Requester& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
              std::ostream& err);
-int run_set_id(DaemonClient& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
+int run_set_id(Requester& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
                std::ostream& err);
-int run_scan(DaemonClient& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
+int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
              std::ostream& err);
 
 // The parameter table (no daemon needed).

@@ -9,6 +9,7 @@
 #include "bus_check_command.hpp"
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
+#include "direct_requester.hpp"
 
 namespace {
 
@@ -45,12 +46,22 @@ struct DaemonCommands {
   std::string file;
   bool param_list_json = false;
   std::map<std::string, CLI::App*> apps;
+  robstridectl::DirectOptions direct;
 };
 
 void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   app.add_option("--domain", c.options.domain, "DDS domain of the daemon")->capture_default_str();
   app.add_option("--prefix", c.options.prefix, "Topic prefix of the daemon")->capture_default_str();
   app.add_option("--timeout", c.options.timeout_s, "Seconds to wait for the daemon")->capture_default_str();
+  app.add_option("--direct", c.direct.interface,
+                 "Talk to the motors on this CAN interface yourself, without the daemon (refused while a daemon owns "
+                 "it); MOTOR is then a CAN id, e.g. robstridectl --direct can0 param get 1 mechPos");
+  app.add_option("--model", c.direct.model, "--direct: the motors' model, for scaling and ranges")
+      ->capture_default_str();
+  app.add_option("--host-id", c.direct.host_id, "--direct: the host id to send as")->capture_default_str();
+  app.add_option("--reply-timeout-ms", c.direct.reply_timeout_ms, "--direct: how long to wait for each answer")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 5000));
   const auto json_flag = [&](CLI::App* sub) { sub->add_flag("--json", c.options.json, "Print JSON"); };
 
   auto* list = c.apps["list"] = app.add_subcommand("list", "List the daemon's buses and motors (robstridectl list)");
@@ -138,37 +149,22 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   set_id->add_flag("--confirm", c.confirm, "Needed: without it nothing is sent");
   auto* scan = c.apps["scan"] =
       app.add_subcommand("scan", "Find the motors on a bus (robstridectl scan left_leg --end-id 20)");
-  scan->add_option("bus", c.scan.bus, "Bus name from the daemon's configuration")->required();
+  scan->add_option("bus", c.scan.bus, "Bus name from the daemon's configuration (not with --direct)");
   scan->add_option("--start-id", c.scan.first, "First id")->capture_default_str();
   scan->add_option("--end-id", c.scan.last, "Last id")->capture_default_str();
   scan->add_option("--host-ids", c.scan.host_ids, "Host ids to try, e.g. 0xFD,0xFF,0xFE,0x00,0xAA")->delimiter(',');
   json_flag(scan);
 }
 
-int run_daemon_command(DaemonCommands& c) {
+// The commands that only send admin requests: the daemon's or a direct bus's.
+int run_request_command(DaemonCommands& c, robstridectl::Requester& client) {
   namespace ctl = robstridectl;
-  if (c.apps["param list"]->parsed()) {
-    return ctl::run_param_list(c.param_list_json, std::cout);
-  }
-  ctl::DaemonClient client(c.options.domain, c.options.prefix, c.options.timeout_s);
   auto& out = std::cout;
   auto& err = std::cerr;
-  if (c.apps["list"]->parsed()) {
-    return ctl::run_list(client, c.options, out, err);
-  }
-  if (c.apps["status"]->parsed()) {
-    return ctl::run_status(client, c.options, c.motors, out, err);
-  }
-  if (c.apps["watch"]->parsed()) {
-    return ctl::run_watch(client, c.options, c.motors, c.duration, out, err);
-  }
   for (const char* op : {"enable", "disable", "stop", "clear-fault", "save", "version"}) {
     if (c.apps[op]->parsed()) {
       return ctl::run_motor_op(client, c.options, op, c.motors, out, err);
     }
-  }
-  if (c.apps["estop"]->parsed()) {
-    return ctl::run_estop(client, c.release, out, err);
   }
   if (c.apps["param get"]->parsed()) {
     return ctl::run_param_get(client, c.options, c.motor, c.param, out, err);
@@ -182,12 +178,6 @@ int run_daemon_command(DaemonCommands& c) {
   if (c.apps["param load"]->parsed()) {
     return ctl::run_param_load(client, c.motor, c.file, c.store, out, err);
   }
-  if (c.apps["move"]->parsed()) {
-    return ctl::run_move(client, c.move, out, err);
-  }
-  if (c.apps["record"]->parsed()) {
-    return ctl::run_record(client, c.motors, c.file, c.duration, out, err);
-  }
   if (c.apps["zero"]->parsed()) {
     return ctl::run_zero(client, c.motor, c.confirm, c.store, out, err);
   }
@@ -196,6 +186,58 @@ int run_daemon_command(DaemonCommands& c) {
   }
   if (c.apps["scan"]->parsed()) {
     return ctl::run_scan(client, c.options, c.scan, out, err);
+  }
+  return -1;
+}
+
+int run_direct_command(DaemonCommands& c) {
+  namespace ctl = robstridectl;
+  for (const char* needs_daemon : {"list", "status", "watch", "estop", "move", "record"}) {
+    if (c.apps[needs_daemon]->parsed()) {
+      std::cerr << fmt::format(
+          "robstridectl: {} needs the daemon; without it use run --vendor robstride --channel {} ... (see "
+          "robstridectl run --help)\n",
+          needs_daemon, c.direct.interface);
+      return ctl::kExitUsage;
+    }
+  }
+  return ctl::with_direct_requester(c.direct, std::cerr, [&](ctl::Requester& requester) {
+    c.scan.bus = c.direct.interface;
+    return run_request_command(c, requester);
+  });
+}
+
+int run_daemon_command(DaemonCommands& c) {
+  namespace ctl = robstridectl;
+  if (c.apps["param list"]->parsed()) {
+    return ctl::run_param_list(c.param_list_json, std::cout);
+  }
+  if (!c.direct.interface.empty()) {
+    return run_direct_command(c);
+  }
+  ctl::DaemonClient client(c.options.domain, c.options.prefix, c.options.timeout_s);
+  auto& out = std::cout;
+  auto& err = std::cerr;
+  if (const int code = run_request_command(c, client); code >= 0) {
+    return code;
+  }
+  if (c.apps["list"]->parsed()) {
+    return ctl::run_list(client, c.options, out, err);
+  }
+  if (c.apps["status"]->parsed()) {
+    return ctl::run_status(client, c.options, c.motors, out, err);
+  }
+  if (c.apps["watch"]->parsed()) {
+    return ctl::run_watch(client, c.options, c.motors, c.duration, out, err);
+  }
+  if (c.apps["estop"]->parsed()) {
+    return ctl::run_estop(client, c.release, out, err);
+  }
+  if (c.apps["move"]->parsed()) {
+    return ctl::run_move(client, c.move, out, err);
+  }
+  if (c.apps["record"]->parsed()) {
+    return ctl::run_record(client, c.motors, c.file, c.duration, out, err);
   }
   return ctl::kExitUsage;
 }

@@ -15,9 +15,9 @@ namespace rp = protocol;
 
 namespace {
 
-constexpr std::uint16_t kRunModeIndex = 0x7005;
-constexpr std::uint16_t kCanTimeoutIndex = 0x7028;
-constexpr std::uint16_t kZeroStaIndex = 0x7029;
+constexpr std::uint16_t kRunModeIndex = rp::param_index::run_mode;
+constexpr std::uint16_t kCanTimeoutIndex = rp::param_index::can_timeout;
+constexpr std::uint16_t kZeroStaIndex = rp::param_index::zero_sta;
 constexpr double kCanTimeoutTicksPerMs = 20.0;  // canTimeout counts 1/20000 s
 
 bool same_value(double a, double b) noexcept { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b)); }

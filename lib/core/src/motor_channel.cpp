@@ -6,19 +6,7 @@ namespace robstride::core {
 
 namespace rp = protocol;
 
-namespace {
-
-namespace index {
-constexpr std::uint16_t run_mode = 0x7005;
-constexpr std::uint16_t iq_ref = 0x7006;
-constexpr std::uint16_t spd_ref = 0x700A;
-constexpr std::uint16_t loc_ref = 0x7016;
-constexpr std::uint16_t limit_spd = 0x7017;
-constexpr std::uint16_t limit_cur = 0x7018;
-constexpr std::uint16_t acc_rad = 0x7022;
-}  // namespace index
-
-}  // namespace
+namespace index = rp::param_index;
 
 std::int32_t run_mode_of(ControlMode mode) noexcept {
   switch (mode) {

@@ -43,6 +43,20 @@ struct ParamInfo {
   bool cybergear_only;
 };
 
+// The indices code refers to by name (the table has them all).
+namespace param_index {
+inline constexpr std::uint16_t run_mode = 0x7005;
+inline constexpr std::uint16_t iq_ref = 0x7006;
+inline constexpr std::uint16_t spd_ref = 0x700A;
+inline constexpr std::uint16_t loc_ref = 0x7016;
+inline constexpr std::uint16_t limit_spd = 0x7017;
+inline constexpr std::uint16_t limit_cur = 0x7018;
+inline constexpr std::uint16_t loc_kp = 0x701E;
+inline constexpr std::uint16_t acc_rad = 0x7022;
+inline constexpr std::uint16_t can_timeout = 0x7028;
+inline constexpr std::uint16_t zero_sta = 0x7029;
+}  // namespace param_index
+
 struct ValueRange {
   double min;
   double max;

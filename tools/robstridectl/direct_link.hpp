@@ -1,0 +1,52 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "robstride/can/port.hpp"
+#include "robstride/protocol/messages.hpp"
+#include "robstride/protocol/models.hpp"
+
+namespace robstridectl {
+
+// One request, one awaited reply, straight on a CAN port: what direct mode does
+// instead of the daemon's per-motor schedule. Nothing else talks to the bus
+// meanwhile (the bus lock sees to that), so the first matching reply is the answer.
+class DirectLink {
+ public:
+  using Accept = std::function<bool(const robstride::protocol::Message&)>;
+  using Visit = std::function<void(std::uint8_t motor_id, const robstride::protocol::Message&)>;
+
+  DirectLink(robstride::can::Port& port, robstride::protocol::ModelSpec spec, std::chrono::milliseconds reply_timeout);
+
+  // Sends `request` up to `attempts` times; the first reply from `motor_id` that `accept`
+  // takes within `timeout` (default: the reply timeout) of a send. Other frames go to the listener.
+  std::optional<robstride::protocol::Message> exchange(const robstride::protocol::Message& request,
+                                                       std::uint8_t motor_id, const Accept& accept, int attempts = 3,
+                                                       std::optional<std::chrono::milliseconds> timeout = {});
+  // Sends without waiting; false when the port refused the frame.
+  bool send(const robstride::protocol::Message& message);
+  // Every decodable reply that arrives within `window`, to `visit`.
+  void listen(std::chrono::milliseconds window, const Visit& visit);
+  // Frames that arrive while exchange() waits for another (late scan answers, reports).
+  void set_listener(Visit listener) { listener_ = std::move(listener); }
+
+  [[nodiscard]] std::chrono::milliseconds reply_timeout() const noexcept { return reply_timeout_; }
+  [[nodiscard]] const robstride::protocol::ModelSpec& spec() const noexcept { return spec_; }
+  [[nodiscard]] std::uint64_t frames_sent() const noexcept { return frames_sent_; }
+
+ private:
+  // Waits up to `until` for frames; true as soon as `visit` says it has what it waits for.
+  bool receive_until(std::chrono::steady_clock::time_point until,
+                     const std::function<bool(std::uint8_t, const robstride::protocol::Message&)>& visit);
+
+  robstride::can::Port& port_;
+  robstride::protocol::ModelSpec spec_;
+  std::chrono::milliseconds reply_timeout_;
+  Visit listener_;
+  std::uint64_t frames_sent_ = 0;
+};
+
+}  // namespace robstridectl

@@ -1,0 +1,183 @@
+#include "direct_requester.hpp"
+
+#include <fmt/format.h>
+
+#include <ostream>
+#include <stdexcept>
+#include <vector>
+
+#include "decode_command.hpp"
+#include "direct_ops.hpp"
+#include "robstride/can/socketcan_port.hpp"
+#include "robstride/core/motor_channel.hpp"
+
+namespace robstridectl {
+
+namespace rp = robstride::protocol;
+namespace core = robstride::core;
+namespace can = robstride::can;
+namespace dds = robstride::dds;
+
+namespace {
+
+ReplyView view_of(const core::AdminResult& r, const std::string& label, const std::string& interface,
+                  const DirectLink& link) {
+  ReplyView v;
+  v.status = static_cast<int>(r.status);
+  v.message = core::describe(r, label);
+  if (r.status == core::AdminStatus::timeout) {
+    v.message += fmt::format(
+        " (waited {} ms each); is the motor powered, are its id and host id right? "
+        "robstridectl --direct {} scan lists what answers",
+        link.reply_timeout().count(), interface);
+  }
+  v.value = r.value;
+  v.expected = r.expected;
+  std::copy(r.version.parts.begin(), r.version.parts.end(), v.version.begin());
+  for (std::size_t k = 0; k < r.found_count; ++k) {
+    v.found.push_back(ReplyView::Found{r.found[k].id, r.found[k].host_id, r.found[k].uid});
+  }
+  return v;
+}
+
+ReplyView refused(const std::string& text) {
+  ReplyView v;
+  v.status = static_cast<int>(core::AdminStatus::rejected);
+  v.message = text;
+  return v;
+}
+
+std::uint16_t param_of(const dds::msg::Request& r) {
+  if (r.param != 0) {
+    return r.param;
+  }
+  const rp::ParamInfo* info = r.param_name != nullptr ? rp::find_parameter(std::string_view(r.param_name)) : nullptr;
+  return info != nullptr ? info->index : 0;
+}
+
+}  // namespace
+
+robstride::Result<DirectBus, std::string> open_direct_bus(const std::string& interface) {
+  auto lock = can::BusLock::acquire(interface, "robstridectl");
+  if (!lock.ok()) {
+    return lock.error() + "; robstridectl without --direct goes through the daemon";
+  }
+  auto port = can::SocketCanPort::open(interface, can::SocketCanOptions{});
+  if (!port.ok()) {
+    return port.error().message;
+  }
+  return DirectBus{std::move(lock).value(), std::move(port).value()};
+}
+
+int with_direct_requester(const DirectOptions& options, std::ostream& err, const std::function<int(Requester&)>& body) {
+  const auto model = rp::model_from_name(options.model);
+  if (!model) {
+    err << fmt::format("robstridectl: unknown --model '{}'; one of {}\n", options.model, rp::model_name_list());
+    return kExitUsage;
+  }
+  std::uint8_t host_id = 0;
+  try {
+    host_id = parse_byte_value(options.host_id, "--host-id");
+  } catch (const std::invalid_argument& e) {
+    err << "robstridectl: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  auto bus = open_direct_bus(options.interface);
+  if (!bus.ok()) {
+    err << "robstridectl: " << bus.error() << '\n';
+    return kExitNoDaemon;
+  }
+  DirectLink link(*bus.value().port, rp::model_spec(*model), std::chrono::milliseconds(options.reply_timeout_ms));
+  DirectRequester requester(link, options.interface, host_id);
+  return body(requester);
+}
+
+std::optional<std::uint8_t> DirectRequester::parse_motor_id(const std::string& motor) {
+  const std::string id = motor.substr(motor.rfind(':') == std::string::npos ? 0 : motor.rfind(':') + 1);
+  try {
+    std::size_t used = 0;
+    const unsigned long value = std::stoul(id, &used, 0);
+    if (used == id.size() && value >= 1 && value <= 127) {
+      return static_cast<std::uint8_t>(value);
+    }
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+std::string DirectRequester::unreachable_message() const {
+  return fmt::format("the CAN interface {} did not take the frame; is it up (ip -details link show {})?", interface_,
+                     interface_);
+}
+
+std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
+                                              const std::function<void(const ReplyView&)>& progress) {
+  if (r.op == dds::kOpEstop || r.op == dds::kOpEstopRelease) {
+    return refused(
+        "the e-stop is the daemon's; on a bus you drive directly, stop a motor with "
+        "robstridectl --direct IFACE stop ID");
+  }
+  const auto op = static_cast<core::AdminOp>(r.op);
+  if (op == core::AdminOp::scan) {
+    std::vector<std::uint8_t> hosts(r.host_ids._buffer, r.host_ids._buffer + r.host_ids._length);
+    if (hosts.empty()) {
+      hosts.push_back(host_id_);
+    }
+    DirectOps ops(link_, DirectTarget{1, host_id_});
+    const std::string& label = interface_;
+    const auto result =
+        ops.scan(r.scan_first, r.scan_last, hosts, std::chrono::milliseconds(10), [&](const core::AdminResult& step) {
+          if (progress) {
+            progress(view_of(step, label, interface_, link_));
+          }
+        });
+    return view_of(result, label, interface_, link_);
+  }
+  const std::string motor = r.motor != nullptr ? r.motor : "";
+  const auto id = parse_motor_id(motor);
+  if (!id) {
+    return refused(fmt::format("{}: direct mode names a motor by its CAN id (1..127) or {}:ID, not '{}'",
+                               core::admin_op_name(op), interface_, motor));
+  }
+  const std::string label = fmt::format("{}:{}", interface_, *id);
+  DirectOps ops(link_, DirectTarget{*id, host_id_});
+  core::AdminResult result;
+  switch (op) {
+    case core::AdminOp::read_param:
+      result = ops.read_param(param_of(r));
+      break;
+    case core::AdminOp::write_param:
+      result = ops.write_param(param_of(r), r.value, r.verify, r.store);
+      break;
+    case core::AdminOp::zero:
+      result = ops.zero(r.store);
+      break;
+    case core::AdminOp::save:
+      result = ops.save();
+      break;
+    case core::AdminOp::enable:
+      result = ops.enable();
+      break;
+    case core::AdminOp::disable:
+      result = ops.stop();
+      break;
+    case core::AdminOp::clear_fault:
+      result = ops.clear_fault();
+      break;
+    case core::AdminOp::version:
+      result = ops.version();
+      break;
+    case core::AdminOp::set_id:
+      result = ops.set_id(r.new_id);
+      break;
+    case core::AdminOp::set_mode:
+      result = ops.set_run_mode(core::run_mode_of(static_cast<core::ControlMode>(r.mode)));
+      break;
+    default:
+      return refused(fmt::format("op {} is the daemon's; see robstridectl --help", r.op));
+  }
+  return view_of(result, label, interface_, link_);
+}
+
+}  // namespace robstridectl

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "direct_link.hpp"
+#include "requester.hpp"
+#include "robstride/can/bus_lock.hpp"
+#include "robstride/protocol/result.hpp"
+
+namespace robstridectl {
+
+// A CAN interface robstridectl drives itself, holding the interface's bus lock
+// so that no daemon starts on it meanwhile.
+struct DirectBus {
+  robstride::can::BusLock lock;
+  std::unique_ptr<robstride::can::Port> port;
+};
+
+struct DirectOptions {
+  std::string interface;  // empty: go through the daemon
+  std::string model = "rs-00";
+  std::string host_id = "0xFD";
+  int reply_timeout_ms = 100;
+};
+
+// Opens `interface` for direct use, or says why not: a daemon (or another tool) owns
+// it, naming the PID, or the interface cannot be opened.
+robstride::Result<DirectBus, std::string> open_direct_bus(const std::string& interface);
+
+// Admin requests carried out straight on a bus (--direct IFACE): MOTOR is a CAN id
+// (5, 0x05) or IFACE:ID; replies read as the daemon's do.
+class DirectRequester final : public Requester {
+ public:
+  DirectRequester(DirectLink& link, std::string interface, std::uint8_t host_id)
+      : link_(link), interface_(std::move(interface)), host_id_(host_id) {}
+
+  std::optional<ReplyView> ask(robstride::dds::msg::Request request,
+                               const std::function<void(const ReplyView&)>& progress) override;
+  using Requester::ask;
+  [[nodiscard]] std::string unreachable_message() const override;
+
+  // 5, 0x05 or ANY:5 → 5; nothing for what names no CAN id.
+  static std::optional<std::uint8_t> parse_motor_id(const std::string& motor);
+
+ private:
+  DirectLink& link_;
+  std::string interface_;
+  std::uint8_t host_id_;
+};
+
+// Opens the options' interface and runs `body` with a requester on it; the exit code
+// (usage or motor error, said on `err`, when the bus cannot be had).
+int with_direct_requester(const DirectOptions& options, std::ostream& err, const std::function<int(Requester&)>& body);
+
+}  // namespace robstridectl

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robstride/dds/messages.hpp"
+
+namespace robstridectl {
+
+// Exit codes shared by every command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitMotorError = 1;  // the daemon answered: timeout, rejected, motor error
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitNoDaemon = 3;  // no daemon answered on this domain and prefix
+
+struct ReplyView {
+  int status = 0;
+  std::string message;
+  double value = 0;
+  double expected = 0;
+  std::array<std::uint8_t, 4> version{};
+  struct Found {
+    int id = 0;
+    int host_id = 0;
+    std::array<std::uint8_t, 8> uid{};
+  };
+  std::vector<Found> found;
+};
+
+// Where an admin request goes: the daemon over DDS, or straight onto a free bus.
+class Requester {
+ public:
+  Requester() = default;
+  Requester(const Requester&) = delete;
+  Requester& operator=(const Requester&) = delete;
+  Requester(Requester&&) = delete;
+  Requester& operator=(Requester&&) = delete;
+  virtual ~Requester() = default;
+
+  // Carries out `request` and returns its final reply; `progress` sees the others.
+  // Nothing when whoever carries it out could not be reached.
+  virtual std::optional<ReplyView> ask(robstride::dds::msg::Request request,
+                                       const std::function<void(const ReplyView&)>& progress) = 0;
+  std::optional<ReplyView> ask(const robstride::dds::msg::Request& request) { return ask(request, {}); }
+  // Why ask() returned nothing, and what to do.
+  [[nodiscard]] virtual std::string unreachable_message() const = 0;
+};
+
+}  // namespace robstridectl

@@ -23,3 +23,9 @@ set_tests_properties("robstridectl cli: bus-check explains an interface it canno
 add_test(NAME "robstridectl: every daemon command against robstrided on config/sim.yaml"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
     ${PROJECT_SOURCE_DIR})
+
+add_test(NAME "robstridectl on vcan0: MotorBridge forms and --direct against robstride-sim"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_vcan_test.sh $<TARGET_FILE:robstridectl>
+    $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})
+set_tests_properties("robstridectl on vcan0: MotorBridge forms and --direct against robstride-sim" PROPERTIES
+  SKIP_RETURN_CODE 77 LABELS vcan)

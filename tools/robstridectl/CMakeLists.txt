@@ -9,6 +9,7 @@ add_library(robstridectl_commands STATIC
   daemon_client.cpp
   daemon_commands.cpp
   decode_command.cpp
+  compat_commands.cpp
   direct_link.cpp
   direct_ops.cpp
   direct_requester.cpp

@@ -27,8 +27,8 @@ bool owned_by_daemon(std::string_view name) {
   return name == "run_mode" || name == "canTimeout" || name == "iq_ref" || name == "spd_ref" || name == "loc_ref";
 }
 
-std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const std::string& motor,
-                                   std::uint16_t index, double value, bool verify) {
+std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const std::string& motor, std::uint16_t index,
+                                   double value, bool verify) {
   dds::msg::Request r{};
   r.op = static_cast<std::uint8_t>(op);
   r.motor = dds::text_field(motor);
@@ -179,8 +179,8 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
   return kExitOk;
 }
 
-int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store,
-                   std::ostream& out, std::ostream& err) {
+int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, std::ostream& out,
+                   std::ostream& err) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);

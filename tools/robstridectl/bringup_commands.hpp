@@ -26,7 +26,7 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err);
 // Writes (and reads back) every parameter of a dump file; --store saves to flash at the end.
-int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store,
-                   std::ostream& out, std::ostream& err);
+int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, std::ostream& out,
+                   std::ostream& err);
 
 }  // namespace robstridectl

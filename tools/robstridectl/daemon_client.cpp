@@ -115,6 +115,20 @@ std::optional<DiagnosticsView> DaemonClient::diagnostics(const std::string& bus)
   return it == latest_diagnostics_.end() ? std::nullopt : std::optional<DiagnosticsView>(it->second);
 }
 
+std::optional<std::string> DaemonClient::bus_on_interface(const std::string& interface) {
+  const auto end = Clock::now() + seconds(timeout_s_);
+  while (Clock::now() < end) {
+    diagnostics("");
+    for (const auto& [bus, view] : latest_diagnostics_) {
+      if (view.interface == interface) {
+        return bus;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return std::nullopt;
+}
+
 std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::function<void(const ReplyView&)>& progress) {
   if (!wait_matched()) {
     return std::nullopt;

@@ -56,6 +56,8 @@ class DaemonClient final : public Requester {
   // Every state sample that has arrived since the last call, without waiting.
   std::size_t take_state(const std::function<void(const BusView&)>& visit);
   std::optional<DiagnosticsView> diagnostics(const std::string& bus);
+  // The name of the daemon's bus on CAN `interface`, waiting up to the timeout for its diagnostics.
+  std::optional<std::string> bus_on_interface(const std::string& interface);
   // Sends `request` and waits for its final reply; `progress` sees the others.
   std::optional<ReplyView> ask(robstride::dds::msg::Request request,
                                const std::function<void(const ReplyView&)>& progress) override;

@@ -270,8 +270,8 @@ int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostrea
   return report(client.ask(r), client, out, err);
 }
 
-int run_param_get(Requester& client, const DaemonOptions& options, const std::string& motor,
-                  const std::string& param, std::ostream& out, std::ostream& err) {
+int run_param_get(Requester& client, const DaemonOptions& options, const std::string& motor, const std::string& param,
+                  std::ostream& out, std::ostream& err) {
   const rp::ParamInfo* info = find_param(param, err);
   if (info == nullptr) {
     return kExitUsage;

@@ -43,6 +43,9 @@ class DirectRequester final : public Requester {
   using Requester::ask;
   [[nodiscard]] std::string unreachable_message() const override;
 
+  [[nodiscard]] DirectLink& link() noexcept { return link_; }
+  [[nodiscard]] std::uint8_t host_id() const noexcept { return host_id_; }
+
   // 5, 0x05 or ANY:5 → 5; nothing for what names no CAN id.
   static std::optional<std::uint8_t> parse_motor_id(const std::string& motor);
 
@@ -54,6 +57,7 @@ class DirectRequester final : public Requester {
 
 // Opens the options' interface and runs `body` with a requester on it; the exit code
 // (usage or motor error, said on `err`, when the bus cannot be had).
-int with_direct_requester(const DirectOptions& options, std::ostream& err, const std::function<int(Requester&)>& body);
+int with_direct_requester(const DirectOptions& options, std::ostream& err,
+                          const std::function<int(DirectRequester&)>& body);
 
 }  // namespace robstridectl

@@ -7,6 +7,7 @@
 
 #include "bringup_commands.hpp"
 #include "bus_check_command.hpp"
+#include "compat_commands.hpp"
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
 #include "direct_requester.hpp"
@@ -47,7 +48,72 @@ struct DaemonCommands {
   bool param_list_json = false;
   std::map<std::string, CLI::App*> apps;
   robstridectl::DirectOptions direct;
+  robstridectl::CompatParamOptions compat_param;
+  robstridectl::CompatRunOptions compat_run;
+  robstridectl::CompatTarget compat_scan;
 };
+
+// MotorBridge's --channel --model --motor-id --feedback-id.
+void add_compat_target(CLI::App* sub, robstridectl::CompatTarget& t, bool with_motor) {
+  sub->add_option("--vendor", t.vendor, "robstride (the only vendor here)")->capture_default_str();
+  sub->add_option("--channel", t.channel, "CAN interface")->capture_default_str();
+  sub->add_option("--feedback-id", t.feedback_id, "Host id the motor answers to")->capture_default_str();
+  sub->add_option("--reply-timeout-ms", t.reply_timeout_ms, "How long to wait for each answer (direct)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 5000));
+  if (with_motor) {
+    sub->add_option("--model", t.model, "Motor model: rs-00 … rs-06, el-05, cybergear")->capture_default_str();
+    sub->add_option("--motor-id", t.motor_id, "CAN id of the motor")->required();
+  }
+}
+
+void add_compat_commands(CLI::App& app, DaemonCommands& c) {
+  const char* routing = " Goes through robstrided when it owns --channel, straight on the bus otherwise.";
+  auto* read = c.apps["robstride-read-param"] = app.add_subcommand(
+      "robstride-read-param",
+      std::string("MotorBridge form of param get (robstridectl robstride-read-param --channel can0 --model rs-06 "
+                  "--motor-id 2 --feedback-id 0xFD --param-id 0x7019 --type f32).") +
+          routing);
+  add_compat_target(read, c.compat_param.target, true);
+  read->add_option("--param-id", c.compat_param.param_id, "0xINDEX or name")->required();
+  read->add_option("--type", c.compat_param.type, "u8, u16, u32, i16 or f32; must agree with the table");
+  auto* write = c.apps["robstride-write-param"] = app.add_subcommand(
+      "robstride-write-param",
+      std::string("MotorBridge form of param set (robstridectl robstride-write-param --channel can0 --model rs-06 "
+                  "--motor-id 2 --feedback-id 0xFD --param-id 0x702A --type u8 --value 1 --verify 1 --store 1).") +
+          routing);
+  add_compat_target(write, c.compat_param.target, true);
+  write->add_option("--param-id", c.compat_param.param_id, "0xINDEX or name")->required();
+  write->add_option("--type", c.compat_param.type, "u8, u16, u32, i16 or f32; must agree with the table");
+  write->add_option("--value", c.compat_param.value, "Value")->required();
+  write->add_option("--verify", c.compat_param.verify, "1: read it back and compare")->check(CLI::Range(0, 1));
+  write->add_option("--store", c.compat_param.store, "1: save to flash afterwards (type 22)")->check(CLI::Range(0, 1));
+
+  auto& r = c.compat_run;
+  auto* run = c.apps["run"] = app.add_subcommand(
+      "run", std::string("MotorBridge's run (robstridectl run --vendor robstride --channel can0 --model rs-00 "
+                         "--motor-id 1 --feedback-id 0xFD --mode pos-vel --pos 1.5 --vlim 1.0 --loc-kp 5 --loop 1 "
+                         "--dt-ms 20). enable reports the state --loop times; pos-vel streams the target until the "
+                         "motor is there and leaves it holding; mit and vel run --loop frames, then stop the "
+                         "motor; Ctrl-C stops it.") +
+                 routing);
+  add_compat_target(run, r.target, true);
+  run->add_option("--mode", r.mode, "enable, disable, set-zero, save, pos-vel, mit or vel")->required();
+  run->add_option("--zero-exp", r.zero_exp, "1: really send set-zero (without it nothing is sent)")
+      ->check(CLI::Range(0, 1));
+  run->add_option("--store", r.store, "1: save to flash after set-zero")->check(CLI::Range(0, 1));
+  run->add_option("--pos", r.pos, "rad (pos-vel, mit)");
+  run->add_option("--vlim", r.vlim, "rad/s speed limit (pos-vel)")->capture_default_str();
+  run->add_option("--loc-kp", r.loc_kp, "Position loop gain, written first (pos-vel)")->each([&r](const std::string&) {
+    r.loc_kp_given = true;
+  });
+  run->add_option("--vel", r.vel, "rad/s (vel, mit)");
+  run->add_option("--kp", r.kp, "mit");
+  run->add_option("--kd", r.kd, "mit");
+  run->add_option("--tau", r.tau, "N·m feed-forward (mit)");
+  run->add_option("--loop", r.loop, "How many frames (or state reads)")->capture_default_str();
+  run->add_option("--dt-ms", r.dt_ms, "Milliseconds between them")->capture_default_str();
+}
 
 void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   app.add_option("--domain", c.options.domain, "DDS domain of the daemon")->capture_default_str();
@@ -152,7 +218,13 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   scan->add_option("bus", c.scan.bus, "Bus name from the daemon's configuration (not with --direct)");
   scan->add_option("--start-id", c.scan.first, "First id")->capture_default_str();
   scan->add_option("--end-id", c.scan.last, "Last id")->capture_default_str();
-  scan->add_option("--host-ids", c.scan.host_ids, "Host ids to try, e.g. 0xFD,0xFF,0xFE,0x00,0xAA")->delimiter(',');
+  scan->add_option("--host-ids,--feedback-ids", c.scan.host_ids, "Host ids to try, e.g. 0xFD,0xFF,0xFE,0x00,0xAA")
+      ->delimiter(',');
+  scan->add_option("--vendor", c.compat_scan.vendor, "MotorBridge form: robstride");
+  scan->add_option("--channel", c.compat_scan.channel,
+                   "MotorBridge form: scan this CAN interface, through robstrided when it owns it, else directly "
+                   "(robstridectl scan --vendor robstride --channel can0 --start-id 1 --end-id 127 --feedback-ids "
+                   "0xFD,0xFF,0xFE,0x00,0xAA)");
   json_flag(scan);
 }
 
@@ -201,16 +273,36 @@ int run_direct_command(DaemonCommands& c) {
       return ctl::kExitUsage;
     }
   }
-  return ctl::with_direct_requester(c.direct, std::cerr, [&](ctl::Requester& requester) {
+  return ctl::with_direct_requester(c.direct, std::cerr, [&](ctl::DirectRequester& requester) {
     c.scan.bus = c.direct.interface;
     return run_request_command(c, requester);
   });
+}
+
+int run_compat_command(DaemonCommands& c) {
+  namespace ctl = robstridectl;
+  if (c.apps["robstride-read-param"]->parsed()) {
+    return ctl::run_compat_read_param(c.compat_param, c.options, std::cout, std::cerr);
+  }
+  if (c.apps["robstride-write-param"]->parsed()) {
+    return ctl::run_compat_write_param(c.compat_param, c.options, std::cout, std::cerr);
+  }
+  if (c.apps["run"]->parsed()) {
+    return ctl::run_compat_run(c.compat_run, c.options, std::cout, std::cerr);
+  }
+  if (c.apps["scan"]->parsed() && c.apps["scan"]->count("--channel") > 0) {
+    return ctl::run_compat_scan(c.compat_scan, c.scan, c.options, std::cout, std::cerr);
+  }
+  return -1;
 }
 
 int run_daemon_command(DaemonCommands& c) {
   namespace ctl = robstridectl;
   if (c.apps["param list"]->parsed()) {
     return ctl::run_param_list(c.param_list_json, std::cout);
+  }
+  if (const int code = run_compat_command(c); code >= 0) {
+    return code;
   }
   if (!c.direct.interface.empty()) {
     return run_direct_command(c);
@@ -260,6 +352,7 @@ int run(int argc, char** argv) {
 
   DaemonCommands daemon_commands;
   add_daemon_commands(app, daemon_commands);
+  add_compat_commands(app, daemon_commands);
 
   try {
     app.parse(argc, argv);

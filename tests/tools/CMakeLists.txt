@@ -1,6 +1,6 @@
 robstride_add_test_binary(robstridectl_tests
-  SOURCES decode_command_test.cpp
-  LIBS robstridectl_commands)
+  SOURCES decode_command_test.cpp direct_ops_test.cpp
+  LIBS robstridectl_commands robstride::sim)
 
 # The issue's acceptance commands, run through the real binary.
 add_test(NAME "robstridectl cli: decode param_read_reply"

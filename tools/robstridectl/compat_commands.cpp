@@ -392,12 +392,20 @@ int run_compat_run(const CompatRunOptions& o, const DaemonOptions& daemon, std::
                        o.target.model);
     return kExitUsage;
   }
-  interrupted.store(false);
-  std::signal(SIGINT, on_interrupt);
-  return route(
-      o.target, daemon, err, [&](Requester&, const std::string& motor, DaemonClient* client, DirectRequester* direct) {
-        return client != nullptr ? daemon_run(*client, motor, o, daemon, out, err) : direct_run(*direct, o, out, err);
-      });
+  return route(o.target, daemon, err,
+               [&](Requester&, const std::string& motor, DaemonClient* client, DirectRequester* direct) {
+                 if (client != nullptr) {
+                   // Ctrl-C ends the tool; the daemon's command timeout then takes the motor.
+                   return daemon_run(*client, motor, o, daemon, out, err);
+                 }
+                 // Directly, nobody else would stop the motor: Ctrl-C must reach the loop.
+                 interrupted.store(false);
+                 if (std::signal(SIGINT, on_interrupt) == SIG_ERR) {
+                   err << "robstridectl: cannot catch Ctrl-C, so it could not stop the motor; not starting\n";
+                   return kExitUsage;
+                 }
+                 return direct_run(*direct, o, out, err);
+               });
 }
 
 }  // namespace robstridectl

@@ -1,0 +1,123 @@
+#include <catch2/catch.hpp>
+#include <future>
+
+#include "direct_link.hpp"
+#include "direct_ops.hpp"
+#include "direct_requester.hpp"
+#include "robstride/clock/clock.hpp"
+#include "robstride/sim/sim_bus.hpp"
+
+namespace {
+
+namespace rp = robstride::protocol;
+namespace rs = robstride::sim;
+namespace core = robstride::core;
+using robstridectl::DirectLink;
+using robstridectl::DirectOps;
+using robstridectl::DirectTarget;
+
+std::unique_ptr<robstride::can::Port> connect_two_motors(rs::SimBus& bus) {
+  bus.add_motor(rs::default_motor_config(rp::Model::rs00, 1));
+  bus.add_motor(rs::default_motor_config(rp::Model::rs00, 2));
+  return bus.connect("robstridectl");
+}
+
+// Two simulated motors running on their own thread, and robstridectl's end of the bus.
+struct Bench {
+  Bench() { bus.start(); }
+  Bench(const Bench&) = delete;
+  Bench& operator=(const Bench&) = delete;
+  Bench(Bench&&) = delete;
+  Bench& operator=(Bench&&) = delete;
+  ~Bench() { bus.stop(); }
+
+  // Reads the simulation on its own thread.
+  template <typename Read>
+  auto on_sim(Read read) {
+    std::promise<decltype(read(std::declval<rs::SimBus&>()))> answer;
+    auto future = answer.get_future();
+    bus.post([&](rs::SimBus& b, std::int64_t) { answer.set_value(read(b)); });
+    return future.get();
+  }
+
+  robstride::MonotonicClock clock;
+  rs::SimBus bus{rs::SimBusConfig{}, clock};
+  std::unique_ptr<robstride::can::Port> port{connect_two_motors(bus)};
+  DirectLink link{*port, rp::model_spec(rp::Model::rs00), std::chrono::milliseconds(50)};
+};
+
+}  // namespace
+
+TEST_CASE("a write is verified by reading it back and stored to flash") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  const auto r = ops.write_param(rp::param_index::loc_kp, 12.5, true, true);
+  CHECK(r.status == core::AdminStatus::ok);
+  CHECK(r.verified);
+  CHECK(r.value == Approx(12.5));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().flash_value(rp::param_index::loc_kp); }) ==
+        Approx(12.5));
+  CHECK(core::describe(r, "1") == "param set 1: ok: loc_kp (0x701E) = 12.5, read back");
+}
+
+TEST_CASE("a value outside the parameter's range is refused before anything is sent") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  const auto r = ops.write_param(rp::param_index::limit_spd, 1e6, true, false);
+  CHECK(r.status == core::AdminStatus::rejected);
+  CHECK(r.detail == core::AdminDetail::invalid_value);
+  CHECK(bench.link.frames_sent() == 0);
+}
+
+TEST_CASE("a motor that does not answer times out after three sends") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{9, 0xFD});
+  const auto r = ops.read_param(rp::param_index::loc_kp);
+  CHECK(r.status == core::AdminStatus::timeout);
+  CHECK(r.detail == core::AdminDetail::no_reply);
+  CHECK(bench.link.frames_sent() == 3);
+}
+
+TEST_CASE("zero stops a running motor first, then sets zero_sta to -pi..pi") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  REQUIRE(ops.enable().status == core::AdminStatus::ok);
+  REQUIRE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
+  const auto r = ops.zero(false);
+  CHECK(r.status == core::AdminStatus::ok);
+  CHECK_FALSE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::zero_sta); }) == 1);
+}
+
+TEST_CASE("a mode switch on an enabled motor stops it first, so the firmware takes the write") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{2, 0xFD});
+  REQUIRE(ops.enable().status == core::AdminStatus::ok);
+  const auto r = ops.set_run_mode(5);
+  CHECK(r.status == core::AdminStatus::ok);
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(2)->parameters().get(rp::param_index::run_mode); }) == 5);
+}
+
+TEST_CASE("a scan finds every motor once, in id order, with the host id it answered") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  const std::array<std::uint8_t, 2> hosts{0xAA, 0xFD};
+  int progress = 0;
+  const auto r = ops.scan(1, 4, hosts, std::chrono::milliseconds(10), [&](const core::AdminResult&) { ++progress; });
+  CHECK(r.status == core::AdminStatus::ok);
+  REQUIRE(r.found_count == 2);
+  CHECK(r.found[0].id == 1);
+  CHECK(r.found[1].id == 2);
+  CHECK(progress == 4);
+}
+
+TEST_CASE("direct mode names motors by CAN id") {
+  using robstridectl::DirectRequester;
+  CHECK(DirectRequester::parse_motor_id("5") == 5);
+  CHECK(DirectRequester::parse_motor_id("0x7F") == 127);
+  CHECK(DirectRequester::parse_motor_id("can0:12") == 12);
+  CHECK_FALSE(DirectRequester::parse_motor_id("shoulder"));
+  CHECK_FALSE(DirectRequester::parse_motor_id("0"));
+  CHECK_FALSE(DirectRequester::parse_motor_id("128"));
+  CHECK_FALSE(DirectRequester::parse_motor_id("5x"));
+}

@@ -58,6 +58,11 @@ expect "clear-fault wrist: ok" clear-fault wrist
 expect "save gripper: ok" save gripper
 expect '"version":"0\.3\.3\.41"' version shoulder --json
 expect "e-stop set" estop
+# Colour only on a terminal: red for the e-stop under a pseudo-terminal, none through a pipe.
+piped=$(ctl status shoulder) || fail "status exited $?"
+[[ $piped != *$'\x1b'* ]] || fail "status through a pipe has colour codes"
+on_terminal=$(script -qec "$ctl --prefix $prefix --timeout 20 status shoulder" /dev/null) || fail "status exited $?"
+[[ $on_terminal == *$'\x1b[31mestop'* ]] || fail "status on a terminal does not show the e-stop in red: $on_terminal"
 status=0; ctl enable shoulder 2>"$work/estop.err" || status=$?
 [[ $status -eq 1 ]] && grep -q "e-stop is active" "$work/estop.err" || fail "enable during e-stop exited $status"
 expect "e-stop released" estop --release

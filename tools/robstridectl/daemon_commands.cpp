@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <thread>
 
 #include "decode_command.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/core/motor_event.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstridectl {
@@ -70,7 +72,22 @@ std::string faults_text(const MotorView& m) {
 
 std::string age_text(std::int64_t ns) { return ns < 0 ? "never" : fmt::format("{} ms", ns / 1'000'000); }
 
+// Colour on a terminal only (and not with NO_COLOR set): red for states that need a person.
+bool colour_wanted() { return isatty(STDOUT_FILENO) == 1 && std::getenv("NO_COLOR") == nullptr; }
+
+std::string state_cell(int lifecycle, bool colour) {
+  const std::string cell = fmt::format("{:<9}", lifecycle_name(lifecycle));
+  const auto state = static_cast<core::Lifecycle>(lifecycle);
+  const bool alarm = state == core::Lifecycle::fault || state == core::Lifecycle::offline ||
+                     state == core::Lifecycle::estop || state == core::Lifecycle::timeout;
+  if (!colour || (!alarm && state != core::Lifecycle::enabled)) {
+    return cell;
+  }
+  return fmt::format("{}{}\x1b[0m", alarm ? "\x1b[31m" : "\x1b[32m", cell);
+}
+
 void print_table(const std::vector<BusView>& buses, const std::vector<std::string>& only, std::ostream& out) {
+  const bool colour = colour_wanted();
   out << fmt::format("{:<10} {:<12} {:>3} {:<9} {:<9} {:>9} {:>9} {:>8} {:>6} {:<22} {:>8}\n", "bus", "motor", "id",
                      "mode", "state", "pos rad", "vel rad/s", "torque", "temp", "faults", "feedback");
   for (const auto& bus : buses) {
@@ -80,9 +97,9 @@ void print_table(const std::vector<BusView>& buses, const std::vector<std::strin
       if (!wanted) {
         continue;
       }
-      out << fmt::format("{:<10} {:<12} {:>3} {:<9} {:<9} {:>9.3f} {:>9.3f} {:>8.3f} {:>6.1f} {:<22} {:>8}\n", m.bus,
-                         m.name, m.id, mode_name(m.mode), lifecycle_name(m.lifecycle), m.position, m.velocity, m.torque,
-                         m.temperature, faults_text(m), age_text(m.feedback_age_ns));
+      out << fmt::format("{:<10} {:<12} {:>3} {:<9} {} {:>9.3f} {:>9.3f} {:>8.3f} {:>6.1f} {:<22} {:>8}\n", m.bus,
+                         m.name, m.id, mode_name(m.mode), state_cell(m.lifecycle, colour), m.position, m.velocity,
+                         m.torque, m.temperature, faults_text(m), age_text(m.feedback_age_ns));
     }
   }
 }

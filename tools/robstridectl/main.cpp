@@ -77,6 +77,7 @@ void add_compat_commands(CLI::App& app, DaemonCommands& c) {
   add_compat_target(read, c.compat_param.target, true);
   read->add_option("--param-id", c.compat_param.param_id, "0xINDEX or name")->required();
   read->add_option("--type", c.compat_param.type, "u8, u16, u32, i16 or f32; must agree with the table");
+  read->add_flag("--json", c.options.json, "Print JSON");
   auto* write = c.apps["robstride-write-param"] = app.add_subcommand(
       "robstride-write-param",
       std::string("MotorBridge form of param set (robstridectl robstride-write-param --channel can0 --model rs-06 "
@@ -152,7 +153,8 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
       app.add_subcommand("estop", "Stop every motor on every bus, latched (robstridectl estop; --release ends it)");
   estop->add_flag("--release", c.release, "Release the e-stop");
 
-  auto* param = app.add_subcommand("param", "Motor parameters: list, get, set");
+  auto* param = app.add_subcommand(
+      "param", "Motor parameters: list, get, set, dump, load (robstridectl param get shoulder loc_kp)");
   param->require_subcommand(1);
   auto* plist = c.apps["param list"] = param->add_subcommand("list", "The parameter table (robstridectl param list)");
   plist->add_flag("--json", c.param_list_json, "Print JSON");

@@ -1,7 +1,16 @@
 find_package(CLI11 REQUIRED)
-
 find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
-add_executable(robstrided main.cpp bus_monitor.cpp logging.cpp)
-target_link_libraries(robstrided PRIVATE robstride::config robstride::core robstride::sim robstride::can robstride::dds CLI11::CLI11
-  spdlog::spdlog fmt::fmt robstride_project_options)
+# Everything but main(), so the tests drive the same code the daemon runs.
+add_library(robstrided_service STATIC bus_monitor.cpp fleet_status.cpp logging.cpp service_notifier.cpp
+  service_supervisor.cpp)
+target_include_directories(robstrided_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(robstrided_service
+  PUBLIC robstride::core robstride::dds spdlog::spdlog fmt::fmt
+  PRIVATE PkgConfig::SYSTEMD robstride_project_options)
+
+add_executable(robstrided main.cpp)
+target_link_libraries(robstrided PRIVATE robstrided_service robstride::config robstride::core robstride::sim
+  robstride::can robstride::dds CLI11::CLI11 spdlog::spdlog fmt::fmt robstride_project_options)

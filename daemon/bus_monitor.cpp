@@ -9,8 +9,13 @@ namespace robstrided {
 namespace core = robstride::core;
 namespace can = robstride::can;
 
-BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns)
-    : buses_(std::move(buses)), log_(log), stats_period_ns_(stats_period_ns), next_stats_ns_(buses_.size(), 0) {}
+BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns,
+                       FleetStatus* fleet)
+    : buses_(std::move(buses)),
+      log_(log),
+      stats_period_ns_(stats_period_ns),
+      next_stats_ns_(buses_.size(), 0),
+      fleet_(fleet) {}
 
 std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
   const auto& m = buses_.at(bus)->motors.at(motor);
@@ -68,6 +73,10 @@ void BusMonitor::on_result(std::size_t bus, const core::AdminResult& r) {
 void BusMonitor::on_refused(const std::string& what) { log_limited(spdlog::level::warn, what); }
 
 void BusMonitor::on_snapshot(std::size_t bus, const core::BusSnapshot& s) {
+  const BusCounts counts = count_motors(s);
+  if (fleet_ != nullptr) {
+    fleet_->update(bus, counts);
+  }
   const std::int64_t now = robstride::MonotonicClock().now_ns();
   if (next_stats_ns_.at(bus) == 0) {
     next_stats_ns_[bus] = now + 2 * core::BusLoop::kStatsWindowNs;  // the first line with a whole window in it
@@ -76,21 +85,14 @@ void BusMonitor::on_snapshot(std::size_t bus, const core::BusSnapshot& s) {
     return;
   }
   next_stats_ns_[bus] = now + stats_period_ns_;
-  std::size_t online = 0;
-  std::size_t enabled = 0;
-  std::size_t faulted = 0;
-  for (std::size_t i = 0; i < s.count; ++i) {
-    online += s.motors[i].lifecycle != core::Lifecycle::offline ? 1U : 0U;
-    enabled += s.motors[i].lifecycle == core::Lifecycle::enabled ? 1U : 0U;
-    faulted += s.motors[i].lifecycle == core::Lifecycle::fault ? 1U : 0U;
-  }
   const auto& st = s.stats;
   log_.info(
       "bus {}: {}/{} online, {} enabled, {} faulted; load {:.1f} %; period error min/avg/p99/max "
       "{}/{}/{}/{} us; overruns {}; frames sent {} received {} dropped {} failed {}; {}, {} error frames",
-      buses_[bus]->name, online, s.count, enabled, faulted, st.bus_load * 100.0, st.lateness.min_ns / 1000,
-      st.lateness.avg_ns / 1000, st.lateness.p99_ns / 1000, st.lateness.max_ns / 1000, st.overruns, st.frames_sent,
-      st.frames_received, st.send_queue_full, st.send_failed, can::bus_state_name(st.bus_state), st.error_frames);
+      buses_[bus]->name, counts.online, counts.motors, counts.enabled, counts.faulted, st.bus_load * 100.0,
+      st.lateness.min_ns / 1000, st.lateness.avg_ns / 1000, st.lateness.p99_ns / 1000, st.lateness.max_ns / 1000,
+      st.overruns, st.frames_sent, st.frames_received, st.send_queue_full, st.send_failed,
+      can::bus_state_name(st.bus_state), st.error_frames);
 }
 
 }  // namespace robstrided

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fleet_status.hpp"
 #include "robstride/clock/rate_limiter.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/dds/bridge.hpp"
@@ -18,7 +19,9 @@ namespace robstrided {
 // lines a second, with the number held back said on the next line.
 class BusMonitor : public robstride::dds::BusObserver {
  public:
-  BusMonitor(std::vector<const robstride::core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns);
+  // `fleet`, when given, gets each bus's motor counts from every snapshot.
+  BusMonitor(std::vector<const robstride::core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns,
+             FleetStatus* fleet = nullptr);
 
   void on_event(std::size_t bus, const robstride::core::BusEvent& event) override;
   void on_port_event(std::size_t bus, const robstride::can::BusEvent& event) override;
@@ -34,6 +37,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   spdlog::logger& log_;
   std::int64_t stats_period_ns_;
   std::vector<std::int64_t> next_stats_ns_;
+  FleetStatus* fleet_;
   robstride::RateLimiter limiter_{20.0, 50.0};
 };
 

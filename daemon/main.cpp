@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bus_monitor.hpp"
+#include "fleet_status.hpp"
 #include "logging.hpp"
 #include "robstride/can/bus_lock.hpp"
 #include "robstride/can/socketcan_port.hpp"
@@ -25,6 +26,8 @@
 #include "robstride/core/reply_filters.hpp"
 #include "robstride/dds/bridge.hpp"
 #include "robstride/sim/sim_bus.hpp"
+#include "service_notifier.hpp"
+#include "service_supervisor.hpp"
 
 namespace {
 
@@ -40,6 +43,17 @@ struct Bus {
 };
 
 constexpr std::int64_t kStatsPeriodNs = 60'000'000'000;  // one statistics line per bus a minute at info
+constexpr std::int64_t kReadyWithinNs = 5'000'000'000;   // motors that have not answered by then are reported
+constexpr std::int64_t kTickNs = 250'000'000;            // supervisor checks (and at least 4 per watchdog period)
+
+// A bus thread counts as stalled after ten of its slowest motor's periods without a step (at least 0.5 s).
+std::int64_t stall_after_ns(const core::BusSettings& bus) {
+  double slowest_hz = 1000;
+  for (const auto& m : bus.motors) {
+    slowest_hz = std::min(slowest_hz, m.rate_hz);
+  }
+  return std::max<std::int64_t>(500'000'000, static_cast<std::int64_t>(10e9 / slowest_hz));
+}
 
 // State samples per second: as configured, or the fastest motor's rate.
 double state_rate(const config::DaemonConfig& config) {
@@ -133,6 +147,7 @@ int run(int argc, char** argv) {
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   const auto log = robstrided::make_logger(*level);
@@ -161,7 +176,8 @@ int run(int argc, char** argv) {
     loops.push_back(bus.loop.get());
     settings.push_back(&bus.loop->settings());
   }
-  robstrided::BusMonitor monitor(settings, *log, kStatsPeriodNs);
+  robstrided::FleetStatus fleet(buses.size());
+  robstrided::BusMonitor monitor(settings, *log, kStatsPeriodNs, &fleet);
   dds::BridgeSettings bridge_settings;
   bridge_settings.domain = config.dds.domain;
   bridge_settings.topic_prefix = config.dds.topic_prefix;
@@ -172,8 +188,31 @@ int run(int argc, char** argv) {
   log->info("running {} bus(es), {} motor(s); DDS domain {}, topics {}*, state at {} Hz; stop with SIGINT or SIGTERM",
             buses.size(), motors, config.dds.domain, config.dds.topic_prefix, bridge_settings.state_rate_hz);
 
+  std::vector<robstrided::SupervisedBus> supervised;
+  for (auto& bus : buses) {
+    const core::BusThread* thread = bus.thread.get();
+    supervised.push_back(robstrided::SupervisedBus{
+        bus.loop->settings().name, [thread] { return thread->last_step_ns(); }, stall_after_ns(bus.loop->settings())});
+  }
+  robstrided::SystemdNotifier notifier;
+  robstrided::ServiceSupervisor supervisor(std::move(supervised), motors, fleet, notifier, clock.now_ns(),
+                                           kReadyWithinNs);
+  const auto watchdog = robstrided::systemd_watchdog_ns();
+  const std::int64_t tick_ns = watchdog ? std::min(kTickNs, *watchdog / 4) : kTickNs;
+  const timespec tick{tick_ns / 1'000'000'000, tick_ns % 1'000'000'000};
   int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
+  while (signal_number != SIGINT && signal_number != SIGTERM) {
+    signal_number = sigtimedwait(&stop_signals, nullptr, &tick);
+    if (signal_number == SIGHUP) {
+      log->warn("SIGHUP: reloading is not supported yet; restart the service to apply a changed configuration");
+    }
+    const bool was_ready = supervisor.ready();
+    supervisor.tick(clock.now_ns());
+    if (!was_ready && supervisor.ready()) {
+      log->info("ready: {}", supervisor.status());
+    }
+  }
+  supervisor.stopping();
   for (auto& bus : buses) {
     bus.thread->request_shutdown();
   }

@@ -3,3 +3,13 @@ add_test(NAME "robstrided: --check, refused configs, SIGTERM stops every motor"
 add_test(NAME "robstrided on vcan0 against robstride-sim"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_vcan_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-sim>)
 set_tests_properties("robstrided on vcan0 against robstride-sim" PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
+
+robstride_add_test_binary(daemon_tests
+  SOURCES service_supervisor_test.cpp
+  LIBS robstrided_service)
+
+add_executable(notify_listener notify_listener.cpp)
+target_link_libraries(notify_listener PRIVATE robstride_project_options)
+add_test(NAME "robstrided: READY, STATUS and WATCHDOG to systemd; a stalled bus thread stops the pings"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_notify_test.sh $<TARGET_FILE:robstrided>
+    $<TARGET_FILE:notify_listener> ${PROJECT_SOURCE_DIR})

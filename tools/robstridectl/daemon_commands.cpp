@@ -73,10 +73,13 @@ std::string faults_text(const MotorView& m) {
 std::string age_text(std::int64_t ns) { return ns < 0 ? "never" : fmt::format("{} ms", ns / 1'000'000); }
 
 // Colour on a terminal only (and not with NO_COLOR set): red for states that need a person.
-bool colour_wanted() { return isatty(STDOUT_FILENO) == 1 && std::getenv("NO_COLOR") == nullptr; }
+bool colour_wanted() {
+  return isatty(STDOUT_FILENO) == 1 &&
+         std::getenv("NO_COLOR") == nullptr;  // NOLINT(concurrency-mt-unsafe): robstridectl sets no variables
+}
 
 std::string state_cell(int lifecycle, bool colour) {
-  const std::string cell = fmt::format("{:<9}", lifecycle_name(lifecycle));
+  std::string cell = fmt::format("{:<9}", lifecycle_name(lifecycle));
   const auto state = static_cast<core::Lifecycle>(lifecycle);
   const bool alarm = state == core::Lifecycle::fault || state == core::Lifecycle::offline ||
                      state == core::Lifecycle::estop || state == core::Lifecycle::timeout;

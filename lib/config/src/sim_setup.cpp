@@ -20,7 +20,7 @@ constexpr std::pair<std::string_view, FaultAction> kActionNames[] = {
     {"inject", FaultAction::inject},           {"silent", FaultAction::silent},
     {"power_cycle", FaultAction::power_cycle}, {"temperature", FaultAction::temperature},
     {"bus_voltage", FaultAction::bus_voltage}, {"load_torque", FaultAction::load_torque},
-    {"bus_off", FaultAction::bus_off},
+    {"bus_off", FaultAction::bus_off},         {"host_stall", FaultAction::host_stall},
 };
 
 void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
@@ -235,6 +235,9 @@ void schedule_faults(sim::SimBus& bus, const std::vector<ScheduledFault>& faults
           switch (f.action) {
             case FaultAction::bus_off:
               b.bus_off(duration);
+              return;
+            case FaultAction::host_stall:
+              b.stall_host(duration);
               return;
             case FaultAction::inject:
               if (m != nullptr) {

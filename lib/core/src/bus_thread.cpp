@@ -38,6 +38,7 @@ void BusThread::run() noexcept {
   while (true) {
     const std::int64_t now = clock.now_ns();
     const std::int64_t next = loop_.step(now);
+    last_step_ns_.store(clock.now_ns(), std::memory_order_relaxed);
     if (shutdown_.load(std::memory_order_acquire)) {
       if (stop_started == 0) {
         loop_.request_estop(true);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "host_port.hpp"
 #include "robstride/can/frame_bits.hpp"
 
 namespace robstride::sim {
@@ -51,7 +52,11 @@ std::unique_ptr<can::Port> SimBus::connect(std::string endpoint_name) {
   links_.push_back(std::make_unique<can::MemoryBus>(config_.name, wire_clock_));
   engine_endpoints_.push_back(links_.back()->attach(config_.name + " wire"));
   attach(*engine_endpoints_.back());
-  return links_.back()->attach(std::move(endpoint_name));
+  return std::make_unique<HostPort>(links_.back()->attach(std::move(endpoint_name)), host_stall_until_ns_, now_);
+}
+
+void SimBus::stall_host(std::int64_t duration_ns) noexcept {
+  host_stall_until_ns_.store(now_.load(std::memory_order_acquire) + duration_ns, std::memory_order_release);
 }
 
 void SimBus::attach(can::Port& external) { nodes_.push_back(Node{nullptr, &external, {}, {}}); }

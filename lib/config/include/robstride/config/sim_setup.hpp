@@ -19,6 +19,7 @@ enum class FaultAction : std::uint8_t {
   bus_voltage,  // the supply becomes `value` V
   load_torque,  // an external load of `value` N·m
   bus_off,      // the whole bus goes bus-off for `duration_s`
+  host_stall,   // the host's port hangs for `duration_s`, stalling its bus thread (watchdog tests)
 };
 
 struct ScheduledFault {

@@ -37,6 +37,9 @@ class BusThread {
   ShutdownReport join();
 
   [[nodiscard]] bool running() const noexcept { return running_.load(std::memory_order_acquire); }
+  // Monotonic time the loop last finished a step, 0 before the first: a supervisor
+  // on another thread tells a stuck loop from a live one by it.
+  [[nodiscard]] std::int64_t last_step_ns() const noexcept { return last_step_ns_.load(std::memory_order_relaxed); }
 
  private:
   void run() noexcept;
@@ -45,6 +48,7 @@ class BusThread {
   std::int64_t stop_timeout_ns_;
   std::atomic<bool> shutdown_{false};
   std::atomic<bool> running_{false};
+  std::atomic<std::int64_t> last_step_ns_{0};
   std::thread thread_;
   ShutdownReport report_;
 };

@@ -93,6 +93,9 @@ class SimBus {
   // late), on top of the bus-wide ones. False when no such motor.
   bool set_motor_wire_faults(std::uint8_t motor_id, const WireFaults& faults) noexcept;
   void bus_off(std::int64_t duration_ns) noexcept;
+  // The ports connect() gave out block in send and receive for `duration_ns` of bus
+  // time, like a hung adapter driver: the host's bus thread stalls (a started bus only).
+  void stall_host(std::int64_t duration_ns) noexcept;
   Motor* motor(std::uint8_t id) noexcept;
   std::vector<Motor*> motors();
   [[nodiscard]] SimBusStats stats() const;
@@ -151,6 +154,7 @@ class SimBus {
   std::size_t wire_from_ = 0;
   protocol::CanFrame wire_frame_;
   std::int64_t bus_off_until_ns_ = 0;
+  std::atomic<std::int64_t> host_stall_until_ns_{0};
   bool bus_is_off_ = false;
 
   FrameObserver observer_;

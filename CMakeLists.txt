@@ -34,5 +34,7 @@ add_subdirectory(lib)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 
+include(cmake/Install.cmake)
+
 enable_testing()
 add_subdirectory(tests)

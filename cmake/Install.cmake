@@ -1,0 +1,55 @@
+# What `cmake --install` and the .deb put where. Configure with
+# -DCMAKE_INSTALL_PREFIX=/usr (scripts/test does) for the Debian layout:
+# /usr/bin, /usr/lib/systemd/system, /etc/robstrided, /usr/share/robstrided.
+include(GNUInstallDirs)
+
+install(TARGETS robstrided robstridectl robstride-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The unit names the installed paths.
+file(READ ${PROJECT_SOURCE_DIR}/systemd/robstrided.service unit)
+string(REPLACE "/usr/bin/" "${CMAKE_INSTALL_FULL_BINDIR}/" unit "${unit}")
+string(REPLACE "/etc/robstrided/" "${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided/" unit "${unit}")
+file(WRITE ${PROJECT_BINARY_DIR}/systemd/robstrided.service "${unit}")
+install(FILES ${PROJECT_BINARY_DIR}/systemd/robstrided.service DESTINATION lib/systemd/system)
+
+# Example configurations, never over an edited one (the .deb marks them conffiles).
+set(ROBSTRIDED_CONFIG_DIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided)
+foreach(example robstrided.yaml cyclonedds.xml)
+  install(CODE "
+    set(target \"\$ENV{DESTDIR}${ROBSTRIDED_CONFIG_DIR}/${example}\")
+    if(EXISTS \"\${target}\")
+      message(STATUS \"Kept (edited?): \${target}\")
+    else()
+      file(INSTALL \"${PROJECT_SOURCE_DIR}/config/${example}\" DESTINATION \"${ROBSTRIDED_CONFIG_DIR}\")
+    endif()")
+endforeach()
+
+set(share ${CMAKE_INSTALL_DATADIR}/robstrided)
+install(FILES idl/robstride_msgs.idl DESTINATION ${share}/idl)
+install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
+install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/cyclonedds.xml
+  systemd/80-can.network DESTINATION ${share}/examples)
+install(FILES README.md docs/dds-interface.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME robstrided)
+set(CPACK_PACKAGE_VENDOR "robstrided developers")
+set(CPACK_PACKAGE_CONTACT "robstrided developers <robstrided@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time control daemon for RobStride actuators over SocketCAN and DDS")
+set(CPACK_PACKAGE_DESCRIPTION "robstrided owns a SocketCAN bus, runs a fixed-rate command/feedback loop for every
+ RobStride motor (RS-00 to RS-06, EL-05, CyberGear) and talks to the robot through Cyclone DDS topics.
+ robstridectl is its admin tool; robstride-sim simulates motors on a CAN interface.")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+# The shared libraries' Debian packages, found by dpkg-shlibdeps; adduser for postinst.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+  ${PROJECT_SOURCE_DIR}/packaging/deb/conffiles
+  ${PROJECT_SOURCE_DIR}/packaging/deb/postinst
+  ${PROJECT_SOURCE_DIR}/packaging/deb/prerm
+  ${PROJECT_SOURCE_DIR}/packaging/deb/postrm)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)

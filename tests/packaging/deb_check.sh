@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# CI, as root: builds the .deb from the build directory, inspects it with dpkg-deb
+# (contents, Depends, conffiles, maintainer scripts), installs it on this machine, and
+# checks the installed daemon, unit and user.
+set -euo pipefail
+build=$1
+fail() { echo "FAILED: $*" >&2; exit 1; }
+(cd "$build" && cpack -G DEB >cpack.log) || { cat "$build/cpack.log"; fail "cpack"; }
+deb=$(realpath "$build"/robstrided_*_amd64.deb)
+
+control=$(dpkg-deb --field "$deb" Depends)
+for dependency in adduser libddsc0debian libyaml-cpp0.7 libsystemd0 libspdlog1.10-fmt9 libfmt9 libstdc++6; do
+  [[ ", $control," == *", $dependency"[\ ,]* ]] || fail "Depends lacks $dependency: $control"
+done
+contents=$(dpkg-deb --contents "$deb" | awk '{print $6}')
+for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim \
+  ./usr/lib/systemd/system/robstrided.service ./etc/robstrided/robstrided.yaml ./etc/robstrided/cyclonedds.xml \
+  ./usr/share/robstrided/idl/robstride_msgs.idl ./usr/share/robstrided/ros2/robstride_msgs/package.xml; do
+  grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
+done
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+dpkg-deb --control "$deb" "$work/control"
+diff <(sort "$work/control/conffiles") <(printf '/etc/robstrided/cyclonedds.xml\n/etc/robstrided/robstrided.yaml\n') ||
+  fail "conffiles"
+grep -q "adduser --system" "$work/control/postinst" || fail "postinst does not create the user"
+
+DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$deb" >"$work/apt.log" 2>&1 ||
+  { cat "$work/apt.log"; fail "the .deb did not install"; }
+getent passwd robstrided >/dev/null || fail "no robstrided user after install"
+/usr/bin/robstrided --check --config /etc/robstrided/robstrided.yaml >/dev/null || fail "--check on the installed config"
+systemd-analyze verify /usr/lib/systemd/system/robstrided.service >"$work/verify.log" 2>&1 ||
+  { cat "$work/verify.log"; fail "systemd-analyze verify"; }
+[[ ! -s "$work/verify.log" ]] || { cat "$work/verify.log"; fail "systemd-analyze verify reported something"; }
+echo "$(basename "$deb"): Depends, contents, conffiles checked; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; the unit verifies"

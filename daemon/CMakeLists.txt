@@ -4,11 +4,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Everything but main(), so the tests drive the same code the daemon runs.
-add_library(robstrided_service STATIC bus_monitor.cpp fleet_status.cpp logging.cpp service_notifier.cpp
-  service_supervisor.cpp)
+add_library(robstrided_service STATIC bus_monitor.cpp config_reload.cpp fleet_status.cpp logging.cpp
+  service_notifier.cpp service_supervisor.cpp)
 target_include_directories(robstrided_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstrided_service
-  PUBLIC robstride::core robstride::dds spdlog::spdlog fmt::fmt
+  PUBLIC robstride::config robstride::core robstride::dds spdlog::spdlog fmt::fmt
   PRIVATE PkgConfig::SYSTEMD robstride_project_options)
 
 add_executable(robstrided main.cpp)

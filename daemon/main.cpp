@@ -14,12 +14,14 @@
 #include <vector>
 
 #include "bus_monitor.hpp"
+#include "config_reload.hpp"
 #include "fleet_status.hpp"
 #include "logging.hpp"
 #include "robstride/can/bus_lock.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/config/daemon_config.hpp"
+#include "robstride/config/yaml_reader.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/core/bus_thread.hpp"
 #include "robstride/core/realtime.hpp"
@@ -113,6 +115,35 @@ bool open_bus(const core::BusSettings& settings, const config::DaemonConfig& con
   return true;
 }
 
+// SIGHUP: re-reads the configuration; a running motor takes new limits, command timeout and
+// timeout action at once; every other change is listed as needing a restart. A file that
+// does not load changes nothing.
+void reload(const std::string& path, const std::string& startup_text, const config::DaemonConfig& running,
+            std::vector<std::vector<robstrided::LiveSettings>>& applied, dds::Bridge& bridge, spdlog::logger& log) {
+  std::string text;
+  config::DaemonConfig fresh;
+  try {
+    text = config::read_text_file(path, "configuration");
+    fresh = config::parse_daemon_config(text, path);
+  } catch (const config::ConfigError& e) {
+    log.error("reload: {}; nothing changed, the daemon runs on with the configuration it had", e.what());
+    return;
+  }
+  const auto plan = robstrided::plan_reload(startup_text, text, running, fresh, applied);
+  for (const auto& update : plan.updates) {
+    bridge.submit_own(update.bus, robstrided::live_update_request(update.motor, update.settings));
+    applied[update.bus][update.motor] = update.settings;
+    log.info("reload: {}: new limits, command_timeout_ms, on_timeout and damp_kd sent to its bus", update.name);
+  }
+  if (!plan.needs_restart.empty()) {
+    log.warn("reload: not applied, needs a restart (systemctl restart robstrided): {}",
+             fmt::join(plan.needs_restart, ", "));
+  }
+  if (plan.updates.empty() && plan.needs_restart.empty()) {
+    log.info("reload: {} has no change that the daemon does not already run with", path);
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"robstrided: real-time control daemon for RobStride actuators"};
   std::string config_path;
@@ -132,8 +163,10 @@ int run(int argc, char** argv) {
   }
 
   config::DaemonConfig config;
+  std::string startup_text;
   try {
-    config = config::load_daemon_config(config_path);
+    startup_text = config::read_text_file(config_path, "configuration");
+    config = config::parse_daemon_config(startup_text, config_path);
   } catch (const config::ConfigError& e) {
     std::cerr << "robstrided: " << e.what() << '\n';
     return 1;
@@ -197,6 +230,13 @@ int run(int argc, char** argv) {
   robstrided::SystemdNotifier notifier;
   robstrided::ServiceSupervisor supervisor(std::move(supervised), motors, fleet, notifier, clock.now_ns(),
                                            kReadyWithinNs);
+  std::vector<std::vector<robstrided::LiveSettings>> applied;
+  for (const auto& bus : config.buses) {
+    applied.emplace_back();
+    for (const auto& m : bus.motors) {
+      applied.back().push_back(robstrided::live_settings(m));
+    }
+  }
   const auto watchdog = robstrided::systemd_watchdog_ns();
   const std::int64_t tick_ns = watchdog ? std::min(kTickNs, *watchdog / 4) : kTickNs;
   const timespec tick{tick_ns / 1'000'000'000, tick_ns % 1'000'000'000};
@@ -204,7 +244,7 @@ int run(int argc, char** argv) {
   while (signal_number != SIGINT && signal_number != SIGTERM) {
     signal_number = sigtimedwait(&stop_signals, nullptr, &tick);
     if (signal_number == SIGHUP) {
-      log->warn("SIGHUP: reloading is not supported yet; restart the service to apply a changed configuration");
+      reload(config_path, startup_text, config, applied, bridge, *log);
     }
     const bool was_ready = supervisor.ready();
     supervisor.tick(clock.now_ns());

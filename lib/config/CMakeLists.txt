@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 # keys refused), the simulator's motor files, and the daemon's configuration,
 # turned into the plain structs of lib/core and lib/sim.
 add_library(robstride_config
+  src/config_diff.cpp
   src/daemon_config.cpp
   src/sim_setup.cpp
   src/yaml_reader.cpp)

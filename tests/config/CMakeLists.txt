@@ -1,5 +1,6 @@
 robstride_add_test_binary(config_tests
   SOURCES
+    config_diff_test.cpp
     daemon_config_test.cpp
     sim_setup_test.cpp
   LIBS robstride::config)

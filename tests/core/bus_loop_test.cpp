@@ -219,3 +219,36 @@ TEST_CASE("bus-off and its recovery reach the monitor side as port events and in
   CHECK(rig.loop->snapshots().read_slot().stats.bus_state == can::BusState::error_active);
   CHECK(rig.status(0).lifecycle == Lifecycle::disabled);  // offline during the bus-off, back by itself
 }
+
+TEST_CASE("a reload's new limits and command timeout take effect on an enabled motor, without a restart") {
+  auto hip = rig::motor("hip", 1, protocol::Model::rs00);
+  hip.limits.position_max = 0.4F;
+  rig::Rig rig({hip});
+  REQUIRE(rig.ready());
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  std::uint64_t seq = 0;
+  for (int i = 0; i < 50; ++i) {
+    rig.setpoint(0, rig::mit(1.0F, 20.0F, 1.0F, ++seq));
+    rig.run(10 * kMs);
+  }
+  REQUIRE(rig.status(0).position == Approx(0.4).margin(0.02));
+
+  core::AdminRequest reload;
+  reload.op = AdminOp::set_limits;
+  reload.motor = 0;
+  reload.limits = rig.loop->channel(0).settings().limits;
+  reload.limits.position_max = 0.8F;
+  reload.command_timeout_ms = 30;
+  reload.on_timeout = core::TimeoutAction::hold;
+  const auto applied = rig.request(reload);
+  REQUIRE(applied);
+  CHECK(applied->status == AdminStatus::ok);
+  CHECK(rig.status(0).lifecycle == Lifecycle::enabled);
+  for (int i = 0; i < 100; ++i) {
+    rig.setpoint(0, rig::mit(1.0F, 20.0F, 1.0F, ++seq));
+    rig.run(10 * kMs);
+  }
+  CHECK(rig.status(0).position == Approx(0.8).margin(0.02));
+  rig.run(40 * kMs);  // no setpoint for longer than the new 30 ms
+  CHECK(rig.status(0).lifecycle == Lifecycle::timeout);
+}

@@ -5,7 +5,7 @@ add_test(NAME "robstrided on vcan0 against robstride-sim"
 set_tests_properties("robstrided on vcan0 against robstride-sim" PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
 
 robstride_add_test_binary(daemon_tests
-  SOURCES service_supervisor_test.cpp
+  SOURCES config_reload_test.cpp service_supervisor_test.cpp
   LIBS robstrided_service)
 
 add_executable(notify_listener notify_listener.cpp)
@@ -13,3 +13,5 @@ target_link_libraries(notify_listener PRIVATE robstride_project_options)
 add_test(NAME "robstrided: READY, STATUS and WATCHDOG to systemd; a stalled bus thread stops the pings"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_notify_test.sh $<TARGET_FILE:robstrided>
     $<TARGET_FILE:notify_listener> ${PROJECT_SOURCE_DIR})
+add_test(NAME "robstrided: SIGHUP applies limits live, names what needs a restart, ignores a broken file"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_reload_test.sh $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})

@@ -32,6 +32,8 @@ std::string_view admin_op_name(AdminOp op) noexcept {
       return "scan";
     case AdminOp::configure:
       return "configure";
+    case AdminOp::set_limits:
+      return "set-limits";
   }
   return "unknown";
 }

@@ -164,6 +164,11 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns) noexce
     return;
   }
   MotorChannel& channel = channels_[request.motor];
+  if (request.op == AdminOp::set_limits) {
+    channel.update_limits(request.limits, request.command_timeout_ms, request.on_timeout, request.damp_kd);
+    finish(AdminStatus::ok, AdminDetail::none);
+    return;
+  }
   const MotorStatus& status = channel.status();
   const bool needs_disabled = request.op == AdminOp::zero || request.op == AdminOp::save ||
                               request.op == AdminOp::set_id || request.op == AdminOp::configure;

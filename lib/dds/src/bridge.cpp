@@ -124,6 +124,9 @@ struct Bridge::Impl {
   std::mutex events_mutex;  // both threads publish events and replies
 
   // Shared by the reader (inserts) and the publisher (takes); neither is real-time.
+  std::mutex own_mutex;
+  std::vector<std::pair<std::size_t, core::AdminRequest>> own_requests;
+  void submit_own_requests();
   std::mutex pending_mutex;
   std::unordered_map<std::uint64_t, Pending> pending;
   std::uint64_t next_tag = 1;
@@ -191,6 +194,21 @@ void Bridge::Impl::read_loop() {
     waitset.wait(DDS_MSECS(100));
     command_reader.take([this](const msg::Command& c) { handle_command(c); });
     request_reader.take([this](const msg::Request& r) { handle_request(r); });
+    submit_own_requests();
+  }
+}
+
+void Bridge::Impl::submit_own_requests() {
+  std::vector<std::pair<std::size_t, core::AdminRequest>> taken;
+  {
+    const std::lock_guard lock(own_mutex);
+    taken.swap(own_requests);
+  }
+  for (const auto& [bus, request] : taken) {
+    if (!buses[bus]->submit(request) && observer != nullptr) {
+      observer->on_refused(fmt::format("{} for {}: the bus's request queue is full; send SIGHUP again",
+                                       core::admin_op_name(request.op), motor_name(bus, request.motor)));
+    }
   }
 }
 
@@ -638,6 +656,11 @@ void Bridge::stop() {
   if (impl_->publisher_thread.joinable()) {
     impl_->publisher_thread.join();
   }
+}
+
+void Bridge::submit_own(std::size_t bus, const core::AdminRequest& request) {
+  const std::lock_guard lock(impl_->own_mutex);
+  impl_->own_requests.emplace_back(bus, request);
 }
 
 BridgeStats Bridge::stats() const {

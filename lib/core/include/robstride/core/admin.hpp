@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "robstride/core/config.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/protocol/messages.hpp"
 #include "robstride/protocol/parameters.hpp"
@@ -21,10 +22,11 @@ enum class AdminOp : std::uint8_t {
   disable,
   clear_fault,
   set_mode,
-  set_id,     // type 7
-  version,    // type 4 with 0xC4
-  scan,       // type 0 to each id × host id
-  configure,  // start-up: canTimeout, params (drift reported), run_mode; by the daemon itself
+  set_id,      // type 7
+  version,     // type 4 with 0xC4
+  scan,        // type 0 to each id × host id
+  configure,   // start-up: canTimeout, params (drift reported), run_mode; by the daemon itself
+  set_limits,  // a reloaded configuration: limits, command timeout and timeout action, at once; by the daemon
 };
 
 std::string_view admin_op_name(AdminOp op) noexcept;
@@ -44,6 +46,11 @@ struct AdminRequest {
   std::uint8_t scan_last = 127;
   std::array<std::uint8_t, 8> host_ids{0xFD};
   std::uint8_t host_id_count = 1;
+  // set_limits
+  MotorLimits limits{};
+  int command_timeout_ms = 100;
+  TimeoutAction on_timeout = TimeoutAction::damp;
+  float damp_kd = 1.0F;  // follows limits.kd when that is lower
 };
 
 enum class AdminStatus : std::uint8_t {

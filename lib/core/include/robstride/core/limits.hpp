@@ -18,6 +18,7 @@ struct MotorLimits {
   float current = 0;
   float kp = 0;
   float kd = 0;
+  friend bool operator==(const MotorLimits&, const MotorLimits&) = default;
 };
 
 // The manual's ranges of `spec`, as limits: the widest a user may configure.

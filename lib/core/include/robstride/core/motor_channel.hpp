@@ -93,6 +93,14 @@ class MotorChannel {
 
   [[nodiscard]] const MotorStatus& status() const noexcept { return status_; }
   [[nodiscard]] const MotorSettings& settings() const noexcept { return settings_; }
+  // A reloaded configuration's limits, command timeout and timeout action; from the next setpoint on.
+  void update_limits(const MotorLimits& limits, int command_timeout_ms, TimeoutAction on_timeout,
+                     float damp_kd) noexcept {
+    settings_.limits = limits;
+    settings_.command_timeout_ms = command_timeout_ms;
+    settings_.on_timeout = on_timeout;
+    settings_.damp_kd = damp_kd;
+  }
   [[nodiscard]] MotorEventBuffer& events() noexcept { return events_; }
 
  private:

@@ -64,6 +64,9 @@ class Bridge {
   // Publishes what is left, then ends both threads.
   void stop();
   [[nodiscard]] BridgeStats stats() const;
+  // The daemon's own request (a reload's set_limits), from any thread: the reader thread,
+  // the buses' only request producer, hands it on. Its result goes to the observer.
+  void submit_own(std::size_t bus, const core::AdminRequest& request);
 
  private:
   struct Impl;

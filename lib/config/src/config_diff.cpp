@@ -1,5 +1,6 @@
 #include "robstride/config/config_diff.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <map>
@@ -50,7 +51,7 @@ void diff(const YAML::Node& a, const YAML::Node& b, const std::string& path, std
       keys.insert(kv.first.Scalar());
     }
     for (const auto& key : keys) {
-      diff(a[key], b[key], path.empty() ? key : path + "." + key, out);
+      diff(a[key], b[key], path.empty() ? key : fmt::format("{}.{}", path, key), out);
     }
     return;
   }
@@ -67,7 +68,7 @@ void diff(const YAML::Node& a, const YAML::Node& b, const std::string& path, std
     const auto in_a = items_a.find(key);
     const auto in_b = items_b.find(key);
     diff(in_a != items_a.end() ? in_a->second : YAML::Node(), in_b != items_b.end() ? in_b->second : YAML::Node(),
-         path + "[" + key + "]", out);
+         fmt::format("{}[{}]", path, key), out);
   }
 }
 

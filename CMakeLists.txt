@@ -14,6 +14,7 @@ endif()
 set(ROBSTRIDE_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (address+undefined) or 'thread'")
 set_property(CACHE ROBSTRIDE_SANITIZE PROPERTY STRINGS "" address thread)
 option(ROBSTRIDE_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+option(ROBSTRIDE_BENCH "Build the benchmarks too (scripts/bench; needs libbenchmark-dev)" OFF)
 
 include(cmake/ProjectOptions.cmake)
 
@@ -35,6 +36,10 @@ add_subdirectory(daemon)
 add_subdirectory(tools)
 
 include(cmake/Install.cmake)
+
+if(ROBSTRIDE_BENCH)
+  add_subdirectory(bench)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

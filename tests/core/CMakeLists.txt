@@ -3,6 +3,7 @@ robstride_add_test_binary(core_tests
     admin_test.cpp
     bus_budget_test.cpp
     bus_loop_test.cpp
+    lateness_stats_test.cpp
     limits_test.cpp
     mode_switch_test.cpp
     realtime_test.cpp

@@ -122,6 +122,7 @@ void BusLoop::take_port_events() noexcept {
 void BusLoop::send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness_ns) noexcept {
   stats_.max_lateness_ns = std::max(stats_.max_lateness_ns, lateness_ns);
   window_lateness_.add(lateness_ns);
+  lifetime_lateness_.add(lateness_ns);
   TripleBuffer<Setpoint>& box = *mailboxes_[motor];
   const Setpoint* fresh = box.update() ? &box.read_slot() : nullptr;
   MotorChannel& channel = channels_[motor];

@@ -1,6 +1,9 @@
 #include "robstride/core/bus_thread.hpp"
 
+#include <pthread.h>
 #include <sys/prctl.h>
+
+#include <ctime>
 
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/realtime.hpp"
@@ -20,6 +23,16 @@ std::vector<std::string> BusThread::start(const RealtimeSettings& realtime) {
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
   return apply_thread_realtime(thread_, realtime);
+}
+
+std::int64_t BusThread::cpu_time_ns() noexcept {
+  clockid_t clock_id{};
+  timespec used{};
+  if (!thread_.joinable() || pthread_getcpuclockid(thread_.native_handle(), &clock_id) != 0 ||
+      clock_gettime(clock_id, &used) != 0) {
+    return 0;
+  }
+  return static_cast<std::int64_t>(used.tv_sec) * 1'000'000'000 + used.tv_nsec;
 }
 
 ShutdownReport BusThread::join() {

@@ -92,8 +92,11 @@ class BusLoop {
   // Any thread: takes effect at the next step, ahead of everything queued.
   void request_estop(bool on) noexcept { estop_wanted_.store(on, std::memory_order_release); }
 
-  // ---- the stepping thread only ----
+  // ---- the stepping thread only (or any thread once it has been joined) ----
   MotorChannel& channel(std::size_t motor) noexcept { return channels_[motor]; }
+  // Every slot's lateness since construction: for benchmarks, read after the run.
+  [[nodiscard]] LatenessSummary lifetime_lateness() const noexcept { return lifetime_lateness_.summary(); }
+  [[nodiscard]] const BusLoopStats& stats() const noexcept { return stats_; }
 
  private:
   void apply_estop() noexcept;
@@ -120,6 +123,7 @@ class BusLoop {
   std::array<can::ReceivedFrame, 64> received_{};
   BusLoopStats stats_;
   LatenessStats window_lateness_;
+  LatenessStats lifetime_lateness_;
   std::uint64_t window_bits_ = 0;
   std::int64_t window_start_ns_ = 0;
 };

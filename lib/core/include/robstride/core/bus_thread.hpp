@@ -40,6 +40,8 @@ class BusThread {
   // Monotonic time the loop last finished a step, 0 before the first: a supervisor
   // on another thread tells a stuck loop from a live one by it.
   [[nodiscard]] std::int64_t last_step_ns() const noexcept { return last_step_ns_.load(std::memory_order_relaxed); }
+  // CPU time the loop's thread has used so far (0 when it is not running): for benchmarks.
+  [[nodiscard]] std::int64_t cpu_time_ns() noexcept;
 
  private:
   void run() noexcept;

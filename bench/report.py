@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""Turns scripts/bench's raw measurements into bench/results/REPORT.md and PNG plots."""
+import json
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# An extended 8-byte frame without stuff bits, and the worst case the daemon budgets.
+FRAME_BITS_NOMINAL = 131
+FRAME_BITS_WORST = 160
+BITRATE = 1_000_000
+
+
+def cyclictest(path):
+    """Min/avg/max and p50/p99 (from the 1 us histogram) of a cyclictest -q -h run."""
+    counts = {}
+    summary = {}
+    for line in path.read_text().splitlines():
+        if line.startswith("# Min Latencies:"):
+            summary["min"] = float(line.split(":")[1])
+        elif line.startswith("# Avg Latencies:"):
+            summary["avg"] = float(line.split(":")[1])
+        elif line.startswith("# Max Latencies:"):
+            summary["max"] = float(line.split(":")[1])
+        elif line and not line.startswith("#"):
+            latency, count = line.split()[:2]
+            counts[int(latency)] = int(count)
+    total = sum(counts.values())
+
+    def percentile(q):
+        seen = 0
+        for latency in sorted(counts):
+            seen += counts[latency]
+            if seen >= total * q:
+                return float(latency + 1)  # the bucket's upper bound, as the daemon reports
+        return summary.get("max", 0.0)
+
+    summary.update(p50=percentile(0.5), p99=percentile(0.99), samples=total, histogram=counts)
+    return summary
+
+
+def ratio(a, b):
+    return f"{a / b:.2f}" if b > 0 else "n/a"
+
+
+def main(raw_dir, out_dir):
+    raw = pathlib.Path(raw_dir)
+    out = pathlib.Path(out_dir)
+    machine = dict(line.split(": ", 1) for line in (raw / "machine.txt").read_text().splitlines())
+    lines = [
+        "# robstrided benchmarks",
+        "",
+        f"Measured by `scripts/bench` on {machine['cpu']}, kernel {machine['kernel']}, {machine['os']}, "
+        f"{machine['date']} (commit {machine['commit']}). Each run lasted {machine['seconds']} s; both the "
+        f"daemon's bus threads and cyclictest ran at SCHED_FIFO priority {machine['priority']} "
+        "(0: the normal scheduler). Every figure stands next to its floor, measured in the same run.",
+        "",
+    ]
+    if "PREEMPT_RT" not in machine["kernel"]:
+        lines += [
+            "This kernel is not PREEMPT_RT, so both sides share its scheduling latency; on a shared or "
+            "virtual machine a max can also hold a stall of the host (look for it in cyclictest's max of "
+            "the same run). Compare p50 and p99; rerun `scripts/bench` on the robot for its own numbers.",
+            "",
+        ]
+    lines += [
+        "## Loop timing: period error against cyclictest",
+        "",
+        "The period error is how late each motor's slot went out after its due time (robstrided's "
+        "bus thread: absolute monotonic sleeps, then the frame). cyclictest measures the same "
+        "wake-up lateness of an absolute sleep with nothing else to do: the floor of this machine. "
+        "Ratios are robstrided ÷ cyclictest. Motors go on as many 1 Mbit/s buses as the daemon's "
+        "budget needs (it refuses more on one bus), one bus thread each; with several buses the worst "
+        "bus is reported.",
+        "",
+        "| rate | motors | buses | robstrided p50 / p99 / max (µs) | cyclictest p50 / p99 / max (µs) | ratio p50 / p99 / max | slots | overruns |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    timing_plot = []
+    for rate in (500, 1000):
+        floor = cyclictest(raw / f"cyclictest_{rate}.txt")
+        for motors in (1, 4, 8):
+            run = json.loads((raw / f"loop_{rate}_{motors}.json").read_text())
+            lines.append(
+                f"| {rate} Hz | {motors} | {run['buses']} | {run['p50_us']:.0f} / {run['p99_us']:.0f} / {run['max_us']:.0f} | "
+                f"{floor['p50']:.0f} / {floor['p99']:.0f} / {floor['max']:.0f} | "
+                f"{ratio(run['p50_us'], floor['p50'])} / {ratio(run['p99_us'], floor['p99'])} / "
+                f"{ratio(run['max_us'], floor['max'])} | {run['slots']} | {run['overruns']} |")
+            timing_plot.append((f"{rate} Hz × {motors}", run, floor))
+
+    lines += [
+        "",
+        "## Cost: CPU time per motor-cycle and memory",
+        "",
+        "CPU time of the bus threads (not the simulator's) divided by the motor slots they served, at "
+        "250 Hz per motor; the floor is the slot's own period (4000 µs): the ratio is the share of one "
+        "core a motor costs. RSS is the whole benchmark process, simulator included. Each bus brings a "
+        "simulator thread as well as its bus thread, so 4 buses on a 2-core machine compete for the "
+        "cores: overruns there are this machine's limit, not the bus's.",
+        "",
+        "| motors | buses | CPU µs per motor-cycle | ÷ period | max RSS (MiB) | overruns |",
+        "|---|---|---|---|---|---|",
+    ]
+    for motors, buses in ((1, 1), (4, 1), (8, 1), (32, 4)):
+        run = json.loads((raw / f"cost_{motors}_{buses}.json").read_text())
+        lines.append(
+            f"| {motors} | {buses} | {run['cpu_us_per_motor_cycle']:.2f} | "
+            f"{run['cpu_us_per_motor_cycle'] / 4000:.5f} | {run['max_rss_kb'] / 1024:.1f} | {run['overruns']} |")
+
+    allocations = (raw / "allocations.txt").read_text()
+    lines += [
+        "",
+        "Heap allocations on the real-time path: "
+        + ("**0** (`core_allocation_tests` passed in this run: it counts every `operator new` while bus "
+           "loops step)." if allocations.rstrip().endswith("pass") else "**the allocation test FAILED** "
+           "in this run; see bench/results/raw/allocations.txt."),
+        "",
+        "## Codec",
+        "",
+        f"Google Benchmark, per frame; the floor is the time the frame itself takes on a 1 Mbit/s bus "
+        f"({FRAME_BITS_NOMINAL} bits without stuff bits: {FRAME_BITS_NOMINAL} µs).",
+        "",
+        "| operation | ns per frame | ÷ frame time on the wire |",
+        "|---|---|---|",
+    ]
+    codec = json.loads((raw / "codec.json").read_text())
+    for b in codec["benchmarks"]:
+        ns = b["cpu_time"] if b.get("time_unit", "ns") == "ns" else b["cpu_time"] * 1000
+        lines.append(f"| {b['name']} | {ns:.1f} | {ns / (FRAME_BITS_NOMINAL * 1000):.6f} |")
+
+    lines += [
+        "",
+        "## Bus load",
+        "",
+        f"Each motor-cycle is a command and a reply; the daemon budgets {FRAME_BITS_WORST} bits a frame "
+        "(worst-case stuffing) and at most 80 % of the bitrate. Measured: frames on each simulated "
+        "wire in the 1 kHz runs, per bus; the floor is the bus's bit rate.",
+        "",
+        "| motors at 1 kHz | buses | frames sent + received per s, per bus | load per bus (nominal bits) | budget per bus (worst-case bits) |",
+        "|---|---|---|---|---|",
+    ]
+    load_points = []
+    for motors in (1, 4, 8):
+        run = json.loads((raw / f"loop_1000_{motors}.json").read_text())
+        frames = (run["frames_sent"] + run["frames_received"]) / run["seconds"] / run["buses"]
+        load = frames * FRAME_BITS_NOMINAL / BITRATE
+        budget = motors / run["buses"] * 1000 * 2 * FRAME_BITS_WORST / BITRATE
+        load_points.append((motors, load, budget))
+        lines.append(f"| {motors} | {run['buses']} | {frames:.0f} | {load * 100:.1f} % | {budget * 100:.1f} % |")
+
+    lines += ["", "## Plots", "", "![period error](period_error.png)", "",
+              "![cyclictest histogram](cyclictest_histogram.png)", "", "![bus load](bus_load.png)", "",
+              "## Not measured yet", "",
+              "Setpoint → CAN frame and setpoint → state round-trip latency against ddsperf, and the bus "
+              "capacity search (highest motors × rate with no lost or late frame), are still to come.", ""]
+    (out / "REPORT.md").write_text("\n".join(lines))
+
+    labels = [t[0] for t in timing_plot]
+    x = range(len(labels))
+    fig, ax = plt.subplots(figsize=(9, 4))
+    ax.bar([i - 0.2 for i in x], [t[1]["p99_us"] for t in timing_plot], width=0.4, label="robstrided p99")
+    ax.bar([i + 0.2 for i in x], [t[2]["p99"] for t in timing_plot], width=0.4, label="cyclictest p99")
+    ax.set_xticks(list(x), labels)
+    ax.set_ylabel("µs late")
+    ax.set_title("Period error p99: robstrided bus loop vs cyclictest")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "period_error.png", dpi=100)
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for rate in (500, 1000):
+        hist = cyclictest(raw / f"cyclictest_{rate}.txt")["histogram"]
+        keys = [k for k in sorted(hist) if hist[k] > 0]
+        ax.semilogy(keys, [hist[k] for k in keys], label=f"cyclictest {rate} Hz")
+    ax.set_xlabel("wake-up lateness (µs)")
+    ax.set_ylabel("samples")
+    ax.set_title("Loop-period histogram of this machine's floor")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "cyclictest_histogram.png", dpi=100)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([p[0] for p in load_points], [p[1] * 100 for p in load_points], "o-", label="measured (nominal bits)")
+    ax.plot([p[0] for p in load_points], [p[2] * 100 for p in load_points], "s--", label="budget (worst case)")
+    ax.axhline(100, color="grey", linewidth=0.8)
+    ax.set_xlabel("motors at 1 kHz (over as many buses as the budget needs)")
+    ax.set_ylabel("% of 1 Mbit/s, per bus")
+    ax.set_title("Bus load vs motors")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "bus_load.png", dpi=100)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

@@ -59,7 +59,12 @@ expect "save gripper: ok" save gripper
 expect '"version":"0\.3\.3\.41"' version shoulder --json
 expect "e-stop set" estop
 # Colour only on a terminal: red for the e-stop under a pseudo-terminal, none through a pipe.
-piped=$(ctl status shoulder) || fail "status exited $?"
+# The reply comes when the e-stop is requested; the state shows it from the bus's next step.
+for _ in $(seq 1 100); do
+  piped=$(ctl status shoulder) || fail "status exited $?"
+  [[ $piped == *" estop "* ]] && break
+done
+[[ $piped == *" estop "* ]] || fail "status never showed the e-stop: $piped"
 [[ $piped != *$'\x1b'* ]] || fail "status through a pipe has colour codes"
 on_terminal=$(script -qec "$ctl --prefix $prefix --timeout 20 status shoulder" /dev/null) || fail "status exited $?"
 [[ $on_terminal == *$'\x1b[31mestop'* ]] || fail "status on a terminal does not show the e-stop in red: $on_terminal"

@@ -91,6 +91,8 @@ expect 0 "vel test over after 3 frame\(s\); stopped" run "${motor[@]}" --mode ve
 expect 0 "mit test over after 2 frame\(s\); stopped" run "${motor[@]}" --mode mit --pos 0 --kp 5 --kd 0.5 --loop 2 \
   --dt-ms 10
 
+expect 2 "every value must be a finite number; nothing sent" run "${motor[@]}" --mode mit --kp nan --loop 1
+
 # --direct: the admin commands by CAN id.
 expect 0 "param set vcan0:1: ok: limit_spd \(0x7017\) = 3.5, read back" --direct vcan0 param set 1 limit_spd 3.5 --verify
 expect 0 "\"value\":3.5" --direct vcan0 param get 1 limit_spd --json

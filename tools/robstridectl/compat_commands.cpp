@@ -387,6 +387,12 @@ int run_compat_run(const CompatRunOptions& o, const DaemonOptions& daemon, std::
         o.pos, o.vlim, velocity_max, o.target.model);
     return kExitUsage;
   }
+  const bool mit_finite = std::isfinite(o.pos) && std::isfinite(o.vel) && std::isfinite(o.kp) && std::isfinite(o.kd) &&
+                          std::isfinite(o.tau);
+  if (o.mode == "mit" && !mit_finite) {
+    err << "robstridectl: mit --pos --vel --kp --kd --tau: every value must be a finite number; nothing sent\n";
+    return kExitUsage;
+  }
   if (o.mode == "vel" && (!std::isfinite(o.vel) || std::fabs(o.vel) > velocity_max)) {
     err << fmt::format("robstridectl: vel --vel {}: must be within ±{} rad/s for {}\n", o.vel, velocity_max,
                        o.target.model);

@@ -181,6 +181,67 @@ TEST_CASE("start-up configuration writes canTimeout and params, verifies them, a
                      [](const core::AdminResult& x) { return x.detail == AdminDetail::config_drift; }));
 }
 
+namespace {
+
+// Lets the first motor answer once, then holds it silent long enough for its
+// start-up configuration to run out of attempts, but not long enough to be
+// called offline.
+core::AdminResult fail_first_setup(rig::Rig& rig) {
+  while (rig.status(0).replies == 0) {
+    rig.run(50'000);
+  }
+  rig.bus.motor(1)->set_silent(true);
+  rig.run(20 * kMs);
+  rig.bus.motor(1)->set_silent(false);
+  REQUIRE(rig.status(0).lifecycle != Lifecycle::offline);
+  const auto failed = std::find_if(rig.results.begin(), rig.results.end(),
+                                   [](const core::AdminResult& r) { return r.op == AdminOp::configure; });
+  REQUIRE(failed != rig.results.end());
+  return *failed;
+}
+
+}  // namespace
+
+TEST_CASE("a start-up configuration that got no answer is tried again after a pause") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)});
+  const core::AdminResult failed = fail_first_setup(rig);
+  CHECK(failed.status == AdminStatus::timeout);
+  CHECK(failed.retry_in_ms == 100);
+  CHECK(core::describe(failed, "hip") ==
+        "configure hip: timeout: no answer from the motor after 3 attempts; trying again in 100 ms");
+  CHECK_FALSE(rig.status(0).configured);
+  REQUIRE(rig.ready());
+  CHECK(rig.results.back().op == AdminOp::configure);
+  CHECK(rig.results.back().status == AdminStatus::ok);
+}
+
+TEST_CASE("the pause between configuration attempts doubles while the motor does not answer them") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)});
+  fail_first_setup(rig);
+  // Answers its polls, never its parameter frames: each attempt fails.
+  rig.bus.motor(1)->set_deaf_to_parameters(true);
+  rig.run(1000 * kMs);
+  std::vector<std::uint32_t> pauses;
+  for (const auto& r : rig.results) {
+    if (r.op == AdminOp::configure) {
+      pauses.push_back(r.retry_in_ms);
+    }
+  }
+  CHECK(pauses == std::vector<std::uint32_t>{100, 200, 400, 800});
+  CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
+}
+
+TEST_CASE("an enable for a motor waiting out a configuration pause configures it first") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)});
+  fail_first_setup(rig);
+  REQUIRE_FALSE(rig.status(0).configured);
+  const auto enabled = rig.simple(AdminOp::enable, 0);
+  REQUIRE(enabled);
+  CHECK(enabled->status == AdminStatus::ok);
+  CHECK(rig.status(0).configured);
+  CHECK(rig.status(0).lifecycle == Lifecycle::enabled);
+}
+
 TEST_CASE("a full request queue says so instead of growing") {
   rig::Rig rig;
   core::AdminRequest r = param_request(AdminOp::read_param, 0, kLocKp);

@@ -144,6 +144,9 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
         break;
     }
   }
+  if (r.retry_in_ms > 0) {
+    text += fmt::format("; trying again in {} ms", r.retry_in_ms);
+  }
   return text;
 }
 

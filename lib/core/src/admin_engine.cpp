@@ -82,6 +82,7 @@ std::int64_t AdminEngine::next_due_ns() const noexcept {
 }
 
 void AdminEngine::step(std::int64_t now_ns) noexcept {
+  now_ns_ = now_ns;
   if (kind_ == Kind::idle) {
     start_next(now_ns);
   }
@@ -108,6 +109,15 @@ void AdminEngine::step(std::int64_t now_ns) noexcept {
 }
 
 void AdminEngine::start_next(std::int64_t now_ns) noexcept {
+  if (holding_) {
+    if (setup_due(held_.motor, now_ns)) {
+      start_setup(held_.motor, now_ns);
+    } else {
+      holding_ = false;
+      start(held_, now_ns, false);
+    }
+    return;
+  }
   AdminRequest request;
   if (requests_.try_pop(request)) {
     start(request, now_ns);
@@ -115,23 +125,36 @@ void AdminEngine::start_next(std::int64_t now_ns) noexcept {
   }
   // A motor seen for the first time, or back from offline, gets its configuration.
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    const MotorStatus& s = channels_[i].status();
-    if (s.lifecycle == Lifecycle::offline) {
+    if (channels_[i].status().lifecycle == Lifecycle::offline) {
       setup_blocked_[i] = false;
+      setup_retry_at_ns_[i] = 0;
+      setup_backoff_ns_[i] = 0;
       continue;
     }
-    if (!s.configured && !setup_blocked_[i] && s.lifecycle == Lifecycle::disabled && s.replies > 0 &&
-        channels_[i].can_lend_slot()) {
-      AdminRequest configure;
-      configure.op = AdminOp::configure;
-      configure.motor = static_cast<std::uint8_t>(i);
-      start(configure, now_ns);
+    if (setup_due(i, now_ns)) {
+      start_setup(i, now_ns);
       return;
     }
   }
 }
 
-void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns) noexcept {
+void AdminEngine::start_setup(std::size_t motor, std::int64_t now_ns) noexcept {
+  AdminRequest configure;
+  configure.op = AdminOp::configure;
+  configure.motor = static_cast<std::uint8_t>(motor);
+  start(configure, now_ns);
+}
+
+bool AdminEngine::setup_startable(std::size_t motor) const noexcept {
+  const MotorStatus& s = channels_[motor].status();
+  return !s.configured && !setup_blocked_[motor] && s.lifecycle == Lifecycle::disabled && s.replies > 0;
+}
+
+bool AdminEngine::setup_due(std::size_t motor, std::int64_t now_ns) const noexcept {
+  return setup_startable(motor) && now_ns >= setup_retry_at_ns_[motor] && channels_[motor].can_lend_slot();
+}
+
+void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool may_hold) noexcept {
   op_ = request;
   result_ = AdminResult{};
   result_.tag = request.tag;
@@ -178,6 +201,13 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns) noexce
   }
   switch (request.op) {
     case AdminOp::enable: {
+      if (may_hold && setup_startable(request.motor)) {
+        held_ = request;  // asked for now, so the configuration need not wait out its pause
+        holding_ = true;
+        setup_retry_at_ns_[request.motor] = 0;
+        kind_ = Kind::idle;
+        return;
+      }
       const EnableRefusal refusal = channel.request_enable();
       if (refusal != EnableRefusal::none) {
         finish(AdminStatus::rejected, refusal_detail(refusal));
@@ -193,7 +223,8 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns) noexce
       op_deadline_ns_ = now_ns + kDisableTimeoutNs;
       return;
     case AdminOp::clear_fault:
-      setup_blocked_[request.motor] = false;  // a failed configuration is tried again
+      setup_blocked_[request.motor] = false;  // a failed configuration is tried again, at once
+      setup_retry_at_ns_[request.motor] = 0;
       if (status.lifecycle != Lifecycle::fault) {
         finish(AdminStatus::ok, AdminDetail::none);
         return;
@@ -345,6 +376,7 @@ rp::Message AdminEngine::take_slot(std::int64_t now_ns) noexcept {
 }
 
 void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::int64_t now_ns) noexcept {
+  now_ns_ = now_ns;
   if (kind_ == Kind::scan) {
     if (const auto* found = std::get_if<rp::DeviceIdReply>(&reply)) {
       record_found(can_id, found->uid, now_ns);
@@ -553,16 +585,7 @@ void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
   result_.status = status;
   result_.detail = detail;
   if (op_.op == AdminOp::configure && op_.motor < channels_.size()) {
-    MotorChannel& channel = channels_[op_.motor];
-    if (status == AdminStatus::ok) {
-      channel.set_configured(true);
-      if (channel.settings().enable_on_start && !started_once_[op_.motor]) {
-        channel.request_enable();
-      }
-      started_once_[op_.motor] = true;
-    } else {
-      setup_blocked_[op_.motor] = true;  // until it goes offline, or a clear-fault asks again
-    }
+    setup_finished(status);
   }
   if (listening_to_every_id_) {
     port_.set_filters(
@@ -572,6 +595,25 @@ void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
   emit(result_);
   kind_ = Kind::idle;
   waiting_ = false;
+}
+
+void AdminEngine::setup_finished(AdminStatus status) noexcept {
+  const std::size_t m = op_.motor;
+  MotorChannel& channel = channels_[m];
+  if (status == AdminStatus::ok) {
+    channel.set_configured(true);
+    if (channel.settings().enable_on_start && !started_once_[m]) {
+      channel.request_enable();
+    }
+    started_once_[m] = true;
+    setup_backoff_ns_[m] = 0;
+  } else if (status == AdminStatus::timeout) {
+    setup_backoff_ns_[m] = std::clamp(2 * setup_backoff_ns_[m], kSetupRetryFirstNs, kSetupRetryMaxNs);
+    setup_retry_at_ns_[m] = now_ns_ + setup_backoff_ns_[m];
+    result_.retry_in_ms = static_cast<std::uint32_t>(setup_backoff_ns_[m] / 1'000'000);
+  } else {
+    setup_blocked_[m] = true;  // until it goes offline, or a clear-fault asks again
+  }
 }
 
 void AdminEngine::emit(const AdminResult& result) noexcept {

@@ -114,6 +114,11 @@ void Motor::receive(const rp::CanFrame& frame, std::int64_t now_ns) {
   if (!decoded.ok()) {
     return;  // the firmware stays silent on frames it does not understand
   }
+  const bool parameter_frame =
+      std::holds_alternative<rp::ParamRead>(decoded.value()) || std::holds_alternative<rp::ParamWrite>(decoded.value());
+  if (deaf_to_parameters_ && parameter_frame) {
+    return;
+  }
   last_rx_ns_ = now_ns;
   handle(decoded.value(), now_ns);
 }

@@ -106,7 +106,8 @@ struct AdminResult {
   double expected = 0;    // verify mismatch, drift: the value asked for
   protocol::FirmwareVersion version;
   std::uint8_t new_id = 0;
-  std::uint16_t probed = 0;  // scan: probes sent so far
+  std::uint32_t retry_in_ms = 0;  // configure that timed out: when it is tried again
+  std::uint16_t probed = 0;       // scan: probes sent so far
   std::uint16_t to_probe = 0;
   std::uint8_t found_count = 0;
   std::array<ScanFound, 127> found{};

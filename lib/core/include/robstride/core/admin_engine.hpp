@@ -19,7 +19,11 @@ namespace robstride::core {
 // changes; the reply in that period is then the operation's. Scan probes go
 // to ids without slots, paced to the bus's spare room. Also runs each motor's
 // start-up configuration (canTimeout, params with drift report, run_mode)
-// when it is first seen, and again when it returns from offline.
+// when it is first seen, and again when it returns from offline. A
+// configuration that got no answer is tried again after a pause that doubles
+// (a motor that answers its polls but missed a few frames must not stay
+// unusable); an enable for a motor still waiting for its configuration runs
+// the configuration first.
 // Fixed storage: nothing allocates after construction.
 class AdminEngine {
  public:
@@ -32,6 +36,8 @@ class AdminEngine {
   static constexpr std::int64_t kProbeTimeoutNs = 5'000'000;
   static constexpr std::int64_t kEnableTimeoutNs = 1'000'000'000;
   static constexpr std::int64_t kDisableTimeoutNs = 500'000'000;
+  static constexpr std::int64_t kSetupRetryFirstNs = 100'000'000;
+  static constexpr std::int64_t kSetupRetryMaxNs = 5'000'000'000;
 
   // `periods_ns[i]` is motor i's slot period; `spare_load` the fraction of
   // the bus the control frames leave free.
@@ -66,8 +72,13 @@ class AdminEngine {
     std::int64_t timeout_ns = 0;
   };
 
-  void start(const AdminRequest& request, std::int64_t now_ns) noexcept;
+  void start(const AdminRequest& request, std::int64_t now_ns, bool may_hold = true) noexcept;
   void start_next(std::int64_t now_ns) noexcept;
+  void start_setup(std::size_t motor, std::int64_t now_ns) noexcept;
+  // The motor is online and waits for a start-up configuration that may run.
+  [[nodiscard]] bool setup_startable(std::size_t motor) const noexcept;
+  [[nodiscard]] bool setup_due(std::size_t motor, std::int64_t now_ns) const noexcept;
+  void setup_finished(AdminStatus status) noexcept;
   void plan(const AdminRequest& request) noexcept;
   void add_write(std::uint16_t param, double value) noexcept;
   void add_read(std::uint16_t param, Check check, double expected) noexcept;
@@ -93,18 +104,23 @@ class AdminEngine {
 
   Kind kind_ = Kind::idle;
   AdminRequest op_;
+  AdminRequest held_;  // an enable waiting for its motor's configuration, while holding_
   AdminResult result_;
   std::array<Step, kMaxSteps> steps_{};
   std::size_t step_count_ = 0;
   std::size_t cursor_ = 0;
   int attempts_ = 0;
   bool waiting_ = false;
+  bool holding_ = false;
   std::int64_t deadline_ns_ = 0;
   std::int64_t started_ns_ = 0;
   std::int64_t op_deadline_ns_ = 0;
   std::uint8_t scan_id_ = 0;
   std::size_t scan_host_ = 0;
   std::int64_t next_probe_ns_ = 0;
+  std::int64_t now_ns_ = 0;  // of the current step() or on_reply()
+  std::array<std::int64_t, kMaxMotorsPerBus> setup_retry_at_ns_{};
+  std::array<std::int64_t, kMaxMotorsPerBus> setup_backoff_ns_{};
   std::array<bool, kMaxMotorsPerBus> setup_blocked_{};
   std::array<bool, kMaxMotorsPerBus> started_once_{};
   std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};

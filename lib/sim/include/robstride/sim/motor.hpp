@@ -34,6 +34,8 @@ class Motor {
 
   // Fault injection.
   void set_silent(bool silent) noexcept { silent_ = silent; }
+  // Parameter reads and writes are lost; polls and commands are still answered.
+  void set_deaf_to_parameters(bool deaf) noexcept { deaf_to_parameters_ = deaf; }
   void power_cycle(std::int64_t now_ns) noexcept;
   void inject_fault(InjectedFault fault, std::int64_t now_ns) noexcept;
   void set_temperature(double celsius) noexcept { physics_.set_temperature(celsius); }
@@ -103,6 +105,7 @@ class Motor {
 
   std::uint32_t fault_word_ = 0;
   bool silent_ = false;
+  bool deaf_to_parameters_ = false;
   bool report_on_ = false;
   bool report_single_sent_ = false;
   std::int64_t next_report_ns_ = 0;

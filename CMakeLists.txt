@@ -7,9 +7,15 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Release by default: debug information was a third of the compile time of
+# every build scripts/test makes. The sanitizer builds are Debug (-g).
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# -O2, not CMake's -O3: no measurable gain here, and g++ 12 then reports a false
+# -Wstringop-overflow inside fmt's headers.
+string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+string(REPLACE "-O3" "-O2" CMAKE_C_FLAGS_RELEASE "${CMAKE_C_FLAGS_RELEASE}")
 
 set(ROBSTRIDE_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (address+undefined) or 'thread'")
 set_property(CACHE ROBSTRIDE_SANITIZE PROPERTY STRINGS "" address thread)

@@ -1,9 +1,6 @@
 // Runs the SocketCAN tests when vcan0 exists; otherwise exits 77, which ctest
 // reports as skipped. With ROBSTRIDE_REQUIRE_CAN=1 (CI inside the vcan VM) a
 // missing vcan0 is a failure instead.
-#define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
-
 #include <net/if.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -12,6 +9,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+
+#include "catch_run.hpp"
 
 namespace {
 
@@ -41,5 +40,5 @@ int main(int argc, char** argv) {
               << ". They run for real in CI inside ../shared/vcan-vm.\n";
     return 77;
   }
-  return Catch::Session().run(argc, argv);
+  return run_catch_session(argc, argv);
 }

@@ -5,14 +5,8 @@
 set -euo pipefail
 daemon=$1
 sim=$2
-if [[ ! -e /sys/class/net/vcan0 ]]; then
-  if [[ "${ROBSTRIDE_REQUIRE_CAN:-}" == 1 ]]; then
-    echo "FAILED: robstrided vcan test required but there is no vcan0" >&2
-    exit 1
-  fi
-  echo "SKIPPED: robstrided vcan test needs vcan0 (runs for real in CI inside ../shared/vcan-vm)"
-  exit 77
-fi
+source "$(dirname "$0")/../lib/require_vcan.sh"
+require_vcan "robstrided vcan test"
 work=$(mktemp -d)
 trap 'kill "${daemon_pid:-}" "${sim_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }

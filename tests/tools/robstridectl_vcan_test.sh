@@ -5,14 +5,8 @@
 # Exit 77 (skipped) without vcan0, unless ROBSTRIDE_REQUIRE_CAN=1.
 set -euo pipefail
 ctl=$1 sim=$2 daemon=$3 source_dir=$4
-if [[ ! -e /sys/class/net/vcan0 ]]; then
-  if [[ "${ROBSTRIDE_REQUIRE_CAN:-}" == 1 ]]; then
-    echo "FAILED: robstridectl vcan test required but there is no vcan0" >&2
-    exit 1
-  fi
-  echo "SKIPPED: robstridectl vcan test needs vcan0 (runs for real in CI inside ../shared/vcan-vm)"
-  exit 77
-fi
+source "$(dirname "$0")/../lib/require_vcan.sh"
+require_vcan "robstridectl vcan test"
 work=$(mktemp -d)
 trap 'kill "${sim_pid:-}" "${dump_pid:-}" "${daemon_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }

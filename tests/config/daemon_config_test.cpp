@@ -76,6 +76,8 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
       {one_motor("        params: {loc_kpp: 3}\n"), "params.loc_kpp: unknown parameter"},
       {one_motor("        params: {run_mode: 1}\n"), "the daemon sets run_mode itself: set 'mode' instead"},
       {one_motor("        params: {limit_spd: 50}\n"), "params.limit_spd: 50 value is outside the parameter's range"},
+      {one_motor("        params: {loc_kp: -5}\n"),
+       "params.loc_kp: -5 value is outside the parameter's range for this motor model (range ≥ 0)"},
       {one_motor("        params: {mechPos: 1}\n"), "params.mechPos: 1 parameter is read-only"},
       {one_motor("        params: {loc_kp: 1, LOC_KP: 2}\n"), "params.LOC_KP: the parameter appears twice"},
       {one_motor("        damp_kd: 500\n"), "damp_kd: 500 must be from 0 to the kd limit 100"},

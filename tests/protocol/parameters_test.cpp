@@ -100,7 +100,19 @@ TEST_CASE("ranges follow a per-motor override of the model's ranges") {
   REQUIRE(range.has_value());
   CHECK(range->min == -50.0);
   CHECK(range->max == 50.0);
-  CHECK_FALSE(param_range(*find_parameter("loc_kp"), spec).has_value());
+  CHECK_FALSE(param_range(*find_parameter("add_offset"), spec).has_value());
+}
+
+TEST_CASE("gains and accelerations have no upper bound but refuse a negative value") {
+  const ModelSpec rs03 = model_spec(Model::rs03);
+  for (const char* name : {"cur_kp", "cur_ki", "loc_kp", "spd_kp", "spd_ki", "acc_rad", "acc_set", "dcc_set"}) {
+    INFO(name);
+    CHECK(pack_param_write(*find_parameter(name), rs03, 1e6).ok());
+    CHECK(pack_param_write(*find_parameter(name), rs03, 0.0).ok());
+    CHECK(pack_param_write(*find_parameter(name), rs03, -0.1).error() == ParamValueError::out_of_range);
+  }
+  CHECK(format_range(*param_range(*find_parameter("loc_kp"), rs03), "") == "≥ 0");
+  CHECK(format_range(*param_range(*find_parameter("limit_torque"), rs03), "N·m") == "0 .. 60 N·m");
 }
 
 TEST_CASE("type names parse back") {

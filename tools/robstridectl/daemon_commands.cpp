@@ -444,7 +444,7 @@ int run_param_list(bool json_output, std::ostream& out) {
   for (const auto& p : rp::parameter_table()) {
     std::string range = "-";
     if (const auto r = rp::param_range(p, spec)) {
-      range = fmt::format("{} .. {}", r->min, r->max);
+      range = rp::format_range(*r, "");
     }
     out << fmt::format("0x{:04X}  {:<15} {:<4} {:<10} {:<3} {:<22} {}\n", p.index, p.name, rp::param_type_name(p.type),
                        p.unit, rp::param_access_name(p.access), range, p.description);

@@ -119,7 +119,7 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
     if (!packed.ok()) {
       std::string range;
       if (const auto bounds = protocol::param_range(*info, m.spec)) {
-        range = fmt::format(" (range {} to {} {})", bounds->min, bounds->max, info->unit);
+        range = fmt::format(" (range {})", protocol::format_range(*bounds, info->unit));
       }
       r.fail(entry.second, param_path, fmt::format("{} {}{}", value, protocol::describe(packed.error()), range));
     }

@@ -1,5 +1,7 @@
 #include "robstride/protocol/parameters.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -35,8 +37,8 @@ constexpr std::array kTable{
     entry(0x700A, "spd_ref", ParamType::f32, RW, "rad/s", RangeRule::velocity_signed, "0",
           "velocity-mode speed command (run_mode 2)"),
     entry(0x700B, "limit_torque", ParamType::f32, RW, "N·m", RangeRule::torque_limit, "T_max", "torque limit"),
-    entry(0x7010, "cur_kp", ParamType::f32, RW, "", RangeRule::none, "0.17 (RS04 0.05)", "current-loop Kp"),
-    entry(0x7011, "cur_ki", ParamType::f32, RW, "", RangeRule::none, "0.012 (RS04 0.05)", "current-loop Ki"),
+    entry(0x7010, "cur_kp", ParamType::f32, RW, "", RangeRule::non_negative, "0.17 (RS04 0.05)", "current-loop Kp"),
+    entry(0x7011, "cur_ki", ParamType::f32, RW, "", RangeRule::non_negative, "0.012 (RS04 0.05)", "current-loop Ki"),
     entry(0x7014, "cur_filt_gain", ParamType::f32, RW, "", RangeRule::fixed, "0.1", "current filter gain", 0.0, 1.0),
     entry(0x7016, "loc_ref", ParamType::f32, RW, "rad", RangeRule::none, "0",
           "position command for PP (run_mode 1) and CSP (run_mode 5)"),
@@ -50,15 +52,15 @@ constexpr std::array kTable{
     entry(0x701C, "VBUS", ParamType::f32, RO, "V", RangeRule::none, "", "bus voltage"),
     entry(0x701D, "rotation", ParamType::i16, RO, "turns", RangeRule::none, "", "turn count (CyberGear only)", 0, 0, {},
           true),
-    entry(0x701E, "loc_kp", ParamType::f32, RW, "", RangeRule::none, "40 (RS03 60, RS04 80, CyberGear 30)",
+    entry(0x701E, "loc_kp", ParamType::f32, RW, "", RangeRule::non_negative, "40 (RS03 60, RS04 80, CyberGear 30)",
           "position-loop Kp"),
-    entry(0x701F, "spd_kp", ParamType::f32, RW, "", RangeRule::none, "6 (CyberGear 1)", "speed-loop Kp"),
-    entry(0x7020, "spd_ki", ParamType::f32, RW, "", RangeRule::none, "0.02 (CyberGear 0.002)", "speed-loop Ki"),
+    entry(0x701F, "spd_kp", ParamType::f32, RW, "", RangeRule::non_negative, "6 (CyberGear 1)", "speed-loop Kp"),
+    entry(0x7020, "spd_ki", ParamType::f32, RW, "", RangeRule::non_negative, "0.02 (CyberGear 0.002)", "speed-loop Ki"),
     entry(0x7021, "spd_filt_gain", ParamType::f32, RW, "", RangeRule::fixed, "0.1", "speed filter gain", 0.0, 1.0),
-    entry(0x7022, "acc_rad", ParamType::f32, RW, "rad/s²", RangeRule::none, "20", "velocity-mode acceleration"),
+    entry(0x7022, "acc_rad", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "20", "velocity-mode acceleration"),
     entry(0x7024, "vel_max", ParamType::f32, RW, "rad/s", RangeRule::velocity_limit, "10",
           "PP profile speed (writing 0 stops a PP move along its profile)"),
-    entry(0x7025, "acc_set", ParamType::f32, RW, "rad/s²", RangeRule::none, "10", "PP profile acceleration"),
+    entry(0x7025, "acc_set", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "10", "PP profile acceleration"),
     entry(0x7026, "EPScan_time", ParamType::u16, RW, "step", RangeRule::fixed, "1",
           "active-report period: 1 = 10 ms, each +1 adds 5 ms", 1.0, 65535.0),
     entry(0x7028, "canTimeout", ParamType::u32, RW, "1/20000 s", RangeRule::none, "0",
@@ -72,7 +74,7 @@ constexpr std::array kTable{
           "cogging compensation (operation-control mode, after cogging calibration)", 0, 0, kSwitch),
     entry(0x702D, "iq_test", ParamType::u8, RW, "switch", RangeRule::none, "0",
           "longer, more accurate initialisation calibration at boot", 0, 0, kSwitch),
-    entry(0x702E, "dcc_set", ParamType::f32, RW, "rad/s²", RangeRule::none, "10",
+    entry(0x702E, "dcc_set", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "10",
           "PP deceleration (used when the firmware separates it from acc_set)"),
 };
 
@@ -173,6 +175,8 @@ std::optional<ValueRange> param_range(const ParamInfo& info, const ModelSpec& sp
   switch (info.range) {
     case RangeRule::none:
       return std::nullopt;
+    case RangeRule::non_negative:
+      return ValueRange{0.0, std::numeric_limits<double>::infinity()};
     case RangeRule::fixed:
       return ValueRange{info.fixed_min, info.fixed_max};
     case RangeRule::velocity_signed:
@@ -187,6 +191,14 @@ std::optional<ValueRange> param_range(const ParamInfo& info, const ModelSpec& sp
       return ValueRange{0.0, r.current_max};
   }
   return std::nullopt;
+}
+
+std::string format_range(const ValueRange& range, std::string_view unit) {
+  const std::string_view space = unit.empty() ? "" : " ";
+  if (std::isinf(range.max)) {
+    return fmt::format("≥ {}{}{}", range.min, space, unit);
+  }
+  return fmt::format("{} .. {}{}{}", range.min, range.max, space, unit);
 }
 
 std::string_view describe(ParamValueError error) noexcept {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "robstride/protocol/models.hpp"
@@ -19,7 +20,8 @@ enum class ParamAccess : std::uint8_t { read_only, read_write };
 // Where a parameter's valid range comes from: fixed numbers, or the motor
 // model's scaling ranges (which differ per model and per override).
 enum class RangeRule : std::uint8_t {
-  none,             // no documented range (gains, measured values)
+  none,             // no documented range (measured values, enumerations, offsets)
+  non_negative,     // gains and accelerations: no documented maximum, and a negative one makes a loop unstable
   fixed,            // [fixed_min, fixed_max]
   velocity_signed,  // ±velocity_max
   velocity_limit,   // 0..velocity_max
@@ -76,6 +78,8 @@ std::string_view param_access_name(ParamAccess access) noexcept;  // "r", "rw"
 
 // The range that applies to `info` on a motor with `spec`, if it has one.
 std::optional<ValueRange> param_range(const ParamInfo& info, const ModelSpec& spec) noexcept;
+// "0 .. 14 N·m", or "≥ 0" for a range with no upper end.
+std::string format_range(const ValueRange& range, std::string_view unit);
 
 enum class ParamValueError : std::uint8_t {
   not_finite,    // NaN or infinity

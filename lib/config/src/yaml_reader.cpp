@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -72,6 +73,9 @@ double YamlReader::probability(const YAML::Node& map, const char* key, const std
 }
 
 YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw ConfigError(fmt::format("{}: the file is empty; it must hold a YAML mapping (config/ has examples)", source));
+  }
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -80,6 +84,10 @@ YAML::Node parse_yaml(const std::string& text, const std::string& source) {
 }
 
 std::string read_text_file(const std::string& path, const char* what) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    throw ConfigError(fmt::format("cannot read {} '{}': it is a directory; give the YAML file in it", what, path));
+  }
   std::ifstream in(path);
   if (!in) {
     throw ConfigError(fmt::format("cannot read {} '{}': check the path and its permissions", what, path));

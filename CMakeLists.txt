@@ -27,10 +27,9 @@ include(cmake/ProjectOptions.cmake)
 find_package(fmt REQUIRED)
 
 if(ROBSTRIDE_FUZZ)
-  # Only what the fuzz targets link.
-  add_subdirectory(lib/clock)
-  add_subdirectory(lib/protocol)
-  add_subdirectory(lib/can)
+  # The libraries and the fuzz targets; no tools, daemon or tests.
+  add_subdirectory(idl)
+  add_subdirectory(lib)
   add_subdirectory(tests/fuzz)
   return()
 endif()

@@ -1,4 +1,14 @@
 # libFuzzer targets; configured with -DROBSTRIDE_FUZZ=ON and clang.
-add_executable(fuzz_decode fuzz_decode.cpp)
-target_link_libraries(fuzz_decode PRIVATE robstride::protocol robstride::can robstride_project_options)
-target_link_options(fuzz_decode PRIVATE -fsanitize=fuzzer)
+function(robstride_add_fuzz_target name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} robstride_project_options)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+# Frames and candump text.
+robstride_add_fuzz_target(fuzz_decode robstride::protocol robstride::can)
+# robstrided's YAML configuration.
+robstride_add_fuzz_target(fuzz_config robstride::config)
+# Client setpoints through the command check into a simulated bus loop.
+robstride_add_fuzz_target(fuzz_command robstride::dds robstride::core robstride::sim)
+target_include_directories(fuzz_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)

@@ -10,9 +10,9 @@
 #include <thread>
 #include <unordered_map>
 
-#include "command_check.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/clock/rate_limiter.hpp"
+#include "robstride/dds/command_check.hpp"
 #include "robstride/dds/messages.hpp"
 #include "robstride/protocol/parameters.hpp"
 

@@ -1,4 +1,4 @@
-#include "command_check.hpp"
+#include "robstride/dds/command_check.hpp"
 
 #include <fmt/format.h>
 

@@ -12,6 +12,10 @@ robstride_add_test_binary(core_tests
   LIBS robstride::core robstride::sim)
 
 # Its own binary: it replaces the global operator new to count allocations.
-robstride_add_test_binary(core_allocation_tests
-  SOURCES bus_loop_allocation_test.cpp
-  LIBS robstride::core robstride::sim)
+# Not under TSan: clang's TSan runtime defines operator new itself, and the
+# count means nothing under a sanitizer's own allocator anyway.
+if(NOT ROBSTRIDE_SANITIZE STREQUAL "thread")
+  robstride_add_test_binary(core_allocation_tests
+    SOURCES bus_loop_allocation_test.cpp
+    LIBS robstride::core robstride::sim)
+endif()

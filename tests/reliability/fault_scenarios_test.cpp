@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
+
 #include "scenario.hpp"
 
 using namespace robstride;
@@ -185,4 +187,32 @@ TEST_CASE("a transmit queue refusing frames for 30 ms: nothing blocks, each refu
     CHECK(base.status(m).lifecycle == Lifecycle::enabled);
     CHECK(base.status(m).applied_sequence >= sequence - 2);  // the newest setpoints went out again
   }
+}
+
+TEST_CASE("a soak at 80 % bus load loses no frame (ROBSTRIDE_SOAK_SECONDS of bus time, default 10)") {
+  const char* env = std::getenv("ROBSTRIDE_SOAK_SECONDS");  // NOLINT(concurrency-mt-unsafe): read before any thread
+  const int seconds = env != nullptr ? std::max(1, std::atoi(env)) : 10;
+  std::vector<core::MotorSettings> motors;
+  for (std::uint8_t id = 1; id <= 5; ++id) {
+    motors.push_back(rig::motor(fmt::format("m{}", id), id, protocol::Model::rs00, 500));
+  }
+  Scenario s(motors);
+  double max_load = 0;
+  for (int second = 0; second < seconds; ++second) {
+    s.drive(1000 * kMs);
+    max_load = std::max(max_load, s.stats().bus_load);
+  }
+  s.settle();
+  const auto lost = s.losses({});
+  std::uint64_t missed = 0;
+  for (std::size_t m = 0; m < motors.size(); ++m) {
+    missed += s.rig().status(m).missed_replies;
+  }
+  reliability::report("soak",
+                      fmt::format("{} s of bus time, 5 motors at 500 Hz, bus load up to {:.1f} %; {} replies missed",
+                                  seconds, 100 * max_load, missed),
+                      lost);
+  reliability::require_nothing_lost(lost);
+  CHECK(missed == 0);
+  CHECK(max_load > 0.6);
 }

@@ -2,9 +2,14 @@
 // candump and cansend as independent peers.
 #include <catch2/catch.hpp>
 
+#include <net/if.h>
 #include <poll.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/error.h>
 
 #include <array>
 #include <cstdio>
@@ -258,4 +263,51 @@ TEST_CASE("an interface that disappears and comes back is reopened") {
   REQUIRE(pump_until(
       *port, [&] { return !frames.empty(); }, frames, events));
   CHECK(frames[0].frame.id == 0x0300FD01);
+}
+
+namespace {
+
+// Writes a controller error frame onto vcan0 from a raw socket of its own, the
+// way a real controller's driver delivers them to every reader.
+void inject_error_frame(canid_t error_class, std::uint8_t controller_status = 0) {
+  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  REQUIRE(fd >= 0);
+  sockaddr_can address{};
+  address.can_family = AF_CAN;
+  address.can_ifindex = static_cast<int>(if_nametoindex(kBus));
+  REQUIRE(bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0);
+  can_frame error{};
+  error.can_id = CAN_ERR_FLAG | error_class;
+  error.len = CAN_ERR_DLC;
+  error.data[1] = controller_status;
+  CHECK(write(fd, &error, sizeof(error)) == static_cast<ssize_t>(sizeof(error)));
+  close(fd);
+}
+
+bool has_state(const std::vector<BusEvent>& events, BusState state) {
+  return std::any_of(events.begin(), events.end(), [state](const BusEvent& e) {
+    return e.kind == BusEventKind::state_changed && e.detail == static_cast<std::uint32_t>(state);
+  });
+}
+
+}  // namespace
+
+TEST_CASE("error frames on the bus: error-passive, bus-off and the restart reach the port as state changes") {
+  auto port = open_bus();
+  std::vector<ReceivedFrame> frames;
+  std::vector<BusEvent> events;
+  inject_error_frame(CAN_ERR_CRTL, CAN_ERR_CRTL_TX_PASSIVE);
+  REQUIRE(pump_until(
+      *port, [&] { return has_state(events, BusState::error_passive); }, frames, events));
+  CHECK(port->state() == BusState::error_passive);
+  inject_error_frame(CAN_ERR_BUSOFF);
+  REQUIRE(pump_until(
+      *port, [&] { return has_state(events, BusState::bus_off); }, frames, events));
+  CHECK(port->state() == BusState::bus_off);
+  inject_error_frame(CAN_ERR_RESTARTED);
+  REQUIRE(pump_until(
+      *port, [&] { return has_event(events, BusEventKind::restarted); }, frames, events));
+  CHECK(port->state() == BusState::error_active);
+  CHECK(port->stats().error_frames == 3);
+  CHECK(frames.empty());  // error frames are events, never data
 }

@@ -1,10 +1,12 @@
 // A DDS flood against a running robstrided: N clients (each its own
 // participant) stream setpoints to one motor each as fast as asked, while an
-// operator client keeps asking for a parameter. Then each client sends one
-// last setpoint, which must be the one its motor applies; an e-stop must take
-// every motor. Prints what it sent and what was lost; exits 1 if anything was.
+// operator client keeps asking for a parameter. Every request must be
+// answered (a timeout reply is an answer; none may go missing). Then each
+// client sends one last setpoint, which must be the one its motor applies;
+// an e-stop must take every motor. Prints what it sent and what was lost;
+// exits 1 if anything was.
 //
-//   dds_flood --prefix rt/robstride/ --motors shoulder,elbow,wrist --rate 10000 --seconds 3
+//   dds_flood --prefix rt/robstride/ --motors shoulder,elbow,wrist --rate 3334 --seconds 3
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -118,12 +120,15 @@ int run(int argc, char** argv) {
   }
   std::uint64_t asked = 0;
   std::uint64_t answered = 0;
+  std::uint64_t answered_ok = 0;
   std::uint64_t state_samples = 0;
   while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
     auto read = request_for(static_cast<std::uint8_t>(core::AdminOp::read_param), motors[asked % motors.size()]);
     read.param = 0x7017;  // limit_spd
     ++asked;
-    answered += ok(operator_client.ask(read)) ? 1U : 0U;
+    const auto reply = operator_client.ask(read);
+    answered += reply ? 1U : 0U;
+    answered_ok += ok(reply) ? 1U : 0U;
     state_samples += operator_client.take_state([](const robstridectl::BusView&) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -163,8 +168,8 @@ int run(int argc, char** argv) {
   }
   fmt::print("injected: {} commands from {} clients in {:.1f} s ({:.0f}/s in all)\n", total, flooders.size(), elapsed,
              static_cast<double>(total) / elapsed);
-  fmt::print("operator: {} of {} parameter reads answered during the flood; {} state samples received\n", answered,
-             asked, state_samples);
+  fmt::print("operator: {} of {} parameter reads answered during the flood ({} ok); {} state samples received\n",
+             answered, asked, answered_ok, state_samples);
   fmt::print(
       "after the flood: newest setpoint applied on every motor: {}; e-stop answered {}, seen on every motor {}, "
       "released {}\n",

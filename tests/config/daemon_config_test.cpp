@@ -60,6 +60,9 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
   };
   const std::vector<Case> cases{
       {one_motor("        modle: mit\n"), "c.yaml:8:9: buses[0].motors[0].modle: unknown key"},
+      {one_motor("        ? {rate_hz: 5}\n"),
+       "buses[0].motors[0]: a key must be a plain word, not a list or a mapping"},
+      {one_motor("        params: {[loc_kp]: 5}\n"), "params: a key must be a plain word"},
       {"dds: {domian: 3}\nbuses: []\n", "c.yaml:1:7: dds.domian: unknown key"},
       {"dds: {state_rate_hz: 5000}\nbuses: []\n", "dds.state_rate_hz: from 1 to 2000 Hz, or 0 for the fastest"},
       {"dds: {diagnostics_rate_hz: 0}\nbuses: []\n", "dds.diagnostics_rate_hz: from 0.01 to 100 Hz"},

@@ -98,7 +98,7 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
     r.fail(node, path, "expected a mapping of parameter names to values, e.g. {loc_kp: 30}");
   }
   for (const auto& entry : node) {
-    const auto name = entry.first.as<std::string>();
+    const auto name = r.key_text(entry.first, path);
     const std::string param_path = child_path(path, name);
     const protocol::ParamInfo* info = protocol::find_parameter(name);
     if (info == nullptr) {

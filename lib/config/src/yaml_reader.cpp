@@ -20,6 +20,13 @@ void YamlReader::fail(const YAML::Node& node, const std::string& path, const std
                                 path.empty() ? std::string("(top level)") : path, what));
 }
 
+std::string YamlReader::key_text(const YAML::Node& key, const std::string& path) const {
+  if (!key.IsScalar()) {
+    fail(key, path, "a key must be a plain word, not a list or a mapping (is a '?' or a bracket out of place?)");
+  }
+  return key.Scalar();
+}
+
 void YamlReader::only_keys(const YAML::Node& map, const std::string& path,
                            std::initializer_list<std::string_view> keys) const {
   if (!map.IsMap()) {
@@ -27,7 +34,7 @@ void YamlReader::only_keys(const YAML::Node& map, const std::string& path,
   }
   std::vector<std::string> seen;
   for (const auto& entry : map) {
-    const auto key = entry.first.as<std::string>();
+    const auto key = key_text(entry.first, path);
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
       fail(entry.first, child_path(path, key), "the key appears twice; keep one");
     }

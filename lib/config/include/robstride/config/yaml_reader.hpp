@@ -28,6 +28,8 @@ class YamlReader {
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what) const;
   void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<std::string_view> keys) const;
+  // The text of a mapping key under `path`; a list or mapping used as a key fails.
+  [[nodiscard]] std::string key_text(const YAML::Node& key, const std::string& path) const;
 
   template <typename T>
   T value(const YAML::Node& node, const std::string& path, const char* expected) const {

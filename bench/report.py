@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Turns scripts/bench's raw measurements into bench/results/REPORT.md and PNG plots."""
 import json
+import re
 import pathlib
 import sys
 
@@ -41,6 +42,25 @@ def cyclictest(path):
 
     summary.update(p50=percentile(0.5), p99=percentile(0.99), samples=total, histogram=counts)
     return summary
+
+
+def ddsperf_rtt(path):
+    """ddsperf ping's round trip: count-weighted p50/p90/p99 over its one-second lines, and the max."""
+    rows = []
+    for line in path.read_text().splitlines():
+        m = re.search(r"size \d+ mean [\d.]+us min [\d.]+us 50% ([\d.]+)us 90% ([\d.]+)us 99% ([\d.]+)us "
+                      r"max ([\d.]+)us cnt (\d+)", line)
+        if m:
+            rows.append([float(v) for v in m.groups()])
+    count = sum(r[4] for r in rows)
+    if count == 0:
+        return None
+
+    def weighted(i):
+        return sum(r[i] * r[4] for r in rows) / count
+
+    return {"p50": weighted(0), "p90": weighted(1), "p99": weighted(2), "max": max(r[3] for r in rows),
+            "count": int(count)}
 
 
 def ratio(a, b):
@@ -152,11 +172,62 @@ def main(raw_dir, out_dir):
         load_points.append((motors, load, budget))
         lines.append(f"| {motors} | {run['buses']} | {frames:.0f} | {load * 100:.1f} % | {budget * 100:.1f} % |")
 
+    rtt = ddsperf_rtt(raw / "ddsperf_ping.txt")
+    lines += [
+        "",
+        "## Latency: client setpoint → CAN frame, and → state",
+        "",
+        "One process with robstrided's pieces: a simulated bus on its thread, the bus loop on its bus "
+        "thread, the DDS bridge, and a client on its own participant (loopback, config/cyclonedds.xml). "
+        "For each setpoint: the time from the client's write until the MIT frame carrying it ends on the "
+        "simulated wire (as the sim bus thread sees it, on the real clock), and until the client takes the first state sample "
+        "that shows it applied. The floor is ddsperf's ping/pong round trip (500 Hz) on the same machine "
+        "in the same run. A setpoint waits for its motor's next slot, on average half a period, which "
+        "no transport removes.",
+        "",
+        "| motor rate | path | samples | p50 / p90 / p99 / max (µs) | ÷ ddsperf round trip p50 / p99 |",
+        "|---|---|---|---|---|",
+    ]
+    cdf = []
+    for rate in (500, 1000):
+        run = json.loads((raw / f"latency_{rate}.json").read_text())
+        for key, label in (("setpoint_to_wire", "setpoint → frame on the wire"),
+                           ("setpoint_to_state", "setpoint → state (round trip)")):
+            d = run[key]
+            if d is None:
+                continue
+            lines.append(
+                f"| {rate} Hz | {label} | {d['count']} (lost {run['lost']}) | {d['p50_us']:.0f} / {d['p90_us']:.0f} / "
+                f"{d['p99_us']:.0f} / {d['max_us']:.0f} | "
+                + (f"{ratio(d['p50_us'], rtt['p50'])} / {ratio(d['p99_us'], rtt['p99'])} |" if rtt else "n/a |"))
+            cdf.append((f"{rate} Hz: {label}", sorted(d["samples_us"])))
+    if rtt:
+        lines.append(f"| — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
+                     f"{rtt['p99']:.0f} / {rtt['max']:.0f} | 1.00 / 1.00 |")
+
+    capacity = [json.loads(line) for line in (raw / "capacity.json").read_text().splitlines() if line.strip()]
+    lines += [
+        "",
+        "## Bus capacity: the highest rate with every motor answered",
+        "",
+        "On simulated time (so this machine's noise stays out), a bus loop drives N MIT motors on a "
+        "1 Mbit/s simulated wire; bisection finds the highest rate (to 5 Hz, at most the daemon's "
+        "2000 Hz) at which, over 1.5 s once every motor is configured and enabled, no reply was missed and no frame was "
+        "refused. The floor is the wire itself: bitrate ÷ the measured wire bits of one motor-cycle "
+        "(command + reply, stuff bits included). The daemon's own budget admits at most 80 % of it.",
+        "",
+        "| motors | highest rate (Hz) | motor-cycles per s | wire bits per cycle | theoretical cycles per s | ratio |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in capacity:
+        capped = " (rate cap)" if c["rate_capped"] else ""
+        lines.append(f"| {c['motors']} | {c['max_rate_hz']:.0f}{capped} | {c['sustained_cycles_per_s']:.0f} | "
+                     f"{c['bits_per_cycle']:.0f} | {c['theoretical_cycles_per_s']:.0f} | "
+                     f"{ratio(c['sustained_cycles_per_s'], c['theoretical_cycles_per_s'])} |")
+
     lines += ["", "## Plots", "", "![period error](period_error.png)", "",
               "![cyclictest histogram](cyclictest_histogram.png)", "", "![bus load](bus_load.png)", "",
-              "## Not measured yet", "",
-              "Setpoint → CAN frame and setpoint → state round-trip latency against ddsperf, and the bus "
-              "capacity search (highest motors × rate with no lost or late frame), are still to come.", ""]
+              "![latency CDF](latency_cdf.png)", ""]
     (out / "REPORT.md").write_text("\n".join(lines))
 
     labels = [t[0] for t in timing_plot]
@@ -193,6 +264,24 @@ def main(raw_dir, out_dir):
     ax.legend()
     fig.tight_layout()
     fig.savefig(out / "bus_load.png", dpi=100)
+
+    plot_cdf(cdf, rtt, out / "latency_cdf.png")
+
+
+def plot_cdf(cdf, rtt, path):
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for label, samples in cdf:
+        n = len(samples)
+        ax.plot(samples, [(i + 1) / n for i in range(n)], label=label)
+    if rtt:
+        ax.plot([rtt["p50"], rtt["p90"], rtt["p99"]], [0.5, 0.9, 0.99], "ko", label="ddsperf round trip p50/p90/p99")
+    ax.set_xscale("log")
+    ax.set_xlabel("µs from the client's write")
+    ax.set_ylabel("fraction of setpoints")
+    ax.set_title("Latency CDF: setpoint → frame, setpoint → state")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
 
 
 if __name__ == "__main__":

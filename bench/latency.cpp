@@ -1,0 +1,206 @@
+// Client-to-motor latency through robstrided's real pieces, in one process:
+// a simulated bus on its own thread, a bus loop on its bus thread, the DDS
+// bridge, and a client on a participant of its own. For each setpoint the
+// client writes, two times from the write: until the MIT frame carrying it
+// has ended on the simulated wire (as the sim bus thread sees it), and until the client
+// receives the first state sample that shows it applied. One JSON line with
+// both distributions; scripts/bench runs ddsperf ping/pong beside it.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include "robstride/clock/clock.hpp"
+#include "robstride/core/bus_loop.hpp"
+#include "robstride/core/bus_thread.hpp"
+#include "robstride/core/limits.hpp"
+#include "robstride/dds/bridge.hpp"
+#include "robstride/dds/client_id.hpp"
+#include "robstride/dds/messages.hpp"
+#include "robstride/protocol/codec.hpp"
+#include "robstride/sim/sim_bus.hpp"
+
+namespace {
+
+using namespace robstride;
+
+// Setpoint i carries position (i mod kMarks) · kMarkStep - 1: distinct on the
+// wire (16-bit over ±4π resolves 0.4 mrad) and inside the limits.
+constexpr int kMarks = 200;
+constexpr float kMarkStep = 0.01F;
+
+float mark_position(int mark) { return static_cast<float>(mark) * kMarkStep - 1.0F; }
+
+// When the frame for each mark ended on the wire, written by the sim bus thread.
+struct WireStamps {
+  std::array<std::atomic<std::int64_t>, kMarks> end_ns{};
+};
+
+std::vector<double> percentiles_us(std::vector<std::int64_t> ns) {
+  std::sort(ns.begin(), ns.end());
+  std::vector<double> out;
+  for (const double q : {0.5, 0.9, 0.99, 1.0}) {
+    const auto index = std::min(static_cast<std::size_t>(q * static_cast<double>(ns.size())), ns.size() - 1);
+    out.push_back(static_cast<double>(ns[index]) / 1000.0);
+  }
+  return out;
+}
+
+nlohmann::json distribution(const std::vector<std::int64_t>& ns) {
+  if (ns.empty()) {
+    return nullptr;
+  }
+  const auto p = percentiles_us(ns);
+  std::vector<double> samples_us;
+  samples_us.reserve(ns.size());
+  for (const auto v : ns) {
+    samples_us.push_back(static_cast<double>(v) / 1000.0);
+  }
+  return {{"count", ns.size()}, {"p50_us", p[0]}, {"p90_us", p[1]},
+          {"p99_us", p[2]},     {"max_us", p[3]}, {"samples_us", samples_us}};
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"latency: client setpoint -> CAN frame and -> state, through robstrided's bus loop and DDS bridge"};
+  int samples = 2000;
+  double rate_hz = 1000;
+  int priority = 0;
+  std::string prefix = fmt::format("rt/latency_bench_{}/", ::getpid());
+  app.add_option("--samples", samples, "Setpoints to time")->check(CLI::Range(10, 1000000));
+  app.add_option("--rate", rate_hz, "The motor's rate, Hz")->check(CLI::Range(10.0, 2000.0));
+  app.add_option("--priority", priority, "SCHED_FIFO priority of the bus thread (0: none)")->check(CLI::Range(0, 99));
+  CLI11_PARSE(app, argc, argv);
+
+  const MonotonicClock clock;
+  sim::SimBus bus(sim::SimBusConfig{}, clock);
+  core::BusSettings settings;
+  settings.name = "latency";
+  core::MotorSettings m;
+  m.name = "m1";
+  m.id = 1;
+  m.spec = protocol::model_spec(protocol::Model::rs00);
+  m.rate_hz = rate_hz;
+  m.limits = core::limits_from_ranges(m.spec.ranges);
+  m.command_timeout_ms = 60'000;
+  m.enable_on_start = true;
+  settings.motors.push_back(m);
+  bus.add_motor(sim::default_motor_config(m.spec.model, m.id));
+  WireStamps stamps;
+  // Stamped with the real clock when the sim bus thread sees the frame end: its
+  // own bus time can trail the real one when that thread is late.
+  bus.set_frame_observer([&stamps, &clock, spec = m.spec](const protocol::CanFrame& frame, std::int64_t) {
+    const auto decoded = protocol::decode_request(frame, spec);
+    if (!decoded.ok()) {
+      return;
+    }
+    if (const auto* mit = std::get_if<protocol::MitCommand>(&decoded.value())) {
+      const int mark = static_cast<int>(std::lround((mit->position + 1.0F) / kMarkStep));
+      if (mark >= 0 && mark < kMarks) {
+        auto& slot = stamps.end_ns[static_cast<std::size_t>(mark)];
+        std::int64_t expected = 0;
+        slot.compare_exchange_strong(expected, clock.now_ns());  // the first frame carrying it
+      }
+    }
+  });
+  auto port = bus.connect("robstrided");
+  bus.start();
+  core::BusLoop loop(settings, *port, clock.now_ns());
+  core::BusThread thread(loop);
+  core::RealtimeSettings realtime;
+  realtime.priority = priority;
+  const auto problems = thread.start(realtime);
+  dds::BridgeSettings bridge_settings;
+  bridge_settings.topic_prefix = prefix;
+  bridge_settings.state_rate_hz = rate_hz;
+  dds::Bridge bridge(bridge_settings, {&loop}, nullptr);
+  bridge.start();
+
+  const dds::TopicNames names(prefix);
+  dds::Participant participant(DDS_DOMAIN_DEFAULT);
+  dds::Topic command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos());
+  dds::Topic state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos());
+  dds::Writer<dds::msg::Command> commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer));
+  dds::Reader<dds::msg::BusState> state(participant, state_topic, dds::Qos::with(dds::qos::state));
+  while (commands.matched_readers() == 0 || state.matched_writers() == 0 ||
+         loop.channel(0).status().lifecycle != core::Lifecycle::enabled) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+
+  const std::string client_id = dds::unique_client_id("latency_bench");
+  std::string motor_name = m.name;
+  std::vector<std::int64_t> to_wire;
+  std::vector<std::int64_t> to_state;
+  std::uint64_t lost = 0;
+  for (int i = 1; i <= samples; ++i) {
+    const int mark = i % kMarks;
+    stamps.end_ns[static_cast<std::size_t>(mark)].store(0);
+    dds::msg::MotorSetpoint setpoint{};
+    setpoint.motor = dds::text_field(motor_name);
+    setpoint.mode = 0;
+    setpoint.position = mark_position(mark);
+    setpoint.kp = 5.0F;
+    setpoint.kd = 0.5F;
+    dds::msg::Command command{};
+    command.client_id = dds::text_field(client_id);
+    command.sequence_number = static_cast<std::uint64_t>(i);
+    command.setpoints = {1, 1, &setpoint, false};
+    const std::int64_t written = clock.now_ns();
+    commands.write(command);
+    std::int64_t seen = 0;
+    const std::int64_t give_up = written + 200'000'000;
+    while (seen == 0 && clock.now_ns() < give_up) {
+      state.take([&](const dds::msg::BusState& s) {
+        if (seen == 0 && s.motors._length > 0 && s.motors._buffer[0].applied_sequence >= command.sequence_number) {
+          seen = clock.now_ns();
+        }
+      });
+      if (seen == 0) {
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
+    }
+    const std::int64_t on_wire = stamps.end_ns[static_cast<std::size_t>(mark)].load();
+    if (seen == 0 || on_wire == 0) {  // the command topic is best-effort: a sample can go missing
+      ++lost;
+    } else {
+      to_wire.push_back(on_wire - written);
+      to_state.push_back(seen - written);
+    }
+    // The next write finds the pipeline empty, at a phase of the motor's period
+    // that varies, so the wait for its slot is sampled evenly.
+    const auto period_us = static_cast<int>(1e6 / rate_hz);
+    std::this_thread::sleep_for(std::chrono::microseconds(2000 + (i * 7919) % period_us));
+  }
+  bridge.stop();
+  thread.request_shutdown();
+  thread.join();
+  bus.stop();
+  const nlohmann::json out{{"rate_hz", rate_hz},
+                           {"priority", priority},
+                           {"realtime_problems", problems},
+                           {"samples", samples},
+                           {"lost", lost},
+                           {"setpoint_to_wire", distribution(to_wire)},
+                           {"setpoint_to_state", distribution(to_state)}};
+  fmt::print("{}\n", out.dump());
+  return 0;  // a lost setpoint (best-effort commands) is a measurement, reported as such
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "latency: {}\n", e.what());
+    return 1;
+  }
+}

@@ -64,7 +64,8 @@ kill_daemon_while_running() {
   start_daemon "daemon$1.out"
   candump -L vcan0 >"$work/dump$1.txt" &
   dump_pid=$!
-  sleep 0.2  # candump has no ready signal; reports start only after the next two frames anyway
+  # candump has no ready signal; the daemon's polls show it is listening.
+  for _ in $(seq 1 100); do [[ -s "$work/dump$1.txt" ]] && break; sleep 0.05; done
   cansend vcan0 1800FD01#0102030405060100  # active reports on: the motors' own word on their mode
   cansend vcan0 1800FD02#0102030405060100
   ctl enable shoulder elbow >/dev/null || return 2
@@ -72,7 +73,12 @@ kill_daemon_while_running() {
   wait "$daemon_pid" 2>/dev/null || true
   daemon_pid=
   cansend vcan0 7FF#  # marks the moment the daemon was gone; the motors ignore standard frames
-  sleep 1  # the canTimeout, and a few reports after it
+  # Until both motors have reported reset (type 24 with reset mode bits) after the marker.
+  for _ in $(seq 1 100); do
+    awk '/ 7FF#/ { m = 1; next } m && / 180001FD#/ { a = 1 } m && / 180002FD#/ { b = 1 } END { exit !(a && b) }' \
+      "$work/dump$1.txt" && break
+    sleep 0.05
+  done
   kill "$dump_pid"
   wait "$dump_pid" 2>/dev/null || true
   dump_pid=

@@ -36,13 +36,11 @@ void BusMonitor::log_limited(spdlog::level::level_enum level, std::string line) 
 void BusMonitor::on_event(std::size_t bus, const core::BusEvent& e) {
   const bool bad = e.event.to == core::Lifecycle::fault || e.event.to == core::Lifecycle::timeout ||
                    e.event.to == core::Lifecycle::offline || e.event.to == core::Lifecycle::estop ||
-                   e.event.reason == core::Reason::mode_switch_failed;
-  std::string line = fmt::format("{}: {} -> {} ({}), mode {}", motor_label(bus, e.motor),
-                                 core::lifecycle_name(e.event.from), core::lifecycle_name(e.event.to),
-                                 core::reason_name(e.event.reason), core::control_mode_name(e.event.mode));
-  if (e.event.reason == core::Reason::mode_switch_failed) {
-    line += fmt::format("; run_mode read back {}", e.event.run_mode_read);
-  }
+                   e.event.reason == core::Reason::mode_switch_failed ||
+                   e.event.reason == core::Reason::position_limit || e.event.reason == core::Reason::param_drift ||
+                   e.event.reason == core::Reason::duplicate_id;
+  std::string line = fmt::format("{}: {}, mode {}", motor_label(bus, e.motor), core::describe(e.event),
+                                 core::control_mode_name(e.event.mode));
   log_limited(bad ? spdlog::level::warn : spdlog::level::info, std::move(line));
 }
 

@@ -7,9 +7,11 @@ add_library(robstride_core
   src/bus_budget.cpp
   src/bus_loop.cpp
   src/bus_thread.cpp
+  src/frame_guard.cpp
   src/limits.cpp
   src/motor_channel.cpp
   src/motor_event.cpp
+  src/param_policy.cpp
   src/realtime.cpp
   src/schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)

@@ -60,8 +60,8 @@ core::AdminRequest request(core::AdminOp op, std::uint8_t motor) {
   core::AdminRequest r;
   r.op = op;
   r.motor = motor;
-  r.param = 0x701E;  // loc_kp
-  r.value = 35.0;
+  r.param = 0x701F;  // spd_kp (loc_kp is set by the configuration, so not writable)
+  r.value = 5.0;
   r.verify = true;
   r.scan_first = 1;
   r.scan_last = 8;

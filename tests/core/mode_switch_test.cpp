@@ -74,10 +74,12 @@ TEST_CASE("a velocity setpoint to an enabled MIT motor switches it through stop,
   CHECK(is_write(sent[1], kRunMode));
   CHECK(std::get<protocol::ParamWrite>(sent[1]).value[0] == 2);
   CHECK(is_read(sent[2], kRunMode));
-  CHECK(is_write(sent[3], 0x7018));  // limit_cur
-  CHECK(is_write(sent[4], 0x700A));  // spd_ref = 0 before enabling
-  CHECK(written_float(sent[4]) == 0.0F);
-  CHECK(std::holds_alternative<protocol::Enable>(sent[5]));
+  CHECK(is_write(sent[3], 0x7028));  // canTimeout, re-asserted on every enable
+  CHECK(is_write(sent[4], 0x7018));  // limit_cur
+  CHECK(is_write(sent[5], 0x700B));  // limit_torque
+  CHECK(is_write(sent[6], 0x700A));  // spd_ref = 0 before enabling
+  CHECK(written_float(sent[6]) == 0.0F);
+  CHECK(std::holds_alternative<protocol::Enable>(sent[7]));
   CHECK(rig::count_of<protocol::MitCommand>(sent) == 0);
   CHECK(rig.status(0).lifecycle == Lifecycle::enabled);
   CHECK(rig.status(0).run_mode == core::run_mode::velocity);
@@ -128,11 +130,13 @@ TEST_CASE("a position (CSP) motor enables where it stands, tracks loc_ref, and h
   static_cast<void>(rig.sniffed_requests());
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   const auto priming = rig.sniffed_requests();
-  REQUIRE(priming.size() >= 3);
-  CHECK(is_write(priming[0], 0x7017));  // limit_spd from the configured velocity limit
-  CHECK(written_float(priming[0]) == 3.0F);
-  CHECK(is_write(priming[1], 0x7016));  // loc_ref = where it stands
-  CHECK(written_float(priming[1]) == Approx(rig.status(0).position).margin(0.01));
+  REQUIRE(priming.size() >= 5);
+  CHECK(is_write(priming[0], 0x7028));  // canTimeout, re-asserted on every enable
+  CHECK(is_write(priming[1], 0x7017));  // limit_spd from the configured velocity limit
+  CHECK(written_float(priming[1]) == 3.0F);
+  CHECK(is_write(priming[2], 0x700B));  // limit_torque from the configured torque limit
+  CHECK(is_write(priming[3], 0x7016));  // loc_ref = where it stands
+  CHECK(written_float(priming[3]) == Approx(rig.status(0).position).margin(0.01));
   for (std::uint64_t seq = 1; seq <= 100; ++seq) {
     core::Setpoint s;
     s.mode = core::ControlMode::position;

@@ -95,6 +95,7 @@ class Scenario {
     for (const auto& e : rig_.events) {
       if (std::find(touched.begin(), touched.end(), e.motor) == touched.end()) {
         ++l.unexpected_events;
+        std::cout << "  unexpected event of motor " << int(e.motor) << ": " << core::describe(e.event) << "\n";
       }
     }
     return l;

@@ -21,10 +21,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// The daemon sets these itself (from the configuration and the setpoints):
-// a backup must not carry them back.
-bool owned_by_daemon(std::string_view name) {
-  return name == "run_mode" || name == "canTimeout" || name == "iq_ref" || name == "spd_ref" || name == "loc_ref";
+// A backup carries the motor's tuning and its zero frame. The daemon sets the
+// rest itself (daemon-owned parameters from the configuration and the
+// setpoints, limit parameters from the limits, on every enable).
+bool in_backup(const rp::ParamInfo& info) {
+  return info.param_class == rp::ParamClass::tuning || info.param_class == rp::ParamClass::zero_frame;
 }
 
 std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const std::string& motor, std::uint16_t index,
@@ -150,7 +151,7 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
        << YAML::BeginMap;
   std::size_t written = 0;
   for (const auto& p : rp::parameter_table()) {
-    if (p.access != rp::ParamAccess::read_write || owned_by_daemon(p.name)) {
+    if (!in_backup(p)) {
       continue;
     }
     const auto reply = ask_param(client, core::AdminOp::read_param, motor, p.index, 0, false);
@@ -198,7 +199,7 @@ int run_param_load(Requester& client, const std::string& motor, const std::strin
   for (const auto& entry : params) {
     const auto name = entry.first.as<std::string>();
     const rp::ParamInfo* info = rp::find_parameter(std::string_view(name));
-    if (info == nullptr || info->access != rp::ParamAccess::read_write || owned_by_daemon(info->name)) {
+    if (info == nullptr || !in_backup(*info)) {
       err << fmt::format("robstridectl: {}: '{}' is not a parameter a backup can restore; nothing was written\n", file,
                          name);
       return kExitUsage;

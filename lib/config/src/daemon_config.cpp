@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <set>
 
+#include "robstride/core/param_policy.hpp"
+#include "robstride/core/schedule.hpp"
 #include "robstride/protocol/identifier.hpp"
 #include "robstride/protocol/parameters.hpp"
 #include "sim_schema.hpp"
@@ -22,20 +25,20 @@ constexpr std::pair<std::string_view, ControlMode> kModes[] = {
     {"current", ControlMode::current}, {"damp", ControlMode::damp},         {"hold", ControlMode::hold},
 };
 
+constexpr std::pair<std::string_view, core::PositionLimitAction> kPositionLimitActions[] = {
+    {"hold", core::PositionLimitAction::hold},
+    {"damp", core::PositionLimitAction::damp},
+    {"disable", core::PositionLimitAction::disable},
+};
+
+// Ceilings of the two watchdogs: past these a stopped client or daemon goes unnoticed too long.
+constexpr int kMaxCommandTimeoutMs = 5'000;
+constexpr int kMaxMotorCanTimeoutMs = 10'000;
+
 constexpr std::pair<std::string_view, TimeoutAction> kTimeoutActions[] = {
     {"damp", TimeoutAction::damp},
     {"hold", TimeoutAction::hold},
     {"disable", TimeoutAction::disable},
-};
-
-// Parameters the daemon sets itself from other keys; configuring them in
-// `params` would fight it.
-constexpr std::pair<std::string_view, std::string_view> kOwnedParams[] = {
-    {"run_mode", "set 'mode' instead"},
-    {"canTimeout", "set 'motor_can_timeout_ms' instead"},
-    {"iq_ref", "it is a setpoint, sent by clients"},
-    {"spd_ref", "it is a setpoint, sent by clients"},
-    {"loc_ref", "it is a setpoint, sent by clients"},
 };
 
 // Bus and motor names become DDS topic and field names: keep them to the
@@ -109,10 +112,8 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
     if (repeated) {
       r.fail(entry.first, param_path, "the parameter appears twice; keep one");
     }
-    for (const auto& [owned, why] : kOwnedParams) {
-      if (info->name == owned) {
-        r.fail(entry.first, param_path, fmt::format("the daemon sets {} itself: {}", owned, why));
-      }
+    if (info->param_class == protocol::ParamClass::daemon_owned) {
+      r.fail(entry.first, param_path, fmt::format("the daemon sets it itself: {}", core::owner_of(info->index)));
     }
     const auto value = r.value<double>(entry.second, param_path, "a number");
     const auto packed = protocol::pack_param_write(*info, m.spec, value);
@@ -123,6 +124,12 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
       }
       r.fail(entry.second, param_path, fmt::format("{} {}{}", value, protocol::describe(packed.error()), range));
     }
+    if (info->param_class == protocol::ParamClass::limit && value > core::configured_bound(info->index, m.limits)) {
+      r.fail(entry.second, param_path,
+             fmt::format("{} is above this motor's limit {} (set by its limits); the daemon writes {} from the "
+                         "limits itself, so leave it out",
+                         value, core::configured_bound(info->index, m.limits), info->name));
+    }
     m.params.emplace_back(std::string(info->name), value);
   }
 }
@@ -131,7 +138,8 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
                                const core::BusSettings& bus, SimSetup* sim) {
   r.only_keys(node, path,
               {"name", "id", "model", "ranges", "rate_hz", "mode", "limits", "command_timeout_ms", "on_timeout",
-               "latch_timeout", "damp_kd", "motor_can_timeout_ms", "params", "enable_on_start", "sim"});
+               "latch_timeout", "damp_kd", "motor_can_timeout_ms", "allow_no_motor_watchdog", "on_position_limit",
+               "position_limit_margin", "params", "enable_on_start", "sim"});
   core::MotorSettings m;
   m.name = read_name(r, node, path);
   if (!node["id"] || !node["model"]) {
@@ -140,7 +148,7 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   m.id = read_motor_id(r, node["id"], child_path(path, "id"));
   m.spec = protocol::model_spec(read_model(r, node["model"], child_path(path, "model")));
   if (const YAML::Node ranges = node["ranges"]) {
-    read_ranges(r, ranges, child_path(path, "ranges"), m.spec.ranges);
+    read_ranges(r, ranges, child_path(path, "ranges"), m.spec.model, m.spec.ranges);
   }
   m.limits = core::limits_from_ranges(m.spec.ranges);
   m.rate_hz = r.number(node, "rate_hz", path, m.rate_hz);
@@ -156,9 +164,18 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   const double period_ms = 1000.0 / m.rate_hz;
   m.command_timeout_ms = r.integer(node, "command_timeout_ms", path, m.command_timeout_ms);
   if (m.command_timeout_ms < 2 * period_ms) {
+    const bool given = static_cast<bool>(node["command_timeout_ms"]);
+    r.fail(given ? node["command_timeout_ms"] : node, child_path(path, "command_timeout_ms"),
+           fmt::format("{} ms{} is shorter than two periods at {} Hz ({:.1f} ms): it would fire between setpoints; "
+                       "set command_timeout_ms to {:.0f} or more",
+                       m.command_timeout_ms, given ? "" : " (the default)", m.rate_hz, 2 * period_ms,
+                       std::ceil(2 * period_ms)));
+  }
+  if (m.command_timeout_ms > kMaxCommandTimeoutMs) {
     r.fail(node["command_timeout_ms"], child_path(path, "command_timeout_ms"),
-           fmt::format("{} ms is shorter than two periods at {} Hz ({:.1f} ms): it would fire between setpoints",
-                       m.command_timeout_ms, m.rate_hz, 2 * period_ms));
+           fmt::format("{} ms is longer than {} ms: a client that stopped would leave the motor running on its last "
+                       "setpoint that long",
+                       m.command_timeout_ms, kMaxCommandTimeoutMs));
   }
   if (node["on_timeout"]) {
     m.on_timeout = r.choice(node["on_timeout"], child_path(path, "on_timeout"), "timeout action", kTimeoutActions);
@@ -170,10 +187,26 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
            fmt::format("{} must be from 0 to the kd limit {}", m.damp_kd, m.limits.kd));
   }
   m.motor_can_timeout_ms = r.integer(node, "motor_can_timeout_ms", path, m.motor_can_timeout_ms);
-  if (m.motor_can_timeout_ms != 0 && (m.motor_can_timeout_ms < 3 * period_ms || m.motor_can_timeout_ms > 100'000)) {
+  const bool allow_off = r.flag(node, "allow_no_motor_watchdog", path, false);
+  if (m.motor_can_timeout_ms == 0 && !allow_off) {
     r.fail(node["motor_can_timeout_ms"], child_path(path, "motor_can_timeout_ms"),
-           fmt::format("{} ms must be 0 (off) or from three periods ({:.1f} ms) to 100000", m.motor_can_timeout_ms,
-                       3 * period_ms));
+           "0 turns the motor's own watchdog off: if the daemon dies the motor keeps its last command. "
+           "Set a timeout (default 200), or add allow_no_motor_watchdog: true to this motor");
+  }
+  if (m.motor_can_timeout_ms != 0 &&
+      (m.motor_can_timeout_ms < 3 * period_ms || m.motor_can_timeout_ms > kMaxMotorCanTimeoutMs)) {
+    r.fail(node["motor_can_timeout_ms"], child_path(path, "motor_can_timeout_ms"),
+           fmt::format("{} ms must be from three periods ({:.1f} ms) to {} (or 0 with allow_no_motor_watchdog)",
+                       m.motor_can_timeout_ms, 3 * period_ms, kMaxMotorCanTimeoutMs));
+  }
+  if (node["on_position_limit"]) {
+    m.on_position_limit = r.choice(node["on_position_limit"], child_path(path, "on_position_limit"),
+                                   "position-limit action", kPositionLimitActions);
+  }
+  m.position_limit_margin = static_cast<float>(r.number(node, "position_limit_margin", path, m.position_limit_margin));
+  if (!(m.position_limit_margin >= 0 && m.position_limit_margin <= 1)) {
+    r.fail(node["position_limit_margin"], child_path(path, "position_limit_margin"),
+           fmt::format("{} rad must be from 0 to 1", m.position_limit_margin));
   }
   if (const YAML::Node params = node["params"]) {
     read_params(r, params, child_path(path, "params"), m);
@@ -233,6 +266,12 @@ core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const st
   if (!motors || !motors.IsSequence() || motors.size() == 0) {
     r.fail(motors ? motors : node, child_path(path, "motors"), "expected a list of at least one motor");
   }
+  if (motors.size() > core::kMaxMotorsPerBus) {
+    r.fail(motors, child_path(path, "motors"),
+           fmt::format("{} motors on one bus; a bus serves at most {} (its state sample holds that many): put the "
+                       "rest on another bus",
+                       motors.size(), core::kMaxMotorsPerBus));
+  }
   std::set<int> ids;
   for (std::size_t i = 0; i < motors.size(); ++i) {
     const std::string motor_path = fmt::format("{}.motors[{}]", path, i);
@@ -290,6 +329,17 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
   const YAML::Node buses = root["buses"];
   if (!buses || !buses.IsSequence() || buses.size() == 0) {
     r.fail(buses ? buses : root, "buses", "expected a list of at least one bus");
+  }
+  std::size_t motor_count = 0;
+  for (std::size_t i = 0; i < buses.size(); ++i) {
+    const YAML::Node motors = buses[i].IsMap() ? buses[i]["motors"] : YAML::Node();
+    motor_count += motors && motors.IsSequence() ? motors.size() : 0;
+  }
+  if (motor_count > core::kMaxMotors) {
+    r.fail(buses, "buses",
+           fmt::format("{} motors in all; one daemon serves at most {} (its parameters sample holds that many): run "
+                       "a second daemon with its own dds.topic_prefix for the rest",
+                       motor_count, core::kMaxMotors));
   }
   std::set<std::string> bus_names;
   std::set<std::string> motor_names;

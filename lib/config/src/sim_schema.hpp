@@ -13,7 +13,8 @@ namespace robstride::config {
 
 std::uint8_t read_motor_id(const YamlReader& r, const YAML::Node& node, const std::string& path);
 protocol::Model read_model(const YamlReader& r, const YAML::Node& node, const std::string& path);
-void read_ranges(const YamlReader& r, const YAML::Node& node, const std::string& path, protocol::Ranges& ranges);
+void read_ranges(const YamlReader& r, const YAML::Node& node, const std::string& path, protocol::Model model,
+                 protocol::Ranges& ranges);
 sim::WireFaults read_wire_faults(const YamlReader& r, const YAML::Node& wire, const std::string& path);
 // bus_voltage, quirks, physics, wire_faults and faults of one motor.
 void read_motor_sim(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::MotorConfig& config,

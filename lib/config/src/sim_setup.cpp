@@ -103,7 +103,8 @@ protocol::Model read_model(const YamlReader& r, const YAML::Node& node, const st
   return *model;
 }
 
-void read_ranges(const YamlReader& r, const YAML::Node& node, const std::string& path, protocol::Ranges& ranges) {
+void read_ranges(const YamlReader& r, const YAML::Node& node, const std::string& path, protocol::Model model,
+                 protocol::Ranges& ranges) {
   r.only_keys(node, path, {"position", "velocity", "torque", "kp", "kd", "current"});
   ranges.position_max = static_cast<float>(r.number(node, "position", path, ranges.position_max));
   ranges.velocity_max = static_cast<float>(r.number(node, "velocity", path, ranges.velocity_max));
@@ -114,6 +115,22 @@ void read_ranges(const YamlReader& r, const YAML::Node& node, const std::string&
   if (!(ranges.position_max > 0 && ranges.velocity_max > 0 && ranges.torque_max > 0 && ranges.kp_max > 0 &&
         ranges.kd_max > 0 && ranges.current_max > 0)) {
     r.fail(node, path, "every range must be a positive number");
+  }
+  const protocol::Ranges widest = protocol::widest_documented_ranges(model);
+  const std::pair<const char*, std::pair<float, float>> checks[] = {
+      {"position", {ranges.position_max, widest.position_max}},
+      {"velocity", {ranges.velocity_max, widest.velocity_max}},
+      {"torque", {ranges.torque_max, widest.torque_max}},
+      {"kp", {ranges.kp_max, widest.kp_max}},
+      {"kd", {ranges.kd_max, widest.kd_max}},
+      {"current", {ranges.current_max, widest.current_max}},
+  };
+  for (const auto& [key, values] : checks) {
+    if (values.first > values.second) {
+      r.fail(node[key] ? node[key] : node, child_path(path, key),
+             fmt::format("{} is beyond every documented {} range of the {} ({}): the motor cannot scale it",
+                         values.first, key, protocol::model_name(model), values.second));
+    }
   }
 }
 
@@ -197,7 +214,7 @@ SimSetup read_setup(const YamlReader& r, const YAML::Node& root) {
     }
     sim::MotorConfig config = sim::default_motor_config(model, id);
     if (const YAML::Node ranges = m["ranges"]) {
-      read_ranges(r, ranges, path + ".ranges", config.spec.ranges);
+      read_ranges(r, ranges, path + ".ranges", config.spec.model, config.spec.ranges);
     }
     read_motor_sim(r, m, path, config, setup);
     setup.motors.push_back(config);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "robstride/core/param_policy.hpp"
+
 namespace robstride::core {
 
 namespace rp = protocol;
@@ -65,7 +67,7 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
     case AdminDetail::invalid_value:
       return "the value does not fit the parameter";
     case AdminDetail::owned_by_daemon:
-      return "run_mode belongs to the daemon's mode switch; send a setpoint of the mode, or use set-mode";
+      return "the daemon sets this parameter itself";
     case AdminDetail::invalid_id:
       return "ids must be 1..127 and not taken on this bus";
     case AdminDetail::motor_offline:
@@ -92,9 +94,29 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "the motor's value differed from the configuration";
     case AdminDetail::queue_full:
       return "too many requests waiting for this bus; try again";
+    case AdminDetail::beyond_limit:
+      return "the value is above the motor's configured limit";
+    case AdminDetail::set_by_config:
+      return "this motor's params in the configuration set it; change it there, then restart";
   }
   return "";
 }
+
+namespace {
+
+std::string_view limit_key_of(std::uint16_t param) noexcept {
+  switch (param) {
+    case rp::param_index::limit_cur:
+      return "limits.current";
+    case rp::param_index::limit_torque:
+      return "limits.torque";
+    default:
+      break;
+  }
+  return "limits.velocity";
+}
+
+}  // namespace
 
 std::string describe(const AdminResult& r, std::string_view motor_name) {
   const rp::ParamInfo* info = rp::find_parameter(r.param);
@@ -113,6 +135,14 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
     case AdminDetail::invalid_value:
       text += fmt::format(": {} {}: {}", param, admin_detail_text(r.detail), rp::describe(r.param_error));
       break;
+    case AdminDetail::owned_by_daemon:
+      text += fmt::format(": {} is not writable here: {}", param, owner_of(r.param));
+      break;
+    case AdminDetail::beyond_limit:
+      text += fmt::format(": {} {} is above the configured limit {} ({} in the configuration)", param, r.value,
+                          r.expected, limit_key_of(r.param));
+      break;
+    case AdminDetail::set_by_config:
     case AdminDetail::read_failed:
     case AdminDetail::unknown_parameter:
       text += fmt::format(": {}: {}", param, admin_detail_text(r.detail));

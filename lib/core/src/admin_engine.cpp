@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "robstride/can/frame_bits.hpp"
+#include "robstride/core/param_policy.hpp"
 #include "robstride/core/reply_filters.hpp"
 #include "robstride/protocol/codec.hpp"
 
@@ -18,7 +19,6 @@ namespace {
 constexpr std::uint16_t kRunModeIndex = rp::param_index::run_mode;
 constexpr std::uint16_t kCanTimeoutIndex = rp::param_index::can_timeout;
 constexpr std::uint16_t kZeroStaIndex = rp::param_index::zero_sta;
-constexpr double kCanTimeoutTicksPerMs = 20.0;  // canTimeout counts 1/20000 s
 
 bool same_value(double a, double b) noexcept { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b)); }
 
@@ -45,10 +45,11 @@ AdminDetail refusal_detail(EnableRefusal refusal) noexcept {
 }  // namespace
 
 AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
-                         std::uint8_t host_id, std::uint32_t bitrate, double spare_load)
+                         ProbeSink& probes, std::uint8_t host_id, std::uint32_t bitrate, double spare_load)
     : channels_(channels),
       periods_ns_(std::move(periods_ns)),
       port_(port),
+      probes_(probes),
       host_id_(host_id),
       // One probe and its answer per interval fits in what the control frames leave.
       probe_interval_ns_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
@@ -58,6 +59,14 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
   for (std::size_t i = 0; i < channels_.size() && i < reply_filters_.size(); ++i) {
     reply_filters_[i] = reply_filter(channels_[i].settings().id);
   }
+}
+
+bool AdminEngine::listens_for_host(std::uint8_t host_id) const noexcept {
+  if (kind_ != Kind::scan) {
+    return false;
+  }
+  return std::find(op_.host_ids.begin(), op_.host_ids.begin() + std::min<std::size_t>(op_.host_id_count, 8), host_id) !=
+         op_.host_ids.begin() + std::min<std::size_t>(op_.host_id_count, 8);
 }
 
 void AdminEngine::listen_to_every_id() noexcept { listening_to_every_id_ = port_.set_filters({}); }
@@ -268,14 +277,13 @@ void AdminEngine::plan(const AdminRequest& request) noexcept {
         finish(AdminStatus::rejected, AdminDetail::unknown_parameter);
         return;
       }
-      if (request.param == kRunModeIndex) {
-        finish(AdminStatus::rejected, AdminDetail::owned_by_daemon);
-        return;
-      }
-      const auto packed = rp::pack_param_write(*info, settings.spec, request.value);
-      if (!packed.ok()) {
-        result_.param_error = packed.error_or(rp::ParamValueError::out_of_range);
-        finish(AdminStatus::rejected, AdminDetail::invalid_value);
+      const ParamWriteVerdict verdict =
+          check_param_write(*info, request.value, settings, is_enabled_state(channel.status().lifecycle));
+      if (verdict.detail != AdminDetail::none) {
+        result_.param_error = verdict.value_error;
+        result_.value = request.value;
+        result_.expected = verdict.bound;
+        finish(AdminStatus::rejected, verdict.detail);
         return;
       }
       add_write(request.param, request.value);
@@ -316,7 +324,7 @@ void AdminEngine::plan(const AdminRequest& request) noexcept {
       add_frame(rp::VersionQuery{host, id}, Expect::version, timeout);
       return;
     case AdminOp::configure: {
-      const double ticks = std::round(settings.motor_can_timeout_ms * kCanTimeoutTicksPerMs);
+      const double ticks = std::round(rp::can_timeout_ticks(settings.motor_can_timeout_ms));
       add_write(kCanTimeoutIndex, ticks);
       add_read(kCanTimeoutIndex, Check::verify, ticks);
       for (std::size_t k = 0; k < settings.params.size() && k < kMaxParamsPerMotor; ++k) {
@@ -566,8 +574,7 @@ void AdminEngine::scan_step(std::int64_t now_ns) noexcept {
     finish(AdminStatus::ok, AdminDetail::none);
     return;
   }
-  const auto frame = rp::encode(rp::GetDeviceId{op_.host_ids[scan_host_], scan_id_}, rp::Ranges{});
-  if (frame.ok() && port_.send(frame.value()) == can::SendStatus::sent) {
+  if (probes_.send_probe(rp::GetDeviceId{op_.host_ids[scan_host_], scan_id_})) {
     ++probes_sent_;
   }
   ++result_.probed;

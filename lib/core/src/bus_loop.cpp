@@ -1,15 +1,30 @@
 #include "robstride/core/bus_loop.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <stdexcept>
 #include <utility>
 
 #include "robstride/can/frame_bits.hpp"
 #include "robstride/core/bus_budget.hpp"
+#include "robstride/core/frame_guard.hpp"
 #include "robstride/protocol/codec.hpp"
+#include "robstride/protocol/identifier.hpp"
 
 namespace robstride::core {
 
 namespace {
+
+// Frames after which the motor reports positions in another frame: its trusted track starts again.
+bool moves_position_frame(const protocol::Message& m) noexcept {
+  if (std::holds_alternative<protocol::SetZero>(m)) {
+    return true;
+  }
+  const auto* write = std::get_if<protocol::ParamWrite>(&m);
+  return write != nullptr &&
+         (write->index == protocol::param_index::zero_sta || write->index == protocol::param_index::add_offset);
+}
 
 std::vector<double> rates_of(const BusSettings& settings) {
   std::vector<double> rates;
@@ -29,9 +44,13 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
       events_(std::make_unique<can::SpscQueue<BusEvent>>(kEventCapacity)),
       port_events_(std::make_unique<can::SpscQueue<can::BusEvent>>(kEventCapacity)),
       window_start_ns_(start_ns) {
+  if (settings.motors.size() > kMaxMotorsPerBus) {
+    throw std::invalid_argument(fmt::format("bus {} has {} motors; one bus loop serves at most {}", settings.name,
+                                            settings.motors.size(), kMaxMotorsPerBus));
+  }
   channels_.reserve(settings.motors.size());
   std::vector<std::int64_t> periods;
-  for (std::size_t i = 0; i < settings.motors.size() && i < kMaxMotorsPerBus; ++i) {
+  for (std::size_t i = 0; i < settings.motors.size(); ++i) {
     channels_.emplace_back(settings.motors[i], settings.host_id);
     mailboxes_.push_back(std::make_unique<TripleBuffer<Setpoint>>());
     index_by_id_[settings.motors[i].id] = static_cast<std::uint8_t>(i + 1);
@@ -42,8 +61,8 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     control_bits_per_second += m.rate_hz * kFramesPerPeriod * can::kWorstCaseExtendedFrameBits;
   }
   const double load = control_bits_per_second / settings.bitrate;
-  admin_ = std::make_unique<AdminEngine>(channels_, std::move(periods), port, settings.host_id, settings.bitrate,
-                                         1.0 - load);
+  admin_ = std::make_unique<AdminEngine>(channels_, std::move(periods), port, static_cast<ProbeSink&>(*this),
+                                         settings.host_id, settings.bitrate, 1.0 - load);
 }
 
 std::size_t BusLoop::motor_index(std::string_view name) const noexcept {
@@ -90,6 +109,10 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
         ++stats_.foreign_frames;
         continue;
       }
+      if (!addressed_to_us(frame)) {
+        ++stats_.untrusted_frames;
+        continue;
+      }
       const std::uint8_t id = protocol::motor_id_of(frame, protocol::Direction::to_host);
       const std::uint8_t slot = index_by_id_[id];
       // Replies from ids without a channel matter only to a scan or a set-id.
@@ -101,12 +124,25 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       }
       if (slot == 0) {
         ++stats_.foreign_frames;
-      } else {
-        channels_[slot - 1U].on_reply(decoded.value(), now_ns);
+      } else if (!channels_[slot - 1U].on_reply(decoded.value(), now_ns)) {
+        continue;  // implausible: not an answer to anything either
       }
       admin_->on_reply(id, decoded.value(), now_ns);
     }
   }
+}
+
+bool BusLoop::addressed_to_us(const protocol::CanFrame& frame) const noexcept {
+  const protocol::FrameId id = protocol::unpack_id(frame.id);
+  if (id.low8 == settings_.host_id) {
+    return true;
+  }
+  // Device-id answers (and the save acknowledgement of some firmware) go to 0xFE, not to a host id.
+  if (id.type == static_cast<std::uint8_t>(protocol::CommType::get_device_id) &&
+      id.low8 == protocol::kDeviceIdReplyMarker) {
+    return true;
+  }
+  return admin_->listens_for_host(id.low8);
 }
 
 void BusLoop::take_port_events() noexcept {
@@ -129,23 +165,35 @@ void BusLoop::send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness
   if (admin_->wants_slot(motor)) {
     channel.lend_slot(now_ns, fresh);
     ++stats_.admin_slots;
-    send_frame(admin_->take_slot(now_ns), channel.settings().spec.ranges);
+    send_guarded(motor, admin_->take_slot(now_ns));
   } else {
-    send_frame(channel.command(now_ns, fresh), channel.settings().spec.ranges);
+    send_guarded(motor, channel.command(now_ns, fresh));
   }
 }
 
-void BusLoop::send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept {
+void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) noexcept {
+  MotorChannel& channel = channels_[motor];
+  const GuardedFrame guarded = guard_frame(message, channel.envelope());
+  channel.count_guarded(guarded.outcome);
+  if (moves_position_frame(guarded.frame)) {
+    channel.forget_position();
+  }
+  send_frame(guarded.frame, channel.settings().spec.ranges);
+}
+
+bool BusLoop::send_probe(const protocol::Message& message) noexcept { return send_frame(message, protocol::Ranges{}); }
+
+bool BusLoop::send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept {
   const auto frame = protocol::encode(message, ranges);
   if (!frame.ok()) {
     ++stats_.send_failed;
-    return;
+    return false;
   }
   switch (port_.send(frame.value())) {
     case can::SendStatus::sent:
       ++stats_.frames_sent;
       window_bits_ += can::frame_bits(frame.value());
-      break;
+      return true;
     case can::SendStatus::queue_full:
       ++stats_.send_queue_full;
       break;
@@ -154,6 +202,7 @@ void BusLoop::send_frame(const protocol::Message& message, const protocol::Range
       ++stats_.send_failed;
       break;
   }
+  return false;
 }
 
 void BusLoop::drain_events(std::size_t motor) noexcept {

@@ -52,6 +52,18 @@ std::string_view timeout_action_name(TimeoutAction action) noexcept {
   return "unknown";
 }
 
+std::string_view position_limit_action_name(PositionLimitAction action) noexcept {
+  switch (action) {
+    case PositionLimitAction::hold:
+      return "hold";
+    case PositionLimitAction::damp:
+      return "damp";
+    case PositionLimitAction::disable:
+      return "disable";
+  }
+  return "unknown";
+}
+
 std::string_view control_mode_name(ControlMode mode) noexcept {
   switch (mode) {
     case ControlMode::mit:

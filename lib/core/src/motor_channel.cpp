@@ -1,5 +1,9 @@
 #include "robstride/core/motor_channel.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstride::core {
@@ -35,6 +39,43 @@ void MotorChannel::set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_n
   }
   events_.push(MotorEvent{status_.lifecycle, to, reason, status_.mode, run_mode::unknown, now_ns});
   status_.lifecycle = to;
+  if (to != Lifecycle::enabled && to != Lifecycle::timeout) {
+    status_.limit_action = false;
+    rewrite_param_ = 0;
+  }
+  if (to == Lifecycle::offline) {
+    position_trusted_ = false;  // it may come back rebooted, elsewhere
+  }
+}
+
+void MotorChannel::report(Reason reason, std::int64_t now_ns, float value, float expected,
+                          std::uint16_t param) noexcept {
+  MotorEvent e{status_.lifecycle, status_.lifecycle, reason, status_.mode, run_mode::unknown, now_ns};
+  e.value = value;
+  e.expected = expected;
+  e.param = param;
+  events_.push(e);
+}
+
+float MotorChannel::inside_limits(float position) const noexcept {
+  return std::clamp(position, settings_.limits.position_min, settings_.limits.position_max);
+}
+
+FrameEnvelope MotorChannel::envelope() const noexcept {
+  FrameEnvelope e;
+  e.limits = settings_.limits;
+  e.can_timeout_ticks = can_timeout_ticks();
+  e.side = status_.limit_side;
+  return e;
+}
+
+void MotorChannel::count_guarded(GuardOutcome outcome) noexcept {
+  status_.guard_clamped += outcome == GuardOutcome::clamped ? 1U : 0U;
+  status_.guard_blocked += outcome == GuardOutcome::blocked ? 1U : 0U;
+}
+
+double MotorChannel::can_timeout_ticks() const noexcept {
+  return std::round(rp::can_timeout_ticks(settings_.motor_can_timeout_ms));
 }
 
 EnableRefusal MotorChannel::request_enable() noexcept {
@@ -108,6 +149,8 @@ void MotorChannel::clear_fault() noexcept {
   // The fault stays until the motor's own answer to the clear shows none.
   if (status_.lifecycle == Lifecycle::fault) {
     clear_pending_ = true;
+    position_trusted_ = false;  // an implausible-feedback fault starts a new track
+    implausible_in_a_row_ = 0;
   }
 }
 
@@ -135,7 +178,8 @@ void MotorChannel::begin_enabling() noexcept {
   prime_step_ = 0;
   written_limit_ = -1;
   written_acceleration_ = -1;
-  hold_position_ = status_.position;
+  hold_position_ = inside_limits(status_.position);
+  next_audit_ns_ = 0;
 }
 
 bool MotorChannel::can_lend_slot() const noexcept {
@@ -183,11 +227,99 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
     case Lifecycle::enabling:
       return enabling_frame();
     case Lifecycle::enabled:
-      return streaming_frame();
     case Lifecycle::timeout:
-      return timeout_frame();
+      break;
   }
-  return stop();
+  if (status_.limit_action) {
+    return limit_action_frame();
+  }
+  if (rewrite_param_ != 0) {
+    const std::uint16_t param = rewrite_param_;
+    rewrite_param_ = 0;
+    if (param == index::can_timeout) {
+      return write(param, static_cast<float>(can_timeout_ticks()));
+    }
+    return write(param, settings_.limits.torque);  // limit_torque; the mode's own limits are written by streaming
+  }
+  if (audit_due(now_ns)) {
+    return audit_frame(now_ns);
+  }
+  return status_.lifecycle == Lifecycle::enabled ? streaming_frame() : timeout_frame();
+}
+
+// The guarded parameters of the current firmware mode, read back in turn.
+bool MotorChannel::audit_due(std::int64_t now_ns) const noexcept {
+  const bool stopped_by_timeout =
+      status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
+  return status_.configured && !stopped_by_timeout && now_ns >= next_audit_ns_;
+}
+
+rp::Message MotorChannel::audit_frame(std::int64_t now_ns) noexcept {
+  std::array<std::uint16_t, 3> list{index::can_timeout, 0, 0};
+  std::size_t count = 1;
+  if (status_.run_mode == run_mode::csp) {
+    list[count++] = index::limit_spd;
+    list[count++] = index::limit_torque;
+  } else if (status_.run_mode == run_mode::velocity) {
+    list[count++] = index::limit_cur;
+    list[count++] = index::limit_torque;
+  }
+  audit_asked_ = audit_doubt_ != 0 ? audit_doubt_ : list[audit_cursor_++ % count];
+  next_audit_ns_ = now_ns + kAuditIntervalNs;
+  return rp::ParamRead{host_id_, settings_.id, audit_asked_};
+}
+
+void MotorChannel::on_audit(std::uint16_t param, double value, std::int64_t now_ns) noexcept {
+  double expected = value;
+  bool drifted = false;
+  switch (param) {
+    case index::can_timeout:
+      expected = can_timeout_ticks();
+      drifted = value != expected;
+      break;
+    case index::limit_spd:
+    case index::limit_cur:
+      expected = written_limit_;
+      drifted = written_limit_ >= 0 && std::fabs(value - expected) > 1e-4 * std::max(1.0, std::fabs(expected));
+      break;
+    case index::limit_torque:
+      expected = settings_.limits.torque;
+      drifted = value > expected * (1 + 1e-5);
+      break;
+    default:
+      break;
+  }
+  if (!drifted) {
+    audit_doubt_ = 0;
+    return;
+  }
+  if (audit_doubt_ != param) {
+    audit_doubt_ = param;  // a frame damaged on the wire reads wrong once: ask again in the next slot
+    next_audit_ns_ = now_ns;
+    return;
+  }
+  audit_doubt_ = 0;
+  ++status_.param_drifts;
+  report(Reason::param_drift, now_ns, static_cast<float>(value), static_cast<float>(expected), param);
+  if (param == index::limit_spd || param == index::limit_cur) {
+    written_limit_ = -1;  // streaming writes it again in the next slot
+  } else {
+    rewrite_param_ = param;
+  }
+}
+
+rp::Message MotorChannel::limit_action_frame() const noexcept {
+  switch (status_.run_mode) {
+    case run_mode::csp:
+      return write(index::loc_ref, limit_target_);
+    case run_mode::velocity:
+      return write(index::spd_ref, 0.0F);
+    case run_mode::current:
+      return write(index::iq_ref, 0.0F);
+    default:
+      break;
+  }
+  return settings_.on_position_limit == PositionLimitAction::hold ? mit_hold(limit_target_) : damp();
 }
 
 void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
@@ -200,6 +332,14 @@ void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexce
     }
   }
   awaiting_reply_ = true;
+  if (++window_requests_ >= kDuplicateWindow) {
+    if (window_replies_ > window_requests_ + kDuplicateSlack) {
+      ++status_.duplicate_windows;
+      report(Reason::duplicate_id, now_ns, static_cast<float>(window_replies_), static_cast<float>(window_requests_));
+    }
+    window_requests_ = 0;
+    window_replies_ = 0;
+  }
   // Limits are applied here, whoever wrote the mailbox: no path reaches the
   // motor unlimited. A non-finite setpoint is dropped and the last one stands.
   if (fresh != nullptr) {
@@ -214,7 +354,7 @@ void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexce
   const std::int64_t timeout_ns = static_cast<std::int64_t>(settings_.command_timeout_ms) * 1'000'000;
   if (status_.lifecycle == Lifecycle::enabled && now_ns - setpoint_ns_ > timeout_ns) {
     ++status_.timeouts;
-    hold_position_ = status_.position;
+    hold_position_ = inside_limits(status_.position);
     set_lifecycle(Lifecycle::timeout, Reason::command_timeout, now_ns);
   }
 }
@@ -241,7 +381,7 @@ void MotorChannel::take_setpoint(const Setpoint& limited, std::int64_t now_ns) n
     }
   }
   if (s.mode == ControlMode::hold && (!have_setpoint_ || setpoint_.mode != ControlMode::hold)) {
-    hold_position_ = status_.position;
+    hold_position_ = inside_limits(status_.position);
   }
   setpoint_ = s;
   have_setpoint_ = true;
@@ -293,28 +433,39 @@ rp::Message MotorChannel::switch_frame(std::int64_t now_ns) noexcept {
 rp::Message MotorChannel::enabling_frame() noexcept {
   // Before type 3, set the firmware mode's references to "stay where you are",
   // so the motor does not chase a stale loc_ref or spd_ref when it wakes.
+  // The motor's own watchdog and the mode's limits are written again on every enable: whatever
+  // changed them since (another tool, a reboot) does not survive it.
   const int step = prime_step_++;
+  if (step == 0) {
+    return write(index::can_timeout, static_cast<float>(can_timeout_ticks()));
+  }
   switch (status_.run_mode) {
     case run_mode::csp:
-      if (step == 0) {
+      if (step == 1) {
         written_limit_ = velocity_limit();
         return write(index::limit_spd, written_limit_);
       }
-      if (step == 1) {
+      if (step == 2) {
+        return write(index::limit_torque, settings_.limits.torque);
+      }
+      if (step == 3) {
         return write(index::loc_ref, hold_position_);
       }
       break;
     case run_mode::velocity:
-      if (step == 0) {
+      if (step == 1) {
         written_limit_ = current_limit();
         return write(index::limit_cur, written_limit_);
       }
-      if (step == 1) {
+      if (step == 2) {
+        return write(index::limit_torque, settings_.limits.torque);
+      }
+      if (step == 3) {
         return write(index::spd_ref, 0.0F);
       }
       break;
     case run_mode::current:
-      if (step == 0) {
+      if (step == 1) {
         return write(index::iq_ref, 0.0F);
       }
       break;
@@ -428,8 +579,82 @@ void MotorChannel::alive(std::int64_t now_ns) noexcept {
   }
 }
 
-void MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexcept {
-  if (const auto* fb = std::get_if<rp::Feedback>(&reply)) {
+bool MotorChannel::plausible(const rp::Feedback& fb, std::int64_t now_ns) const noexcept {
+  if (!position_trusted_) {
+    return std::isfinite(fb.position);
+  }
+  // The farthest the motor can have moved since the last trusted reply, with two periods of slack for
+  // replies that arrive bunched; positions wrap inside ±position_max, so a wrap is no jump.
+  const double elapsed_s = static_cast<double>(now_ns - trusted_ns_) * 1e-9 + 2.0 / settings_.rate_hz;
+  const double reach = settings_.spec.ranges.velocity_max * elapsed_s + kPositionSlackRad;
+  const double span = 2.0 * settings_.spec.ranges.position_max;
+  const double jump = std::fabs(static_cast<double>(fb.position) - trusted_position_);
+  return std::min(jump, std::fabs(span - jump)) <= reach;
+}
+
+void MotorChannel::note_implausible(const rp::Feedback& fb, std::int64_t now_ns) noexcept {
+  ++status_.implausible_replies;
+  if (++implausible_in_a_row_ < kImplausibleFault) {
+    return;
+  }
+  // Several in a row: either the motor is not where the daemon thinks or another node speaks for it.
+  implausible_in_a_row_ = 0;
+  position_trusted_ = false;
+  if (status_.lifecycle != Lifecycle::estop && status_.lifecycle != Lifecycle::offline) {
+    MotorEvent e{status_.lifecycle, Lifecycle::fault,  Reason::implausible_feedback,
+                 status_.mode,      run_mode::unknown, now_ns};
+    e.value = fb.position;
+    events_.push(e);
+    status_.lifecycle = Lifecycle::fault;
+    status_.limit_action = false;
+  }
+}
+
+void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
+  const MotorLimits& l = settings_.limits;
+  const float p = status_.position;
+  status_.limit_side = p > l.position_max   ? LimitSide::above
+                       : p < l.position_min ? LimitSide::below
+                                            : LimitSide::inside;
+  const float margin = settings_.position_limit_margin;
+  const bool stopped_by_timeout =
+      status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
+  const bool running = status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout;
+  if (!running || stopped_by_timeout) {
+    return;
+  }
+  if (!status_.limit_action && (p > l.position_max + margin || p < l.position_min - margin)) {
+    ++status_.position_limit_hits;
+    limit_target_ = inside_limits(p);
+    report(Reason::position_limit, now_ns, p, limit_target_);
+    if (settings_.on_position_limit == PositionLimitAction::disable) {
+      set_lifecycle(Lifecycle::disabled, Reason::position_limit, now_ns);
+    } else {
+      status_.limit_action = true;
+    }
+  } else if (status_.limit_action && p <= l.position_max + margin / 2 && p >= l.position_min - margin / 2) {
+    status_.limit_action = false;
+    report(Reason::inside_limits, now_ns, p, limit_target_);
+  }
+}
+
+bool MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexcept {
+  const auto* feedback = std::get_if<rp::Feedback>(&reply);
+  const bool answer =
+      (feedback != nullptr && !feedback->active_report) || std::holds_alternative<rp::ParamReadReply>(reply) ||
+      std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply);
+  if (answer) {
+    ++window_replies_;
+  }
+  if (feedback != nullptr && !plausible(*feedback, now_ns)) {
+    note_implausible(*feedback, now_ns);
+    return false;
+  }
+  if (const auto* fb = feedback) {
+    implausible_in_a_row_ = 0;
+    position_trusted_ = true;
+    trusted_position_ = fb->position;
+    trusted_ns_ = now_ns;
     alive(now_ns);
     status_.motor_mode = fb->mode;
     status_.position = fb->position;
@@ -442,7 +667,8 @@ void MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
         status_.fault_bits = 0;
         status_.fault_word = 0;
         set_lifecycle(Lifecycle::disabled, Reason::fault_cleared, now_ns);
-        return;
+        watch_position(now_ns);
+        return true;
       }
     }
     const bool stopped_by_timeout =
@@ -460,6 +686,7 @@ void MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
       // The motor left run mode by itself (its own canTimeout, a reboot): say so, do not re-enable.
       set_lifecycle(Lifecycle::disabled, Reason::left_run_mode, now_ns);
     }
+    watch_position(now_ns);
   } else if (const auto* report = std::get_if<rp::FaultReport>(&reply)) {
     status_.fault_word |= report->faults;
     status_.warning_word = report->warnings;
@@ -472,9 +699,16 @@ void MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
         switch_step_ == SwitchStep::verify) {
       run_mode_read_ = read->value[0];
     }
+    if (read->index == audit_asked_ && read->ok()) {
+      audit_asked_ = 0;
+      if (status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout) {
+        on_audit(read->index, rp::unpack_param_value(rp::find_parameter(read->index)->type, read->value), now_ns);
+      }
+    }
   } else if (std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply)) {
     alive(now_ns);
   }
+  return true;
 }
 
 }  // namespace robstride::core

@@ -1,5 +1,9 @@
 #include "robstride/core/motor_event.hpp"
 
+#include <fmt/format.h>
+
+#include "robstride/protocol/parameters.hpp"
+
 namespace robstride::core {
 
 std::string_view lifecycle_name(Lifecycle lifecycle) noexcept {
@@ -52,8 +56,44 @@ std::string_view reason_name(Reason reason) noexcept {
       return "run_mode written and read back";
     case Reason::mode_switch_failed:
       return "run_mode did not read back after 3 attempts";
+    case Reason::position_limit:
+      return "the measured position left the position limits";
+    case Reason::inside_limits:
+      return "the measured position is back inside the position limits";
+    case Reason::implausible_feedback:
+      return "implausible feedback: replies jumped further than the motor can move";
+    case Reason::param_drift:
+      return "a parameter the daemon guards read back changed; written again";
+    case Reason::duplicate_id:
+      return "more replies than requests: two devices answer as this id";
   }
   return "unknown";
+}
+
+std::string describe(const MotorEvent& e) {
+  std::string text =
+      e.from == e.to ? fmt::format("{}: {}", lifecycle_name(e.to), reason_name(e.reason))
+                     : fmt::format("{} -> {}: {}", lifecycle_name(e.from), lifecycle_name(e.to), reason_name(e.reason));
+  switch (e.reason) {
+    case Reason::mode_switch_failed:
+      text += fmt::format(" (run_mode read back {})", e.run_mode_read);
+      break;
+    case Reason::position_limit:
+      text += fmt::format(" (at {:.3f} rad, limit {:.3f})", e.value, e.expected);
+      break;
+    case Reason::implausible_feedback:
+      text += fmt::format(" (last claimed {:.3f} rad)", e.value);
+      break;
+    case Reason::param_drift: {
+      const protocol::ParamInfo* info = protocol::find_parameter(e.param);
+      text += fmt::format(" ({} read {}, the daemon set {})",
+                          info != nullptr ? info->name : std::string_view("parameter"), e.value, e.expected);
+      break;
+    }
+    default:
+      break;
+  }
+  return text;
 }
 
 }  // namespace robstride::core

@@ -28,8 +28,21 @@ std::optional<core::AdminOp> admin_op_of(std::uint8_t op) noexcept {
 }
 
 std::string event_kind(const core::MotorEvent& e) {
-  if (e.reason == core::Reason::mode_switched || e.reason == core::Reason::mode_switch_failed) {
-    return "mode_switch";
+  switch (e.reason) {
+    case core::Reason::mode_switched:
+    case core::Reason::mode_switch_failed:
+      return "mode_switch";
+    case core::Reason::position_limit:
+    case core::Reason::inside_limits:
+      return "position_limit";
+    case core::Reason::implausible_feedback:
+      return "implausible_feedback";
+    case core::Reason::param_drift:
+      return "param_drift";
+    case core::Reason::duplicate_id:
+      return "duplicate_id";
+    default:
+      break;
   }
   if (e.from == core::Lifecycle::offline) {
     return "online";
@@ -430,8 +443,8 @@ void Bridge::Impl::learn_parameters(std::size_t bus, const core::AdminResult& r,
       break;
     case core::AdminOp::configure: {
       const core::MotorSettings& m = buses[bus]->settings().motors[r.motor];
-      known[0x7028] = m.motor_can_timeout_ms * 20.0;  // canTimeout, 1/20000 s
-      known[0x7005] = core::run_mode_of(m.mode);
+      known[protocol::param_index::can_timeout] = protocol::can_timeout_ticks(m.motor_can_timeout_ms);
+      known[protocol::param_index::run_mode] = core::run_mode_of(m.mode);
       for (const auto& [param_name, value] : m.params) {
         if (const protocol::ParamInfo* info = protocol::find_parameter(std::string_view(param_name))) {
           known[info->index] = value;
@@ -558,12 +571,7 @@ void Bridge::Impl::publish_once(bool diagnostics_due) {
     const std::string& bus_name = loop.settings().name;
     core::BusEvent event;
     while (loop.take_event(event)) {
-      std::string text = fmt::format("{} -> {}: {}", core::lifecycle_name(event.event.from),
-                                     core::lifecycle_name(event.event.to), core::reason_name(event.event.reason));
-      if (event.event.reason == core::Reason::mode_switch_failed) {
-        text += fmt::format(" (run_mode read back {})", event.event.run_mode_read);
-      }
-      publish_event(bus_name, motor_name(b, event.motor), event_kind(event.event), text);
+      publish_event(bus_name, motor_name(b, event.motor), event_kind(event.event), core::describe(event.event));
       if (observer != nullptr) {
         observer->on_event(b, event);
       }

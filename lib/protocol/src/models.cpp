@@ -31,6 +31,20 @@ constexpr std::array<ModelRow, 9> kModels{{
     {Model::cybergear, "cybergear", {kPositionMax, 30.0F, 12.0F, 500.0F, 5.0F, 23.0F}},
 }};
 
+// Per model, the largest value of each range across the manuals and the tables other drivers ship
+// (reference §A6.2); LR's RS06 position range of 112.5 rad is a typo and is left out.
+constexpr std::array<ModelRow, 9> kWidestDocumented{{
+    {Model::rs00, "rs-00", {kPositionMax, 50.0F, 17.0F, 500.0F, 5.0F, 16.0F}},
+    {Model::rs01, "rs-01", {kPositionMax, 44.0F, 17.0F, 500.0F, 5.0F, 23.0F}},
+    {Model::rs02, "rs-02", {kPositionMax, 44.0F, 20.0F, 500.0F, 5.0F, 16.0F}},
+    {Model::rs03, "rs-03", {kPositionMax, 50.0F, 60.0F, 5000.0F, 100.0F, 43.0F}},
+    {Model::rs04, "rs-04", {15.0F, 33.0F, 120.0F, 5000.0F, 100.0F, 90.0F}},
+    {Model::rs05, "rs-05", {kPositionMax, 50.0F, 17.0F, 500.0F, 5.0F, 16.0F}},
+    {Model::rs06, "rs-06", {kPositionMax, 50.0F, 60.0F, 5000.0F, 100.0F, 57.0F}},
+    {Model::el05, "el-05", {kPositionMax, 50.0F, 6.0F, 500.0F, 5.0F, 11.0F}},
+    {Model::cybergear, "cybergear", {kPositionMax, 30.0F, 12.0F, 500.0F, 5.0F, 27.0F}},
+}};
+
 const ModelRow& row(Model model) noexcept {
   const auto* found =
       std::find_if(kModels.begin(), kModels.end(), [model](const ModelRow& r) { return r.model == model; });
@@ -79,6 +93,12 @@ bool same_name(std::string_view a, std::string_view b) noexcept {
 }  // namespace
 
 Ranges manual_ranges(Model model) noexcept { return row(model).ranges; }
+
+Ranges widest_documented_ranges(Model model) noexcept {
+  const auto* found = std::find_if(kWidestDocumented.begin(), kWidestDocumented.end(),
+                                   [model](const ModelRow& r) { return r.model == model; });
+  return found == kWidestDocumented.end() ? manual_ranges(model) : found->ranges;
+}
 
 ModelSpec model_spec(Model model) noexcept { return ModelSpec{model, manual_ranges(model)}; }
 

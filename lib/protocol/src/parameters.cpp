@@ -15,13 +15,19 @@ namespace {
 constexpr std::array<double, 5> kRunModes{0, 1, 2, 3, 5};
 constexpr std::array<double, 2> kSwitch{0, 1};
 
-constexpr ParamInfo entry(std::uint16_t index, std::string_view name, ParamType type, ParamAccess access,
-                          std::string_view unit, RangeRule range, std::string_view default_text,
+constexpr ParamInfo entry(ParamClass param_class, std::uint16_t index, std::string_view name, ParamType type,
+                          ParamAccess access, std::string_view unit, RangeRule range, std::string_view default_text,
                           std::string_view description, double fixed_min = 0, double fixed_max = 0,
                           std::span<const double> allowed = {}, bool cybergear_only = false) {
-  return ParamInfo{index,     name,      type,    access,       unit,        range,
-                   fixed_min, fixed_max, allowed, default_text, description, cybergear_only};
+  return ParamInfo{index,     name,    type,         access,      unit,           range,      fixed_min,
+                   fixed_max, allowed, default_text, description, cybergear_only, param_class};
 }
+
+constexpr auto OWNED = ParamClass::daemon_owned;
+constexpr auto LIMIT = ParamClass::limit;
+constexpr auto ZERO = ParamClass::zero_frame;
+constexpr auto MEASURED = ParamClass::measured;
+constexpr auto TUNING = ParamClass::tuning;
 
 constexpr auto RW = ParamAccess::read_write;
 constexpr auto RO = ParamAccess::read_only;
@@ -29,52 +35,63 @@ constexpr auto RO = ParamAccess::read_only;
 // Defaults are the RS00 manual's unless noted; ranges that depend on the model
 // are expressed as a RangeRule and resolved against the motor's ModelSpec.
 constexpr std::array kTable{
-    entry(0x7005, "run_mode", ParamType::u8, RW, "enum", RangeRule::none, "0",
+    entry(OWNED, 0x7005, "run_mode", ParamType::u8, RW, "enum", RangeRule::none, "0",
           "control mode: 0 operation control (MIT), 1 position PP (profile), 2 velocity, 3 current, 5 position CSP", 0,
           0, kRunModes),
-    entry(0x7006, "iq_ref", ParamType::f32, RW, "A", RangeRule::current_signed, "0",
+    entry(OWNED, 0x7006, "iq_ref", ParamType::f32, RW, "A", RangeRule::current_signed, "0",
           "current-mode Iq command (run_mode 3)"),
-    entry(0x700A, "spd_ref", ParamType::f32, RW, "rad/s", RangeRule::velocity_signed, "0",
+    entry(OWNED, 0x700A, "spd_ref", ParamType::f32, RW, "rad/s", RangeRule::velocity_signed, "0",
           "velocity-mode speed command (run_mode 2)"),
-    entry(0x700B, "limit_torque", ParamType::f32, RW, "N·m", RangeRule::torque_limit, "T_max", "torque limit"),
-    entry(0x7010, "cur_kp", ParamType::f32, RW, "", RangeRule::non_negative, "0.17 (RS04 0.05)", "current-loop Kp"),
-    entry(0x7011, "cur_ki", ParamType::f32, RW, "", RangeRule::non_negative, "0.012 (RS04 0.05)", "current-loop Ki"),
-    entry(0x7014, "cur_filt_gain", ParamType::f32, RW, "", RangeRule::fixed, "0.1", "current filter gain", 0.0, 1.0),
-    entry(0x7016, "loc_ref", ParamType::f32, RW, "rad", RangeRule::none, "0",
+    entry(LIMIT, 0x700B, "limit_torque", ParamType::f32, RW, "N·m", RangeRule::torque_limit, "T_max", "torque limit"),
+    entry(TUNING, 0x7010, "cur_kp", ParamType::f32, RW, "", RangeRule::non_negative, "0.17 (RS04 0.05)",
+          "current-loop Kp"),
+    entry(TUNING, 0x7011, "cur_ki", ParamType::f32, RW, "", RangeRule::non_negative, "0.012 (RS04 0.05)",
+          "current-loop Ki"),
+    entry(TUNING, 0x7014, "cur_filt_gain", ParamType::f32, RW, "", RangeRule::fixed, "0.1", "current filter gain", 0.0,
+          1.0),
+    entry(OWNED, 0x7016, "loc_ref", ParamType::f32, RW, "rad", RangeRule::none, "0",
           "position command for PP (run_mode 1) and CSP (run_mode 5)"),
-    entry(0x7017, "limit_spd", ParamType::f32, RW, "rad/s", RangeRule::velocity_limit, "",
+    entry(LIMIT, 0x7017, "limit_spd", ParamType::f32, RW, "rad/s", RangeRule::velocity_limit, "",
           "CSP speed limit (no effect in PP mode, which uses vel_max)"),
-    entry(0x7018, "limit_cur", ParamType::f32, RW, "A", RangeRule::current_limit, "",
+    entry(LIMIT, 0x7018, "limit_cur", ParamType::f32, RW, "A", RangeRule::current_limit, "",
           "current limit in velocity and position modes"),
-    entry(0x7019, "mechPos", ParamType::f32, RO, "rad", RangeRule::none, "", "load-side multi-turn mechanical angle"),
-    entry(0x701A, "iqf", ParamType::f32, RO, "A", RangeRule::none, "", "filtered Iq (reads 0 with torque off)"),
-    entry(0x701B, "mechVel", ParamType::f32, RO, "rad/s", RangeRule::none, "", "load-side speed"),
-    entry(0x701C, "VBUS", ParamType::f32, RO, "V", RangeRule::none, "", "bus voltage"),
-    entry(0x701D, "rotation", ParamType::i16, RO, "turns", RangeRule::none, "", "turn count (CyberGear only)", 0, 0, {},
-          true),
-    entry(0x701E, "loc_kp", ParamType::f32, RW, "", RangeRule::non_negative, "40 (RS03 60, RS04 80, CyberGear 30)",
-          "position-loop Kp"),
-    entry(0x701F, "spd_kp", ParamType::f32, RW, "", RangeRule::non_negative, "6 (CyberGear 1)", "speed-loop Kp"),
-    entry(0x7020, "spd_ki", ParamType::f32, RW, "", RangeRule::non_negative, "0.02 (CyberGear 0.002)", "speed-loop Ki"),
-    entry(0x7021, "spd_filt_gain", ParamType::f32, RW, "", RangeRule::fixed, "0.1", "speed filter gain", 0.0, 1.0),
-    entry(0x7022, "acc_rad", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "20", "velocity-mode acceleration"),
-    entry(0x7024, "vel_max", ParamType::f32, RW, "rad/s", RangeRule::velocity_limit, "10",
+    entry(MEASURED, 0x7019, "mechPos", ParamType::f32, RO, "rad", RangeRule::none, "",
+          "load-side multi-turn mechanical angle"),
+    entry(MEASURED, 0x701A, "iqf", ParamType::f32, RO, "A", RangeRule::none, "",
+          "filtered Iq (reads 0 with torque off)"),
+    entry(MEASURED, 0x701B, "mechVel", ParamType::f32, RO, "rad/s", RangeRule::none, "", "load-side speed"),
+    entry(MEASURED, 0x701C, "VBUS", ParamType::f32, RO, "V", RangeRule::none, "", "bus voltage"),
+    entry(MEASURED, 0x701D, "rotation", ParamType::i16, RO, "turns", RangeRule::none, "", "turn count (CyberGear only)",
+          0, 0, {}, true),
+    entry(TUNING, 0x701E, "loc_kp", ParamType::f32, RW, "", RangeRule::non_negative,
+          "40 (RS03 60, RS04 80, CyberGear 30)", "position-loop Kp"),
+    entry(TUNING, 0x701F, "spd_kp", ParamType::f32, RW, "", RangeRule::non_negative, "6 (CyberGear 1)",
+          "speed-loop Kp"),
+    entry(TUNING, 0x7020, "spd_ki", ParamType::f32, RW, "", RangeRule::non_negative, "0.02 (CyberGear 0.002)",
+          "speed-loop Ki"),
+    entry(TUNING, 0x7021, "spd_filt_gain", ParamType::f32, RW, "", RangeRule::fixed, "0.1", "speed filter gain", 0.0,
+          1.0),
+    entry(TUNING, 0x7022, "acc_rad", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "20",
+          "velocity-mode acceleration"),
+    entry(LIMIT, 0x7024, "vel_max", ParamType::f32, RW, "rad/s", RangeRule::velocity_limit, "10",
           "PP profile speed (writing 0 stops a PP move along its profile)"),
-    entry(0x7025, "acc_set", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "10", "PP profile acceleration"),
-    entry(0x7026, "EPScan_time", ParamType::u16, RW, "step", RangeRule::fixed, "1",
+    entry(TUNING, 0x7025, "acc_set", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "10",
+          "PP profile acceleration"),
+    entry(TUNING, 0x7026, "EPScan_time", ParamType::u16, RW, "step", RangeRule::fixed, "1",
           "active-report period: 1 = 10 ms, each +1 adds 5 ms", 1.0, 65535.0),
-    entry(0x7028, "canTimeout", ParamType::u32, RW, "1/20000 s", RangeRule::none, "0",
+    entry(OWNED, 0x7028, "canTimeout", ParamType::u32, RW, "1/20000 s", RangeRule::none, "0",
           "CAN watchdog: 20000 = 1 s, 0 = off; on silence the motor drops to reset mode"),
-    entry(0x7029, "zero_sta", ParamType::u8, RW, "enum", RangeRule::none, "0",
+    entry(ZERO, 0x7029, "zero_sta", ParamType::u8, RW, "enum", RangeRule::none, "0",
           "power-up angle window: 0 = 0..2π, 1 = -π..π (save with type 22)", 0, 0, kSwitch),
-    entry(0x702A, "damper", ParamType::u8, RW, "switch", RangeRule::none, "0",
+    entry(TUNING, 0x702A, "damper", ParamType::u8, RW, "switch", RangeRule::none, "0",
           "1 disables the un-powered back-drive damping protection", 0, 0, kSwitch),
-    entry(0x702B, "add_offset", ParamType::f32, RW, "rad", RangeRule::none, "0", "constant shift of the zero position"),
-    entry(0x702C, "alveolous_open", ParamType::u8, RW, "switch", RangeRule::none, "0",
+    entry(ZERO, 0x702B, "add_offset", ParamType::f32, RW, "rad", RangeRule::none, "0",
+          "constant shift of the zero position"),
+    entry(TUNING, 0x702C, "alveolous_open", ParamType::u8, RW, "switch", RangeRule::none, "0",
           "cogging compensation (operation-control mode, after cogging calibration)", 0, 0, kSwitch),
-    entry(0x702D, "iq_test", ParamType::u8, RW, "switch", RangeRule::none, "0",
+    entry(TUNING, 0x702D, "iq_test", ParamType::u8, RW, "switch", RangeRule::none, "0",
           "longer, more accurate initialisation calibration at boot", 0, 0, kSwitch),
-    entry(0x702E, "dcc_set", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "10",
+    entry(TUNING, 0x702E, "dcc_set", ParamType::f32, RW, "rad/s²", RangeRule::non_negative, "10",
           "PP deceleration (used when the firmware separates it from acc_set)"),
 };
 
@@ -164,6 +181,22 @@ std::optional<ParamType> param_type_from_name(std::string_view name) noexcept {
     return ParamType::f32;
   }
   return std::nullopt;
+}
+
+std::string_view param_class_name(ParamClass param_class) noexcept {
+  switch (param_class) {
+    case ParamClass::measured:
+      return "measured";
+    case ParamClass::daemon_owned:
+      return "daemon-owned";
+    case ParamClass::limit:
+      return "limit";
+    case ParamClass::zero_frame:
+      return "zero frame";
+    case ParamClass::tuning:
+      return "tuning";
+  }
+  return "?";
 }
 
 std::string_view param_access_name(ParamAccess access) noexcept {

@@ -18,37 +18,37 @@ namespace rp = protocol;
 constexpr double kDt = static_cast<double>(Physics::kStepNs) * 1e-9;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
-// canTimeout counts in 1/20000 s.
-constexpr std::int64_t kCanTimeoutTickNs = 50'000;
+constexpr std::int64_t kCanTimeoutTickNs = rp::kCanTimeoutTickNs;
 
-// Parameter indices the firmware acts on.
-enum Param : std::uint16_t {
-  kRunMode = 0x7005,
-  kIqRef = 0x7006,
-  kSpdRef = 0x700A,
-  kLimitTorque = 0x700B,
-  kLocRef = 0x7016,
-  kLimitSpd = 0x7017,
-  kLimitCur = 0x7018,
-  kMechPos = 0x7019,
-  kIqf = 0x701A,
-  kMechVel = 0x701B,
-  kVbus = 0x701C,
-  kRotation = 0x701D,
-  kLocKp = 0x701E,
-  kSpdKp = 0x701F,
-  kSpdKi = 0x7020,
-  kAccRad = 0x7022,
-  kVelMax = 0x7024,
-  kAccSet = 0x7025,
-  kEpScanTime = 0x7026,
-  kCanTimeout = 0x7028,
-  kZeroSta = 0x7029,
-  kAddOffset = 0x702B,
-  kDccSet = 0x702E,
-};
-
-enum RunMode : int { kOperationControl = 0, kProfilePosition = 1, kVelocity = 2, kCurrent = 3, kCsp = 5 };
+// Parameter indices and run modes the firmware acts on.
+constexpr std::uint16_t kRunMode = rp::param_index::run_mode;
+constexpr std::uint16_t kIqRef = rp::param_index::iq_ref;
+constexpr std::uint16_t kSpdRef = rp::param_index::spd_ref;
+constexpr std::uint16_t kLimitTorque = rp::param_index::limit_torque;
+constexpr std::uint16_t kLocRef = rp::param_index::loc_ref;
+constexpr std::uint16_t kLimitSpd = rp::param_index::limit_spd;
+constexpr std::uint16_t kLimitCur = rp::param_index::limit_cur;
+constexpr std::uint16_t kMechPos = rp::param_index::mech_pos;
+constexpr std::uint16_t kIqf = rp::param_index::iqf;
+constexpr std::uint16_t kMechVel = rp::param_index::mech_vel;
+constexpr std::uint16_t kVbus = rp::param_index::vbus;
+constexpr std::uint16_t kRotation = rp::param_index::rotation;
+constexpr std::uint16_t kLocKp = rp::param_index::loc_kp;
+constexpr std::uint16_t kSpdKp = rp::param_index::spd_kp;
+constexpr std::uint16_t kSpdKi = rp::param_index::spd_ki;
+constexpr std::uint16_t kAccRad = rp::param_index::acc_rad;
+constexpr std::uint16_t kVelMax = rp::param_index::vel_max;
+constexpr std::uint16_t kAccSet = rp::param_index::acc_set;
+constexpr std::uint16_t kEpScanTime = rp::param_index::epscan_time;
+constexpr std::uint16_t kCanTimeout = rp::param_index::can_timeout;
+constexpr std::uint16_t kZeroSta = rp::param_index::zero_sta;
+constexpr std::uint16_t kAddOffset = rp::param_index::add_offset;
+constexpr std::uint16_t kDccSet = rp::param_index::dcc_set;
+constexpr int kOperationControl = rp::run_mode::operation_control;
+constexpr int kProfilePosition = rp::run_mode::profile_position;
+constexpr int kVelocity = rp::run_mode::velocity;
+constexpr int kCurrent = rp::run_mode::current;
+constexpr int kCsp = rp::run_mode::csp;
 
 // Type-21 fault-word bits the simulator raises (reference §A5.8).
 namespace word {

@@ -2,10 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 namespace robstride::config {
@@ -31,13 +33,21 @@ class YamlReader {
   // The text of a mapping key under `path`; a list or mapping used as a key fails.
   [[nodiscard]] std::string key_text(const YAML::Node& key, const std::string& path) const;
 
+  // A number that is NaN or infinite is refused as such: no key takes one.
   template <typename T>
   T value(const YAML::Node& node, const std::string& path, const char* expected) const {
+    T result{};
     try {
-      return node.as<T>();
+      result = node.as<T>();
     } catch (const YAML::Exception&) {
       fail(node, path, std::string("expected ") + expected + ", got '" + node.Scalar() + "'");
     }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(result)) {
+        fail(node, path, std::string("'") + node.Scalar() + "' is not a finite number; expected " + expected);
+      }
+    }
+    return result;
   }
 
   double number(const YAML::Node& map, const char* key, const std::string& path, double fallback) const;

@@ -68,7 +68,7 @@ enum class AdminDetail : std::uint8_t {
   unknown_motor,
   unknown_parameter,
   invalid_value,    // param_error says how
-  owned_by_daemon,  // run_mode: the daemon owns it (use set_mode)
+  owned_by_daemon,  // run_mode, the refs, canTimeout: the daemon sets them (docs/safety.md)
   invalid_id,       // set_id: outside 1..127 or taken on this bus
   motor_offline,
   motor_enabled,  // zero, save, set_id need a disabled motor
@@ -82,6 +82,8 @@ enum class AdminDetail : std::uint8_t {
   fault_persists,  // the motor still reports a fault after the clear
   config_drift,    // configure: the motor's value differed from the config (then written)
   queue_full,      // the bus had too many requests waiting
+  beyond_limit,    // a limit parameter above the configured limit (expected holds the limit)
+  set_by_config,   // the configuration's `params` set this parameter on this motor
 };
 
 std::string_view admin_detail_text(AdminDetail detail) noexcept;

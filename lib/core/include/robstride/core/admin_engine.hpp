@@ -13,6 +13,19 @@
 
 namespace robstride::core {
 
+// Where the admin engine sends scan probes: frames to ids without a slot,
+// counted and timed like every other frame of the bus.
+class ProbeSink {
+ public:
+  virtual bool send_probe(const protocol::Message& message) noexcept = 0;
+
+ protected:
+  ProbeSink() = default;
+  ProbeSink(const ProbeSink&) = default;
+  ProbeSink& operator=(const ProbeSink&) = default;
+  virtual ~ProbeSink() = default;
+};
+
 // Runs admin operations on the bus thread, one at a time. A frame for a
 // configured motor goes out in that motor's own slot, in place of its poll or
 // command, so the bus carries exactly the budgeted frames and no motor's rate
@@ -42,7 +55,7 @@ class AdminEngine {
   // `periods_ns[i]` is motor i's slot period; `spare_load` the fraction of
   // the bus the control frames leave free.
   AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
-              std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
+              ProbeSink& probes, std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
 
   // Producer side (one non-real-time thread): false when the queue is full.
   bool submit(const AdminRequest& request) noexcept { return requests_.try_push(request); }
@@ -58,6 +71,8 @@ class AdminEngine {
   [[nodiscard]] std::uint64_t probes_sent() const noexcept { return probes_sent_; }
   [[nodiscard]] std::uint64_t results_dropped() const noexcept { return results_dropped_; }
   [[nodiscard]] bool busy() const noexcept { return kind_ != Kind::idle; }
+  // A scan asks motors to answer other host ids; their replies are this daemon's meanwhile.
+  [[nodiscard]] bool listens_for_host(std::uint8_t host_id) const noexcept;
 
  private:
   enum class Kind : std::uint8_t { idle, frames, condition, scan };
@@ -97,6 +112,7 @@ class AdminEngine {
   std::vector<MotorChannel>& channels_;
   std::vector<std::int64_t> periods_ns_;
   can::Port& port_;
+  ProbeSink& probes_;
   std::uint8_t host_id_;
   std::int64_t probe_interval_ns_;
   can::SpscQueue<AdminRequest> requests_;

@@ -25,7 +25,8 @@ struct BusLoopStats {
   std::uint64_t send_queue_full = 0;
   std::uint64_t send_failed = 0;
   std::uint64_t frames_received = 0;
-  std::uint64_t foreign_frames = 0;  // frames from ids not configured on this bus
+  std::uint64_t foreign_frames = 0;    // frames from ids not configured on this bus
+  std::uint64_t untrusted_frames = 0;  // replies addressed to another host id: not this daemon's
   std::uint64_t decode_errors = 0;
   std::uint64_t overruns = 0;     // schedule slots missed by a late thread
   std::uint64_t admin_slots = 0;  // slots lent to admin operations
@@ -60,7 +61,7 @@ struct BusEvent {
 // snapshot and the motors' events. The real-time thread calls it between
 // absolute sleeps; tests call it on simulated time. After construction it
 // allocates nothing and takes no lock.
-class BusLoop {
+class BusLoop : private ProbeSink {
  public:
   static constexpr std::size_t kEventCapacity = 256;
   static constexpr std::int64_t kStatsWindowNs = 1'000'000'000;
@@ -103,7 +104,11 @@ class BusLoop {
   void receive(std::int64_t now_ns) noexcept;
   void take_port_events() noexcept;
   void send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness_ns) noexcept;
-  void send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
+  // Every frame for a configured motor goes through its envelope (frame_guard.hpp) here.
+  void send_guarded(std::size_t motor, const protocol::Message& message) noexcept;
+  bool send_probe(const protocol::Message& message) noexcept override;
+  bool send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
+  [[nodiscard]] bool addressed_to_us(const protocol::CanFrame& frame) const noexcept;
   void drain_events(std::size_t motor) noexcept;
   void publish(std::int64_t now_ns) noexcept;
 

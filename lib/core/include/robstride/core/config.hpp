@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -11,11 +12,22 @@
 
 namespace robstride::core {
 
+// Motors one daemon serves: each fits one sample of the parameters topic
+// (idl: sequence<MotorParameters_, 128>); a bus serves kMaxMotorsPerBus.
+inline constexpr std::size_t kMaxMotors = 128;
+
 // What a motor does when its command watchdog fires.
 enum class TimeoutAction : std::uint8_t {
   damp,     // MIT with kp = 0 and damp_kd: the joint can be moved by hand, slowly
   hold,     // hold the position measured when the watchdog fired
   disable,  // stop (type 4): the motor goes limp
+};
+
+// What a motor does when its measured position leaves the position limits by more than the margin.
+enum class PositionLimitAction : std::uint8_t {
+  hold,     // hold the nearest limit (MIT with the last gains; CSP at the limit; velocity and current at 0)
+  damp,     // MIT damp; in CSP, velocity and current mode the same as hold
+  disable,  // stop (type 4)
 };
 
 struct MotorSettings {
@@ -32,6 +44,8 @@ struct MotorSettings {
   int motor_can_timeout_ms = 200;  // written to canTimeout (0x7028); 0 turns the motor's watchdog off
   std::vector<std::pair<std::string, double>> params;  // applied and verified at start
   bool enable_on_start = false;
+  PositionLimitAction on_position_limit = PositionLimitAction::hold;
+  float position_limit_margin = 0.1F;  // rad past a limit before on_position_limit acts
 };
 
 struct BusSettings {
@@ -50,5 +64,6 @@ struct RealtimeSettings {
 };
 
 std::string_view timeout_action_name(TimeoutAction action) noexcept;
+std::string_view position_limit_action_name(PositionLimitAction action) noexcept;
 
 }  // namespace robstride::core

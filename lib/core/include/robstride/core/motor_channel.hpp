@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "robstride/core/config.hpp"
+#include "robstride/core/frame_guard.hpp"
 #include "robstride/core/limits.hpp"
 #include "robstride/core/motor_event.hpp"
 #include "robstride/core/setpoint.hpp"
@@ -11,14 +12,7 @@
 
 namespace robstride::core {
 
-// run_mode (0x7005) values of the firmware.
-namespace run_mode {
-inline constexpr std::int32_t operation_control = 0;  // type-1 MIT frames
-inline constexpr std::int32_t velocity = 2;
-inline constexpr std::int32_t current = 3;
-inline constexpr std::int32_t csp = 5;
-inline constexpr std::int32_t unknown = -1;
-}  // namespace run_mode
+namespace run_mode = protocol::run_mode;
 
 // The firmware mode that streams `mode`: mit, damp and hold are all type-1 frames.
 std::int32_t run_mode_of(ControlMode mode) noexcept;
@@ -46,6 +40,14 @@ struct MotorStatus {
   std::uint64_t clamped_setpoints = 0;   // setpoints the limits changed
   std::uint64_t rejected_setpoints = 0;  // setpoints with a non-finite field, dropped
   std::uint64_t mode_switches = 0;
+  LimitSide limit_side = LimitSide::inside;  // where the trusted position stands against the limits
+  bool limit_action = false;                 // on_position_limit is acting
+  std::uint64_t position_limit_hits = 0;
+  std::uint64_t implausible_replies = 0;  // replies dropped: a jump the motor cannot make
+  std::uint64_t guard_clamped = 0;        // frames the envelope changed on the way out
+  std::uint64_t guard_blocked = 0;        // frames the envelope replaced
+  std::uint64_t param_drifts = 0;         // guarded parameters found changed and written again
+  std::uint64_t duplicate_windows = 0;    // windows with more replies than requests
 };
 
 // Why an enable request was not taken.
@@ -65,6 +67,15 @@ class MotorChannel {
   static constexpr std::uint32_t kOfflineAfterMissed = 3;
   static constexpr std::int64_t kOfflineSilenceNs = 50'000'000;
   static constexpr int kModeSwitchAttempts = 3;
+  // Replies whose position jumps further than velocity_max allows are dropped; this many in a row is a fault.
+  static constexpr std::uint32_t kImplausibleFault = 3;
+  static constexpr float kPositionSlackRad = 0.05F;  // encoder quantisation and timestamp jitter
+  // Guarded parameters (canTimeout, the mode's limits) are read back one per this interval while enabled.
+  static constexpr std::int64_t kAuditIntervalNs = 400'000'000;
+  // Requests per window of the duplicate-id check, and the surplus of replies it tolerates (a CAN
+  // controller's retransmission can deliver a frame twice; a second device doubles every answer).
+  static constexpr std::uint32_t kDuplicateWindow = 64;
+  static constexpr std::uint32_t kDuplicateSlack = 16;
 
   MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept;
 
@@ -77,7 +88,13 @@ class MotorChannel {
   // admin operation sends its frame in it instead.
   void lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept;
   // A reply from this motor (feedback, fault report, device id, parameter read).
-  void on_reply(const protocol::Message& reply, std::int64_t now_ns) noexcept;
+  // False when it was dropped as implausible: nobody else may act on it either.
+  bool on_reply(const protocol::Message& reply, std::int64_t now_ns) noexcept;
+  // What this motor's frames may ask for now: the bus loop guards every frame with it.
+  [[nodiscard]] FrameEnvelope envelope() const noexcept;
+  void count_guarded(GuardOutcome outcome) noexcept;
+  // The position frame moved (set zero, zero_sta, add_offset): the next reply starts a new trusted track.
+  void forget_position() noexcept { position_trusted_ = false; }
 
   EnableRefusal request_enable() noexcept;
   void request_disable() noexcept;
@@ -112,6 +129,17 @@ class MotorChannel {
   void begin_switch(ControlMode mode, bool resume, std::int64_t now_ns) noexcept;
   void begin_enabling() noexcept;
   void alive(std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool plausible(const protocol::Feedback& feedback, std::int64_t now_ns) const noexcept;
+  void note_implausible(const protocol::Feedback& feedback, std::int64_t now_ns) noexcept;
+  void watch_position(std::int64_t now_ns) noexcept;
+  void report(Reason reason, std::int64_t now_ns, float value = 0, float expected = 0,
+              std::uint16_t param = 0) noexcept;
+  [[nodiscard]] float inside_limits(float position) const noexcept;
+  [[nodiscard]] bool audit_due(std::int64_t now_ns) const noexcept;
+  protocol::Message audit_frame(std::int64_t now_ns) noexcept;
+  void on_audit(std::uint16_t param, double value, std::int64_t now_ns) noexcept;
+  [[nodiscard]] protocol::Message limit_action_frame() const noexcept;
+  [[nodiscard]] double can_timeout_ticks() const noexcept;
   protocol::Message switch_frame(std::int64_t now_ns) noexcept;
   protocol::Message enabling_frame() noexcept;
   protocol::Message streaming_frame() noexcept;
@@ -146,6 +174,22 @@ class MotorChannel {
   int switch_attempts_ = 0;
   bool switch_resume_ = false;
   std::int32_t run_mode_read_ = run_mode::unknown;
+  // Feedback trust: the last position taken, and when.
+  bool position_trusted_ = false;
+  float trusted_position_ = 0;
+  std::int64_t trusted_ns_ = 0;
+  std::uint32_t implausible_in_a_row_ = 0;
+  // Position envelope: where on_position_limit holds.
+  float limit_target_ = 0;
+  // Read-back of guarded parameters: the next one due, the one asked, and a write it found needed.
+  std::int64_t next_audit_ns_ = 0;
+  std::size_t audit_cursor_ = 0;
+  std::uint16_t audit_asked_ = 0;
+  std::uint16_t audit_doubt_ = 0;  // read back different once: read again before calling it drift
+  std::uint16_t rewrite_param_ = 0;
+  // Duplicate-id check.
+  std::uint32_t window_requests_ = 0;
+  std::uint32_t window_replies_ = 0;
 };
 
 }  // namespace robstride::core

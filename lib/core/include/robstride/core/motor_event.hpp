@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "robstride/core/setpoint.hpp"
@@ -28,6 +29,12 @@ enum class Reason : std::uint8_t {
   estop_released,      // the e-stop was released
   mode_switched,       // run_mode was written and read back
   mode_switch_failed,  // run_mode did not read back after every retry
+  // Reports that do not change the lifecycle (from == to) unless an action says so:
+  position_limit,        // the measured position left the limits by more than the margin
+  inside_limits,         // back inside after a position_limit: setpoints apply again
+  implausible_feedback,  // replies jumped further than the motor can move, several in a row: a fault
+  param_drift,           // a limit parameter or canTimeout read back other than the daemon set it; written again
+  duplicate_id,          // more replies than requests: two devices answer as this id
 };
 
 std::string_view reason_name(Reason reason) noexcept;
@@ -40,7 +47,13 @@ struct MotorEvent {
   ControlMode mode = ControlMode::mit;  // the mode after the change
   std::int32_t run_mode_read = -1;      // mode_switch_failed: what run_mode read back (-1: no answer)
   std::int64_t time_ns = 0;
+  std::uint16_t param = 0;  // param_drift: the parameter
+  float value = 0;          // param_drift: what it read; position_limit, implausible_feedback: the position
+  float expected = 0;       // param_drift: what the daemon set; position_limit: the limit
 };
+
+// "disabled -> enabled: confirmed by the motor" and the details some reasons carry.
+std::string describe(const MotorEvent& event);
 
 // A few events between two drains of the bus thread, in fixed storage. When
 // it is full the oldest stay and the newest are counted as dropped.

@@ -33,6 +33,9 @@ struct ModelSpec {
 
 // The values of the 2026-04 manuals (reference §A6.1).
 Ranges manual_ranges(Model model) noexcept;
+// The widest value any documented table gives each range of `model` (reference §A6.2): a
+// configuration may override the manual's ranges up to these, never beyond.
+Ranges widest_documented_ranges(Model model) noexcept;
 ModelSpec model_spec(Model model) noexcept;
 
 // Canonical name: "rs-00" … "rs-06", "el-05", "cybergear".

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "robstride/protocol/firmware.hpp"
 #include "robstride/protocol/models.hpp"
 #include "robstride/protocol/result.hpp"
 
@@ -30,6 +31,17 @@ enum class RangeRule : std::uint8_t {
   current_limit,    // 0..current_max
 };
 
+// Who may write a parameter and how the daemon guards it (docs/safety.md).
+enum class ParamClass : std::uint8_t {
+  measured,      // read-only values the motor measures
+  daemon_owned,  // set by the daemon from its config or from setpoints: run_mode, the refs, canTimeout
+  limit,         // bounds the firmware's own loops: written only inside the configured limits, re-asserted
+  zero_frame,    // moves the position frame the limits are expressed in: only while the motor is disabled
+  tuning,        // gains, filters, switches: checked against the model's ranges
+};
+
+std::string_view param_class_name(ParamClass param_class) noexcept;
+
 struct ParamInfo {
   std::uint16_t index;
   std::string_view name;
@@ -43,21 +55,8 @@ struct ParamInfo {
   std::string_view default_text;
   std::string_view description;
   bool cybergear_only;
+  ParamClass param_class;
 };
-
-// The indices code refers to by name (the table has them all).
-namespace param_index {
-inline constexpr std::uint16_t run_mode = 0x7005;
-inline constexpr std::uint16_t iq_ref = 0x7006;
-inline constexpr std::uint16_t spd_ref = 0x700A;
-inline constexpr std::uint16_t loc_ref = 0x7016;
-inline constexpr std::uint16_t limit_spd = 0x7017;
-inline constexpr std::uint16_t limit_cur = 0x7018;
-inline constexpr std::uint16_t loc_kp = 0x701E;
-inline constexpr std::uint16_t acc_rad = 0x7022;
-inline constexpr std::uint16_t can_timeout = 0x7028;
-inline constexpr std::uint16_t zero_sta = 0x7029;
-}  // namespace param_index
 
 struct ValueRange {
   double min;

@@ -6,6 +6,7 @@ robstride_add_test_binary(core_tests
     lateness_stats_test.cpp
     limits_test.cpp
     mode_switch_test.cpp
+    safety_envelope_test.cpp
     realtime_test.cpp
     schedule_test.cpp
     triple_buffer_test.cpp

@@ -613,6 +613,7 @@ void MotorChannel::note_implausible(const rp::Feedback& fb, std::int64_t now_ns)
 void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
   const MotorLimits& l = settings_.limits;
   const float p = status_.position;
+  const LimitSide was = status_.limit_side;
   status_.limit_side = p > l.position_max   ? LimitSide::above
                        : p < l.position_min ? LimitSide::below
                                             : LimitSide::inside;
@@ -623,8 +624,15 @@ void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
   if (!running || stopped_by_timeout) {
     return;
   }
-  if (!status_.limit_action && (p > l.position_max + margin || p < l.position_min - margin)) {
+  if (was == LimitSide::inside && status_.limit_side != LimitSide::inside) {
+    // From here on the frame guard removes every push further out; said at most once a second.
     ++status_.position_limit_hits;
+    if (now_ns >= next_limit_report_ns_) {
+      next_limit_report_ns_ = now_ns + kLimitReportIntervalNs;
+      report(Reason::position_limit, now_ns, p, inside_limits(p));
+    }
+  }
+  if (!status_.limit_action && (p > l.position_max + margin || p < l.position_min - margin)) {
     limit_target_ = inside_limits(p);
     report(Reason::position_limit, now_ns, p, limit_target_);
     if (settings_.on_position_limit == PositionLimitAction::disable) {

@@ -72,6 +72,7 @@ class MotorChannel {
   static constexpr float kPositionSlackRad = 0.05F;  // encoder quantisation and timestamp jitter
   // Guarded parameters (canTimeout, the mode's limits) are read back one per this interval while enabled.
   static constexpr std::int64_t kAuditIntervalNs = 400'000'000;
+  static constexpr std::int64_t kLimitReportIntervalNs = 1'000'000'000;
   // Requests per window of the duplicate-id check, and the surplus of replies it tolerates (a CAN
   // controller's retransmission can deliver a frame twice; a second device doubles every answer).
   static constexpr std::uint32_t kDuplicateWindow = 64;
@@ -181,6 +182,7 @@ class MotorChannel {
   std::uint32_t implausible_in_a_row_ = 0;
   // Position envelope: where on_position_limit holds.
   float limit_target_ = 0;
+  std::int64_t next_limit_report_ns_ = 0;  // a crossing of a limit is reported at most once a second
   // Read-back of guarded parameters: the next one due, the one asked, and a write it found needed.
   std::int64_t next_audit_ns_ = 0;
   std::size_t audit_cursor_ = 0;

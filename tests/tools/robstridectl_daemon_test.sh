@@ -75,6 +75,31 @@ expect '"id":4' scan sim_arm --end-id 6 --json
 ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
 grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
 
+# Issue 12: what the daemon owns is refused with the key that controls it.
+for args in "shoulder canTimeout 0" "shoulder loc_ref 100" "sim_arm:2 limit_spd 30"; do
+  status=0; ctl param set $args 2>"$work/owned.err" || status=$?
+  [[ $status -eq 1 ]] && grep -Eq "motor_can_timeout_ms in the configuration|send a position setpoint|above the configured limit" "$work/owned.err" ||
+    fail "param set $args exited $status: $(cat "$work/owned.err")"
+done
+
+# Issue 12: a move ends with the motor disabled, whatever ends it.
+status=0; ctl move wrist --mode velocity --velocity nan 2>"$work/nan.err" || status=$?
+[[ $status -eq 2 ]] && grep -q "not a finite number; nothing was sent" "$work/nan.err" || fail "move with NaN exited $status"
+status=0; ctl move wrist --mode velocity --velocity 1 --kp 5 --duration 10 2>"$work/refused.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "the daemon refused a setpoint: .*kp is not used in velocity mode" "$work/refused.err" ||
+  fail "move with a refused setpoint exited $status: $(cat "$work/refused.err")"
+grep -q "disable wrist: ok" "$work/refused.err" || fail "the refused move did not disable wrist: $(cat "$work/refused.err")"
+# Not through ctl(): $! must be robstridectl itself, not a subshell that ignores SIGINT.
+"$ctl" --prefix "$prefix" --timeout 20 move elbow --mode position --position 0.3 --duration 30 >"$work/move.out" 2>"$work/move.err" &
+move_pid=$!
+for _ in $(seq 1 400); do grep -q "enable elbow: ok" "$work/move.out" && break; sleep 0.05; done
+grep -q "enable elbow: ok" "$work/move.out" || fail "move elbow never enabled: $(cat "$work/move.err")"
+kill -INT "$move_pid"
+status=0; wait "$move_pid" || status=$?
+[[ $status -eq 130 ]] && grep -q "interrupted (SIGINT); disabling elbow" "$work/move.err" && grep -q "disable elbow: ok" "$work/move.err" ||
+  fail "move interrupted by SIGINT exited $status: $(cat "$work/move.err")"
+expect "elbow +2 position +disabled " status elbow
+
 # Bring-up: move, record, param dump and load.
 expect "wrist after 1 s of velocity: enabled, position [0-9.]+ rad, velocity 2\.[0-9]+ rad/s" \
   move wrist --mode velocity --velocity 2 --duration 1

@@ -1,6 +1,10 @@
 #include "bringup_commands.hpp"
 
 #include <fmt/format.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
@@ -53,12 +57,67 @@ int failed(const std::optional<ReplyView>& reply, Requester& client, std::ostrea
 
 }  // namespace
 
+namespace {
+
+std::atomic<int> move_signal{0};
+
+extern "C" void on_move_signal(int signal_number) { move_signal.store(signal_number); }
+
+// SIGINT and SIGTERM end the move through its disable, not the process; restored afterwards.
+class MoveSignals {
+ public:
+  MoveSignals() {
+    move_signal.store(0);
+    struct sigaction action {};
+    action.sa_handler = on_move_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  MoveSignals(const MoveSignals&) = delete;
+  MoveSignals& operator=(const MoveSignals&) = delete;
+  ~MoveSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// Every way out of a move that enabled the motor goes through here.
+int end_move(DaemonClient& client, const std::string& motor, const std::string& why, int code, std::ostream& err) {
+  err << fmt::format("robstridectl: move {}: {}; disabling {}\n", motor, why, motor);
+  const auto disabled = ask_simple(client, core::AdminOp::disable, motor);
+  if (!disabled || disabled->status != 0) {
+    err << "robstridectl: the disable failed too: " << (disabled ? disabled->message : client.unreachable_message())
+        << "; the motor's own canTimeout stops it if the daemon is gone\n";
+    return code;
+  }
+  err << "robstridectl: " << disabled->message << '\n';
+  return code;
+}
+
+}  // namespace
+
 int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std::ostream& err) {
   static constexpr std::string_view kModes[] = {"mit", "position", "velocity", "current", "damp", "hold"};
   const auto mode = std::find(std::begin(kModes), std::end(kModes), o.mode);
   if (mode == std::end(kModes)) {
     err << fmt::format("robstridectl: move --mode {}: use mit, position, velocity, current, damp or hold\n", o.mode);
     return kExitUsage;
+  }
+  const std::pair<const char*, double> values[] = {
+      {"--position", o.position},       {"--velocity", o.velocity},           {"--kp", o.kp},
+      {"--kd", o.kd},                   {"--torque", o.torque},               {"--current", o.current},
+      {"--velocity-limit", o.velocity_limit}, {"--current-limit", o.current_limit}, {"--acceleration", o.acceleration},
+  };
+  for (const auto& [flag, value] : values) {
+    if (!std::isfinite(value)) {
+      err << fmt::format("robstridectl: move {} {}: not a finite number; nothing was sent\n", flag, value);
+      return kExitUsage;
+    }
   }
   std::string motor = o.motor;
   dds::msg::MotorSetpoint s{};
@@ -73,26 +132,40 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   s.velocity_limit = static_cast<float>(o.velocity_limit);
   s.current_limit = static_cast<float>(o.current_limit);
   s.acceleration = static_cast<float>(o.acceleration);
+  const MoveSignals signals;
   // The setpoint goes first, so the motor switches to its mode before it is enabled.
   client.send(s);
   const auto enabled = ask_simple(client, core::AdminOp::enable, motor);
   if (!enabled || enabled->status != 0) {
     return failed(enabled, client, err);
   }
-  out << enabled->message << '\n';
+  out << enabled->message << std::endl;  // whoever watches the move sees it begin
   const auto start = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate_hz));
+  const auto daemon_silence = std::chrono::duration<double>(std::max(1.0, 20.0 / o.rate_hz));
   auto next = start;
+  auto last_state = start;
   std::optional<MotorView> last;
   while (Clock::now() - start < std::chrono::duration<double>(o.duration_s)) {
+    if (const int signal_number = move_signal.load(); signal_number != 0) {
+      return end_move(client, motor, fmt::format("interrupted ({})", signal_number == SIGINT ? "SIGINT" : "SIGTERM"),
+                      kExitInterrupted, err);
+    }
+    if (const auto refusal = client.take_own_refusal()) {
+      return end_move(client, motor, "the daemon refused a setpoint: " + *refusal, kExitMotorError, err);
+    }
     client.send(s);
-    client.take_state([&](const BusView& bus) {
-      for (const auto& m : bus.motors) {
-        if (m.name == motor || fmt::format("{}:{}", m.bus, m.id) == motor) {
-          last = m;
-        }
-      }
-    });
+    if (client.take_state([&](const BusView& bus) {
+          for (const auto& m : bus.motors) {
+            if (m.name == motor || fmt::format("{}:{}", m.bus, m.id) == motor) {
+              last = m;
+            }
+          }
+        }) > 0) {
+      last_state = Clock::now();
+    } else if (Clock::now() - last_state > daemon_silence) {
+      return end_move(client, motor, "no state from the daemon for a while (has it stopped?)", kExitNoDaemon, err);
+    }
     next += period;
     std::this_thread::sleep_until(next);
   }

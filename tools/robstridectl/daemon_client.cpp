@@ -43,11 +43,13 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
       request_topic_(participant_, robstride_msgs_msg_dds__Request__desc, names_.request, dds::Qos()),
       reply_topic_(participant_, robstride_msgs_msg_dds__Reply__desc, names_.reply, dds::Qos()),
       diagnostics_topic_(participant_, robstride_msgs_msg_dds__BusDiagnostics__desc, names_.diagnostics, dds::Qos()),
+      events_topic_(participant_, robstride_msgs_msg_dds__Event__desc, names_.events, dds::Qos()),
       state_(participant_, state_topic_, dds::Qos::with(dds::qos::state)),
       commands_(participant_, command_topic_, dds::Qos::with(dds::qos::command_writer)),
       requests_(participant_, request_topic_, dds::Qos::with(dds::qos::request)),
       replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::reply)),
-      diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)) {}
+      diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)),
+      events_(participant_, events_topic_, dds::Qos::with(dds::qos::events)) {}
 
 std::string DaemonClient::unreachable_message() const {
   return fmt::format(
@@ -176,6 +178,20 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return final_reply;
+}
+
+std::optional<std::string> DaemonClient::take_own_refusal() {
+  // The daemon names the client in every refusal; ids are unique for all time, so an old event never matches.
+  const std::string mine = fmt::format("client '{}'", client_id_);
+  std::optional<std::string> refusal;
+  events_.take([&](const dds::msg::Event& e) {
+    const std::string message = e.message != nullptr ? e.message : "";
+    if (!refusal && std::string_view(e.kind != nullptr ? e.kind : "") == "rejected_command" &&
+        message.find(mine) != std::string::npos) {
+      refusal = message;
+    }
+  });
+  return refusal;
 }
 
 bool DaemonClient::send(dds::msg::MotorSetpoint setpoint) {

@@ -63,6 +63,8 @@ class DaemonClient final : public Requester {
                                const std::function<void(const ReplyView&)>& progress) override;
   using Requester::ask;
   bool send(robstride::dds::msg::MotorSetpoint setpoint);
+  // The daemon's refusal of one of this client's setpoints since the last call, if any.
+  std::optional<std::string> take_own_refusal();
 
   [[nodiscard]] std::string unreachable_message() const override;
   [[nodiscard]] const std::string& prefix() const { return prefix_; }
@@ -79,12 +81,14 @@ class DaemonClient final : public Requester {
   std::uint64_t sequence_ = 0;
   robstride::dds::TopicNames names_;
   robstride::dds::Participant participant_;
-  robstride::dds::Topic state_topic_, command_topic_, request_topic_, reply_topic_, diagnostics_topic_;
+  robstride::dds::Topic state_topic_, command_topic_, request_topic_, reply_topic_, diagnostics_topic_,
+      events_topic_;
   robstride::dds::Reader<robstride::dds::msg::BusState> state_;
   robstride::dds::Writer<robstride::dds::msg::Command> commands_;
   robstride::dds::Writer<robstride::dds::msg::Request> requests_;
   robstride::dds::Reader<robstride::dds::msg::Reply> replies_;
   robstride::dds::Reader<robstride::dds::msg::BusDiagnostics> diagnostics_;
+  robstride::dds::Reader<robstride::dds::msg::Event> events_;
   std::map<std::string, DiagnosticsView> latest_diagnostics_;
 };
 

@@ -121,3 +121,34 @@ TEST_CASE("direct mode names motors by CAN id") {
   CHECK_FALSE(DirectRequester::parse_motor_id("128"));
   CHECK_FALSE(DirectRequester::parse_motor_id("5x"));
 }
+
+TEST_CASE("--direct runs the daemon's parameter policy: canTimeout and loc_ref only behind the flag that names it") {
+  Bench bench;
+  std::string motor = "1";
+  robstride::dds::msg::Request r{};
+  r.op = static_cast<std::uint8_t>(core::AdminOp::write_param);
+  r.motor = robstride::dds::text_field(motor);
+  r.param = rp::param_index::can_timeout;
+  r.value = 4000;
+  robstridectl::DirectRequester unguarded(bench.link, "sim", 0xFD, true);
+  REQUIRE(unguarded.ask(r)->status == static_cast<int>(core::AdminStatus::ok));
+  const double before =
+      bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); });
+  REQUIRE(before == 4000);
+  r.value = 0;
+  robstridectl::DirectRequester guarded(bench.link, "sim", 0xFD, false);
+  const auto refused = guarded.ask(r);
+  REQUIRE(refused);
+  CHECK(refused->status == static_cast<int>(core::AdminStatus::rejected));
+  CHECK_THAT(refused->message, Catch::Contains("canTimeout (0x7028) is not writable here") &&
+                                   Catch::Contains("--disable-owned-param-guard writes it anyway"));
+  r.param = rp::param_index::loc_ref;
+  r.value = 100;
+  CHECK(guarded.ask(r)->status == static_cast<int>(core::AdminStatus::rejected));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); }) ==
+        before);
+  r.param = rp::param_index::can_timeout;
+  r.value = 0;
+  CHECK(unguarded.ask(r)->status == static_cast<int>(core::AdminStatus::ok));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); }) == 0);
+}

@@ -29,6 +29,15 @@ bool status_reply(const rp::Message& m) {
 
 }  // namespace
 
+DirectOps::DirectOps(DirectLink& link, DirectTarget target, bool any_can_timeout) : link_(link), target_(target) {
+  envelope_.limits = core::limits_from_ranges(link.spec().ranges);
+  envelope_.any_can_timeout = any_can_timeout;
+}
+
+rp::Message DirectOps::guarded(const rp::Message& frame) const noexcept {
+  return core::guard_frame(frame, envelope_).frame;
+}
+
 AdminResult DirectOps::begin(AdminOp op, std::uint16_t param) const {
   AdminResult r;
   r.op = op;
@@ -37,7 +46,7 @@ AdminResult DirectOps::begin(AdminOp op, std::uint16_t param) const {
 }
 
 bool DirectOps::await_feedback(const rp::Message& request) {
-  const auto reply = link_.exchange(request, target_.id, status_reply);
+  const auto reply = link_.exchange(guarded(request), target_.id, status_reply);
   if (reply) {
     feedback_ = std::get<rp::Feedback>(*reply);
   }
@@ -288,7 +297,7 @@ AdminResult DirectOps::scan(std::uint8_t first, std::uint8_t last, std::span<con
 bool DirectOps::write_now(std::uint16_t index, double value) {
   const rp::ParamInfo* info = rp::find_parameter(index);
   const auto packed = rp::pack_param_write(*info, link_.spec(), value);
-  return packed.ok() && link_.send(rp::ParamWrite{target_.host_id, target_.id, index, packed.value()});
+  return packed.ok() && link_.send(guarded(rp::ParamWrite{target_.host_id, target_.id, index, packed.value()}));
 }
 
 bool DirectOps::mit(float position, float velocity, float kp, float kd, float torque) {

@@ -7,6 +7,7 @@
 
 #include "direct_link.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/core/frame_guard.hpp"
 
 namespace robstridectl {
 
@@ -21,7 +22,9 @@ struct DirectTarget {
 // no reply.
 class DirectOps {
  public:
-  DirectOps(DirectLink& link, DirectTarget target) : link_(link), target_(target) {}
+  // Every frame that can move the motor passes the daemon's frame guard with the model's ranges as
+  // the limits; `any_can_timeout` lets a canTimeout write through (--disable-owned-param-guard).
+  DirectOps(DirectLink& link, DirectTarget target, bool any_can_timeout = false);
 
   robstride::core::AdminResult read_param(std::uint16_t index);
   robstride::core::AdminResult write_param(std::uint16_t index, double value, bool verify, bool store);
@@ -55,8 +58,11 @@ class DirectOps {
   std::optional<double> read_value(std::uint16_t index, robstride::core::AdminResult& result);
   bool write_value(std::uint16_t index, double value, robstride::core::AdminResult& result);
 
+  [[nodiscard]] robstride::protocol::Message guarded(const robstride::protocol::Message& frame) const noexcept;
+
   DirectLink& link_;
   DirectTarget target_;
+  robstride::core::FrameEnvelope envelope_;
   std::optional<robstride::protocol::Feedback> feedback_;
 };
 

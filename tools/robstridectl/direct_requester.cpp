@@ -10,6 +10,7 @@
 #include "direct_ops.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/core/motor_channel.hpp"
+#include "robstride/core/param_policy.hpp"
 
 namespace robstridectl {
 
@@ -89,7 +90,7 @@ int with_direct_requester(const DirectOptions& options, std::ostream& err,
     return kExitNoDaemon;
   }
   DirectLink link(*bus.value().port, rp::model_spec(*model), std::chrono::milliseconds(options.reply_timeout_ms));
-  DirectRequester requester(link, options.interface, host_id);
+  DirectRequester requester(link, options.interface, host_id, options.disable_owned_param_guard);
   return body(requester);
 }
 
@@ -105,6 +106,31 @@ std::optional<std::uint8_t> DirectRequester::parse_motor_id(const std::string& m
     return std::nullopt;
   }
   return std::nullopt;
+}
+
+std::optional<core::AdminResult> DirectRequester::check_write(std::uint16_t param, double value) const {
+  const rp::ParamInfo* info = rp::find_parameter(param);
+  if (info == nullptr) {
+    return std::nullopt;  // DirectOps says so
+  }
+  // No configuration here: the model's ranges are the limits, as in the daemon with none configured.
+  core::MotorSettings motor;
+  motor.spec = link_.spec();
+  motor.limits = core::limits_from_ranges(motor.spec.ranges);
+  const core::ParamWriteVerdict verdict =
+      core::check_param_write(*info, value, motor, false, disable_owned_param_guard_);
+  if (verdict.detail == core::AdminDetail::none) {
+    return std::nullopt;
+  }
+  core::AdminResult r;
+  r.op = core::AdminOp::write_param;
+  r.status = core::AdminStatus::rejected;
+  r.detail = verdict.detail;
+  r.param = param;
+  r.value = value;
+  r.expected = verdict.bound;
+  r.param_error = verdict.value_error;
+  return r;
 }
 
 std::string DirectRequester::unreachable_message() const {
@@ -142,13 +168,20 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
                                core::admin_op_name(op), interface_, motor));
   }
   const std::string label = fmt::format("{}:{}", interface_, *id);
-  DirectOps ops(link_, DirectTarget{*id, host_id_});
+  DirectOps ops(link_, DirectTarget{*id, host_id_}, disable_owned_param_guard_);
   core::AdminResult result;
   switch (op) {
     case core::AdminOp::read_param:
       result = ops.read_param(param_of(r));
       break;
     case core::AdminOp::write_param:
+      if (auto refusal = check_write(param_of(r), r.value)) {
+        ReplyView v = view_of(*refusal, label, interface_, link_);
+        if (refusal->detail == core::AdminDetail::owned_by_daemon) {
+          v.message += "; --disable-owned-param-guard writes it anyway, with nothing to stop a wrong value";
+        }
+        return v;
+      }
       result = ops.write_param(param_of(r), r.value, r.verify, r.store);
       break;
     case core::AdminOp::zero:

@@ -9,6 +9,7 @@
 #include "direct_link.hpp"
 #include "requester.hpp"
 #include "robstride/can/bus_lock.hpp"
+#include "robstride/core/admin.hpp"
 #include "robstride/protocol/result.hpp"
 
 namespace robstridectl {
@@ -25,6 +26,7 @@ struct DirectOptions {
   std::string model = "rs-00";
   std::string host_id = "0xFD";
   int reply_timeout_ms = 100;
+  bool disable_owned_param_guard = false;  // param set may write run_mode, canTimeout and the setpoint refs
 };
 
 // Opens `interface` for direct use, or says why not: a daemon (or another tool) owns
@@ -35,8 +37,11 @@ robstride::Result<DirectBus, std::string> open_direct_bus(const std::string& int
 // (5, 0x05) or IFACE:ID; replies read as the daemon's do.
 class DirectRequester final : public Requester {
  public:
-  DirectRequester(DirectLink& link, std::string interface, std::uint8_t host_id)
-      : link_(link), interface_(std::move(interface)), host_id_(host_id) {}
+  DirectRequester(DirectLink& link, std::string interface, std::uint8_t host_id, bool disable_owned_param_guard)
+      : link_(link),
+        interface_(std::move(interface)),
+        host_id_(host_id),
+        disable_owned_param_guard_(disable_owned_param_guard) {}
 
   std::optional<ReplyView> ask(robstride::dds::msg::Request request,
                                const std::function<void(const ReplyView&)>& progress) override;
@@ -45,6 +50,8 @@ class DirectRequester final : public Requester {
 
   [[nodiscard]] DirectLink& link() noexcept { return link_; }
   [[nodiscard]] std::uint8_t host_id() const noexcept { return host_id_; }
+  // The daemon's parameter policy (docs/safety.md) for a write: the refusal, or nothing when it may go out.
+  [[nodiscard]] std::optional<robstride::core::AdminResult> check_write(std::uint16_t param, double value) const;
 
   // 5, 0x05 or ANY:5 → 5; nothing for what names no CAN id.
   static std::optional<std::uint8_t> parse_motor_id(const std::string& motor);
@@ -53,6 +60,7 @@ class DirectRequester final : public Requester {
   DirectLink& link_;
   std::string interface_;
   std::uint8_t host_id_;
+  bool disable_owned_param_guard_;
 };
 
 // Opens the options' interface and runs `body` with a requester on it; the exit code

@@ -126,6 +126,9 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   app.add_option("--model", c.direct.model, "--direct: the motors' model, for scaling and ranges")
       ->capture_default_str();
   app.add_option("--host-id", c.direct.host_id, "--direct: the host id to send as")->capture_default_str();
+  app.add_flag("--disable-owned-param-guard", c.direct.disable_owned_param_guard,
+               "--direct: let param set write run_mode, canTimeout (0 turns the motor's own watchdog off) and the "
+               "setpoint refs loc_ref, spd_ref, iq_ref, which the daemon otherwise owns");
   app.add_option("--reply-timeout-ms", c.direct.reply_timeout_ms, "--direct: how long to wait for each answer")
       ->capture_default_str()
       ->check(CLI::Range(1, 5000));

@@ -40,14 +40,21 @@ buses:                       # one real-time thread per bus
           current: 20        # A, ±
           kp: 200
           kd: 5
-        command_timeout_ms: 100   # no fresh setpoint for this long → on_timeout; ≥ two periods; default 100
+        command_timeout_ms: 100   # no fresh setpoint for this long → on_timeout; ≥ two periods, ≤ 5000; default 100
         on_timeout: damp     # damp (kp = 0, kd = damp_kd), hold (hold the measured position), disable (stop)
         latch_timeout: false # true: after a timeout wait for an explicit clear, not just a new setpoint
         damp_kd: 1.0         # kd used by damp; ≤ limits.kd; default 1.0 (or limits.kd if lower)
-        motor_can_timeout_ms: 200 # written to the motor's canTimeout (0x7028) at start and read back:
-                             # the motor stops by itself when the daemon goes quiet; 0 = off; ≥ three periods
+        motor_can_timeout_ms: 200 # written to the motor's canTimeout (0x7028) at start and on every enable,
+                             # read back while enabled: the motor stops by itself when the daemon goes
+                             # quiet; ≥ three periods, ≤ 10000; 0 = off, only with allow_no_motor_watchdog
+        allow_no_motor_watchdog: false # true: motor_can_timeout_ms may be 0 (a dead daemon leaves the motor running)
+        on_position_limit: hold   # measured position past a limit by more than the margin: hold (the nearest
+                             # limit), damp, or disable; past the limit itself nothing may push further out
+        position_limit_margin: 0.1  # rad, 0..1
         params:              # written at start and read back; drift from these is reported
-          loc_kp: 60         # any writable 0x70xx parameter but run_mode, canTimeout and the setpoint refs
+          loc_kp: 60         # tuning and zero-frame parameters (docs/safety.md); limit parameters only up to
+                             # the limits; never run_mode, canTimeout or the setpoint refs. param set refuses
+                             # what is set here
         enable_on_start: false    # default false: motors are enabled only on request
         # sim:               # interface: sim only: the simulated motor behind this one
         #   bus_voltage: 48

@@ -90,8 +90,8 @@ TEST_CASE("observation 1: a canTimeout changed behind the daemon's back is found
   REQUIRE(rig.sniffer->send(frame.value()) == can::SendStatus::sent);
   rig.run(kMs);
   REQUIRE(rig.bus.motor(1)->parameters().get(index::can_timeout) == 0);
-  for (int i = 0; i < 300 && rig.bus.motor(1)->parameters().get(index::can_timeout) == 0; ++i) {
-    rig.setpoint(0, rig::mit(0.0F, 5.0F, 0.5F, static_cast<std::uint64_t>(i + 1)));
+  for (std::uint64_t seq = 1; seq <= 300 && rig.bus.motor(1)->parameters().get(index::can_timeout) == 0; ++seq) {
+    rig.setpoint(0, rig::mit(0.0F, 5.0F, 0.5F, seq));
     rig.run(10 * kMs);
   }
   CHECK(rig.bus.motor(1)->parameters().get(index::can_timeout) == 4000);

@@ -12,3 +12,6 @@ robstride_add_fuzz_target(fuzz_config robstride::config)
 # Client setpoints through the command check into a simulated bus loop.
 robstride_add_fuzz_target(fuzz_command robstride::dds robstride::core robstride::sim)
 target_include_directories(fuzz_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
+# Setpoints, admin requests, reloads and forged frames against a simulated bus loop: the safety envelope.
+robstride_add_fuzz_target(fuzz_envelope robstride::dds robstride::core robstride::sim)
+target_include_directories(fuzz_envelope PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)

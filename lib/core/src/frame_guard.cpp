@@ -71,7 +71,7 @@ GuardedFrame guard_write(const rp::ParamWrite& w, const FrameEnvelope& e) noexce
     return blocked;
   }
   bool changed = false;
-  float limited = f;
+  float limited = 0;
   switch (w.index) {
     case index::loc_ref:
       limited = clamp_value(f, l.position_min, l.position_max, changed);

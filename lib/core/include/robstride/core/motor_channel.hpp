@@ -130,8 +130,8 @@ class MotorChannel {
   void begin_switch(ControlMode mode, bool resume, std::int64_t now_ns) noexcept;
   void begin_enabling() noexcept;
   void alive(std::int64_t now_ns) noexcept;
-  [[nodiscard]] bool plausible(const protocol::Feedback& feedback, std::int64_t now_ns) const noexcept;
-  void note_implausible(const protocol::Feedback& feedback, std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool plausible(const protocol::Feedback& fb, std::int64_t now_ns) const noexcept;
+  void note_implausible(const protocol::Feedback& fb, std::int64_t now_ns) noexcept;
   void watch_position(std::int64_t now_ns) noexcept;
   void report(Reason reason, std::int64_t now_ns, float value = 0, float expected = 0,
               std::uint16_t param = 0) noexcept;

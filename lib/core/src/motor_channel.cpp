@@ -309,9 +309,15 @@ void MotorChannel::on_audit(std::uint16_t param, double value, std::int64_t now_
 }
 
 rp::Message MotorChannel::limit_action_frame() const noexcept {
+  return stay_frame(limit_target_, settings_.on_position_limit == PositionLimitAction::hold);
+}
+
+rp::Message MotorChannel::stay_frame(float position, bool hold) const noexcept {
+  // A safety action never switches the firmware mode (that passes through
+  // stop): position holds `position`, velocity and current go to zero.
   switch (status_.run_mode) {
     case run_mode::csp:
-      return write(index::loc_ref, limit_target_);
+      return write(index::loc_ref, position);
     case run_mode::velocity:
       return write(index::spd_ref, 0.0F);
     case run_mode::current:
@@ -319,7 +325,7 @@ rp::Message MotorChannel::limit_action_frame() const noexcept {
     default:
       break;
   }
-  return settings_.on_position_limit == PositionLimitAction::hold ? mit_hold(limit_target_) : damp();
+  return hold ? mit_hold(position) : damp();
 }
 
 void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
@@ -524,19 +530,7 @@ rp::Message MotorChannel::timeout_frame() noexcept {
   if (settings_.on_timeout == TimeoutAction::disable) {
     return stop();
   }
-  // A safety action never switches the firmware mode (that passes through
-  // stop): position holds where it was, velocity and current go to zero.
-  switch (status_.run_mode) {
-    case run_mode::csp:
-      return write(index::loc_ref, hold_position_);
-    case run_mode::velocity:
-      return write(index::spd_ref, 0.0F);
-    case run_mode::current:
-      return write(index::iq_ref, 0.0F);
-    default:
-      break;
-  }
-  return settings_.on_timeout == TimeoutAction::hold ? mit_hold(hold_position_) : damp();
+  return stay_frame(hold_position_, settings_.on_timeout == TimeoutAction::hold);
 }
 
 rp::Message MotorChannel::damp() const noexcept {

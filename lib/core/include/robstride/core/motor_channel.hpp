@@ -140,6 +140,8 @@ class MotorChannel {
   protocol::Message audit_frame(std::int64_t now_ns) noexcept;
   void on_audit(std::uint16_t param, double value, std::int64_t now_ns) noexcept;
   [[nodiscard]] protocol::Message limit_action_frame() const noexcept;
+  // The current firmware mode's "stay": CSP at `position`, velocity and current at 0, MIT hold or damp.
+  [[nodiscard]] protocol::Message stay_frame(float position, bool hold) const noexcept;
   [[nodiscard]] double can_timeout_ticks() const noexcept;
   protocol::Message switch_frame(std::int64_t now_ns) noexcept;
   protocol::Message enabling_frame() noexcept;

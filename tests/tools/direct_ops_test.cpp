@@ -122,7 +122,9 @@ TEST_CASE("direct mode names motors by CAN id") {
   CHECK_FALSE(DirectRequester::parse_motor_id("5x"));
 }
 
-TEST_CASE("robstridectl --direct runs the daemon's parameter policy: canTimeout and loc_ref only behind the flag that names it") {
+TEST_CASE(
+    "robstridectl --direct runs the daemon's parameter policy: canTimeout and loc_ref only behind the flag that names "
+    "it") {
   Bench bench;
   std::string motor = "1";
   robstride::dds::msg::Request r{};

@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <yaml-cpp/yaml.h>
 #include <atomic>
 #include <cmath>
 #include <csignal>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <fstream>
@@ -109,9 +109,15 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
     return kExitUsage;
   }
   const std::pair<const char*, double> values[] = {
-      {"--position", o.position},       {"--velocity", o.velocity},           {"--kp", o.kp},
-      {"--kd", o.kd},                   {"--torque", o.torque},               {"--current", o.current},
-      {"--velocity-limit", o.velocity_limit}, {"--current-limit", o.current_limit}, {"--acceleration", o.acceleration},
+      {"--position", o.position},
+      {"--velocity", o.velocity},
+      {"--kp", o.kp},
+      {"--kd", o.kd},
+      {"--torque", o.torque},
+      {"--current", o.current},
+      {"--velocity-limit", o.velocity_limit},
+      {"--current-limit", o.current_limit},
+      {"--acceleration", o.acceleration},
   };
   for (const auto& [flag, value] : values) {
     if (!std::isfinite(value)) {

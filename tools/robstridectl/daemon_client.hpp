@@ -81,8 +81,7 @@ class DaemonClient final : public Requester {
   std::uint64_t sequence_ = 0;
   robstride::dds::TopicNames names_;
   robstride::dds::Participant participant_;
-  robstride::dds::Topic state_topic_, command_topic_, request_topic_, reply_topic_, diagnostics_topic_,
-      events_topic_;
+  robstride::dds::Topic state_topic_, command_topic_, request_topic_, reply_topic_, diagnostics_topic_, events_topic_;
   robstride::dds::Reader<robstride::dds::msg::BusState> state_;
   robstride::dds::Writer<robstride::dds::msg::Command> commands_;
   robstride::dds::Writer<robstride::dds::msg::Request> requests_;

@@ -15,7 +15,7 @@ namespace robstridectl {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitMotorError = 1;  // the daemon answered: timeout, rejected, motor error
 inline constexpr int kExitUsage = 2;
-inline constexpr int kExitNoDaemon = 3;  // no daemon answered on this domain and prefix
+inline constexpr int kExitNoDaemon = 3;       // no daemon answered on this domain and prefix
 inline constexpr int kExitInterrupted = 130;  // SIGINT or SIGTERM, after the motor was disabled
 
 struct ReplyView {

@@ -30,14 +30,6 @@ float written_float(const protocol::Message& m) {
       protocol::unpack_param_value(protocol::ParamType::f32, std::get<protocol::ParamWrite>(m).value));
 }
 
-core::Setpoint velocity(float v, std::uint64_t sequence) {
-  core::Setpoint s;
-  s.mode = core::ControlMode::velocity;
-  s.velocity = v;
-  s.sequence = sequence;
-  return s;
-}
-
 // Runs `ms` milliseconds; after each stop the daemon sends, the sniffer
 // (standing in for firmware that re-enables itself) sends an enable, up to
 // `injections` times: the following run_mode write lands on an enabled motor.
@@ -64,7 +56,7 @@ TEST_CASE("a velocity setpoint to an enabled MIT motor switches it through stop,
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   static_cast<void>(rig.sniffed_requests());
   for (std::uint64_t seq = 1; seq <= 50; ++seq) {
-    rig.setpoint(0, velocity(2.0F, seq));
+    rig.setpoint(0, rig::velocity(2.0F, seq));
     rig.run(10 * kMs);
   }
   const auto sent = rig.sniffed_requests();
@@ -93,7 +85,7 @@ TEST_CASE("a run_mode write the firmware ignores while enabled is retried from s
   REQUIRE(rig.ready());
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   static_cast<void>(rig.sniffed_requests());
-  rig.setpoint(0, velocity(1.0F, 1));
+  rig.setpoint(0, rig::velocity(1.0F, 1));
   const auto sent = run_reenabling(rig, 40, 1);
   CHECK(std::count_if(sent.begin(), sent.end(), [](const auto& m) { return is_write(m, kRunMode); }) == 2);
   CHECK(rig.status(0).run_mode == core::run_mode::velocity);
@@ -106,7 +98,7 @@ TEST_CASE("a switch that never reads back leaves the motor disabled and reports 
   REQUIRE(rig.ready());
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   static_cast<void>(rig.sniffed_requests());
-  rig.setpoint(0, velocity(1.0F, 1));
+  rig.setpoint(0, rig::velocity(1.0F, 1));
   const auto sent = run_reenabling(rig, 60, 100);
   CHECK(std::count_if(sent.begin(), sent.end(), [](const auto& m) { return is_write(m, kRunMode); }) ==
         core::MotorChannel::kModeSwitchAttempts);

@@ -29,14 +29,6 @@ core::AdminRequest write_request(std::uint8_t motor, std::uint16_t param, double
   return r;
 }
 
-core::Setpoint position_setpoint(float position, std::uint64_t sequence) {
-  core::Setpoint s;
-  s.mode = core::ControlMode::position;
-  s.position = position;
-  s.sequence = sequence;
-  return s;
-}
-
 // A frame another node puts on the bus: a type-2 reply from `motor` to `host` at `position`.
 void forge_feedback(rig::Rig& rig, std::uint8_t motor, std::uint8_t host, float position) {
   protocol::Feedback fb;
@@ -120,7 +112,7 @@ TEST_CASE("observation 2: limit_spd above limits.velocity is refused; one writte
   CHECK(rig.bus.motor(2)->parameters().get(index::limit_spd) == Approx(30));
   float fastest_after = 0;
   for (std::uint64_t seq = 1; seq <= 400; ++seq) {
-    rig.setpoint(0, position_setpoint(seq % 100 < 50 ? 2.0F : -2.0F, seq));
+    rig.setpoint(0, rig::position(seq % 100 < 50 ? 2.0F : -2.0F, seq));
     rig.run(10 * kMs);
     if (seq > 200) {  // the read-back cycle (three parameters, one per 400 ms) has found it by then
       fastest_after = std::max(fastest_after, std::fabs(rig.status(0).velocity));
@@ -153,10 +145,9 @@ TEST_CASE("observation 3: loc_ref over DDS is refused; admin frames never move a
   CHECK(guarded.outcome == core::GuardOutcome::clamped);
   CHECK(protocol::unpack_param_value(protocol::ParamType::f32, std::get<protocol::ParamWrite>(guarded.frame).value) ==
         Approx(2.5));
-  const float highest = max_position_of_sim(rig, 2, 500 * kMs, [&rig] {
-    static std::uint64_t seq = 0;
-    rig.setpoint(0, position_setpoint(0.0F, ++seq));
-  });
+  std::uint64_t seq = 0;
+  const float highest =
+      max_position_of_sim(rig, 2, 500 * kMs, [&rig, &seq] { rig.setpoint(0, rig::position(0.0F, ++seq)); });
   CHECK(highest < 0.1F);
 }
 
@@ -257,11 +248,7 @@ TEST_CASE("observation 5: on_position_limit disable stops the motor when it leav
   REQUIRE(rig.ready());
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   for (std::uint64_t seq = 1; seq <= 2000 && rig.status(0).lifecycle == Lifecycle::enabled; ++seq) {
-    core::Setpoint s;
-    s.mode = core::ControlMode::velocity;
-    s.velocity = 3.0F;
-    s.sequence = seq;
-    rig.setpoint(0, s);
+    rig.setpoint(0, rig::velocity(3.0F, seq));
     rig.run(kMs);
   }
   CHECK(rig.status(0).lifecycle == Lifecycle::disabled);

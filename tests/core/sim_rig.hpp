@@ -40,6 +40,22 @@ inline core::Setpoint mit(float position, float kp, float kd, std::uint64_t sequ
   return s;
 }
 
+inline core::Setpoint position(float target, std::uint64_t sequence) {
+  core::Setpoint s;
+  s.mode = core::ControlMode::position;
+  s.position = target;
+  s.sequence = sequence;
+  return s;
+}
+
+inline core::Setpoint velocity(float target, std::uint64_t sequence) {
+  core::Setpoint s;
+  s.mode = core::ControlMode::velocity;
+  s.velocity = target;
+  s.sequence = sequence;
+  return s;
+}
+
 struct Rig {
   // Two motors, hip (id 1, rs-00) and knee (id 2, rs-03), unless `motors` says otherwise.
   explicit Rig(std::vector<core::MotorSettings> motors = {motor("hip", 1, protocol::Model::rs00),

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "envelope_check.hpp"
 #include "robstride/dds/command_check.hpp"
 #include "robstride/protocol/parameters.hpp"
 #include "sim_rig.hpp"
@@ -17,11 +18,8 @@ namespace core = robstride::core;
 
 namespace {
 
-void require(bool promise) {
-  if (!promise) {
-    __builtin_trap();
-  }
-}
+using fuzz::check_frame;
+using fuzz::require;
 
 // The narrow limits of a motor on a bench, well inside the rs-00's ranges.
 core::MotorLimits bench_limits() {
@@ -34,39 +32,6 @@ core::MotorLimits bench_limits() {
   l.kp = 100.0F;
   l.kd = 2.0F;
   return l;
-}
-
-// One step of a 16-bit MIT field over ±range, with room for rounding.
-float mit_step(float range) { return 2.0F * range / 65535.0F * 1.5F; }
-
-void check_frame(const rp::Message& m, const core::MotorLimits& l, const rp::Ranges& r) {
-  if (const auto* mit = std::get_if<rp::MitCommand>(&m)) {
-    require(mit->position >= l.position_min - mit_step(r.position_max));
-    require(mit->position <= l.position_max + mit_step(r.position_max));
-    require(std::fabs(mit->velocity) <= l.velocity + mit_step(r.velocity_max));
-    require(std::fabs(mit->torque) <= l.torque + mit_step(r.torque_max));
-    require(mit->kp <= l.kp + mit_step(r.kp_max));
-    require(mit->kd <= l.kd + mit_step(r.kd_max));
-    return;
-  }
-  if (const auto* write = std::get_if<rp::ParamWrite>(&m)) {
-    const double v = rp::unpack_param_value(rp::ParamType::f32, write->value);
-    switch (write->index) {
-      case rp::param_index::loc_ref:
-        require(v >= l.position_min - 1e-4 && v <= l.position_max + 1e-4);
-        break;
-      case rp::param_index::spd_ref:
-      case rp::param_index::limit_spd:
-        require(std::fabs(v) <= l.velocity + 1e-4);
-        break;
-      case rp::param_index::iq_ref:
-      case rp::param_index::limit_cur:
-        require(std::fabs(v) <= l.current + 1e-4);
-        break;
-      default:
-        break;
-    }
-  }
 }
 
 constexpr std::size_t kRecordSize = 1 + 9 * sizeof(float);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <utility>
 
 #include "robstride/can/frame_bits.hpp"
@@ -65,8 +66,9 @@ bool AdminEngine::listens_for_host(std::uint8_t host_id) const noexcept {
   if (kind_ != Kind::scan) {
     return false;
   }
-  return std::find(op_.host_ids.begin(), op_.host_ids.begin() + std::min<std::size_t>(op_.host_id_count, 8), host_id) !=
-         op_.host_ids.begin() + std::min<std::size_t>(op_.host_id_count, 8);
+  const std::span<const std::uint8_t> asked(op_.host_ids.data(),
+                                            std::min<std::size_t>(op_.host_id_count, op_.host_ids.size()));
+  return std::find(asked.begin(), asked.end(), host_id) != asked.end();
 }
 
 void AdminEngine::listen_to_every_id() noexcept { listening_to_every_id_ = port_.set_filters({}); }

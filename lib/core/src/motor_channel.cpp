@@ -249,9 +249,7 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
 
 // The guarded parameters of the current firmware mode, read back in turn.
 bool MotorChannel::audit_due(std::int64_t now_ns) const noexcept {
-  const bool stopped_by_timeout =
-      status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
-  return status_.configured && !stopped_by_timeout && now_ns >= next_audit_ns_;
+  return status_.configured && !stopped_by_timeout() && now_ns >= next_audit_ns_;
 }
 
 rp::Message MotorChannel::audit_frame(std::int64_t now_ns) noexcept {
@@ -582,7 +580,7 @@ bool MotorChannel::plausible(const rp::Feedback& fb, std::int64_t now_ns) const 
   const double elapsed_s = static_cast<double>(now_ns - trusted_ns_) * 1e-9 + 2.0 / settings_.rate_hz;
   const double reach = settings_.spec.ranges.velocity_max * elapsed_s + kPositionSlackRad;
   const double span = 2.0 * settings_.spec.ranges.position_max;
-  const double jump = std::fabs(static_cast<double>(fb.position) - trusted_position_);
+  const double jump = std::fabs(static_cast<double>(fb.position) - status_.position);
   return std::min(jump, std::fabs(span - jump)) <= reach;
 }
 
@@ -612,10 +610,8 @@ void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
                        : p < l.position_min ? LimitSide::below
                                             : LimitSide::inside;
   const float margin = settings_.position_limit_margin;
-  const bool stopped_by_timeout =
-      status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
   const bool running = status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout;
-  if (!running || stopped_by_timeout) {
+  if (!running || stopped_by_timeout()) {
     return;
   }
   if (was == LimitSide::inside && status_.limit_side != LimitSide::inside) {
@@ -655,7 +651,6 @@ bool MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
   if (const auto* fb = feedback) {
     implausible_in_a_row_ = 0;
     position_trusted_ = true;
-    trusted_position_ = fb->position;
     trusted_ns_ = now_ns;
     alive(now_ns);
     status_.motor_mode = fb->mode;
@@ -673,8 +668,6 @@ bool MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
         return true;
       }
     }
-    const bool stopped_by_timeout =
-        status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
     if (fb->faults != 0) {
       status_.fault_bits |= fb->faults;
       if (status_.lifecycle != Lifecycle::estop) {
@@ -684,7 +677,7 @@ bool MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
       set_lifecycle(Lifecycle::enabled, Reason::motor_confirmed, now_ns);
       setpoint_ns_ = now_ns;  // the command watchdog starts now
     } else if ((status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout) &&
-               !stopped_by_timeout && fb->mode == rp::MotorMode::reset) {
+               !stopped_by_timeout() && fb->mode == rp::MotorMode::reset) {
       // The motor left run mode by itself (its own canTimeout, a reboot): say so, do not re-enable.
       set_lifecycle(Lifecycle::disabled, Reason::left_run_mode, now_ns);
     }

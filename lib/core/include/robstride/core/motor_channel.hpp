@@ -143,6 +143,10 @@ class MotorChannel {
   // The current firmware mode's "stay": CSP at `position`, velocity and current at 0, MIT hold or damp.
   [[nodiscard]] protocol::Message stay_frame(float position, bool hold) const noexcept;
   [[nodiscard]] double can_timeout_ticks() const noexcept;
+  // A timeout with on_timeout disable stopped the motor: it holds nothing and needs enabling again.
+  [[nodiscard]] bool stopped_by_timeout() const noexcept {
+    return status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
+  }
   protocol::Message switch_frame(std::int64_t now_ns) noexcept;
   protocol::Message enabling_frame() noexcept;
   protocol::Message streaming_frame() noexcept;
@@ -177,9 +181,8 @@ class MotorChannel {
   int switch_attempts_ = 0;
   bool switch_resume_ = false;
   std::int32_t run_mode_read_ = run_mode::unknown;
-  // Feedback trust: the last position taken, and when.
+  // Feedback trust: whether status_.position is a trusted track, and when it was last taken.
   bool position_trusted_ = false;
-  float trusted_position_ = 0;
   std::int64_t trusted_ns_ = 0;
   std::uint32_t implausible_in_a_row_ = 0;
   // Position envelope: where on_position_limit holds.

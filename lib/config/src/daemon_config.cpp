@@ -331,8 +331,8 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     r.fail(buses ? buses : root, "buses", "expected a list of at least one bus");
   }
   std::size_t motor_count = 0;
-  for (std::size_t i = 0; i < buses.size(); ++i) {
-    const YAML::Node motors = buses[i].IsMap() ? buses[i]["motors"] : YAML::Node();
+  for (const YAML::Node& bus : buses) {
+    const YAML::Node motors = bus.IsMap() ? bus["motors"] : YAML::Node();
     motor_count += motors && motors.IsSequence() ? motors.size() : 0;
   }
   if (motor_count > core::kMaxMotors) {

@@ -3,6 +3,7 @@
 #include <spdlog/logger.h>
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   std::int64_t stats_period_ns_;
   std::vector<std::int64_t> next_stats_ns_;
   FleetStatus* fleet_;
+  std::mutex limiter_mutex_;  // on_refused comes from the bridge's reader thread, the rest from its publisher
   robstride::RateLimiter limiter_{20.0, 50.0};
 };
 

@@ -30,7 +30,8 @@ class BusObserver {
   virtual void on_port_event(std::size_t bus, const can::BusEvent& event) = 0;
   virtual void on_result(std::size_t bus, const core::AdminResult& result) = 0;
   virtual void on_snapshot(std::size_t bus, const core::BusSnapshot& snapshot) = 0;
-  // A command or request from a client that was refused before reaching a bus.
+  // A command or request from a client that was refused before reaching a bus. Called on the
+  // bridge's reader thread, while the others come from its publisher thread.
   virtual void on_refused(const std::string& what) = 0;
 };
 

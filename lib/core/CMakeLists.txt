@@ -4,6 +4,7 @@
 add_library(robstride_core
   src/admin.cpp
   src/admin_engine.cpp
+  src/admin_plan.cpp
   src/bus_budget.cpp
   src/bus_loop.cpp
   src/bus_thread.cpp
@@ -13,7 +14,9 @@ add_library(robstride_core
   src/motor_event.cpp
   src/param_policy.cpp
   src/realtime.cpp
-  src/schedule.cpp)
+  src/scan_run.cpp
+  src/schedule.cpp
+  src/setup_schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)
 find_package(Threads REQUIRED)

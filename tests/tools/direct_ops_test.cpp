@@ -93,7 +93,7 @@ TEST_CASE("a mode switch on an enabled motor stops it first, so the firmware tak
   Bench bench;
   DirectOps ops(bench.link, DirectTarget{2, 0xFD});
   REQUIRE(ops.enable().status == core::AdminStatus::ok);
-  const auto r = ops.set_run_mode(5);
+  const auto r = ops.set_mode(core::ControlMode::position);
   CHECK(r.status == core::AdminStatus::ok);
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(2)->parameters().get(rp::param_index::run_mode); }) == 5);
 }
@@ -153,4 +153,14 @@ TEST_CASE(
   r.value = 0;
   CHECK(unguarded.ask(r)->status == static_cast<int>(core::AdminStatus::ok));
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); }) == 0);
+}
+
+TEST_CASE("a zero-frame parameter written directly stops the motor first: its zero must not move under it") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  REQUIRE(ops.enable().status == core::AdminStatus::ok);
+  const auto r = ops.write_param(rp::param_index::add_offset, 0.25, true, false);
+  CHECK(r.status == core::AdminStatus::ok);
+  CHECK(r.verified);
+  CHECK_FALSE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
 }

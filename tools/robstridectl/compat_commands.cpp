@@ -128,6 +128,12 @@ bool pause(std::chrono::milliseconds dt) {
   return !interrupted.load();
 }
 
+int motor_silent(DirectOps& ops, std::ostream& err) {
+  err << fmt::format("robstridectl: motor {} stopped answering; stopping it\n", ops.target().id);
+  ops.stop();
+  return kExitMotorError;
+}
+
 int stop_after_interrupt(DirectOps& ops, std::ostream& out, std::ostream& err) {
   out << "interrupted: stopping the motor\n";
   report_result(ops.stop(), ops, out, err);
@@ -137,7 +143,7 @@ int stop_after_interrupt(DirectOps& ops, std::ostream& out, std::ostream& err) {
 // pos-vel: CSP with limit_spd written before loc_ref; streams the target until the motor is
 // there (or the time a move at vlim needs has passed twice), then leaves it holding the target.
 int direct_pos_vel(DirectOps& ops, const CompatRunOptions& o, std::ostream& out, std::ostream& err) {
-  auto r = ops.set_run_mode(core::run_mode_of(core::ControlMode::position));
+  auto r = ops.set_mode(core::ControlMode::position);
   if (r.status != core::AdminStatus::ok) {
     return report_result(r, ops, out, err);
   }
@@ -153,9 +159,8 @@ int direct_pos_vel(DirectOps& ops, const CompatRunOptions& o, std::ostream& out,
   }
   // The measured position first, so that enabling moves nothing until the target is sent.
   const double start = ops.last_feedback() ? ops.last_feedback()->position : 0.0;
-  r = ops.write_param(rp::param_index::loc_ref, start, false, false);
-  if (r.status != core::AdminStatus::ok) {
-    return report_result(r, ops, out, err);
+  if (!ops.set_reference(rp::param_index::loc_ref, start)) {
+    return motor_silent(ops, err);
   }
   r = ops.enable();
   if (r.status != core::AdminStatus::ok) {
@@ -166,9 +171,8 @@ int direct_pos_vel(DirectOps& ops, const CompatRunOptions& o, std::ostream& out,
   const auto began = Clock::now();
   int sent = 0;
   while (true) {
-    r = ops.write_param(rp::param_index::loc_ref, o.pos, false, false);
-    if (r.status != core::AdminStatus::ok) {
-      return report_result(r, ops, out, err);
+    if (!ops.set_reference(rp::param_index::loc_ref, o.pos)) {
+      return motor_silent(ops, err);
     }
     ++sent;
     if (sent <= o.loop) {
@@ -192,14 +196,13 @@ int direct_pos_vel(DirectOps& ops, const CompatRunOptions& o, std::ostream& out,
 // mit and vel: a bounded test, --loop frames --dt-ms apart, then the motor is stopped.
 int direct_stream(DirectOps& ops, const CompatRunOptions& o, std::ostream& out, std::ostream& err) {
   const bool mit = o.mode == "mit";
-  auto r = ops.set_run_mode(core::run_mode_of(mit ? core::ControlMode::mit : core::ControlMode::velocity));
+  auto r = ops.set_mode(mit ? core::ControlMode::mit : core::ControlMode::velocity);
   if (r.status != core::AdminStatus::ok) {
     return report_result(r, ops, out, err);
   }
   if (!mit) {
-    r = ops.write_param(rp::param_index::spd_ref, 0, false, false);  // enabling must not move it yet
-    if (r.status != core::AdminStatus::ok) {
-      return report_result(r, ops, out, err);
+    if (!ops.set_reference(rp::param_index::spd_ref, 0)) {  // enabling must not move it yet
+      return motor_silent(ops, err);
     }
   }
   r = ops.enable();
@@ -207,14 +210,11 @@ int direct_stream(DirectOps& ops, const CompatRunOptions& o, std::ostream& out, 
     return report_result(r, ops, out, err);
   }
   for (int i = 0; i < o.loop; ++i) {
-    const bool answered =
-        mit ? ops.mit(static_cast<float>(o.pos), static_cast<float>(o.vel), static_cast<float>(o.kp),
-                      static_cast<float>(o.kd), static_cast<float>(o.tau))
-            : ops.write_param(rp::param_index::spd_ref, o.vel, false, false).status == core::AdminStatus::ok;
+    const bool answered = mit ? ops.mit(static_cast<float>(o.pos), static_cast<float>(o.vel), static_cast<float>(o.kp),
+                                        static_cast<float>(o.kd), static_cast<float>(o.tau))
+                              : ops.set_reference(rp::param_index::spd_ref, o.vel);
     if (!answered) {
-      err << fmt::format("robstridectl: motor {} stopped answering; stopping it\n", ops.target().id);
-      ops.stop();
-      return kExitMotorError;
+      return motor_silent(ops, err);
     }
     print_feedback(ops, out);
     if (i + 1 < o.loop && !pause(std::chrono::milliseconds(o.dt_ms))) {
@@ -222,7 +222,7 @@ int direct_stream(DirectOps& ops, const CompatRunOptions& o, std::ostream& out, 
     }
   }
   if (!mit) {
-    ops.write_param(rp::param_index::spd_ref, 0, false, false);
+    ops.set_reference(rp::param_index::spd_ref, 0);
   }
   r = ops.stop();
   out << fmt::format("motor {}: {} test over after {} frame(s); stopped\n", ops.target().id, o.mode, o.loop);

@@ -1,7 +1,9 @@
 #include "direct_ops.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include <memory>
+
+#include "robstride/core/admin_plan.hpp"
+#include "robstride/core/limits.hpp"
 
 namespace robstridectl {
 
@@ -9,16 +11,17 @@ namespace rp = robstride::protocol;
 namespace core = robstride::core;
 using core::AdminDetail;
 using core::AdminOp;
+using core::AdminRequest;
 using core::AdminResult;
 using core::AdminStatus;
 
 namespace {
 
-bool same_value(double a, double b) noexcept { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b)); }
-
-AdminResult& fail(AdminResult& r, AdminStatus status, AdminDetail detail) {
-  r.status = status;
-  r.detail = detail;
+AdminRequest request_of(AdminOp op, std::uint16_t param = 0, double value = 0) {
+  AdminRequest r;
+  r.op = op;
+  r.param = param;
+  r.value = value;
   return r;
 }
 
@@ -29,243 +32,116 @@ bool status_reply(const rp::Message& m) {
 
 }  // namespace
 
-DirectOps::DirectOps(DirectLink& link, DirectTarget target, bool any_can_timeout) : link_(link), target_(target) {
-  envelope_.limits = core::limits_from_ranges(link.spec().ranges);
-  envelope_.any_can_timeout = any_can_timeout;
+DirectOps::DirectOps(DirectLink& link, DirectTarget target, bool unguarded)
+    : link_(link), target_(target), unguarded_(unguarded) {
+  motor_.id = target.id;
+  motor_.spec = link.spec();
+  motor_.limits = core::limits_from_ranges(motor_.spec.ranges);
+  envelope_.limits = motor_.limits;
+  envelope_.any_can_timeout = unguarded;
 }
 
-rp::Message DirectOps::guarded(const rp::Message& frame) const noexcept {
-  return core::guard_frame(frame, envelope_).frame;
-}
-
-AdminResult DirectOps::begin(AdminOp op, std::uint16_t param) const {
-  AdminResult r;
-  r.op = op;
-  r.param = param;
-  return r;
-}
-
-bool DirectOps::await_feedback(const rp::Message& request) {
-  const auto reply = link_.exchange(guarded(request), target_.id, status_reply);
-  if (reply) {
+std::optional<rp::Message> DirectOps::exchange(const rp::Message& frame, std::uint8_t from,
+                                               const DirectLink::Accept& accept, int attempts) {
+  auto reply = link_.exchange(core::guard_frame(frame, envelope_).frame, from, accept, attempts);
+  if (reply && status_reply(*reply)) {
     feedback_ = std::get<rp::Feedback>(*reply);
   }
-  return reply.has_value();
+  return reply;
 }
 
-bool DirectOps::await_save_ack() {
-  // The manual says type 2; motors in the field answer with a device-id frame.
-  const auto reply = link_.exchange(rp::Save{target_.host_id, target_.id}, target_.id, [](const rp::Message& m) {
-    return status_reply(m) || std::holds_alternative<rp::DeviceIdReply>(m);
-  });
-  return reply.has_value();
-}
-
-std::optional<double> DirectOps::read_value(std::uint16_t index, AdminResult& result) {
-  const auto reply =
-      link_.exchange(rp::ParamRead{target_.host_id, target_.id, index}, target_.id, [index](const rp::Message& m) {
-        const auto* read = std::get_if<rp::ParamReadReply>(&m);
-        return read != nullptr && read->index == index;
-      });
-  if (!reply) {
-    fail(result, AdminStatus::timeout, AdminDetail::no_reply);
-    return std::nullopt;
+AdminResult DirectOps::run(const AdminRequest& request) {
+  AdminResult r;
+  r.op = request.op;
+  r.param = request.param;
+  r.new_id = request.new_id;
+  if (request.op == AdminOp::write_param) {
+    r.value = request.value;
   }
-  const auto& read = std::get<rp::ParamReadReply>(*reply);
-  if (!read.ok()) {
-    result.param = index;
-    fail(result, AdminStatus::motor_error, AdminDetail::read_failed);
-    return std::nullopt;
-  }
-  return rp::unpack_param_value(rp::find_parameter(index)->type, read.value);
-}
-
-bool DirectOps::write_value(std::uint16_t index, double value, AdminResult& result) {
-  const rp::ParamInfo* info = rp::find_parameter(index);
-  const auto packed = rp::pack_param_write(*info, link_.spec(), value);
-  if (!packed.ok()) {
-    result.param = index;
-    result.param_error = packed.error_or(rp::ParamValueError::out_of_range);
-    fail(result, AdminStatus::rejected, AdminDetail::invalid_value);
-    return false;
-  }
-  if (!await_feedback(rp::ParamWrite{target_.host_id, target_.id, index, packed.value()})) {
-    fail(result, AdminStatus::timeout, AdminDetail::no_reply);
-    return false;
-  }
-  return true;
-}
-
-AdminResult DirectOps::read_param(std::uint16_t index) {
-  AdminResult r = begin(AdminOp::read_param, index);
-  if (rp::find_parameter(index) == nullptr) {
-    return fail(r, AdminStatus::rejected, AdminDetail::unknown_parameter);
-  }
-  if (const auto value = read_value(index, r)) {
-    r.value = *value;
-  }
-  return r;
-}
-
-AdminResult DirectOps::write_param(std::uint16_t index, double value, bool verify, bool store) {
-  AdminResult r = begin(AdminOp::write_param, index);
-  if (rp::find_parameter(index) == nullptr) {
-    return fail(r, AdminStatus::rejected, AdminDetail::unknown_parameter);
-  }
-  r.value = value;
-  if (!write_value(index, value, r)) {
+  core::AdminTarget target;
+  target.host_id = target_.host_id;
+  target.motor = &motor_;
+  target.state = core::KnownState::unknown;
+  target.unguarded = unguarded_;
+  const auto plan = std::make_unique<core::AdminPlan>();
+  core::plan_admin(request, target, *plan);
+  if (plan->refused) {
+    r.status = plan->refusal.status;
+    r.detail = plan->refusal.detail;
+    r.param_error = plan->refusal.param_error;
+    r.expected = plan->refusal.expected;
     return r;
   }
-  if (verify) {
-    const auto back = read_value(index, r);
-    if (!back) {
+  for (std::size_t k = 0; k < plan->count; ++k) {
+    const core::AdminStep& step = plan->steps[k];
+    // A set-id that took answers from the new id only: a second send would go to nobody.
+    const int attempts = step.expect == core::AdminExpect::device_id ? 1 : 3;
+    const auto reply = exchange(
+        step.frame, step.reply_from, [&step](const rp::Message& m) { return core::answers(step, step.reply_from, m); },
+        attempts);
+    if (!reply) {
+      r.status = AdminStatus::timeout;
+      r.detail = AdminDetail::no_reply;
       return r;
     }
-    r.value = *back;
-    if (!same_value(*back, value)) {
-      r.expected = value;
-      return fail(r, AdminStatus::motor_error, AdminDetail::verify_mismatch);
+    if (core::judge_reply(step, *reply, r).outcome == core::StepOutcome::failed) {
+      return r;
     }
-    r.verified = true;
   }
-  if (store && !await_save_ack()) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
+  if (request.op == AdminOp::set_id) {
+    target_.id = request.new_id;
+    motor_.id = request.new_id;
   }
   return r;
+}
+
+AdminResult DirectOps::read_param(std::uint16_t index) { return run(request_of(AdminOp::read_param, index)); }
+
+AdminResult DirectOps::write_param(std::uint16_t index, double value, bool verify, bool store) {
+  AdminRequest r = request_of(AdminOp::write_param, index, value);
+  r.verify = verify;
+  r.store = store;
+  return run(r);
 }
 
 AdminResult DirectOps::zero(bool store) {
-  AdminResult r = begin(AdminOp::zero);
-  if (!await_feedback(rp::Stop{target_.host_id, target_.id}) ||
-      !await_feedback(rp::SetZero{target_.host_id, target_.id})) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  // MotorBridge's convention: after a zero the motor reports -pi..pi, not 0..2pi.
-  if (!write_value(rp::param_index::zero_sta, 1, r)) {
-    return r;
-  }
-  const auto back = read_value(rp::param_index::zero_sta, r);
-  if (!back) {
-    return r;
-  }
-  if (!same_value(*back, 1)) {
-    r.param = rp::param_index::zero_sta;
-    r.value = *back;
-    r.expected = 1;
-    return fail(r, AdminStatus::motor_error, AdminDetail::verify_mismatch);
-  }
-  if (store && !await_save_ack()) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  return r;
+  AdminRequest r = request_of(AdminOp::zero);
+  r.store = store;
+  return run(r);
 }
 
-AdminResult DirectOps::save() {
-  AdminResult r = begin(AdminOp::save);
-  if (!await_save_ack()) {
-    fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  return r;
-}
+AdminResult DirectOps::save() { return run(request_of(AdminOp::save)); }
 
-AdminResult DirectOps::enable() {
-  AdminResult r = begin(AdminOp::enable);
-  if (!await_feedback(rp::Enable{target_.host_id, target_.id})) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  if (feedback_->faults != 0) {
-    return fail(r, AdminStatus::motor_error, AdminDetail::motor_fault);
-  }
-  return r;
-}
+AdminResult DirectOps::enable() { return run(request_of(AdminOp::enable)); }
 
-AdminResult DirectOps::stop() {
-  AdminResult r = begin(AdminOp::disable);
-  if (!await_feedback(rp::Stop{target_.host_id, target_.id})) {
-    fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  return r;
-}
+AdminResult DirectOps::stop() { return run(request_of(AdminOp::disable)); }
 
-AdminResult DirectOps::clear_fault() {
-  AdminResult r = begin(AdminOp::clear_fault);
-  if (!await_feedback(rp::ClearFault{target_.host_id, target_.id})) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  if (feedback_->faults != 0) {
-    return fail(r, AdminStatus::motor_error, AdminDetail::fault_persists);
-  }
-  return r;
-}
-
-AdminResult DirectOps::version() {
-  AdminResult r = begin(AdminOp::version);
-  const auto reply = link_.exchange(rp::VersionQuery{target_.host_id, target_.id}, target_.id,
-                                    [](const rp::Message& m) { return std::holds_alternative<rp::VersionReply>(m); });
-  if (!reply) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  r.version = std::get<rp::VersionReply>(*reply).version;
-  return r;
-}
-
-AdminResult DirectOps::set_id(std::uint8_t new_id) {
-  AdminResult r = begin(AdminOp::set_id);
-  r.new_id = new_id;
-  if (new_id < 1 || new_id > 127 || new_id == target_.id) {
-    return fail(r, AdminStatus::rejected, AdminDetail::invalid_id);
-  }
-  if (!await_feedback(rp::Stop{target_.host_id, target_.id})) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  const auto reply = link_.exchange(
-      rp::SetCanId{target_.host_id, target_.id, new_id, rp::Uid{}}, new_id,
-      [](const rp::Message& m) { return std::holds_alternative<rp::DeviceIdReply>(m); }, 1);
-  if (!reply) {
-    return fail(r, AdminStatus::timeout, AdminDetail::no_reply);
-  }
-  target_.id = new_id;
-  return r;
-}
-
-AdminResult DirectOps::set_run_mode(std::int32_t run_mode) {
-  AdminResult r = begin(AdminOp::set_mode, rp::param_index::run_mode);
+AdminResult DirectOps::set_mode(core::ControlMode mode) {
+  AdminRequest request = request_of(AdminOp::set_mode, rp::param_index::run_mode);
+  request.mode = mode;
+  AdminResult r;
   for (int attempt = 0; attempt < 3; ++attempt) {
-    r = begin(AdminOp::set_mode, rp::param_index::run_mode);
-    if (!await_feedback(rp::Stop{target_.host_id, target_.id}) ||
-        !write_value(rp::param_index::run_mode, run_mode, r)) {
-      return r.status == AdminStatus::ok ? fail(r, AdminStatus::timeout, AdminDetail::no_reply) : r;
-    }
-    const auto back = read_value(rp::param_index::run_mode, r);
-    if (!back) {
-      return r;
-    }
-    if (same_value(*back, run_mode)) {
-      r.value = *back;
-      return r;
+    r = run(request);
+    if (r.detail != AdminDetail::mode_switch_failed) {
+      break;
     }
   }
-  return fail(r, AdminStatus::motor_error, AdminDetail::mode_switch_failed);
+  return r;
 }
 
 AdminResult DirectOps::scan(std::uint8_t first, std::uint8_t last, std::span<const std::uint8_t> host_ids,
                             std::chrono::milliseconds probe_timeout,
                             const std::function<void(const AdminResult&)>& progress) {
-  AdminResult r = begin(AdminOp::scan);
+  AdminResult r;
+  r.op = AdminOp::scan;
   r.to_probe = static_cast<std::uint16_t>(static_cast<std::size_t>(last - first + 1) * host_ids.size());
-  const auto record = [&](std::uint8_t id, std::uint8_t host, const rp::Uid& uid) {
-    const bool known = std::any_of(r.found.begin(), r.found.begin() + r.found_count,
-                                   [id](const core::ScanFound& f) { return f.id == id; });
-    if (!known && id >= first && id <= last && r.found_count < r.found.size()) {
-      r.found[r.found_count++] = core::ScanFound{id, host, uid};
+  const core::ScanTally tally(first, last);
+  const auto late_answer = [&](std::uint8_t from, const rp::Message& m) {
+    if (const auto* found = std::get_if<rp::DeviceIdReply>(&m)) {
+      tally.record(r, core::ScanFound{from, host_ids.front(), found->uid});
     }
   };
-  // An answer after its probe timed out still counts: the host waited too little, not the motor.
-  link_.set_listener([&](std::uint8_t from, const rp::Message& m) {
-    if (const auto* found = std::get_if<rp::DeviceIdReply>(&m)) {
-      record(from, host_ids.front(), found->uid);
-    }
-  });
+  link_.set_listener(late_answer);
   for (int id = first; id <= last; ++id) {
     for (const std::uint8_t host : host_ids) {
       ++r.probed;
@@ -273,7 +149,7 @@ AdminResult DirectOps::scan(std::uint8_t first, std::uint8_t last, std::span<con
           rp::GetDeviceId{host, static_cast<std::uint8_t>(id)}, static_cast<std::uint8_t>(id),
           [](const rp::Message& m) { return std::holds_alternative<rp::DeviceIdReply>(m); }, 1, probe_timeout);
       if (reply) {
-        record(static_cast<std::uint8_t>(id), host, std::get<rp::DeviceIdReply>(*reply).uid);
+        tally.record(r, core::ScanFound{static_cast<std::uint8_t>(id), host, std::get<rp::DeviceIdReply>(*reply).uid});
         break;
       }
     }
@@ -283,25 +159,21 @@ AdminResult DirectOps::scan(std::uint8_t first, std::uint8_t last, std::span<con
       progress(step);
     }
   }
-  link_.listen(probe_timeout, [&](std::uint8_t from, const rp::Message& m) {
-    if (const auto* found = std::get_if<rp::DeviceIdReply>(&m)) {
-      record(from, host_ids.front(), found->uid);
-    }
-  });
+  link_.listen(probe_timeout, late_answer);
   link_.set_listener({});
-  std::sort(r.found.begin(), r.found.begin() + r.found_count,
-            [](const core::ScanFound& a, const core::ScanFound& b) { return a.id < b.id; });
+  core::ScanTally::sort(r);
   return r;
 }
 
-bool DirectOps::write_now(std::uint16_t index, double value) {
-  const rp::ParamInfo* info = rp::find_parameter(index);
-  const auto packed = rp::pack_param_write(*info, link_.spec(), value);
-  return packed.ok() && link_.send(guarded(rp::ParamWrite{target_.host_id, target_.id, index, packed.value()}));
+bool DirectOps::set_reference(std::uint16_t index, double value) {
+  const auto packed = rp::pack_param_value(rp::find_parameter(index)->type, value);
+  return packed.ok() &&
+         exchange(rp::ParamWrite{target_.host_id, target_.id, index, packed.value()}, target_.id, status_reply)
+             .has_value();
 }
 
 bool DirectOps::mit(float position, float velocity, float kp, float kd, float torque) {
-  return await_feedback(rp::MitCommand{target_.id, position, velocity, kp, kd, torque});
+  return exchange(rp::MitCommand{target_.id, position, velocity, kp, kd, torque}, target_.id, status_reply).has_value();
 }
 
 }  // namespace robstridectl

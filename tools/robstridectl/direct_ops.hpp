@@ -7,6 +7,7 @@
 
 #include "direct_link.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/core/config.hpp"
 #include "robstride/core/frame_guard.hpp"
 
 namespace robstridectl {
@@ -16,35 +17,36 @@ struct DirectTarget {
   std::uint8_t host_id = 0xFD;
 };
 
-// The admin operations of the daemon's engine, done one exchange at a time on a
-// bus no daemon owns. Each returns the same AdminResult the daemon would, so the
-// same sentences reach the user. Every step is tried 3 times before it counts as
-// no reply.
+// Executes the daemon's admin plans (robstride/core/admin_plan.hpp) one exchange
+// per step on a bus no daemon owns, so the same frames go out, the same checks
+// apply and the same AdminResult (and so the same sentences) reach the user. The
+// motor's state is unknown here, so what needs a stopped motor stops it first.
+// Every step is tried 3 times (set-id once) before it counts as no reply.
 class DirectOps {
  public:
-  // Every frame that can move the motor passes the daemon's frame guard with the model's ranges as
-  // the limits; `any_can_timeout` lets a canTimeout write through (--disable-owned-param-guard).
-  DirectOps(DirectLink& link, DirectTarget target, bool any_can_timeout = false);
+  // Every frame passes the daemon's frame guard with the model's ranges as the limits.
+  // `unguarded` (--disable-owned-param-guard) lets daemon-owned parameters, canTimeout included, through.
+  DirectOps(DirectLink& link, DirectTarget target, bool unguarded = false);
+
+  robstride::core::AdminResult run(const robstride::core::AdminRequest& request);
 
   robstride::core::AdminResult read_param(std::uint16_t index);
   robstride::core::AdminResult write_param(std::uint16_t index, double value, bool verify, bool store);
-  // Stops the motor first: a running motor whose zero moves under it jumps.
   robstride::core::AdminResult zero(bool store);
   robstride::core::AdminResult save();
   robstride::core::AdminResult enable();
   robstride::core::AdminResult stop();
-  robstride::core::AdminResult clear_fault();
-  robstride::core::AdminResult version();
-  robstride::core::AdminResult set_id(std::uint8_t new_id);
-  // stop → write run_mode → read back, up to 3 times (firmware ignores the write while enabled).
-  robstride::core::AdminResult set_run_mode(std::int32_t run_mode);
+  // The set-mode plan, up to 3 times: a motor that was still settling may ignore the write once.
+  robstride::core::AdminResult set_mode(robstride::core::ControlMode mode);
   // Type 0 to each id × host id; late answers count. `progress` after each id.
   robstride::core::AdminResult scan(std::uint8_t first, std::uint8_t last, std::span<const std::uint8_t> host_ids,
                                     std::chrono::milliseconds probe_timeout,
                                     const std::function<void(const robstride::core::AdminResult&)>& progress);
 
-  // Writes a parameter without waiting for its acknowledgement: for streaming loc_ref and spd_ref.
-  bool write_now(std::uint16_t index, double value);
+  // A setpoint of the motor's mode (loc_ref, spd_ref, iq_ref): not a parameter write a
+  // client may make, so it skips the parameter policy, but it passes the frame guard; waits for
+  // the status reply.
+  bool set_reference(std::uint16_t index, double value);
   // Sends a type-1 frame and waits for its feedback.
   bool mit(float position, float velocity, float kp, float kd, float torque);
   // The motor's state from the last status reply, if one came.
@@ -52,16 +54,14 @@ class DirectOps {
   [[nodiscard]] const DirectTarget& target() const noexcept { return target_; }
 
  private:
-  robstride::core::AdminResult begin(robstride::core::AdminOp op, std::uint16_t param = 0) const;
-  bool await_feedback(const robstride::protocol::Message& request);
-  bool await_save_ack();
-  std::optional<double> read_value(std::uint16_t index, robstride::core::AdminResult& result);
-  bool write_value(std::uint16_t index, double value, robstride::core::AdminResult& result);
-
-  [[nodiscard]] robstride::protocol::Message guarded(const robstride::protocol::Message& frame) const noexcept;
+  // Sends `frame` through the guard until `accept` takes a reply from `from`; keeps status replies.
+  std::optional<robstride::protocol::Message> exchange(const robstride::protocol::Message& frame, std::uint8_t from,
+                                                       const DirectLink::Accept& accept, int attempts = 3);
 
   DirectLink& link_;
   DirectTarget target_;
+  bool unguarded_;
+  robstride::core::MotorSettings motor_;  // no configuration here: the model's ranges are the limits
   robstride::core::FrameEnvelope envelope_;
   std::optional<robstride::protocol::Feedback> feedback_;
 };

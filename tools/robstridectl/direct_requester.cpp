@@ -108,31 +108,6 @@ std::optional<std::uint8_t> DirectRequester::parse_motor_id(const std::string& m
   return std::nullopt;
 }
 
-std::optional<core::AdminResult> DirectRequester::check_write(std::uint16_t param, double value) const {
-  const rp::ParamInfo* info = rp::find_parameter(param);
-  if (info == nullptr) {
-    return std::nullopt;  // DirectOps says so
-  }
-  // No configuration here: the model's ranges are the limits, as in the daemon with none configured.
-  core::MotorSettings motor;
-  motor.spec = link_.spec();
-  motor.limits = core::limits_from_ranges(motor.spec.ranges);
-  const core::ParamWriteVerdict verdict =
-      core::check_param_write(*info, value, motor, false, disable_owned_param_guard_);
-  if (verdict.detail == core::AdminDetail::none) {
-    return std::nullopt;
-  }
-  core::AdminResult r;
-  r.op = core::AdminOp::write_param;
-  r.status = core::AdminStatus::rejected;
-  r.detail = verdict.detail;
-  r.param = param;
-  r.value = value;
-  r.expected = verdict.bound;
-  r.param_error = verdict.value_error;
-  return r;
-}
-
 std::string DirectRequester::unreachable_message() const {
   return fmt::format("the CAN interface {} did not take the frame; is it up (ip -details link show {})?", interface_,
                      interface_);
@@ -168,50 +143,25 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
                                core::admin_op_name(op), interface_, motor));
   }
   const std::string label = fmt::format("{}:{}", interface_, *id);
-  DirectOps ops(link_, DirectTarget{*id, host_id_}, disable_owned_param_guard_);
-  core::AdminResult result;
-  switch (op) {
-    case core::AdminOp::read_param:
-      result = ops.read_param(param_of(r));
-      break;
-    case core::AdminOp::write_param:
-      if (auto refusal = check_write(param_of(r), r.value)) {
-        ReplyView v = view_of(*refusal, label, interface_, link_);
-        if (refusal->detail == core::AdminDetail::owned_by_daemon) {
-          v.message += "; --disable-owned-param-guard writes it anyway, with nothing to stop a wrong value";
-        }
-        return v;
-      }
-      result = ops.write_param(param_of(r), r.value, r.verify, r.store);
-      break;
-    case core::AdminOp::zero:
-      result = ops.zero(r.store);
-      break;
-    case core::AdminOp::save:
-      result = ops.save();
-      break;
-    case core::AdminOp::enable:
-      result = ops.enable();
-      break;
-    case core::AdminOp::disable:
-      result = ops.stop();
-      break;
-    case core::AdminOp::clear_fault:
-      result = ops.clear_fault();
-      break;
-    case core::AdminOp::version:
-      result = ops.version();
-      break;
-    case core::AdminOp::set_id:
-      result = ops.set_id(r.new_id);
-      break;
-    case core::AdminOp::set_mode:
-      result = ops.set_run_mode(core::run_mode_of(static_cast<core::ControlMode>(r.mode)));
-      break;
-    default:
-      return refused(fmt::format("op {} is the daemon's; see robstridectl --help", r.op));
+  if (op == core::AdminOp::scan || op == core::AdminOp::configure || op == core::AdminOp::set_limits ||
+      r.op > static_cast<std::uint8_t>(core::AdminOp::set_limits)) {
+    return refused(fmt::format("op {} is the daemon's; see robstridectl --help", r.op));
   }
-  return view_of(result, label, interface_, link_);
+  DirectOps ops(link_, DirectTarget{*id, host_id_}, disable_owned_param_guard_);
+  core::AdminRequest request;
+  request.op = op;
+  request.param = param_of(r);
+  request.value = r.value;
+  request.verify = r.verify;
+  request.store = r.store;
+  request.new_id = r.new_id;
+  request.mode = static_cast<core::ControlMode>(r.mode);
+  const core::AdminResult result = op == core::AdminOp::set_mode ? ops.set_mode(request.mode) : ops.run(request);
+  ReplyView view = view_of(result, label, interface_, link_);
+  if (result.detail == core::AdminDetail::owned_by_daemon) {
+    view.message += "; --disable-owned-param-guard writes it anyway, with nothing to stop a wrong value";
+  }
+  return view;
 }
 
 }  // namespace robstridectl

@@ -50,8 +50,6 @@ class DirectRequester final : public Requester {
 
   [[nodiscard]] DirectLink& link() noexcept { return link_; }
   [[nodiscard]] std::uint8_t host_id() const noexcept { return host_id_; }
-  // The daemon's parameter policy (docs/safety.md) for a write: the refusal, or nothing when it may go out.
-  [[nodiscard]] std::optional<robstride::core::AdminResult> check_write(std::uint16_t param, double value) const;
 
   // 5, 0x05 or ANY:5 → 5; nothing for what names no CAN id.
   static std::optional<std::uint8_t> parse_motor_id(const std::string& motor);

@@ -43,12 +43,12 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
       periods_ns_(std::move(periods_ns)),
       port_(port),
       probes_(probes),
-      host_id_(host_id),
       requests_(kRequestCapacity),
       results_(kResultCapacity),
       // One probe and its answer per interval fits in what the control frames leave.
       scan_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
-                                      (bitrate * std::max(spare_load, 0.05)))) {
+                                      (bitrate * std::max(spare_load, 0.05)))),
+      host_id_(host_id) {
   for (std::size_t i = 0; i < channels_.size() && i < reply_filters_.size(); ++i) {
     ids_[i] = channels_[i].settings().id;
     reply_filters_[i] = reply_filter(ids_[i]);

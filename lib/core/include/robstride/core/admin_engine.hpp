@@ -80,29 +80,29 @@ class AdminEngine {
   std::vector<std::int64_t> periods_ns_;
   can::Port& port_;
   ProbeSink& probes_;
-  std::uint8_t host_id_;
   can::SpscQueue<AdminRequest> requests_;
   can::SpscQueue<AdminResult> results_;
 
-  Kind kind_ = Kind::idle;
   AdminRequest op_;
   AdminRequest held_;  // an enable waiting for its motor's configuration, while holding_
   AdminResult result_;
   AdminPlan plan_;
+  ScanRun scan_;
+  SetupSchedule setup_;
+  std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};
   std::size_t cursor_ = 0;
-  int attempts_ = 0;
-  bool waiting_ = false;
-  bool holding_ = false;
   std::int64_t deadline_ns_ = 0;
   std::int64_t started_ns_ = 0;
   std::int64_t op_deadline_ns_ = 0;
   std::int64_t now_ns_ = 0;  // of the current step() or on_reply()
-  ScanRun scan_;
-  SetupSchedule setup_;
-  std::array<std::uint8_t, kMaxMotorsPerBus> ids_{};
-  std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};
-  bool listening_to_every_id_ = false;
   std::uint64_t results_dropped_ = 0;
+  int attempts_ = 0;
+  std::array<std::uint8_t, kMaxMotorsPerBus> ids_{};
+  std::uint8_t host_id_;
+  Kind kind_ = Kind::idle;
+  bool waiting_ = false;
+  bool holding_ = false;
+  bool listening_to_every_id_ = false;
 };
 
 }  // namespace robstride::core

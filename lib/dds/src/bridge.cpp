@@ -439,7 +439,7 @@ void Bridge::Impl::learn_parameters(std::size_t bus, const core::AdminResult& r,
       known[r.param] = p != nullptr ? p->request.value : r.value;
       break;
     case core::AdminOp::zero:
-      known[0x7029] = 1;  // zero_sta
+      known[protocol::param_index::zero_sta] = 1;
       break;
     case core::AdminOp::configure: {
       const core::MotorSettings& m = buses[bus]->settings().motors[r.motor];

@@ -2,51 +2,55 @@
 
 #include <algorithm>
 
+#include "robstride/protocol/firmware.hpp"
+
 namespace robstride::sim {
 
 namespace {
 
 using protocol::Model;
+namespace idx = protocol::param_index;
 
 bool measured(std::uint16_t index) noexcept {
-  return index == 0x7019 || index == 0x701A || index == 0x701B || index == 0x701C || index == 0x701D;
+  return index == idx::mech_pos || index == idx::iqf || index == idx::mech_vel || index == idx::vbus ||
+         index == idx::rotation;
 }
 
 // Command values do not survive a power cycle, saved or not.
 bool volatile_command(std::uint16_t index) noexcept {
-  return index == 0x7005 || index == 0x7006 || index == 0x700A || index == 0x7016;
+  return index == idx::run_mode || index == idx::iq_ref || index == idx::spd_ref || index == idx::loc_ref;
 }
 
 double default_value(std::uint16_t index, const protocol::ModelSpec& spec) noexcept {
   const protocol::Ranges& r = spec.ranges;
   const Model m = spec.model;
   switch (index) {
-    case 0x700B:
+    case idx::limit_torque:
       return r.torque_max;
-    case 0x7010:
+    case idx::cur_kp:
       return m == Model::rs04 ? 0.05 : 0.17;
-    case 0x7011:
+    case idx::cur_ki:
       return m == Model::rs04 ? 0.05 : 0.012;
-    case 0x7014:
-    case 0x7021:
+    case idx::cur_filt_gain:
+    case idx::spd_filt_gain:
       return 0.1;
-    case 0x7017:
+    case idx::limit_spd:
       return 2.0;
-    case 0x7018:
+    case idx::limit_cur:
       return r.current_max;
-    case 0x701E:
+    case idx::loc_kp:
       return m == Model::rs03 ? 60.0 : m == Model::rs04 ? 80.0 : m == Model::cybergear ? 30.0 : 40.0;
-    case 0x701F:
+    case idx::spd_kp:
       return m == Model::cybergear ? 1.0 : 6.0;
-    case 0x7020:
+    case idx::spd_ki:
       return m == Model::cybergear ? 0.002 : 0.02;
-    case 0x7022:
+    case idx::acc_rad:
       return 20.0;
-    case 0x7024:
-    case 0x7025:
-    case 0x702E:
+    case idx::vel_max:
+    case idx::acc_set:
+    case idx::dcc_set:
       return 10.0;
-    case 0x7026:
+    case idx::epscan_time:
       return 1.0;
     default:
       return 0.0;
@@ -57,7 +61,7 @@ double default_value(std::uint16_t index, const protocol::ModelSpec& spec) noexc
 
 ParameterStore::ParameterStore(const protocol::ModelSpec& spec) : spec_(spec) {
   for (const protocol::ParamInfo& info : protocol::parameter_table()) {
-    const bool on_model = spec.model == Model::cybergear ? info.index <= 0x7020 : !info.cybergear_only;
+    const bool on_model = spec.model == Model::cybergear ? info.index <= idx::spd_ki : !info.cybergear_only;
     if (!on_model || measured(info.index)) {
       continue;
     }
@@ -68,9 +72,9 @@ ParameterStore::ParameterStore(const protocol::ModelSpec& spec) : spec_(spec) {
 
 bool ParameterStore::has(std::uint16_t index) const noexcept {
   if (spec_.model == Model::cybergear) {
-    return find(index) != nullptr || (measured(index) && index <= 0x701D);
+    return find(index) != nullptr || (measured(index) && index <= idx::rotation);
   }
-  return find(index) != nullptr || (measured(index) && index != 0x701D);
+  return find(index) != nullptr || (measured(index) && index != idx::rotation);
 }
 
 bool ParameterStore::is_stored(std::uint16_t index) const noexcept { return find(index) != nullptr; }

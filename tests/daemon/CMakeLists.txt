@@ -3,6 +3,11 @@ add_test(NAME "robstrided: --check, refused configs, SIGTERM stops every motor"
 add_test(NAME "robstrided on vcan0 against robstride-sim"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_vcan_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-sim>)
 set_tests_properties("robstrided on vcan0 against robstride-sim" PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
+add_test(NAME "robstrided on vcan0: forged feedback, MIT through a limit and canTimeout seen by candump"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_envelope_vcan_test.sh $<TARGET_FILE:robstrided>
+    $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
+set_tests_properties("robstrided on vcan0: forged feedback, MIT through a limit and canTimeout seen by candump"
+  PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
 
 robstride_add_test_binary(daemon_tests
   SOURCES config_reload_test.cpp service_supervisor_test.cpp

@@ -51,6 +51,42 @@ TEST_CASE("a setpoint goes in, the simulated motor moves, and the state comes ou
   CHECK(std::fabs(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->position(); }) - 0.5) < 0.05);
 }
 
+TEST_CASE("a full bus of 32 motors serves its last motor, and setpoints naming a 33rd are refused, not a crash") {
+  std::vector<core::MotorSettings> motors;
+  for (std::uint8_t id = 1; id <= core::kMaxMotorsPerBus; ++id) {
+    motors.push_back(ddsrig::motor("m" + std::to_string(id), id, protocol::Model::rs00));
+    motors.back().rate_hz = 50;
+  }
+  ddsrig::Daemon daemon(motors);
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  // 32 start-up configurations run one after another: a minute is plenty even under a sanitizer.
+  REQUIRE(eventually(
+      [&] {
+        const auto v = client.latest("m32");
+        return v && v->configured;
+      },
+      60));
+  std::uint64_t seq = 0;
+  client.send({ddsrig::setpoint("m33", ControlMode::damp)}, ++seq);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "unknown motor 'm33'"); }));
+  client.send({ddsrig::setpoint("leg:33", ControlMode::damp)}, ++seq);
+  CHECK(eventually([&] { return client.saw_event("rejected_command", "unknown motor 'leg:33'"); }));
+  const auto enabled = client.ask(ddsrig::request(AdminOp::enable, "m32"));
+  REQUIRE(enabled);
+  CHECK(enabled->status == kOk);
+  const bool moved = eventually([&] {
+    auto s = ddsrig::setpoint("leg:32", ControlMode::mit);
+    s.position = 0.3F;
+    s.kp = 20.0F;
+    s.kd = 1.0F;
+    client.send({s}, ++seq);
+    const auto v = client.latest("m32");
+    return v && v->lifecycle == kEnabled && std::fabs(v->position - 0.3F) < 0.05F;
+  });
+  CHECK(moved);
+}
+
 TEST_CASE("every admin operation answers over request/reply") {
   ddsrig::Daemon daemon;
   ddsrig::Client client(daemon.prefix);

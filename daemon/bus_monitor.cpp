@@ -73,6 +73,9 @@ void BusMonitor::on_result(std::size_t bus, const core::AdminResult& r) {
 
 void BusMonitor::on_refused(const std::string& what) { log_limited(spdlog::level::warn, what); }
 
+// Every one, not rate-limited: the trail is only worth having whole (requests are bounded per writer).
+void BusMonitor::on_audit(const std::string& what) { log_.info("audit: {}", what); }
+
 void BusMonitor::on_snapshot(std::size_t bus, const core::BusSnapshot& s) {
   const BusCounts counts = count_motors(s);
   if (fleet_ != nullptr) {

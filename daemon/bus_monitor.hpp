@@ -29,6 +29,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   void on_result(std::size_t bus, const robstride::core::AdminResult& result) override;
   void on_snapshot(std::size_t bus, const robstride::core::BusSnapshot& snapshot) override;
   void on_refused(const std::string& what) override;
+  void on_audit(const std::string& what) override;
 
  private:
   void log_limited(spdlog::level::level_enum level, std::string line);

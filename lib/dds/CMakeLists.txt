@@ -4,7 +4,9 @@
 add_library(robstride_dds
   src/bridge.cpp
   src/command_check.cpp
-  src/entity.cpp)
+  src/daemon_identity.cpp
+  src/entity.cpp
+  src/writer_sequences.cpp)
 add_library(robstride::dds ALIAS robstride_dds)
 target_include_directories(robstride_dds PUBLIC include)
 target_link_libraries(robstride_dds PUBLIC robstride::msgs robstride::core robstride::clock

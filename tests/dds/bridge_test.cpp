@@ -224,9 +224,6 @@ TEST_CASE("bad input from clients is refused with a reason and stalls nothing") 
   client.send({bad_mode}, ++seq);
   CHECK(eventually([&] { return client.saw_event("rejected_command", "mode 42 is not 0..5"); }));
 
-  client.send({ddsrig::setpoint("hip", ControlMode::damp)}, seq - 2);
-  CHECK(eventually([&] { return client.saw_event("rejected_command", "is not newer than"); }));
-
   std::vector<dds::msg::MotorSetpoint> oversized(65, ddsrig::setpoint("hip", ControlMode::damp));
   CHECK_FALSE(client.send(oversized, ++seq));  // the bound of 64 is enforced on the way out
 

@@ -1,6 +1,8 @@
 robstride_add_test_binary(robstridectl_tests
-  SOURCES decode_command_test.cpp direct_ops_test.cpp
+  SOURCES daemon_client_test.cpp decode_command_test.cpp direct_ops_test.cpp
   LIBS robstridectl_commands robstride::sim)
+target_compile_definitions(robstridectl_tests PRIVATE
+  ROBSTRIDE_CYCLONEDDS_XML="file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")
 
 # The issue's acceptance commands, run through the real binary.
 add_test(NAME "robstridectl cli: decode param_read_reply"

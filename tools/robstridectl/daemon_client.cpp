@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <iostream>
 #include <map>
 #include <thread>
 
@@ -49,7 +50,17 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
       requests_(participant_, request_topic_, dds::Qos::with(dds::qos::request)),
       replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::reply)),
       diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)),
-      events_(participant_, events_topic_, dds::Qos::with(dds::qos::events)) {}
+      events_(participant_, events_topic_, dds::Qos::with(dds::qos::events)),
+      reply_writers_(replies_.handle(), names_.reply, prefix),
+      state_writers_(state_.handle(), names_.state, prefix) {}
+
+void DaemonClient::warn_strangers() {
+  for (dds::DaemonWriters* writers : {&reply_writers_, &state_writers_}) {
+    for (const std::string& warning : writers->take_warnings()) {
+      std::cerr << "robstridectl: " << warning << '\n';
+    }
+  }
+}
 
 std::string DaemonClient::unreachable_message() const {
   return fmt::format(
@@ -70,7 +81,10 @@ bool DaemonClient::wait_matched() {
 }
 
 std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& visit) {
-  return state_.take([&](const dds::msg::BusState& s) {
+  const std::size_t taken = state_.take_with_writer([&](const dds::msg::BusState& s, dds_instance_handle_t writer) {
+    if (!state_writers_.from_daemon(writer)) {
+      return;
+    }
     BusView view;
     view.bus = s.bus;
     view.sequence = s.sequence_number;
@@ -83,6 +97,8 @@ std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& 
     }
     visit(view);
   });
+  warn_strangers();
+  return taken;
 }
 
 std::vector<BusView> DaemonClient::buses() {
@@ -150,8 +166,8 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
   const auto end = Clock::now() + seconds(wait);
   std::optional<ReplyView> final_reply;
   while (!final_reply && Clock::now() < end) {
-    replies_.take([&](const dds::msg::Reply& reply) {
-      if (client_id_ != reply.client_id || reply.request_id != r.request_id) {
+    replies_.take_with_writer([&](const dds::msg::Reply& reply, dds_instance_handle_t writer) {
+      if (client_id_ != reply.client_id || reply.request_id != r.request_id || !reply_writers_.from_daemon(writer)) {
         return;
       }
       ReplyView v;
@@ -175,6 +191,13 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
         final_reply = std::move(v);
       }
     });
+    warn_strangers();
+    if (!final_reply && reply_writers_.contested()) {
+      ReplyView refused;
+      refused.status = static_cast<int>(robstride::core::AdminStatus::rejected);
+      refused.message = reply_writers_.contest_message();
+      return refused;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return final_reply;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "requester.hpp"
+#include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
 
 namespace robstridectl {
@@ -71,6 +72,8 @@ class DaemonClient final : public Requester {
 
  private:
   bool wait_matched();
+  // Says on stderr, once each, who else writes on the daemon's topics.
+  void warn_strangers();
 
   int domain_;
   std::string prefix_;
@@ -89,6 +92,9 @@ class DaemonClient final : public Requester {
   robstride::dds::Reader<robstride::dds::msg::BusDiagnostics> diagnostics_;
   robstride::dds::Reader<robstride::dds::msg::Event> events_;
   std::map<std::string, DiagnosticsView> latest_diagnostics_;
+  // Replies and state count only from the daemon's own writers.
+  robstride::dds::DaemonWriters reply_writers_;
+  robstride::dds::DaemonWriters state_writers_;
 };
 
 }  // namespace robstridectl

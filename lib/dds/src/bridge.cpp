@@ -13,7 +13,9 @@
 #include "robstride/clock/clock.hpp"
 #include "robstride/clock/rate_limiter.hpp"
 #include "robstride/dds/command_check.hpp"
+#include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/writer_sequences.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstride::dds {
@@ -74,7 +76,45 @@ struct Pending {
   std::string client_id;
   std::uint64_t request_id = 0;
   core::AdminRequest request;
+  dds_instance_handle_t writer = 0;
+  std::int64_t asked_ns = 0;
 };
+
+// Requests one writer may have waiting for a reply; more are answered busy, so that one
+// client flooding the request topic leaves room in the buses' queues for the others.
+constexpr std::size_t kOutstandingPerWriter = 4;
+// Requests waiting for a reply across all writers; also the bound of the table.
+constexpr std::size_t kMaxPending = 256;
+// A request whose result never came (a result queue overflowed) is forgotten after this:
+// longer than the longest operation (a scan of every id, 120 s).
+constexpr std::int64_t kPendingExpiryNs = 150'000'000'000;
+// How often the reader thread forgets the sequences of writers that went away.
+constexpr std::int64_t kWriterPruneNs = 1'000'000'000;
+
+// The operations an audit trail records: what moves a motor, changes it, or persists.
+bool audited(std::uint8_t op) noexcept {
+  if (op == kOpEstop || op == kOpEstopRelease) {
+    return true;
+  }
+  switch (static_cast<core::AdminOp>(op)) {
+    case core::AdminOp::write_param:
+    case core::AdminOp::zero:
+    case core::AdminOp::save:
+    case core::AdminOp::enable:
+    case core::AdminOp::set_mode:
+    case core::AdminOp::set_id:
+    case core::AdminOp::clear_fault:
+      return true;
+    default:
+      return false;
+  }
+}
+
+Qos announced(void (*profile)(Qos&), const std::string& announcement) {
+  Qos q = Qos::with(profile);
+  q.user_data(announcement);
+  return q;
+}
 
 }  // namespace
 
@@ -84,11 +124,18 @@ struct Bridge::Impl {
   void read_loop();
   void publish_loop();
   void publish_once(bool diagnostics_due);
-  void handle_command(const msg::Command& command);
-  void handle_request(const msg::Request& request);
+  void handle_command(const msg::Command& command, dds_instance_handle_t writer);
+  void handle_request(const msg::Request& request, dds_instance_handle_t writer);
+  void audit(const msg::Request& request, dds_instance_handle_t writer);
+  void prune_writers();
+  // The reason a request from `writer` cannot be queued now, or empty.
+  std::string pending_limit(dds_instance_handle_t writer, std::int64_t now_ns);
   void reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t status, const std::string& message);
   void reply_result(std::size_t bus, const Pending& pending, const core::AdminResult& result);
   void refuse(const std::string& bus, const std::string& motor, const std::string& what);
+  // An event at most 20 a second (burst 50) across the reader thread's kinds, and logged.
+  void limited_event(const std::string& kind, const std::string& bus, const std::string& motor,
+                     const std::string& what);
   void publish_event(const std::string& bus, const std::string& motor, const std::string& kind,
                      const std::string& message);
   void publish_state(std::size_t bus, const core::BusSnapshot& snapshot);
@@ -113,6 +160,7 @@ struct Bridge::Impl {
   std::vector<core::BusLoop*> buses;
   BusObserver* observer;
   TopicNames names;
+  std::string announcement;
   Participant participant;
   Topic state_topic, command_topic, request_topic, reply_topic, parameters_topic, diagnostics_topic, events_topic;
   Writer<msg::BusState> state_writer;
@@ -132,7 +180,8 @@ struct Bridge::Impl {
   std::thread publisher_thread;
 
   // Reader thread only.
-  std::unordered_map<std::string, std::uint64_t> last_sequence_by_client;
+  WriterSequences command_sequences;
+  std::int64_t next_writer_prune_ns = 0;
   RateLimiter refusal_limiter{20.0, 50.0};
   std::mutex events_mutex;  // both threads publish events and replies
 
@@ -158,6 +207,7 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       buses(std::move(loops)),
       observer(obs),
       names(s.topic_prefix),
+      announcement(daemon_announcement(s.topic_prefix, static_cast<long>(getpid()))),
       participant(static_cast<dds_domainid_t>(s.domain)),
       state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, Qos()),
       command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, Qos()),
@@ -166,13 +216,13 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       parameters_topic(participant, robstride_msgs_msg_dds__Parameters__desc, names.parameters, Qos()),
       diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics, Qos()),
       events_topic(participant, robstride_msgs_msg_dds__Event__desc, names.events, Qos()),
-      state_writer(participant, state_topic, Qos::with(qos::state)),
+      state_writer(participant, state_topic, announced(qos::state, announcement)),
       command_reader(participant, command_topic, Qos::with(qos::command_reader)),
       request_reader(participant, request_topic, Qos::with(qos::request)),
-      reply_writer(participant, reply_topic, Qos::with(qos::reply)),
-      parameters_writer(participant, parameters_topic, Qos::with(qos::parameters)),
-      diagnostics_writer(participant, diagnostics_topic, Qos::with(qos::diagnostics)),
-      events_writer(participant, events_topic, Qos::with(qos::events)),
+      reply_writer(participant, reply_topic, announced(qos::reply, announcement)),
+      parameters_writer(participant, parameters_topic, announced(qos::parameters, announcement)),
+      diagnostics_writer(participant, diagnostics_topic, announced(qos::diagnostics, announcement)),
+      events_writer(participant, events_topic, announced(qos::events, announcement)),
       wake(participant),
       commands_ready(command_reader),
       requests_ready(request_reader),
@@ -205,9 +255,10 @@ std::optional<MotorRef> Bridge::Impl::find_motor(const std::string& name) const 
 void Bridge::Impl::read_loop() {
   while (!stopping.load(std::memory_order_acquire)) {
     waitset.wait(DDS_MSECS(100));
-    command_reader.take([this](const msg::Command& c) { handle_command(c); });
-    request_reader.take([this](const msg::Request& r) { handle_request(r); });
+    command_reader.take_with_writer([this](const msg::Command& c, dds_instance_handle_t w) { handle_command(c, w); });
+    request_reader.take_with_writer([this](const msg::Request& r, dds_instance_handle_t w) { handle_request(r, w); });
     submit_own_requests();
+    prune_writers();
   }
 }
 
@@ -226,29 +277,42 @@ void Bridge::Impl::submit_own_requests() {
 }
 
 void Bridge::Impl::refuse(const std::string& bus, const std::string& motor, const std::string& what) {
+  limited_event("rejected_command", bus, motor, what);
+}
+
+void Bridge::Impl::limited_event(const std::string& kind, const std::string& bus, const std::string& motor,
+                                 const std::string& what) {
   std::uint64_t held_back = 0;
   if (!refusal_limiter.allow(MonotonicClock().now_ns(), held_back)) {
     return;  // counted in the stats; the next one that passes says how many were held back
   }
-  const std::string message = held_back > 0 ? fmt::format("{} [{} more refused]", what, held_back) : what;
-  publish_event(bus, motor, "rejected_command", message);
+  const std::string message = held_back > 0 ? fmt::format("{} [{} more held back]", what, held_back) : what;
+  publish_event(bus, motor, kind, message);
   if (observer != nullptr) {
     observer->on_refused(message);
   }
 }
 
-void Bridge::Impl::handle_command(const msg::Command& command) {
-  ++commands;
-  const std::string client = command.client_id != nullptr ? command.client_id : "";
-  std::uint64_t& last = last_sequence_by_client[client];
-  if (last != 0 && command.sequence_number <= last) {
-    refused_setpoints += command.setpoints._length;
-    refuse("", "",
-           fmt::format("command from client '{}': sequence {} is not newer than {}; dropped", client,
-                       command.sequence_number, last));
+void Bridge::Impl::prune_writers() {
+  const std::int64_t now = MonotonicClock().now_ns();
+  if (now < next_writer_prune_ns) {
     return;
   }
-  last = command.sequence_number;
+  next_writer_prune_ns = now + kWriterPruneNs;
+  const std::vector<dds_instance_handle_t> present = command_reader.publications();
+  command_sequences.keep_only(present);
+}
+
+void Bridge::Impl::handle_command(const msg::Command& command, dds_instance_handle_t writer) {
+  ++commands;
+  const std::string client = command.client_id != nullptr ? command.client_id : "";
+  const WriterSequences::Seen seen = command_sequences.note(writer, command.sequence_number, MonotonicClock().now_ns());
+  if (seen.restarted) {
+    // One writer's samples arrive in order: its count went back, so it restarted it. Never a lock-out.
+    limited_event("sequence_restart", "", "",
+                  fmt::format("command from client '{}': sequence restarted at {} (was {}); taken as a new count",
+                              client, command.sequence_number, seen.previous));
+  }
   for (std::uint32_t i = 0; i < command.setpoints._length; ++i) {
     const msg::MotorSetpoint& wire = command.setpoints._buffer[i];
     const std::string name = wire.motor != nullptr ? wire.motor : "";
@@ -287,7 +351,49 @@ void Bridge::Impl::reply(const std::string& client_id, std::uint64_t request_id,
   ++replies;
 }
 
-void Bridge::Impl::handle_request(const msg::Request& r) {
+void Bridge::Impl::audit(const msg::Request& r, dds_instance_handle_t writer) {
+  if (!audited(r.op)) {
+    return;
+  }
+  const auto info = request_reader.publication(writer);
+  const std::string op = r.op == kOpEstop          ? "estop"
+                         : r.op == kOpEstopRelease ? "estop release"
+                                                   : std::string(core::admin_op_name(static_cast<core::AdminOp>(r.op)));
+  std::string what = fmt::format("{} {}", op, r.motor != nullptr && r.motor[0] != '\0' ? r.motor : "(all)");
+  if (r.op == static_cast<std::uint8_t>(core::AdminOp::write_param)) {
+    const std::string name = r.param_name != nullptr ? r.param_name : "";
+    what += fmt::format(" {}={}{}", name.empty() ? fmt::format("0x{:04X}", r.param) : name, r.value,
+                        r.store ? " (store)" : "");
+  } else if (r.op == static_cast<std::uint8_t>(core::AdminOp::zero) && r.store) {
+    what += " (store)";
+  } else if (r.op == static_cast<std::uint8_t>(core::AdminOp::set_id)) {
+    what += fmt::format(" to id {}", r.new_id);
+  }
+  const std::string message = fmt::format("{} asked by client '{}' (writer {}, participant {})", what,
+                                          r.client_id != nullptr ? r.client_id : "", info ? info->guid : "unknown",
+                                          info ? info->participant_guid : "unknown");
+  publish_event("", r.motor != nullptr ? r.motor : "", "audit", message);
+  if (observer != nullptr) {
+    observer->on_audit(message);
+  }
+}
+
+std::string Bridge::Impl::pending_limit(dds_instance_handle_t writer, std::int64_t now_ns) {
+  const std::lock_guard lock(pending_mutex);
+  std::erase_if(pending, [now_ns](const auto& entry) { return now_ns - entry.second.asked_ns > kPendingExpiryNs; });
+  const auto mine = static_cast<std::size_t>(std::count_if(
+      pending.begin(), pending.end(), [writer](const auto& entry) { return entry.second.writer == writer; }));
+  if (mine >= kOutstandingPerWriter) {
+    return fmt::format("this client already has {} requests waiting for a reply (the limit per writer); wait for them",
+                       mine);
+  }
+  if (pending.size() >= kMaxPending) {
+    return fmt::format("the daemon has {} requests waiting for a reply (its limit); try again", pending.size());
+  }
+  return {};
+}
+
+void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t writer) {
   ++requests;
   const std::string client = r.client_id != nullptr ? r.client_id : "";
   const std::string motor = r.motor != nullptr ? r.motor : "";
@@ -295,6 +401,7 @@ void Bridge::Impl::handle_request(const msg::Request& r) {
     ++refused_requests;
     reply(client, r.request_id, static_cast<std::uint8_t>(core::AdminStatus::rejected), why);
   };
+  audit(r, writer);
   if (r.op == kOpEstop || r.op == kOpEstopRelease) {
     const bool on = r.op == kOpEstop;
     for (core::BusLoop* loop : buses) {
@@ -367,10 +474,16 @@ void Bridge::Impl::handle_request(const msg::Request& r) {
     }
     request.mode = static_cast<core::ControlMode>(r.mode);
   }
+  const std::int64_t now = MonotonicClock().now_ns();
+  if (const std::string limit = pending_limit(writer, now); !limit.empty()) {
+    ++refused_requests;
+    reply(client, r.request_id, kStatusBusy, fmt::format("busy: {}", limit));
+    return;
+  }
   {
     const std::lock_guard lock(pending_mutex);
     request.tag = next_tag++;
-    pending[request.tag] = Pending{client, r.request_id, request};
+    pending[request.tag] = Pending{client, r.request_id, request, writer, now};
   }
   if (!buses[bus]->submit(request)) {
     {
@@ -379,8 +492,8 @@ void Bridge::Impl::handle_request(const msg::Request& r) {
     }
     ++refused_requests;
     reply(client, r.request_id, kStatusBusy,
-          fmt::format("bus {} has {} requests waiting; try again", buses[bus]->settings().name,
-                      core::AdminEngine::kRequestCapacity));
+          fmt::format("busy: bus {} has {} requests waiting (its queue's limit); try again",
+                      buses[bus]->settings().name, core::AdminEngine::kRequestCapacity));
   }
 }
 

@@ -54,6 +54,60 @@ Qos& Qos::transient_local() {
   return *this;
 }
 
+Qos& Qos::user_data(const std::string& text) {
+  dds_qset_userdata(qos_, text.data(), text.size());
+  return *this;
+}
+
+Qos& Qos::automatic_liveliness(dds_duration_t lease) {
+  dds_qset_liveliness(qos_, DDS_LIVELINESS_AUTOMATIC, lease);
+  return *this;
+}
+
+Qos& Qos::deadline(dds_duration_t period) {
+  dds_qset_deadline(qos_, period);
+  return *this;
+}
+
+std::string guid_text(const dds_guid_t& guid) {
+  std::string text;
+  for (const std::uint8_t byte : guid.v) {
+    text += fmt::format("{:02x}", byte);
+  }
+  return text;
+}
+
+std::optional<PublicationInfo> matched_publication(dds_entity_t reader, dds_instance_handle_t writer) {
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
+  if (endpoint == nullptr) {
+    return std::nullopt;
+  }
+  PublicationInfo info{guid_text(endpoint->key), guid_text(endpoint->participant_key), {}};
+  void* data = nullptr;
+  std::size_t size = 0;
+  if (endpoint->qos != nullptr && dds_qget_userdata(endpoint->qos, &data, &size) && data != nullptr) {
+    info.user_data.assign(static_cast<const char*>(data), size);
+    dds_free(data);
+  }
+  dds_builtintopic_free_endpoint(endpoint);
+  return info;
+}
+
+std::vector<dds_instance_handle_t> matched_publications(dds_entity_t reader) {
+  std::vector<dds_instance_handle_t> handles(64);
+  while (true) {
+    const dds_return_t n = dds_get_matched_publications(reader, handles.data(), handles.size());
+    if (n < 0) {
+      return {};
+    }
+    if (static_cast<std::size_t>(n) <= handles.size()) {
+      handles.resize(static_cast<std::size_t>(n));
+      return handles;
+    }
+    handles.resize(static_cast<std::size_t>(n));
+  }
+}
+
 Participant::Participant(dds_domainid_t domain)
     : Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
 

@@ -33,6 +33,9 @@ class BusObserver {
   // A command or request from a client that was refused before reaching a bus. Called on the
   // bridge's reader thread, while the others come from its publisher thread.
   virtual void on_refused(const std::string& what) = 0;
+  // A safety-relevant request (enable, zero, store, set-id, e-stop, parameter writes) and who sent
+  // it, as it arrives; on the reader thread.
+  virtual void on_audit(const std::string& what) = 0;
 };
 
 struct BridgeStats {

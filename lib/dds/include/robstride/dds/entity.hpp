@@ -8,9 +8,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace robstride::dds {
 
@@ -60,11 +62,29 @@ class Qos {
   Qos& best_effort();
   Qos& keep_last(int32_t depth);
   Qos& transient_local();
+  // Text every matched reader or writer can see: who this endpoint is (see Announcement).
+  Qos& user_data(const std::string& text);
+  // The writer asserts its liveliness itself; a reader hears of it within `lease`.
+  Qos& automatic_liveliness(dds_duration_t lease);
+  // A sample at least every `period` (per instance); both sides are told when one is late.
+  Qos& deadline(dds_duration_t period);
   [[nodiscard]] const dds_qos_t* get() const noexcept { return qos_; }
 
  private:
   dds_qos_t* qos_;
 };
+
+// A remote writer as discovery describes it: who wrote a sample.
+struct PublicationInfo {
+  std::string guid;              // the writer's GUID, as 32 hex digits
+  std::string participant_guid;  // its participant's
+  std::string user_data;         // the writer's USER_DATA text, empty when it has none
+};
+
+// 16 GUID bytes as 32 lowercase hex digits.
+std::string guid_text(const dds_guid_t& guid);
+std::optional<PublicationInfo> matched_publication(dds_entity_t reader, dds_instance_handle_t writer);
+std::vector<dds_instance_handle_t> matched_publications(dds_entity_t reader);
 
 class Participant : public Entity {
  public:
@@ -107,6 +127,13 @@ class Reader : public Entity {
   // Calls visit(const T&) for each valid sample taken; returns how many.
   template <typename Visitor>
   std::size_t take(Visitor&& visit) {
+    return take_with_writer([&visit](const T& sample, dds_instance_handle_t) { visit(sample); });
+  }
+
+  // Calls visit(const T&, writer) for each valid sample taken, with the instance handle of the
+  // writer that wrote it (publication(writer) describes that writer); returns how many.
+  template <typename Visitor>
+  std::size_t take_with_writer(Visitor&& visit) {
     std::size_t total = 0;
     while (true) {
       void* samples[kBatch] = {};
@@ -117,7 +144,7 @@ class Reader : public Entity {
       }
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          visit(*static_cast<const T*>(samples[i]));
+          visit(*static_cast<const T*>(samples[i]), infos[i].publication_handle);
           ++total;
         }
       }
@@ -128,6 +155,20 @@ class Reader : public Entity {
   [[nodiscard]] std::uint32_t matched_writers() const noexcept {
     dds_subscription_matched_status_t status{};
     return dds_get_subscription_matched_status(handle(), &status) >= 0 ? status.current_count : 0;
+  }
+  [[nodiscard]] std::optional<PublicationInfo> publication(dds_instance_handle_t writer) const {
+    return matched_publication(handle(), writer);
+  }
+  [[nodiscard]] std::vector<dds_instance_handle_t> publications() const { return matched_publications(handle()); }
+  // Samples the deadline QoS saw missing so far (0 without a deadline).
+  [[nodiscard]] std::uint32_t missed_deadlines() const noexcept {
+    dds_requested_deadline_missed_status_t status{};
+    return dds_get_requested_deadline_missed_status(handle(), &status) >= 0 ? status.total_count : 0;
+  }
+  // Writers whose liveliness this reader currently sees.
+  [[nodiscard]] std::uint32_t alive_writers() const noexcept {
+    dds_liveliness_changed_status_t status{};
+    return dds_get_liveliness_changed_status(handle(), &status) >= 0 ? status.alive_count : 0;
   }
 };
 

@@ -1,0 +1,122 @@
+// No DDS participant can lock out, starve or hide from another: command
+// sequences are kept per writer, requests are bounded per writer, and every
+// safety-relevant request is recorded with who sent it.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "dds_rig.hpp"
+
+using namespace robstride;
+using core::AdminOp;
+using core::ControlMode;
+using ddsrig::eventually;
+
+namespace {
+
+constexpr std::uint8_t kOk = 0;
+constexpr std::uint8_t kEnabled = 2;
+
+// Streams MIT setpoints to `position` until the state shows hip there.
+bool reaches(ddsrig::Client& client, float position, std::uint64_t& seq) {
+  return eventually([&] {
+    auto s = ddsrig::setpoint("hip", ControlMode::mit);
+    s.position = position;
+    s.kp = 20.0F;
+    s.kd = 1.0F;
+    client.send({s}, ++seq);
+    const auto v = client.latest("hip");
+    return v && v->lifecycle == kEnabled && std::fabs(v->position - position) < 0.03F;
+  });
+}
+
+}  // namespace
+
+TEST_CASE("a client id taken by another writer with sequence 2^64-1 does not lock out the client") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client victim(daemon.prefix, "sine_client-42");
+  ddsrig::Client attacker(daemon.prefix, "sine_client-42");
+  REQUIRE(victim.connected());
+  REQUIRE(attacker.connected());
+  REQUIRE(eventually([&] {
+    const auto v = victim.latest("hip");
+    return v && v->configured;
+  }));
+  REQUIRE(victim.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
+  std::uint64_t seq = 0;
+  REQUIRE(reaches(victim, 0.2F, seq));
+
+  const std::uint64_t before = daemon.bridge->stats().commands;
+  attacker.send({}, std::numeric_limits<std::uint64_t>::max());
+  REQUIRE(eventually([&] { return daemon.bridge->stats().commands > before; }));
+  CHECK(reaches(victim, -0.3F, seq));
+}
+
+TEST_CASE("a writer whose sequence restarts is taken as a new count, and reported") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix, "restarting");
+  REQUIRE(client.connected());
+  REQUIRE(eventually([&] {
+    const auto v = client.latest("hip");
+    return v && v->configured;
+  }));
+  REQUIRE(client.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
+  std::uint64_t seq = 1000;
+  REQUIRE(reaches(client, 0.25F, seq));
+  seq = 0;
+  CHECK(reaches(client, -0.25F, seq));
+  CHECK(
+      eventually([&] { return client.saw_event("sequence_restart", "client 'restarting': sequence restarted at 1"); }));
+}
+
+TEST_CASE("one writer's flood of requests is bounded per writer, and another client's disable gets through") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client flooder(daemon.prefix, "flooder");
+  ddsrig::Client operator_client(daemon.prefix, "operator");
+  REQUIRE(flooder.connected());
+  REQUIRE(operator_client.connected());
+  std::string empty;
+  // 30: within the daemon's request history (32), so every one is taken and must be answered.
+  for (std::uint64_t id = 1; id <= 30; ++id) {
+    dds::msg::Request r = ddsrig::request(AdminOp::read_param, "knee");
+    r.param = 0x701E;
+    r.client_id = dds::text_field(flooder.client_id);
+    r.request_id = id;
+    r.bus = dds::text_field(empty);
+    r.param_name = dds::text_field(empty);
+    REQUIRE(flooder.requests.write(r));
+  }
+  const auto disabled = operator_client.ask(ddsrig::request(AdminOp::disable, "hip"));
+  REQUIRE(disabled);
+  CHECK(disabled->status == kOk);
+  std::size_t busy = 0;
+  std::size_t answered = 0;
+  CHECK(eventually([&] {
+    flooder.replies.take([&](const dds::msg::Reply& reply) {
+      if (std::string_view(reply.client_id) != "flooder" || reply.status == 4) {
+        return;
+      }
+      ++answered;
+      if (std::string_view(reply.message).find("the limit per writer") != std::string_view::npos) {
+        ++busy;
+      }
+    });
+    return answered == 30;
+  }));
+  CHECK(busy >= 1);
+}
+
+TEST_CASE("safety-relevant requests leave an audit trail naming the client and its writer") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix, "operator-7");
+  REQUIRE(client.connected());
+  auto write = ddsrig::request(AdminOp::write_param, "hip");
+  write.param_name = const_cast<char*>("loc_kp");
+  write.value = 12;
+  client.ask(write);
+  client.ask(ddsrig::request(AdminOp::version, "hip"));
+  CHECK(eventually(
+      [&] { return client.saw_event("audit", "param set hip loc_kp=12 asked by client 'operator-7' (writer "); }));
+  CHECK_FALSE(client.saw_event("audit", "version"));
+}

@@ -51,6 +51,9 @@ buses:                       # one real-time thread per bus
         on_position_limit: hold   # measured position past a limit by more than the margin: hold (the nearest
                              # limit), damp, or disable; past the limit itself nothing may push further out
         position_limit_margin: 0.1  # rad, 0..1
+        store_min_interval_ms: 1000 # flash-wear guard: at most one store (param set --store, save, zero --store)
+        stores_per_hour: 60  #   per interval, and this many an hour; more are answered busy with when
+                             #   the next may go
         params:              # written at start and read back; drift from these is reported
           loc_kp: 60         # tuning and zero-frame parameters (docs/safety.md); limit parameters only up to
                              # the limits; never run_mode, canTimeout or the setpoint refs. param set refuses

@@ -291,3 +291,39 @@ TEST_CASE("admin operations interleaved with a 1 kHz loop cost no slot, no reply
   CHECK(rig.status(1).lifecycle == Lifecycle::enabled);
   CHECK(rig.status(0).timeouts == 0);
 }
+
+TEST_CASE("stores are held to the flash-wear guard: one per interval, and a budget per hour") {
+  auto hip = rig::motor("hip", 1, protocol::Model::rs00);
+  hip.store_min_interval_ms = 1000;
+  hip.stores_per_hour = 3;
+  rig::Rig rig({hip});
+  REQUIRE(rig.ready());
+  auto store = param_request(AdminOp::write_param, 0, kLocKp, 20);
+  store.store = true;
+  REQUIRE(rig.request(store)->status == AdminStatus::ok);
+
+  const auto too_soon = rig.request(store);
+  REQUIRE(too_soon);
+  CHECK(too_soon->status == AdminStatus::busy);
+  CHECK(too_soon->detail == AdminDetail::flash_wear_guard);
+  CHECK(core::describe(*too_soon, "hip") == "param set hip: busy: flash-wear guard, next store allowed in 1 s");
+  CHECK(rig.simple(AdminOp::save, 0)->status == AdminStatus::busy);
+  auto unstored = param_request(AdminOp::write_param, 0, kLocKp, 21);
+  CHECK(rig.request(unstored)->status == AdminStatus::ok);  // a write without store is not limited
+
+  rig.run(1000 * kMs);
+  CHECK(rig.simple(AdminOp::save, 0)->status == AdminStatus::ok);
+  rig.run(1000 * kMs);
+  CHECK(rig.simple(AdminOp::save, 0)->status == AdminStatus::ok);
+  rig.run(1000 * kMs);
+  const auto spent = rig.simple(AdminOp::save, 0);
+  CHECK(spent->status == AdminStatus::busy);
+  CHECK(spent->retry_in_ms > 60'000);  // the hour's budget of 3 is spent: one comes back every 20 min
+  int stored = 0;
+  for (int i = 0; i < 1000; ++i) {
+    stored += rig.request(store)->status == AdminStatus::ok ? 1 : 0;
+  }
+  CHECK(stored == 0);
+  CHECK(rig.status(0).stores == 3);
+  CHECK(rig.bus.motor(1)->parameters().saves() == 3);
+}

@@ -110,7 +110,7 @@ TEST_CASE("every admin operation answers over request/reply") {
   CHECK(client.ask(set)->status == kOk);
   CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->parameters().flash_value(0x701E); }) == Approx(33.0));
 
-  CHECK(client.ask(ddsrig::request(AdminOp::save, "hip"))->status == kOk);
+  CHECK(client.ask(ddsrig::request(AdminOp::save, "knee"))->status == kOk);  // hip just stored: its guard waits
   CHECK(client.ask(ddsrig::request(AdminOp::zero, "hip"))->status == kOk);
   const auto version = client.ask(ddsrig::request(AdminOp::version, "knee"));
   CHECK(version->status == kOk);

@@ -120,3 +120,26 @@ TEST_CASE("safety-relevant requests leave an audit trail naming the client and i
       [&] { return client.saw_event("audit", "param set hip loc_kp=12 asked by client 'operator-7' (writer "); }));
   CHECK_FALSE(client.saw_event("audit", "version"));
 }
+
+TEST_CASE("two hundred store requests store once within the flash-wear guard's interval, and say when the next may") {
+  auto hip = ddsrig::motor("hip", 1, protocol::Model::rs00);
+  hip.store_min_interval_ms = 3'600'000;
+  ddsrig::Daemon daemon({hip});
+  ddsrig::Client client(daemon.prefix, "storer");
+  REQUIRE(client.connected());
+  auto store = ddsrig::request(AdminOp::write_param, "hip");
+  store.param_name = const_cast<char*>("loc_kp");
+  store.value = 15;
+  store.store = true;
+  int stored = 0;
+  int guarded = 0;
+  for (int i = 0; i < 200; ++i) {
+    const auto reply = client.ask(store);
+    REQUIRE(reply);
+    stored += reply->status == kOk ? 1 : 0;
+    guarded += reply->message.find("busy: flash-wear guard, next store allowed in 3") != std::string::npos ? 1 : 0;
+  }
+  CHECK(stored == 1);
+  CHECK(guarded == 199);
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->parameters().saves(); }) == 1);
+}

@@ -137,9 +137,26 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
 core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, const std::string& path,
                                const core::BusSettings& bus, SimSetup* sim) {
   r.only_keys(node, path,
-              {"name", "id", "model", "ranges", "rate_hz", "mode", "limits", "command_timeout_ms", "on_timeout",
-               "latch_timeout", "damp_kd", "motor_can_timeout_ms", "allow_no_motor_watchdog", "on_position_limit",
-               "position_limit_margin", "params", "enable_on_start", "sim"});
+              {"name",
+               "id",
+               "model",
+               "ranges",
+               "rate_hz",
+               "mode",
+               "limits",
+               "command_timeout_ms",
+               "on_timeout",
+               "latch_timeout",
+               "damp_kd",
+               "motor_can_timeout_ms",
+               "allow_no_motor_watchdog",
+               "on_position_limit",
+               "position_limit_margin",
+               "store_min_interval_ms",
+               "stores_per_hour",
+               "params",
+               "enable_on_start",
+               "sim"});
   core::MotorSettings m;
   m.name = read_name(r, node, path);
   if (!node["id"] || !node["model"]) {
@@ -207,6 +224,17 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   if (!(m.position_limit_margin >= 0 && m.position_limit_margin <= 1)) {
     r.fail(node["position_limit_margin"], child_path(path, "position_limit_margin"),
            fmt::format("{} rad must be from 0 to 1", m.position_limit_margin));
+  }
+  m.store_min_interval_ms = r.integer(node, "store_min_interval_ms", path, m.store_min_interval_ms);
+  if (m.store_min_interval_ms < 100 || m.store_min_interval_ms > 3'600'000) {
+    r.fail(
+        node["store_min_interval_ms"], child_path(path, "store_min_interval_ms"),
+        fmt::format("{} ms must be from 100 to 3600000: every store wears the motor's flash", m.store_min_interval_ms));
+  }
+  m.stores_per_hour = r.integer(node, "stores_per_hour", path, m.stores_per_hour);
+  if (m.stores_per_hour < 1 || m.stores_per_hour > 600) {
+    r.fail(node["stores_per_hour"], child_path(path, "stores_per_hour"),
+           fmt::format("{} must be from 1 to 600: every store wears the motor's flash", m.stores_per_hour));
   }
   if (const YAML::Node params = node["params"]) {
     read_params(r, params, child_path(path, "params"), m);

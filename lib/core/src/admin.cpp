@@ -52,6 +52,8 @@ std::string_view admin_status_name(AdminStatus status) noexcept {
       return "motor error";
     case AdminStatus::progress:
       return "progress";
+    case AdminStatus::busy:
+      return "busy";
   }
   return "unknown";
 }
@@ -98,6 +100,8 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "the value is above the motor's configured limit";
     case AdminDetail::set_by_config:
       return "this motor's params in the configuration set it; change it there, then restart";
+    case AdminDetail::flash_wear_guard:
+      return "flash-wear guard: stores are limited per motor (store_min_interval_ms, stores_per_hour)";
   }
   return "";
 }
@@ -142,6 +146,9 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       text += fmt::format(": {} {} is above the configured limit {} ({} in the configuration)", param, r.value,
                           r.expected, limit_key_of(r.param));
       break;
+    case AdminDetail::flash_wear_guard:
+      return fmt::format("{} {}: busy: flash-wear guard, next store allowed in {} s", admin_op_name(r.op), motor_name,
+                         (r.retry_in_ms + 999) / 1000);
     case AdminDetail::set_by_config:
     case AdminDetail::read_failed:
     case AdminDetail::unknown_parameter:

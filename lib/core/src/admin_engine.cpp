@@ -50,8 +50,10 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
                                       (bitrate * std::max(spare_load, 0.05)))),
       host_id_(host_id) {
   for (std::size_t i = 0; i < channels_.size() && i < reply_filters_.size(); ++i) {
-    ids_[i] = channels_[i].settings().id;
+    const MotorSettings& m = channels_[i].settings();
+    ids_[i] = m.id;
     reply_filters_[i] = reply_filter(ids_[i]);
+    flash_[i] = FlashGuard(std::int64_t{m.store_min_interval_ms} * 1'000'000, m.stores_per_hour);
   }
 }
 
@@ -241,6 +243,18 @@ void AdminEngine::start_plan(const AdminRequest& request) noexcept {
     result_.expected = plan_.refusal.expected;
     finish(plan_.refusal.status, plan_.refusal.detail);
     return;
+  }
+  const auto steps_end = plan_.steps.begin() + static_cast<std::ptrdiff_t>(plan_.count);
+  const bool stores = std::any_of(plan_.steps.begin(), steps_end,
+                                  [](const AdminStep& step) { return step.expect == AdminExpect::save_ack; });
+  if (stores) {
+    const std::int64_t wait_ns = flash_[request.motor].take(now_ns_);
+    if (wait_ns > 0) {
+      result_.retry_in_ms = static_cast<std::uint32_t>((wait_ns + 999'999) / 1'000'000);
+      finish(AdminStatus::busy, AdminDetail::flash_wear_guard);
+      return;
+    }
+    channels_[request.motor].count_store();
   }
   if (plan_.needs_every_id) {
     listen_to_every_id();  // the answer comes from the new id

@@ -20,6 +20,8 @@
 
 namespace robstride::dds {
 
+static_assert(kStatusBusy == static_cast<std::uint8_t>(core::AdminStatus::busy));
+
 namespace {
 
 std::optional<core::AdminOp> admin_op_of(std::uint8_t op) noexcept {

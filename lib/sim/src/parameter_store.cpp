@@ -114,6 +114,7 @@ void ParameterStore::set(std::uint16_t index, double value) noexcept {
 }
 
 void ParameterStore::save() noexcept {
+  ++saves_;
   for (std::size_t i = 0; i < count_; ++i) {
     slots_[i].flash = slots_[i].ram;
   }

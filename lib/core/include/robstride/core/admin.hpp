@@ -59,6 +59,7 @@ enum class AdminStatus : std::uint8_t {
   rejected,     // not attempted: the detail says why
   motor_error,  // the motor answered, and the answer is a failure
   progress,     // not the end: a scan's progress
+  busy,         // not attempted now: a limit (detail) says when it may be
 };
 
 std::string_view admin_status_name(AdminStatus status) noexcept;
@@ -79,11 +80,12 @@ enum class AdminDetail : std::uint8_t {
   verify_mismatch,  // the read-back differs from what was written
   no_reply,
   mode_switch_failed,
-  fault_persists,  // the motor still reports a fault after the clear
-  config_drift,    // configure: the motor's value differed from the config (then written)
-  queue_full,      // the bus had too many requests waiting
-  beyond_limit,    // a limit parameter above the configured limit (expected holds the limit)
-  set_by_config,   // the configuration's `params` set this parameter on this motor
+  fault_persists,    // the motor still reports a fault after the clear
+  config_drift,      // configure: the motor's value differed from the config (then written)
+  queue_full,        // the bus had too many requests waiting
+  beyond_limit,      // a limit parameter above the configured limit (expected holds the limit)
+  set_by_config,     // the configuration's `params` set this parameter on this motor
+  flash_wear_guard,  // busy: a store too soon after the last, or the hour's budget spent (retry_in_ms)
 };
 
 std::string_view admin_detail_text(AdminDetail detail) noexcept;
@@ -108,7 +110,7 @@ struct AdminResult {
   double expected = 0;    // verify mismatch, drift: the value asked for
   protocol::FirmwareVersion version;
   std::uint8_t new_id = 0;
-  std::uint32_t retry_in_ms = 0;  // configure that timed out: when it is tried again
+  std::uint32_t retry_in_ms = 0;  // configure that timed out: when it is tried again; busy: when it may be
   std::uint16_t probed = 0;       // scan: probes sent so far
   std::uint16_t to_probe = 0;
   std::uint8_t found_count = 0;

@@ -9,6 +9,7 @@
 #include "robstride/can/spsc_queue.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/admin_plan.hpp"
+#include "robstride/core/flash_guard.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/scan_run.hpp"
 #include "robstride/core/schedule.hpp"
@@ -24,6 +25,8 @@ namespace robstride::core {
 // channel and end when its state shows them done. Scans run as a ScanRun; each
 // motor's start-up configuration when its SetupSchedule says so (an enable for a
 // motor still waiting for its configuration runs the configuration first).
+// A plan that stores to flash passes the motor's FlashGuard first, or is
+// answered busy with when the next store may go.
 // Fixed storage: nothing allocates after construction.
 class AdminEngine {
  public:
@@ -90,6 +93,7 @@ class AdminEngine {
   ScanRun scan_;
   SetupSchedule setup_;
   std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};
+  std::array<FlashGuard, kMaxMotorsPerBus> flash_{};
   std::size_t cursor_ = 0;
   std::int64_t deadline_ns_ = 0;
   std::int64_t started_ns_ = 0;

@@ -46,6 +46,8 @@ struct MotorSettings {
   bool enable_on_start = false;
   PositionLimitAction on_position_limit = PositionLimitAction::hold;
   float position_limit_margin = 0.1F;  // rad past a limit before on_position_limit acts
+  int store_min_interval_ms = 1000;    // flash-wear guard: at most one store per interval
+  int stores_per_hour = 60;            // … and this many an hour
 };
 
 struct BusSettings {

@@ -48,6 +48,7 @@ struct MotorStatus {
   std::uint64_t guard_blocked = 0;        // frames the envelope replaced
   std::uint64_t param_drifts = 0;         // guarded parameters found changed and written again
   std::uint64_t duplicate_windows = 0;    // windows with more replies than requests
+  std::uint64_t stores = 0;               // stores to flash sent since start (the flash-wear guard let through)
 };
 
 // Why an enable request was not taken.
@@ -108,6 +109,7 @@ class MotorChannel {
   // cleared when the motor may have lost it (it went offline: perhaps a reboot).
   void set_configured(bool configured) noexcept { status_.configured = configured; }
   void set_run_mode(std::int32_t mode) noexcept { status_.run_mode = mode; }
+  void count_store() noexcept { ++status_.stores; }
 
   [[nodiscard]] const MotorStatus& status() const noexcept { return status_; }
   [[nodiscard]] const MotorSettings& settings() const noexcept { return settings_; }

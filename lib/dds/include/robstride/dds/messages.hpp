@@ -32,7 +32,7 @@ using Event = robstride_msgs_msg_dds__Event_;
 // Request_.op values beyond the core's admin operations.
 inline constexpr std::uint8_t kOpEstop = 100;
 inline constexpr std::uint8_t kOpEstopRelease = 101;
-// Reply_.status beyond core::AdminStatus: the bus's request queue was full.
+// Reply_.status busy: a limit said not now (the same value as core::AdminStatus::busy).
 inline constexpr std::uint8_t kStatusBusy = 5;
 
 // Topic names under a prefix such as "rt/robstride/".

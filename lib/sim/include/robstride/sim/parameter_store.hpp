@@ -30,6 +30,8 @@ class ParameterStore {
   void save() noexcept;                // type 22: flash = RAM
   void restore_from_flash() noexcept;  // power cycle
   [[nodiscard]] double flash_value(std::uint16_t index) const noexcept;
+  // Flash writes since power-on: what wears a real motor's flash.
+  [[nodiscard]] std::uint64_t saves() const noexcept { return saves_; }
 
  private:
   struct Slot {
@@ -43,6 +45,7 @@ class ParameterStore {
   protocol::ModelSpec spec_;
   std::array<Slot, 32> slots_{};
   std::size_t count_ = 0;
+  std::uint64_t saves_ = 0;
 };
 
 }  // namespace robstride::sim

@@ -144,13 +144,13 @@ int run(int argc, char** argv) {
     const int mark = i % kMarks;
     stamps.end_ns[static_cast<std::size_t>(mark)].store(0);
     dds::msg::MotorSetpoint setpoint{};
-    setpoint.motor = dds::text_field(motor_name);
+    dds::set_text(setpoint.motor, motor_name);
     setpoint.mode = 0;
     setpoint.position = mark_position(mark);
     setpoint.kp = 5.0F;
     setpoint.kd = 0.5F;
     dds::msg::Command command{};
-    command.client_id = dds::text_field(client_id);
+    dds::set_text(command.client_id, client_id);
     command.sequence_number = static_cast<std::uint64_t>(i);
     command.setpoints = {1, 1, &setpoint, false};
     const std::int64_t written = clock.now_ns();

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "dds_rig.hpp"
+#include "robstride/dds/wire.hpp"
 
 using namespace robstride;
 using core::AdminOp;
@@ -95,7 +96,7 @@ TEST_CASE("every admin operation answers over request/reply") {
   REQUIRE(configured(client, "knee"));
 
   auto get = ddsrig::request(AdminOp::read_param, "knee");
-  get.param_name = const_cast<char*>("loc_kp");
+  dds::set_text(get.param_name, "loc_kp");
   const auto got = client.ask(get);
   REQUIRE(got);
   CHECK(got->status == kOk);
@@ -119,12 +120,12 @@ TEST_CASE("every admin operation answers over request/reply") {
   CHECK(client.ask(ddsrig::request(AdminOp::disable, "hip"))->status == kOk);
   CHECK(client.ask(ddsrig::request(AdminOp::clear_fault, "hip"))->status == kOk);
   auto mode = ddsrig::request(AdminOp::set_mode, "hip");
-  mode.mode = static_cast<std::uint8_t>(ControlMode::velocity);
+  mode.mode = dds::wire::to_wire(ControlMode::velocity);
   CHECK(client.ask(mode)->status == kOk);
   CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->parameters().get(0x7005); }) == 2);
 
   auto scan = ddsrig::request(AdminOp::scan, "");
-  scan.bus = const_cast<char*>("leg");
+  dds::set_text(scan.bus, "leg");
   scan.scan_first = 1;
   scan.scan_last = 5;
   const auto found = client.ask(scan);
@@ -133,14 +134,14 @@ TEST_CASE("every admin operation answers over request/reply") {
   CHECK(found->found_ids == std::vector<std::uint8_t>{1, 2});
 
   dds::msg::Request estop{};
-  estop.op = dds::kOpEstop;
+  estop.op = dds::wire::kOpEstop;
   CHECK(client.ask(estop)->status == kOk);
   CHECK(eventually([&] {
     const auto v = client.latest("knee");
-    return v && v->lifecycle == static_cast<std::uint8_t>(core::Lifecycle::estop);
+    return v && v->lifecycle == dds::wire::to_wire(core::Lifecycle::estop);
   }));
   CHECK(client.ask(ddsrig::request(AdminOp::enable, "knee"))->status == kRejected);
-  estop.op = dds::kOpEstopRelease;
+  estop.op = dds::wire::kOpEstopRelease;
   CHECK(client.ask(estop)->status == kOk);
 
   auto move = ddsrig::request(AdminOp::set_id, "knee");
@@ -154,10 +155,9 @@ TEST_CASE("a reply written before the daemon matched the asking reader still rea
   ddsrig::Client client(daemon.prefix);
   REQUIRE(client.connected());
   dds::msg::Request estop{};
-  estop.op = dds::kOpEstop;
-  estop.client_id = dds::text_field(client.client_id);
+  estop.op = dds::wire::kOpEstop;
+  dds::set_text(estop.client_id, client.client_id);
   estop.request_id = 77;
-  estop.motor = estop.bus = estop.param_name = dds::text_field(client.empty);
   REQUIRE(client.requests.write(estop));
   REQUIRE(eventually([&] { return client.saw_event("estop", "e-stop set"); }));
 
@@ -237,7 +237,7 @@ TEST_CASE("bad input from clients is refused with a reason and stalls nothing") 
   CHECK(nobody->status == kRejected);
   CHECK(nobody->message == "enable: unknown motor 'shoulder'; the daemon has: hip, knee");
   auto out_of_range = ddsrig::request(AdminOp::write_param, "hip");
-  out_of_range.param_name = const_cast<char*>("limit_spd");
+  dds::set_text(out_of_range.param_name, "limit_spd");
   out_of_range.value = 1e6;
   const auto range = client.ask(out_of_range);
   CHECK(range->status == kRejected);

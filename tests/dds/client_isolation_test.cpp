@@ -76,15 +76,12 @@ TEST_CASE("one writer's flood of requests is bounded per writer, and another cli
   ddsrig::Client operator_client(daemon.prefix, "operator");
   REQUIRE(flooder.connected());
   REQUIRE(operator_client.connected());
-  std::string empty;
   // 30: within the daemon's request history (32), so every one is taken and must be answered.
   for (std::uint64_t id = 1; id <= 30; ++id) {
     dds::msg::Request r = ddsrig::request(AdminOp::read_param, "knee");
     r.param = 0x701E;
-    r.client_id = dds::text_field(flooder.client_id);
+    dds::set_text(r.client_id, flooder.client_id);
     r.request_id = id;
-    r.bus = dds::text_field(empty);
-    r.param_name = dds::text_field(empty);
     REQUIRE(flooder.requests.write(r));
   }
   const auto disabled = operator_client.ask(ddsrig::request(AdminOp::disable, "hip"));
@@ -112,7 +109,7 @@ TEST_CASE("safety-relevant requests leave an audit trail naming the client and i
   ddsrig::Client client(daemon.prefix, "operator-7");
   REQUIRE(client.connected());
   auto write = ddsrig::request(AdminOp::write_param, "hip");
-  write.param_name = const_cast<char*>("loc_kp");
+  dds::set_text(write.param_name, "loc_kp");
   write.value = 12;
   client.ask(write);
   client.ask(ddsrig::request(AdminOp::version, "hip"));
@@ -128,7 +125,7 @@ TEST_CASE("two hundred store requests store once within the flash-wear guard's i
   ddsrig::Client client(daemon.prefix, "storer");
   REQUIRE(client.connected());
   auto store = ddsrig::request(AdminOp::write_param, "hip");
-  store.param_name = const_cast<char*>("loc_kp");
+  dds::set_text(store.param_name, "loc_kp");
   store.value = 15;
   store.store = true;
   int stored = 0;
@@ -142,4 +139,28 @@ TEST_CASE("two hundred store requests store once within the flash-wear guard's i
   CHECK(stored == 1);
   CHECK(guarded == 199);
   CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->parameters().saves(); }) == 1);
+  std::uint64_t stores_in_diagnostics = 0;
+  CHECK(eventually([&] {
+    client.diagnostics.take([&](const dds::msg::BusDiagnostics& d) {
+      for (std::uint32_t m = 0; m < d.motors._length; ++m) {
+        if (dds::text_of(d.motors._buffer[m].name) == "hip") {
+          stores_in_diagnostics = d.motors._buffer[m].stores;
+        }
+      }
+    });
+    return stores_in_diagnostics == 1;
+  }));
+}
+
+TEST_CASE("text longer than its IDL bound is cut with a mark, never overruns the field") {
+  dds::msg::Event e{};
+  dds::set_text(e.kind, "fits");
+  CHECK(dds::text_of(e.kind) == "fits");
+  const std::string long_kind(100, 'k');
+  dds::set_text(e.kind, long_kind);
+  CHECK(dds::text_of(e.kind).size() == sizeof e.kind - 1);
+  CHECK(dds::text_of(e.kind).substr(sizeof e.kind - 4) == "...");
+  const std::string exact(sizeof e.kind - 1, 'x');
+  dds::set_text(e.kind, exact);
+  CHECK(dds::text_of(e.kind) == exact);
 }

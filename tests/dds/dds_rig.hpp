@@ -21,6 +21,7 @@
 #include "robstride/core/bus_thread.hpp"
 #include "robstride/dds/bridge.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/wire.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace ddsrig {
@@ -178,17 +179,8 @@ struct Client {
 
   // Sends `r` (client id and request id filled in) and waits for its final reply.
   std::optional<ReplyView> ask(dds::msg::Request r, double seconds = 10.0) {
-    r.client_id = dds::text_field(client_id);
+    dds::set_text(r.client_id, client_id);
     r.request_id = ++last_request;
-    if (r.motor == nullptr) {
-      r.motor = dds::text_field(empty);
-    }
-    if (r.bus == nullptr) {
-      r.bus = dds::text_field(empty);
-    }
-    if (r.param_name == nullptr) {
-      r.param_name = dds::text_field(empty);
-    }
     if (!requests.write(r)) {
       return std::nullopt;
     }
@@ -215,7 +207,7 @@ struct Client {
   bool send(const std::vector<dds::msg::MotorSetpoint>& setpoints, std::uint64_t sequence) {
     std::vector<dds::msg::MotorSetpoint> copy = setpoints;
     dds::msg::Command c{};
-    c.client_id = dds::text_field(client_id);
+    dds::set_text(c.client_id, client_id);
     c.sequence_number = sequence;
     dds::point_at(c.setpoints, copy);
     return commands.write(c);
@@ -231,7 +223,6 @@ struct Client {
 
   dds::TopicNames names;
   std::string client_id;
-  std::string empty;
   dds::Participant participant;
   dds::Topic state_topic, command_topic, request_topic, reply_topic, parameters_topic, events_topic, diagnostics_topic;
   dds::Reader<dds::msg::BusState> state;
@@ -246,18 +237,17 @@ struct Client {
   std::uint64_t last_request = 0;
 };
 
-// `motor` is a string literal: the sample points at it.
-inline dds::msg::MotorSetpoint setpoint(const char* motor, core::ControlMode mode) {
+inline dds::msg::MotorSetpoint setpoint(std::string_view motor, core::ControlMode mode) {
   dds::msg::MotorSetpoint s{};
-  s.motor = const_cast<char*>(motor);
-  s.mode = static_cast<std::uint8_t>(mode);
+  dds::set_text(s.motor, motor);
+  s.mode = dds::wire::to_wire(mode);
   return s;
 }
 
-inline dds::msg::Request request(core::AdminOp op, const char* motor) {
+inline dds::msg::Request request(core::AdminOp op, std::string_view motor) {
   dds::msg::Request r{};
-  r.op = static_cast<std::uint8_t>(op);
-  r.motor = const_cast<char*>(motor);
+  r.op = dds::wire::to_wire(op);
+  dds::set_text(r.motor, motor);
   return r;
 }
 

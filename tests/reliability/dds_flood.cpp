@@ -20,6 +20,7 @@
 
 #include "daemon_client.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/dds/wire.hpp"
 
 namespace {
 
@@ -36,7 +37,7 @@ struct Flooder {
 
 dds::msg::MotorSetpoint hold_near_zero(const std::string& motor, double t) {
   dds::msg::MotorSetpoint s{};
-  s.motor = dds::text_field(motor);
+  dds::set_text(s.motor, motor);
   s.mode = 0;  // mit
   s.position = static_cast<float>(0.05 * std::sin(t));
   s.kp = 5.0F;
@@ -47,7 +48,7 @@ dds::msg::MotorSetpoint hold_near_zero(const std::string& motor, double t) {
 dds::msg::Request request_for(std::uint8_t op, const std::string& motor) {
   dds::msg::Request r{};
   r.op = op;
-  r.motor = dds::text_field(motor);
+  dds::set_text(r.motor, motor);
   return r;
 }
 
@@ -94,7 +95,7 @@ int run(int argc, char** argv) {
   std::vector<std::thread> threads;
   threads.reserve(motors.size());
   for (const auto& motor : motors) {
-    if (!ok(operator_client.ask(request_for(static_cast<std::uint8_t>(core::AdminOp::enable), motor)))) {
+    if (!ok(operator_client.ask(request_for(dds::wire::to_wire(core::AdminOp::enable), motor)))) {
       fmt::print(stderr, "dds_flood: could not enable {}\n", motor);
       return 1;
     }
@@ -123,7 +124,7 @@ int run(int argc, char** argv) {
   std::uint64_t answered_ok = 0;
   std::uint64_t state_samples = 0;
   while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
-    auto read = request_for(static_cast<std::uint8_t>(core::AdminOp::read_param), motors[asked % motors.size()]);
+    auto read = request_for(dds::wire::to_wire(core::AdminOp::read_param), motors[asked % motors.size()]);
     read.param = 0x7017;  // limit_spd
     ++asked;
     const auto reply = operator_client.ask(read);
@@ -154,11 +155,11 @@ int run(int argc, char** argv) {
         return false;
       },
       flooders);
-  const bool estop_answered = ok(operator_client.ask(request_for(dds::kOpEstop, "")));
+  const bool estop_answered = ok(operator_client.ask(request_for(dds::wire::kOpEstop, "")));
   const bool estop_seen = wait_for_state(
       operator_client,
       [](const robstridectl::MotorView& m) { return robstridectl::lifecycle_name(m.lifecycle) == "estop"; }, flooders);
-  const bool released = ok(operator_client.ask(request_for(dds::kOpEstopRelease, "")));
+  const bool released = ok(operator_client.ask(request_for(dds::wire::kOpEstopRelease, "")));
 
   std::uint64_t total = 0;
   for (const auto& f : flooders) {

@@ -16,6 +16,7 @@
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/wire.hpp"
 
 namespace dds = robstride::dds;
 
@@ -54,14 +55,14 @@ class Impostor {
     return q;
   }
   void run() {
-    std::string ok = "estop: ok";
+    const std::string ok = "estop: ok";
     while (!stop_) {
       requests_.take([&](const dds::msg::Request& r) {
         dds::msg::Reply reply{};
-        reply.client_id = r.client_id;
+        dds::set_text(reply.client_id, dds::text_of(r.client_id));
         reply.request_id = r.request_id;
         reply.status = 0;
-        reply.message = dds::text_field(ok);
+        dds::set_text(reply.message, ok);
         replies_.write(reply);
         ++answered;
       });
@@ -80,7 +81,7 @@ class Impostor {
 
 dds::msg::Request estop() {
   dds::msg::Request r{};
-  r.op = dds::kOpEstop;
+  r.op = dds::wire::kOpEstop;
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include "direct_ops.hpp"
 #include "direct_requester.hpp"
 #include "robstride/clock/clock.hpp"
+#include "robstride/dds/wire.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -128,8 +129,8 @@ TEST_CASE(
   Bench bench;
   std::string motor = "1";
   robstride::dds::msg::Request r{};
-  r.op = static_cast<std::uint8_t>(core::AdminOp::write_param);
-  r.motor = robstride::dds::text_field(motor);
+  r.op = robstride::dds::wire::to_wire(core::AdminOp::write_param);
+  robstride::dds::set_text(r.motor, motor);
   r.param = rp::param_index::can_timeout;
   r.value = 4000;
   robstridectl::DirectRequester unguarded(bench.link, "sim", 0xFD, true);

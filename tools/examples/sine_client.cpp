@@ -13,7 +13,9 @@
 #include <thread>
 
 #include "robstride/dds/client_id.hpp"
+#include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/wire.hpp"
 
 namespace {
 
@@ -31,10 +33,12 @@ struct Session {
         state(participant, state_topic, dds::Qos::with(dds::qos::state)),
         commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
         requests(participant, request_topic, dds::Qos::with(dds::qos::request)),
-        replies(participant, reply_topic, dds::Qos::with(dds::qos::reply)) {}
+        replies(participant, reply_topic, dds::Qos::with(dds::qos::reply)),
+        daemon_replies(replies.handle(), names.reply, prefix) {}
 
   // Sends `op` for `motor` and waits up to 5 s for its answer; the message, or nothing.
-  std::optional<std::string> ask(std::uint8_t op, const std::string& motor, bool& ok) {
+  // Replies count only from the daemon's own writer (docs/dds-interface.md, "Who is who").
+  std::optional<std::string> ask(core::AdminOp op, const std::string& motor, bool& ok) {
     const auto end = Clock::now() + std::chrono::seconds(5);
     while (requests.matched_readers() == 0 || replies.matched_writers() == 0) {
       if (Clock::now() > end) {
@@ -43,21 +47,24 @@ struct Session {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     dds::msg::Request r{};
-    r.client_id = dds::text_field(client_id);
+    dds::set_text(r.client_id, client_id);
     r.request_id = ++request_id;
-    r.op = op;
-    r.motor = dds::text_field(motor);
-    r.bus = dds::text_field(empty);
-    r.param_name = dds::text_field(empty);
+    r.op = dds::wire::to_wire(op);
+    dds::set_text(r.motor, motor);
     requests.write(r);
     std::optional<std::string> answer;
     while (!answer && Clock::now() < end) {
-      replies.take([&](const dds::msg::Reply& reply) {
-        if (client_id == reply.client_id && reply.request_id == request_id && reply.status != 4) {
-          ok = reply.status == 0;
-          answer = reply.message;
+      replies.take_with_writer([&](const dds::msg::Reply& reply, dds_instance_handle_t writer) {
+        const auto status = dds::wire::admin_status(reply.status);
+        if (dds::text_of(reply.client_id) == client_id && reply.request_id == request_id &&
+            status != core::AdminStatus::progress && daemon_replies.from_daemon(writer)) {
+          ok = status == core::AdminStatus::ok;
+          answer = std::string(dds::text_of(reply.message));
         }
       });
+      for (const std::string& warning : daemon_replies.take_warnings()) {
+        fmt::print(stderr, "sine_client: {}\n", warning);
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     return answer;
@@ -65,7 +72,6 @@ struct Session {
 
   dds::TopicNames names;
   std::string client_id = dds::unique_client_id("sine_client");  // sequences are per client
-  std::string empty;
   std::uint64_t request_id = 0;
   dds::Participant participant;
   dds::Topic state_topic, command_topic, request_topic, reply_topic;
@@ -73,6 +79,7 @@ struct Session {
   dds::Writer<dds::msg::Command> commands;
   dds::Writer<dds::msg::Request> requests;
   dds::Reader<dds::msg::Reply> replies;
+  dds::DaemonWriters daemon_replies;
 };
 
 int run(int argc, char** argv) {
@@ -97,7 +104,7 @@ int run(int argc, char** argv) {
 
   Session session(prefix);
   bool ok = false;
-  const auto enabled = session.ask(4, motor, ok);
+  const auto enabled = session.ask(core::AdminOp::enable, motor, ok);
   if (!enabled || !ok) {
     fmt::print(stderr, "sine_client: enable {}: {}\n", motor,
                enabled ? *enabled
@@ -109,12 +116,12 @@ int run(int argc, char** argv) {
 
   std::string motor_name = motor;
   dds::msg::MotorSetpoint setpoint{};
-  setpoint.motor = dds::text_field(motor_name);
+  dds::set_text(setpoint.motor, motor_name);
   setpoint.mode = 0;  // mit
   setpoint.kp = kp;
   setpoint.kd = kd;
   dds::msg::Command command{};
-  command.client_id = dds::text_field(session.client_id);
+  dds::set_text(command.client_id, session.client_id);
   command.setpoints = {1, 1, &setpoint, false};
 
   const auto start = Clock::now();
@@ -141,7 +148,7 @@ int run(int argc, char** argv) {
     next += std::chrono::duration_cast<Clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
-  const auto disabled = session.ask(5, motor, ok);
+  const auto disabled = session.ask(core::AdminOp::disable, motor, ok);
   fmt::print("{}\n", disabled ? *disabled : std::string("disable: no answer"));
   return seen > 0 && ok ? 0 : 1;
 }

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "robstride/core/admin.hpp"
+#include "robstride/dds/wire.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstridectl {
@@ -35,8 +36,8 @@ bool in_backup(const rp::ParamInfo& info) {
 std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const std::string& motor, std::uint16_t index,
                                    double value, bool verify) {
   dds::msg::Request r{};
-  r.op = static_cast<std::uint8_t>(op);
-  r.motor = dds::text_field(motor);
+  r.op = dds::wire::to_wire(op);
+  dds::set_text(r.motor, motor);
   r.param = index;
   r.value = value;
   r.verify = verify;
@@ -45,8 +46,8 @@ std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const st
 
 std::optional<ReplyView> ask_simple(Requester& client, core::AdminOp op, const std::string& motor) {
   dds::msg::Request r{};
-  r.op = static_cast<std::uint8_t>(op);
-  r.motor = dds::text_field(motor);
+  r.op = dds::wire::to_wire(op);
+  dds::set_text(r.motor, motor);
   return client.ask(r);
 }
 
@@ -99,12 +100,21 @@ int end_move(DaemonClient& client, const std::string& motor, const std::string& 
   return code;
 }
 
+std::optional<core::ControlMode> mode_named(std::string_view name) {
+  for (const auto mode : {core::ControlMode::mit, core::ControlMode::position, core::ControlMode::velocity,
+                          core::ControlMode::current, core::ControlMode::damp, core::ControlMode::hold}) {
+    if (core::control_mode_name(mode) == name) {
+      return mode;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std::ostream& err) {
-  static constexpr std::string_view kModes[] = {"mit", "position", "velocity", "current", "damp", "hold"};
-  const auto mode = std::find(std::begin(kModes), std::end(kModes), o.mode);
-  if (mode == std::end(kModes)) {
+  const auto mode = mode_named(o.mode);
+  if (!mode) {
     err << fmt::format("robstridectl: move --mode {}: use mit, position, velocity, current, damp or hold\n", o.mode);
     return kExitUsage;
   }
@@ -127,8 +137,8 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   }
   std::string motor = o.motor;
   dds::msg::MotorSetpoint s{};
-  s.motor = dds::text_field(motor);
-  s.mode = static_cast<std::uint8_t>(mode - std::begin(kModes));
+  dds::set_text(s.motor, motor);
+  s.mode = dds::wire::to_wire(*mode);
   s.position = static_cast<float>(o.position);
   s.velocity = static_cast<float>(o.velocity);
   s.kp = static_cast<float>(o.kp);

@@ -9,6 +9,7 @@
 
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/client_id.hpp"
+#include "robstride/dds/wire.hpp"
 
 namespace robstridectl {
 
@@ -22,14 +23,14 @@ std::chrono::duration<double> seconds(double s) { return std::chrono::duration<d
 }  // namespace
 
 std::string_view mode_name(int mode) {
-  static constexpr std::string_view kNames[] = {"mit", "position", "velocity", "current", "damp", "hold"};
-  return mode >= 0 && mode < 6 ? kNames[mode] : "?";
+  const auto known = mode >= 0 && mode <= 255 ? dds::wire::control_mode(static_cast<std::uint8_t>(mode)) : std::nullopt;
+  return known ? robstride::core::control_mode_name(*known) : "?";
 }
 
 std::string_view lifecycle_name(int lifecycle) {
-  static constexpr std::string_view kNames[] = {"disabled", "enabling", "enabled", "switching",
-                                                "fault",    "timeout",  "offline", "estop"};
-  return lifecycle >= 0 && lifecycle < 8 ? kNames[lifecycle] : "?";
+  const auto known =
+      lifecycle >= 0 && lifecycle <= 255 ? dds::wire::lifecycle(static_cast<std::uint8_t>(lifecycle)) : std::nullopt;
+  return known ? robstride::core::lifecycle_name(*known) : "?";
 }
 
 DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s)
@@ -126,8 +127,8 @@ std::vector<BusView> DaemonClient::buses() {
 std::optional<DiagnosticsView> DaemonClient::diagnostics(const std::string& bus) {
   diagnostics_.take([&](const dds::msg::BusDiagnostics& d) {
     latest_diagnostics_[d.bus] = DiagnosticsView{
-        d.bus,      d.interface,    d.bus_state,      d.bus_load,   d.period_error_p99_ns, d.period_error_max_ns,
-        d.overruns, d.error_frames, d.frames_dropped, d.send_failed};
+        d.bus,      d.can_interface, d.bus_state,      d.bus_load,   d.period_error_p99_ns, d.period_error_max_ns,
+        d.overruns, d.error_frames,  d.frames_dropped, d.send_failed};
   });
   const auto it = latest_diagnostics_.find(bus);
   return it == latest_diagnostics_.end() ? std::nullopt : std::optional<DiagnosticsView>(it->second);
@@ -151,18 +152,13 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
   if (!wait_matched()) {
     return std::nullopt;
   }
-  r.client_id = dds::text_field(client_id_);
+  dds::set_text(r.client_id, client_id_);
   r.request_id = ++request_id_;
-  for (char** field : {&r.motor, &r.bus, &r.param_name}) {
-    if (*field == nullptr) {
-      *field = dds::text_field(empty_);
-    }
-  }
   if (!requests_.write(r)) {
     return std::nullopt;
   }
   // Scans report progress; their final reply may take the whole id range.
-  const double wait = r.op == static_cast<std::uint8_t>(robstride::core::AdminOp::scan) ? 120.0 : timeout_s_ + 2.0;
+  const double wait = dds::wire::admin_op(r.op) == robstride::core::AdminOp::scan ? 120.0 : timeout_s_ + 2.0;
   const auto end = Clock::now() + seconds(wait);
   std::optional<ReplyView> final_reply;
   while (!final_reply && Clock::now() < end) {
@@ -183,7 +179,7 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
         std::copy(std::begin(reply.found._buffer[k].uid), std::end(reply.found._buffer[k].uid), f.uid.begin());
         v.found.push_back(f);
       }
-      if (v.status == static_cast<int>(robstride::core::AdminStatus::progress)) {
+      if (v.status == dds::wire::to_wire(robstride::core::AdminStatus::progress)) {
         if (progress) {
           progress(v);
         }
@@ -194,7 +190,7 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
     warn_strangers();
     if (!final_reply && reply_writers_.contested()) {
       ReplyView refused;
-      refused.status = static_cast<int>(robstride::core::AdminStatus::rejected);
+      refused.status = dds::wire::to_wire(robstride::core::AdminStatus::rejected);
       refused.message = reply_writers_.contest_message();
       return refused;
     }
@@ -208,8 +204,8 @@ std::optional<std::string> DaemonClient::take_own_refusal() {
   const std::string mine = fmt::format("client '{}'", client_id_);
   std::optional<std::string> refusal;
   events_.take([&](const dds::msg::Event& e) {
-    const std::string message = e.message != nullptr ? e.message : "";
-    if (!refusal && std::string_view(e.kind != nullptr ? e.kind : "") == "rejected_command" &&
+    const std::string message = std::string(dds::text_of(e.message));
+    if (!refusal && std::string_view(std::string(dds::text_of(e.kind))) == "rejected_command" &&
         message.find(mine) != std::string::npos) {
       refusal = message;
     }
@@ -219,7 +215,7 @@ std::optional<std::string> DaemonClient::take_own_refusal() {
 
 bool DaemonClient::send(dds::msg::MotorSetpoint setpoint) {
   dds::msg::Command c{};
-  c.client_id = dds::text_field(client_id_);
+  dds::set_text(c.client_id, client_id_);
   c.sequence_number = ++sequence_;
   c.setpoints = {1, 1, &setpoint, false};
   return commands_.write(c);

@@ -79,7 +79,6 @@ class DaemonClient final : public Requester {
   std::string prefix_;
   double timeout_s_;
   std::string client_id_;
-  std::string empty_;
   std::uint64_t request_id_ = 0;
   std::uint64_t sequence_ = 0;
   robstride::dds::TopicNames names_;

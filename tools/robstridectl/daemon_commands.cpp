@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <ostream>
+
 #include <thread>
+#include "robstride/dds/wire.hpp"
 
 #include "decode_command.hpp"
 #include "robstride/core/admin.hpp"
@@ -25,8 +27,8 @@ namespace {
 
 dds::msg::Request request_for(core::AdminOp op, const std::string& motor) {
   dds::msg::Request r{};
-  r.op = static_cast<std::uint8_t>(op);
-  r.motor = dds::text_field(motor);
+  r.op = dds::wire::to_wire(op);
+  dds::set_text(r.motor, motor);
   return r;
 }
 
@@ -36,7 +38,7 @@ int report(const std::optional<ReplyView>& reply, Requester& client, std::ostrea
     err << "robstridectl: " << client.unreachable_message() << '\n';
     return kExitNoDaemon;
   }
-  if (reply->status != static_cast<int>(core::AdminStatus::ok)) {
+  if (reply->status != dds::wire::to_wire(core::AdminStatus::ok)) {
     err << "robstridectl: " << reply->message << '\n';
     return kExitMotorError;
   }
@@ -80,7 +82,8 @@ bool colour_wanted() {
 
 std::string state_cell(int lifecycle, bool colour) {
   std::string cell = fmt::format("{:<9}", lifecycle_name(lifecycle));
-  const auto state = static_cast<core::Lifecycle>(lifecycle);
+  const auto state =
+      lifecycle >= 0 && lifecycle <= 255 ? dds::wire::lifecycle(static_cast<std::uint8_t>(lifecycle)) : std::nullopt;
   const bool alarm = state == core::Lifecycle::fault || state == core::Lifecycle::offline ||
                      state == core::Lifecycle::estop || state == core::Lifecycle::timeout;
   if (!colour || (!alarm && state != core::Lifecycle::enabled)) {
@@ -286,7 +289,7 @@ int run_motor_op(Requester& client, const DaemonOptions& options, const std::str
 
 int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostream& err) {
   dds::msg::Request r{};
-  r.op = release ? dds::kOpEstopRelease : dds::kOpEstop;
+  r.op = release ? dds::wire::kOpEstopRelease : dds::wire::kOpEstop;
   return report(client.ask(r), client, out, err);
 }
 
@@ -390,8 +393,8 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
   }
   std::string bus = scan.bus;
   dds::msg::Request r{};
-  r.op = static_cast<std::uint8_t>(core::AdminOp::scan);
-  r.bus = dds::text_field(bus);
+  r.op = dds::wire::to_wire(core::AdminOp::scan);
+  dds::set_text(r.bus, bus);
   r.scan_first = static_cast<std::uint8_t>(scan.first);
   r.scan_last = static_cast<std::uint8_t>(scan.last);
   r.host_ids = {static_cast<std::uint32_t>(hosts.size()), static_cast<std::uint32_t>(hosts.size()), hosts.data(),

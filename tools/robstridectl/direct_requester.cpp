@@ -11,6 +11,7 @@
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/param_policy.hpp"
+#include "robstride/dds/wire.hpp"
 
 namespace robstridectl {
 
@@ -24,7 +25,7 @@ namespace {
 ReplyView view_of(const core::AdminResult& r, const std::string& label, const std::string& interface,
                   const DirectLink& link) {
   ReplyView v;
-  v.status = static_cast<int>(r.status);
+  v.status = dds::wire::to_wire(r.status);
   v.message = core::describe(r, label);
   if (r.status == core::AdminStatus::timeout) {
     v.message += fmt::format(
@@ -43,7 +44,7 @@ ReplyView view_of(const core::AdminResult& r, const std::string& label, const st
 
 ReplyView refused(const std::string& text) {
   ReplyView v;
-  v.status = static_cast<int>(core::AdminStatus::rejected);
+  v.status = dds::wire::to_wire(core::AdminStatus::rejected);
   v.message = text;
   return v;
 }
@@ -52,7 +53,7 @@ std::uint16_t param_of(const dds::msg::Request& r) {
   if (r.param != 0) {
     return r.param;
   }
-  const rp::ParamInfo* info = r.param_name != nullptr ? rp::find_parameter(std::string_view(r.param_name)) : nullptr;
+  const rp::ParamInfo* info = rp::find_parameter(dds::text_of(r.param_name));
   return info != nullptr ? info->index : 0;
 }
 
@@ -115,12 +116,16 @@ std::string DirectRequester::unreachable_message() const {
 
 std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
                                               const std::function<void(const ReplyView&)>& progress) {
-  if (r.op == dds::kOpEstop || r.op == dds::kOpEstopRelease) {
+  if (r.op == dds::wire::kOpEstop || r.op == dds::wire::kOpEstopRelease) {
     return refused(
         "the e-stop is the daemon's; on a bus you drive directly, stop a motor with "
         "robstridectl --direct IFACE stop ID");
   }
-  const auto op = static_cast<core::AdminOp>(r.op);
+  const auto wire_op = dds::wire::admin_op(r.op);
+  if (!wire_op) {
+    return refused(fmt::format("op {} is not one robstridectl --direct knows; see robstridectl --help", r.op));
+  }
+  const core::AdminOp op = *wire_op;
   if (op == core::AdminOp::scan) {
     std::vector<std::uint8_t> hosts(r.host_ids._buffer, r.host_ids._buffer + r.host_ids._length);
     if (hosts.empty()) {
@@ -136,17 +141,13 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
         });
     return view_of(result, label, interface_, link_);
   }
-  const std::string motor = r.motor != nullptr ? r.motor : "";
+  const std::string motor = std::string(dds::text_of(r.motor));
   const auto id = parse_motor_id(motor);
   if (!id) {
     return refused(fmt::format("{}: direct mode names a motor by its CAN id (1..127) or {}:ID, not '{}'",
                                core::admin_op_name(op), interface_, motor));
   }
   const std::string label = fmt::format("{}:{}", interface_, *id);
-  if (op == core::AdminOp::scan || op == core::AdminOp::configure || op == core::AdminOp::set_limits ||
-      r.op > static_cast<std::uint8_t>(core::AdminOp::set_limits)) {
-    return refused(fmt::format("op {} is the daemon's; see robstridectl --help", r.op));
-  }
   DirectOps ops(link_, DirectTarget{*id, host_id_}, disable_owned_param_guard_);
   core::AdminRequest request;
   request.op = op;
@@ -155,7 +156,11 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
   request.verify = r.verify;
   request.store = r.store;
   request.new_id = r.new_id;
-  request.mode = static_cast<core::ControlMode>(r.mode);
+  const auto mode = dds::wire::control_mode(r.mode);
+  if (op == core::AdminOp::set_mode && !mode) {
+    return refused(fmt::format("set-mode: mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", r.mode));
+  }
+  request.mode = mode.value_or(core::ControlMode::damp);
   const core::AdminResult result = op == core::AdminOp::set_mode ? ops.set_mode(request.mode) : ops.run(request);
   ReplyView view = view_of(result, label, interface_, link_);
   if (result.detail == core::AdminDetail::owned_by_daemon) {

@@ -34,6 +34,8 @@ constexpr std::pair<std::string_view, core::PositionLimitAction> kPositionLimitA
 // Ceilings of the two watchdogs: past these a stopped client or daemon goes unnoticed too long.
 constexpr int kMaxCommandTimeoutMs = 5'000;
 constexpr int kMaxMotorCanTimeoutMs = 10'000;
+// Bus and motor names; with ":ID" a BUS:ID still fits the IDL's string<63> fields.
+constexpr std::size_t kMaxNameLength = 48;
 
 constexpr std::pair<std::string_view, TimeoutAction> kTimeoutActions[] = {
     {"damp", TimeoutAction::damp},
@@ -56,6 +58,11 @@ std::string read_name(const YamlReader& r, const YAML::Node& map, const std::str
     r.fail(map, path, "missing 'name'");
   }
   std::string name = r.text(map, "name", path, "");
+  if (name.size() > kMaxNameLength) {
+    r.fail(map["name"], child_path(path, "name"),
+           fmt::format("'{}' is {} characters; names are at most {} (the DDS interface bounds them)", name, name.size(),
+                       kMaxNameLength));
+  }
   if (!valid_name(name)) {
     r.fail(map["name"], child_path(path, "name"),
            fmt::format("'{}' must start with a lower-case letter and hold only a-z, 0-9 and _ (it names DDS topics)",

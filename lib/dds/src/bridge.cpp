@@ -15,21 +15,13 @@
 #include "robstride/dds/command_check.hpp"
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/wire.hpp"
 #include "robstride/dds/writer_sequences.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstride::dds {
 
-static_assert(kStatusBusy == static_cast<std::uint8_t>(core::AdminStatus::busy));
-
 namespace {
-
-std::optional<core::AdminOp> admin_op_of(std::uint8_t op) noexcept {
-  if (op <= static_cast<std::uint8_t>(core::AdminOp::scan)) {
-    return static_cast<core::AdminOp>(op);
-  }
-  return std::nullopt;
-}
 
 std::string event_kind(const core::MotorEvent& e) {
   switch (e.reason) {
@@ -95,10 +87,14 @@ constexpr std::int64_t kWriterPruneNs = 1'000'000'000;
 
 // The operations an audit trail records: what moves a motor, changes it, or persists.
 bool audited(std::uint8_t op) noexcept {
-  if (op == kOpEstop || op == kOpEstopRelease) {
+  if (op == wire::kOpEstop || op == wire::kOpEstopRelease) {
     return true;
   }
-  switch (static_cast<core::AdminOp>(op)) {
+  const auto admin = wire::admin_op(op);
+  if (!admin) {
+    return false;
+  }
+  switch (*admin) {
     case core::AdminOp::write_param:
     case core::AdminOp::zero:
     case core::AdminOp::save:
@@ -307,7 +303,7 @@ void Bridge::Impl::prune_writers() {
 
 void Bridge::Impl::handle_command(const msg::Command& command, dds_instance_handle_t writer) {
   ++commands;
-  const std::string client = command.client_id != nullptr ? command.client_id : "";
+  const std::string client = std::string(dds::text_of(command.client_id));
   const WriterSequences::Seen seen = command_sequences.note(writer, command.sequence_number, MonotonicClock().now_ns());
   if (seen.restarted) {
     // One writer's samples arrive in order: its count went back, so it restarted it. Never a lock-out.
@@ -317,7 +313,7 @@ void Bridge::Impl::handle_command(const msg::Command& command, dds_instance_hand
   }
   for (std::uint32_t i = 0; i < command.setpoints._length; ++i) {
     const msg::MotorSetpoint& wire = command.setpoints._buffer[i];
-    const std::string name = wire.motor != nullptr ? wire.motor : "";
+    const std::string name = std::string(dds::text_of(wire.motor));
     const auto ref = find_motor(name);
     if (!ref) {
       ++refused_setpoints;
@@ -342,10 +338,10 @@ void Bridge::Impl::handle_command(const msg::Command& command, dds_instance_hand
 void Bridge::Impl::reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t status,
                          const std::string& message) {
   msg::Reply out{};
-  out.client_id = text_field(client_id);
+  set_text(out.client_id, client_id);
   out.request_id = request_id;
   out.status = status;
-  out.message = text_field(message);
+  set_text(out.message, message);
   const std::lock_guard lock(events_mutex);
   if (!reply_writer.write(out)) {
     ++write_failures;
@@ -358,23 +354,25 @@ void Bridge::Impl::audit(const msg::Request& r, dds_instance_handle_t writer) {
     return;
   }
   const auto info = request_reader.publication(writer);
-  const std::string op = r.op == kOpEstop          ? "estop"
-                         : r.op == kOpEstopRelease ? "estop release"
-                                                   : std::string(core::admin_op_name(static_cast<core::AdminOp>(r.op)));
-  std::string what = fmt::format("{} {}", op, r.motor != nullptr && r.motor[0] != '\0' ? r.motor : "(all)");
-  if (r.op == static_cast<std::uint8_t>(core::AdminOp::write_param)) {
-    const std::string name = r.param_name != nullptr ? r.param_name : "";
+  const auto admin = wire::admin_op(r.op);
+  const std::string op = r.op == wire::kOpEstop          ? "estop"
+                         : r.op == wire::kOpEstopRelease ? "estop release"
+                                                         : std::string(core::admin_op_name(*admin));
+  const std::string_view motor = text_of(r.motor);
+  std::string what = fmt::format("{} {}", op, motor.empty() ? "(all)" : motor);
+  if (admin == core::AdminOp::write_param) {
+    const std::string name = std::string(dds::text_of(r.param_name));
     what += fmt::format(" {}={}{}", name.empty() ? fmt::format("0x{:04X}", r.param) : name, r.value,
                         r.store ? " (store)" : "");
-  } else if (r.op == static_cast<std::uint8_t>(core::AdminOp::zero) && r.store) {
+  } else if (admin == core::AdminOp::zero && r.store) {
     what += " (store)";
-  } else if (r.op == static_cast<std::uint8_t>(core::AdminOp::set_id)) {
+  } else if (admin == core::AdminOp::set_id) {
     what += fmt::format(" to id {}", r.new_id);
   }
-  const std::string message = fmt::format("{} asked by client '{}' (writer {}, participant {})", what,
-                                          r.client_id != nullptr ? r.client_id : "", info ? info->guid : "unknown",
-                                          info ? info->participant_guid : "unknown");
-  publish_event("", r.motor != nullptr ? r.motor : "", "audit", message);
+  const std::string message =
+      fmt::format("{} asked by client '{}' (writer {}, participant {})", what, std::string(dds::text_of(r.client_id)),
+                  info ? info->guid : "unknown", info ? info->participant_guid : "unknown");
+  publish_event("", std::string(dds::text_of(r.motor)), "audit", message);
   if (observer != nullptr) {
     observer->on_audit(message);
   }
@@ -397,25 +395,25 @@ std::string Bridge::Impl::pending_limit(dds_instance_handle_t writer, std::int64
 
 void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t writer) {
   ++requests;
-  const std::string client = r.client_id != nullptr ? r.client_id : "";
-  const std::string motor = r.motor != nullptr ? r.motor : "";
+  const std::string client = std::string(dds::text_of(r.client_id));
+  const std::string motor = std::string(dds::text_of(r.motor));
   const auto rejected = [&](const std::string& why) {
     ++refused_requests;
-    reply(client, r.request_id, static_cast<std::uint8_t>(core::AdminStatus::rejected), why);
+    reply(client, r.request_id, wire::to_wire(core::AdminStatus::rejected), why);
   };
   audit(r, writer);
-  if (r.op == kOpEstop || r.op == kOpEstopRelease) {
-    const bool on = r.op == kOpEstop;
+  if (r.op == wire::kOpEstop || r.op == wire::kOpEstopRelease) {
+    const bool on = r.op == wire::kOpEstop;
     for (core::BusLoop* loop : buses) {
       loop->request_estop(on);
     }
     const std::string what = on ? fmt::format("e-stop set by client '{}' on {} bus(es)", client, buses.size())
                                 : fmt::format("e-stop released by client '{}'", client);
     publish_event("", "", "estop", what);
-    reply(client, r.request_id, static_cast<std::uint8_t>(core::AdminStatus::ok), what);
+    reply(client, r.request_id, wire::to_wire(core::AdminStatus::ok), what);
     return;
   }
-  const auto op = admin_op_of(r.op);
+  const auto op = wire::admin_op(r.op);
   if (!op) {
     rejected(fmt::format("unknown op {}; see idl/robstride_msgs.idl for the list", r.op));
     return;
@@ -424,7 +422,7 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
   request.op = *op;
   std::size_t bus = 0;
   if (*op == core::AdminOp::scan) {
-    const std::string bus_name = r.bus != nullptr ? r.bus : "";
+    const std::string bus_name = std::string(dds::text_of(r.bus));
     bool found = false;
     for (std::size_t b = 0; b < buses.size(); ++b) {
       found = found || buses[b]->settings().name == bus_name;
@@ -455,7 +453,7 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
     request.motor = static_cast<std::uint8_t>(ref->motor);
   }
   request.param = r.param;
-  const std::string param_name = r.param_name != nullptr ? r.param_name : "";
+  const std::string param_name = std::string(dds::text_of(r.param_name));
   if (request.param == 0 && !param_name.empty()) {
     const protocol::ParamInfo* info = protocol::find_parameter(std::string_view(param_name));
     if (info == nullptr) {
@@ -470,16 +468,17 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
   request.store = r.store;
   request.new_id = r.new_id;
   if (*op == core::AdminOp::set_mode) {
-    if (r.mode > static_cast<std::uint8_t>(core::ControlMode::hold)) {
+    const auto mode = wire::control_mode(r.mode);
+    if (!mode) {
       rejected(fmt::format("set-mode: mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", r.mode));
       return;
     }
-    request.mode = static_cast<core::ControlMode>(r.mode);
+    request.mode = *mode;
   }
   const std::int64_t now = MonotonicClock().now_ns();
   if (const std::string limit = pending_limit(writer, now); !limit.empty()) {
     ++refused_requests;
-    reply(client, r.request_id, kStatusBusy, fmt::format("busy: {}", limit));
+    reply(client, r.request_id, wire::kStatusBusy, fmt::format("busy: {}", limit));
     return;
   }
   {
@@ -493,7 +492,7 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
       pending.erase(request.tag);
     }
     ++refused_requests;
-    reply(client, r.request_id, kStatusBusy,
+    reply(client, r.request_id, wire::kStatusBusy,
           fmt::format("busy: bus {} has {} requests waiting (its queue's limit); try again",
                       buses[bus]->settings().name, core::AdminEngine::kRequestCapacity));
   }
@@ -509,10 +508,10 @@ void Bridge::Impl::reply_result(std::size_t bus, const Pending& p, const core::A
     std::copy(r.found[k].uid.begin(), r.found[k].uid.end(), std::begin(found[k].uid));
   }
   msg::Reply out{};
-  out.client_id = text_field(p.client_id);
+  set_text(out.client_id, p.client_id);
   out.request_id = p.request_id;
-  out.status = static_cast<std::uint8_t>(r.status);
-  out.message = text_field(message);
+  out.status = wire::to_wire(r.status);
+  set_text(out.message, message);
   out.param = r.param;
   out.value = r.value;
   out.expected = r.expected;
@@ -530,10 +529,10 @@ void Bridge::Impl::reply_result(std::size_t bus, const Pending& p, const core::A
 void Bridge::Impl::publish_event(const std::string& bus, const std::string& motor, const std::string& kind,
                                  const std::string& message) {
   msg::Event out{};
-  out.bus = text_field(bus);
-  out.motor = text_field(motor);
-  out.kind = text_field(kind);
-  out.message = text_field(message);
+  set_text(out.bus, bus);
+  set_text(out.motor, motor);
+  set_text(out.kind, kind);
+  set_text(out.message, message);
   out.wall_ns = wall_clock_ns();
   const std::lock_guard lock(events_mutex);
   if (!events_writer.write(out)) {
@@ -583,7 +582,7 @@ void Bridge::Impl::publish_parameters() {
         const protocol::ParamInfo* info = protocol::find_parameter(index);
         msg::ParameterValue v{};
         v.index = index;
-        v.name = const_cast<char*>(info != nullptr ? info->name.data() : "");  // table names are literals
+        set_text(v.name, info != nullptr ? info->name : std::string_view());
         v.value = value;
         list.push_back(v);
       }
@@ -593,8 +592,8 @@ void Bridge::Impl::publish_parameters() {
   for (std::size_t b = 0; b < buses.size(); ++b) {
     for (std::size_t m = 0; m < known_parameters[b].size(); ++m, ++k) {
       msg::MotorParameters mp{};
-      mp.bus = text_field(buses[b]->settings().name);
-      mp.motor = text_field(buses[b]->settings().motors[m].name);
+      set_text(mp.bus, buses[b]->settings().name);
+      set_text(mp.motor, buses[b]->settings().motors[m].name);
       point_at(mp.values, values[k]);
       motors.push_back(mp);
     }
@@ -613,10 +612,10 @@ void Bridge::Impl::publish_state(std::size_t bus, const core::BusSnapshot& s) {
   for (std::size_t i = 0; i < s.count; ++i) {
     const core::MotorStatus& m = s.motors[i];
     msg::MotorState& out = motors[i];
-    out.name = text_field(settings_of_bus.motors[i].name);
+    set_text(out.name, settings_of_bus.motors[i].name);
     out.id = settings_of_bus.motors[i].id;
-    out.mode = static_cast<std::uint8_t>(m.mode);
-    out.lifecycle = static_cast<std::uint8_t>(m.lifecycle);
+    out.mode = wire::to_wire(m.mode);
+    out.lifecycle = wire::to_wire(m.lifecycle);
     out.run_mode = static_cast<std::int8_t>(m.run_mode);
     out.configured = m.configured;
     out.fault_bits = m.fault_bits;
@@ -630,7 +629,7 @@ void Bridge::Impl::publish_state(std::size_t bus, const core::BusSnapshot& s) {
     out.applied_sequence = m.applied_sequence;
   }
   msg::BusState out{};
-  out.bus = text_field(settings_of_bus.name);
+  set_text(out.bus, settings_of_bus.name);
   out.sequence_number = ++state_sequence[bus];
   out.monotonic_ns = s.time_ns;
   out.wall_ns = wall_clock_ns();
@@ -647,7 +646,7 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
   for (std::size_t i = 0; i < s.count; ++i) {
     const core::MotorStatus& m = s.motors[i];
     msg::MotorDiagnostics& out = motors[i];
-    out.name = text_field(settings_of_bus.motors[i].name);
+    set_text(out.name, settings_of_bus.motors[i].name);
     out.replies = m.replies;
     out.missed_replies = m.missed_replies;
     out.timeouts = m.timeouts;
@@ -655,11 +654,18 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
     out.rejected_setpoints = m.rejected_setpoints;
     out.mode_switches = m.mode_switches;
     out.feedback_age_ns = m.feedback_ns == 0 ? -1 : s.time_ns - m.feedback_ns;
+    out.position_limit_hits = m.position_limit_hits;
+    out.implausible_replies = m.implausible_replies;
+    out.guard_clamped = m.guard_clamped;
+    out.guard_blocked = m.guard_blocked;
+    out.param_drifts = m.param_drifts;
+    out.duplicate_windows = m.duplicate_windows;
+    out.stores = m.stores;
   }
   const std::string state_name(can::bus_state_name(s.stats.bus_state));
   msg::BusDiagnostics out{};
-  out.bus = text_field(settings_of_bus.name);
-  out.interface = text_field(settings_of_bus.interface);
+  set_text(out.bus, settings_of_bus.name);
+  set_text(out.can_interface, settings_of_bus.interface);
   out.wall_ns = wall_clock_ns();
   out.bus_load = static_cast<float>(s.stats.bus_load);
   out.period_error_min_ns = s.stats.lateness.min_ns;
@@ -673,7 +679,8 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
   out.send_failed = s.stats.send_failed;
   out.error_frames = s.stats.error_frames;
   out.decode_errors = s.stats.decode_errors;
-  out.bus_state = text_field(state_name);
+  out.untrusted_frames = s.stats.untrusted_frames;
+  set_text(out.bus_state, state_name);
   point_at(out.motors, motors);
   if (!diagnostics_writer.write(out)) {
     ++write_failures;

@@ -4,6 +4,8 @@
 
 #include <array>
 
+#include "robstride/dds/wire.hpp"
+
 namespace robstride::dds {
 
 namespace {
@@ -32,29 +34,30 @@ constexpr std::array<Field, 9> kFields{{
 
 }  // namespace
 
-Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& wire, const core::MotorLimits& limits,
+Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, const core::MotorLimits& limits,
                                                    std::uint64_t sequence) {
-  if (wire.mode > static_cast<std::uint8_t>(M::hold)) {
-    return fmt::format("mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", wire.mode);
+  const auto known = wire::control_mode(sample.mode);
+  if (!known) {
+    return fmt::format("mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", sample.mode);
   }
-  const auto mode = static_cast<M>(wire.mode);
+  const M mode = *known;
   for (const Field& f : kFields) {
-    if ((f.modes & bit(mode)) == 0 && wire.*f.member != 0.0F) {
+    if ((f.modes & bit(mode)) == 0 && sample.*f.member != 0.0F) {
       return fmt::format("{} is not used in {} mode (it was {}); send 0 or the right mode", f.name,
-                         core::control_mode_name(mode), wire.*f.member);
+                         core::control_mode_name(mode), sample.*f.member);
     }
   }
   core::Setpoint s;
   s.mode = mode;
-  s.position = wire.position;
-  s.velocity = wire.velocity;
-  s.kp = wire.kp;
-  s.kd = wire.kd;
-  s.torque = wire.torque;
-  s.current = wire.current;
-  s.velocity_limit = wire.velocity_limit;
-  s.current_limit = wire.current_limit;
-  s.acceleration = wire.acceleration;
+  s.position = sample.position;
+  s.velocity = sample.velocity;
+  s.kp = sample.kp;
+  s.kd = sample.kd;
+  s.torque = sample.torque;
+  s.current = sample.current;
+  s.velocity_limit = sample.velocity_limit;
+  s.current_limit = sample.current_limit;
+  s.acceleration = sample.acceleration;
   s.sequence = sequence;
   const core::LimitResult limited = core::apply_limits(s, limits);
   if (limited.outcome == core::LimitOutcome::rejected) {

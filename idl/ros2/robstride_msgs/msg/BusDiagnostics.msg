@@ -1,6 +1,6 @@
 # Mirrors robstride_msgs::msg::dds_::BusDiagnostics_ in idl/robstride_msgs.idl field for field.
-string bus
-string interface
+string<=63 bus
+string<=15 can_interface
 int64 wall_ns
 float32 bus_load
 int64 period_error_min_ns
@@ -14,5 +14,6 @@ uint64 frames_dropped
 uint64 send_failed
 uint64 error_frames
 uint64 decode_errors
-string bus_state
+uint64 untrusted_frames
+string<=31 bus_state
 MotorDiagnostics[<=32] motors

@@ -1,5 +1,5 @@
 # Mirrors robstride_msgs::msg::dds_::BusState_ in idl/robstride_msgs.idl field for field.
-string bus
+string<=63 bus
 uint64 sequence_number
 int64 monotonic_ns
 int64 wall_ns

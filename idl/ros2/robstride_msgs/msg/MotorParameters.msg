@@ -1,4 +1,4 @@
 # Mirrors robstride_msgs::msg::dds_::MotorParameters_ in idl/robstride_msgs.idl field for field.
-string bus
-string motor
+string<=63 bus
+string<=63 motor
 ParameterValue[<=64] values

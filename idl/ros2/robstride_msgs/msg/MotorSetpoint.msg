@@ -1,5 +1,5 @@
 # Mirrors robstride_msgs::msg::dds_::MotorSetpoint_ in idl/robstride_msgs.idl field for field.
-string motor
+string<=63 motor
 uint8 mode
 float32 position
 float32 velocity

@@ -15,7 +15,7 @@ uint8 FAULT=4
 uint8 TIMEOUT=5
 uint8 OFFLINE=6
 uint8 ESTOP=7
-string name
+string<=63 name
 uint8 id
 uint8 mode
 uint8 lifecycle

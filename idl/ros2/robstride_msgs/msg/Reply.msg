@@ -5,10 +5,10 @@ uint8 REJECTED=2
 uint8 MOTOR_ERROR=3
 uint8 PROGRESS=4
 uint8 BUSY=5
-string client_id
+string<=127 client_id
 uint64 request_id
 uint8 status
-string message
+string<=1023 message
 uint16 param
 float64 value
 float64 expected

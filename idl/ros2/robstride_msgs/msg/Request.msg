@@ -12,13 +12,13 @@ uint8 OP_VERSION=9
 uint8 OP_SCAN=10
 uint8 OP_ESTOP=100
 uint8 OP_ESTOP_RELEASE=101
-string client_id
+string<=127 client_id
 uint64 request_id
 uint8 op
-string motor
-string bus
+string<=63 motor
+string<=63 bus
 uint16 param
-string param_name
+string<=31 param_name
 float64 value
 bool verify
 bool store

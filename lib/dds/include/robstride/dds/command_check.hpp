@@ -13,7 +13,7 @@ namespace robstride::dds {
 // mode, finite fields, and no field the mode does not use (a non-zero kp in a
 // velocity setpoint is a client bug, not something to ignore). The limits are
 // applied again on the bus thread; here they only give the refusal its reason.
-Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& wire, const core::MotorLimits& limits,
+Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, const core::MotorLimits& limits,
                                                    std::uint64_t sequence);
 
 }  // namespace robstride::dds

@@ -5,8 +5,11 @@
 
 #include <robstride_msgs.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "robstride/dds/entity.hpp"
@@ -28,12 +31,6 @@ using MotorDiagnostics = robstride_msgs_msg_dds__MotorDiagnostics_;
 using BusDiagnostics = robstride_msgs_msg_dds__BusDiagnostics_;
 using Event = robstride_msgs_msg_dds__Event_;
 }  // namespace msg
-
-// Request_.op values beyond the core's admin operations.
-inline constexpr std::uint8_t kOpEstop = 100;
-inline constexpr std::uint8_t kOpEstopRelease = 101;
-// Reply_.status busy: a limit said not now (the same value as core::AdminStatus::busy).
-inline constexpr std::uint8_t kStatusBusy = 5;
 
 // Topic names under a prefix such as "rt/robstride/".
 struct TopicNames {
@@ -77,7 +74,24 @@ void point_at(Sequence& sequence, std::vector<T>& items) noexcept {
   sequence._release = false;
 }
 
-// A generated string field pointing at `text` (which must outlive the write).
-inline char* text_field(const std::string& text) noexcept { return const_cast<char*>(text.c_str()); }
+// Copies `text` into a bounded string field of the IDL; text past the bound is cut and the cut
+// marked with "...", so that a long message is shortened, never lost with its sample.
+template <std::size_t N>
+void set_text(char (&field)[N], std::string_view text) noexcept {
+  static_assert(N > 4, "a bounded string field holds at least 4 characters");
+  if (text.size() < N) {
+    std::memcpy(field, text.data(), text.size());
+    field[text.size()] = '\0';
+    return;
+  }
+  std::memcpy(field, text.data(), N - 4);
+  std::memcpy(field + N - 4, "...", 4);
+}
+
+// The text of a bounded string field (which deserialization terminates; strnlen all the same).
+template <std::size_t N>
+std::string_view text_of(const char (&field)[N]) noexcept {
+  return {field, strnlen(field, N)};
+}
 
 }  // namespace robstride::dds

@@ -5,6 +5,7 @@ add_library(robstride_core
   src/admin.cpp
   src/admin_engine.cpp
   src/admin_plan.cpp
+  src/admin_urgent.cpp
   src/bus_budget.cpp
   src/bus_loop.cpp
   src/bus_thread.cpp

@@ -327,3 +327,27 @@ TEST_CASE("stores are held to the flash-wear guard: one per interval, and a budg
   CHECK(rig.status(0).stores == 3);
   CHECK(rig.bus.motor(1)->parameters().saves() == 3);
 }
+
+TEST_CASE("a disable is acted on at once, while a scan of every id and a queue of requests wait") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  core::AdminRequest scan;
+  scan.op = AdminOp::scan;
+  scan.tag = 900;
+  REQUIRE(rig.loop->submit(scan));
+  for (std::uint64_t tag = 901; tag < 920; ++tag) {
+    auto read = param_request(AdminOp::read_param, 1, kLocKp);
+    read.tag = tag;
+    REQUIRE(rig.loop->submit(read));
+  }
+  rig.run(20 * kMs);
+  const auto disabled = rig.simple(AdminOp::disable, 0);
+  REQUIRE(disabled);
+  CHECK(disabled->status == AdminStatus::ok);
+  CHECK_FALSE(rig.bus.motor(1)->enabled());
+  const bool scan_done = std::any_of(rig.results.begin(), rig.results.end(), [](const core::AdminResult& r) {
+    return r.tag == 900 && r.status != AdminStatus::progress;
+  });
+  CHECK_FALSE(scan_done);  // 127 ids take far longer than the disable did
+}

@@ -15,10 +15,6 @@ namespace rp = protocol;
 
 namespace {
 
-bool is_enabled_state(Lifecycle l) noexcept {
-  return l == Lifecycle::enabling || l == Lifecycle::enabled || l == Lifecycle::switching || l == Lifecycle::timeout;
-}
-
 AdminDetail refusal_detail(EnableRefusal refusal) noexcept {
   switch (refusal) {
     case EnableRefusal::fault:
@@ -44,6 +40,7 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
       port_(port),
       probes_(probes),
       requests_(kRequestCapacity),
+      urgent_requests_(kUrgentCapacity),
       results_(kResultCapacity),
       // One probe and its answer per interval fits in what the control frames leave.
       scan_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
@@ -65,21 +62,26 @@ std::int64_t AdminEngine::reply_timeout_ns(std::size_t motor) const noexcept {
 }
 
 std::int64_t AdminEngine::next_due_ns() const noexcept {
+  std::int64_t due = std::numeric_limits<std::int64_t>::max();
+  for (const Urgent& slot : urgent_) {
+    due = slot.active ? std::min(due, slot.deadline_ns) : due;
+  }
   switch (kind_) {
     case Kind::frames:
-      return waiting_ ? deadline_ns_ : std::numeric_limits<std::int64_t>::max();
+      return waiting_ ? std::min(due, deadline_ns_) : due;
     case Kind::condition:
-      return op_deadline_ns_;
+      return std::min(due, op_deadline_ns_);
     case Kind::scan:
-      return scan_.next_due_ns();
+      return std::min(due, scan_.next_due_ns());
     case Kind::idle:
       break;
   }
-  return std::numeric_limits<std::int64_t>::max();
+  return due;
 }
 
 void AdminEngine::step(std::int64_t now_ns) noexcept {
   now_ns_ = now_ns;
+  serve_urgent(now_ns);
   if (kind_ == Kind::idle) {
     start_next(now_ns);
   }
@@ -197,21 +199,6 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
       op_deadline_ns_ = now_ns + kEnableTimeoutNs;
       return;
     }
-    case AdminOp::disable:
-      channel.request_disable();
-      kind_ = Kind::condition;
-      op_deadline_ns_ = now_ns + kDisableTimeoutNs;
-      return;
-    case AdminOp::clear_fault:
-      setup_.run_now(request.motor);  // a failed configuration is tried again, at once
-      if (status.lifecycle != Lifecycle::fault) {
-        finish(AdminStatus::ok, AdminDetail::none);
-        return;
-      }
-      channel.clear_fault();
-      kind_ = Kind::condition;
-      op_deadline_ns_ = now_ns + kDisableTimeoutNs;
-      return;
     case AdminOp::set_mode:
       channel.request_mode(request.mode);
       kind_ = Kind::condition;
@@ -337,20 +324,6 @@ void AdminEngine::check_condition(std::int64_t now_ns) noexcept {
                expired
                    ? AdminDetail::no_reply
                    : refusal_detail(s.lifecycle == Lifecycle::estop ? EnableRefusal::estop : EnableRefusal::offline));
-      }
-      return;
-    case AdminOp::disable:
-      if (!is_enabled_state(s.lifecycle) && s.motor_mode == rp::MotorMode::reset && s.feedback_ns > started_ns_) {
-        finish(AdminStatus::ok, AdminDetail::none);
-      } else if (expired) {
-        finish(AdminStatus::timeout, AdminDetail::no_reply);
-      }
-      return;
-    case AdminOp::clear_fault:
-      if (s.lifecycle != Lifecycle::fault) {
-        finish(AdminStatus::ok, AdminDetail::none);
-      } else if (expired) {
-        finish(AdminStatus::motor_error, AdminDetail::fault_persists);
       }
       return;
     case AdminOp::set_mode:

@@ -31,6 +31,8 @@ namespace robstride::core {
 class AdminEngine {
  public:
   static constexpr std::size_t kRequestCapacity = 32;
+  // Disables and clear-faults: they never wait behind the queue or the operation in progress.
+  static constexpr std::size_t kUrgentCapacity = 8;
   static constexpr std::size_t kResultCapacity = 64;
   static constexpr int kAttempts = 3;
   static constexpr std::int64_t kSaveAckTimeoutNs = 500'000'000;
@@ -42,8 +44,14 @@ class AdminEngine {
   AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
               ProbeSink& probes, std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
 
-  // Producer side (one non-real-time thread): false when the queue is full.
-  bool submit(const AdminRequest& request) noexcept { return requests_.try_push(request); }
+  // Producer side (one non-real-time thread): false when the queue is full. A disable or a
+  // clear-fault goes to its own queue and is acted on at the next step, whatever else runs.
+  bool submit(const AdminRequest& request) noexcept {
+    return is_urgent(request.op) ? urgent_requests_.try_push(request) : requests_.try_push(request);
+  }
+  [[nodiscard]] static constexpr bool is_urgent(AdminOp op) noexcept {
+    return op == AdminOp::disable || op == AdminOp::clear_fault;
+  }
   // Consumer side (one non-real-time thread).
   bool take_result(AdminResult& out) noexcept { return results_.try_pop(out); }
 
@@ -63,6 +71,18 @@ class AdminEngine {
 
  private:
   enum class Kind : std::uint8_t { idle, frames, condition, scan };
+
+  struct Urgent {
+    AdminRequest request;
+    std::int64_t started_ns = 0;
+    std::int64_t deadline_ns = 0;
+    bool active = false;
+  };
+  // admin_urgent.cpp: takes new disables and clear-faults, and ends those whose state shows them done.
+  void serve_urgent(std::int64_t now_ns) noexcept;
+  void start_urgent(const AdminRequest& request, std::int64_t now_ns, Urgent& slot) noexcept;
+  void check_urgent(Urgent& slot, std::int64_t now_ns) noexcept;
+  void finish_urgent(Urgent& slot, AdminStatus status, AdminDetail detail) noexcept;
 
   void start(const AdminRequest& request, std::int64_t now_ns, bool may_hold = true) noexcept;
   void start_next(std::int64_t now_ns) noexcept;
@@ -84,7 +104,9 @@ class AdminEngine {
   can::Port& port_;
   ProbeSink& probes_;
   can::SpscQueue<AdminRequest> requests_;
+  can::SpscQueue<AdminRequest> urgent_requests_;
   can::SpscQueue<AdminResult> results_;
+  std::array<Urgent, kUrgentCapacity> urgent_{};
 
   AdminRequest op_;
   AdminRequest held_;  // an enable waiting for its motor's configuration, while holding_

@@ -14,6 +14,11 @@ enum class Lifecycle : std::uint8_t { disabled, enabling, enabled, switching, fa
 
 std::string_view lifecycle_name(Lifecycle lifecycle) noexcept;
 
+// The motor is (being) enabled: its torque is on, or about to be.
+constexpr bool is_enabled_state(Lifecycle l) noexcept {
+  return l == Lifecycle::enabling || l == Lifecycle::enabled || l == Lifecycle::switching || l == Lifecycle::timeout;
+}
+
 // Why a motor changed state.
 enum class Reason : std::uint8_t {
   requested,           // a client or the daemon asked

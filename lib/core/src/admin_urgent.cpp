@@ -1,0 +1,75 @@
+// Disables and clear-faults, which must never wait behind other clients'
+// requests or a long operation (a scan, a save): taken at every step and acted
+// on at once, up to kUrgentCapacity at a time, each ending when the motor's
+// state shows it done.
+#include "robstride/core/admin_engine.hpp"
+
+namespace robstride::core {
+
+void AdminEngine::serve_urgent(std::int64_t now_ns) noexcept {
+  for (Urgent& slot : urgent_) {
+    if (slot.active) {
+      check_urgent(slot, now_ns);
+    }
+  }
+  for (Urgent& slot : urgent_) {
+    AdminRequest request;
+    if (!slot.active && urgent_requests_.try_pop(request)) {
+      start_urgent(request, now_ns, slot);
+    }
+  }
+}
+
+void AdminEngine::start_urgent(const AdminRequest& request, std::int64_t now_ns, Urgent& slot) noexcept {
+  slot.request = request;
+  slot.started_ns = now_ns;
+  slot.deadline_ns = now_ns + kDisableTimeoutNs;
+  slot.active = true;
+  if (request.motor >= channels_.size()) {
+    finish_urgent(slot, AdminStatus::rejected, AdminDetail::unknown_motor);
+    return;
+  }
+  MotorChannel& channel = channels_[request.motor];
+  if (request.op == AdminOp::disable) {
+    channel.request_disable();
+    return;
+  }
+  setup_.run_now(request.motor);  // a failed configuration is tried again, at once
+  if (channel.status().lifecycle != Lifecycle::fault) {
+    finish_urgent(slot, AdminStatus::ok, AdminDetail::none);
+    return;
+  }
+  channel.clear_fault();
+}
+
+void AdminEngine::check_urgent(Urgent& slot, std::int64_t now_ns) noexcept {
+  const MotorStatus& s = channels_[slot.request.motor].status();
+  const bool expired = now_ns >= slot.deadline_ns;
+  if (slot.request.op == AdminOp::disable) {
+    if (!is_enabled_state(s.lifecycle) && s.motor_mode == protocol::MotorMode::reset &&
+        s.feedback_ns > slot.started_ns) {
+      finish_urgent(slot, AdminStatus::ok, AdminDetail::none);
+    } else if (expired) {
+      finish_urgent(slot, AdminStatus::timeout, AdminDetail::no_reply);
+    }
+    return;
+  }
+  if (s.lifecycle != Lifecycle::fault) {
+    finish_urgent(slot, AdminStatus::ok, AdminDetail::none);
+  } else if (expired) {
+    finish_urgent(slot, AdminStatus::motor_error, AdminDetail::fault_persists);
+  }
+}
+
+void AdminEngine::finish_urgent(Urgent& slot, AdminStatus status, AdminDetail detail) noexcept {
+  AdminResult result;
+  result.tag = slot.request.tag;
+  result.op = slot.request.op;
+  result.motor = slot.request.motor;
+  result.status = status;
+  result.detail = detail;
+  emit(result);
+  slot.active = false;
+}
+
+}  // namespace robstride::core

@@ -75,6 +75,21 @@ expect '"id":4' scan sim_arm --end-id 6 --json
 ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
 grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
 
+# Issue 13: a stopped daemon is seen as stale (no state, liveliness lost), and fresh again once it runs.
+"$ctl" --prefix "$prefix" --timeout 20 watch --json --duration 120 >"$work/watch.json" 2>&1 &
+watch_pid=$!
+for _ in $(seq 1 400); do grep -q '"stale":false' "$work/watch.json" && break; sleep 0.05; done
+grep -q '"stale":false' "$work/watch.json" || fail "watch --json never showed fresh state: $(tail -3 "$work/watch.json")"
+kill -STOP "$pid"
+for _ in $(seq 1 400); do grep -q '"stale":true' "$work/watch.json" && break; sleep 0.05; done
+stale_line=$(grep -n '"stale":true' "$work/watch.json" | head -n 1 | cut -d: -f1)
+kill -CONT "$pid"
+[[ -n $stale_line ]] || fail "watch did not notice the stopped daemon: $(tail -3 "$work/watch.json")"
+for _ in $(seq 1 400); do tail -n +"$stale_line" "$work/watch.json" | grep -q '"stale":false' && break; sleep 0.05; done
+tail -n +"$stale_line" "$work/watch.json" | grep -q '"stale":false' || fail "watch stayed stale after SIGCONT"
+kill "$watch_pid"
+wait "$watch_pid" 2>/dev/null || true
+
 # Issue 12: what the daemon owns is refused with the key that controls it.
 for args in "shoulder canTimeout 0" "shoulder loc_ref 100" "sim_arm:2 limit_spd 30"; do
   status=0; ctl param set $args 2>"$work/owned.err" || status=$?

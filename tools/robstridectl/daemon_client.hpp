@@ -64,6 +64,9 @@ class DaemonClient final : public Requester {
                                const std::function<void(const ReplyView&)>& progress) override;
   using Requester::ask;
   bool send(robstride::dds::msg::MotorSetpoint setpoint);
+  // A state writer's liveliness is seen (automatic, dds::qos::kStateLease): false once a daemon
+  // that was there stopped (SIGSTOP, hung) or went away.
+  [[nodiscard]] bool daemon_alive() const noexcept { return state_.alive_writers() > 0; }
   // The daemon's refusal of one of this client's setpoints since the last call, if any.
   std::optional<std::string> take_own_refusal();
 

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -210,17 +211,42 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
 
 int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
               double duration_s, std::ostream& out, std::ostream& err) {
+  using Clock = std::chrono::steady_clock;
+  // No state for this long, or the state writer's liveliness lost: what is shown is old.
+  constexpr auto kStaleAfter = std::chrono::seconds(1);
   const bool terminal = isatty(STDOUT_FILENO) == 1;
-  const auto start = std::chrono::steady_clock::now();
-  bool first = true;
-  while (duration_s <= 0 || std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration_s)) {
-    const auto buses = client.buses();
-    if (buses.empty()) {
-      err << "robstridectl: " << client.unreachable_message() << '\n';
-      return kExitNoDaemon;
-    }
-    if (first && !check_known(buses, motors, err)) {
-      return kExitUsage;
+  const auto start = Clock::now();
+  std::map<std::string, BusView> latest;
+  std::map<std::string, Clock::time_point> arrived;
+  for (auto& bus : client.buses()) {
+    arrived[bus.bus] = Clock::now();
+    latest[bus.bus] = std::move(bus);
+  }
+  if (latest.empty()) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  std::vector<BusView> buses;
+  for (const auto& [name, view] : latest) {
+    buses.push_back(view);
+  }
+  if (!check_known(buses, motors, err)) {
+    return kExitUsage;
+  }
+  while (duration_s <= 0 || Clock::now() - start < std::chrono::duration<double>(duration_s)) {
+    client.take_state([&](const BusView& view) {
+      latest[view.bus] = view;
+      arrived[view.bus] = Clock::now();
+    });
+    const auto now = Clock::now();
+    const bool alive = client.daemon_alive();
+    buses.clear();
+    std::vector<std::string> stale;
+    for (const auto& [name, view] : latest) {
+      buses.push_back(view);
+      if (!alive || now - arrived[name] > kStaleAfter) {
+        stale.push_back(fmt::format("{} ({:.1f} s)", name, std::chrono::duration<double>(now - arrived[name]).count()));
+      }
     }
     if (terminal) {
       out << "\x1b[H\x1b[2J";  // home and clear: the table refreshes in place
@@ -228,12 +254,21 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
     if (options.json) {
       json all = json::array();
       for (const auto& bus : buses) {
+        const bool bus_stale = !alive || now - arrived[bus.bus] > kStaleAfter;
         for (const auto& m : bus.motors) {
-          all.push_back(motor_json(m));
+          json j = motor_json(m);
+          j["stale"] = bus_stale;
+          all.push_back(std::move(j));
         }
       }
       out << all.dump() << '\n';
     } else {
+      if (!stale.empty()) {
+        out << fmt::format(
+            "STALE: no state from robstrided on {}{}; below is the last it sent (is it stopped, hung or "
+            "overloaded?)\n",
+            fmt::join(stale, ", "), alive ? "" : ", and its liveliness is lost");
+      }
       print_table(buses, motors, out);
       for (const auto& bus : buses) {
         if (const auto d = client.diagnostics(bus.bus)) {
@@ -246,7 +281,6 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
       }
     }
     out.flush();
-    first = false;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   return kExitOk;

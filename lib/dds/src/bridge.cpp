@@ -114,6 +114,12 @@ Qos announced(void (*profile)(Qos&), const std::string& announcement) {
   return q;
 }
 
+Qos state_writer_qos(double state_rate_hz, const std::string& announcement) {
+  Qos q = announced(qos::state, announcement);
+  q.deadline(qos::state_deadline(state_rate_hz));
+  return q;
+}
+
 }  // namespace
 
 struct Bridge::Impl {
@@ -214,7 +220,7 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       parameters_topic(participant, robstride_msgs_msg_dds__Parameters__desc, names.parameters, Qos()),
       diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics, Qos()),
       events_topic(participant, robstride_msgs_msg_dds__Event__desc, names.events, Qos()),
-      state_writer(participant, state_topic, announced(qos::state, announcement)),
+      state_writer(participant, state_topic, state_writer_qos(s.state_rate_hz, announcement)),
       command_reader(participant, command_topic, Qos::with(qos::command_reader)),
       request_reader(participant, request_topic, Qos::with(qos::request)),
       reply_writer(participant, reply_topic, announced(qos::reply, announcement)),

@@ -23,7 +23,7 @@ struct Announcement {
   long pid = 0;
   std::string prefix;
 };
-std::optional<Announcement> parse_announcement(std::string_view user_data);
+std::optional<Announcement> parse_announcement(std::string_view text);
 
 // A client's view of who writes on one of the daemon's topics: samples count
 // only from writers that announce the daemon for this prefix, and strangers are

@@ -5,6 +5,7 @@
 
 #include <robstride_msgs.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -48,8 +49,17 @@ struct TopicNames {
 // The QoS of each topic (docs/dds-interface.md says why). Writers and readers
 // of a topic use the same profile unless noted.
 namespace qos {
+// A writer's liveliness lease on the state topic: a daemon that stopped (SIGSTOP, a hung
+// process) is seen as not alive by every state reader within this.
+inline constexpr dds_duration_t kStateLease = DDS_SECS(1);
 // Reliable keep-last 1: matches default (reliable) and sensor-data (best-effort) ROS 2 subscribers.
-inline void state(Qos& q) { q.reliable().keep_last(1); }
+// Automatic liveliness with kStateLease on both sides (a reader may ask for a longer lease, not a shorter).
+inline void state(Qos& q) { q.reliable().keep_last(1).automatic_liveliness(kStateLease); }
+// The state deadline the daemon offers: ten state periods, at least 100 ms. A reader that asks
+// for a deadline must ask for this or longer (the bridge logs the value at start).
+inline dds_duration_t state_deadline(double state_rate_hz) {
+  return std::max<dds_duration_t>(DDS_MSECS(100), static_cast<dds_duration_t>(10e9 / state_rate_hz));
+}
 // The daemon reads best-effort so that reliable and best-effort client writers both match,
 // and keeps 32 so that samples from several clients between two takes are all seen.
 inline void command_reader(Qos& q) { q.best_effort().keep_last(32); }

@@ -13,3 +13,5 @@ add_library(robstride_can
 add_library(robstride::can ALIAS robstride_can)
 target_include_directories(robstride_can PUBLIC include)
 target_link_libraries(robstride_can PUBLIC robstride::protocol robstride::clock fmt::fmt PRIVATE robstride_project_options)
+# Tests may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR) only for binaries run from this build tree.
+target_compile_definitions(robstride_can PRIVATE ROBSTRIDE_BUILD_TREE="${CMAKE_BINARY_DIR}")

@@ -1,10 +1,14 @@
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 
 #include "robstride/can/bus_lock.hpp"
 
@@ -79,5 +83,67 @@ TEST_CASE("a second process is refused with the owner's PID, and a killed owner 
 TEST_CASE("an unwritable lock directory is reported with what to do") {
   const auto result = BusLock::acquire("can0", "robstrided", "/proc/no-such-dir");
   REQUIRE_FALSE(result.ok());
-  CHECK_THAT(result.error(), Catch::Contains("ROBSTRIDE_LOCK_DIR"));
+  CHECK_THAT(result.error(), Catch::Contains("run as root or as the robstrided service user"));
+}
+
+TEST_CASE("the holder named is the process that holds the lock, not what the file says") {
+  const std::string dir = temp_lock_dir();
+  const std::string path = dir + "/can0.lock";
+  {
+    std::ofstream stale(path);
+    stale << "99999 robstrided\n";  // a previous owner's text, left behind
+  }
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    // What `flock -n /run/robstrided/can0.lock sleep` does: the lock, without a word in the file.
+    const int fd = open(path.c_str(), O_RDONLY);
+    const char ok = fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0 ? 'y' : 'n';
+    static_cast<void>(write(ready[1], &ok, 1));
+    pause();
+    _exit(0);
+  }
+  char ok = 0;
+  REQUIRE(read(ready[0], &ok, 1) == 1);
+  REQUIRE(ok == 'y');
+  const auto refused = BusLock::acquire("can0", "robstrided", dir);
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.error(), Catch::Contains("PID " + std::to_string(child)) && !Catch::Contains("99999"));
+  const auto owner = BusLock::owner("can0", dir);
+  REQUIRE(owner);
+  CHECK(owner->pid == child);
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  close(ready[0]);
+  close(ready[1]);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("an interface name that is not one is refused before any file is made") {
+  const std::string dir = temp_lock_dir();
+  for (const char* name : {"../../etc/passwd", "can0/x", "", ".", "..", "a very long name", "can 0", "can:0"}) {
+    INFO(name);
+    const auto refused = BusLock::acquire(name, "robstrided", dir);
+    REQUIRE_FALSE(refused.ok());
+    CHECK_THAT(refused.error(), Catch::Contains("not a network interface name"));
+  }
+  CHECK(std::filesystem::is_empty(dir));
+  CHECK_FALSE(std::filesystem::exists(dir + "/../../etc/passwd.lock"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the lock directory and files are for the service user and its group only") {
+  const std::string parent = temp_lock_dir();
+  const std::string dir = parent + "/run";
+  const auto held = BusLock::acquire("can0", "robstrided", dir);
+  REQUIRE(held.ok());
+  struct stat st {};
+  REQUIRE(stat(dir.c_str(), &st) == 0);
+  CHECK((st.st_mode & 07777) == 0750);
+  REQUIRE(stat(held.value().path().c_str(), &st) == 0);
+  CHECK((st.st_mode & 07777) == 0640);
+  std::filesystem::remove_all(parent);
 }

@@ -12,7 +12,7 @@ require_vcan "robstrided envelope vcan test"
 work=$(mktemp -d)
 trap 'kill "${sim_pid:-}" "${dump_pid:-}" "${daemon_pid:-}" "${move_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_LOCK_DIR="$work/locks"
+export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/envelope_vcan_$$/"
 ctl() { "$ctl" --prefix "$prefix" --timeout 20 "$@"; }

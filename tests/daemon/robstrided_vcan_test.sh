@@ -10,7 +10,7 @@ require_vcan "robstrided vcan test"
 work=$(mktemp -d)
 trap 'kill "${daemon_pid:-}" "${sim_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_LOCK_DIR="$work/locks"
+export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
 
 cat >"$work/motors.yaml" <<'YAML'
 motors:

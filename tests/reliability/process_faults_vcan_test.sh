@@ -20,7 +20,7 @@ fail() {
   exit 1
 }
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
-export ROBSTRIDE_LOCK_DIR="$work/locks"
+export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
 prefix="rt/process_faults_$$/"
 can_timeout_ms=300  # a slow VM stalls the daemon for 100 ms at times; the motors would stop then
 ctl() { "$ctl" --prefix "$prefix" "$@"; }

@@ -31,3 +31,6 @@ add_test(NAME "robstridectl on vcan0: MotorBridge forms and --direct against rob
     $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})
 set_tests_properties("robstridectl on vcan0: MotorBridge forms and --direct against robstride-sim" PROPERTIES
   SKIP_RETURN_CODE 77 LABELS vcan)
+
+add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR)"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lock_override_test.sh $<TARGET_FILE:robstridectl>)

@@ -10,7 +10,7 @@ require_vcan "robstridectl vcan test"
 work=$(mktemp -d)
 trap 'kill "${sim_pid:-}" "${dump_pid:-}" "${daemon_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_LOCK_DIR="$work/locks"
+export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 motor=(--vendor robstride --channel vcan0 --model rs-00 --motor-id 1 --feedback-id 0xFD)
 # expect STATUS PATTERN ARGS…: robstridectl ARGS exits STATUS and its whole output matches PATTERN (-Ez).

@@ -1,6 +1,10 @@
 #include "robstride/can/interfaces.hpp"
 
+#include <fmt/format.h>
+#include <net/if.h>
+
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 
@@ -38,5 +42,25 @@ std::string describe_can_interfaces() {
 }
 
 bool is_virtual_can(std::string_view name) { return name.starts_with("vcan") || name.starts_with("vxcan"); }
+
+std::string interface_name_problem(std::string_view name) {
+  if (name.empty() || name.size() >= IFNAMSIZ) {
+    return fmt::format("'{}' is not a network interface name: it must have 1 to {} characters", name, IFNAMSIZ - 1);
+  }
+  if (name == "." || name == "..") {
+    return fmt::format("'{}' is not a network interface name", name);
+  }
+  const auto bad = std::find_if(name.begin(), name.end(), [](char c) {
+    return c == '/' || c == ':' || std::isspace(static_cast<unsigned char>(c)) != 0 ||
+           std::iscntrl(static_cast<unsigned char>(c)) != 0;
+  });
+  if (bad != name.end()) {
+    return fmt::format(
+        "'{}' is not a network interface name: '/', ':', white space and control characters are not "
+        "allowed (e.g. can0, vcan0)",
+        name);
+  }
+  return {};
+}
 
 }  // namespace robstride::can

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "robstride/can/interfaces.hpp"
 #include "robstride/core/param_policy.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/protocol/identifier.hpp"
@@ -275,6 +276,11 @@ core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const st
     r.fail(node, path, "missing 'interface' (sim, or a SocketCAN interface such as can0)");
   }
   bus.interface = r.text(node, "interface", path, "");
+  if (bus.interface != "sim") {
+    if (const std::string problem = can::interface_name_problem(bus.interface); !problem.empty()) {
+      r.fail(node["interface"], child_path(path, "interface"), problem);
+    }
+  }
   const double bitrate = r.number(node, "bitrate", path, bus.bitrate);
   if (bitrate != 1'000'000 && bitrate != 500'000 && bitrate != 250'000 && bitrate != 125'000) {
     r.fail(node["bitrate"], child_path(path, "bitrate"), "RobStride motors run at 1000000, 500000, 250000 or 125000");

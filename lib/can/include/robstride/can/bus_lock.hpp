@@ -15,12 +15,14 @@ struct LockOwner {
 };
 
 // Exclusive ownership of one CAN interface: an flock()ed file
-// <dir>/<interface>.lock holding the owner's PID and name. The kernel drops
+// /run/robstrided/<interface>.lock (directory 0750, file 0640: only root and the
+// service user can take it) holding the owner's PID and name. The kernel drops
 // the lock when the owner exits, however it exits, so a stale file never
-// blocks anyone.
+// blocks anyone; who holds it is read from /proc/locks, not from the file.
 class BusLock {
  public:
-  // ROBSTRIDE_LOCK_DIR when set, else /run/robstrided (the unit's RuntimeDirectory).
+  // /run/robstrided (the unit's RuntimeDirectory). ROBSTRIDE_TEST_LOCK_DIR moves it only for a
+  // binary run from its own build tree (the tests): an installed build always uses /run/robstrided.
   static std::string default_directory();
 
   // Takes the lock or says who holds it and what to do.

@@ -16,4 +16,8 @@ std::string describe_can_interfaces();
 // True for virtual CAN interfaces, which take no bitrate.
 bool is_virtual_can(std::string_view name);
 
+// Why `name` cannot be a Linux network interface name (1..15 characters, not "." or "..", no '/',
+// ':' or white space), or empty when it can. It names lock files and sockets, so nothing else may pass.
+std::string interface_name_problem(std::string_view name);
+
 }  // namespace robstride::can

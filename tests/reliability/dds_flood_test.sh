@@ -31,6 +31,8 @@ rss_before=$(rss_kib "$pid")
 "$flood" --prefix "$prefix" --motors shoulder,elbow,wrist --rate 3334 --seconds 3 || fail "dds_flood reported a loss"
 rss_after=$(rss_kib "$pid")
 echo "robstrided RSS: $rss_before KiB before the flood, $rss_after KiB after"
+# Every per-client table, queue and history is bounded: a flood may warm caches, never grow them far.
+(( rss_after < rss_before * 2 + 32768 )) || fail "RSS grew from $rss_before to $rss_after KiB under the flood"
 echo "motors that dropped out while enabled (a starved machine): $(grep -cE "enabled -> (offline|disabled)" "$work/daemon.out" || true)"
 kill -TERM "$pid"
 status=0

@@ -9,6 +9,8 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 
 #include "robstride/can/bus_lock.hpp"
 
@@ -22,6 +24,46 @@ std::string temp_lock_dir() {
   REQUIRE(dir != nullptr);
   return dir;
 }
+
+// A child process that runs `take_lock` (true: it holds the lock) and then waits to be killed.
+class LockHolder {
+ public:
+  explicit LockHolder(const std::function<bool()>& take_lock) {
+    REQUIRE(pipe(ready_) == 0);
+    pid_ = fork();
+    REQUIRE(pid_ >= 0);
+    if (pid_ == 0) {
+      const char ok = take_lock() ? 'y' : 'n';
+      static_cast<void>(write(ready_[1], &ok, 1));
+      pause();
+      _exit(0);
+    }
+    char ok = 0;
+    REQUIRE(read(ready_[0], &ok, 1) == 1);
+    REQUIRE(ok == 'y');
+  }
+  ~LockHolder() { kill_now(); }
+  LockHolder(const LockHolder&) = delete;
+  LockHolder& operator=(const LockHolder&) = delete;
+  LockHolder(LockHolder&&) = delete;
+  LockHolder& operator=(LockHolder&&) = delete;
+
+  [[nodiscard]] pid_t pid() const noexcept { return pid_; }
+  void kill_now() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+      close(ready_[0]);
+      close(ready_[1]);
+      pid_ = 0;
+    }
+  }
+
+ private:
+  int ready_[2] = {-1, -1};
+  pid_t pid_ = 0;
+};
 
 }  // namespace
 
@@ -54,29 +96,16 @@ TEST_CASE("releasing the lock frees the interface") {
 
 TEST_CASE("a second process is refused with the owner's PID, and a killed owner frees the lock") {
   const std::string dir = temp_lock_dir();
-  int ready[2];
-  REQUIRE(pipe(ready) == 0);
-  const pid_t child = fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    auto held = BusLock::acquire("can0", "robstrided", dir);
-    const char ok = held.ok() ? 'y' : 'n';
-    static_cast<void>(write(ready[1], &ok, 1));
-    pause();
-    _exit(0);
-  }
-  char ok = 0;
-  REQUIRE(read(ready[0], &ok, 1) == 1);
-  REQUIRE(ok == 'y');
+  LockHolder child([&dir] {
+    static std::optional<robstride::Result<BusLock, std::string>> held;  // kept until the child is killed
+    held.emplace(BusLock::acquire("can0", "robstrided", dir));
+    return held->ok();
+  });
   const auto refused = BusLock::acquire("can0", "robstridectl", dir);
   REQUIRE_FALSE(refused.ok());
-  CHECK_THAT(refused.error(), Catch::Contains("PID " + std::to_string(child)));
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
+  CHECK_THAT(refused.error(), Catch::Contains("PID " + std::to_string(child.pid())));
+  child.kill_now();
   CHECK(BusLock::acquire("can0", "robstridectl", dir).ok());
-  close(ready[0]);
-  close(ready[1]);
   std::filesystem::remove_all(dir);
 }
 
@@ -93,32 +122,18 @@ TEST_CASE("the holder named is the process that holds the lock, not what the fil
     std::ofstream stale(path);
     stale << "99999 robstrided\n";  // a previous owner's text, left behind
   }
-  int ready[2];
-  REQUIRE(pipe(ready) == 0);
-  const pid_t child = fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    // What `flock -n /run/robstrided/can0.lock sleep` does: the lock, without a word in the file.
+  // What `flock -n /run/robstrided/can0.lock sleep` does: the lock, without a word in the file.
+  LockHolder child([&path] {
     const int fd = open(path.c_str(), O_RDONLY);
-    const char ok = fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0 ? 'y' : 'n';
-    static_cast<void>(write(ready[1], &ok, 1));
-    pause();
-    _exit(0);
-  }
-  char ok = 0;
-  REQUIRE(read(ready[0], &ok, 1) == 1);
-  REQUIRE(ok == 'y');
+    return fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0;
+  });
   const auto refused = BusLock::acquire("can0", "robstrided", dir);
   REQUIRE_FALSE(refused.ok());
-  CHECK_THAT(refused.error(), Catch::Contains("PID " + std::to_string(child)) && !Catch::Contains("99999"));
+  CHECK_THAT(refused.error(), Catch::Contains("PID " + std::to_string(child.pid())) && !Catch::Contains("99999"));
   const auto owner = BusLock::owner("can0", dir);
   REQUIRE(owner);
-  CHECK(owner->pid == child);
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  close(ready[0]);
-  close(ready[1]);
+  CHECK(owner->pid == child.pid());
+  child.kill_now();
   std::filesystem::remove_all(dir);
 }
 

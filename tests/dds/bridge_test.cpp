@@ -14,20 +14,10 @@ using core::AdminOp;
 using core::ControlMode;
 using ddsrig::eventually;
 
-namespace {
-
-constexpr std::uint8_t kOk = 0;
-constexpr std::uint8_t kRejected = 2;
-constexpr std::uint8_t kEnabled = 2;
-
-bool configured(ddsrig::Client& client, const char* motor) {
-  return eventually([&] {
-    const auto v = client.latest(motor);
-    return v && v->configured;
-  });
-}
-
-}  // namespace
+using ddsrig::configured;
+using ddsrig::kEnabled;
+using ddsrig::kOk;
+using ddsrig::kRejected;
 
 TEST_CASE("a setpoint goes in, the simulated motor moves, and the state comes out") {
   ddsrig::Daemon daemon;
@@ -38,16 +28,7 @@ TEST_CASE("a setpoint goes in, the simulated motor moves, and the state comes ou
   REQUIRE(enabled);
   CHECK(enabled->status == kOk);
   std::uint64_t seq = 0;
-  const bool arrived = eventually([&] {
-    auto s = ddsrig::setpoint("hip", ControlMode::mit);
-    s.position = 0.5F;
-    s.kp = 20.0F;
-    s.kd = 1.0F;
-    client.send({s}, ++seq);
-    const auto v = client.latest("hip");
-    return v && v->lifecycle == kEnabled && std::fabs(v->position - 0.5F) < 0.02F && v->applied_sequence > 0;
-  });
-  CHECK(arrived);
+  CHECK(ddsrig::reaches(client, "hip", "hip", 0.5F, seq, 0.02F));
   CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->enabled(); }));
   CHECK(std::fabs(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->position(); }) - 0.5) < 0.05);
 }
@@ -62,12 +43,7 @@ TEST_CASE("a full bus of 32 motors serves its last motor, and setpoints naming a
   ddsrig::Client client(daemon.prefix);
   REQUIRE(client.connected());
   // 32 start-up configurations run one after another: a minute is plenty even under a sanitizer.
-  REQUIRE(eventually(
-      [&] {
-        const auto v = client.latest("m32");
-        return v && v->configured;
-      },
-      60));
+  REQUIRE(configured(client, "m32", 60));
   std::uint64_t seq = 0;
   client.send({ddsrig::setpoint("m33", ControlMode::damp)}, ++seq);
   CHECK(eventually([&] { return client.saw_event("rejected_command", "unknown motor 'm33'"); }));
@@ -76,16 +52,7 @@ TEST_CASE("a full bus of 32 motors serves its last motor, and setpoints naming a
   const auto enabled = client.ask(ddsrig::request(AdminOp::enable, "m32"));
   REQUIRE(enabled);
   CHECK(enabled->status == kOk);
-  const bool moved = eventually([&] {
-    auto s = ddsrig::setpoint("leg:32", ControlMode::mit);
-    s.position = 0.3F;
-    s.kp = 20.0F;
-    s.kd = 1.0F;
-    client.send({s}, ++seq);
-    const auto v = client.latest("m32");
-    return v && v->lifecycle == kEnabled && std::fabs(v->position - 0.3F) < 0.05F;
-  });
-  CHECK(moved);
+  CHECK(ddsrig::reaches(client, "leg:32", "m32", 0.3F, seq, 0.05F));
 }
 
 TEST_CASE("every admin operation answers over request/reply") {

@@ -13,22 +13,13 @@ using core::AdminOp;
 using core::ControlMode;
 using ddsrig::eventually;
 
+using ddsrig::configured;
+using ddsrig::kOk;
+
 namespace {
 
-constexpr std::uint8_t kOk = 0;
-constexpr std::uint8_t kEnabled = 2;
-
-// Streams MIT setpoints to `position` until the state shows hip there.
 bool reaches(ddsrig::Client& client, float position, std::uint64_t& seq) {
-  return eventually([&] {
-    auto s = ddsrig::setpoint("hip", ControlMode::mit);
-    s.position = position;
-    s.kp = 20.0F;
-    s.kd = 1.0F;
-    client.send({s}, ++seq);
-    const auto v = client.latest("hip");
-    return v && v->lifecycle == kEnabled && std::fabs(v->position - position) < 0.03F;
-  });
+  return ddsrig::reaches(client, "hip", "hip", position, seq);
 }
 
 }  // namespace
@@ -39,10 +30,7 @@ TEST_CASE("a client id taken by another writer with sequence 2^64-1 does not loc
   ddsrig::Client attacker(daemon.prefix, "sine_client-42");
   REQUIRE(victim.connected());
   REQUIRE(attacker.connected());
-  REQUIRE(eventually([&] {
-    const auto v = victim.latest("hip");
-    return v && v->configured;
-  }));
+  REQUIRE(configured(victim, "hip"));
   REQUIRE(victim.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
   std::uint64_t seq = 0;
   REQUIRE(reaches(victim, 0.2F, seq));
@@ -57,10 +45,7 @@ TEST_CASE("a writer whose sequence restarts is taken as a new count, and reporte
   ddsrig::Daemon daemon;
   ddsrig::Client client(daemon.prefix, "restarting");
   REQUIRE(client.connected());
-  REQUIRE(eventually([&] {
-    const auto v = client.latest("hip");
-    return v && v->configured;
-  }));
+  REQUIRE(configured(client, "hip"));
   REQUIRE(client.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
   std::uint64_t seq = 1000;
   REQUIRE(reaches(client, 0.25F, seq));

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <future>
 #include <map>
@@ -118,6 +119,10 @@ struct Daemon {
   std::unique_ptr<core::BusThread> thread;
   std::unique_ptr<dds::Bridge> bridge;
 };
+
+inline constexpr std::uint8_t kOk = robstride_msgs_msg_dds__Reply_Constants_OK;
+inline constexpr std::uint8_t kRejected = robstride_msgs_msg_dds__Reply_Constants_REJECTED;
+inline constexpr std::uint8_t kEnabled = robstride_msgs_msg_dds__MotorState_Constants_ENABLED;
 
 // A client of the daemon's topics, with what it has received.
 struct Client {
@@ -249,6 +254,31 @@ inline dds::msg::Request request(core::AdminOp op, std::string_view motor) {
   r.op = dds::wire::to_wire(op);
   dds::set_text(r.motor, motor);
   return r;
+}
+
+// Waits (up to `seconds`) until the state shows `motor` with its start-up configuration done.
+inline bool configured(Client& client, const std::string& motor, double seconds = 10.0) {
+  return eventually(
+      [&] {
+        const auto v = client.latest(motor);
+        return v && v->configured;
+      },
+      seconds);
+}
+
+// Streams MIT setpoints to `target` (a name or BUS:ID) at `position` until the state shows
+// `motor` enabled there, within `tolerance`.
+inline bool reaches(Client& client, const std::string& target, const std::string& motor, float position,
+                    std::uint64_t& seq, float tolerance = 0.03F) {
+  return eventually([&] {
+    auto s = setpoint(target, core::ControlMode::mit);
+    s.position = position;
+    s.kp = 20.0F;
+    s.kd = 1.0F;
+    client.send({s}, ++seq);
+    const auto v = client.latest(motor);
+    return v && v->lifecycle == kEnabled && std::fabs(v->position - position) < tolerance && v->applied_sequence > 0;
+  });
 }
 
 }  // namespace ddsrig

@@ -6,6 +6,7 @@ add_library(robstride_dds
   src/command_check.cpp
   src/daemon_identity.cpp
   src/entity.cpp
+  src/request_scheduler.cpp
   src/writer_sequences.cpp)
 add_library(robstride::dds ALIAS robstride_dds)
 target_include_directories(robstride_dds PUBLIC include)

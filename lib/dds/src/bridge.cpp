@@ -15,6 +15,7 @@
 #include "robstride/dds/command_check.hpp"
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/request_scheduler.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/dds/writer_sequences.hpp"
 #include "robstride/protocol/parameters.hpp"
@@ -72,6 +73,8 @@ struct Pending {
   core::AdminRequest request;
   dds_instance_handle_t writer = 0;
   std::int64_t asked_ns = 0;
+  std::size_t bus = 0;
+  bool scheduled = false;  // went through the scheduler (not a disable or clear-fault), so its end makes room
 };
 
 // Requests one writer may have waiting for a reply; more are answered busy, so that one
@@ -193,8 +196,11 @@ struct Bridge::Impl {
   std::mutex own_mutex;
   std::vector<std::pair<std::size_t, core::AdminRequest>> own_requests;
   void submit_own_requests();
-  std::mutex pending_mutex;
+  std::mutex pending_mutex;  // guards pending and scheduler
   std::unordered_map<std::uint64_t, Pending> pending;
+  RequestScheduler scheduler;
+  // Reader thread: hands the scheduler's next requests to their buses.
+  void dispatch();
   std::uint64_t next_tag = 1;
 
   // Publisher thread only.
@@ -231,6 +237,7 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       commands_ready(command_reader),
       requests_ready(request_reader),
       waitset(participant),
+      scheduler(buses.size()),
       state_sequence(buses.size(), 0) {
   waitset.attach(wake);
   waitset.attach(commands_ready);
@@ -259,8 +266,10 @@ std::optional<MotorRef> Bridge::Impl::find_motor(const std::string& name) const 
 void Bridge::Impl::read_loop() {
   while (!stopping.load(std::memory_order_acquire)) {
     waitset.wait(DDS_MSECS(100));
+    wake.reset();
     command_reader.take_with_writer([this](const msg::Command& c, dds_instance_handle_t w) { handle_command(c, w); });
     request_reader.take_with_writer([this](const msg::Request& r, dds_instance_handle_t w) { handle_request(r, w); });
+    dispatch();
     submit_own_requests();
     prune_writers();
   }
@@ -386,7 +395,13 @@ void Bridge::Impl::audit(const msg::Request& r, dds_instance_handle_t writer) {
 
 std::string Bridge::Impl::pending_limit(dds_instance_handle_t writer, std::int64_t now_ns) {
   const std::lock_guard lock(pending_mutex);
-  std::erase_if(pending, [now_ns](const auto& entry) { return now_ns - entry.second.asked_ns > kPendingExpiryNs; });
+  std::erase_if(pending, [this, now_ns](const auto& entry) {
+    const bool expired = now_ns - entry.second.asked_ns > kPendingExpiryNs;
+    if (expired && entry.second.scheduled) {
+      scheduler.finished(entry.second.bus);  // its result never came: the room is not lost with it
+    }
+    return expired;
+  });
   const auto mine = static_cast<std::size_t>(std::count_if(
       pending.begin(), pending.end(), [writer](const auto& entry) { return entry.second.writer == writer; }));
   if (mine >= kOutstandingPerWriter) {
@@ -487,10 +502,15 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
     reply(client, r.request_id, wire::kStatusBusy, fmt::format("busy: {}", limit));
     return;
   }
+  const bool urgent = core::AdminEngine::is_urgent(request.op);
   {
     const std::lock_guard lock(pending_mutex);
     request.tag = next_tag++;
-    pending[request.tag] = Pending{client, r.request_id, request, writer, now};
+    pending[request.tag] = Pending{client, r.request_id, request, writer, now, bus, !urgent};
+    if (!urgent) {
+      scheduler.enqueue(RequestScheduler::Item{writer, bus, request.tag});
+      return;  // dispatch() hands it on, in its turn
+    }
   }
   if (!buses[bus]->submit(request)) {
     {
@@ -499,8 +519,36 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
     }
     ++refused_requests;
     reply(client, r.request_id, wire::kStatusBusy,
+          fmt::format("busy: bus {} has {} stops waiting (its limit); try again", buses[bus]->settings().name,
+                      core::AdminEngine::kUrgentCapacity));
+  }
+}
+
+void Bridge::Impl::dispatch() {
+  while (true) {
+    Pending refused;
+    {
+      const std::lock_guard lock(pending_mutex);
+      const auto item = scheduler.next();
+      if (!item) {
+        return;
+      }
+      const auto it = pending.find(item->tag);
+      if (it == pending.end()) {
+        scheduler.finished(item->bus);  // forgotten meanwhile
+        continue;
+      }
+      if (buses[item->bus]->submit(it->second.request)) {
+        continue;
+      }
+      scheduler.finished(item->bus);
+      refused = it->second;
+      pending.erase(it);
+    }
+    ++refused_requests;
+    reply(refused.client_id, refused.request_id, wire::kStatusBusy,
           fmt::format("busy: bus {} has {} requests waiting (its queue's limit); try again",
-                      buses[bus]->settings().name, core::AdminEngine::kRequestCapacity));
+                      buses[refused.bus]->settings().name, core::AdminEngine::kRequestCapacity));
   }
 }
 
@@ -720,6 +768,10 @@ void Bridge::Impl::publish_once(bool diagnostics_due) {
         if (it != pending.end()) {
           p = it->second;
           if (result.status != core::AdminStatus::progress) {
+            if (it->second.scheduled) {
+              scheduler.finished(it->second.bus);
+              wake.trigger();  // the reader thread hands on the next request
+            }
             pending.erase(it);
           }
         }

@@ -121,6 +121,11 @@ GuardCondition::GuardCondition(const Participant& participant)
 
 void GuardCondition::trigger() { check(dds_set_guardcondition(handle(), true), "dds_set_guardcondition"); }
 
+void GuardCondition::reset() {
+  bool was = false;
+  check(dds_take_guardcondition(handle(), &was), "dds_take_guardcondition");
+}
+
 WaitSet::WaitSet(const Participant& participant)
     : Entity(check(dds_create_waitset(participant.handle()), "dds_create_waitset")) {}
 

@@ -176,6 +176,8 @@ class GuardCondition : public Entity {
  public:
   explicit GuardCondition(const Participant& participant);
   void trigger();
+  // Lowers it again (after a wait it woke): a raised guard keeps every wait returning at once.
+  void reset();
 };
 
 // Waits, on a non-real-time thread, until a reader has data or a guard fires.

@@ -89,7 +89,7 @@ std::optional<pid_t> process_with_open(const std::string& path) {
 }
 
 std::optional<LockOwner> holder_of(const std::string& path) {
-  const auto written = owner_from_file(path);
+  auto written = owner_from_file(path);
   auto holder = owner_from_kernel(path);
   if (holder && !std::filesystem::exists(fmt::format("/proc/{}", holder->pid))) {
     const auto keeper = process_with_open(path);

@@ -29,6 +29,7 @@ ctl status --json >"$work/status.json" || fail "status --json exited $?"
 for motor in shoulder elbow wrist gripper; do
   grep -q "\"name\":\"$motor\"" "$work/status.json" || fail "status --json has no $motor"
 done
+grep -q '"stale":true' "$work/status.json" && fail "a running daemon's state shows stale: $(cat "$work/status.json")"
 expect "shoulder +sim_arm:1" list
 
 # The acceptance pair: set with --verify, then get --json returns the value.

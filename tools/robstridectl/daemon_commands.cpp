@@ -181,6 +181,15 @@ int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& o
   return kExitOk;
 }
 
+// A bus sample older than this when it arrives (wall clock, same host): the daemon is late or stalled.
+constexpr std::int64_t kStaleSampleNs = 1'000'000'000;
+
+std::int64_t sample_age_ns(const BusView& bus) {
+  const auto now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return now - bus.wall_ns;
+}
+
 int run_status(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
                std::ostream& out, std::ostream& err) {
   const auto buses = client.buses();
@@ -198,12 +207,22 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
         const bool wanted = motors.empty() || std::find(motors.begin(), motors.end(), m.name) != motors.end() ||
                             std::find(motors.begin(), motors.end(), fmt::format("{}:{}", m.bus, m.id)) != motors.end();
         if (wanted) {
-          all.push_back(motor_json(m));
+          json j = motor_json(m);
+          j["stale"] = sample_age_ns(bus) > kStaleSampleNs;
+          all.push_back(std::move(j));
         }
       }
     }
     out << all.dump() << '\n';
     return kExitOk;
+  }
+  for (const auto& bus : buses) {
+    if (const std::int64_t age = sample_age_ns(bus); age > kStaleSampleNs) {
+      out << fmt::format(
+          "STALE: the newest state of bus {} is {:.1f} s old (is robstrided stopped, hung or "
+          "overloaded?)\n",
+          bus.bus, static_cast<double>(age) * 1e-9);
+    }
   }
   print_table(buses, motors, out);
   return kExitOk;

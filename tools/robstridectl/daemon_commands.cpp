@@ -246,6 +246,7 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
     return kExitNoDaemon;
   }
   std::vector<BusView> buses;
+  buses.reserve(latest.size());
   for (const auto& [name, view] : latest) {
     buses.push_back(view);
   }

@@ -61,13 +61,22 @@ TEST_CASE("one writer's flood of requests is bounded per writer, and another cli
   ddsrig::Client operator_client(daemon.prefix, "operator");
   REQUIRE(flooder.connected());
   REQUIRE(operator_client.connected());
-  // 30: within the daemon's request history (32), so every one is taken and must be answered.
-  for (std::uint64_t id = 1; id <= 30; ++id) {
+  // 26, and the operator's 5 below: within the daemon's request history (32), so every one is taken
+  // and must be answered.
+  for (std::uint64_t id = 1; id <= 26; ++id) {
     dds::msg::Request r = ddsrig::request(AdminOp::read_param, "knee");
     r.param = 0x701E;
     dds::set_text(r.client_id, flooder.client_id);
     r.request_id = id;
     REQUIRE(flooder.requests.write(r));
+  }
+  // The operator's own requests fill its per-writer limit too: its disable still goes.
+  for (std::uint64_t id = 1000; id < 1004; ++id) {
+    dds::msg::Request r = ddsrig::request(AdminOp::read_param, "knee");
+    r.param = 0x701E;
+    dds::set_text(r.client_id, operator_client.client_id);
+    r.request_id = id;
+    REQUIRE(operator_client.requests.write(r));
   }
   const auto disabled = operator_client.ask(ddsrig::request(AdminOp::disable, "hip"));
   REQUIRE(disabled);
@@ -84,7 +93,7 @@ TEST_CASE("one writer's flood of requests is bounded per writer, and another cli
         ++busy;
       }
     });
-    return answered == 30;
+    return answered == 26;
   }));
   CHECK(busy >= 1);
 }

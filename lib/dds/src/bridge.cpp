@@ -497,12 +497,13 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
     request.mode = *mode;
   }
   const std::int64_t now = MonotonicClock().now_ns();
-  if (const std::string limit = pending_limit(writer, now); !limit.empty()) {
+  const bool urgent = core::AdminEngine::is_urgent(request.op);
+  // A stop is never held back by the request limits: its own queue on the bus bounds it.
+  if (const std::string limit = urgent ? std::string() : pending_limit(writer, now); !limit.empty()) {
     ++refused_requests;
     reply(client, r.request_id, wire::kStatusBusy, fmt::format("busy: {}", limit));
     return;
   }
-  const bool urgent = core::AdminEngine::is_urgent(request.op);
   {
     const std::lock_guard lock(pending_mutex);
     request.tag = next_tag++;

@@ -154,7 +154,6 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
   result_.motor = request.motor;
   result_.param = request.param;
   result_.new_id = request.new_id;
-  started_ns_ = now_ns;
   plan_.count = 0;
   cursor_ = 0;
   attempts_ = 0;

@@ -118,7 +118,6 @@ class AdminEngine {
   std::array<FlashGuard, kMaxMotorsPerBus> flash_{};
   std::size_t cursor_ = 0;
   std::int64_t deadline_ns_ = 0;
-  std::int64_t started_ns_ = 0;
   std::int64_t op_deadline_ns_ = 0;
   std::int64_t now_ns_ = 0;  // of the current step() or on_reply()
   std::uint64_t results_dropped_ = 0;

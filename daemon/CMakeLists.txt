@@ -13,4 +13,4 @@ target_link_libraries(robstrided_service
 
 add_executable(robstrided main.cpp)
 target_link_libraries(robstrided PRIVATE robstrided_service robstride::config robstride::core robstride::sim
-  robstride::can robstride::dds CLI11::CLI11 spdlog::spdlog fmt::fmt robstride_project_options)
+  robstride::can robstride::dds robstride::security CLI11::CLI11 spdlog::spdlog fmt::fmt robstride_project_options)

@@ -27,6 +27,8 @@
 #include "robstride/core/realtime.hpp"
 #include "robstride/core/reply_filters.hpp"
 #include "robstride/dds/bridge.hpp"
+#include "robstride/security/identity.hpp"
+#include "robstride/security/keystore.hpp"
 #include "robstride/sim/sim_bus.hpp"
 #include "service_notifier.hpp"
 #include "service_supervisor.hpp"
@@ -171,8 +173,27 @@ int run(int argc, char** argv) {
     std::cerr << "robstrided: " << e.what() << '\n';
     return 1;
   }
+  std::optional<security::Identity> identity;
+  if (config.dds.security.enabled) {
+    try {
+      identity = security::load_identity(config.dds.security.keystore, config.dds.security.identity);
+    } catch (const std::exception& e) {
+      std::cerr << "robstrided: dds.security: " << e.what() << '\n';
+      return 1;
+    }
+    if (identity->role != dds::Role::daemon) {
+      std::cerr << fmt::format("robstrided: dds.security.identity {} has role {}, not daemon; use the identity "
+                               "robstridectl security init made ({})\n",
+                               identity->name, dds::role_name(identity->role), security::kDaemonIdentity);
+      return 1;
+    }
+  }
   if (check) {
     print_check(config, config_path);
+    fmt::print("\nDDS Security: {}\n",
+               identity ? fmt::format("on, identity {} of keystore {}; its six files check out", identity->name,
+                                      config.dds.security.keystore)
+                        : std::string("off (every process on the domain may command; docs/security.md)"));
     return 0;
   }
 
@@ -216,10 +237,16 @@ int run(int argc, char** argv) {
   bridge_settings.topic_prefix = config.dds.topic_prefix;
   bridge_settings.state_rate_hz = state_rate(config);
   bridge_settings.diagnostics_rate_hz = config.dds.diagnostics_rate_hz;
+  if (identity) {
+    bridge_settings.security = identity->files;
+  }
   dds::Bridge bridge(bridge_settings, loops, &monitor);
   bridge.start();
-  log->info("running {} bus(es), {} motor(s); DDS domain {}, topics {}*, state at {} Hz; stop with SIGINT or SIGTERM",
-            buses.size(), motors, config.dds.domain, config.dds.topic_prefix, bridge_settings.state_rate_hz);
+  log->info(
+      "running {} bus(es), {} motor(s); DDS domain {}, topics {}*, state at {} Hz, DDS Security {}; stop with SIGINT "
+      "or SIGTERM",
+      buses.size(), motors, config.dds.domain, config.dds.topic_prefix, bridge_settings.state_rate_hz,
+      identity ? fmt::format("on as {}", identity->name) : std::string("off"));
 
   std::vector<robstrided::SupervisedBus> supervised;
   for (auto& bus : buses) {

@@ -2,13 +2,26 @@
 # Cyclone C API (entity.hpp) and the bridge between the IDL topics and the
 # control core's mailboxes, queues and snapshots.
 add_library(robstride_dds
+  src/access_policy.cpp
   src/bridge.cpp
   src/command_check.cpp
   src/daemon_identity.cpp
   src/entity.cpp
   src/request_scheduler.cpp
+  src/security_files.cpp
   src/writer_sequences.cpp)
 add_library(robstride::dds ALIAS robstride_dds)
 target_include_directories(robstride_dds PUBLIC include)
 target_link_libraries(robstride_dds PUBLIC robstride::msgs robstride::core robstride::clock
   PRIVATE fmt::fmt robstride_project_options)
+
+# Cyclone's builtin DDS Security plugins, loaded by full path (see security_files.hpp).
+find_path(ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+  NO_DEFAULT_PATH)
+if(NOT ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR)
+  message(FATAL_ERROR "Cyclone DDS's security plugins (libdds_security_auth.so) were not found; "
+    "install libddsc0debian (Debian) or set ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR")
+endif()
+target_compile_definitions(robstride_dds PRIVATE
+  ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR="${ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR}")

@@ -113,6 +113,10 @@ std::optional<core::ControlMode> mode_named(std::string_view name) {
 }  // namespace
 
 int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std::ostream& err) {
+  if (!client.can_command()) {
+    err << fmt::format("robstridectl: move: {}; use a controller or operator identity\n", client.command_refusal());
+    return kExitUsage;
+  }
   const auto mode = mode_named(o.mode);
   if (!mode) {
     err << fmt::format("robstridectl: move --mode {}: use mit, position, velocity, current, damp or hold\n", o.mode);

@@ -20,6 +20,14 @@ namespace {
 
 std::chrono::duration<double> seconds(double s) { return std::chrono::duration<double>(s); }
 
+dds::Qos request_writer_qos(const robstride::security::Identity* identity) {
+  dds::Qos q = dds::Qos::with(dds::qos::request);
+  if (identity != nullptr) {
+    q.partition(identity->request_partition());
+  }
+  return q;
+}
+
 }  // namespace
 
 std::string_view mode_name(int mode) {
@@ -33,27 +41,35 @@ std::string_view lifecycle_name(int lifecycle) {
   return known ? robstride::core::lifecycle_name(*known) : "?";
 }
 
-DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s)
+DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s,
+                           const robstride::security::Identity* identity)
     : domain_(domain),
       prefix_(prefix),
+      identity_(identity == nullptr ? std::string()
+                                    : fmt::format(" as identity {} ({})", identity->name,
+                                                  dds::role_name(identity->role))),
       timeout_s_(timeout_s),
       client_id_(dds::unique_client_id("robstridectl")),
       names_(prefix),
-      participant_(static_cast<dds_domainid_t>(domain)),
+      participant_(static_cast<dds_domainid_t>(domain), identity == nullptr ? nullptr : &identity->files),
       state_topic_(participant_, robstride_msgs_msg_dds__BusState__desc, names_.state, dds::Qos()),
-      command_topic_(participant_, robstride_msgs_msg_dds__Command__desc, names_.command, dds::Qos()),
       request_topic_(participant_, robstride_msgs_msg_dds__Request__desc, names_.request, dds::Qos()),
       reply_topic_(participant_, robstride_msgs_msg_dds__Reply__desc, names_.reply, dds::Qos()),
       diagnostics_topic_(participant_, robstride_msgs_msg_dds__BusDiagnostics__desc, names_.diagnostics, dds::Qos()),
       events_topic_(participant_, robstride_msgs_msg_dds__Event__desc, names_.events, dds::Qos()),
       state_(participant_, state_topic_, dds::Qos::with(dds::qos::state)),
-      commands_(participant_, command_topic_, dds::Qos::with(dds::qos::command_writer)),
-      requests_(participant_, request_topic_, dds::Qos::with(dds::qos::request)),
+      requests_(participant_, request_topic_, request_writer_qos(identity)),
       replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::reply)),
       diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)),
       events_(participant_, events_topic_, dds::Qos::with(dds::qos::events)),
       reply_writers_(replies_.handle(), names_.reply, prefix),
-      state_writers_(state_.handle(), names_.state, prefix) {}
+      state_writers_(state_.handle(), names_.state, prefix) {
+  if (identity == nullptr || identity->role == dds::Role::controller || identity->role == dds::Role::operator_role) {
+    dds::Topic topic(participant_, robstride_msgs_msg_dds__Command__desc, names_.command, dds::Qos());
+    dds::Writer<dds::msg::Command> writer(participant_, topic, dds::Qos::with(dds::qos::command_writer));
+    commands_.emplace(CommandSide{std::move(topic), std::move(writer)});
+  }
+}
 
 void DaemonClient::warn_strangers() {
   for (dds::DaemonWriters* writers : {&reply_writers_, &state_writers_}) {
@@ -65,9 +81,11 @@ void DaemonClient::warn_strangers() {
 
 std::string DaemonClient::unreachable_message() const {
   return fmt::format(
-      "no robstrided answered on DDS domain {} with topic prefix {} within {} s; is it running "
-      "(systemctl status robstrided), and do both use the same CYCLONEDDS_URI, --domain and --prefix?",
-      domain_, prefix_, timeout_s_);
+      "no robstrided answered on DDS domain {} with topic prefix {}{} within {} s; is it running "
+      "(systemctl status robstrided), and do both use the same CYCLONEDDS_URI, --domain and --prefix{}?",
+      domain_, prefix_, identity_, timeout_s_,
+      identity_.empty() ? ", and is its DDS Security off (a secured daemon needs --identity)"
+                        : ", and the same keystore (a secured daemon only talks to identities of its own CA)");
 }
 
 bool DaemonClient::wait_matched() {
@@ -218,7 +236,7 @@ bool DaemonClient::send(dds::msg::MotorSetpoint setpoint) {
   dds::set_text(c.client_id, client_id_);
   c.sequence_number = ++sequence_;
   c.setpoints = {1, 1, &setpoint, false};
-  return commands_.write(c);
+  return commands_ && commands_->writer.write(c);
 }
 
 }  // namespace robstridectl

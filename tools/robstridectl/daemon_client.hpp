@@ -11,6 +11,7 @@
 #include "requester.hpp"
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/security/identity.hpp"
 
 namespace robstridectl {
 
@@ -50,7 +51,10 @@ std::string_view lifecycle_name(int lifecycle);
 // robstridectl's side of the daemon's topics.
 class DaemonClient final : public Requester {
  public:
-  DaemonClient(int domain, const std::string& prefix, double timeout_s);
+  // With `identity`, the client joins a secured domain as that identity and writes its requests in
+  // its role's partition (dds/access_policy.hpp); without, it joins in the clear.
+  DaemonClient(int domain, const std::string& prefix, double timeout_s,
+               const robstride::security::Identity* identity = nullptr);
 
   // One state sample of every bus the daemon runs; empty when none came in time.
   std::vector<BusView> buses();
@@ -63,7 +67,13 @@ class DaemonClient final : public Requester {
   std::optional<ReplyView> ask(robstride::dds::msg::Request request,
                                const std::function<void(const ReplyView&)>& progress) override;
   using Requester::ask;
+  // False when DDS refused it, or this client's identity may not publish commands.
   bool send(robstride::dds::msg::MotorSetpoint setpoint);
+  [[nodiscard]] bool can_command() const noexcept { return commands_.has_value(); }
+  // Why not, when !can_command().
+  [[nodiscard]] std::string command_refusal() const {
+    return "this client" + identity_ + " may not publish commands";
+  }
   // A state writer's liveliness is seen (automatic, dds::qos::kStateLease): false once a daemon
   // that was there stopped (SIGSTOP, hung) or went away.
   [[nodiscard]] bool daemon_alive() const noexcept { return state_.alive_writers() > 0; }
@@ -80,15 +90,21 @@ class DaemonClient final : public Requester {
 
   int domain_;
   std::string prefix_;
+  std::string identity_;  // "as identity NAME (ROLE)", or empty
   double timeout_s_;
   std::string client_id_;
   std::uint64_t request_id_ = 0;
   std::uint64_t sequence_ = 0;
   robstride::dds::TopicNames names_;
   robstride::dds::Participant participant_;
-  robstride::dds::Topic state_topic_, command_topic_, request_topic_, reply_topic_, diagnostics_topic_, events_topic_;
+  robstride::dds::Topic state_topic_, request_topic_, reply_topic_, diagnostics_topic_, events_topic_;
   robstride::dds::Reader<robstride::dds::msg::BusState> state_;
-  robstride::dds::Writer<robstride::dds::msg::Command> commands_;
+  struct CommandSide {
+    robstride::dds::Topic topic;
+    robstride::dds::Writer<robstride::dds::msg::Command> writer;
+  };
+  // None for an identity whose role may not publish commands (access control refuses even the topic).
+  std::optional<CommandSide> commands_;
   robstride::dds::Writer<robstride::dds::msg::Request> requests_;
   robstride::dds::Reader<robstride::dds::msg::Reply> replies_;
   robstride::dds::Reader<robstride::dds::msg::BusDiagnostics> diagnostics_;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@ struct DaemonOptions {
   std::string prefix = "rt/robstride/";
   double timeout_s = 5.0;
   bool json = false;
+  std::optional<robstride::security::Identity> identity;  // --identity, checked
 };
 
 struct ParamSetOptions {

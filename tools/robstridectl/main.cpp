@@ -11,6 +11,7 @@
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
 #include "direct_requester.hpp"
+#include "security_commands.hpp"
 
 namespace {
 
@@ -51,7 +52,63 @@ struct DaemonCommands {
   robstridectl::CompatParamOptions compat_param;
   robstridectl::CompatRunOptions compat_run;
   robstridectl::CompatTarget compat_scan;
+  std::string keystore = robstride::security::default_keystore().string();
+  std::string identity;
+  robstridectl::SecurityInitOptions security_init;
+  std::string security_name;
+  std::string security_role;
+  int security_days = 3650;
 };
+
+void add_security_commands(CLI::App& app, DaemonCommands& c) {
+  app.add_option("--keystore", c.keystore, "DDS Security keystore (default: $ROS_SECURITY_KEYSTORE, else "
+                                           "/etc/robstrided/keystore)");
+  app.add_option("--identity", c.identity,
+                 "Join a secured domain as this identity of the keystore (robstridectl --identity operator estop "
+                 "--release); without it robstridectl talks in the clear");
+  auto* security = app.add_subcommand("security", "DDS Security keystores (docs/security.md)");
+  security->require_subcommand(1);
+  auto* init = c.apps["security init"] = security->add_subcommand(
+      "init", "Create a keystore: CA, signed governance, the daemon's identity (robstridectl security init DIR)");
+  init->add_option("dir", c.security_init.dir, "Directory of the new keystore (must not exist or be empty)")
+      ->required();
+  init->add_option("--prefix", c.security_init.prefix, "Topic prefix the governance protects")->capture_default_str();
+  init->add_option("--protection", c.security_init.protection, "sign or encrypt the robstride topics' data")
+      ->capture_default_str();
+  init->add_option("--days", c.security_init.days, "Days the CA and the daemon's identity are valid")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 36500));
+  auto* add = c.apps["security add"] = security->add_subcommand(
+      "add", "Add an identity with its signed permissions (robstridectl security add arm-ctl --role controller)");
+  add->add_option("name", c.security_name, "Identity name: letters, digits, '_' or '-'")->required();
+  add->add_option("--role", c.security_role, "controller, operator or observer (docs/security.md)")->required();
+  add->add_option("--days", c.security_days, "Days the identity is valid")->capture_default_str()->check(
+      CLI::Range(1, 36500));
+  auto* check = c.apps["security check"] =
+      security->add_subcommand("check", "Check every file of an identity (robstridectl security check operator)");
+  check->add_option("name", c.security_name, "Identity name")->required();
+  auto* xml = c.apps["security xml"] = security->add_subcommand(
+      "xml", "Print a Cyclone DDS configuration that secures any Cyclone program as this identity "
+             "(CYCLONEDDS_URI=\"$(robstridectl security xml observer)\" print_state)");
+  xml->add_option("name", c.security_name, "Identity name")->required();
+}
+
+int run_security_command(DaemonCommands& c) {
+  namespace ctl = robstridectl;
+  if (c.apps["security init"]->parsed()) {
+    return ctl::run_security_init(c.security_init, std::cout, std::cerr);
+  }
+  if (c.apps["security add"]->parsed()) {
+    return ctl::run_security_add(c.keystore, c.security_name, c.security_role, c.security_days, std::cout, std::cerr);
+  }
+  if (c.apps["security check"]->parsed()) {
+    return ctl::run_security_check(c.keystore, c.security_name, std::cout, std::cerr);
+  }
+  if (c.apps["security xml"]->parsed()) {
+    return ctl::run_security_xml(c.keystore, c.security_name, std::cout, std::cerr);
+  }
+  return -1;
+}
 
 // MotorBridge's --channel --model --motor-id --feedback-id.
 void add_compat_target(CLI::App* sub, robstridectl::CompatTarget& t, bool with_motor) {
@@ -306,13 +363,25 @@ int run_daemon_command(DaemonCommands& c) {
   if (c.apps["param list"]->parsed()) {
     return ctl::run_param_list(c.param_list_json, std::cout);
   }
+  if (const int code = run_security_command(c); code >= 0) {
+    return code;
+  }
+  if (!c.identity.empty()) {
+    try {
+      c.options.identity = robstride::security::load_identity(c.keystore, c.identity);
+    } catch (const std::exception& e) {
+      std::cerr << "robstridectl: --identity " << c.identity << ": " << e.what() << '\n';
+      return ctl::kExitUsage;
+    }
+  }
   if (const int code = run_compat_command(c); code >= 0) {
     return code;
   }
   if (!c.direct.interface.empty()) {
     return run_direct_command(c);
   }
-  ctl::DaemonClient client(c.options.domain, c.options.prefix, c.options.timeout_s);
+  ctl::DaemonClient client(c.options.domain, c.options.prefix, c.options.timeout_s,
+                           c.options.identity ? &*c.options.identity : nullptr);
   auto& out = std::cout;
   auto& err = std::cerr;
   if (const int code = run_request_command(c, client); code >= 0) {
@@ -358,6 +427,7 @@ int run(int argc, char** argv) {
   DaemonCommands daemon_commands;
   add_daemon_commands(app, daemon_commands);
   add_compat_commands(app, daemon_commands);
+  add_security_commands(app, daemon_commands);
 
   try {
     app.parse(argc, argv);

@@ -329,7 +329,21 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
   DaemonConfig config;
   r.only_keys(root, "", {"dds", "realtime", "buses"});
   if (const YAML::Node dds = root["dds"]) {
-    r.only_keys(dds, "dds", {"domain", "topic_prefix", "state_rate_hz", "diagnostics_rate_hz"});
+    r.only_keys(dds, "dds", {"domain", "topic_prefix", "state_rate_hz", "diagnostics_rate_hz", "security"});
+    if (const YAML::Node security = dds["security"]) {
+      auto& s = config.dds.security;
+      r.only_keys(security, "dds.security", {"enabled", "keystore", "identity"});
+      s.enabled = r.flag(security, "enabled", "dds.security", true);
+      s.keystore = r.text(security, "keystore", "dds.security", s.keystore);
+      s.identity = r.text(security, "identity", "dds.security", s.identity);
+      if (s.enabled && config.dds.domain > 230) {
+        r.fail(dds["domain"], "dds.domain", "with dds.security the domain id is from 0 to 230 (the keystore's range)");
+      }
+      if (!s.keystore.starts_with('/')) {
+        r.fail(security["keystore"], "dds.security.keystore",
+               "must be an absolute path, e.g. /etc/robstrided/keystore (robstridectl security init makes one)");
+      }
+    }
     config.dds.domain = r.integer(dds, "domain", "dds", config.dds.domain);
     if (config.dds.domain < 0 || config.dds.domain > 232) {
       r.fail(dds["domain"], "dds.domain", "a DDS domain id is from 0 to 232");

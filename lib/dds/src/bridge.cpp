@@ -12,6 +12,7 @@
 
 #include "robstride/clock/clock.hpp"
 #include "robstride/clock/rate_limiter.hpp"
+#include "robstride/dds/access_policy.hpp"
 #include "robstride/dds/command_check.hpp"
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
@@ -117,6 +118,14 @@ Qos announced(void (*profile)(Qos&), const std::string& announcement) {
   return q;
 }
 
+Qos request_reader_qos(bool secured) {
+  Qos q = Qos::with(qos::request);
+  if (secured) {
+    q.partition(kRequestPartitions);
+  }
+  return q;
+}
+
 Qos state_writer_qos(double state_rate_hz, const std::string& announcement) {
   Qos q = announced(qos::state, announcement);
   q.deadline(qos::state_deadline(state_rate_hz));
@@ -133,7 +142,10 @@ struct Bridge::Impl {
   void publish_once(bool diagnostics_due);
   void handle_command(const msg::Command& command, dds_instance_handle_t writer);
   void handle_request(const msg::Request& request, dds_instance_handle_t writer);
-  void audit(const msg::Request& request, dds_instance_handle_t writer);
+  void audit(const msg::Request& request, const std::optional<PublicationInfo>& info,
+             const std::optional<RequestSender>& sender);
+  // With DDS Security on: the request's sender as its writer's partition names it, or why it is refused.
+  std::optional<RequestSender> sender_of(const std::optional<PublicationInfo>& info, std::string& refusal) const;
   void prune_writers();
   // The reason a request from `writer` cannot be queued now, or empty.
   std::string pending_limit(dds_instance_handle_t writer, std::int64_t now_ns);
@@ -218,7 +230,7 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       observer(obs),
       names(s.topic_prefix),
       announcement(daemon_announcement(s.topic_prefix, static_cast<long>(getpid()))),
-      participant(static_cast<dds_domainid_t>(s.domain)),
+      participant(static_cast<dds_domainid_t>(s.domain), s.security ? &*s.security : nullptr),
       state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, Qos()),
       command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, Qos()),
       request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, Qos()),
@@ -228,7 +240,7 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       events_topic(participant, robstride_msgs_msg_dds__Event__desc, names.events, Qos()),
       state_writer(participant, state_topic, state_writer_qos(s.state_rate_hz, announcement)),
       command_reader(participant, command_topic, Qos::with(qos::command_reader)),
-      request_reader(participant, request_topic, Qos::with(qos::request)),
+      request_reader(participant, request_topic, request_reader_qos(s.security.has_value())),
       reply_writer(participant, reply_topic, announced(qos::reply, announcement)),
       parameters_writer(participant, parameters_topic, announced(qos::parameters, announcement)),
       diagnostics_writer(participant, diagnostics_topic, announced(qos::diagnostics, announcement)),
@@ -364,11 +376,11 @@ void Bridge::Impl::reply(const std::string& client_id, std::uint64_t request_id,
   ++replies;
 }
 
-void Bridge::Impl::audit(const msg::Request& r, dds_instance_handle_t writer) {
+void Bridge::Impl::audit(const msg::Request& r, const std::optional<PublicationInfo>& info,
+                         const std::optional<RequestSender>& sender) {
   if (!audited(r.op)) {
     return;
   }
-  const auto info = request_reader.publication(writer);
   const auto admin = wire::admin_op(r.op);
   const std::string op = r.op == wire::kOpEstop          ? "estop"
                          : r.op == wire::kOpEstopRelease ? "estop release"
@@ -384,13 +396,30 @@ void Bridge::Impl::audit(const msg::Request& r, dds_instance_handle_t writer) {
   } else if (admin == core::AdminOp::set_id) {
     what += fmt::format(" to id {}", r.new_id);
   }
+  const std::string identity =
+      sender ? fmt::format("identity {} ({}), ", sender->identity, role_name(sender->role)) : std::string();
   const std::string message =
-      fmt::format("{} asked by client '{}' (writer {}, participant {})", what, std::string(dds::text_of(r.client_id)),
-                  info ? info->guid : "unknown", info ? info->participant_guid : "unknown");
+      fmt::format("{} asked by client '{}' ({}writer {}, participant {})", what, std::string(dds::text_of(r.client_id)),
+                  identity, info ? info->guid : "unknown", info ? info->participant_guid : "unknown");
   publish_event("", std::string(dds::text_of(r.motor)), "audit", message);
   if (observer != nullptr) {
     observer->on_audit(message);
   }
+}
+
+std::optional<RequestSender> Bridge::Impl::sender_of(const std::optional<PublicationInfo>& info,
+                                                    std::string& refusal) const {
+  if (!info) {
+    refusal = "its writer is no longer known to the daemon (it left); send it again";
+    return std::nullopt;
+  }
+  const auto sender = info->partitions.size() == 1 ? parse_request_partition(info->partitions.front()) : std::nullopt;
+  if (!sender) {
+    refusal = fmt::format("its writer (participant {}) is in partition(s) '{}', not in exactly one role partition "
+                          "robstride.ROLE.IDENTITY; write requests as robstridectl --identity does",
+                          info->participant_guid, fmt::join(info->partitions, "', '"));
+  }
+  return sender;
 }
 
 std::string Bridge::Impl::pending_limit(dds_instance_handle_t writer, std::int64_t now_ns) {
@@ -422,7 +451,22 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
     ++refused_requests;
     reply(client, r.request_id, wire::to_wire(core::AdminStatus::rejected), why);
   };
-  audit(r, writer);
+  const auto writer_info = request_reader.publication(writer);
+  std::optional<RequestSender> sender;
+  if (settings.security) {
+    std::string refusal;
+    sender = sender_of(writer_info, refusal);
+    if (sender) {
+      refusal = request_refusal(sender->role, r.op, r.store);
+    }
+    if (!refusal.empty()) {
+      limited_event("refused_request", "", motor,
+                    fmt::format("request from client '{}' refused: {}", client, refusal));
+      rejected(fmt::format("refused: {}", refusal));
+      return;
+    }
+  }
+  audit(r, writer_info, sender);
   if (r.op == wire::kOpEstop || r.op == wire::kOpEstopRelease) {
     const bool on = r.op == wire::kOpEstop;
     for (core::BusLoop* loop : buses) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "robstride/dds/security_files.hpp"
+
 namespace robstride::dds {
 
 dds_entity_t check(dds_entity_t result, const char* what) {
@@ -69,6 +71,16 @@ Qos& Qos::deadline(dds_duration_t period) {
   return *this;
 }
 
+Qos& Qos::partition(const std::string& name) {
+  dds_qset_partition1(qos_, name.c_str());
+  return *this;
+}
+
+Qos& Qos::property(const std::string& name, const std::string& value) {
+  dds_qset_prop(qos_, name.c_str(), value.c_str());
+  return *this;
+}
+
 std::string guid_text(const dds_guid_t& guid) {
   std::string text;
   for (const std::uint8_t byte : guid.v) {
@@ -82,12 +94,21 @@ std::optional<PublicationInfo> matched_publication(dds_entity_t reader, dds_inst
   if (endpoint == nullptr) {
     return std::nullopt;
   }
-  PublicationInfo info{guid_text(endpoint->key), guid_text(endpoint->participant_key), {}};
+  PublicationInfo info{guid_text(endpoint->key), guid_text(endpoint->participant_key), {}, {}};
   void* data = nullptr;
   std::size_t size = 0;
   if (endpoint->qos != nullptr && dds_qget_userdata(endpoint->qos, &data, &size) && data != nullptr) {
     info.user_data.assign(static_cast<const char*>(data), size);
     dds_free(data);
+  }
+  std::uint32_t count = 0;
+  char** names = nullptr;
+  if (endpoint->qos != nullptr && dds_qget_partition(endpoint->qos, &count, &names)) {
+    for (std::uint32_t i = 0; i < count; ++i) {
+      info.partitions.emplace_back(names[i]);
+      dds_free(names[i]);
+    }
+    dds_free(static_cast<void*>(names));
   }
   dds_builtintopic_free_endpoint(endpoint);
   return info;
@@ -108,8 +129,52 @@ std::vector<dds_instance_handle_t> matched_publications(dds_entity_t reader) {
   }
 }
 
-Participant::Participant(dds_domainid_t domain)
-    : Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+namespace {
+
+std::string file_uri(const std::filesystem::path& path) { return "file:" + std::filesystem::absolute(path).string(); }
+
+// The participant QoS properties of the DDS Security specification that load Cyclone's plugins
+// and name the files; they take precedence over any <Security> in CYCLONEDDS_URI.
+Qos security_qos(const SecurityFiles& files) {
+  const std::filesystem::path plugins = security_plugin_dir();
+  Qos q;
+  const auto library = [&q, &plugins](const std::string& kind, const std::string& file, const std::string& init,
+                                      const std::string& finalize) {
+    q.property("dds.sec." + kind + ".library.path", (plugins / file).string());
+    q.property("dds.sec." + kind + ".library.init", init);
+    q.property("dds.sec." + kind + ".library.finalize", finalize);
+  };
+  library("auth", "libdds_security_auth.so", "init_authentication", "finalize_authentication");
+  library("access", "libdds_security_ac.so", "init_access_control", "finalize_access_control");
+  library("crypto", "libdds_security_crypto.so", "init_crypto", "finalize_crypto");
+  q.property("dds.sec.auth.identity_ca", file_uri(files.identity_ca));
+  q.property("dds.sec.auth.identity_certificate", file_uri(files.certificate));
+  q.property("dds.sec.auth.private_key", file_uri(files.private_key));
+  q.property("dds.sec.access.governance", file_uri(files.governance));
+  q.property("dds.sec.access.permissions_ca", file_uri(files.permissions_ca));
+  q.property("dds.sec.access.permissions", file_uri(files.permissions));
+  return q;
+}
+
+dds_entity_t create_participant(dds_domainid_t domain, const SecurityFiles* security) {
+  if (security == nullptr) {
+    return check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  }
+  const Qos q = security_qos(*security);
+  const dds_entity_t participant = dds_create_participant(domain, q.get(), nullptr);
+  if (participant < 0) {
+    throw DdsError(fmt::format(
+        "dds_create_participant with DDS Security failed: {}; check the identity ({}) with robstrided --check or "
+        "robstridectl security check, and that the plugins are in {}",
+        dds_strretcode(participant), security->certificate.string(), security_plugin_dir().string()));
+  }
+  return participant;
+}
+
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain, const SecurityFiles* security)
+    : Entity(create_participant(domain, security)) {}
 
 Topic::Topic(const Participant& participant, const dds_topic_descriptor_t& descriptor, const std::string& name,
              const Qos& qos)

@@ -10,7 +10,15 @@
 
 namespace robstride::config {
 
+// dds.security (docs/security.md): off unless the section is there.
+struct DdsSecuritySettings {
+  bool enabled = false;
+  std::string keystore = "/etc/robstrided/keystore";
+  std::string identity = "robstrided";
+};
+
 struct DdsSettings {
+  DdsSecuritySettings security;
   int domain = 0;
   std::string topic_prefix = "rt/robstride/";
   double state_rate_hz = 0;  // state samples per bus per second; 0: the fastest motor's rate

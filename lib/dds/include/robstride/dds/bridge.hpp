@@ -3,10 +3,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/dds/security_files.hpp"
 
 namespace robstride::dds {
 
@@ -15,6 +17,9 @@ struct BridgeSettings {
   std::string topic_prefix = "rt/robstride/";
   double state_rate_hz = 500;  // state samples per bus per second
   double diagnostics_rate_hz = 1;
+  // DDS Security: the daemon's identity. Requests are then taken only from role partitions
+  // and checked against the sender's role (access_policy.hpp).
+  std::optional<SecurityFiles> security;
 };
 
 // What the bridge takes off each bus, passed on (for the log) after it is published.

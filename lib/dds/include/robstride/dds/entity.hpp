@@ -68,6 +68,9 @@ class Qos {
   Qos& automatic_liveliness(dds_duration_t lease);
   // A sample at least every `period` (per instance); both sides are told when one is late.
   Qos& deadline(dds_duration_t period);
+  // The one partition this endpoint is in (DDS wildcards allowed on a reader).
+  Qos& partition(const std::string& name);
+  Qos& property(const std::string& name, const std::string& value);
   [[nodiscard]] const dds_qos_t* get() const noexcept { return qos_; }
 
  private:
@@ -79,6 +82,7 @@ struct PublicationInfo {
   std::string guid;              // the writer's GUID, as 32 hex digits
   std::string participant_guid;  // its participant's
   std::string user_data;         // the writer's USER_DATA text, empty when it has none
+  std::vector<std::string> partitions;  // the writer's PARTITION QoS (none: the default partition)
 };
 
 // 16 GUID bytes as 32 lowercase hex digits.
@@ -86,9 +90,13 @@ std::string guid_text(const dds_guid_t& guid);
 std::optional<PublicationInfo> matched_publication(dds_entity_t reader, dds_instance_handle_t writer);
 std::vector<dds_instance_handle_t> matched_publications(dds_entity_t reader);
 
+struct SecurityFiles;
+
 class Participant : public Entity {
  public:
-  explicit Participant(dds_domainid_t domain);
+  // With `security`, the participant authenticates, is access-controlled and protects its
+  // traffic with Cyclone's builtin plugins and these files; without, it joins in the clear.
+  explicit Participant(dds_domainid_t domain, const SecurityFiles* security = nullptr);
 };
 
 class Topic : public Entity {

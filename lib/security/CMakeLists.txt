@@ -1,0 +1,15 @@
+# DDS Security keystores: keys, certificates, signed governance and
+# permissions (OpenSSL), and the checks that name what is wrong with them.
+# Used by robstrided (--check, start-up) and robstridectl (security ...).
+find_package(OpenSSL REQUIRED)
+add_library(robstride_security
+  src/certificates.cpp
+  src/documents.cpp
+  src/identity.cpp
+  src/keystore.cpp
+  src/security_check.cpp
+  src/smime.cpp)
+add_library(robstride::security ALIAS robstride_security)
+target_include_directories(robstride_security PUBLIC include)
+target_link_libraries(robstride_security PUBLIC robstride::dds
+  PRIVATE OpenSSL::Crypto fmt::fmt robstride_project_options)

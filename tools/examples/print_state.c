@@ -4,6 +4,9 @@
  *
  *   print_state [COUNT [TOPIC_PREFIX]]     default: 10 samples, rt/robstride/
  *
+ * With DDS Security, through the standard Cyclone configuration and nothing in this file:
+ *   CYCLONEDDS_URI="$CYCLONEDDS_URI,$(robstridectl --keystore DIR security xml observer)" print_state
+ *
  * Exits 0 after COUNT samples, 1 when none arrives within 10 s. */
 #include <dds/dds.h>
 #include <stdio.h>

@@ -3,6 +3,7 @@
 // lib/dds's thin RAII layer.
 //
 //   sine_client --motor shoulder --amplitude 0.5 --frequency 0.5 --duration 5
+//   sine_client --keystore build/demo-keystore --identity controller ...   (DDS Security on)
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -16,23 +17,33 @@
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
 #include "robstride/dds/wire.hpp"
+#include "robstride/security/identity.hpp"
 
 namespace {
 
 using namespace robstride;
 using Clock = std::chrono::steady_clock;
 
+// A secured client writes its requests in its role's partition (robstride/dds/access_policy.hpp).
+dds::Qos request_qos(const security::Identity* identity) {
+  dds::Qos q = dds::Qos::with(dds::qos::request);
+  if (identity != nullptr) {
+    q.partition(identity->request_partition());
+  }
+  return q;
+}
+
 struct Session {
-  explicit Session(const std::string& prefix)
+  Session(const std::string& prefix, const security::Identity* identity)
       : names(prefix),
-        participant(DDS_DOMAIN_DEFAULT),
+        participant(DDS_DOMAIN_DEFAULT, identity == nullptr ? nullptr : &identity->files),
         state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos()),
         command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos()),
         request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, dds::Qos()),
         reply_topic(participant, robstride_msgs_msg_dds__Reply__desc, names.reply, dds::Qos()),
         state(participant, state_topic, dds::Qos::with(dds::qos::state)),
         commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
-        requests(participant, request_topic, dds::Qos::with(dds::qos::request)),
+        requests(participant, request_topic, request_qos(identity)),
         replies(participant, reply_topic, dds::Qos::with(dds::qos::reply)),
         daemon_replies(replies.handle(), names.reply, prefix) {}
 
@@ -100,9 +111,22 @@ int run(int argc, char** argv) {
   app.add_option("--kp", kp, "MIT stiffness")->capture_default_str();
   app.add_option("--kd", kd, "MIT damping")->capture_default_str();
   app.add_option("--prefix", prefix, "Topic prefix of the daemon")->capture_default_str();
+  std::string keystore = security::default_keystore().string();
+  std::string identity_name;
+  app.add_option("--keystore", keystore, "DDS Security keystore")->capture_default_str();
+  app.add_option("--identity", identity_name, "Join a secured domain as this identity (a controller or operator)");
   CLI11_PARSE(app, argc, argv);
 
-  Session session(prefix);
+  std::optional<security::Identity> identity;
+  if (!identity_name.empty()) {
+    try {
+      identity = security::load_identity(keystore, identity_name);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "sine_client: --identity {}: {}\n", identity_name, e.what());
+      return 2;
+    }
+  }
+  Session session(prefix, identity ? &*identity : nullptr);
   bool ok = false;
   const auto enabled = session.ask(core::AdminOp::enable, motor, ok);
   if (!enabled || !ok) {

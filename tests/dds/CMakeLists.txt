@@ -1,5 +1,5 @@
 robstride_add_test_binary(dds_tests
-  SOURCES bridge_test.cpp client_isolation_test.cpp request_scheduler_test.cpp writer_sequences_test.cpp
+  SOURCES access_policy_test.cpp bridge_test.cpp client_isolation_test.cpp request_scheduler_test.cpp writer_sequences_test.cpp
   LIBS robstride::dds robstride::sim)
 # Loopback only, like the daemon's own configuration.
 target_compile_definitions(dds_tests PRIVATE

@@ -15,18 +15,17 @@ namespace {
 constexpr std::string_view kPartitionHead = "robstride.";
 constexpr std::size_t kMaxIdentityName = 40;
 
-// What moves a motor or changes what it keeps: operator only.
-bool operator_only(std::uint8_t op, bool store) {
+// What a controller may send besides what anyone may: running its motors, nothing kept. An
+// allow-list, so an op added later is an operator's until someone decides otherwise.
+bool controller_may(std::uint8_t op) {
   switch (op) {
-    case wire::kOpEstopRelease:
-    case robstride_msgs_msg_dds__Request_Constants_OP_PARAM_SET:
-    case robstride_msgs_msg_dds__Request_Constants_OP_ZERO:
-    case robstride_msgs_msg_dds__Request_Constants_OP_SAVE:
-    case robstride_msgs_msg_dds__Request_Constants_OP_SET_ID:
-    case robstride_msgs_msg_dds__Request_Constants_OP_SCAN:
+    case robstride_msgs_msg_dds__Request_Constants_OP_ENABLE:
+    case robstride_msgs_msg_dds__Request_Constants_OP_DISABLE:
+    case robstride_msgs_msg_dds__Request_Constants_OP_CLEAR_FAULT:
+    case robstride_msgs_msg_dds__Request_Constants_OP_SET_MODE:
       return true;
     default:
-      return store;
+      return false;
   }
 }
 
@@ -100,8 +99,8 @@ std::optional<RequestSender> parse_request_partition(std::string_view partition)
 }
 
 std::string request_refusal(Role role, std::uint8_t op, bool store) {
-  const bool allowed = role == Role::operator_role || anyone(op) ||
-                       (role == Role::controller && !operator_only(op, store));
+  const bool allowed = role == Role::operator_role || (anyone(op) && !store) ||
+                       (role == Role::controller && controller_may(op) && !store);
   if (allowed) {
     return {};
   }

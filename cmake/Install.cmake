@@ -27,9 +27,9 @@ endforeach()
 set(share ${CMAKE_INSTALL_DATADIR}/robstrided)
 install(FILES idl/robstride_msgs.idl DESTINATION ${share}/idl)
 install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
-install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/cyclonedds.xml
+install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/secure.yaml config/cyclonedds.xml
   systemd/80-can.network DESTINATION ${share}/examples)
-install(FILES README.md docs/dds-interface.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md docs/dds-interface.md docs/security.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME robstrided)

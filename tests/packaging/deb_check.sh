@@ -9,13 +9,14 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 deb=$(realpath "$build"/robstrided_*_amd64.deb)
 
 control=$(dpkg-deb --field "$deb" Depends)
-for dependency in adduser libddsc0debian libyaml-cpp0.7 libsystemd0 libspdlog1.10-fmt9 libfmt9 libstdc++6; do
+for dependency in adduser libddsc0debian libssl3 libyaml-cpp0.7 libsystemd0 libspdlog1.10-fmt9 libfmt9 libstdc++6; do
   [[ ", $control," == *", $dependency"[\ ,]* ]] || fail "Depends lacks $dependency: $control"
 done
 contents=$(dpkg-deb --contents "$deb" | awk '{print $6}')
 for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim \
   ./usr/lib/systemd/system/robstrided.service ./etc/robstrided/robstrided.yaml ./etc/robstrided/cyclonedds.xml \
-  ./usr/share/robstrided/idl/robstride_msgs.idl ./usr/share/robstrided/ros2/robstride_msgs/package.xml; do
+  ./usr/share/robstrided/idl/robstride_msgs.idl ./usr/share/robstrided/ros2/robstride_msgs/package.xml \
+  ./usr/share/robstrided/examples/secure.yaml ./usr/share/doc/robstrided/security.md; do
   grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
 done
 work=$(mktemp -d)
@@ -29,7 +30,24 @@ DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$deb"
   { cat "$work/apt.log"; fail "the .deb did not install"; }
 getent passwd robstrided >/dev/null || fail "no robstrided user after install"
 /usr/bin/robstrided --check --config /etc/robstrided/robstrided.yaml >/dev/null || fail "--check on the installed config"
+# The installed binaries find Cyclone's security plugins (by the full path found at build time):
+# a keystore, the secure example on it, an operator's release and a controller's refused one.
+/usr/bin/robstridectl security init "$work/ks" >/dev/null || fail "installed robstridectl security init"
+/usr/bin/robstridectl --keystore "$work/ks" security add operator --role operator >/dev/null
+/usr/bin/robstridectl --keystore "$work/ks" security add arm --role controller >/dev/null
+sed -e "s|keystore: /etc/robstrided/keystore|keystore: $work/ks|" -e "s|topic_prefix: .*|topic_prefix: rt/deb_check_$$/|" \
+  /usr/share/robstrided/examples/secure.yaml >"$work/secure.yaml"
+export CYCLONEDDS_URI=file:///etc/robstrided/cyclonedds.xml
+/usr/bin/robstrided --config "$work/secure.yaml" >"$work/daemon.log" 2>&1 &
+daemon=$!
+trap 'kill "$daemon" 2>/dev/null || true; rm -rf "$work"' EXIT
+ctl=(/usr/bin/robstridectl --keystore "$work/ks" --prefix "rt/deb_check_$$/")
+"${ctl[@]}" --identity operator estop --release >/dev/null || { cat "$work/daemon.log"; fail "installed, secured release"; }
+if "${ctl[@]}" --identity arm estop --release 2>"$work/refused.log"; then fail "a controller released the e-stop"; fi
+grep -q "role controller" "$work/refused.log" || { cat "$work/refused.log"; fail "the refusal names no role"; }
+kill -TERM "$daemon"
+wait "$daemon" || fail "the installed secured daemon exited $? after SIGTERM"
 systemd-analyze verify /usr/lib/systemd/system/robstrided.service >"$work/verify.log" 2>&1 ||
   { cat "$work/verify.log"; fail "systemd-analyze verify"; }
 [[ ! -s "$work/verify.log" ]] || { cat "$work/verify.log"; fail "systemd-analyze verify reported something"; }
-echo "$(basename "$deb"): Depends, contents, conffiles checked; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; the unit verifies"
+echo "$(basename "$deb"): Depends, contents, conffiles checked; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; secured release by an operator worked and a controller's was refused; the unit verifies"

@@ -35,9 +35,11 @@ expect 1 "never overwritten" ctl security add operator --role operator
 "$ctl" security init "$work/foreign" >/dev/null
 "$ctl" --keystore "$work/foreign" security add intruder --role operator >/dev/null
 
+# The shipped config/secure.yaml (motors hip and knee), with this test's prefix, keystore and identity.
 secure_config() { # IDENTITY FILE
-  sed "s|topic_prefix: .*|topic_prefix: $prefix\n  security:\n    keystore: $ks\n    identity: $1|" \
-    "$source_dir/config/sim.yaml" >"$2"
+  sed -e "s|topic_prefix: .*|topic_prefix: $prefix|" -e "s|keystore: /etc/robstrided/keystore|keystore: $ks|" \
+    -e "s|identity: robstrided|identity: $1|" "$source_dir/config/secure.yaml" >"$2"
+  grep -q "keystore: $ks" "$2" || fail "config/secure.yaml has no keystore to replace"
 }
 secure_config robstrided "$work/secure.yaml"
 secure_config old-daemon "$work/expired.yaml"
@@ -47,37 +49,37 @@ expect 1 "expired on" "$daemon" --config "$work/expired.yaml"
 
 "$daemon" --config "$work/secure.yaml" >"$work/daemon.out" 2>&1 &
 pid=$!
-for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
+for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 2 ]] && break; sleep 0.05; done
 grep -q "DDS Security on as robstrided" "$work/daemon.out" || fail "the daemon does not say it runs secured"
 
 # An observer reads state; DDS refuses its command writer; the daemon refuses all but an e-stop.
-expect 0 "shoulder" ctl --identity observer status
-expect 1 "Not Allowed By Security" "$sine_client" --prefix "$prefix" --keystore "$ks" --identity observer
-expect 1 "role observer may send only an e-stop" ctl --identity observer enable shoulder
+expect 0 "hip" ctl --identity observer status
+expect 1 "Not Allowed By Security" "$sine_client" --prefix "$prefix" --motor hip --keystore "$ks" --identity observer
+expect 1 "role observer may send only an e-stop" ctl --identity observer enable hip
 # Nor may it, or an operator, write requests outside its own partition: access control refuses the writer.
-expect 10 "writer refused" "$probe" request "$ks" observer robstride.operator.operator estop-release shoulder "$prefix"
-expect 10 "writer refused" "$probe" request "$ks" operator "" enable shoulder "$prefix"
-expect 0 "" "$probe" request "$ks" observer robstride.observer.observer estop shoulder "$prefix"
+expect 10 "writer refused" "$probe" request "$ks" observer robstride.operator.operator estop-release hip "$prefix"
+expect 10 "writer refused" "$probe" request "$ks" operator "" enable hip "$prefix"
+expect 0 "" "$probe" request "$ks" observer robstride.observer.observer estop hip "$prefix"
 grep -q "identity observer (observer)" "$work/daemon.out" || fail "the audit does not name the observer"
 
 # A controller cannot release the observer's e-stop, zero or store; an operator can.
 expect 1 "role controller may not send an e-stop release" ctl --identity controller estop --release
 expect 0 "e-stop released" ctl --identity operator estop --release
-expect 1 "role controller may not send 'zero'" ctl --identity controller zero shoulder --confirm
-expect 1 "role controller may not send 'param set' with store" ctl --identity controller param set shoulder loc_kp 20 --store
-expect 0 "" ctl --identity operator param set shoulder loc_kp 20 --store
-expect 0 "" ctl --identity operator zero shoulder --confirm
+expect 1 "role controller may not send 'zero'" ctl --identity controller zero hip --confirm
+expect 1 "role controller may not send 'param set' with store" ctl --identity controller param set hip loc_kp 20 --store
+expect 0 "" ctl --identity operator param set hip loc_kp 20 --store
+expect 0 "" ctl --identity operator zero hip --confirm
 
 # A controller drives a motor (enable, MIT setpoints, disable), and may e-stop.
-expect 0 "disable shoulder: ok" "$sine_client" --prefix "$prefix" --keystore "$ks" --identity controller --duration 1
-grep -q "^enable shoulder: ok" <<<"$out" || fail "sine_client as controller did not enable: $out"
+expect 0 "disable hip: ok" "$sine_client" --prefix "$prefix" --motor hip --keystore "$ks" --identity controller --duration 1
+grep -q "^enable hip: ok" <<<"$out" || fail "sine_client as controller did not enable: $out"
 expect 0 "e-stop set" ctl --identity controller estop
 expect 0 "e-stop released" ctl --identity operator estop --release
 
 # print_state, secured through the standard Cyclone configuration.
 secured_uri="$CYCLONEDDS_URI,$(ctl security xml observer)"
 CYCLONEDDS_URI=$secured_uri "$print_state" 3 "$prefix" >"$work/state.out" || fail "secured print_state exited $?"
-grep -q " shoulder id " "$work/state.out" || fail "secured print_state saw no shoulder"
+grep -q " hip id " "$work/state.out" || fail "secured print_state saw no hip"
 
 # Without an identity, with a foreign CA's, or with an expired one: nothing.
 expect 3 "matched 0 state writer(s), 0 request reader(s), 0 command reader(s); 0 state sample(s)" \

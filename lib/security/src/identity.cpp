@@ -19,6 +19,12 @@ Identity load_identity(const std::filesystem::path& keystore, const std::string&
   if (!dds::valid_identity_name(name)) {
     throw KeystoreError(fmt::format("identity name '{}' must be 1 to 40 letters, digits, '_' or '-'", name));
   }
+  if (!std::filesystem::is_directory(dds::enclave_dir(keystore, name))) {
+    throw KeystoreError(fmt::format(
+        "keystore {} has no identity {} (no directory {}); make the keystore with robstridectl security init {} "
+        "and identities with robstridectl --keystore {} security add NAME --role ROLE",
+        keystore.string(), name, dds::enclave_dir(keystore, name).string(), keystore.string(), keystore.string()));
+  }
   Identity identity{name, dds::Role::observer, dds::enclave_files(keystore, name)};
   const IdentityReport report = check_identity(identity.files);
   if (!report.problems.empty()) {

@@ -15,5 +15,5 @@ target_link_libraries(bus_capacity PRIVATE robstride::core robstride::sim CLI11:
   fmt::fmt robstride_project_options)
 
 add_executable(latency latency.cpp)
-target_link_libraries(latency PRIVATE robstride::dds robstride::core robstride::sim CLI11::CLI11
+target_link_libraries(latency PRIVATE robstride::dds robstride::security robstride::core robstride::sim CLI11::CLI11
   nlohmann_json::nlohmann_json fmt::fmt robstride_project_options)

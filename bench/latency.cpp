@@ -5,6 +5,8 @@
 // has ended on the simulated wire (as the sim bus thread sees it), and until the client
 // receives the first state sample that shows it applied. One JSON line with
 // both distributions; scripts/bench runs ddsperf ping/pong beside it.
+// --security sign|encrypt runs both participants secured, with a keystore made
+// for the run (docs/security.md), so the report can give what each costs.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -14,8 +16,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -27,6 +32,8 @@
 #include "robstride/dds/client_id.hpp"
 #include "robstride/dds/messages.hpp"
 #include "robstride/protocol/codec.hpp"
+#include "robstride/security/keystore.hpp"
+#include "robstride/security/smime.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -69,6 +76,33 @@ nlohmann::json distribution(const std::vector<std::int64_t>& ns) {
           {"p99_us", p[2]},     {"max_us", p[3]}, {"samples_us", samples_us}};
 }
 
+// One process holds one DDS Security permission set (Cyclone's access-control plugin), so the
+// bridge and the client here share one identity, allowed every topic under the prefix.
+dds::SecurityFiles bench_identity(const std::filesystem::path& dir, const std::string& prefix,
+                                  security::Protection protection) {
+  security::init_keystore(dir, security::KeystoreOptions{prefix, protection, {}});
+  security::add_identity(dir, "bench", dds::Role::operator_role);
+  const dds::SecurityFiles files = dds::enclave_files(dir, "bench");
+  const auto read = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  std::string permissions = read(dir / "enclaves" / "bench" / "permissions.xml");
+  const auto rules_begin = permissions.find("<publish>");
+  const auto rules_end = permissions.find("</allow_rule>");
+  const std::string everything = fmt::format(
+      "<publish><topics><topic>{0}*</topic></topics></publish>"
+      "<publish><topics><topic>{0}*</topic></topics><partitions><partition>*</partition></partitions></publish>"
+      "<subscribe><topics><topic>{0}*</topic></topics></subscribe>"
+      "<subscribe><topics><topic>{0}*</topic></topics><partitions><partition>*</partition></partitions></subscribe>\n",
+      prefix);
+  permissions.replace(rules_begin, rules_end - rules_begin, everything);
+  const security::PemPair ca{read(dir / "public" / "ca.cert.pem"), read(dir / "private" / "ca.key.pem")};
+  std::filesystem::remove(files.permissions);
+  std::ofstream(files.permissions) << security::sign_document(permissions, ca);
+  return files;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"latency: client setpoint -> CAN frame and -> state, through robstrided's bus loop and DDS bridge"};
   int samples = 2000;
@@ -78,7 +112,15 @@ int run(int argc, char** argv) {
   app.add_option("--samples", samples, "Setpoints to time")->check(CLI::Range(10, 1000000));
   app.add_option("--rate", rate_hz, "The motor's rate, Hz")->check(CLI::Range(10.0, 2000.0));
   app.add_option("--priority", priority, "SCHED_FIFO priority of the bus thread (0: none)")->check(CLI::Range(0, 99));
+  std::string protection_name = "none";
+  app.add_option("--security", protection_name, "DDS Security: none, sign or encrypt")
+      ->check(CLI::IsMember({"none", "sign", "encrypt"}));
   CLI11_PARSE(app, argc, argv);
+  std::optional<dds::SecurityFiles> identity;
+  const std::filesystem::path keystore = std::filesystem::temp_directory_path() / fmt::format("latency-{}", ::getpid());
+  if (const auto protection = security::parse_protection(protection_name)) {
+    identity = bench_identity(keystore, prefix, *protection);
+  }
 
   const MonotonicClock clock;
   sim::SimBus bus(sim::SimBusConfig{}, clock);
@@ -121,11 +163,12 @@ int run(int argc, char** argv) {
   dds::BridgeSettings bridge_settings;
   bridge_settings.topic_prefix = prefix;
   bridge_settings.state_rate_hz = rate_hz;
+  bridge_settings.security = identity;
   dds::Bridge bridge(bridge_settings, {&loop}, nullptr);
   bridge.start();
 
   const dds::TopicNames names(prefix);
-  dds::Participant participant(DDS_DOMAIN_DEFAULT);
+  dds::Participant participant(DDS_DOMAIN_DEFAULT, identity ? &*identity : nullptr);
   dds::Topic command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos());
   dds::Topic state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos());
   dds::Writer<dds::msg::Command> commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer));
@@ -183,7 +226,9 @@ int run(int argc, char** argv) {
   thread.request_shutdown();
   thread.join();
   bus.stop();
+  std::filesystem::remove_all(keystore);
   const nlohmann::json out{{"rate_hz", rate_hz},
+                           {"security", protection_name},
                            {"priority", priority},
                            {"realtime_problems", problems},
                            {"samples", samples},

@@ -205,6 +205,31 @@ def main(raw_dir, out_dir):
         lines.append(f"| — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
                      f"{rtt['p99']:.0f} / {rtt['max']:.0f} | 1.00 / 1.00 |")
 
+    lines += [
+        "",
+        "## What DDS Security costs a setpoint",
+        "",
+        "The same 1 kHz run with both participants secured (docs/security.md): the governance signs or encrypts "
+        "every robstride topic's payload and metadata (AES-GCM, keys from the PKI-DH handshake). The ratio is "
+        "against the unsecured run above, in the same session; the difference is the cost of protecting a command "
+        "and a state sample.",
+        "",
+        "| protection | samples | setpoint → state p50 / p90 / p99 / max (µs) | ÷ unsecured p50 / p99 |",
+        "|---|---|---|---|",
+    ]
+    clear = json.loads((raw / "latency_1000.json").read_text())["setpoint_to_state"]
+    for protection in ("sign", "encrypt"):
+        path = raw / f"latency_1000_{protection}.json"
+        if not path.exists():
+            continue
+        run = json.loads(path.read_text())
+        d = run["setpoint_to_state"]
+        if d is None or clear is None:
+            continue
+        lines.append(f"| {protection} | {d['count']} (lost {run['lost']}) | {d['p50_us']:.0f} / {d['p90_us']:.0f} / "
+                     f"{d['p99_us']:.0f} / {d['max_us']:.0f} | {ratio(d['p50_us'], clear['p50_us'])} / "
+                     f"{ratio(d['p99_us'], clear['p99_us'])} |")
+
     capacity = [json.loads(line) for line in (raw / "capacity.json").read_text().splitlines() if line.strip()]
     lines += [
         "",

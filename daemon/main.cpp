@@ -182,9 +182,10 @@ int run(int argc, char** argv) {
       return 1;
     }
     if (identity->role != dds::Role::daemon) {
-      std::cerr << fmt::format("robstrided: dds.security.identity {} has role {}, not daemon; use the identity "
-                               "robstridectl security init made ({})\n",
-                               identity->name, dds::role_name(identity->role), security::kDaemonIdentity);
+      std::cerr << fmt::format(
+          "robstrided: dds.security.identity {} has role {}, not daemon; use the identity "
+          "robstridectl security init made ({})\n",
+          identity->name, dds::role_name(identity->role), security::kDaemonIdentity);
       return 1;
     }
   }

@@ -45,8 +45,8 @@ TEST_CASE("a controller runs its motors but nothing it does is stored") {
 
 TEST_CASE("a refusal names the role and what it may not send") {
   const std::string release = request_refusal(Role::controller, wire::kOpEstopRelease, false);
-  CHECK_THAT(release, Catch::Contains("role controller") && Catch::Contains("e-stop release") &&
-                          Catch::Contains("operator"));
+  CHECK_THAT(release,
+             Catch::Contains("role controller") && Catch::Contains("e-stop release") && Catch::Contains("operator"));
   CHECK_THAT(request_refusal(Role::observer, kEnable, false),
              Catch::Contains("role observer") && Catch::Contains("'enable'"));
   CHECK_THAT(request_refusal(Role::controller, kZero, true), Catch::Contains("'zero' with store"));
@@ -65,9 +65,9 @@ TEST_CASE("a request partition names a client role and an identity, and nothing 
   REQUIRE(sender);
   CHECK(sender->role == Role::operator_role);
   CHECK(sender->identity == "alice");
-  for (const char* junk : {"", "robstride.*", "robstride.operator.*", "robstride.operator.", "robstride.daemon.d",
-                           "robstride.root.alice", "other.operator.alice", "robstride.operator.al.ice",
-                           "robstride.operator", "robstride.operator.a?"}) {
+  for (const char* junk :
+       {"", "robstride.*", "robstride.operator.*", "robstride.operator.", "robstride.daemon.d", "robstride.root.alice",
+        "other.operator.alice", "robstride.operator.al.ice", "robstride.operator", "robstride.operator.a?"}) {
     INFO(junk);
     CHECK_FALSE(parse_request_partition(junk));
   }

@@ -83,8 +83,8 @@ TEST_CASE("security init signs instead of encrypting when asked, under its own p
   const TempDir tmp;
   init_keystore(tmp.path / "ks", KeystoreOptions{"rt/arm/", Protection::sign, {}});
   const std::string governance = slurp(tmp.path / "ks" / "enclaves" / "governance.xml");
-  CHECK_THAT(governance, Catch::Contains("<data_protection_kind>SIGN</data_protection_kind>") &&
-                             Catch::Contains("rt/arm/*"));
+  CHECK_THAT(governance,
+             Catch::Contains("<data_protection_kind>SIGN</data_protection_kind>") && Catch::Contains("rt/arm/*"));
   add_identity(tmp.path / "ks", "arm", dds::Role::controller);
   CHECK_THAT(slurp(tmp.path / "ks" / "enclaves" / "arm" / "permissions.xml"),
              Catch::Contains("<topic>rt/arm/command</topic>"));
@@ -138,8 +138,7 @@ TEST_CASE("an expired identity is named expired, with the date and the remedy") 
   const TempDir tmp;
   const fs::path ks = tmp.path / "ks";
   init_keystore(ks, KeystoreOptions{});
-  add_identity(ks, "old", dds::Role::operator_role,
-               Validity{-std::chrono::hours(48), -std::chrono::hours(24)});
+  add_identity(ks, "old", dds::Role::operator_role, Validity{-std::chrono::hours(48), -std::chrono::hours(24)});
   const IdentityReport report = check_identity(dds::enclave_files(ks, "old"));
   CHECK_THAT(all(report), Catch::Contains("certificate") && Catch::Contains("expired on") &&
                               Catch::Contains("security add") && Catch::Contains("permissions"));

@@ -43,9 +43,8 @@ int clear(const std::string& prefix, double seconds) {
   dds::Reader<dds::msg::BusState> state(participant, state_topic, dds::Qos::with(dds::qos::state));
   dds::Writer<dds::msg::Request> requests(participant, request_topic, dds::Qos::with(dds::qos::request));
   dds::Writer<dds::msg::Command> commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer));
-  const bool matched = wait_for(seconds, [&] {
-    return state.matched_writers() + requests.matched_readers() + commands.matched_readers() > 0;
-  });
+  const bool matched = wait_for(
+      seconds, [&] { return state.matched_writers() + requests.matched_readers() + commands.matched_readers() > 0; });
   // Sent whatever matched: the daemon must never see them (the test reads its audit log).
   for (const std::uint8_t op : {dds::wire::kOpEstopRelease, dds::wire::to_wire(core::AdminOp::enable)}) {
     dds::msg::Request r{};
@@ -96,7 +95,8 @@ int request(const std::string& keystore, const std::string& name, const std::str
   int code = 3;
   wait_for(5.0, [&] {
     replies.take([&](const dds::msg::Reply& reply) {
-      if (dds::text_of(reply.client_id) == client && dds::wire::admin_status(reply.status) != core::AdminStatus::progress) {
+      if (dds::text_of(reply.client_id) == client &&
+          dds::wire::admin_status(reply.status) != core::AdminStatus::progress) {
         fmt::print("reply: {}\n", dds::text_of(reply.message));
         code = dds::wire::admin_status(reply.status) == core::AdminStatus::ok ? 0 : 1;
       }
@@ -112,16 +112,16 @@ int expired(const std::string& keystore, const std::string& name, const std::str
     fmt::print(stderr, "security_probe: unknown role {}\n", role);
     return 2;
   }
-  security::add_identity(keystore, name, *parsed,
-                         security::Validity{-std::chrono::hours(48), -std::chrono::hours(24)});
+  security::add_identity(keystore, name, *parsed, security::Validity{-std::chrono::hours(48), -std::chrono::hours(24)});
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string usage = "usage: security_probe clear PREFIX SECONDS | request KEYSTORE NAME PARTITION OP MOTOR "
-                            "PREFIX | expired KEYSTORE NAME ROLE";
+  const std::string usage =
+      "usage: security_probe clear PREFIX SECONDS | request KEYSTORE NAME PARTITION OP MOTOR "
+      "PREFIX | expired KEYSTORE NAME ROLE";
   try {
     const std::string what = argc > 1 ? argv[1] : "";
     if (what == "clear" && argc == 4) {

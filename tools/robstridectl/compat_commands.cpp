@@ -57,8 +57,7 @@ bool check_target(const CompatTarget& t, std::ostream& err) {
 // Through the daemon when robstrided owns the channel; straight on the bus when nobody does.
 int route(const CompatTarget& t, const DaemonOptions& daemon, std::ostream& err, const Body& body) {
   if (const auto owner = can::BusLock::owner(t.channel); owner && owner->program == "robstrided") {
-    DaemonClient client(daemon.domain, daemon.prefix, daemon.timeout_s,
-                        daemon.identity ? &*daemon.identity : nullptr);
+    DaemonClient client(daemon.domain, daemon.prefix, daemon.timeout_s, daemon.identity ? &*daemon.identity : nullptr);
     const auto bus = client.bus_on_interface(t.channel);
     if (!bus) {
       err << fmt::format("robstridectl: robstrided (PID {}) owns {}, but {}\n", owner->pid, t.channel,

@@ -45,9 +45,9 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
                            const robstride::security::Identity* identity)
     : domain_(domain),
       prefix_(prefix),
-      identity_(identity == nullptr ? std::string()
-                                    : fmt::format(" as identity {} ({})", identity->name,
-                                                  dds::role_name(identity->role))),
+      identity_(identity == nullptr
+                    ? std::string()
+                    : fmt::format(" as identity {} ({})", identity->name, dds::role_name(identity->role))),
       timeout_s_(timeout_s),
       client_id_(dds::unique_client_id("robstridectl")),
       names_(prefix),

@@ -71,9 +71,7 @@ class DaemonClient final : public Requester {
   bool send(robstride::dds::msg::MotorSetpoint setpoint);
   [[nodiscard]] bool can_command() const noexcept { return commands_.has_value(); }
   // Why not, when !can_command().
-  [[nodiscard]] std::string command_refusal() const {
-    return "this client" + identity_ + " may not publish commands";
-  }
+  [[nodiscard]] std::string command_refusal() const { return "this client" + identity_ + " may not publish commands"; }
   // A state writer's liveliness is seen (automatic, dds::qos::kStateLease): false once a daemon
   // that was there stopped (SIGSTOP, hung) or went away.
   [[nodiscard]] bool daemon_alive() const noexcept { return state_.alive_writers() > 0; }

@@ -61,8 +61,9 @@ struct DaemonCommands {
 };
 
 void add_security_commands(CLI::App& app, DaemonCommands& c) {
-  app.add_option("--keystore", c.keystore, "DDS Security keystore (default: $ROS_SECURITY_KEYSTORE, else "
-                                           "/etc/robstrided/keystore)");
+  app.add_option("--keystore", c.keystore,
+                 "DDS Security keystore (default: $ROS_SECURITY_KEYSTORE, else "
+                 "/etc/robstrided/keystore)");
   app.add_option("--identity", c.identity,
                  "Join a secured domain as this identity of the keystore (robstridectl --identity operator estop "
                  "--release); without it robstridectl talks in the clear");
@@ -82,14 +83,16 @@ void add_security_commands(CLI::App& app, DaemonCommands& c) {
       "add", "Add an identity with its signed permissions (robstridectl security add arm-ctl --role controller)");
   add->add_option("name", c.security_name, "Identity name: letters, digits, '_' or '-'")->required();
   add->add_option("--role", c.security_role, "controller, operator or observer (docs/security.md)")->required();
-  add->add_option("--days", c.security_days, "Days the identity is valid")->capture_default_str()->check(
-      CLI::Range(1, 36500));
+  add->add_option("--days", c.security_days, "Days the identity is valid")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 36500));
   auto* check = c.apps["security check"] =
       security->add_subcommand("check", "Check every file of an identity (robstridectl security check operator)");
   check->add_option("name", c.security_name, "Identity name")->required();
-  auto* xml = c.apps["security xml"] = security->add_subcommand(
-      "xml", "Print a Cyclone DDS configuration that secures any Cyclone program as this identity "
-             "(CYCLONEDDS_URI=\"$(robstridectl security xml observer)\" print_state)");
+  auto* xml = c.apps["security xml"] =
+      security->add_subcommand("xml",
+                               "Print a Cyclone DDS configuration that secures any Cyclone program as this identity "
+                               "(CYCLONEDDS_URI=\"$(robstridectl security xml observer)\" print_state)");
   xml->add_option("name", c.security_name, "Identity name")->required();
 }
 

@@ -40,8 +40,8 @@ int run_security_init(const SecurityInitOptions& options, std::ostream& out, std
     return kExitUsage;
   }
   try {
-    security::init_keystore(options.dir, security::KeystoreOptions{options.prefix, *protection,
-                                                                    validity_days(options.days)});
+    security::init_keystore(options.dir,
+                            security::KeystoreOptions{options.prefix, *protection, validity_days(options.days)});
   } catch (const std::exception& e) {
     err << "robstridectl security init: " << e.what() << '\n';
     return kExitMotorError;
@@ -58,9 +58,10 @@ int run_security_add(const std::string& keystore, const std::string& name, const
                      std::ostream& out, std::ostream& err) {
   const auto role = dds::parse_role(role_text);
   if (!role || *role == dds::Role::daemon) {
-    err << fmt::format("robstridectl security add: --role {}: use controller, operator or observer (the daemon's "
-                       "identity comes with security init)\n",
-                       role_text);
+    err << fmt::format(
+        "robstridectl security add: --role {}: use controller, operator or observer (the daemon's "
+        "identity comes with security init)\n",
+        role_text);
     return kExitUsage;
   }
   try {
@@ -69,10 +70,11 @@ int run_security_add(const std::string& keystore, const std::string& name, const
     err << "robstridectl security add: " << e.what() << '\n';
     return kExitMotorError;
   }
-  out << fmt::format("identity {} ({}) in {}; use it with robstridectl --keystore {} --identity {} ..., or from "
-                     "ROS 2 with ROS_SECURITY_KEYSTORE={} ROS_SECURITY_ENCLAVE=/{}\n",
-                     name, role_text, absolute_text(dds::enclave_dir(keystore, name)), absolute_text(keystore), name,
-                     absolute_text(keystore), name);
+  out << fmt::format(
+      "identity {} ({}) in {}; use it with robstridectl --keystore {} --identity {} ..., or from "
+      "ROS 2 with ROS_SECURITY_KEYSTORE={} ROS_SECURITY_ENCLAVE=/{}\n",
+      name, role_text, absolute_text(dds::enclave_dir(keystore, name)), absolute_text(keystore), name,
+      absolute_text(keystore), name);
   return kExitOk;
 }
 

@@ -106,13 +106,15 @@ std::string request_refusal(Role role, std::uint8_t op, bool store) {
   }
   const std::string what = fmt::format("{}{}", op_text(op), store && op != wire::kOpEstopRelease ? " with store" : "");
   if (role == Role::controller) {
-    return fmt::format("role controller may not send {}: only an operator identity may (release, zero, store, "
-                       "set-id, parameter writes, scan); ask one (robstridectl --identity OPERATOR ...)",
-                       what);
+    return fmt::format(
+        "role controller may not send {}: only an operator identity may (release, zero, store, "
+        "set-id, parameter writes, scan); ask one (robstridectl --identity OPERATOR ...)",
+        what);
   }
-  return fmt::format("role {} may send only an e-stop and parameter reads, not {}; use a controller or operator "
-                     "identity",
-                     role_name(role), what);
+  return fmt::format(
+      "role {} may send only an e-stop and parameter reads, not {}; use a controller or operator "
+      "identity",
+      role_name(role), what);
 }
 
 }  // namespace robstride::dds

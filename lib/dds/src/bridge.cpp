@@ -408,16 +408,17 @@ void Bridge::Impl::audit(const msg::Request& r, const std::optional<PublicationI
 }
 
 std::optional<RequestSender> Bridge::Impl::sender_of(const std::optional<PublicationInfo>& info,
-                                                    std::string& refusal) const {
+                                                     std::string& refusal) const {
   if (!info) {
     refusal = "its writer is no longer known to the daemon (it left); send it again";
     return std::nullopt;
   }
   const auto sender = info->partitions.size() == 1 ? parse_request_partition(info->partitions.front()) : std::nullopt;
   if (!sender) {
-    refusal = fmt::format("its writer (participant {}) is in partition(s) '{}', not in exactly one role partition "
-                          "robstride.ROLE.IDENTITY; write requests as robstridectl --identity does",
-                          info->participant_guid, fmt::join(info->partitions, "', '"));
+    refusal = fmt::format(
+        "its writer (participant {}) is in partition(s) '{}', not in exactly one role partition "
+        "robstride.ROLE.IDENTITY; write requests as robstridectl --identity does",
+        info->participant_guid, fmt::join(info->partitions, "', '"));
   }
   return sender;
 }
@@ -460,8 +461,7 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
       refusal = request_refusal(sender->role, r.op, r.store);
     }
     if (!refusal.empty()) {
-      limited_event("refused_request", "", motor,
-                    fmt::format("request from client '{}' refused: {}", client, refusal));
+      limited_event("refused_request", "", motor, fmt::format("request from client '{}' refused: {}", client, refusal));
       rejected(fmt::format("refused: {}", refusal));
       return;
     }

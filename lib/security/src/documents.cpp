@@ -29,9 +29,7 @@ std::string criterion(const char* kind, const std::vector<std::string>& topics, 
 
 }  // namespace
 
-std::string_view protection_name(Protection protection) {
-  return protection == Protection::sign ? "sign" : "encrypt";
-}
+std::string_view protection_name(Protection protection) { return protection == Protection::sign ? "sign" : "encrypt"; }
 
 std::optional<Protection> parse_protection(std::string_view name) {
   if (name == "sign") {

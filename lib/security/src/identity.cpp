@@ -33,9 +33,10 @@ Identity load_identity(const std::filesystem::path& keystore, const std::string&
   }
   const auto role = dds::parse_role(report.role);
   if (!role || report.name != name) {
-    throw KeystoreError(fmt::format("certificate {} is '{}', not a robstride identity named {} with a role "
-                                    "(OU daemon, controller, operator or observer)",
-                                    identity.files.certificate.string(), report.subject, name));
+    throw KeystoreError(
+        fmt::format("certificate {} is '{}', not a robstride identity named {} with a role "
+                    "(OU daemon, controller, operator or observer)",
+                    identity.files.certificate.string(), report.subject, name));
   }
   identity.role = *role;
   return identity;

@@ -101,9 +101,8 @@ PemPair keystore_ca(const fs::path& dir) {
 }
 
 // Writes NAME's enclave into `enclave` (an empty directory).
-void write_enclave(const fs::path& enclave, const PemPair& ca,
-                   const std::string& governance_p7s, const std::string& prefix, const std::string& name,
-                   dds::Role role, const Validity& validity) {
+void write_enclave(const fs::path& enclave, const PemPair& ca, const std::string& governance_p7s,
+                   const std::string& prefix, const std::string& name, dds::Role role, const Validity& validity) {
   const PemPair identity = make_identity(ca, name, std::string(dds::role_name(role)), validity);
   const auto facts = certificate_facts(identity.certificate);
   if (!facts) {
@@ -126,9 +125,10 @@ void init_keystore(const fs::path& dir, const KeystoreOptions& options) {
   std::error_code error;
   if (fs::exists(dir, error)) {
     if (!fs::is_directory(dir, error) || !fs::is_empty(dir, error)) {
-      throw KeystoreError(fmt::format("{} already exists and is not an empty directory; the keystore is never "
-                                      "overwritten: choose another directory, or move this one away yourself",
-                                      dir.string()));
+      throw KeystoreError(
+          fmt::format("{} already exists and is not an empty directory; the keystore is never "
+                      "overwritten: choose another directory, or move this one away yourself",
+                      dir.string()));
     }
     fs::remove(dir);
   }
@@ -150,8 +150,7 @@ void init_keystore(const fs::path& dir, const KeystoreOptions& options) {
   write_new(root / "enclaves" / "governance.p7s", governance_p7s, kPublicMode);
   const fs::path daemon = root / "enclaves" / kDaemonIdentity;
   make_dir(daemon, 0755);
-  write_enclave(daemon, ca, governance_p7s, options.prefix, kDaemonIdentity, dds::Role::daemon,
-                options.validity);
+  write_enclave(daemon, ca, governance_p7s, options.prefix, kDaemonIdentity, dds::Role::daemon, options.validity);
   staged.commit();
 }
 
@@ -159,9 +158,10 @@ std::string keystore_prefix(const fs::path& dir) {
   const std::string governance = read_text(dir / "enclaves" / "governance.xml");
   const auto expression = element_text(governance, "topic_expression");
   if (!expression || expression->empty() || expression->back() != '*') {
-    throw KeystoreError(fmt::format("{} names no robstride topic prefix; was the keystore made by robstridectl "
-                                    "security init?",
-                                    (dir / "enclaves" / "governance.xml").string()));
+    throw KeystoreError(
+        fmt::format("{} names no robstride topic prefix; was the keystore made by robstridectl "
+                    "security init?",
+                    (dir / "enclaves" / "governance.xml").string()));
   }
   return expression->substr(0, expression->size() - 1);
 }
@@ -173,9 +173,10 @@ void add_identity(const fs::path& dir, const std::string& name, dds::Role role, 
   const fs::path target = dir / "enclaves" / name;
   std::error_code error;
   if (fs::exists(target, error)) {
-    throw KeystoreError(fmt::format("identity {} already exists ({}); it is never overwritten. To rotate its key, "
-                                    "add a new name and retire the old one (docs/security.md)",
-                                    name, target.string()));
+    throw KeystoreError(
+        fmt::format("identity {} already exists ({}); it is never overwritten. To rotate its key, "
+                    "add a new name and retire the old one (docs/security.md)",
+                    name, target.string()));
   }
   const PemPair ca = keystore_ca(dir);
   const std::string prefix = keystore_prefix(dir);

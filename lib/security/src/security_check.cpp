@@ -24,8 +24,8 @@ namespace {
 std::optional<std::string> read_file(const fs::path& path, std::vector<std::string>& problems, const char* what) {
   std::ifstream in(path);
   if (!in) {
-    problems.push_back(fmt::format("{} {}: cannot be read ({}); check the path and that this user may read it",
-                                   what, path.string(), fs::exists(path) ? "permission denied" : "no such file"));
+    problems.push_back(fmt::format("{} {}: cannot be read ({}); check the path and that this user may read it", what,
+                                   path.string(), fs::exists(path) ? "permission denied" : "no such file"));
     return std::nullopt;
   }
   std::ostringstream text;
@@ -72,9 +72,10 @@ void check_chain(X509* cert, X509* ca, const fs::path& cert_path, const fs::path
   }());
   switch (error) {
     case X509_V_ERR_CERT_HAS_EXPIRED:
-      problems.push_back(fmt::format("certificate {} expired on {} UTC; make a new identity (robstridectl security "
-                                     "add NAME --role ROLE) and retire this one",
-                                     cert_path.string(), facts ? facts->not_after : "?"));
+      problems.push_back(
+          fmt::format("certificate {} expired on {} UTC; make a new identity (robstridectl security "
+                      "add NAME --role ROLE) and retire this one",
+                      cert_path.string(), facts ? facts->not_after : "?"));
       break;
     case X509_V_ERR_CERT_NOT_YET_VALID:
       problems.push_back(fmt::format("certificate {} is not valid before {} UTC; is this computer's clock right?",
@@ -84,9 +85,10 @@ void check_chain(X509* cert, X509* ca, const fs::path& cert_path, const fs::path
     case X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT:
     case X509_V_ERR_CERT_SIGNATURE_FAILURE:
     case X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT:
-      problems.push_back(fmt::format("certificate {} (issuer {}) is not signed by the identity CA {}: it belongs to "
-                                     "another keystore; add the identity to this keystore instead",
-                                     cert_path.string(), facts ? facts->issuer : "?", ca_path.string()));
+      problems.push_back(
+          fmt::format("certificate {} (issuer {}) is not signed by the identity CA {}: it belongs to "
+                      "another keystore; add the identity to this keystore instead",
+                      cert_path.string(), facts ? facts->issuer : "?", ca_path.string()));
       break;
     default:
       problems.push_back(fmt::format("certificate {} does not verify against the identity CA {}: {}",
@@ -97,9 +99,10 @@ void check_chain(X509* cert, X509* ca, const fs::path& cert_path, const fs::path
 void check_key(const fs::path& path, const std::string& pem, X509* cert, std::vector<std::string>& problems) {
   struct stat info {};
   if (::stat(path.c_str(), &info) == 0 && (info.st_mode & S_IRWXO) != 0) {
-    problems.push_back(fmt::format("private key {} is open to every user (mode {:04o}); chmod 600 (or 640 for the "
-                                   "service group) it",
-                                   path.string(), info.st_mode & 07777));
+    problems.push_back(
+        fmt::format("private key {} is open to every user (mode {:04o}); chmod 600 (or 640 for the "
+                    "service group) it",
+                    path.string(), info.st_mode & 07777));
   }
   const Bio bio = memory_bio(pem);
   const Key key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
@@ -122,8 +125,8 @@ std::optional<std::string> verified(const fs::path& path, const std::optional<st
   }
   const Verified result = verify_document(*text, *ca_pem);
   if (!result.ok) {
-    problems.push_back(fmt::format("{} {}: {}; sign it again with the keystore's permissions CA", what,
-                                   path.string(), result.text));
+    problems.push_back(
+        fmt::format("{} {}: {}; sign it again with the keystore's permissions CA", what, path.string(), result.text));
     return std::nullopt;
   }
   return result.text;
@@ -137,16 +140,17 @@ void check_grant(const fs::path& path, const std::string& permissions, const std
     return;
   }
   if (!subject.empty() && without_spaces(*granted) != without_spaces(subject)) {
-    problems.push_back(fmt::format("permissions {} are for '{}', but the certificate is '{}'; they belong to "
-                                   "another identity",
-                                   path.string(), *granted, subject));
+    problems.push_back(
+        fmt::format("permissions {} are for '{}', but the certificate is '{}'; they belong to "
+                    "another identity",
+                    path.string(), *granted, subject));
   }
   const std::string today = utc_text(now);
   const auto not_after = element_text(permissions, "not_after");
   const auto not_before = element_text(permissions, "not_before");
   if (not_after && *not_after <= today) {
-    problems.push_back(fmt::format("permissions {} expired on {} UTC; add the identity again", path.string(),
-                                   *not_after));
+    problems.push_back(
+        fmt::format("permissions {} expired on {} UTC; add the identity again", path.string(), *not_after));
   }
   if (not_before && *not_before > today) {
     problems.push_back(fmt::format("permissions {} are not valid before {} UTC; is this computer's clock right?",

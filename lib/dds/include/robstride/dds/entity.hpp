@@ -79,9 +79,9 @@ class Qos {
 
 // A remote writer as discovery describes it: who wrote a sample.
 struct PublicationInfo {
-  std::string guid;              // the writer's GUID, as 32 hex digits
-  std::string participant_guid;  // its participant's
-  std::string user_data;         // the writer's USER_DATA text, empty when it has none
+  std::string guid;                     // the writer's GUID, as 32 hex digits
+  std::string participant_guid;         // its participant's
+  std::string user_data;                // the writer's USER_DATA text, empty when it has none
   std::vector<std::string> partitions;  // the writer's PARTITION QoS (none: the default partition)
 };
 

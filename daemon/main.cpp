@@ -192,8 +192,8 @@ int run(int argc, char** argv) {
   if (check) {
     print_check(config, config_path);
     fmt::print("\nDDS Security: {}\n",
-               identity ? fmt::format("on, identity {} of keystore {}; its six files check out", identity->name,
-                                      config.dds.security.keystore)
+               identity ? fmt::format("on, identity {} of keystore {}, valid until {} UTC; its six files check out",
+                                      identity->name, config.dds.security.keystore, identity->not_after)
                         : std::string("off (every process on the domain may command; docs/security.md)"));
     return 0;
   }
@@ -206,6 +206,11 @@ int run(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   const auto log = robstrided::make_logger(*level);
+  if (identity && identity->days_left() < security::kExpiryWarningDays) {
+    log->warn("dds.security: identity {} expires on {} UTC, in {} day(s); after that no client can reach the daemon. "
+              "Make a new keystore and deploy it before then (docs/security.md, \"Rotating a key\")",
+              identity->name, identity->not_after, identity->days_left());
+  }
   for (const auto& problem : core::apply_memory_lock(config.realtime)) {
     log->warn("realtime: {}", problem);
   }

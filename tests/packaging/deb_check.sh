@@ -41,7 +41,7 @@ export CYCLONEDDS_URI=file:///etc/robstrided/cyclonedds.xml
 /usr/bin/robstrided --config "$work/secure.yaml" >"$work/daemon.log" 2>&1 &
 daemon=$!
 trap 'kill "$daemon" 2>/dev/null || true; rm -rf "$work"' EXIT
-ctl=(/usr/bin/robstridectl --keystore "$work/ks" --prefix "rt/deb_check_$$/")
+ctl=(/usr/bin/robstridectl --keystore "$work/ks" --prefix "rt/deb_check_$$/" --timeout 30)
 "${ctl[@]}" --identity operator estop --release >/dev/null || { cat "$work/daemon.log"; fail "installed, secured release"; }
 if "${ctl[@]}" --identity arm estop --release 2>"$work/refused.log"; then fail "a controller released the e-stop"; fi
 grep -q "role controller" "$work/refused.log" || { cat "$work/refused.log"; fail "the refusal names no role"; }

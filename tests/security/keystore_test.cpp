@@ -194,3 +194,14 @@ TEST_CASE("a missing file and a key open to every user are each named with the f
   files.governance = ks / "nowhere.p7s";
   CHECK_THAT(all(check_identity(files)), Catch::Contains("nowhere.p7s: cannot be read (no such file)"));
 }
+
+TEST_CASE("an identity says how many days it has left, so the daemon warns before it ends") {
+  const TempDir tmp;
+  const fs::path ks = tmp.path / "ks";
+  init_keystore(ks, KeystoreOptions{});
+  add_identity(ks, "short", dds::Role::observer, Validity{-std::chrono::hours(1), std::chrono::hours(24 * 10 + 2)});
+  const Identity identity = load_identity(ks, "short");
+  CHECK(identity.days_left() == 10);
+  CHECK(identity.days_left() < kExpiryWarningDays);
+  CHECK(load_identity(ks, kDaemonIdentity).days_left() > 3000);
+}

@@ -24,7 +24,7 @@ expect() { # CODE TEXT COMMAND...: exit code CODE and TEXT in the output
 ctl() { "$ctl" --prefix "$prefix" --keystore "$ks" "$@"; }
 
 # The keystore: made by robstridectl, keys 0600, never overwritten.
-"$ctl" security init "$ks" --prefix "$prefix" >/dev/null
+"$ctl" security init "$ks" --prefix "$prefix" --days 20 >/dev/null  # the daemon warns of its end
 for role in operator controller observer; do ctl security add "$role" --role "$role" >/dev/null; done
 "$probe" expired "$ks" old-operator operator
 "$probe" expired "$ks" old-daemon daemon
@@ -51,6 +51,7 @@ expect 1 "expired on" "$daemon" --config "$work/expired.yaml"
 pid=$!
 for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 2 ]] && break; sleep 0.05; done
 grep -q "DDS Security on as robstrided" "$work/daemon.out" || fail "the daemon does not say it runs secured"
+grep -Eq "identity robstrided expires on .* in (19|20) day" "$work/daemon.out" || fail "no warning of the identity's end"
 
 # An observer reads state; DDS refuses its command writer; the daemon refuses all but an e-stop.
 expect 0 "hip" ctl --identity observer status

@@ -85,7 +85,8 @@ std::string DaemonClient::unreachable_message() const {
       "(systemctl status robstrided), and do both use the same CYCLONEDDS_URI, --domain and --prefix{}?",
       domain_, prefix_, identity_, timeout_s_,
       identity_.empty() ? ", and is its DDS Security off (a secured daemon needs --identity)"
-                        : ", and the same keystore (a secured daemon only talks to identities of its own CA)");
+                        : ", and is the daemon secured with this keystore (a secured daemon talks only to identities "
+                          "of its own CA, an unsecured one to no secured client)");
 }
 
 bool DaemonClient::wait_matched() {

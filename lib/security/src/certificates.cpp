@@ -118,21 +118,20 @@ std::string name_field(const X509_NAME* name, int nid) {
     return {};
   }
   const ASN1_STRING* data = X509_NAME_ENTRY_get_data(X509_NAME_get_entry(name, index));
-  return std::string(reinterpret_cast<const char*>(ASN1_STRING_get0_data(data)),
-                     static_cast<std::size_t>(ASN1_STRING_length(data)));
+  return {reinterpret_cast<const char*>(ASN1_STRING_get0_data(data)), static_cast<std::size_t>(ASN1_STRING_length(data))};
 }
 
 std::string time_text(const ASN1_TIME* time) {
   std::tm parts{};
-  if (ASN1_TIME_to_tm(time, &parts) != 1) {
-    return "?";
-  }
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &parts);
-  return buffer;
+  return ASN1_TIME_to_tm(time, &parts) == 1 ? utc_text(parts) : "?";
 }
 
 }  // namespace
+
+std::string utc_text(const std::tm& time) {
+  char buffer[32];
+  return std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &time) > 0 ? std::string(buffer) : "?";
+}
 
 PemPair make_ca(const std::string& common_name, const Validity& validity) {
   const Key key = new_key();

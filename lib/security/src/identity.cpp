@@ -10,9 +10,18 @@
 namespace robstride::security {
 
 std::filesystem::path default_keystore() {
-  const char* from_ros = std::getenv("ROS_SECURITY_KEYSTORE");
+  const char* from_ros = std::getenv("ROS_SECURITY_KEYSTORE");  // NOLINT(concurrency-mt-unsafe): read before any thread sets one
   return from_ros != nullptr && *from_ros != '\0' ? std::filesystem::path(from_ros)
                                                   : std::filesystem::path("/etc/robstrided/keystore");
+}
+
+long Identity::days_left(std::time_t now) const {
+  std::tm parts{};
+  if (strptime(not_after.c_str(), "%Y-%m-%dT%H:%M:%S", &parts) == nullptr) {
+    return 0;
+  }
+  constexpr long kSecondsPerDay = 86'400;
+  return static_cast<long>(timegm(&parts) - now) / kSecondsPerDay;
 }
 
 Identity load_identity(const std::filesystem::path& keystore, const std::string& name) {
@@ -25,7 +34,7 @@ Identity load_identity(const std::filesystem::path& keystore, const std::string&
         "and identities with robstridectl --keystore {} security add NAME --role ROLE",
         keystore.string(), name, dds::enclave_dir(keystore, name).string(), keystore.string(), keystore.string()));
   }
-  Identity identity{name, dds::Role::observer, dds::enclave_files(keystore, name)};
+  Identity identity{name, dds::Role::observer, dds::enclave_files(keystore, name), {}};
   const IdentityReport report = check_identity(identity.files);
   if (!report.problems.empty()) {
     throw KeystoreError(fmt::format("identity {} in keystore {} cannot be used:\n  {}", name, keystore.string(),
@@ -39,6 +48,7 @@ Identity load_identity(const std::filesystem::path& keystore, const std::string&
                     identity.files.certificate.string(), report.subject, name));
   }
   identity.role = *role;
+  identity.not_after = report.not_after;
   return identity;
 }
 

@@ -42,10 +42,7 @@ Cert parse_cert(const std::string& pem) {
 
 std::string utc_text(std::time_t t) {
   std::tm parts{};
-  gmtime_r(&t, &parts);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &parts);
-  return buffer;
+  return gmtime_r(&t, &parts) != nullptr ? security::utc_text(parts) : "?";
 }
 
 std::string without_spaces(std::string text) {

@@ -4,6 +4,7 @@
 // curve the DDS Security builtin plugins and SROS2 use), signed with SHA-256.
 
 #include <chrono>
+#include <ctime>
 #include <optional>
 #include <string>
 
@@ -37,5 +38,8 @@ struct CertificateFacts {
 };
 // nullopt when `pem` is not a certificate.
 std::optional<CertificateFacts> certificate_facts(const std::string& pem);
+
+// "YYYY-MM-DDTHH:MM:SS", the form of certificate and permissions validity here.
+std::string utc_text(const std::tm& time);
 
 }  // namespace robstride::security

@@ -207,9 +207,10 @@ int run(int argc, char** argv) {
 
   const auto log = robstrided::make_logger(*level);
   if (identity && identity->days_left() < security::kExpiryWarningDays) {
-    log->warn("dds.security: identity {} expires on {} UTC, in {} day(s); after that no client can reach the daemon. "
-              "Make a new keystore and deploy it before then (docs/security.md, \"Rotating a key\")",
-              identity->name, identity->not_after, identity->days_left());
+    log->warn(
+        "dds.security: identity {} expires on {} UTC, in {} day(s); after that no client can reach the daemon. "
+        "Make a new keystore and deploy it before then (docs/security.md, \"Rotating a key\")",
+        identity->name, identity->not_after, identity->days_left());
   }
   for (const auto& problem : core::apply_memory_lock(config.realtime)) {
     log->warn("realtime: {}", problem);

@@ -10,7 +10,8 @@
 namespace robstride::security {
 
 std::filesystem::path default_keystore() {
-  const char* from_ros = std::getenv("ROS_SECURITY_KEYSTORE");  // NOLINT(concurrency-mt-unsafe): read before any thread sets one
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): read before threads start
+  const char* from_ros = std::getenv("ROS_SECURITY_KEYSTORE");
   return from_ros != nullptr && *from_ros != '\0' ? std::filesystem::path(from_ros)
                                                   : std::filesystem::path("/etc/robstrided/keystore");
 }

@@ -180,6 +180,25 @@ int run(int argc, char** argv) {
 
   const std::string client_id = dds::unique_client_id("latency_bench");
   std::string motor_name = m.name;
+  // Matched is not yet delivering: a secured pair still exchanges its data keys, and the first
+  // best-effort commands are dropped meanwhile. Timing starts once one setpoint came back applied.
+  std::uint64_t warm_up = 0;
+  for (bool applied = false; !applied;) {
+    dds::msg::MotorSetpoint setpoint{};
+    dds::set_text(setpoint.motor, motor_name);
+    setpoint.position = mark_position(0);
+    setpoint.kp = 5.0F;
+    setpoint.kd = 0.5F;
+    dds::msg::Command command{};
+    dds::set_text(command.client_id, client_id);
+    command.sequence_number = ++warm_up;
+    command.setpoints = {1, 1, &setpoint, false};
+    commands.write(command);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    state.take([&](const dds::msg::BusState& s) {
+      applied = applied || (s.motors._length > 0 && s.motors._buffer[0].applied_sequence > 0);
+    });
+  }
   std::vector<std::int64_t> to_wire;
   std::vector<std::int64_t> to_state;
   std::uint64_t lost = 0;
@@ -194,7 +213,7 @@ int run(int argc, char** argv) {
     setpoint.kd = 0.5F;
     dds::msg::Command command{};
     dds::set_text(command.client_id, client_id);
-    command.sequence_number = static_cast<std::uint64_t>(i);
+    command.sequence_number = warm_up + static_cast<std::uint64_t>(i);
     command.setpoints = {1, 1, &setpoint, false};
     const std::int64_t written = clock.now_ns();
     commands.write(command);

@@ -9,6 +9,10 @@ dds:
                              # (several daemons in one domain need different prefixes)
   state_rate_hz: 0           # state samples per bus per second; 0 = the fastest motor's rate
   diagnostics_rate_hz: 1     # per-bus and per-motor statistics on PREFIX + diagnostics
+  # security:                # DDS Security (docs/security.md); off without this section
+  #   enabled: true          # false keeps the section but turns it off
+  #   keystore: /etc/robstrided/keystore  # absolute; made by robstridectl security init
+  #   identity: robstrided   # the daemon's identity in it (role daemon); domain must then be 0..230
 
 realtime:                    # opt-in; without the privileges the daemon warns and runs on
   priority: 0                # SCHED_FIFO priority 1..99 for the bus threads; 0 = normal scheduling

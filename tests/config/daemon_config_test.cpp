@@ -37,6 +37,28 @@ TEST_CASE("the shipped configurations load and fit their buses") {
   CHECK(m.limits.position_min == -1.5F);
   CHECK(m.params.size() == 1);
   CHECK(reference.buses[0].host_id == 0xFD);
+  CHECK_FALSE(reference.dds.security.enabled);
+  const auto secure = robstride::config::load_daemon_config(ROBSTRIDE_SOURCE_DIR "/config/secure.yaml");
+  CHECK(secure.dds.security.enabled);
+  CHECK(secure.dds.security.keystore == "/etc/robstrided/keystore");
+  CHECK(secure.dds.security.identity == "robstrided");
+}
+
+TEST_CASE("dds.security is off without its section, on with it, and checked") {
+  const auto with_dds = [](const std::string& dds) { return "dds: " + dds + "\n" + one_motor(""); };
+  CHECK_FALSE(parse_daemon_config(one_motor(""), "c.yaml").dds.security.enabled);
+  const auto on = parse_daemon_config(with_dds("{security: {keystore: /k, identity: d}}"), "c.yaml");
+  CHECK(on.dds.security.enabled);
+  CHECK(on.dds.security.keystore == "/k");
+  CHECK(on.dds.security.identity == "d");
+  CHECK_FALSE(parse_daemon_config(with_dds("{security: {enabled: false}}"), "c.yaml").dds.security.enabled);
+  CHECK_THROWS_WITH(parse_daemon_config(with_dds("{security: {keystore: keys}}"), "c.yaml"),
+                    Catch::Contains("dds.security.keystore: must be an absolute path"));
+  CHECK_THROWS_WITH(parse_daemon_config(with_dds("{security: {idenity: d}}"), "c.yaml"),
+                    Catch::Contains("dds.security.idenity: unknown key"));
+  CHECK_THROWS_WITH(parse_daemon_config(with_dds("{domain: 231, security: {}}"), "c.yaml"),
+                    Catch::Contains("with dds.security the domain id is from 0 to 230"));
+  CHECK(parse_daemon_config(with_dds("{domain: 231}"), "c.yaml").dds.domain == 231);
 }
 
 TEST_CASE("defaults: limits are the model's ranges, damp on timeout, not enabled at start") {

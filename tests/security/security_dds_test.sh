@@ -46,6 +46,10 @@ secure_config old-daemon "$work/expired.yaml"
 expect 0 "DDS Security: on, identity robstrided" "$daemon" --config "$work/secure.yaml" --check
 expect 1 "expired on" "$daemon" --config "$work/expired.yaml" --check
 expect 1 "expired on" "$daemon" --config "$work/expired.yaml"
+sed "s|keystore: $ks|keystore: $work/nowhere|" "$work/secure.yaml" >"$work/nowhere.yaml"
+expect 1 "has no identity robstrided" "$daemon" --config "$work/nowhere.yaml" --check
+secure_config operator "$work/operator.yaml"
+expect 1 "has role operator, not daemon" "$daemon" --config "$work/operator.yaml" --check
 
 "$daemon" --config "$work/secure.yaml" >"$work/daemon.out" 2>&1 &
 pid=$!

@@ -336,9 +336,6 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
       s.enabled = r.flag(security, "enabled", "dds.security", true);
       s.keystore = r.text(security, "keystore", "dds.security", s.keystore);
       s.identity = r.text(security, "identity", "dds.security", s.identity);
-      if (s.enabled && config.dds.domain > 230) {
-        r.fail(dds["domain"], "dds.domain", "with dds.security the domain id is from 0 to 230 (the keystore's range)");
-      }
       if (!s.keystore.starts_with('/')) {
         r.fail(security["keystore"], "dds.security.keystore",
                "must be an absolute path, e.g. /etc/robstrided/keystore (robstridectl security init makes one)");
@@ -347,6 +344,9 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     config.dds.domain = r.integer(dds, "domain", "dds", config.dds.domain);
     if (config.dds.domain < 0 || config.dds.domain > 232) {
       r.fail(dds["domain"], "dds.domain", "a DDS domain id is from 0 to 232");
+    }
+    if (config.dds.security.enabled && config.dds.domain > 230) {
+      r.fail(dds["domain"], "dds.domain", "with dds.security the domain id is from 0 to 230 (the keystore's range)");
     }
     config.dds.topic_prefix = r.text(dds, "topic_prefix", "dds", config.dds.topic_prefix);
     if (config.dds.topic_prefix.empty() || config.dds.topic_prefix.back() != '/') {

@@ -211,14 +211,15 @@ def main(raw_dir, out_dir):
         "",
         "The same 1 kHz run with both participants secured (docs/security.md): the governance signs or encrypts "
         "every robstride topic's payload and metadata (AES-GCM, keys from the PKI-DH handshake). The ratio is "
-        "against the unsecured run above, in the same session; the difference is the cost of protecting a command "
-        "and a state sample.",
+        "against the unsecured run of the three; the difference is the cost of protecting a command "
+        "and a state sample. The three runs go back to back, the unsecured one first.",
         "",
         "| protection | samples | setpoint → state p50 / p90 / p99 / max (µs) | ÷ unsecured p50 / p99 |",
         "|---|---|---|---|",
     ]
-    clear = json.loads((raw / "latency_1000.json").read_text())["setpoint_to_state"]
-    for protection in ("sign", "encrypt"):
+    baseline = raw / "latency_1000_none.json"
+    clear = json.loads((baseline if baseline.exists() else raw / "latency_1000.json").read_text())["setpoint_to_state"]
+    for protection in ("none", "sign", "encrypt"):
         path = raw / f"latency_1000_{protection}.json"
         if not path.exists():
             continue

@@ -1,5 +1,6 @@
 #include "logging.hpp"
 
+#include <pthread.h>
 #include <spdlog/async.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
@@ -15,7 +16,7 @@ std::optional<spdlog::level::level_enum> parse_log_level(const std::string& name
 }
 
 std::shared_ptr<spdlog::logger> make_logger(spdlog::level::level_enum level) {
-  spdlog::init_thread_pool(8192, 1);
+  spdlog::init_thread_pool(8192, 1, [] { pthread_setname_np(pthread_self(), "log"); });
   auto sink = std::make_shared<spdlog::sinks::stdout_color_sink_mt>();
   auto logger = std::make_shared<spdlog::async_logger>("robstrided", sink, spdlog::thread_pool(),
                                                        spdlog::async_overflow_policy::overrun_oldest);

@@ -1,4 +1,5 @@
-# Time source shared by the CAN layer, the simulator and the control core.
+# Time source, rate limiting and thread naming, shared by the CAN layer, the simulator,
+# the control core and the DDS adapter.
 add_library(robstride_clock INTERFACE)
 add_library(robstride::clock ALIAS robstride_clock)
 target_include_directories(robstride_clock INTERFACE include)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# robstrided end to end on the in-process sim: --check, refused configs, and a
-# SIGTERM that stops every motor. Conditions are polled; timeouts only end a
+# robstrided end to end on the in-process sim: --check, refused configs, named
+# threads, and a SIGTERM that stops every motor. Conditions are polled; timeouts only end a
 # failing run.
 set -euo pipefail
 daemon=$1
@@ -47,6 +47,11 @@ grep -q "running 1 bus(es), 4 motor(s)" "$work/run" || { cat "$work/run"; fail "
 # Every motor gets its start-up configuration before anything else.
 for _ in $(seq 1 100); do [[ $(grep -c "configure .*: ok" "$work/run") -eq 4 ]] && break; sleep 0.05; done
 [[ $(grep -c "configure .*: ok" "$work/run") -eq 4 ]] || { cat "$work/run"; fail "not every motor configured"; }
+# Every thread of the daemon's own has a name top -H and perf show.
+threads=$(cat /proc/"$pid"/task/*/comm)
+for name in bus:sim_arm sim:sim_arm dds-intake dds-publish log; do
+  grep -qx "$name" <<<"$threads" || fail "no thread named $name among: $(tr '\n' ' ' <<<"$threads")"
+done
 kill -TERM "$pid"
 status=0
 wait "$pid" || status=$?

@@ -6,6 +6,7 @@
 #include <ctime>
 
 #include "robstride/clock/clock.hpp"
+#include "robstride/clock/thread_name.hpp"
 #include "robstride/core/realtime.hpp"
 
 namespace robstride::core {
@@ -22,6 +23,7 @@ BusThread::~BusThread() {
 std::vector<std::string> BusThread::start(const RealtimeSettings& realtime) {
   running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
+  name_thread(thread_, "bus:" + loop_.settings().name);
   return apply_thread_realtime(thread_, realtime);
 }
 

@@ -12,6 +12,7 @@
 
 #include "robstride/clock/clock.hpp"
 #include "robstride/clock/rate_limiter.hpp"
+#include "robstride/clock/thread_name.hpp"
 #include "robstride/dds/access_policy.hpp"
 #include "robstride/dds/command_check.hpp"
 #include "robstride/dds/daemon_identity.hpp"
@@ -877,7 +878,9 @@ Bridge::~Bridge() { stop(); }
 
 void Bridge::start() {
   impl_->reader_thread = std::thread([this] { impl_->read_loop(); });
+  name_thread(impl_->reader_thread, "dds-intake");
   impl_->publisher_thread = std::thread([this] { impl_->publish_loop(); });
+  name_thread(impl_->publisher_thread, "dds-publish");
 }
 
 void Bridge::stop() {

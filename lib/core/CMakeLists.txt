@@ -18,7 +18,8 @@ add_library(robstride_core
   src/realtime.cpp
   src/scan_run.cpp
   src/schedule.cpp
-  src/setup_schedule.cpp)
+  src/setup_schedule.cpp
+  src/wake_signal.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)
 find_package(Threads REQUIRED)

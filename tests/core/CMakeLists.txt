@@ -4,6 +4,7 @@ robstride_add_test_binary(core_tests
     admin_test.cpp
     bus_budget_test.cpp
     bus_loop_test.cpp
+    bus_thread_test.cpp
     lateness_stats_test.cpp
     limits_test.cpp
     mode_switch_test.cpp

@@ -86,6 +86,7 @@ void BusLoop::apply_estop() noexcept {
 
 std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   ++stats_.steps;
+  wake_->lower();  // before looking for work: a raise from now on wakes the next wait
   apply_estop();
   receive(now_ns);
   take_port_events();

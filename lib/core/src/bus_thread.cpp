@@ -1,8 +1,11 @@
 #include "robstride/core/bus_thread.hpp"
 
+#include <poll.h>
 #include <pthread.h>
 #include <sys/prctl.h>
 
+#include <algorithm>
+#include <array>
 #include <ctime>
 
 #include "robstride/clock/clock.hpp"
@@ -10,6 +13,35 @@
 #include "robstride/core/realtime.hpp"
 
 namespace robstride::core {
+
+namespace {
+
+enum class Woken : std::uint8_t { deadline, port, signal };
+
+// Until `deadline_ns`, or until the port has frames or events (when `watch_port`), or the loop's
+// wake signal was raised: a reply is taken when it arrives, a request or an e-stop when it is made.
+Woken wait_for_work(const BusLoop& loop, const MonotonicClock& clock, std::int64_t deadline_ns,
+                    bool watch_port) noexcept {
+  const std::int64_t left = deadline_ns - clock.now_ns();
+  if (left <= 0) {
+    return Woken::deadline;
+  }
+  constexpr std::int64_t kNsPerSecond = 1'000'000'000;
+  const timespec timeout{static_cast<time_t>(left / kNsPerSecond), static_cast<long>(left % kNsPerSecond)};
+  std::array<pollfd, 2> fds{pollfd{loop.wake_signal().fd(), POLLIN, 0}, pollfd{loop.port_wait_fd(), POLLIN, 0}};
+  if (ppoll(fds.data(), watch_port ? 2 : 1, &timeout, nullptr) <= 0) {
+    return Woken::deadline;
+  }
+  return fds[0].revents != 0 ? Woken::signal : Woken::port;
+}
+
+// A port descriptor that stays readable with nothing to take would keep the thread spinning:
+// after this many such wake-ups in a row the port is left out of the wait for a millisecond
+// (the wake signal, and so an e-stop, still wakes it).
+constexpr int kIdleWakeupsBeforeBackoff = 8;
+constexpr std::int64_t kIdleBackoffNs = 1'000'000;
+
+}  // namespace
 
 BusThread::BusThread(BusLoop& loop, std::int64_t stop_timeout_ns) : loop_(loop), stop_timeout_ns_(stop_timeout_ns) {}
 
@@ -49,10 +81,15 @@ void BusThread::run() noexcept {
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const MonotonicClock clock;
   std::int64_t stop_started = 0;
+  int idle_wakeups = 0;
+  Woken woken = Woken::deadline;
   loop_.begin(clock.now_ns());
   while (true) {
     const std::int64_t now = clock.now_ns();
+    const std::uint64_t received = loop_.stats().frames_received;
     const std::int64_t next = loop_.step(now);
+    const bool idle = woken == Woken::port && loop_.stats().frames_received == received;
+    idle_wakeups = idle ? idle_wakeups + 1 : 0;
     last_step_ns_.store(clock.now_ns(), std::memory_order_relaxed);
     if (shutdown_.load(std::memory_order_acquire)) {
       if (stop_started == 0) {
@@ -69,7 +106,12 @@ void BusThread::run() noexcept {
         }
       }
     }
-    sleep_until_ns(next);
+    if (idle_wakeups < kIdleWakeupsBeforeBackoff) {
+      woken = wait_for_work(loop_, clock, next, true);
+    } else {
+      idle_wakeups = 0;
+      woken = wait_for_work(loop_, clock, std::min(next, clock.now_ns() + kIdleBackoffNs), false);
+    }
   }
   report_.motors = loop_.motor_count();
   for (std::size_t i = 0; i < loop_.motor_count(); ++i) {

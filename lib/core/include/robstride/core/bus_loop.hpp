@@ -16,6 +16,7 @@
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/triple_buffer.hpp"
+#include "robstride/core/wake_signal.hpp"
 
 namespace robstride::core {
 
@@ -84,14 +85,25 @@ class BusLoop : private ProbeSink {
   TripleBuffer<Setpoint>& mailbox(std::size_t motor) noexcept { return *mailboxes_[motor]; }
   // The snapshot of the bus after each step: read by one publisher.
   TripleBuffer<BusSnapshot>& snapshots() noexcept { return *snapshots_; }
-  // False when the request queue is full: answer the client "busy".
-  bool submit(const AdminRequest& request) noexcept { return admin_->submit(request); }
+  // False when the request queue is full: answer the client "busy". Wakes the bus thread.
+  bool submit(const AdminRequest& request) noexcept {
+    const bool queued = admin_->submit(request);
+    wake_->raise();
+    return queued;
+  }
   bool take_result(AdminResult& out) noexcept { return admin_->take_result(out); }
   bool take_event(BusEvent& out) noexcept { return events_->try_pop(out); }
   // Bus-state changes, error frames, adapter loss and return, from the port.
   bool take_port_event(can::BusEvent& out) noexcept { return port_events_->try_pop(out); }
-  // Any thread: takes effect at the next step, ahead of everything queued.
-  void request_estop(bool on) noexcept { estop_wanted_.store(on, std::memory_order_release); }
+  // Any thread: takes effect at the next step, ahead of everything queued, and wakes the bus thread.
+  void request_estop(bool on) noexcept {
+    estop_wanted_.store(on, std::memory_order_release);
+    wake_->raise();
+  }
+  // Readable while the port holds frames or events: the bus thread waits on it.
+  [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }
+  // Raised by submit() and request_estop(); the bus thread waits on it beside the port.
+  [[nodiscard]] const WakeSignal& wake_signal() const noexcept { return *wake_; }
 
   // ---- the stepping thread only (or any thread once it has been joined) ----
   MotorChannel& channel(std::size_t motor) noexcept { return channels_[motor]; }
@@ -123,6 +135,7 @@ class BusLoop : private ProbeSink {
   std::array<can::BusEvent, 16> port_event_buffer_{};
   std::unique_ptr<AdminEngine> admin_;
   std::atomic<bool> estop_wanted_{false};
+  std::unique_ptr<WakeSignal> wake_ = std::make_unique<WakeSignal>();
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
   std::array<can::ReceivedFrame, 64> received_{};

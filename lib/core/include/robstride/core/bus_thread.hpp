@@ -33,7 +33,10 @@ class BusThread {
   // `realtime` could not be applied (the thread runs on regardless).
   std::vector<std::string> start(const RealtimeSettings& realtime = {});
   // Asks the thread to stop every motor and end; join() waits and reports.
-  void request_shutdown() noexcept { shutdown_.store(true, std::memory_order_release); }
+  void request_shutdown() noexcept {
+    shutdown_.store(true, std::memory_order_release);
+    loop_.wake_signal().raise();
+  }
   ShutdownReport join();
 
   [[nodiscard]] bool running() const noexcept { return running_.load(std::memory_order_acquire); }

@@ -1,0 +1,32 @@
+#include "robstride/core/wake_signal.hpp"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace robstride::core {
+
+WakeSignal::WakeSignal() : fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+  if (fd_ < 0) {
+    throw std::runtime_error(std::string("eventfd for a bus thread's wake-up failed: ") + std::strerror(errno));
+  }
+}
+
+WakeSignal::~WakeSignal() { ::close(fd_); }
+
+void WakeSignal::raise() const noexcept {
+  const std::uint64_t one = 1;
+  static_cast<void>(::write(fd_, &one, sizeof one));  // only fails when the counter is full: raised anyway
+}
+
+void WakeSignal::lower() const noexcept {
+  std::uint64_t count = 0;
+  static_cast<void>(::read(fd_, &count, sizeof count));  // EAGAIN: it was not raised
+}
+
+}  // namespace robstride::core

@@ -1,0 +1,102 @@
+#include <poll.h>
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <thread>
+
+#include "robstride/clock/clock.hpp"
+#include "robstride/core/bus_loop.hpp"
+#include "robstride/core/bus_thread.hpp"
+#include "robstride/core/limits.hpp"
+#include "robstride/sim/sim_bus.hpp"
+
+using namespace robstride;
+
+namespace {
+
+// One simulated motor on a bus thread, in real time.
+struct LiveBus {
+  explicit LiveBus(double rate_hz) : bus(sim::SimBusConfig{}, clock) {
+    settings.name = "live";
+    core::MotorSettings m;
+    m.name = "m1";
+    m.id = 1;
+    m.spec = protocol::model_spec(protocol::Model::rs00);
+    m.rate_hz = rate_hz;
+    m.limits = core::limits_from_ranges(m.spec.ranges);
+    settings.motors.push_back(m);
+    bus.add_motor(sim::default_motor_config(m.spec.model, m.id));
+    port = bus.connect("robstrided");
+    bus.start();
+    loop = std::make_unique<core::BusLoop>(settings, *port, clock.now_ns());
+    thread = std::make_unique<core::BusThread>(*loop);
+    thread->start(core::RealtimeSettings{});
+  }
+  LiveBus(const LiveBus&) = delete;
+  LiveBus& operator=(const LiveBus&) = delete;
+  LiveBus(LiveBus&&) = delete;
+  LiveBus& operator=(LiveBus&&) = delete;
+  ~LiveBus() {
+    thread->request_shutdown();
+    thread->join();
+    bus.stop();
+  }
+
+  // The newest snapshot once `ready` holds for it (polled; the bound only ends a failing run).
+  template <typename Ready>
+  core::BusSnapshot wait_for(Ready ready) {
+    for (int i = 0; i < 60'000; ++i) {
+      loop->snapshots().update();
+      if (const core::BusSnapshot& s = loop->snapshots().read_slot(); ready(s)) {
+        return s;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    FAIL("the bus never reached the awaited state");
+    return loop->snapshots().read_slot();
+  }
+
+  MonotonicClock clock;
+  sim::SimBus bus;
+  core::BusSettings settings;
+  std::unique_ptr<can::Port> port;
+  std::unique_ptr<core::BusLoop> loop;
+  std::unique_ptr<core::BusThread> thread;
+};
+
+}  // namespace
+
+TEST_CASE("the bus thread takes each reply when it arrives, not at the motor's next slot") {
+  LiveBus live(10.0);
+  // Past start-up configuration: from here each slot sends one frame and gets one reply.
+  const core::BusSnapshot first = live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].replies >= 10; });
+  const core::BusSnapshot later = live.wait_for(
+      [&first](const core::BusSnapshot& s) { return s.stats.frames_sent >= first.stats.frames_sent + 10; });
+  const std::uint64_t frames = later.stats.frames_sent - first.stats.frames_sent;
+  const std::uint64_t steps = later.stats.steps - first.stats.steps;
+  // Waking only for slots, it would step once per frame; woken by each reply too, about twice.
+  CHECK(steps >= frames + frames / 2);
+}
+
+TEST_CASE("a request and an e-stop raise the bus thread's wake signal, and its next step lowers it") {
+  const auto raised = [](const core::BusLoop& loop) {
+    pollfd fd{loop.wake_signal().fd(), POLLIN, 0};
+    return ::poll(&fd, 1, 0) == 1;
+  };
+  LiveBus live(10.0);
+  live.thread->request_shutdown();
+  live.thread->join();  // the loop is this thread's now
+  core::BusLoop& loop = *live.loop;
+  loop.step(live.clock.now_ns());
+  CHECK_FALSE(raised(loop));
+  loop.request_estop(true);
+  CHECK(raised(loop));
+  loop.step(live.clock.now_ns());
+  CHECK_FALSE(raised(loop));
+  core::AdminRequest read;
+  read.op = core::AdminOp::read_param;
+  read.param = 0x7019;
+  CHECK(loop.submit(read));
+  CHECK(raised(loop));
+}

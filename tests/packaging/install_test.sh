@@ -19,12 +19,13 @@ expected=(
   "$prefix/share/robstrided/ros2/robstride_msgs/CMakeLists.txt"
   "$prefix/share/robstrided/ros2/robstride_msgs/msg/BusState.msg"
   "$prefix/share/robstrided/examples/80-can.network" "$prefix/share/robstrided/examples/sim.yaml"
-  "$prefix/share/doc/robstrided/README.md"
+  "$prefix/share/robstrided/examples/secure.yaml"
+  "$prefix/share/doc/robstrided/README.md" "$prefix/share/doc/robstrided/security.md"
 )
 for f in "${expected[@]}"; do [[ -f "$root$f" ]] || fail "not installed: $f"; done
 for f in robstrided robstridectl robstride-sim; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
 installed=$(cd "$root" && find . -type f | wc -l)
-[[ $installed -eq 29 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 29"; }
+[[ $installed -eq 31 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 31"; }
 
 unit="$root$prefix/lib/systemd/system/robstrided.service"
 grep -qx "ExecStart=$prefix/bin/robstrided --config $sysconfdir/robstrided/robstrided.yaml" "$unit" ||

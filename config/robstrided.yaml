@@ -7,7 +7,8 @@ dds:
   domain: 0                  # DDS domain id, 0..232
   topic_prefix: rt/robstride/  # topics are PREFIX + state, command, …; ROS 2 sees /robstride/...
                              # (several daemons in one domain need different prefixes)
-  state_rate_hz: 0           # state samples per bus per second; 0 = the fastest motor's rate
+  state_rate_hz: 0           # at most this many state samples per bus per second (each when a cycle's
+                             # replies are in); 0 = the fastest motor's rate
   diagnostics_rate_hz: 1     # per-bus and per-motor statistics on PREFIX + diagnostics
   # security:                # DDS Security (docs/security.md); off without this section
   #   enabled: true          # false keeps the section but turns it off

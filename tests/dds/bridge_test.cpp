@@ -33,6 +33,20 @@ TEST_CASE("a setpoint goes in, the simulated motor moves, and the state comes ou
   CHECK(std::fabs(daemon.on_sim([](sim::SimBus& b) { return b.motor(1)->position(); }) - 0.5) < 0.05);
 }
 
+TEST_CASE("state goes out when a cycle completes, at most state_rate_hz (a cap, not a clock)") {
+  ddsrig::Daemon daemon;  // two motors at 200 Hz: 200 to 400 cycles a second; the cap is 100 Hz
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint64_t before = daemon.bridge->stats().state_samples;
+  REQUIRE(eventually([&] { return daemon.bridge->stats().state_samples >= before + 50; }));
+  const std::uint64_t after = daemon.bridge->stats().state_samples;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // A late publisher only publishes less; the bucket lets two through at once.
+  CHECK(static_cast<double>(after - before) <= 100.0 * seconds + 2.0);
+}
+
 TEST_CASE("a full bus of 32 motors serves its last motor, and setpoints naming a 33rd are refused, not a crash") {
   std::vector<core::MotorSettings> motors;
   for (std::uint8_t id = 1; id <= core::kMaxMotorsPerBus; ++id) {

@@ -91,13 +91,38 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   receive(now_ns);
   take_port_events();
   admin_->step(now_ns);
-  schedule_.take_due(now_ns,
-                     [this, now_ns](std::size_t motor, std::int64_t lateness) { send(motor, now_ns, lateness); });
+  bool cycle_done = cycle_members_ != 0 && !awaited_in_cycle();
+  if (cycle_done) {
+    cycle_members_ = 0;
+  }
+  std::uint64_t due = 0;
+  schedule_.take_due(now_ns, [this, now_ns, &due](std::size_t motor, std::int64_t lateness) {
+    send(motor, now_ns, lateness);
+    due |= std::uint64_t{1} << motor;
+  });
+  if ((cycle_members_ & due) != 0) {
+    cycle_done = true;  // a member's own next slot came first: its missing reply counts as missed
+    cycle_members_ = due;
+  } else {
+    cycle_members_ |= due;  // slots close together make one cycle, published once
+  }
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     drain_events(i);
   }
   publish(now_ns);
+  if (cycle_done) {
+    cycle_done_->raise();  // after publish(): the snapshot it announces is already there
+  }
   return std::min(schedule_.next_due_ns(), admin_->next_due_ns());
+}
+
+bool BusLoop::awaited_in_cycle() const noexcept {
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if ((cycle_members_ & (std::uint64_t{1} << i)) != 0 && channels_[i].awaiting_reply()) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void BusLoop::receive(std::int64_t now_ns) noexcept {

@@ -1,7 +1,9 @@
 #include "robstride/dds/bridge.hpp"
 
 #include <fmt/format.h>
+#include <poll.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <map>
@@ -13,6 +15,7 @@
 #include "robstride/clock/clock.hpp"
 #include "robstride/clock/rate_limiter.hpp"
 #include "robstride/clock/thread_name.hpp"
+#include "robstride/core/wake_signal.hpp"
 #include "robstride/dds/access_policy.hpp"
 #include "robstride/dds/command_check.hpp"
 #include "robstride/dds/daemon_identity.hpp"
@@ -140,7 +143,12 @@ struct Bridge::Impl {
 
   void read_loop();
   void publish_loop();
-  void publish_once(bool diagnostics_due);
+  // Events, results and parameters of every bus; the state of each bus whose cycle completed
+  // (at most state_rate_hz), or that has been quiet for half the state deadline; `flush`: every one.
+  void publish_once(bool diagnostics_due, std::int64_t now_ns, bool flush);
+  // Waits until a bus completes a cycle, a capped or quiet bus's state is due, diagnostics are due
+  // (`next_diagnostics_ns`) or stop() is called.
+  void wait_for_publishing(std::int64_t next_diagnostics_ns, std::vector<pollfd>& fds);
   void handle_command(const msg::Command& command, dds_instance_handle_t writer);
   void handle_request(const msg::Request& request, dds_instance_handle_t writer);
   void audit(const msg::Request& request, const std::optional<PublicationInfo>& info,
@@ -218,6 +226,16 @@ struct Bridge::Impl {
 
   // Publisher thread only.
   std::vector<std::uint64_t> state_sequence;
+  std::vector<std::int64_t> last_state_ns;  // per bus
+  std::vector<bool> cycle_pending;           // per bus: a completed cycle not yet published
+  // state_rate_hz as a cap: a token bucket per bus, in ns of credit, one sample costing
+  // state_cap_ns (1 / state_rate_hz), holding two so that a cycle a little early is not
+  // pushed to a grid of the publisher's own.
+  std::vector<std::int64_t> state_credit_ns;
+  std::vector<std::int64_t> credit_time_ns;
+  std::int64_t state_cap_ns = 0;
+  std::int64_t state_quiet_ns = 0;           // half the state deadline: published then even without a cycle
+  core::WakeSignal publisher_stop;
   std::vector<std::vector<std::map<std::uint16_t, double>>> known_parameters;
   bool parameters_dirty = true;
 
@@ -251,7 +269,13 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
       requests_ready(request_reader),
       waitset(participant),
       scheduler(buses.size()),
-      state_sequence(buses.size(), 0) {
+      state_sequence(buses.size(), 0),
+      last_state_ns(buses.size(), 0),
+      cycle_pending(buses.size(), false),
+      state_credit_ns(buses.size(), 2 * static_cast<std::int64_t>(1e9 / s.state_rate_hz)),
+      credit_time_ns(buses.size(), 0),
+      state_cap_ns(static_cast<std::int64_t>(1e9 / s.state_rate_hz)),
+      state_quiet_ns(qos::state_deadline(s.state_rate_hz) / 2) {
   waitset.attach(wake);
   waitset.attach(commands_ready);
   waitset.attach(requests_ready);
@@ -787,7 +811,7 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
   }
 }
 
-void Bridge::Impl::publish_once(bool diagnostics_due) {
+void Bridge::Impl::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flush) {
   for (std::size_t b = 0; b < buses.size(); ++b) {
     core::BusLoop& loop = *buses[b];
     const std::string& bus_name = loop.settings().name;
@@ -834,15 +858,23 @@ void Bridge::Impl::publish_once(bool diagnostics_due) {
         observer->on_result(b, result);
       }
     }
-    if (loop.snapshots().update()) {
+    state_credit_ns[b] = std::min(2 * state_cap_ns, state_credit_ns[b] + (now_ns - credit_time_ns[b]));
+    credit_time_ns[b] = now_ns;
+    const bool state_due = flush || (cycle_pending[b] && state_credit_ns[b] >= state_cap_ns) ||
+                           now_ns >= last_state_ns[b] + state_quiet_ns;
+    // Only a fresh snapshot is published: a stalled bus thread must look stalled to every client.
+    if ((state_due || diagnostics_due) && loop.snapshots().update()) {
       const core::BusSnapshot& snapshot = loop.snapshots().read_slot();
       publish_state(b, snapshot);
-      if (diagnostics_due) {
-        publish_diagnostics(b, snapshot);
-      }
+      last_state_ns[b] = now_ns;
+      state_credit_ns[b] = std::max<std::int64_t>(0, state_credit_ns[b] - state_cap_ns);
+      cycle_pending[b] = false;
       if (observer != nullptr) {
         observer->on_snapshot(b, snapshot);
       }
+    }
+    if (diagnostics_due) {
+      publish_diagnostics(b, loop.snapshots().read_slot());
     }
   }
   if (parameters_dirty) {
@@ -850,25 +882,47 @@ void Bridge::Impl::publish_once(bool diagnostics_due) {
   }
 }
 
+void Bridge::Impl::wait_for_publishing(std::int64_t next_diagnostics_ns, std::vector<pollfd>& fds) {
+  std::int64_t deadline = next_diagnostics_ns;
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    const std::int64_t credit_due = credit_time_ns[b] + std::max<std::int64_t>(0, state_cap_ns - state_credit_ns[b]);
+    deadline = std::min(deadline, cycle_pending[b] ? credit_due : last_state_ns[b] + state_quiet_ns);
+  }
+  for (pollfd& fd : fds) {
+    fd.revents = 0;
+  }
+  const std::int64_t left = std::max<std::int64_t>(0, deadline - MonotonicClock().now_ns());
+  constexpr std::int64_t kNsPerSecond = 1'000'000'000;
+  const timespec timeout{static_cast<time_t>(left / kNsPerSecond), static_cast<long>(left % kNsPerSecond)};
+  if (ppoll(fds.data(), fds.size(), &timeout, nullptr) <= 0) {
+    return;
+  }
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    if (fds[b].revents != 0) {
+      buses[b]->cycle_signal().lower();
+      cycle_pending[b] = true;
+    }
+  }
+}
+
 void Bridge::Impl::publish_loop() {
-  const auto period = static_cast<std::int64_t>(1e9 / settings.state_rate_hz);
   const auto diagnostics_period = static_cast<std::int64_t>(1e9 / settings.diagnostics_rate_hz);
-  std::int64_t next = MonotonicClock().now_ns();
-  std::int64_t next_diagnostics = next + diagnostics_period;
+  std::int64_t next_diagnostics = MonotonicClock().now_ns() + diagnostics_period;
+  std::vector<pollfd> fds;  // each bus's cycle signal, then the stop signal
+  for (const core::BusLoop* loop : buses) {
+    fds.push_back(pollfd{loop->cycle_signal().fd(), POLLIN, 0});
+  }
+  fds.push_back(pollfd{publisher_stop.fd(), POLLIN, 0});
   while (!stopping.load(std::memory_order_acquire)) {
+    wait_for_publishing(next_diagnostics, fds);
     const std::int64_t now = MonotonicClock().now_ns();
     const bool diagnostics_due = now >= next_diagnostics;
     if (diagnostics_due) {
       next_diagnostics += diagnostics_period * (1 + (now - next_diagnostics) / diagnostics_period);
     }
-    publish_once(diagnostics_due);
-    next += period;
-    if (next < now) {
-      next = now + period;  // late: skip, never catch up in a burst
-    }
-    sleep_until_ns(next);
+    publish_once(diagnostics_due, now, false);
   }
-  publish_once(true);
+  publish_once(true, MonotonicClock().now_ns(), true);
 }
 
 Bridge::Bridge(const BridgeSettings& settings, std::vector<core::BusLoop*> buses, BusObserver* observer)
@@ -885,6 +939,7 @@ void Bridge::start() {
 
 void Bridge::stop() {
   impl_->stopping.store(true, std::memory_order_release);
+  impl_->publisher_stop.raise();
   if (impl_->reader_thread.joinable()) {
     impl_->wake.trigger();
     impl_->reader_thread.join();

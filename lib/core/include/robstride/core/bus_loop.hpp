@@ -100,6 +100,9 @@ class BusLoop : private ProbeSink {
     estop_wanted_.store(on, std::memory_order_release);
     wake_->raise();
   }
+  // Raised once a cycle is complete: every motor whose slot frame went out (since the last
+  // completion) has answered, or one of them reached its next slot first. Its snapshot is already published; the DDS publisher waits on it, and lowers it.
+  [[nodiscard]] const WakeSignal& cycle_signal() const noexcept { return *cycle_done_; }
   // Readable while the port holds frames or events: the bus thread waits on it.
   [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }
   // Raised by submit() and request_estop(); the bus thread waits on it beside the port.
@@ -122,6 +125,7 @@ class BusLoop : private ProbeSink {
   bool send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
   [[nodiscard]] bool addressed_to_us(const protocol::CanFrame& frame) const noexcept;
   void drain_events(std::size_t motor) noexcept;
+  [[nodiscard]] bool awaited_in_cycle() const noexcept;
   void publish(std::int64_t now_ns) noexcept;
 
   BusSettings settings_;
@@ -136,6 +140,9 @@ class BusLoop : private ProbeSink {
   std::unique_ptr<AdminEngine> admin_;
   std::atomic<bool> estop_wanted_{false};
   std::unique_ptr<WakeSignal> wake_ = std::make_unique<WakeSignal>();
+  std::unique_ptr<WakeSignal> cycle_done_ = std::make_unique<WakeSignal>();
+  // The motors whose slot frames went out in the open cycle (bit per motor); 0: no cycle open.
+  std::uint64_t cycle_members_ = 0;
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
   std::array<can::ReceivedFrame, 64> received_{};

@@ -108,6 +108,8 @@ class MotorChannel {
   // Start-up configuration: set by the admin engine once applied and verified,
   // cleared when the motor may have lost it (it went offline: perhaps a reboot).
   void set_configured(bool configured) noexcept { status_.configured = configured; }
+  // A frame went out in this motor's slot and its reply has not come yet.
+  [[nodiscard]] bool awaiting_reply() const noexcept { return awaiting_reply_; }
   void set_run_mode(std::int32_t mode) noexcept { status_.run_mode = mode; }
   void count_store() noexcept { ++status_.stores; }
 

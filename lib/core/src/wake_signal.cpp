@@ -5,15 +5,15 @@
 
 #include <cerrno>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace robstride::core {
 
 WakeSignal::WakeSignal() : fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   if (fd_ < 0) {
-    throw std::runtime_error(std::string("eventfd for a bus thread's wake-up failed: ") + std::strerror(errno));
+    throw std::runtime_error("eventfd for a bus thread's wake-up failed: " + std::system_category().message(errno));
   }
 }
 

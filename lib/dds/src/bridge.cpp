@@ -227,14 +227,14 @@ struct Bridge::Impl {
   // Publisher thread only.
   std::vector<std::uint64_t> state_sequence;
   std::vector<std::int64_t> last_state_ns;  // per bus
-  std::vector<bool> cycle_pending;           // per bus: a completed cycle not yet published
+  std::vector<bool> cycle_pending;          // per bus: a completed cycle not yet published
   // state_rate_hz as a cap: a token bucket per bus, in ns of credit, one sample costing
   // state_cap_ns (1 / state_rate_hz), holding two so that a cycle a little early is not
   // pushed to a grid of the publisher's own.
   std::vector<std::int64_t> state_credit_ns;
   std::vector<std::int64_t> credit_time_ns;
   std::int64_t state_cap_ns = 0;
-  std::int64_t state_quiet_ns = 0;           // half the state deadline: published then even without a cycle
+  std::int64_t state_quiet_ns = 0;  // half the state deadline: published then even without a cycle
   core::WakeSignal publisher_stop;
   std::vector<std::vector<std::map<std::uint16_t, double>>> known_parameters;
   bool parameters_dirty = true;
@@ -438,7 +438,7 @@ std::optional<RequestSender> Bridge::Impl::sender_of(const std::optional<Publica
     refusal = "its writer is no longer known to the daemon (it left); send it again";
     return std::nullopt;
   }
-  const auto sender = info->partitions.size() == 1 ? parse_request_partition(info->partitions.front()) : std::nullopt;
+  auto sender = info->partitions.size() == 1 ? parse_request_partition(info->partitions.front()) : std::nullopt;
   if (!sender) {
     refusal = fmt::format(
         "its writer (participant {}) is in partition(s) '{}', not in exactly one role partition "

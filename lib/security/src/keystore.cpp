@@ -2,14 +2,14 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <stdio.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cstdio>
 
 #include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "robstride/security/smime.hpp"
 
@@ -25,7 +25,7 @@ constexpr mode_t kPublicMode = 0644;
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
   if (!in) {
-    throw KeystoreError(fmt::format("cannot read {}: {}", path.string(), std::strerror(errno)));
+    throw KeystoreError(fmt::format("cannot read {}: {}", path.string(), std::system_category().message(errno)));
   }
   std::ostringstream text;
   text << in.rdbuf();
@@ -36,7 +36,7 @@ std::string read_text(const fs::path& path) {
 void write_new(const fs::path& path, const std::string& text, mode_t mode) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
   if (fd < 0) {
-    throw KeystoreError(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
+    throw KeystoreError(fmt::format("cannot create {}: {}", path.string(), std::system_category().message(errno)));
   }
   std::size_t done = 0;
   while (done < text.size()) {
@@ -47,18 +47,19 @@ void write_new(const fs::path& path, const std::string& text, mode_t mode) {
     if (n <= 0) {
       const int error = errno;
       ::close(fd);
-      throw KeystoreError(fmt::format("cannot write {}: {}", path.string(), std::strerror(error)));
+      throw KeystoreError(fmt::format("cannot write {}: {}", path.string(), std::system_category().message(error)));
     }
     done += static_cast<std::size_t>(n);
   }
   if (::fchmod(fd, mode) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
-    throw KeystoreError(fmt::format("cannot finish {}: {}", path.string(), std::strerror(errno)));
+    throw KeystoreError(fmt::format("cannot finish {}: {}", path.string(), std::system_category().message(errno)));
   }
 }
 
 void make_dir(const fs::path& path, mode_t mode) {
   if (::mkdir(path.c_str(), mode) != 0) {
-    throw KeystoreError(fmt::format("cannot create directory {}: {}", path.string(), std::strerror(errno)));
+    throw KeystoreError(
+        fmt::format("cannot create directory {}: {}", path.string(), std::system_category().message(errno)));
   }
 }
 
@@ -85,7 +86,7 @@ class StagedDir {
   void commit() {
     if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_NOREPLACE) != 0) {
       throw KeystoreError(fmt::format("cannot move {} into place as {}: {}", staging_.string(), target_.string(),
-                                      std::strerror(errno)));
+                                      std::system_category().message(errno)));
     }
     committed_ = true;
   }

@@ -101,7 +101,8 @@ class BusLoop : private ProbeSink {
     wake_->raise();
   }
   // Raised once a cycle is complete: every motor whose slot frame went out (since the last
-  // completion) has answered, or one of them reached its next slot first. Its snapshot is already published; the DDS publisher waits on it, and lowers it.
+  // completion) has answered, or one of them reached its next slot first. Its snapshot is already published; the DDS
+  // publisher waits on it, and lowers it.
   [[nodiscard]] const WakeSignal& cycle_signal() const noexcept { return *cycle_done_; }
   // Readable while the port holds frames or events: the bus thread waits on it.
   [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }

@@ -47,6 +47,23 @@ TEST_CASE("state goes out when a cycle completes, at most state_rate_hz (a cap, 
   CHECK(static_cast<double>(after - before) <= 100.0 * seconds + 2.0);
 }
 
+TEST_CASE("a state sample says when its newest reply came and when each motor's next frame is due") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  const std::int64_t period = static_cast<std::int64_t>(1e9 / daemon.settings.motors[0].rate_hz);
+  REQUIRE(eventually([&] {
+    const auto hip = client.latest("hip");
+    return hip && hip->newest_feedback_ns > 0;
+  }));
+  const auto hip = client.latest("hip");
+  CHECK(hip->newest_feedback_ns <= hip->sample_ns);
+  // The next slot is after the step the sample is of, and no more than one period after it.
+  CHECK(hip->next_slot_ns > hip->sample_ns);
+  CHECK(hip->next_slot_ns <= hip->sample_ns + period);
+}
+
 TEST_CASE("a full bus of 32 motors serves its last motor, and setpoints naming a 33rd are refused, not a crash") {
   std::vector<core::MotorSettings> motors;
   for (std::uint8_t id = 1; id <= core::kMaxMotorsPerBus; ++id) {

@@ -159,6 +159,9 @@ struct Client {
     float position = 0;
     std::uint64_t applied_sequence = 0;
     bool configured = false;
+    std::int64_t next_slot_ns = 0;
+    std::int64_t sample_ns = 0;           // the sample's monotonic_ns
+    std::int64_t newest_feedback_ns = 0;  // the sample's
   };
 
   // Takes state samples; returns the newest view of `motor`, if any arrived.
@@ -167,7 +170,8 @@ struct Client {
       ++state_samples;
       for (std::uint32_t i = 0; i < s.motors._length; ++i) {
         const auto& m = s.motors._buffer[i];
-        views[m.name] = MotorView{m.name, m.lifecycle, m.mode, m.position, m.applied_sequence, m.configured};
+        views[m.name] = MotorView{m.name,       m.lifecycle,    m.mode,         m.position,          m.applied_sequence,
+                                  m.configured, m.next_slot_ns, s.monotonic_ns, s.newest_feedback_ns};
       }
     });
     const auto it = views.find(motor);

@@ -26,8 +26,12 @@ done
 grep -q "^enable shoulder: ok" "$work/sine.out" || { cat "$work/sine.out"; fail "no enable"; }
 grep -q "position" "$work/sine.out" || { cat "$work/sine.out"; fail "no state printed"; }
 grep -q "^disable shoulder: ok" "$work/sine.out" || { cat "$work/sine.out"; fail "no disable"; }
+"$sine_client" --prefix "$prefix" --motor shoulder --duration 1 --phase-lock >"$work/locked.out" ||
+  { cat "$work/locked.out"; fail "sine_client --phase-lock exited $?"; }
+grep -q "position" "$work/locked.out" && grep -q "^disable shoulder: ok" "$work/locked.out" ||
+  { cat "$work/locked.out"; fail "sine_client --phase-lock did not drive and stop the motor"; }
 
 kill -TERM "$pid"
 wait "$pid" || fail "daemon exited $? after SIGTERM"
 pid=
-echo "examples: print_state saw every motor; sine_client drove shoulder and stopped it"
+echo "examples: print_state saw every motor; sine_client drove shoulder and stopped it, on its clock and phase-locked"

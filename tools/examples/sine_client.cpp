@@ -4,6 +4,8 @@
 //
 //   sine_client --motor shoulder --amplitude 0.5 --frequency 0.5 --duration 5
 //   sine_client --keystore build/demo-keystore --identity controller ...   (DDS Security on)
+//   sine_client --phase-lock ...   writes each setpoint just before the motor's next slot, which
+//                                  every state sample gives (next_slot_ns, CLOCK_MONOTONIC)
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -111,6 +113,10 @@ int run(int argc, char** argv) {
   app.add_option("--kp", kp, "MIT stiffness")->capture_default_str();
   app.add_option("--kd", kd, "MIT damping")->capture_default_str();
   app.add_option("--prefix", prefix, "Topic prefix of the daemon")->capture_default_str();
+  bool phase_lock = false;
+  app.add_flag("--phase-lock", phase_lock,
+               "Write each setpoint 0.5 ms before the motor's next slot (from the state samples) instead of on "
+               "this program's own clock: one slot less of waiting");
   std::string keystore = security::default_keystore().string();
   std::string identity_name;
   app.add_option("--keystore", keystore, "DDS Security keystore")->capture_default_str();
@@ -153,6 +159,9 @@ int run(int argc, char** argv) {
   auto next = start;
   auto next_print = start;
   std::uint64_t seen = 0;
+  // steady_clock is CLOCK_MONOTONIC on Linux, the clock of next_slot_ns (same host).
+  constexpr auto kLead = std::chrono::microseconds(500);  // the DDS hop, and a margin
+  std::optional<Clock::time_point> next_slot;
   while (Clock::now() - start < std::chrono::duration<double>(duration)) {
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     setpoint.position = static_cast<float>(amplitude * std::sin(2.0 * M_PI * frequency * t));
@@ -161,6 +170,9 @@ int run(int argc, char** argv) {
     session.state.take([&](const dds::msg::BusState& s) {
       for (std::uint32_t i = 0; i < s.motors._length; ++i) {
         const auto& m = s.motors._buffer[i];
+        if (motor_name == m.name) {
+          next_slot = Clock::time_point(std::chrono::nanoseconds(m.next_slot_ns));
+        }
         if (motor_name == m.name && Clock::now() >= next_print) {
           next_print += std::chrono::milliseconds(100);
           ++seen;
@@ -170,6 +182,15 @@ int run(int argc, char** argv) {
       }
     });
     next += std::chrono::duration_cast<Clock::duration>(period);
+    if (phase_lock && next_slot) {
+      // The slot after the one this setpoint can still make, less the lead; on this program's own
+      // period when that is already past.
+      auto aimed = *next_slot - kLead;
+      while (aimed <= Clock::now()) {
+        aimed += std::chrono::duration_cast<Clock::duration>(period);
+      }
+      next = aimed;
+    }
     std::this_thread::sleep_until(next);
   }
   const auto disabled = session.ask(core::AdminOp::disable, motor, ok);

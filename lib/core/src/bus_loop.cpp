@@ -255,6 +255,7 @@ void BusLoop::publish(std::int64_t now_ns) noexcept {
   std::uint64_t dropped_events = 0;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     s.motors[i] = channels_[i].status();
+    s.next_slot_ns[i] = schedule_.due_ns(i);
     dropped_events += channels_[i].events().dropped();
   }
   s.time_ns = now_ns;

@@ -733,6 +733,7 @@ void Bridge::Impl::publish_parameters() {
 void Bridge::Impl::publish_state(std::size_t bus, const core::BusSnapshot& s) {
   const core::BusSettings& settings_of_bus = buses[bus]->settings();
   std::vector<msg::MotorState> motors(s.count);
+  std::int64_t newest_feedback = 0;
   for (std::size_t i = 0; i < s.count; ++i) {
     const core::MotorStatus& m = s.motors[i];
     msg::MotorState& out = motors[i];
@@ -751,12 +752,15 @@ void Bridge::Impl::publish_state(std::size_t bus, const core::BusSnapshot& s) {
     out.temperature = m.temperature;
     out.feedback_age_ns = m.feedback_ns == 0 ? -1 : s.time_ns - m.feedback_ns;
     out.applied_sequence = m.applied_sequence;
+    out.next_slot_ns = s.next_slot_ns[i];
+    newest_feedback = std::max(newest_feedback, m.feedback_ns);
   }
   msg::BusState out{};
   set_text(out.bus, settings_of_bus.name);
   out.sequence_number = ++state_sequence[bus];
   out.monotonic_ns = s.time_ns;
   out.wall_ns = wall_clock_ns();
+  out.newest_feedback_ns = newest_feedback;
   point_at(out.motors, motors);
   if (!state_writer.write(out)) {
     ++write_failures;

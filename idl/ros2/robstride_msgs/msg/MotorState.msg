@@ -30,3 +30,4 @@ float32 torque
 float32 temperature
 int64 feedback_age_ns
 uint64 applied_sequence
+int64 next_slot_ns

@@ -46,6 +46,7 @@ struct BusLoopStats {
 
 struct BusSnapshot {
   std::array<MotorStatus, kMaxMotorsPerBus> motors{};
+  std::array<std::int64_t, kMaxMotorsPerBus> next_slot_ns{};  // when each motor's next frame is due
   std::size_t count = 0;
   std::int64_t time_ns = 0;
   BusLoopStats stats;

@@ -270,3 +270,41 @@ TEST_CASE("bad input from clients is refused with a reason and stalls nothing") 
   const auto samples = daemon.bridge->stats().state_samples;
   CHECK(eventually([&] { return daemon.bridge->stats().state_samples > samples + 10; }));
 }
+
+TEST_CASE("after a reload, a setpoint over DDS is clamped by the new limits, wider or narrower, not the old") {
+  auto hip = ddsrig::motor("hip", 1, protocol::Model::rs00);
+  hip.limits.position_max = 0.4F;
+  ddsrig::Daemon daemon({hip});
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  REQUIRE(client.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);
+  std::uint64_t seq = 0;
+  const auto settles_at = [&](float commanded, float expected) {
+    return eventually([&] {
+      auto s = ddsrig::setpoint("hip", ControlMode::mit);
+      s.position = commanded;
+      s.kp = 20.0F;
+      s.kd = 1.0F;
+      client.send({s}, ++seq);
+      const auto v = client.latest("hip");
+      return v && v->lifecycle == kEnabled && std::fabs(v->position - expected) < 0.03F;
+    });
+  };
+  const auto reload = [&](float position_max) {
+    core::AdminRequest r;
+    r.op = AdminOp::set_limits;
+    r.motor = 0;
+    r.limits = hip.limits;
+    r.limits.position_max = position_max;
+    r.command_timeout_ms = hip.command_timeout_ms;
+    r.on_timeout = hip.on_timeout;
+    r.damp_kd = hip.damp_kd;
+    daemon.bridge->submit_own(0, r);
+  };
+  CHECK(settles_at(1.0F, 0.4F));
+  reload(0.8F);
+  CHECK(settles_at(1.0F, 0.8F));  // beyond the old limit, inside the new one
+  reload(0.2F);
+  CHECK(settles_at(0.6F, 0.2F));  // inside the old limit, beyond the new one
+}

@@ -65,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const rp::Ranges ranges = motor.spec.ranges;
   for (std::size_t i = 0; i < records; ++i) {
     const auto wire = setpoint_from(data + i * kRecordSize);
-    const auto checked = robstride::dds::check_setpoint(wire, motor.limits, i + 1);
+    const auto checked = robstride::dds::check_setpoint(wire, i + 1);
     const std::uint64_t applied_before = rig.status(0).applied_sequence;
     if (checked.ok()) {
       rig.setpoint(0, checked.value());

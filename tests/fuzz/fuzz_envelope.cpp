@@ -84,7 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                          &wire.velocity_limit, &wire.current_limit, &wire.acceleration}) {
           *f = (in.byte() & 1) != 0 ? in.number() : 0.0F;
         }
-        const auto checked = robstride::dds::check_setpoint(wire, limits, static_cast<std::uint64_t>(step) + 1);
+        const auto checked = robstride::dds::check_setpoint(wire, static_cast<std::uint64_t>(step) + 1);
         if (checked.ok()) {
           rig.setpoint(0, checked.value());
         }

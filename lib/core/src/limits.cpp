@@ -113,15 +113,22 @@ std::string check_limits(const MotorLimits& l, const protocol::Ranges& r) {
   return {};
 }
 
+const char* non_finite_field(const Setpoint& setpoint) noexcept {
+  for (const FieldRef& field : kFields) {
+    if (!std::isfinite(setpoint.*field.member)) {
+      return field.name;
+    }
+  }
+  return nullptr;
+}
+
 LimitResult apply_limits(const Setpoint& setpoint, const MotorLimits& l) noexcept {
   LimitResult result;
   result.setpoint = setpoint;
-  for (const FieldRef& field : kFields) {
-    if (!std::isfinite(setpoint.*field.member)) {
-      result.outcome = LimitOutcome::rejected;
-      result.rejected_field = field.name;
-      return result;
-    }
+  if (const char* field = non_finite_field(setpoint)) {
+    result.outcome = LimitOutcome::rejected;
+    result.rejected_field = field;
+    return result;
   }
   Setpoint& s = result.setpoint;
   std::uint16_t& c = result.clamped;

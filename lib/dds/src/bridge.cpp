@@ -375,7 +375,7 @@ void Bridge::Impl::handle_command(const msg::Command& command, dds_instance_hand
       continue;
     }
     core::BusLoop& loop = *buses[ref->bus];
-    const auto checked = check_setpoint(wire, loop.settings().motors[ref->motor].limits, command.sequence_number);
+    const auto checked = check_setpoint(wire, command.sequence_number);
     if (!checked.ok()) {
       ++refused_setpoints;
       refuse(loop.settings().name, name,

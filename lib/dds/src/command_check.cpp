@@ -34,8 +34,7 @@ constexpr std::array<Field, 9> kFields{{
 
 }  // namespace
 
-Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, const core::MotorLimits& limits,
-                                                   std::uint64_t sequence) {
+Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, std::uint64_t sequence) {
   const auto known = wire::control_mode(sample.mode);
   if (!known) {
     return fmt::format("mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", sample.mode);
@@ -59,9 +58,8 @@ Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sam
   s.current_limit = sample.current_limit;
   s.acceleration = sample.acceleration;
   s.sequence = sequence;
-  const core::LimitResult limited = core::apply_limits(s, limits);
-  if (limited.outcome == core::LimitOutcome::rejected) {
-    return core::describe_limit_result(s, limited);
+  if (const char* field = core::non_finite_field(s)) {
+    return fmt::format("{} setpoint rejected: {} is not a finite number", core::control_mode_name(mode), field);
   }
   return s;
 }

@@ -52,6 +52,9 @@ struct LimitResult {
 // Clamps each field the mode uses into `limits`; refuses a setpoint with a
 // NaN or infinite field (no safe value can be guessed for it).
 LimitResult apply_limits(const Setpoint& setpoint, const MotorLimits& limits) noexcept;
+// The name of the first field of `setpoint` that is not a finite number, or null: what makes
+// apply_limits reject a setpoint whatever the limits.
+const char* non_finite_field(const Setpoint& setpoint) noexcept;
 
 // "position 3.2 clamped to 2.0, torque …" for a report.
 std::string describe_limit_result(const Setpoint& requested, const LimitResult& result);

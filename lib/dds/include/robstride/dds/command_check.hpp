@@ -12,8 +12,8 @@ namespace robstride::dds {
 // A client's setpoint, checked before it reaches a motor's mailbox: a known
 // mode, finite fields, and no field the mode does not use (a non-zero kp in a
 // velocity setpoint is a client bug, not something to ignore). The limits are
-// applied again on the bus thread; here they only give the refusal its reason.
-Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, const core::MotorLimits& limits,
-                                                   std::uint64_t sequence);
+// the bus thread's alone: it clamps with the ones it runs now (a reload's), so
+// no other thread holds a copy that could go stale.
+Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, std::uint64_t sequence);
 
 }  // namespace robstride::dds

@@ -107,6 +107,10 @@ hold_frames=$(mit_after 7FE#02 7FE#03)
 bad_timeout=$(grep -E " 1200FD01#2870" "$work/dump.log" | grep -v "#28700000A00F0000" | head -n 3 || true)
 [[ -z $bad_timeout ]] || fail "canTimeout written with another value: $bad_timeout"
 grep -q " 1200FD01#28700000A00F0000" "$work/dump.log" || fail "canTimeout was never written"
+# The forged feedback said +11 rad. The real joint may stand past its limit of 1: the envelope
+# acts 0.1 rad (position_limit_margin) past it, on a reply up to one 10 ms slot old, with the
+# next frame up to one slot later, at 8 rad/s (0.26 rad), plus braking. Anything near +11 is a
+# forged position trusted.
 position=$(ctl status elbow --json | sed -E 's/.*"position":([-0-9.e]+).*/\1/')
-awk -v p="$position" 'BEGIN { exit !(p > -1.2 && p < 1.2) }' || fail "elbow's trusted position is $position"
+awk -v p="$position" 'BEGIN { exit !(p > -1.5 && p < 1.5) }' || fail "elbow's trusted position is $position"
 echo "robstrided envelope on vcan0: $mit_frames MIT frames all inside [-1, 1] ($hold_frames while holding after forged +11 rad feedback), canTimeout only 4000 ticks, forged jumps faulted as implausible feedback"

@@ -10,6 +10,7 @@
 #include "robstride/core/bus_thread.hpp"
 #include "robstride/core/limits.hpp"
 #include "robstride/sim/sim_bus.hpp"
+#include "sim_rig.hpp"
 
 using namespace robstride;
 
@@ -19,12 +20,7 @@ namespace {
 struct LiveBus {
   explicit LiveBus(double rate_hz) : bus(sim::SimBusConfig{}, clock) {
     settings.name = "live";
-    core::MotorSettings m;
-    m.name = "m1";
-    m.id = 1;
-    m.spec = protocol::model_spec(protocol::Model::rs00);
-    m.rate_hz = rate_hz;
-    m.limits = core::limits_from_ranges(m.spec.ranges);
+    const core::MotorSettings m = rig::motor("m1", 1, protocol::Model::rs00, rate_hz);
     settings.motors.push_back(m);
     bus.add_motor(sim::default_motor_config(m.spec.model, m.id));
     port = bus.connect("robstrided");

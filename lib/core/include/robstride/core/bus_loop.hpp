@@ -60,9 +60,9 @@ struct BusEvent {
 
 // One bus's control loop, driven by step(now): read what arrived, run the
 // admin engine, send each motor's frame when its slot comes, publish a
-// snapshot and the motors' events. The real-time thread calls it between
-// absolute sleeps; tests call it on simulated time. After construction it
-// allocates nothing and takes no lock.
+// snapshot and the motors' events. The real-time thread calls it whenever it
+// wakes (a deadline, a frame on the port, the wake signal); tests call it on
+// simulated time. After construction it allocates nothing and takes no lock.
 class BusLoop : private ProbeSink {
  public:
   static constexpr std::size_t kEventCapacity = 256;

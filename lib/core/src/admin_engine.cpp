@@ -39,9 +39,6 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
       periods_ns_(std::move(periods_ns)),
       port_(port),
       probes_(probes),
-      requests_(kRequestCapacity),
-      urgent_requests_(kUrgentCapacity),
-      results_(kResultCapacity),
       // One probe and its answer per interval fits in what the control frames leave.
       scan_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
                                       (bitrate * std::max(spare_load, 0.05)))),

@@ -103,9 +103,9 @@ class AdminEngine {
   std::vector<std::int64_t> periods_ns_;
   can::Port& port_;
   ProbeSink& probes_;
-  can::SpscQueue<AdminRequest> requests_;
-  can::SpscQueue<AdminRequest> urgent_requests_;
-  can::SpscQueue<AdminResult> results_;
+  can::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
+  can::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_requests_;
+  can::FixedSpscQueue<AdminResult, kResultCapacity> results_;
   std::array<Urgent, kUrgentCapacity> urgent_{};
 
   AdminRequest op_;

@@ -60,13 +60,15 @@ Outcome try_rate(int motors, double rate_hz, std::uint32_t bitrate) {
   auto port = bus.connect("daemon");
   std::int64_t now = 0;
   core::BusLoop loop(bus_settings, *port, now);
+  core::BusInbox inbox = loop.take_inbox();
+  core::BusOutbox outbox = loop.take_outbox();
   core::Setpoint hold;
   hold.mode = core::ControlMode::mit;
   hold.kp = 5.0F;
   hold.kd = 0.5F;
   hold.sequence = 1;
   for (int i = 0; i < motors; ++i) {
-    loop.mailbox(static_cast<std::size_t>(i)).write(hold);
+    inbox.post(static_cast<std::size_t>(i), hold);
   }
   const auto run_to = [&](std::int64_t end) {
     while (now < end) {
@@ -74,10 +76,10 @@ Outcome try_rate(int motors, double rate_hz, std::uint32_t bitrate) {
       bus.run_until(now);
       loop.step(now);
       core::AdminResult ignored_result;
-      while (loop.take_result(ignored_result)) {
+      while (outbox.take_result(ignored_result)) {
       }
       core::BusEvent ignored_event;
-      while (loop.take_event(ignored_event)) {
+      while (outbox.take_event(ignored_event)) {
       }
     }
   };

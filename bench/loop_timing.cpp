@@ -86,6 +86,7 @@ int run(int argc, char** argv) {
     bus->port = bus->sim.connect("robstrided");
     bus->sim.start();
     bus->loop = std::make_unique<core::BusLoop>(settings, *bus->port, clock.now_ns());
+    core::BusInbox inbox = bus->loop->take_inbox();
     bus->thread = std::make_unique<core::BusThread>(*bus->loop);
     for (const auto& p : bus->thread->start(realtime)) {
       problems.push_back(p);
@@ -96,7 +97,7 @@ int run(int argc, char** argv) {
       hold.kp = 5.0F;
       hold.kd = 0.5F;
       hold.sequence = 1;
-      bus->loop->mailbox(i).write(hold);
+      inbox.post(i, hold);
     }
     all.push_back(std::move(bus));
   }

@@ -26,6 +26,9 @@ buses:                       # one real-time thread per bus
     bitrate: 1000000         # 1000000 (default), 500000, 250000 or 125000; must match the motors
     host_id: 0xFD            # the id this daemon uses as host (bits 15..8 of requests); default 0xFD
     max_load: 0.8            # refuse schedules above this fraction of the bitrate; the rest is for admin frames
+    schedule: spread         # spread (default): each motor at its own phase, one wake-up per frame, the bus
+                             # evenly loaded; grouped: every motor due in a tick back to back, one wake-up per
+                             # tick (less CPU with many motors; a burst on the wire, later replies for the last)
     # sim:                   # interface: sim only
     #   seed: 1              # wire-fault generator seed
     #   tx_queue_frames: 32
@@ -37,6 +40,11 @@ buses:                       # one real-time thread per bus
         # ranges: {position: 12.57, velocity: 20, torque: 60, kp: 5000, kd: 100, current: 43}
         #                    # override the model's manual ranges (old firmware, other tables)
         rate_hz: 500         # command/feedback frames per second, 1..2000; default 100
+        trigger: clock       # clock (default): a frame every 1/rate_hz, with the newest setpoint;
+                             # setpoint: a fresh setpoint goes out at once (one frame of latency, for a
+                             # controller with its own loop), at most rate_hz, which the budget counts
+        # min_rate_hz: 20    # trigger setpoint only: the clock's poll rate while no setpoints come (feedback,
+                             # watchdogs); default max(20, 2000 / command_timeout_ms), at most rate_hz
         mode: mit            # mode at start: mit, position (CSP), velocity, current, damp, hold; default mit
         limits:              # every setpoint is clamped into these (reported); defaults: the model's ranges
           position: [-1.5, 1.5]  # rad

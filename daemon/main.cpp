@@ -54,7 +54,7 @@ constexpr std::int64_t kTickNs = 250'000'000;            // supervisor checks (a
 std::int64_t stall_after_ns(const core::BusSettings& bus) {
   double slowest_hz = 1000;
   for (const auto& m : bus.motors) {
-    slowest_hz = std::min(slowest_hz, m.rate_hz);
+    slowest_hz = std::min(slowest_hz, core::clock_rate_hz(m));
   }
   return std::max<std::int64_t>(500'000'000, static_cast<std::int64_t>(10e9 / slowest_hz));
 }
@@ -77,12 +77,14 @@ void print_check(const config::DaemonConfig& config, const std::string& path) {
   fmt::print("{}: valid; {} bus(es)\n", path, config.buses.size());
   for (std::size_t i = 0; i < config.buses.size(); ++i) {
     const auto& bus = config.buses[i];
-    fmt::print("\nbus {} on {} (host id 0x{:02X}), {} motor(s):\n", bus.name, bus.interface, bus.host_id,
-               bus.motors.size());
+    fmt::print("\nbus {} on {} (host id 0x{:02X}), schedule {}, {} motor(s):\n", bus.name, bus.interface, bus.host_id,
+               core::schedule_plan_name(bus.schedule), bus.motors.size());
     for (const auto& m : bus.motors) {
-      fmt::print("  {:<16} id {:>3}  {:<9} {:>6.0f} Hz  mode {:<8} timeout {} ms -> {}{}\n", m.name, m.id,
+      const std::string trigger =
+          m.trigger == core::Trigger::setpoint ? fmt::format("  on setpoints, polled at {:.0f} Hz", m.min_rate_hz) : "";
+      fmt::print("  {:<16} id {:>3}  {:<9} {:>6.0f} Hz  mode {:<8} timeout {} ms -> {}{}{}\n", m.name, m.id,
                  protocol::model_name(m.spec.model), m.rate_hz, core::control_mode_name(m.mode), m.command_timeout_ms,
-                 core::timeout_action_name(m.on_timeout), m.enable_on_start ? "  enabled at start" : "");
+                 core::timeout_action_name(m.on_timeout), trigger, m.enable_on_start ? "  enabled at start" : "");
     }
     fmt::print("{}\n", config.budgets[i].arithmetic);
   }

@@ -6,6 +6,7 @@ add_library(robstride_core
   src/admin_engine.cpp
   src/admin_plan.cpp
   src/admin_urgent.cpp
+  src/bus_handles.cpp
   src/bus_budget.cpp
   src/bus_loop.cpp
   src/bus_thread.cpp
@@ -14,6 +15,7 @@ add_library(robstride_core
   src/limits.cpp
   src/motor_channel.cpp
   src/motor_event.cpp
+  src/motor_timing.cpp
   src/param_policy.cpp
   src/realtime.cpp
   src/scan_run.cpp

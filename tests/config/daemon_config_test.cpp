@@ -96,7 +96,16 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
       {one_motor("        limits: {position: 1}\n"), "limits.position: expected [min, max] in rad"},
       {one_motor("        command_timeout_ms: 2\n        rate_hz: 500\n"),
        "2 ms is shorter than two periods at 500 Hz (4.0 ms)"},
-      {one_motor("        motor_can_timeout_ms: 5\n"), "motor_can_timeout_ms: 5 ms must be from three periods"},
+      {one_motor("        motor_can_timeout_ms: 5\n"), "motor_can_timeout_ms: 5 ms must be from three clock periods"},
+      {one_motor("        trigger: event\n"), "unknown trigger 'event' (known: clock, setpoint)"},
+      {one_motor("        min_rate_hz: 10\n"), "only a motor with 'trigger: setpoint' takes min_rate_hz"},
+      {one_motor("        trigger: setpoint\n        rate_hz: 200\n        min_rate_hz: 300\n"),
+       "min_rate_hz: 300 Hz must be from 1 to rate_hz (200 Hz)"},
+      {one_motor("        trigger: setpoint\n        min_rate_hz: 5\n"),
+       "5 Hz polls every 200.0 ms: the command watchdog (100 ms) would act up to a poll late; set min_rate_hz to 20"},
+      {one_motor("        trigger: setpoint\n        min_rate_hz: 12\n        command_timeout_ms: 200\n"),
+       "motor_can_timeout_ms: 200 ms (the default) must be from three clock periods (250.0 ms)"},
+      {one_motor("", "    schedule: burst\n"), "unknown schedule 'burst' (known: spread, grouped)"},
       {one_motor("        on_timeout: brake\n"), "unknown timeout action 'brake' (known: damp, hold, disable)"},
       {one_motor("        params: {loc_kpp: 3}\n"), "params.loc_kpp: unknown parameter"},
       {one_motor("        params: {run_mode: 1}\n"),
@@ -133,6 +142,24 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
     INFO(c.yaml);
     CHECK_THROWS_WITH(parse_daemon_config(c.yaml, "c.yaml"), Catch::Contains(c.message));
   }
+}
+
+TEST_CASE(
+    "trigger and schedule: clock and spread by default; setpoint polls at min_rate_hz, derived from the watchdog") {
+  const auto plain = parse_daemon_config(one_motor(""), "c.yaml");
+  CHECK(plain.buses[0].schedule == robstride::core::SchedulePlan::spread);
+  CHECK(plain.buses[0].motors[0].trigger == robstride::core::Trigger::clock);
+  CHECK(robstride::core::clock_rate_hz(plain.buses[0].motors[0]) == 100);
+  const auto triggered = parse_daemon_config(
+      one_motor("        trigger: setpoint\n        rate_hz: 1000\n        command_timeout_ms: 50\n",
+                "    schedule: grouped\n"),
+      "c.yaml");
+  const auto& m = triggered.buses[0].motors[0];
+  CHECK(triggered.buses[0].schedule == robstride::core::SchedulePlan::grouped);
+  CHECK(m.trigger == robstride::core::Trigger::setpoint);
+  CHECK(m.min_rate_hz == 40);  // two polls within the 50 ms watchdog
+  CHECK(robstride::core::clock_rate_hz(m) == 40);
+  CHECK(triggered.budgets[0].bits_per_second == Approx(1000 * 2 * 160.0).epsilon(0.01));  // at rate_hz, its most
 }
 
 TEST_CASE("eight motors at 1 kHz on one 1 Mbit/s bus are refused with the arithmetic") {

@@ -13,6 +13,7 @@ robstride_add_test_binary(core_tests
     realtime_test.cpp
     schedule_test.cpp
     triple_buffer_test.cpp
+    trigger_test.cpp
   LIBS robstride::core robstride::sim)
 
 # Its own binary: it replaces the global operator new to count allocations.

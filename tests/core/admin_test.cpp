@@ -247,7 +247,7 @@ TEST_CASE("a full request queue says so instead of growing") {
   core::AdminRequest r = param_request(AdminOp::read_param, 0, kLocKp);
   std::size_t accepted = 0;
   for (int i = 0; i < 40; ++i) {
-    accepted += rig.loop->submit(r) ? 1U : 0U;
+    accepted += rig.inbox->submit(r) ? 1U : 0U;
   }
   CHECK(accepted == core::AdminEngine::kRequestCapacity);
 }
@@ -257,8 +257,7 @@ TEST_CASE("admin operations interleaved with a 1 kHz loop cost no slot, no reply
   REQUIRE(rig.ready());
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   REQUIRE(rig.simple(AdminOp::enable, 1)->status == AdminStatus::ok);
-  REQUIRE(rig.loop->snapshots().update());
-  const core::BusLoopStats before = rig.loop->snapshots().read_slot().stats;
+  const core::BusLoopStats before = rig.snapshot().stats;
   const std::uint64_t missed_before = rig.status(0).missed_replies + rig.status(1).missed_replies;
   const std::int64_t start = rig.now;
   std::size_t ok = 0;
@@ -266,8 +265,8 @@ TEST_CASE("admin operations interleaved with a 1 kHz loop cost no slot, no reply
   for (int i = 0; i < 40; ++i) {
     auto write = param_request(AdminOp::write_param, static_cast<std::uint8_t>(i % 2), kLocKp, 30.0 + i);
     write.verify = true;
-    REQUIRE(rig.loop->submit(write));
-    REQUIRE(rig.loop->submit(param_request(AdminOp::read_param, static_cast<std::uint8_t>(i % 2), 0x7019)));
+    REQUIRE(rig.inbox->submit(write));
+    REQUIRE(rig.inbox->submit(param_request(AdminOp::read_param, static_cast<std::uint8_t>(i % 2), 0x7019)));
     for (int k = 0; k < 10; ++k) {
       rig.setpoint(0, rig::mit(0.2F, 10.0F, 0.5F, ++seq));
       rig.setpoint(1, rig::mit(-0.2F, 10.0F, 0.5F, seq));
@@ -278,8 +277,7 @@ TEST_CASE("admin operations interleaved with a 1 kHz loop cost no slot, no reply
   for (const auto& r : rig.results) {
     ok += r.status == AdminStatus::ok && (r.op == AdminOp::write_param || r.op == AdminOp::read_param) ? 1U : 0U;
   }
-  REQUIRE(rig.loop->snapshots().update());
-  const core::BusLoopStats& after = rig.loop->snapshots().read_slot().stats;
+  const core::BusLoopStats& after = rig.snapshot().stats;
   const auto slots = static_cast<std::uint64_t>((rig.now - start) / kMs) * 2;
   CHECK(ok == 80);
   CHECK(after.overruns == before.overruns);
@@ -335,11 +333,11 @@ TEST_CASE("a disable is acted on at once, while a scan of every id and a queue o
   core::AdminRequest scan;
   scan.op = AdminOp::scan;
   scan.tag = 900;
-  REQUIRE(rig.loop->submit(scan));
+  REQUIRE(rig.inbox->submit(scan));
   for (std::uint64_t tag = 901; tag < 920; ++tag) {
     auto read = param_request(AdminOp::read_param, 1, kLocKp);
     read.tag = tag;
-    REQUIRE(rig.loop->submit(read));
+    REQUIRE(rig.inbox->submit(read));
   }
   rig.run(20 * kMs);
   const auto disabled = rig.simple(AdminOp::disable, 0);

@@ -88,6 +88,8 @@ TEST_CASE("the bus loop's steps allocate nothing: configuring, streaming, switch
   }
   auto port = bus.connect("daemon");
   core::BusLoop loop(settings, *port, 0);
+  core::BusInbox inbox = loop.take_inbox();
+  core::BusOutbox outbox = loop.take_outbox();
 
   std::size_t counted = 0;
   std::uint64_t steps = 0;
@@ -96,12 +98,12 @@ TEST_CASE("the bus loop's steps allocate nothing: configuring, streaming, switch
     bus.run_until(now);
     // The producer side, outside the counted region, as another thread would.
     if (now == 100'000'000) {
-      loop.submit(request(core::AdminOp::enable, 0));
-      loop.submit(request(core::AdminOp::enable, 1));
-      loop.submit(request(core::AdminOp::write_param, 2));
-      loop.submit(request(core::AdminOp::read_param, 3));
-      loop.submit(request(core::AdminOp::version, 3));
-      loop.submit(request(core::AdminOp::scan, 0));
+      inbox.submit(request(core::AdminOp::enable, 0));
+      inbox.submit(request(core::AdminOp::enable, 1));
+      inbox.submit(request(core::AdminOp::write_param, 2));
+      inbox.submit(request(core::AdminOp::read_param, 3));
+      inbox.submit(request(core::AdminOp::version, 3));
+      inbox.submit(request(core::AdminOp::scan, 0));
     }
     if (now % 10'000'000 == 0) {
       core::Setpoint s;
@@ -110,12 +112,12 @@ TEST_CASE("the bus loop's steps allocate nothing: configuring, streaming, switch
       s.kp = 10.0F;
       s.kd = 0.5F;
       s.sequence = static_cast<std::uint64_t>(now);
-      loop.mailbox(0).write(s);
+      inbox.post(0, s);
       core::Setpoint v;
       v.mode = core::ControlMode::velocity;
       v.velocity = 2.0F;
       v.sequence = static_cast<std::uint64_t>(now);
-      loop.mailbox(1).write(v);
+      inbox.post(1, v);
     }
     armed = true;
     allocations = 0;
@@ -124,12 +126,12 @@ TEST_CASE("the bus loop's steps allocate nothing: configuring, streaming, switch
     counted += allocations;
     ++steps;
     core::AdminResult r;
-    while (loop.take_result(r)) {
+    while (outbox.take_result(r)) {
       results += r.status == core::AdminStatus::ok ? 1 : 0;
     }
   }
-  REQUIRE(loop.snapshots().update());
-  const auto& stats = loop.snapshots().read_slot().stats;
+  REQUIRE(outbox.take_snapshot());
+  const auto& stats = outbox.snapshot().stats;
   CHECK(stats.frames_sent >= 800U);
   CHECK(stats.scan_probes >= 8U);
   CHECK(loop.channel(0).status().lifecycle == core::Lifecycle::enabled);

@@ -16,7 +16,7 @@ TEST_CASE("disabled motors are polled with stop at their rate and report feedbac
   rig::Rig rig;
   REQUIRE(rig.ready());
   static_cast<void>(rig.sniffed_requests());
-  const auto sent_before = rig.loop->snapshots().update() ? rig.loop->snapshots().read_slot().stats.frames_sent : 0;
+  const auto sent_before = rig.snapshot().stats.frames_sent;
   rig.run(100 * kMs);
   // 50 slots per motor in 100 ms; the last frame may still be on the wire.
   const auto requests = rig.sniffed_requests();
@@ -28,8 +28,7 @@ TEST_CASE("disabled motors are polled with stop at their rate and report feedbac
     CHECK(rig.status(i).missed_in_a_row <= 1);
   }
   CHECK_FALSE(rig.bus.motor(1)->enabled());
-  REQUIRE(rig.loop->snapshots().update());
-  const auto& snapshot = rig.loop->snapshots().read_slot();
+  const auto& snapshot = rig.snapshot();
   CHECK(snapshot.count == 2);
   CHECK(snapshot.stats.frames_sent - sent_before == 100);
   CHECK(snapshot.stats.overruns == 0);
@@ -206,17 +205,15 @@ TEST_CASE("bus-off and its recovery reach the monitor side as port events and in
   REQUIRE(rig.ready());
   rig.bus.post([](sim::SimBus& b, std::int64_t) { b.bus_off(20 * kMs); });
   rig.run(5 * kMs);
-  REQUIRE(rig.loop->snapshots().update());
-  CHECK(rig.loop->snapshots().read_slot().stats.bus_state == can::BusState::bus_off);
+  CHECK(rig.snapshot().stats.bus_state == can::BusState::bus_off);
   rig.run(100 * kMs);
   std::vector<can::BusEventKind> kinds;
   can::BusEvent e;
-  while (rig.loop->take_port_event(e)) {
+  while (rig.outbox->take_port_event(e)) {
     kinds.push_back(e.kind);
   }
   CHECK(std::find(kinds.begin(), kinds.end(), can::BusEventKind::restarted) != kinds.end());
-  REQUIRE(rig.loop->snapshots().update());
-  CHECK(rig.loop->snapshots().read_slot().stats.bus_state == can::BusState::error_active);
+  CHECK(rig.snapshot().stats.bus_state == can::BusState::error_active);
   CHECK(rig.status(0).lifecycle == Lifecycle::disabled);  // offline during the bus-off, back by itself
 }
 

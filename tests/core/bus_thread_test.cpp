@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "robstride/clock/clock.hpp"
@@ -26,6 +27,8 @@ struct LiveBus {
     port = bus.connect("robstrided");
     bus.start();
     loop = std::make_unique<core::BusLoop>(settings, *port, clock.now_ns());
+    inbox.emplace(loop->take_inbox());
+    outbox.emplace(loop->take_outbox());
     thread = std::make_unique<core::BusThread>(*loop);
     thread->start(core::RealtimeSettings{});
   }
@@ -43,14 +46,14 @@ struct LiveBus {
   template <typename Ready>
   core::BusSnapshot wait_for(Ready ready) {
     for (int i = 0; i < 60'000; ++i) {
-      loop->snapshots().update();
-      if (const core::BusSnapshot& s = loop->snapshots().read_slot(); ready(s)) {
+      outbox->take_snapshot();
+      if (const core::BusSnapshot& s = outbox->snapshot(); ready(s)) {
         return s;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     FAIL("the bus never reached the awaited state");
-    return loop->snapshots().read_slot();
+    return outbox->snapshot();
   }
 
   MonotonicClock clock;
@@ -59,6 +62,8 @@ struct LiveBus {
   std::unique_ptr<can::Port> port;
   std::unique_ptr<core::BusLoop> loop;
   std::unique_ptr<core::BusThread> thread;
+  std::optional<core::BusInbox> inbox;
+  std::optional<core::BusOutbox> outbox;
 };
 
 }  // namespace
@@ -93,6 +98,6 @@ TEST_CASE("a request and an e-stop raise the bus thread's wake signal, and its n
   core::AdminRequest read;
   read.op = core::AdminOp::read_param;
   read.param = 0x7019;
-  CHECK(loop.submit(read));
+  CHECK(live.inbox->submit(read));
   CHECK(raised(loop));
 }

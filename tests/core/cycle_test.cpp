@@ -9,10 +9,10 @@ using namespace robstride;
 namespace {
 
 // Whether the loop raised its cycle signal since the last call (and lowers it, as the publisher does).
-bool cycle_completed(const core::BusLoop& loop) {
-  pollfd fd{loop.cycle_signal().fd(), POLLIN, 0};
+bool cycle_completed(const core::BusOutbox& outbox) {
+  pollfd fd{outbox.cycle_signal().fd(), POLLIN, 0};
   const bool raised = ::poll(&fd, 1, 0) == 1;
-  loop.cycle_signal().lower();
+  outbox.cycle_signal().lower();
   return raised;
 }
 
@@ -21,19 +21,18 @@ bool cycle_completed(const core::BusLoop& loop) {
 TEST_CASE("a cycle completes once every motor sent to has answered, and its snapshot holds every reply") {
   rig::Rig r;
   REQUIRE(r.ready());
-  cycle_completed(*r.loop);
+  cycle_completed(*r.outbox);
   int completions = 0;
   std::uint64_t last_replies = r.status(0).replies + r.status(1).replies;
   for (int i = 0; i < 2000; ++i) {  // 100 ms in 50 µs steps: 50 slots of each 500 Hz motor
     r.run(50'000);
-    if (!cycle_completed(*r.loop)) {
+    if (!cycle_completed(*r.outbox)) {
       continue;
     }
     ++completions;
     CHECK_FALSE(r.loop->channel(0).awaiting_reply());
     CHECK_FALSE(r.loop->channel(1).awaiting_reply());
-    r.loop->snapshots().update();
-    const core::BusSnapshot& s = r.loop->snapshots().read_slot();
+    const core::BusSnapshot& s = r.snapshot();
     CHECK(s.motors[0].replies == r.status(0).replies);
     CHECK(s.motors[1].replies == r.status(1).replies);
     const std::uint64_t replies = s.motors[0].replies + s.motors[1].replies;
@@ -49,11 +48,11 @@ TEST_CASE("a silent motor does not hold the cycle: it completes at that motor's 
   rig::Rig r;
   REQUIRE(r.ready());
   r.bus.motor(2)->set_silent(true);
-  cycle_completed(*r.loop);
+  cycle_completed(*r.outbox);
   int completions = 0;
   for (int i = 0; i < 2000; ++i) {
     r.run(50'000);
-    completions += cycle_completed(*r.loop) ? 1 : 0;
+    completions += cycle_completed(*r.outbox) ? 1 : 0;
   }
   CHECK(completions >= 40);
   CHECK(r.status(1).missed_replies > 0);

@@ -168,8 +168,7 @@ TEST_CASE("observation 4: feedback to another host id is not the motor's; an imp
     forge_feedback(rig, 1, 0xAA, 11.0F);
     rig.run(kMs);
   }
-  REQUIRE(rig.loop->snapshots().update());
-  CHECK(rig.loop->snapshots().read_slot().stats.untrusted_frames >= 10);
+  CHECK(rig.snapshot().stats.untrusted_frames >= 10);
   CHECK(rig.status(0).position < 1.0F);
   // To the daemon's own host id, between the motor's real replies: a jump it cannot make.
   for (int i = 0; i < 5; ++i) {

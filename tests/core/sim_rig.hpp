@@ -76,7 +76,18 @@ struct Rig {
     restart_loop();
   }
 
-  void restart_loop() { loop = std::make_unique<core::BusLoop>(settings, *port, now); }
+  void restart_loop() {
+    inbox.reset();
+    outbox.reset();
+    loop = std::make_unique<core::BusLoop>(settings, *port, now);
+    inbox.emplace(loop->take_inbox());
+    outbox.emplace(loop->take_outbox());
+  }
+  // The newest snapshot the loop published (after a step), or the last one taken.
+  const core::BusSnapshot& snapshot() {
+    outbox->take_snapshot();
+    return outbox->snapshot();
+  }
 
   // Runs both sides in 50 µs steps for `ns` of simulated time.
   void run(std::int64_t ns) {
@@ -107,7 +118,7 @@ struct Rig {
   // Submits `request` and runs until its final result arrives (or 5 s pass).
   std::optional<core::AdminResult> request(core::AdminRequest request) {
     request.tag = ++last_tag;
-    if (!loop->submit(request)) {
+    if (!inbox->submit(request)) {
       return std::nullopt;
     }
     for (int i = 0; i < 5000; ++i) {
@@ -130,11 +141,11 @@ struct Rig {
 
   void collect() {
     core::AdminResult r;
-    while (loop->take_result(r)) {
+    while (outbox->take_result(r)) {
       results.push_back(r);
     }
     core::BusEvent e;
-    while (loop->take_event(e)) {
+    while (outbox->take_event(e)) {
       events.push_back(e);
     }
   }
@@ -158,7 +169,7 @@ struct Rig {
     return out;
   }
 
-  void setpoint(std::size_t motor_index, const core::Setpoint& s) const { loop->mailbox(motor_index).write(s); }
+  void setpoint(std::size_t motor_index, const core::Setpoint& s) { inbox->post(motor_index, s); }
 
   ManualClock clock;
   sim::SimBus bus{sim::SimBusConfig{}, clock};
@@ -166,6 +177,8 @@ struct Rig {
   std::unique_ptr<can::Port> port;
   std::unique_ptr<can::Port> sniffer;
   std::unique_ptr<core::BusLoop> loop;
+  std::optional<core::BusInbox> inbox;
+  std::optional<core::BusOutbox> outbox;
   std::int64_t now = 0;
   std::uint64_t last_tag = 0;
   std::vector<core::AdminResult> results;

@@ -174,8 +174,7 @@ TEST_CASE("a transmit queue refusing frames for 30 ms: nothing blocks, each refu
   port.choked = false;
   stream(50 * kMs);
   base.run(10 * kMs);
-  REQUIRE(base.loop->snapshots().update());
-  const core::BusLoopStats stats = base.loop->snapshots().read_slot().stats;
+  const core::BusLoopStats stats = base.snapshot().stats;
   std::cout << "full transmit queue\n  injected: queue_full on every send for 30 ms (" << port.refused
             << " frames refused)\n  counted by the loop: " << stats.send_queue_full << "; lost: " << stats.overruns
             << " slots, " << base.events.size() << " state changes\n";

@@ -55,7 +55,7 @@ class Scenario {
   // Submits `request` and keeps driving until its final result (or 5 s).
   std::optional<core::AdminResult> request(core::AdminRequest request) {
     request.tag = ++rig_.last_tag;
-    if (!rig_.loop->submit(request)) {
+    if (!rig_.inbox->submit(request)) {
       return std::nullopt;
     }
     for (int i = 0; i < 5000; ++i) {
@@ -73,10 +73,7 @@ class Scenario {
   // so every motor's newest one has had its slot.
   void settle() { rig_.run(10 * kMs); }
 
-  [[nodiscard]] core::BusLoopStats stats() {
-    rig_.loop->snapshots().update();
-    return rig_.loop->snapshots().read_slot().stats;
-  }
+  [[nodiscard]] core::BusLoopStats stats() { return rig_.snapshot().stats; }
 
   // What the daemon lost since the scenario started; `touched` lists the
   // motors the fault was injected on (their events are expected).

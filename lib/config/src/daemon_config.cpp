@@ -38,6 +38,19 @@ constexpr int kMaxMotorCanTimeoutMs = 10'000;
 // Bus and motor names; with ":ID" a BUS:ID still fits the IDL's string<63> fields.
 constexpr std::size_t kMaxNameLength = 48;
 
+constexpr std::pair<std::string_view, core::Trigger> kTriggers[] = {
+    {"clock", core::Trigger::clock},
+    {"setpoint", core::Trigger::setpoint},
+};
+
+constexpr std::pair<std::string_view, core::SchedulePlan> kSchedulePlans[] = {
+    {"spread", core::SchedulePlan::spread},
+    {"grouped", core::SchedulePlan::grouped},
+};
+
+// trigger setpoint: the clock polls at least this often when no min_rate_hz is given.
+constexpr double kDefaultMinRateHz = 20;
+
 constexpr std::pair<std::string_view, TimeoutAction> kTimeoutActions[] = {
     {"damp", TimeoutAction::damp},
     {"hold", TimeoutAction::hold},
@@ -142,6 +155,34 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
   }
 }
 
+// trigger and min_rate_hz: a setpoint-triggered motor's clock still polls often enough for the
+// daemon's watchdog to act within half its timeout.
+void read_trigger(const YamlReader& r, const YAML::Node& node, const std::string& path, core::MotorSettings& m) {
+  if (node["trigger"]) {
+    m.trigger = r.choice(node["trigger"], child_path(path, "trigger"), "trigger", kTriggers);
+  }
+  if (m.trigger == core::Trigger::clock) {
+    if (node["min_rate_hz"]) {
+      r.fail(node["min_rate_hz"], child_path(path, "min_rate_hz"),
+             "only a motor with 'trigger: setpoint' takes min_rate_hz; a clock motor polls at rate_hz");
+    }
+    return;
+  }
+  const double fallback = std::min(m.rate_hz, std::max(kDefaultMinRateHz, 2000.0 / m.command_timeout_ms));
+  m.min_rate_hz = r.number(node, "min_rate_hz", path, fallback);
+  if (!(m.min_rate_hz >= 1 && m.min_rate_hz <= m.rate_hz)) {
+    r.fail(node["min_rate_hz"], child_path(path, "min_rate_hz"),
+           fmt::format("{} Hz must be from 1 to rate_hz ({} Hz)", m.min_rate_hz, m.rate_hz));
+  }
+  const double poll_ms = 1000.0 / m.min_rate_hz;
+  if (m.command_timeout_ms < 2 * poll_ms) {
+    r.fail(node["min_rate_hz"] ? node["min_rate_hz"] : node, child_path(path, "min_rate_hz"),
+           fmt::format("{} Hz polls every {:.1f} ms: the command watchdog ({} ms) would act up to a poll late; "
+                       "set min_rate_hz to {:.0f} or more, or raise command_timeout_ms",
+                       m.min_rate_hz, poll_ms, m.command_timeout_ms, std::ceil(2000.0 / m.command_timeout_ms)));
+  }
+}
+
 core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, const std::string& path,
                                const core::BusSettings& bus, SimSetup* sim) {
   r.only_keys(node, path,
@@ -150,6 +191,8 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
                "model",
                "ranges",
                "rate_hz",
+               "trigger",
+               "min_rate_hz",
                "mode",
                "limits",
                "command_timeout_ms",
@@ -202,6 +245,9 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
                        "setpoint that long",
                        m.command_timeout_ms, kMaxCommandTimeoutMs));
   }
+  read_trigger(r, node, path, m);
+  // Without setpoints a motor hears from the daemon once a clock period: its own watchdog must outlast that.
+  const double clock_period_ms = 1000.0 / core::clock_rate_hz(m);
   if (node["on_timeout"]) {
     m.on_timeout = r.choice(node["on_timeout"], child_path(path, "on_timeout"), "timeout action", kTimeoutActions);
   }
@@ -219,10 +265,12 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
            "Set a timeout (default 200), or add allow_no_motor_watchdog: true to this motor");
   }
   if (m.motor_can_timeout_ms != 0 &&
-      (m.motor_can_timeout_ms < 3 * period_ms || m.motor_can_timeout_ms > kMaxMotorCanTimeoutMs)) {
-    r.fail(node["motor_can_timeout_ms"], child_path(path, "motor_can_timeout_ms"),
-           fmt::format("{} ms must be from three periods ({:.1f} ms) to {} (or 0 with allow_no_motor_watchdog)",
-                       m.motor_can_timeout_ms, 3 * period_ms, kMaxMotorCanTimeoutMs));
+      (m.motor_can_timeout_ms < 3 * clock_period_ms || m.motor_can_timeout_ms > kMaxMotorCanTimeoutMs)) {
+    const bool given = static_cast<bool>(node["motor_can_timeout_ms"]);
+    r.fail(
+        given ? node["motor_can_timeout_ms"] : node, child_path(path, "motor_can_timeout_ms"),
+        fmt::format("{} ms{} must be from three clock periods ({:.1f} ms) to {} (or 0 with allow_no_motor_watchdog)",
+                    m.motor_can_timeout_ms, given ? "" : " (the default)", 3 * clock_period_ms, kMaxMotorCanTimeoutMs));
   }
   if (node["on_position_limit"]) {
     m.on_position_limit = r.choice(node["on_position_limit"], child_path(path, "on_position_limit"),
@@ -269,7 +317,7 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
 }
 
 core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const std::string& path, DaemonConfig& out) {
-  r.only_keys(node, path, {"name", "interface", "bitrate", "host_id", "max_load", "sim", "motors"});
+  r.only_keys(node, path, {"name", "interface", "bitrate", "host_id", "max_load", "schedule", "sim", "motors"});
   core::BusSettings bus;
   bus.name = read_name(r, node, path);
   if (!node["interface"]) {
@@ -287,6 +335,9 @@ core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const st
   }
   bus.bitrate = static_cast<std::uint32_t>(bitrate);
   bus.host_id = read_host_id(r, node, path);
+  if (node["schedule"]) {
+    bus.schedule = r.choice(node["schedule"], child_path(path, "schedule"), "schedule", kSchedulePlans);
+  }
   bus.max_load = r.number(node, "max_load", path, bus.max_load);
   if (!(bus.max_load > 0 && bus.max_load <= 1)) {
     r.fail(node["max_load"], child_path(path, "max_load"), "must be a fraction above 0 and at most 1, e.g. 0.8");

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -26,12 +27,12 @@ bool moves_position_frame(const protocol::Message& m) noexcept {
          (write->index == protocol::param_index::zero_sta || write->index == protocol::param_index::add_offset);
 }
 
-std::vector<double> rates_of(const BusSettings& settings) {
-  std::vector<double> rates;
+std::vector<SlotTiming> timings_of(const BusSettings& settings) {
+  std::vector<SlotTiming> timings;
   for (const auto& m : settings.motors) {
-    rates.push_back(m.rate_hz);
+    timings.push_back(SlotTiming{clock_rate_hz(m), m.rate_hz});
   }
-  return rates;
+  return timings;
 }
 
 }  // namespace
@@ -39,10 +40,10 @@ std::vector<double> rates_of(const BusSettings& settings) {
 BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t start_ns)
     : settings_(settings),
       port_(port),
-      schedule_(rates_of(settings), start_ns),
+      schedule_(timings_of(settings), start_ns, settings.schedule),
       snapshots_(std::make_unique<TripleBuffer<BusSnapshot>>()),
-      events_(std::make_unique<can::SpscQueue<BusEvent>>(kEventCapacity)),
-      port_events_(std::make_unique<can::SpscQueue<can::BusEvent>>(kEventCapacity)),
+      events_(std::make_unique<can::FixedSpscQueue<BusEvent, kEventCapacity>>()),
+      port_events_(std::make_unique<can::FixedSpscQueue<can::BusEvent, kEventCapacity>>()),
       window_start_ns_(start_ns) {
   if (settings.motors.size() > kMaxMotorsPerBus) {
     throw std::invalid_argument(fmt::format("bus {} has {} motors; one bus loop serves at most {}", settings.name,
@@ -54,6 +55,9 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     channels_.emplace_back(settings.motors[i], settings.host_id);
     mailboxes_.push_back(std::make_unique<TripleBuffer<Setpoint>>());
     index_by_id_[settings.motors[i].id] = static_cast<std::uint8_t>(i + 1);
+    if (settings.motors[i].trigger == Trigger::setpoint) {
+      setpoint_triggered_ |= std::uint64_t{1} << i;
+    }
     periods.push_back(schedule_.period_ns(i));
   }
   double control_bits_per_second = 0;
@@ -63,6 +67,22 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
   const double load = control_bits_per_second / settings.bitrate;
   admin_ = std::make_unique<AdminEngine>(channels_, std::move(periods), port, static_cast<ProbeSink&>(*this),
                                          settings.host_id, settings.bitrate, 1.0 - load);
+}
+
+BusInbox BusLoop::take_inbox() {
+  if (std::exchange(inbox_taken_, true)) {
+    throw std::logic_error(
+        fmt::format("the inbox of bus {} was already taken: one intake thread owns it", settings_.name));
+  }
+  return BusInbox(*this);
+}
+
+BusOutbox BusLoop::take_outbox() {
+  if (std::exchange(outbox_taken_, true)) {
+    throw std::logic_error(
+        fmt::format("the outbox of bus {} was already taken: one publishing thread owns it", settings_.name));
+  }
+  return BusOutbox(*this);
 }
 
 std::size_t BusLoop::motor_index(std::string_view name) const noexcept {
@@ -97,9 +117,11 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   }
   std::uint64_t due = 0;
   schedule_.take_due(now_ns, [this, now_ns, &due](std::size_t motor, std::int64_t lateness) {
-    send(motor, now_ns, lateness);
+    count_lateness(lateness);
+    send(motor, now_ns);
     due |= std::uint64_t{1} << motor;
   });
+  const std::int64_t next_triggered = send_triggered(now_ns, due);
   if ((cycle_members_ & due) != 0) {
     cycle_done = true;  // a member's own next slot came first: its missing reply counts as missed
     cycle_members_ = due;
@@ -113,7 +135,25 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   if (cycle_done) {
     cycle_done_->raise();  // after publish(): the snapshot it announces is already there
   }
-  return std::min(schedule_.next_due_ns(), admin_->next_due_ns());
+  return std::min({schedule_.next_due_ns(), admin_->next_due_ns(), next_triggered});
+}
+
+std::int64_t BusLoop::send_triggered(std::int64_t now_ns, std::uint64_t& sent) noexcept {
+  std::int64_t next = std::numeric_limits<std::int64_t>::max();
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if ((setpoint_triggered_ & (std::uint64_t{1} << i)) == 0 || !mailboxes_[i]->has_fresh()) {
+      continue;
+    }
+    const std::int64_t earliest = schedule_.earliest_ns(i);
+    if (now_ns < earliest) {
+      next = std::min(next, earliest);  // its max rate holds it back until then
+      continue;
+    }
+    schedule_.sent_out_of_turn(i, now_ns);
+    send(i, now_ns);
+    sent |= std::uint64_t{1} << i;
+  }
+  return next;
 }
 
 bool BusLoop::awaited_in_cycle() const noexcept {
@@ -181,10 +221,13 @@ void BusLoop::take_port_events() noexcept {
   }
 }
 
-void BusLoop::send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness_ns) noexcept {
+void BusLoop::count_lateness(std::int64_t lateness_ns) noexcept {
   stats_.max_lateness_ns = std::max(stats_.max_lateness_ns, lateness_ns);
   window_lateness_.add(lateness_ns);
   lifetime_lateness_.add(lateness_ns);
+}
+
+void BusLoop::send(std::size_t motor, std::int64_t now_ns) noexcept {
   TripleBuffer<Setpoint>& box = *mailboxes_[motor];
   const Setpoint* fresh = box.update() ? &box.read_slot() : nullptr;
   MotorChannel& channel = channels_[motor];

@@ -185,7 +185,9 @@ struct Bridge::Impl {
   }
 
   BridgeSettings settings;
-  std::vector<core::BusLoop*> buses;
+  std::vector<core::BusLoop*> buses;      // for their settings: names and ids, which never change
+  std::vector<core::BusInbox> inboxes;    // the reader thread's
+  std::vector<core::BusOutbox> outboxes;  // the publisher thread's
   BusObserver* observer;
   TopicNames names;
   std::string announcement;
@@ -279,8 +281,10 @@ Bridge::Impl::Impl(const BridgeSettings& s, std::vector<core::BusLoop*> loops, B
   waitset.attach(wake);
   waitset.attach(commands_ready);
   waitset.attach(requests_ready);
-  for (const core::BusLoop* loop : buses) {
+  for (core::BusLoop* loop : buses) {
     known_parameters.emplace_back(loop->motor_count());
+    inboxes.push_back(loop->take_inbox());
+    outboxes.push_back(loop->take_outbox());
   }
 }
 
@@ -319,7 +323,7 @@ void Bridge::Impl::submit_own_requests() {
     taken.swap(own_requests);
   }
   for (const auto& [bus, request] : taken) {
-    if (!buses[bus]->submit(request) && observer != nullptr) {
+    if (!inboxes[bus].submit(request) && observer != nullptr) {
       observer->on_refused(fmt::format("{} for {}: the bus's request queue is full; send SIGHUP again",
                                        core::admin_op_name(request.op), motor_name(bus, request.motor)));
     }
@@ -374,15 +378,14 @@ void Bridge::Impl::handle_command(const msg::Command& command, dds_instance_hand
                          known_motors()));
       continue;
     }
-    core::BusLoop& loop = *buses[ref->bus];
     const auto checked = check_setpoint(wire, command.sequence_number);
     if (!checked.ok()) {
       ++refused_setpoints;
-      refuse(loop.settings().name, name,
+      refuse(buses[ref->bus]->settings().name, name,
              fmt::format("command from client '{}' for {}: {}", client, name, checked.error()));
       continue;
     }
-    loop.mailbox(ref->motor).write(checked.value());
+    inboxes[ref->bus].post(ref->motor, checked.value());
     ++setpoints;
   }
 }
@@ -494,8 +497,8 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
   audit(r, writer_info, sender);
   if (r.op == wire::kOpEstop || r.op == wire::kOpEstopRelease) {
     const bool on = r.op == wire::kOpEstop;
-    for (core::BusLoop* loop : buses) {
-      loop->request_estop(on);
+    for (core::BusInbox& inbox : inboxes) {
+      inbox.request_estop(on);
     }
     const std::string what = on ? fmt::format("e-stop set by client '{}' on {} bus(es)", client, buses.size())
                                 : fmt::format("e-stop released by client '{}'", client);
@@ -582,7 +585,7 @@ void Bridge::Impl::handle_request(const msg::Request& r, dds_instance_handle_t w
       return;  // dispatch() hands it on, in its turn
     }
   }
-  if (!buses[bus]->submit(request)) {
+  if (!inboxes[bus].submit(request)) {
     {
       const std::lock_guard lock(pending_mutex);
       pending.erase(request.tag);
@@ -608,7 +611,7 @@ void Bridge::Impl::dispatch() {
         scheduler.finished(item->bus);  // forgotten meanwhile
         continue;
       }
-      if (buses[item->bus]->submit(it->second.request)) {
+      if (inboxes[item->bus].submit(it->second.request)) {
         continue;
       }
       scheduler.finished(item->bus);
@@ -817,7 +820,7 @@ void Bridge::Impl::publish_diagnostics(std::size_t bus, const core::BusSnapshot&
 
 void Bridge::Impl::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flush) {
   for (std::size_t b = 0; b < buses.size(); ++b) {
-    core::BusLoop& loop = *buses[b];
+    core::BusOutbox& loop = outboxes[b];
     const std::string& bus_name = loop.settings().name;
     core::BusEvent event;
     while (loop.take_event(event)) {
@@ -867,8 +870,8 @@ void Bridge::Impl::publish_once(bool diagnostics_due, std::int64_t now_ns, bool 
     const bool state_due = flush || (cycle_pending[b] && state_credit_ns[b] >= state_cap_ns) ||
                            now_ns >= last_state_ns[b] + state_quiet_ns;
     // Only a fresh snapshot is published: a stalled bus thread must look stalled to every client.
-    if ((state_due || diagnostics_due) && loop.snapshots().update()) {
-      const core::BusSnapshot& snapshot = loop.snapshots().read_slot();
+    if ((state_due || diagnostics_due) && loop.take_snapshot()) {
+      const core::BusSnapshot& snapshot = loop.snapshot();
       publish_state(b, snapshot);
       last_state_ns[b] = now_ns;
       state_credit_ns[b] = std::max<std::int64_t>(0, state_credit_ns[b] - state_cap_ns);
@@ -878,7 +881,7 @@ void Bridge::Impl::publish_once(bool diagnostics_due, std::int64_t now_ns, bool 
       }
     }
     if (diagnostics_due) {
-      publish_diagnostics(b, loop.snapshots().read_slot());
+      publish_diagnostics(b, loop.snapshot());
     }
   }
   if (parameters_dirty) {
@@ -903,7 +906,7 @@ void Bridge::Impl::wait_for_publishing(std::int64_t next_diagnostics_ns, std::ve
   }
   for (std::size_t b = 0; b < buses.size(); ++b) {
     if (fds[b].revents != 0) {
-      buses[b]->cycle_signal().lower();
+      outboxes[b].cycle_signal().lower();
       cycle_pending[b] = true;
     }
   }
@@ -913,8 +916,8 @@ void Bridge::Impl::publish_loop() {
   const auto diagnostics_period = static_cast<std::int64_t>(1e9 / settings.diagnostics_rate_hz);
   std::int64_t next_diagnostics = MonotonicClock().now_ns() + diagnostics_period;
   std::vector<pollfd> fds;  // each bus's cycle signal, then the stop signal
-  for (const core::BusLoop* loop : buses) {
-    fds.push_back(pollfd{loop->cycle_signal().fd(), POLLIN, 0});
+  for (const core::BusOutbox& outbox : outboxes) {
+    fds.push_back(pollfd{outbox.cycle_signal().fd(), POLLIN, 0});
   }
   fds.push_back(pollfd{publisher_stop.fd(), POLLIN, 0});
   while (!stopping.load(std::memory_order_acquire)) {

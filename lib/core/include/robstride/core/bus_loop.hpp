@@ -11,6 +11,7 @@
 #include "robstride/can/port.hpp"
 #include "robstride/can/spsc_queue.hpp"
 #include "robstride/core/admin_engine.hpp"
+#include "robstride/core/bus_handles.hpp"
 #include "robstride/core/config.hpp"
 #include "robstride/core/lateness_stats.hpp"
 #include "robstride/core/motor_channel.hpp"
@@ -59,10 +60,10 @@ struct BusEvent {
 };
 
 // One bus's control loop, driven by step(now): read what arrived, run the
-// admin engine, send each motor's frame when its slot comes, publish a
-// snapshot and the motors' events. The real-time thread calls it whenever it
-// wakes (a deadline, a frame on the port, the wake signal); tests call it on
-// simulated time. After construction it allocates nothing and takes no lock.
+// admin engine, send each motor's frame when its slot comes (or, with trigger
+// setpoint, when a fresh setpoint may go), publish a snapshot and the motors' events. The real-time thread calls it
+// whenever it wakes (a deadline, a frame on the port, the wake signal); tests call it on simulated time. After
+// construction it allocates nothing and takes no lock.
 class BusLoop : private ProbeSink {
  public:
   static constexpr std::size_t kEventCapacity = 256;
@@ -81,33 +82,20 @@ class BusLoop : private ProbeSink {
   // The index of the motor called `name`, or motor_count() when none.
   [[nodiscard]] std::size_t motor_index(std::string_view name) const noexcept;
 
-  // ---- other threads: one writer or reader each ----
-  // The setpoint mailbox of a motor: one writer (the command side), read here.
-  TripleBuffer<Setpoint>& mailbox(std::size_t motor) noexcept { return *mailboxes_[motor]; }
-  // The snapshot of the bus after each step: read by one publisher.
-  TripleBuffer<BusSnapshot>& snapshots() noexcept { return *snapshots_; }
-  // False when the request queue is full: answer the client "busy". Wakes the bus thread.
-  bool submit(const AdminRequest& request) noexcept {
-    const bool queued = admin_->submit(request);
-    wake_->raise();
-    return queued;
-  }
-  bool take_result(AdminResult& out) noexcept { return admin_->take_result(out); }
-  bool take_event(BusEvent& out) noexcept { return events_->try_pop(out); }
-  // Bus-state changes, error frames, adapter loss and return, from the port.
-  bool take_port_event(can::BusEvent& out) noexcept { return port_events_->try_pop(out); }
+  // ---- other threads ----
+  // The intake side (setpoints, requests, e-stop) and the publishing side (snapshots,
+  // events, results), each handed out once: a second call throws std::logic_error.
+  BusInbox take_inbox();
+  BusOutbox take_outbox();
   // Any thread: takes effect at the next step, ahead of everything queued, and wakes the bus thread.
   void request_estop(bool on) noexcept {
     estop_wanted_.store(on, std::memory_order_release);
     wake_->raise();
   }
-  // Raised once a cycle is complete: every motor whose slot frame went out (since the last
-  // completion) has answered, or one of them reached its next slot first. Its snapshot is already published; the DDS
-  // publisher waits on it, and lowers it.
-  [[nodiscard]] const WakeSignal& cycle_signal() const noexcept { return *cycle_done_; }
   // Readable while the port holds frames or events: the bus thread waits on it.
   [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }
-  // Raised by submit() and request_estop(); the bus thread waits on it beside the port.
+  // Raised by the inbox's submit(), e-stop, and setpoints of trigger-setpoint motors;
+  // the bus thread waits on it beside the port.
   [[nodiscard]] const WakeSignal& wake_signal() const noexcept { return *wake_; }
 
   // ---- the stepping thread only (or any thread once it has been joined) ----
@@ -120,7 +108,14 @@ class BusLoop : private ProbeSink {
   void apply_estop() noexcept;
   void receive(std::int64_t now_ns) noexcept;
   void take_port_events() noexcept;
-  void send(std::size_t motor, std::int64_t now_ns, std::int64_t lateness_ns) noexcept;
+  friend class BusInbox;
+  friend class BusOutbox;
+
+  void send(std::size_t motor, std::int64_t now_ns) noexcept;
+  void count_lateness(std::int64_t lateness_ns) noexcept;
+  // Sends the frames of trigger-setpoint motors whose fresh setpoint may go now; returns when the
+  // next one that waits for its max rate may go.
+  std::int64_t send_triggered(std::int64_t now_ns, std::uint64_t& sent) noexcept;
   // Every frame for a configured motor goes through its envelope (frame_guard.hpp) here.
   void send_guarded(std::size_t motor, const protocol::Message& message) noexcept;
   bool send_probe(const protocol::Message& message) noexcept override;
@@ -136,13 +131,16 @@ class BusLoop : private ProbeSink {
   std::vector<MotorChannel> channels_;
   std::vector<std::unique_ptr<TripleBuffer<Setpoint>>> mailboxes_;
   std::unique_ptr<TripleBuffer<BusSnapshot>> snapshots_;
-  std::unique_ptr<can::SpscQueue<BusEvent>> events_;
-  std::unique_ptr<can::SpscQueue<can::BusEvent>> port_events_;
+  std::unique_ptr<can::FixedSpscQueue<BusEvent, kEventCapacity>> events_;
+  std::unique_ptr<can::FixedSpscQueue<can::BusEvent, kEventCapacity>> port_events_;
   std::array<can::BusEvent, 16> port_event_buffer_{};
   std::unique_ptr<AdminEngine> admin_;
   std::atomic<bool> estop_wanted_{false};
   std::unique_ptr<WakeSignal> wake_ = std::make_unique<WakeSignal>();
   std::unique_ptr<WakeSignal> cycle_done_ = std::make_unique<WakeSignal>();
+  bool inbox_taken_ = false;
+  bool outbox_taken_ = false;
+  std::uint64_t setpoint_triggered_ = 0;  // bit per motor with trigger setpoint
   // The motors whose slot frames went out in the open cycle (bit per motor); 0: no cycle open.
   std::uint64_t cycle_members_ = 0;
   bool estop_ = false;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "robstride/core/limits.hpp"
+#include "robstride/core/schedule.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/protocol/models.hpp"
 
@@ -30,11 +31,19 @@ enum class PositionLimitAction : std::uint8_t {
   disable,  // stop (type 4)
 };
 
+// What sends a motor's frames.
+enum class Trigger : std::uint8_t {
+  clock,     // its slot, at rate_hz
+  setpoint,  // a fresh setpoint at once (at most rate_hz); the clock polls at min_rate_hz meanwhile
+};
+
 struct MotorSettings {
   std::string name;
   std::uint8_t id = 0;
   protocol::ModelSpec spec;
-  double rate_hz = 100;
+  double rate_hz = 100;  // with trigger setpoint: the most frames a second
+  Trigger trigger = Trigger::clock;
+  double min_rate_hz = 0;               // trigger setpoint: the clock's poll rate; 0 for clock (rate_hz)
   ControlMode mode = ControlMode::mit;  // the mode at start
   MotorLimits limits;
   int command_timeout_ms = 100;
@@ -56,6 +65,7 @@ struct BusSettings {
   std::uint32_t bitrate = 1'000'000;
   std::uint8_t host_id = 0xFD;
   double max_load = 0.8;
+  SchedulePlan schedule = SchedulePlan::spread;
   std::vector<MotorSettings> motors;
 };
 
@@ -67,5 +77,9 @@ struct RealtimeSettings {
 
 std::string_view timeout_action_name(TimeoutAction action) noexcept;
 std::string_view position_limit_action_name(PositionLimitAction action) noexcept;
+std::string_view trigger_name(Trigger trigger) noexcept;
+std::string_view schedule_plan_name(SchedulePlan plan) noexcept;
+// The rate a motor's clock polls at: rate_hz, or min_rate_hz with trigger setpoint.
+double clock_rate_hz(const MotorSettings& motor) noexcept;
 
 }  // namespace robstride::core

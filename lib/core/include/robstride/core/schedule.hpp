@@ -3,20 +3,37 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 namespace robstride::core {
 
 inline constexpr std::size_t kMaxMotorsPerBus = 32;
 
-// When each motor of a bus is due. Every motor has a fixed period (its rate)
-// and a phase offset, chosen at start so that motors spread evenly over the
-// shortest period instead of bursting together. Slots stay on their grid:
-// a late bus thread sends each late motor once, counts the slots it missed
-// as overruns, and goes on at the next slot; lateness never becomes drift.
-// Fixed arrays: nothing allocates after construction.
+// How the motors of one bus share its time.
+enum class SchedulePlan : std::uint8_t {
+  spread,   // each motor at its own phase: frames evenly over the period, one wake-up per motor
+  grouped,  // every motor at phase 0: all due in one tick go back to back, one wake-up per tick
+};
+
+// One motor's timing: its clock polls at `clock_hz`; a frame out of turn (a setpoint-triggered
+// one) may go whenever the last frame is at least 1 / `max_hz` old.
+struct SlotTiming {
+  double clock_hz = 100;
+  double max_hz = 100;
+};
+
+// When each motor of a bus is due. Every motor has a fixed period (its clock
+// rate) and a phase offset, chosen at start: spread evenly over the shortest
+// period, or all at 0 (grouped). Slots stay on their grid: a late bus thread
+// sends each late motor once, counts the slots it missed as overruns, and goes
+// on at the next slot; lateness never becomes drift. A frame sent out of turn
+// restarts its motor's clock from that frame. Fixed arrays: nothing allocates
+// after construction.
 class Schedule {
  public:
+  Schedule(std::span<const SlotTiming> timings, std::int64_t start_ns, SchedulePlan plan) noexcept;
+  // Clock-only motors, spread: each sends at exactly its rate.
   Schedule(std::span<const double> rates_hz, std::int64_t start_ns) noexcept;
 
   [[nodiscard]] std::size_t size() const noexcept { return count_; }
@@ -33,6 +50,16 @@ class Schedule {
   }
   // The earliest slot over all motors.
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
+
+  // The earliest a frame out of turn may go for `motor` (its max rate since its last frame).
+  [[nodiscard]] std::int64_t earliest_ns(std::size_t motor) const noexcept {
+    return slots_[motor].sent_ns + slots_[motor].min_gap_ns;
+  }
+  // A frame went out of turn at `now_ns` (at or after earliest_ns): the clock's next poll is a period later.
+  void sent_out_of_turn(std::size_t motor, std::int64_t now_ns) noexcept {
+    slots_[motor].sent_ns = now_ns;
+    slots_[motor].due_ns = now_ns + slots_[motor].period_ns;
+  }
 
   // Calls visit(motor, lateness_ns) for every motor whose slot has come by
   // `now_ns`, in slot order, and moves each to its next slot after `now_ns`.
@@ -53,6 +80,7 @@ class Schedule {
       const std::int64_t missed = lateness / s.period_ns;  // whole slots that passed unserved
       s.overruns += static_cast<std::uint64_t>(missed);
       s.due_ns += (missed + 1) * s.period_ns;
+      s.sent_ns = now_ns;
       visit(earliest, lateness);
     }
   }
@@ -60,8 +88,10 @@ class Schedule {
  private:
   struct Slot {
     std::int64_t period_ns = 0;
+    std::int64_t min_gap_ns = 0;
     std::int64_t offset_ns = 0;
     std::int64_t due_ns = 0;
+    std::int64_t sent_ns = std::numeric_limits<std::int64_t>::min() / 2;  // no frame yet
     std::uint64_t overruns = 0;
   };
   std::array<Slot, kMaxMotorsPerBus> slots_{};

@@ -40,6 +40,8 @@ class TripleBuffer {
     return true;
   }
   [[nodiscard]] const T& read_slot() const noexcept { return slots_[front_]; }
+  // Reader: whether update() would find a newer value, without taking it.
+  [[nodiscard]] bool has_fresh() const noexcept { return (middle_.load(std::memory_order_relaxed) & kFresh) != 0; }
 
  private:
   static constexpr std::uint8_t kFresh = 0x4;

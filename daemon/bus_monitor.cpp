@@ -24,11 +24,8 @@ std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
 
 void BusMonitor::log_limited(spdlog::level::level_enum level, std::string line) {
   std::uint64_t held_back = 0;
-  {
-    const std::lock_guard lock(limiter_mutex_);
-    if (!limiter_.allow(robstride::MonotonicClock().now_ns(), held_back)) {
-      return;
-    }
+  if (!limiter_.allow(robstride::MonotonicClock().now_ns(), held_back)) {
+    return;
   }
   if (held_back > 0) {
     line += fmt::format(" [{} earlier lines held back]", held_back);

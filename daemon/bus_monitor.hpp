@@ -3,7 +3,6 @@
 #include <spdlog/logger.h>
 
 #include <cstdint>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -17,7 +16,8 @@ namespace robstrided {
 // The daemon's log of what the buses report, as the DDS bridge hands it on:
 // state changes, admin results, port events, refused client input, and a
 // statistics line per bus every `stats_period_ns`. Rate-limited: at most 20
-// lines a second, with the number held back said on the next line.
+// lines a second, with the number held back said on the next line. The bridge calls it from
+// its publisher thread only.
 class BusMonitor : public robstride::dds::BusObserver {
  public:
   // `fleet`, when given, gets each bus's motor counts from every snapshot.
@@ -40,7 +40,6 @@ class BusMonitor : public robstride::dds::BusObserver {
   std::int64_t stats_period_ns_;
   std::vector<std::int64_t> next_stats_ns_;
   FleetStatus* fleet_;
-  std::mutex limiter_mutex_;  // on_refused comes from the bridge's reader thread, the rest from its publisher
   robstride::RateLimiter limiter_{20.0, 50.0};
 };
 

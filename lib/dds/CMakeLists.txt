@@ -4,6 +4,11 @@
 add_library(robstride_dds
   src/access_policy.cpp
   src/bridge.cpp
+  src/hand_off.cpp
+  src/intake.cpp
+  src/parameter_cache.cpp
+  src/publisher.cpp
+  src/to_idl.cpp
   src/command_check.cpp
   src/daemon_identity.cpp
   src/entity.cpp

@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <set>
+#include <thread>
 
 #include "dds_rig.hpp"
 #include "robstride/dds/wire.hpp"
@@ -269,6 +272,56 @@ TEST_CASE("bad input from clients is refused with a reason and stalls nothing") 
   CHECK(client.ask(ddsrig::request(AdminOp::version, "hip"))->status == kOk);
   const auto samples = daemon.bridge->stats().state_samples;
   CHECK(eventually([&] { return daemon.bridge->stats().state_samples > samples + 10; }));
+}
+
+namespace {
+
+// Counts calls per kind and the threads they came on: a daemon's observer (its log limiter)
+// holds no lock, so every call must come from one thread.
+class ThreadRecordingObserver : public dds::BusObserver {
+ public:
+  void on_event(std::size_t, const core::BusEvent&) override { note(events); }
+  void on_port_event(std::size_t, const can::BusEvent&) override { note(events); }
+  void on_result(std::size_t, const core::AdminResult&) override { note(results); }
+  void on_snapshot(std::size_t, const core::BusSnapshot&) override { note(snapshots); }
+  void on_refused(const std::string&) override { note(refusals); }
+  void on_audit(const std::string&) override { note(audits); }
+
+  [[nodiscard]] std::size_t threads() {
+    const std::lock_guard lock(mutex_);
+    return threads_.size();
+  }
+  [[nodiscard]] bool saw_all() {
+    const std::lock_guard lock(mutex_);
+    return events > 0 && results > 0 && snapshots > 0 && refusals > 0 && audits > 0;
+  }
+
+ private:
+  void note(std::uint64_t& count) {
+    const std::lock_guard lock(mutex_);
+    ++count;
+    threads_.insert(std::this_thread::get_id());
+  }
+  std::uint64_t events = 0, results = 0, snapshots = 0, refusals = 0, audits = 0;
+  std::mutex mutex_;
+  std::set<std::thread::id> threads_;
+};
+
+}  // namespace
+
+TEST_CASE("the observer hears refusals, audits, events, results and snapshots all on one thread") {
+  ThreadRecordingObserver observer;
+  {
+    ddsrig::Daemon daemon({ddsrig::motor("hip", 1, protocol::Model::rs00)}, &observer);
+    ddsrig::Client client(daemon.prefix);
+    REQUIRE(client.connected());
+    REQUIRE(configured(client, "hip"));
+    client.send({ddsrig::setpoint("shoulder", ControlMode::damp)}, 1);          // refused on the intake thread
+    CHECK(client.ask(ddsrig::request(AdminOp::enable, "hip"))->status == kOk);  // audited there too
+    CHECK(client.ask(ddsrig::request(AdminOp::disable, "hip"))->status == kOk);
+    CHECK(eventually([&] { return observer.saw_all(); }));
+  }
+  CHECK(observer.threads() == 1);
 }
 
 TEST_CASE("after a reload, a setpoint over DDS is clamped by the new limits, wider or narrower, not the old") {

@@ -65,7 +65,8 @@ inline void use_loopback_config() {
 
 struct Daemon {
   explicit Daemon(std::vector<core::MotorSettings> motors = {motor("hip", 1, protocol::Model::rs00),
-                                                             motor("knee", 2, protocol::Model::rs03)})
+                                                             motor("knee", 2, protocol::Model::rs03)},
+                  dds::BusObserver* observer = nullptr)
       : prefix(unique_prefix()) {
     use_loopback_config();
     settings.name = "leg";
@@ -84,7 +85,7 @@ struct Daemon {
     b.topic_prefix = prefix;
     b.state_rate_hz = 100;
     b.diagnostics_rate_hz = 10;
-    bridge = std::make_unique<dds::Bridge>(b, std::vector<core::BusLoop*>{loop.get()}, nullptr);
+    bridge = std::make_unique<dds::Bridge>(b, std::vector<core::BusLoop*>{loop.get()}, observer);
     bridge->start();
   }
 

@@ -3,6 +3,7 @@
 #include <atomic_queue/atomic_queue.h>
 
 #include <cstddef>
+#include <utility>
 
 namespace robstride::can {
 
@@ -42,6 +43,8 @@ class FixedSpscQueue {
 
  public:
   bool try_push(const T& value) noexcept { return queue_.try_push(T(value)); }
+  // Takes `value` only when it returns true.
+  bool try_push(T&& value) noexcept { return queue_.try_push(std::move(value)); }
   bool try_pop(T& out) noexcept { return queue_.try_pop(out); }
   [[nodiscard]] bool empty() const noexcept { return queue_.was_empty(); }
 

@@ -22,7 +22,9 @@ struct BridgeSettings {
   std::optional<SecurityFiles> security;
 };
 
-// What the bridge takes off each bus, passed on (for the log) after it is published.
+// What the bridge takes off each bus, passed on (for the log) after it is published. Every
+// method is called from the bridge's publisher thread only (the intake hands its refusals and
+// audits over), so an observer needs no lock of its own.
 class BusObserver {
  public:
   BusObserver() = default;
@@ -35,11 +37,10 @@ class BusObserver {
   virtual void on_port_event(std::size_t bus, const can::BusEvent& event) = 0;
   virtual void on_result(std::size_t bus, const core::AdminResult& result) = 0;
   virtual void on_snapshot(std::size_t bus, const core::BusSnapshot& snapshot) = 0;
-  // A command or request from a client that was refused before reaching a bus. Called on the
-  // bridge's reader thread, while the others come from its publisher thread.
+  // A command or request from a client that was refused before reaching a bus.
   virtual void on_refused(const std::string& what) = 0;
   // A safety-relevant request (enable, zero, store, set-id, e-stop, parameter writes) and who sent
-  // it, as it arrives; on the reader thread.
+  // it, as it arrived.
   virtual void on_audit(const std::string& what) = 0;
 };
 
@@ -54,11 +55,13 @@ struct BridgeStats {
   std::uint64_t write_failures = 0;
 };
 
-// Robstrided's DDS side: the topics under the prefix, a reader thread that
-// fills the buses' setpoint mailboxes and request queues, and a publisher
-// thread that reads their snapshots, events and results. The real-time bus
-// threads never see DDS; these two threads are the only single readers and
-// writers of the lock-free hand-offs.
+// Robstrided's DDS side: the topics under the prefix, an intake thread
+// ("dds-intake": the readers and each bus's BusInbox) that checks and posts
+// setpoints and queues requests, and a publisher thread ("dds-publish": every
+// writer, each bus's BusOutbox, the observer, the parameter cache) that
+// publishes snapshots, events and results. The real-time bus threads never see
+// DDS; the intake hands the publisher its replies and log lines over an SPSC
+// queue, and the publisher hands back which requests finished.
 class Bridge {
  public:
   // `buses` outlive the bridge; `observer` may be null.
@@ -73,7 +76,7 @@ class Bridge {
   // Publishes what is left, then ends both threads.
   void stop();
   [[nodiscard]] BridgeStats stats() const;
-  // The daemon's own request (a reload's set_limits), from any thread: the reader thread,
+  // The daemon's own request (a reload's set_limits), from any thread: the intake thread,
   // the buses' only request producer, hands it on. Its result goes to the observer.
   void submit_own(std::size_t bus, const core::AdminRequest& request);
 

@@ -1,0 +1,31 @@
+#include "hand_off.hpp"
+
+#include <utility>
+
+namespace robstride::dds {
+
+void NoteChannel::flush() {
+  bool moved = false;
+  while (!overflow_.empty() && queue_.try_push(std::move(overflow_.front()))) {
+    overflow_.pop_front();
+    moved = true;
+  }
+  if (moved) {
+    ready_.raise();
+  }
+}
+
+void NoteChannel::send(IntakeNote note) {
+  flush();
+  if (overflow_.empty() && queue_.try_push(std::move(note))) {
+    ready_.raise();
+    return;
+  }
+  overflow_.push_back(std::move(note));  // in order behind what already waits
+  if (overflow_.size() > kOverflowLimit) {
+    overflow_.pop_front();
+    ++dropped_;
+  }
+}
+
+}  // namespace robstride::dds

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(CLI11 REQUIRED)
 
 # Faults injected while motors move; each scenario reports what it injected
@@ -20,7 +21,7 @@ target_link_libraries(dds_flood PRIVATE robstridectl_commands CLI11::CLI11 fmt::
 add_test(NAME "reliability: a flood of 10 000 commands/s from 3 clients loses no answer and no newest setpoint"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds_flood_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:dds_flood>
           ${PROJECT_SOURCE_DIR})
-add_test(NAME "reliability: real-time soak at 80 % bus load (ROBSTRIDE_SOAK_SECONDS=600)"
+add_test(NAME "reliability: real-time soak at 80 % bus load for ROBSTRIDE_SOAK_SECONDS"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:dds_flood> ${PROJECT_SOURCE_DIR})
-set_tests_properties("reliability: real-time soak at 80 % bus load (ROBSTRIDE_SOAK_SECONDS=600)" PROPERTIES
+set_tests_properties("reliability: real-time soak at 80 % bus load for ROBSTRIDE_SOAK_SECONDS" PROPERTIES
   SKIP_RETURN_CODE 77)

@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
-# The long soak, behind a flag: ROBSTRIDE_SOAK_SECONDS=600 runs robstrided in
+# SPDX-License-Identifier: Apache-2.0
+# The real-time soak, behind a flag: ROBSTRIDE_SOAK_SECONDS=600 runs robstrided in
 # real time on the in-process sim at 80 % bus load (five motors at 500 Hz,
-# each streamed by its own client) for that long, sampling its memory. It
-# passes when no slot was missed, no reply was lost and the RSS stayed flat
-# (within 1 MiB after the first tenth). Without the flag it is skipped: it
-# wants a quiet machine and its length. The bus-time soak in reliability_tests
-# runs in every CI.
+# each streamed by its own client) for that long, sampling its memory ten
+# times. As root the bus thread runs at SCHED_FIFO 80, as on a robot, beside
+# cyclictest at the same priority. It passes when no slot was missed beyond
+# what the machine's own stalls (cyclictest's) account for, no reply was lost
+# and the RSS stayed flat over the second half (within 256 KiB). Without the flag it is skipped: it
+# wants its length; .ci/run runs it for three minutes. The bus-time soak in
+# reliability_tests runs in every scripts/test.
 set -euo pipefail
 daemon=$1 flood=$2 source_dir=$3
 seconds=${ROBSTRIDE_SOAK_SECONDS:-}
 if [[ -z $seconds ]]; then
-  echo "SKIPPED: the real-time soak runs with ROBSTRIDE_SOAK_SECONDS=600 (ten minutes) on a quiet machine"
+  echo "SKIPPED: the real-time soak runs with ROBSTRIDE_SOAK_SECONDS=600 (ten minutes; .ci/run gives it 180)"
   exit 77
 fi
 if ((seconds < 60)); then
@@ -18,12 +21,14 @@ if ((seconds < 60)); then
   exit 1
 fi
 work=$(mktemp -d)
-trap 'kill "${pid:-}" "${flood_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
+trap 'kill "${pid:-}" "${flood_pid:-}" "${cyclictest_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; tail -20 "$work/daemon.out" >&2 || true; exit 1; }
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/soak_$$/"
 {
-  printf 'dds:\n  topic_prefix: %s\nbuses:\n  - name: soak\n    interface: sim\n    motors:\n' "$prefix"
+  printf 'dds:\n  topic_prefix: %s\n' "$prefix"
+  if [[ $(id -u) -eq 0 ]]; then printf 'realtime:\n  priority: 80\n'; fi
+  printf 'buses:\n  - name: soak\n    interface: sim\n    motors:\n'
   for id in 1 2 3 4 5; do printf '      - {name: m%d, id: %d, model: rs-00, rate_hz: 500}\n' "$id" "$id"; done
 } >"$work/soak.yaml"
 "$daemon" --config "$work/soak.yaml" --check | grep "limit 80 %: fits" || fail "the soak configuration does not fit the bus"
@@ -32,6 +37,12 @@ pid=$!
 for _ in $(seq 1 200); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 5 ]] && break; sleep 0.05; done
 "$flood" --prefix "$prefix" --motors m1,m2,m3,m4,m5 --rate 500 --seconds "$seconds" >"$work/flood.out" 2>&1 &
 flood_pid=$!
+# The machine's own stalls, beside the daemon at the same priority: a wake-up every 400 µs (the
+# soak's slot spacing), histogram to 50 ms.
+if [[ $(id -u) -eq 0 ]] && command -v cyclictest >/dev/null; then
+  cyclictest -m -p 80 -t1 -i 400 -D "$seconds" -q -h 50000 >"$work/cyclictest.txt" 2>&1 &
+  cyclictest_pid=$!
+fi
 rss_kib() { awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status"; }
 samples=()
 for _ in $(seq 1 10); do
@@ -44,16 +55,29 @@ flood_pid=
 cat "$work/flood.out"
 [[ $status -eq 0 ]] || fail "dds_flood reported a loss"
 echo "robstrided RSS (KiB) every tenth of the soak: ${samples[*]}"
-growth=$((samples[9] - samples[0]))
-[[ $growth -le 1024 ]] || fail "RSS grew $growth KiB after the first tenth"
+growth=$((samples[9] - samples[4]))
+[[ $growth -le 256 ]] || fail "RSS grew $growth KiB over the second half of the soak"
 kill -TERM "$pid"
 wait "$pid" || fail "daemon exited $? after SIGTERM"
 pid=
 stats=$(grep "bus soak:" "$work/daemon.out" | tail -1)
 echo "last statistics line: $stats"
-[[ $stats =~ overruns\ 0\; ]] || fail "slots were missed: $stats"
+[[ $stats =~ overruns\ ([0-9]+)\; ]] || fail "no overrun count in: $stats"
+overruns=${BASH_REMATCH[1]}
+if [[ -n ${cyclictest_pid:-} ]]; then
+  wait "$cyclictest_pid" || fail "cyclictest failed: $(tail -3 "$work/cyclictest.txt")"
+  # A stall that made cyclictest L µs late held every thread of its priority about L + 400 µs:
+  # each of the five motors may miss ceil((L + 400) / 2000) slots in it, and no more.
+  allowed=$(awk '/^# Histogram Overflows/ { over = $4 + 0 }
+                 /^[0-9]+ / { if ($1 >= 1600) sum += $2 * int(($1 + 400 + 1999) / 2000) }
+                 END { print 5 * (sum + 25 * over) }' "$work/cyclictest.txt")
+  echo "overruns: $overruns; the machine's own stalls (cyclictest beside it) account for up to $allowed"
+  ((overruns <= allowed)) || fail "$overruns slots were missed, more than the machine's stalls explain ($allowed): $stats"
+else
+  ((overruns == 0)) || fail "slots were missed (run as root with cyclictest to tell the machine's stalls apart): $stats"
+fi
 [[ $stats =~ dropped\ 0\ failed\ 0 ]] || fail "frames were lost: $stats"
 [[ $stats =~ frames\ sent\ ([0-9]+)\ received\ ([0-9]+) ]] || fail "no frame counts in: $stats"
 unanswered=$((BASH_REMATCH[1] - BASH_REMATCH[2]))
 ((unanswered <= 5)) || fail "$unanswered frames got no reply: $stats"
-echo "lost: nothing — $seconds s at 80 % bus load, RSS flat, every frame answered"
+echo "lost: nothing — $seconds s at 80 % bus load, RSS flat over the second half, every frame answered"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus-capacity search: for a number of motors, the highest rate at which a
 // robstrided bus loop keeps every motor answered on a simulated 1 Mbit/s wire
 // (no reply missed, no frame refused by a full transmit queue), on simulated

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The codec's cost per frame: the encoders and decoders the bus thread calls every slot.
 #include <benchmark/benchmark.h>
 

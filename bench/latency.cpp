@@ -1,9 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 // Client-to-motor latency through robstrided's real pieces, in one process:
-// a simulated bus on its own thread, a bus loop on its bus thread, the DDS
-// bridge, and a client on a participant of its own. For each setpoint the
+// a simulated bus on its own thread, a bus loop on its bus thread (its motors
+// clock- or setpoint-triggered, spread or grouped), the DDS bridge, and a
+// client on a participant of its own. For each setpoint the
 // client writes, two times from the write: until the MIT frame carrying it
 // has ended on the simulated wire (as the sim bus thread sees it), and until the client
-// receives the first state sample that shows it applied. One JSON line with
+// receives the first state sample that shows it applied and holds the motor's answer to that frame. One JSON line with
 // both distributions; scripts/bench runs ddsperf ping/pong beside it.
 // --security sign|encrypt runs both participants secured, with a keystore made
 // for the run (docs/security.md), so the report can give what each costs.
@@ -112,6 +114,15 @@ int run(int argc, char** argv) {
   app.add_option("--samples", samples, "Setpoints to time")->check(CLI::Range(10, 1000000));
   app.add_option("--rate", rate_hz, "The motor's rate, Hz")->check(CLI::Range(10.0, 2000.0));
   app.add_option("--priority", priority, "SCHED_FIFO priority of the bus thread (0: none)")->check(CLI::Range(0, 99));
+  std::string trigger_name = "clock";
+  std::string schedule_name = "spread";
+  int motors = 2;
+  app.add_option("--trigger", trigger_name, "What sends the motors' frames: clock or setpoint")
+      ->check(CLI::IsMember({"clock", "setpoint"}));
+  app.add_option("--schedule", schedule_name, "The bus's schedule: spread or grouped")
+      ->check(CLI::IsMember({"spread", "grouped"}));
+  app.add_option("--motors", motors, "Motors on the bus (the first is timed, the others held)")
+      ->check(CLI::Range(1, 8));
   std::string protection_name = "none";
   app.add_option("--security", protection_name, "DDS Security: none, sign or encrypt")
       ->check(CLI::IsMember({"none", "sign", "encrypt"}));
@@ -126,16 +137,22 @@ int run(int argc, char** argv) {
   sim::SimBus bus(sim::SimBusConfig{}, clock);
   core::BusSettings settings;
   settings.name = "latency";
-  core::MotorSettings m;
-  m.name = "m1";
-  m.id = 1;
-  m.spec = protocol::model_spec(protocol::Model::rs00);
-  m.rate_hz = rate_hz;
-  m.limits = core::limits_from_ranges(m.spec.ranges);
-  m.command_timeout_ms = 60'000;
-  m.enable_on_start = true;
-  settings.motors.push_back(m);
-  bus.add_motor(sim::default_motor_config(m.spec.model, m.id));
+  settings.schedule = schedule_name == "grouped" ? core::SchedulePlan::grouped : core::SchedulePlan::spread;
+  for (int k = 1; k <= motors; ++k) {
+    core::MotorSettings extra;
+    extra.name = fmt::format("m{}", k);
+    extra.id = static_cast<std::uint8_t>(k);
+    extra.spec = protocol::model_spec(protocol::Model::rs00);
+    extra.rate_hz = rate_hz;
+    extra.trigger = trigger_name == "setpoint" ? core::Trigger::setpoint : core::Trigger::clock;
+    extra.min_rate_hz = extra.trigger == core::Trigger::setpoint ? 20 : 0;
+    extra.limits = core::limits_from_ranges(extra.spec.ranges);
+    extra.command_timeout_ms = 60'000;
+    extra.enable_on_start = true;
+    settings.motors.push_back(extra);
+    bus.add_motor(sim::default_motor_config(extra.spec.model, extra.id));
+  }
+  const core::MotorSettings& m = settings.motors.front();
   WireStamps stamps;
   // Stamped with the real clock when the sim bus thread sees the frame end: its
   // own bus time can trail the real one when that thread is late.
@@ -144,7 +161,7 @@ int run(int argc, char** argv) {
     if (!decoded.ok()) {
       return;
     }
-    if (const auto* mit = std::get_if<protocol::MitCommand>(&decoded.value())) {
+    if (const auto* mit = std::get_if<protocol::MitCommand>(&decoded.value()); mit != nullptr && mit->motor_id == 1) {
       const int mark = static_cast<int>(std::lround((mit->position + 1.0F) / kMarkStep));
       if (mark >= 0 && mark < kMarks) {
         auto& slot = stamps.end_ns[static_cast<std::size_t>(mark)];
@@ -201,6 +218,7 @@ int run(int argc, char** argv) {
   }
   std::vector<std::int64_t> to_wire;
   std::vector<std::int64_t> to_state;
+  std::vector<std::int64_t> state_age;  // newest reply in the sample -> the client has the sample
   std::uint64_t lost = 0;
   for (int i = 1; i <= samples; ++i) {
     const int mark = i % kMarks;
@@ -219,27 +237,38 @@ int run(int argc, char** argv) {
     commands.write(command);
     std::int64_t seen = 0;
     const std::int64_t give_up = written + 200'000'000;
+    auto& frame_end = stamps.end_ns[static_cast<std::size_t>(mark)];
     while (seen == 0 && clock.now_ns() < give_up) {
       state.take([&](const dds::msg::BusState& s) {
-        if (seen == 0 && s.motors._length > 0 && s.motors._buffer[0].applied_sequence >= command.sequence_number) {
+        if (seen != 0 || s.motors._length == 0) {
+          return;
+        }
+        // The first sample with the motor's answer to the frame that carried this setpoint.
+        const dds::msg::MotorState& first = s.motors._buffer[0];
+        const std::int64_t feedback_ns = s.monotonic_ns - first.feedback_age_ns;
+        const std::int64_t frame_ns = frame_end.load();
+        if (first.applied_sequence >= command.sequence_number && first.feedback_age_ns >= 0 && frame_ns != 0 &&
+            feedback_ns >= frame_ns) {
           seen = clock.now_ns();
+          state_age.push_back(seen - s.newest_feedback_ns);
         }
       });
       if (seen == 0) {
         std::this_thread::sleep_for(std::chrono::microseconds(20));
       }
     }
-    const std::int64_t on_wire = stamps.end_ns[static_cast<std::size_t>(mark)].load();
+    const std::int64_t on_wire = frame_end.load();
     if (seen == 0 || on_wire == 0) {  // the command topic is best-effort: a sample can go missing
       ++lost;
     } else {
       to_wire.push_back(on_wire - written);
       to_state.push_back(seen - written);
     }
-    // The next write finds the pipeline empty, at a phase of the motor's period
-    // that varies, so the wait for its slot is sampled evenly.
+    // The next write finds the pipeline empty, more than a period after the last frame (a
+    // setpoint-triggered motor's max rate lets it go at once), at a phase of the motor's period
+    // that varies, so the wait for a clock slot is sampled evenly.
     const auto period_us = static_cast<int>(1e6 / rate_hz);
-    std::this_thread::sleep_for(std::chrono::microseconds(2000 + (i * 7919) % period_us));
+    std::this_thread::sleep_for(std::chrono::microseconds(2000 + period_us + (i * 7919) % period_us));
   }
   bridge.stop();
   thread.request_shutdown();
@@ -247,13 +276,17 @@ int run(int argc, char** argv) {
   bus.stop();
   std::filesystem::remove_all(keystore);
   const nlohmann::json out{{"rate_hz", rate_hz},
+                           {"trigger", trigger_name},
+                           {"schedule", schedule_name},
+                           {"motors", motors},
                            {"security", protection_name},
                            {"priority", priority},
                            {"realtime_problems", problems},
                            {"samples", samples},
                            {"lost", lost},
                            {"setpoint_to_wire", distribution(to_wire)},
-                           {"setpoint_to_state", distribution(to_state)}};
+                           {"setpoint_to_state", distribution(to_state)},
+                           {"state_age_at_client", distribution(state_age)}};
   fmt::print("{}\n", out.dump());
   return 0;  // a lost setpoint (best-effort commands) is a measurement, reported as such
 }

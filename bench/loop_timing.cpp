@@ -1,12 +1,14 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bus loops on their own threads, as robstrided runs them, against simulated motors
 // streaming MIT setpoints: the period error (slot lateness) p50/p99/max, CPU time per
-// motor-cycle and the process RSS, as one JSON line. scripts/bench runs it next to
-// cyclictest at the same period and priority.
+// motor-cycle and the process RSS (--sims-only: the simulated buses alone), as one JSON line. scripts/bench runs it
+// next to cyclictest at the same period and priority.
 #include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,9 +25,10 @@ namespace {
 
 using namespace robstride;
 
-core::BusSettings bus_of(int index, int motors, double rate_hz) {
+core::BusSettings bus_of(int index, int motors, double rate_hz, core::SchedulePlan schedule) {
   core::BusSettings bus;
   bus.name = fmt::format("bench{}", index);
+  bus.schedule = schedule;
   for (int i = 1; i <= motors; ++i) {
     core::MotorSettings m;
     m.name = fmt::format("m{}", i);
@@ -46,6 +49,17 @@ long max_rss_kb() {
   return usage.ru_maxrss;
 }
 
+// A "Name:   123 kB" line of /proc/self/status, in KiB (0 when missing).
+long status_kb(const std::string& name) {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.starts_with(name + ":")) {
+      return std::stol(line.substr(name.size() + 1));
+    }
+  }
+  return 0;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"loop_timing: a robstrided bus loop against simulated motors"};
   int motors = 4;
@@ -58,7 +72,15 @@ int run(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Each motor's rate, Hz")->check(CLI::Range(1.0, 2000.0));
   app.add_option("--seconds", seconds, "How long to measure")->check(CLI::Range(1.0, 3600.0));
   app.add_option("--priority", priority, "SCHED_FIFO priority of the bus thread (0: none)")->check(CLI::Range(0, 99));
+  std::string schedule_name = "spread";
+  app.add_option("--schedule", schedule_name, "Each bus's schedule: spread or grouped")
+      ->check(CLI::IsMember({"spread", "grouped"}));
+  bool sims_only = false;
+  app.add_flag("--sims-only", sims_only, "Start only the simulated buses (their share of the RSS)");
   CLI11_PARSE(app, argc, argv);
+  const core::SchedulePlan schedule =
+      schedule_name == "grouped" ? core::SchedulePlan::grouped : core::SchedulePlan::spread;
+  const long baseline_rss_kb = status_kb("VmRSS");
 
   if (motors % buses != 0) {
     fmt::print(stderr, "loop_timing: --motors {} does not split evenly over --buses {}\n", motors, buses);
@@ -79,12 +101,16 @@ int run(int argc, char** argv) {
   realtime.priority = priority;
   for (int b = 0; b < buses; ++b) {
     auto bus = std::make_unique<Bus>(sim::SimBusConfig{}, clock);
-    const core::BusSettings settings = bus_of(b, motors / buses, rate_hz);
+    const core::BusSettings settings = bus_of(b, motors / buses, rate_hz, schedule);
     for (const auto& m : settings.motors) {
       bus->sim.add_motor(sim::default_motor_config(m.spec.model, m.id));
     }
     bus->port = bus->sim.connect("robstrided");
     bus->sim.start();
+    if (sims_only) {
+      all.push_back(std::move(bus));
+      continue;
+    }
     bus->loop = std::make_unique<core::BusLoop>(settings, *bus->port, clock.now_ns());
     core::BusInbox inbox = bus->loop->take_inbox();
     bus->thread = std::make_unique<core::BusThread>(*bus->loop);
@@ -102,9 +128,12 @@ int run(int argc, char** argv) {
     all.push_back(std::move(bus));
   }
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  const long rss_kb = status_kb("VmRSS");
+  const long rss_anon_kb = status_kb("RssAnon");
+  const long rss_file_kb = status_kb("RssFile");
   std::int64_t cpu_ns = 0;
   for (auto& bus : all) {
-    cpu_ns += bus->thread->cpu_time_ns();
+    cpu_ns += bus->thread ? bus->thread->cpu_time_ns() : 0;
   }
   core::LatenessSummary worst;
   std::uint64_t slots = 0;
@@ -113,6 +142,10 @@ int run(int argc, char** argv) {
   std::uint64_t received = 0;
   std::uint64_t queue_full = 0;
   for (auto& bus : all) {
+    if (!bus->thread) {
+      bus->sim.stop();
+      continue;
+    }
     bus->thread->request_shutdown();
     bus->thread->join();
     bus->sim.stop();
@@ -131,6 +164,8 @@ int run(int argc, char** argv) {
   // Percentiles are each bus's own; over several buses the worst bus is reported.
   nlohmann::json out{{"motors", motors},
                      {"buses", buses},
+                     {"schedule", schedule_name},
+                     {"sims_only", sims_only},
                      {"rate_hz", rate_hz},
                      {"seconds", seconds},
                      {"priority", priority},
@@ -144,7 +179,11 @@ int run(int argc, char** argv) {
                      {"frames_received", received},
                      {"send_queue_full", queue_full},
                      {"cpu_us_per_motor_cycle", cycles > 0 ? static_cast<double>(cpu_ns) / 1000.0 / cycles : 0.0},
-                     {"max_rss_kb", max_rss_kb()}};
+                     {"max_rss_kb", max_rss_kb()},
+                     {"baseline_rss_kb", baseline_rss_kb},
+                     {"rss_kb", rss_kb},
+                     {"rss_anon_kb", rss_anon_kb},
+                     {"rss_file_kb", rss_file_kb}};
   fmt::print("{}\n", out.dump());
   return 0;
 }

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Turns scripts/bench's raw measurements into bench/results/REPORT.md and PNG plots."""
 import json
 import re
@@ -14,6 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 FRAME_BITS_NOMINAL = 131
 FRAME_BITS_WORST = 160
 BITRATE = 1_000_000
+# The simulated motor answers this long after a command's frame ends (sim::MotorConfig).
+SIM_REPLY_US = 250
 
 
 def cyclictest(path):
@@ -63,6 +66,18 @@ def ddsperf_rtt(path):
             "count": int(count)}
 
 
+def cyclictest_cpu_per_wakeup_us(raw):
+    """cyclictest's CPU time (bash `times`, its children's user + system) per loop."""
+    children = (raw / "cyclictest_250_cpu.txt").read_text().split("\n")[1].split()
+    loops = int((raw / "cyclictest_250_loops.txt").read_text())
+
+    def seconds(text):
+        minutes, rest = text.rstrip("s").split("m")
+        return int(minutes) * 60 + float(rest)
+
+    return (seconds(children[0]) + seconds(children[1])) * 1e6 / loops
+
+
 def ratio(a, b):
     return f"{a / b:.2f}" if b > 0 else "n/a"
 
@@ -87,11 +102,13 @@ def main(raw_dir, out_dir):
             "the same run). Compare p50 and p99; rerun `scripts/bench` on the robot for its own numbers.",
             "",
         ]
+    intro_end = len(lines)
     lines += [
         "## Loop timing: period error against cyclictest",
         "",
         "The period error is how late each motor's slot went out after its due time (robstrided's "
-        "bus thread: absolute monotonic sleeps, then the frame). cyclictest measures the same "
+        "bus thread waits in ppoll for the CAN socket, its wake signal and the next slot's deadline, "
+        "then sends the frame). cyclictest measures the same "
         "wake-up lateness of an absolute sleep with nothing else to do: the floor of this machine. "
         "Ratios are robstrided ÷ cyclictest. Motors go on as many 1 Mbit/s buses as the daemon's "
         "budget needs (it refuses more on one bus), one bus thread each; with several buses the worst "
@@ -101,6 +118,7 @@ def main(raw_dir, out_dir):
         "|---|---|---|---|---|---|---|---|",
     ]
     timing_plot = []
+    timing_rows = []
     for rate in (500, 1000):
         floor = cyclictest(raw / f"cyclictest_{rate}.txt")
         for motors in (1, 4, 8):
@@ -111,25 +129,54 @@ def main(raw_dir, out_dir):
                 f"{ratio(run['p50_us'], floor['p50'])} / {ratio(run['p99_us'], floor['p99'])} / "
                 f"{ratio(run['max_us'], floor['max'])} | {run['slots']} | {run['overruns']} |")
             timing_plot.append((f"{rate} Hz × {motors}", run, floor))
+            timing_rows.append((f"{rate} Hz × {motors}", run, floor))
+
+    wake_cpu_us = cyclictest_cpu_per_wakeup_us(raw)
+    lines += [
+        "",
+        "## Cost: CPU time per motor-cycle against one wake-up",
+        "",
+        "CPU time of the bus thread (not the simulator's) divided by the motor slots it served, one bus "
+        "at 250 Hz per motor. The floor is one wake-up's CPU on this machine: cyclictest's own CPU time "
+        f"(user + system) over its loops at the same period, in this run: {wake_cpu_us:.1f} µs. A bus thread "
+        "that wakes once per motor-cycle costs about one wake-up per motor (spread); grouped wakes once "
+        "per tick for every motor due in it.",
+        "",
+        "| motors | schedule | CPU µs per motor-cycle | ÷ one wake-up | period error p50 / p99 (µs) | overruns |",
+        "|---|---|---|---|---|---|",
+    ]
+    cost = {}
+    for schedule in ("spread", "grouped"):
+        for motors in (1, 4, 8):
+            run = json.loads((raw / f"cost_{schedule}_{motors}.json").read_text())
+            cost[(schedule, motors)] = run
+            lines.append(
+                f"| {motors} | {schedule} | {run['cpu_us_per_motor_cycle']:.2f} | "
+                f"{ratio(run['cpu_us_per_motor_cycle'], wake_cpu_us)} | {run['p50_us']:.0f} / {run['p99_us']:.0f} | "
+                f"{run['overruns']} |")
 
     lines += [
         "",
-        "## Cost: CPU time per motor-cycle and memory",
+        "## Memory: RSS against buses × motors",
         "",
-        "CPU time of the bus threads (not the simulator's) divided by the motor slots they served, at "
-        "250 Hz per motor; the floor is the slot's own period (4000 µs): the ratio is the share of one "
-        "core a motor costs. RSS is the whole benchmark process, simulator included. Each bus brings a "
-        "simulator thread as well as its bus thread, so 4 buses on a 2-core machine compete for the "
-        "cores: overruns there are this machine's limit, not the bus's.",
+        "robstrided itself (`bench/daemon_rss.sh`: every motor configured, 250 Hz, DDS up) on in-process "
+        "simulated buses, and the simulators' share measured alone (`loop_timing --sims-only`: RSS "
+        "after starting them minus before). *Without sims* is the difference: what the daemon takes on "
+        "real CAN. RssFile is mapped libraries (libddsc, libstdc++, libcrypto …), shared with every "
+        "other process using them; RssAnon is the daemon's own heap, stacks and buffers.",
         "",
-        "| motors | buses | CPU µs per motor-cycle | ÷ period | max RSS (MiB) | overruns |",
-        "|---|---|---|---|---|---|",
+        "| buses × motors | RSS with sims (MiB) | RssAnon / RssFile (MiB) | sims' share (MiB) | RSS without sims (MiB) |",
+        "|---|---|---|---|---|",
     ]
-    for motors, buses in ((1, 1), (4, 1), (8, 1), (32, 4)):
-        run = json.loads((raw / f"cost_{motors}_{buses}.json").read_text())
-        lines.append(
-            f"| {motors} | {buses} | {run['cpu_us_per_motor_cycle']:.2f} | "
-            f"{run['cpu_us_per_motor_cycle'] / 4000:.5f} | {run['max_rss_kb'] / 1024:.1f} | {run['overruns']} |")
+    memory = {}
+    for buses, motors in ((1, 1), (1, 4), (1, 8), (2, 8), (4, 8)):
+        daemon = json.loads((raw / f"rss_daemon_{buses}_{motors}.json").read_text())
+        sims = json.loads((raw / f"rss_sims_{buses}_{motors}.json").read_text())
+        share = max(0, sims["rss_kb"] - sims["baseline_rss_kb"])
+        without = daemon["rss_kb"] - share
+        memory[(buses, motors)] = without
+        lines.append(f"| {buses} × {motors} | {daemon['rss_kb'] / 1024:.1f} | {daemon['rss_anon_kb'] / 1024:.1f} / "
+                     f"{daemon['rss_file_kb'] / 1024:.1f} | {share / 1024:.1f} | {without / 1024:.1f} |")
 
     allocations = (raw / "allocations.txt").read_text()
     lines += [
@@ -173,37 +220,71 @@ def main(raw_dir, out_dir):
         lines.append(f"| {motors} | {run['buses']} | {frames:.0f} | {load * 100:.1f} % | {budget * 100:.1f} % |")
 
     rtt = ddsperf_rtt(raw / "ddsperf_ping.txt")
+    wake_p50 = cyclictest(raw / "cyclictest_1000.txt")["p50"]
+    frame_us = FRAME_BITS_NOMINAL * 1e6 / BITRATE
+    # The floor of each path: DDS (one way, or the round trip), the frames on the wire, the
+    # simulated motor's reply latency, and one wake-up of the bus thread.
+    floor_wire = (rtt["p50"] / 2 if rtt else 0) + frame_us + wake_p50
+    floor_state = (rtt["p50"] if rtt else 0) + 2 * frame_us + SIM_REPLY_US + wake_p50
     lines += [
         "",
         "## Latency: client setpoint → CAN frame, and → state",
         "",
         "One process with robstrided's pieces: a simulated bus on its thread, the bus loop on its bus "
-        "thread, the DDS bridge, and a client on its own participant (loopback, config/cyclonedds.xml). "
-        "For each setpoint: the time from the client's write until the MIT frame carrying it ends on the "
-        "simulated wire (as the sim bus thread sees it, on the real clock), and until the client takes the first state sample "
-        "that shows it applied. The floor is ddsperf's ping/pong round trip (500 Hz) on the same machine "
-        "in the same run. A setpoint waits for its motor's next slot, on average half a period, which "
-        "no transport removes.",
+        "thread (two motors, the first timed), the DDS bridge, and a client on its own participant "
+        "(loopback, config/cyclonedds.xml). For each setpoint: the time from the client's write until "
+        "the MIT frame carrying it ends on the simulated wire (as the sim bus thread sees it, on the "
+        "real clock), and until the client takes the first state sample that shows it applied and "
+        "holds the motor's reply to that frame.",
         "",
-        "| motor rate | path | samples | p50 / p90 / p99 / max (µs) | ÷ ddsperf round trip p50 / p99 |",
-        "|---|---|---|---|---|",
+        f"The floors, from this run: setpoint → frame = half ddsperf's round trip ({(rtt['p50'] if rtt else 0) / 2:.0f} µs) "
+        f"+ one frame ({frame_us:.0f} µs) + one wake-up (cyclictest p50, {wake_p50:.0f} µs) = **{floor_wire:.0f} µs**; "
+        f"setpoint → state = the round trip ({rtt['p50'] if rtt else 0:.0f} µs) + two frames + the simulated motor's "
+        f"reply latency ({SIM_REPLY_US} µs) + one wake-up = **{floor_state:.0f} µs**. With `trigger: clock` a "
+        "setpoint also waits for its motor's slot, half a period on average, which no transport removes; "
+        "`trigger: setpoint` sends it when it arrives.",
+        "",
+        "| motor rate | trigger / schedule | path | samples | p50 / p90 / p99 / max (µs) | ÷ floor p50 / p99 |",
+        "|---|---|---|---|---|---|",
     ]
     cdf = []
-    for rate in (500, 1000):
-        run = json.loads((raw / f"latency_{rate}.json").read_text())
-        for key, label in (("setpoint_to_wire", "setpoint → frame on the wire"),
-                           ("setpoint_to_state", "setpoint → state (round trip)")):
-            d = run[key]
-            if d is None:
-                continue
-            lines.append(
-                f"| {rate} Hz | {label} | {d['count']} (lost {run['lost']}) | {d['p50_us']:.0f} / {d['p90_us']:.0f} / "
-                f"{d['p99_us']:.0f} / {d['max_us']:.0f} | "
-                + (f"{ratio(d['p50_us'], rtt['p50'])} / {ratio(d['p99_us'], rtt['p99'])} |" if rtt else "n/a |"))
-            cdf.append((f"{rate} Hz: {label}", sorted(d["samples_us"])))
+    latency = {}
+    for rate in (100, 500, 1000):
+        for trigger, schedule in (("clock", "spread"), ("clock", "grouped"), ("setpoint", "spread")):
+            run = json.loads((raw / f"latency_{rate}_{trigger}_{schedule}.json").read_text())
+            latency[(rate, trigger, schedule)] = run
+            for key, label, floor in (("setpoint_to_wire", "setpoint → frame", floor_wire),
+                                      ("setpoint_to_state", "setpoint → state", floor_state)):
+                d = run[key]
+                if d is None:
+                    continue
+                lines.append(
+                    f"| {rate} Hz | {trigger} / {schedule} | {label} | {d['count']} (lost {run['lost']}) | "
+                    f"{d['p50_us']:.0f} / {d['p90_us']:.0f} / {d['p99_us']:.0f} / {d['max_us']:.0f} | "
+                    f"{ratio(d['p50_us'], floor)} / {ratio(d['p99_us'], floor)} |")
+                if rate == 1000 and schedule == "spread":
+                    cdf.append((f"{rate} Hz {trigger}: {label}", sorted(d["samples_us"])))
     if rtt:
-        lines.append(f"| — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
-                     f"{rtt['p99']:.0f} / {rtt['max']:.0f} | 1.00 / 1.00 |")
+        lines.append(f"| — | — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
+                     f"{rtt['p99']:.0f} / {rtt['max']:.0f} | — |")
+
+    lines += [
+        "",
+        "### State age",
+        "",
+        "From the newest reply in a state sample to the client holding that sample (the sample's "
+        "`newest_feedback_ns` against the client's clock, one host): the age at publication plus DDS's "
+        "one-way delivery, so an upper bound of the former.",
+        "",
+        "| motor rate | trigger / schedule | samples | p50 / p99 / max (µs) | ÷ half the ddsperf round trip p50 |",
+        "|---|---|---|---|---|",
+    ]
+    for (rate, trigger, schedule), run in latency.items():
+        d = run.get("state_age_at_client")
+        if d is None:
+            continue
+        lines.append(f"| {rate} Hz | {trigger} / {schedule} | {d['count']} | {d['p50_us']:.0f} / {d['p99_us']:.0f} / "
+                     f"{d['max_us']:.0f} | {ratio(d['p50_us'], rtt['p50'] / 2) if rtt else 'n/a'} |")
 
     lines += [
         "",
@@ -217,8 +298,7 @@ def main(raw_dir, out_dir):
         "| protection | samples | setpoint → state p50 / p90 / p99 / max (µs) | ÷ unsecured p50 / p99 |",
         "|---|---|---|---|",
     ]
-    baseline = raw / "latency_1000_none.json"
-    clear = json.loads((baseline if baseline.exists() else raw / "latency_1000.json").read_text())["setpoint_to_state"]
+    clear = json.loads((raw / "latency_1000_none.json").read_text())["setpoint_to_state"]
     for protection in ("none", "sign", "encrypt"):
         path = raw / f"latency_1000_{protection}.json"
         if not path.exists():
@@ -251,6 +331,7 @@ def main(raw_dir, out_dir):
                      f"{c['bits_per_cycle']:.0f} | {c['theoretical_cycles_per_s']:.0f} | "
                      f"{ratio(c['sustained_cycles_per_s'], c['theoretical_cycles_per_s'])} |")
 
+    lines[intro_end:intro_end] = targets(timing_rows, latency, floor_wire, floor_state, cost, wake_cpu_us, memory)
     lines += ["", "## Plots", "", "![period error](period_error.png)", "",
               "![cyclictest histogram](cyclictest_histogram.png)", "", "![bus load](bus_load.png)", "",
               "![latency CDF](latency_cdf.png)", ""]
@@ -292,6 +373,42 @@ def main(raw_dir, out_dir):
     fig.savefig(out / "bus_load.png", dpi=100)
 
     plot_cdf(cdf, rtt, out / "latency_cdf.png")
+
+
+def targets(timing_rows, latency, floor_wire, floor_state, cost, wake_cpu_us, memory):
+    """The summary at the top: each of issue 15's targets, what this run measured, met or not."""
+
+    def verdict(ok):
+        return "met" if ok else "**missed**"
+
+    rows = []
+    worst_p99 = max(timing_rows, key=lambda t: t[1]["p99_us"] / max(t[2]["p99"], 1))
+    p99_ratio = worst_p99[1]["p99_us"] / max(worst_p99[2]["p99"], 1)
+    rows.append(("period error p99 ≤ 1.3 × cyclictest's p99", f"worst {p99_ratio:.2f} ({worst_p99[0]})",
+                 verdict(p99_ratio <= 1.3)))
+    worst_p50 = max(timing_rows, key=lambda t: t[1]["p50_us"] / max(t[2]["p50"], 1))
+    p50_ratio = worst_p50[1]["p50_us"] / max(worst_p50[2]["p50"], 1)
+    rows.append(("period error p50 no worse than cyclictest's", f"worst {p50_ratio:.2f} ({worst_p50[0]})",
+                 verdict(p50_ratio <= 1.0)))
+    triggered = [(rate, run) for (rate, trigger, _), run in latency.items() if trigger == "setpoint"]
+    for key, floor, label in (("setpoint_to_wire", floor_wire, "frame"), ("setpoint_to_state", floor_state, "state")):
+        ratios = [(run[key]["p50_us"] / floor, rate) for rate, run in triggered if run[key]]
+        if ratios:
+            worst = max(ratios)
+            rows.append((f"setpoint trigger: setpoint → {label} p50 ≤ 1.5 × its floor at every rate",
+                         f"worst {worst[0]:.2f} at {worst[1]} Hz (floor {floor:.0f} µs)", verdict(worst[0] <= 1.5)))
+    ages = [run["state_age_at_client"]["p50_us"] for run in latency.values() if run.get("state_age_at_client")]
+    if ages:
+        rows.append(("state age p50 ≤ 100 µs", f"worst {max(ages):.0f} µs (at the client: an upper bound)",
+                     verdict(max(ages) <= 100)))
+    grouped = cost[("grouped", 8)]["cpu_us_per_motor_cycle"] / wake_cpu_us
+    rows.append(("grouped CPU per motor-cycle ≤ 0.3 × one wake-up at 8 motors", f"{grouped:.2f}",
+                 verdict(grouped <= 0.3)))
+    rss = memory[(4, 8)] / 1024
+    rows.append(("RSS ≤ 20 MB for 4 × 8 without sims", f"{rss:.1f} MiB", verdict(rss <= 20 * 1e6 / 2**20)))
+    lines = ["## Summary: the targets", "", "| target | this run | |", "|---|---|---|"]
+    lines += [f"| {t} | {v} | {ok} |" for t, v, ok in rows]
+    return lines + [""]
 
 
 def plot_cdf(cdf, rtt, path):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Setpoint-triggered motors and grouped schedules, on simulated time: what goes on the wire
 // and when, counted per motor.
 #include <poll.h>
@@ -158,4 +159,22 @@ TEST_CASE("a bus loop hands out one inbox and one outbox") {
   rig::Rig r;
   CHECK_THROWS_WITH(r.loop->take_inbox(), Catch::Contains("already taken"));
   CHECK_THROWS_WITH(r.loop->take_outbox(), Catch::Contains("already taken"));
+}
+
+TEST_CASE("trigger setpoint: a setpoint whose frame went to a read-back goes out at the next free moment") {
+  rig::Rig r({triggered("hip", 1, 500, 20)});
+  REQUIRE(r.ready());
+  REQUIRE(r.simple(AdminOp::enable, 0)->status == core::AdminStatus::ok);
+  r.run(100 * kMs);
+  static_cast<void>(r.sniffed_requests());
+  int read_backs = 0;
+  for (std::uint64_t seq = 1; seq <= 400; ++seq) {  // 1.2 s: the guarded parameters are read back every 400 ms
+    r.setpoint(0, rig::mit(0.05F * static_cast<float>(seq % 10), 5.0F, 0.5F, seq));
+    r.run(3 * kMs);  // 1.5 periods at rate_hz: room for the read-back and the command after it
+    const auto sent = r.sniffed_requests();
+    read_backs += static_cast<int>(rig::count_of<protocol::ParamRead>(sent));
+    INFO("setpoint " << seq);
+    REQUIRE(rig::count_of<protocol::MitCommand>(sent) >= 1);
+  }
+  CHECK(read_backs >= 2);  // the case this is about did happen
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/bus_loop.hpp"
 
 #include <fmt/format.h>
@@ -141,7 +142,8 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
 std::int64_t BusLoop::send_triggered(std::int64_t now_ns, std::uint64_t& sent) noexcept {
   std::int64_t next = std::numeric_limits<std::int64_t>::max();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if ((setpoint_triggered_ & (std::uint64_t{1} << i)) == 0 || !mailboxes_[i]->has_fresh()) {
+    if ((setpoint_triggered_ & (std::uint64_t{1} << i)) == 0 ||
+        !(mailboxes_[i]->has_fresh() || channels_[i].owes_command())) {
       continue;
     }
     const std::int64_t earliest = schedule_.earliest_ns(i);

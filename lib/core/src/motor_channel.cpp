@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/motor_channel.hpp"
 
 #include <algorithm>
@@ -37,7 +38,11 @@ void MotorChannel::set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_n
   if (to == status_.lifecycle) {
     return;
   }
-  events_.push(MotorEvent{status_.lifecycle, to, reason, status_.mode, run_mode::unknown, now_ns});
+  MotorEvent e{status_.lifecycle, to, reason, status_.mode, run_mode::unknown, now_ns};
+  e.fault_bits = status_.fault_bits;
+  e.fault_word = status_.fault_word;
+  e.model = settings_.spec.model;
+  events_.push(e);
   status_.lifecycle = to;
   if (to != Lifecycle::enabled && to != Lifecycle::timeout) {
     status_.limit_action = false;
@@ -203,10 +208,15 @@ bool MotorChannel::can_lend_slot() const noexcept {
   return false;
 }
 
-void MotorChannel::lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept { begin_slot(now_ns, fresh); }
+void MotorChannel::lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
+  begin_slot(now_ns, fresh);
+  owes_command_ = status_.lifecycle == Lifecycle::enabled && (owes_command_ || fresh != nullptr);
+}
 
 rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) noexcept {
   begin_slot(now_ns, fresh);
+  // Owed until a frame carries it: a slot that goes to a read-back or a parameter write leaves it.
+  owes_command_ = status_.lifecycle == Lifecycle::enabled && (owes_command_ || fresh != nullptr);
   if (estop_) {
     return stop();
   }
@@ -244,6 +254,7 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
   if (audit_due(now_ns)) {
     return audit_frame(now_ns);
   }
+  owes_command_ = false;
   return status_.lifecycle == Lifecycle::enabled ? streaming_frame() : timeout_frame();
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
@@ -108,6 +109,9 @@ class MotorChannel {
   // Start-up configuration: set by the admin engine once applied and verified,
   // cleared when the motor may have lost it (it went offline: perhaps a reboot).
   void set_configured(bool configured) noexcept { status_.configured = configured; }
+  // A setpoint was taken but the frame of its slot went to something else (a read-back, a
+  // parameter write, an admin operation): a setpoint-triggered motor sends it in its next moment.
+  [[nodiscard]] bool owes_command() const noexcept { return owes_command_; }
   // A frame went out in this motor's slot and its reply has not come yet.
   [[nodiscard]] bool awaiting_reply() const noexcept { return awaiting_reply_; }
   void set_run_mode(std::int32_t mode) noexcept { status_.run_mode = mode; }
@@ -168,6 +172,7 @@ class MotorChannel {
   MotorEventBuffer events_;
   Setpoint setpoint_;
   bool have_setpoint_ = false;
+  bool owes_command_ = false;
   std::int64_t setpoint_ns_ = 0;
   float hold_position_ = 0;
   bool awaiting_reply_ = false;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 
 # The RobStride codec: values to frames and back. Pure: no I/O, and no
 # allocation on encode or decode (describe() and version_string() build text).

@@ -1,5 +1,7 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(protocol_tests
   SOURCES
+    faults_test.cpp
     golden_vectors_test.cpp
     identifier_test.cpp
     malformed_input_test.cpp

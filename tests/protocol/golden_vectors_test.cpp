@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Worked examples from the manuals and hardware captures (reference §A10).
 #include <catch2/catch.hpp>
 

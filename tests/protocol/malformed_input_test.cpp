@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Frames that are not what they seem yield error values.
 #include <catch2/catch.hpp>
 

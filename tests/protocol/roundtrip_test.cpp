@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every encoder, decoded back, over each model's full range.
 #include <catch2/catch.hpp>
 

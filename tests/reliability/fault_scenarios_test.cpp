@@ -1,8 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 // Faults injected while motors move, on simulated time: each scenario prints
 // what it injected and what the daemon lost, and the loss must be nothing —
 // no slot skipped, no newest setpoint left unsent, no event dropped, and no
 // motor other than the one hurt changing state.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 #include <fmt/format.h>
 
@@ -79,6 +82,13 @@ TEST_CASE("a motor that faults mid-motion stops and reports it; cleared, it move
   s.drive(100 * kMs);
   CHECK(s.rig().status(0).lifecycle == Lifecycle::fault);
   CHECK(s.rig().status(0).fault_word != 0);
+  const auto faulted = std::find_if(s.rig().events.begin(), s.rig().events.end(), [](const core::BusEvent& e) {
+    return e.motor == 0 && e.event.reason == core::Reason::fault_reported;
+  });
+  REQUIRE(faulted != s.rig().events.end());
+  // The sim reports an encoder fault as fault-word bit 9, the manual's position-initialisation fault.
+  CHECK_THAT(core::describe(faulted->event),
+             Catch::Contains("(position_init; type-2 bits 0x00, fault word 0x00000200)"));
   CHECK_FALSE(s.rig().bus.motor(1)->enabled());
   REQUIRE(s.rig().simple(AdminOp::clear_fault, 0)->status == AdminStatus::ok);
   REQUIRE(s.rig().simple(AdminOp::enable, 0)->status == AdminStatus::ok);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "daemon_commands.hpp"
 
 #include <fmt/format.h>
@@ -15,6 +16,7 @@
 #include "decode_command.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/motor_event.hpp"
+#include "robstride/protocol/faults.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstridectl {
@@ -57,6 +59,7 @@ json motor_json(const MotorView& m) {
               {"configured", m.configured},
               {"fault_bits", m.fault_bits},
               {"fault_word", m.fault_word},
+              {"faults", rp::fault_names_any_model(static_cast<std::uint8_t>(m.fault_bits), m.fault_word)},
               {"warning_word", m.warning_word},
               {"position", m.position},
               {"velocity", m.velocity},
@@ -70,7 +73,7 @@ std::string faults_text(const MotorView& m) {
   if (m.fault_bits == 0 && m.fault_word == 0) {
     return "-";
   }
-  return fmt::format("0x{:02X}/0x{:08X}", m.fault_bits, m.fault_word);
+  return rp::fault_names_any_model(static_cast<std::uint8_t>(m.fault_bits), m.fault_word);
 }
 
 std::string age_text(std::int64_t ns) { return ns < 0 ? "never" : fmt::format("{} ms", ns / 1'000'000); }
@@ -85,12 +88,15 @@ std::string state_cell(int lifecycle, bool colour) {
   std::string cell = fmt::format("{:<9}", lifecycle_name(lifecycle));
   const auto state =
       lifecycle >= 0 && lifecycle <= 255 ? dds::wire::lifecycle(static_cast<std::uint8_t>(lifecycle)) : std::nullopt;
-  const bool alarm = state == core::Lifecycle::fault || state == core::Lifecycle::offline ||
-                     state == core::Lifecycle::estop || state == core::Lifecycle::timeout;
-  if (!colour || (!alarm && state != core::Lifecycle::enabled)) {
+  // Red: the motor needs a person (a fault, gone from the bus, the e-stop). Yellow: the daemon
+  // acted on its own (the command watchdog). Green: enabled.
+  const bool alarm =
+      state == core::Lifecycle::fault || state == core::Lifecycle::offline || state == core::Lifecycle::estop;
+  const bool acted = state == core::Lifecycle::timeout;
+  if (!colour || (!alarm && !acted && state != core::Lifecycle::enabled)) {
     return cell;
   }
-  return fmt::format("{}{}\x1b[0m", alarm ? "\x1b[31m" : "\x1b[32m", cell);
+  return fmt::format("{}{}\x1b[0m", alarm ? "\x1b[31m" : acted ? "\x1b[33m" : "\x1b[32m", cell);
 }
 
 void print_table(const std::vector<BusView>& buses, const std::vector<std::string>& only, std::ostream& out) {

@@ -1,7 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/motor_event.hpp"
 
 #include <fmt/format.h>
 
+#include "robstride/protocol/faults.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstride::core {
@@ -83,6 +85,10 @@ std::string describe(const MotorEvent& e) {
       break;
     case Reason::implausible_feedback:
       text += fmt::format(" (last claimed {:.3f} rad)", e.value);
+      break;
+    case Reason::fault_reported:
+      text += fmt::format(" ({}; type-2 bits 0x{:02X}, fault word 0x{:08X})",
+                          protocol::fault_names(e.fault_bits, e.fault_word, e.model), e.fault_bits, e.fault_word);
       break;
     case Reason::param_drift: {
       const protocol::ParamInfo* info = protocol::find_parameter(e.param);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/protocol/faults.hpp"
 
 namespace robstride::protocol {
@@ -35,5 +36,53 @@ std::string_view fault_word_bit_name(unsigned bit, Model model) noexcept {
 }
 
 std::string_view warning_word_bit_name(unsigned bit) noexcept { return bit == 0 ? "over_temperature_warning" : ""; }
+
+namespace {
+
+void append(std::string& out, std::string_view name) {
+  if (!out.empty()) {
+    out += ", ";
+  }
+  out += name;
+}
+
+std::string word_bit_text(unsigned bit, Model model) {
+  const std::string_view name = fault_word_bit_name(bit, model);
+  return name.empty() ? "fault_bit_" + std::to_string(bit) : std::string(name);
+}
+
+}  // namespace
+
+std::string fault_names(std::uint8_t bits, std::uint32_t word, Model model) {
+  std::string out;
+  for_each_feedback_fault(bits, model, [&out](std::string_view name) { append(out, name); });
+  for (unsigned bit = 0; bit < 32; ++bit) {
+    if (((word >> bit) & 1U) != 0U) {
+      append(out, word_bit_text(bit, model));
+    }
+  }
+  return out;
+}
+
+std::string fault_names_any_model(std::uint8_t bits, std::uint32_t word) {
+  std::string out;
+  for (unsigned bit = 0; bit < 6; ++bit) {
+    if (((static_cast<unsigned>(bits) >> bit) & 1U) == 0U) {
+      continue;
+    }
+    const auto one = static_cast<std::uint8_t>(1U << bit);
+    const std::string rs = fault_names(one, 0, Model::rs00);
+    const std::string cybergear = fault_names(one, 0, Model::cybergear);
+    append(out, rs == cybergear ? rs : rs + "/" + cybergear);
+  }
+  for (unsigned bit = 0; bit < 32; ++bit) {
+    if (((word >> bit) & 1U) != 0U) {
+      const std::string rs = word_bit_text(bit, Model::rs00);
+      const std::string cybergear = word_bit_text(bit, Model::cybergear);
+      append(out, rs == cybergear ? rs : rs + "/" + cybergear);
+    }
+  }
+  return out;
+}
 
 }  // namespace robstride::protocol

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <array>
@@ -7,6 +8,7 @@
 #include <string_view>
 
 #include "robstride/core/setpoint.hpp"
+#include "robstride/protocol/models.hpp"
 
 namespace robstride::core {
 
@@ -52,9 +54,12 @@ struct MotorEvent {
   ControlMode mode = ControlMode::mit;  // the mode after the change
   std::int32_t run_mode_read = -1;      // mode_switch_failed: what run_mode read back (-1: no answer)
   std::int64_t time_ns = 0;
-  std::uint16_t param = 0;  // param_drift: the parameter
-  float value = 0;          // param_drift: what it read; position_limit, implausible_feedback: the position
-  float expected = 0;       // param_drift: what the daemon set; position_limit: the limit
+  std::uint16_t param = 0;      // param_drift: the parameter
+  float value = 0;              // param_drift: what it read; position_limit, implausible_feedback: the position
+  float expected = 0;           // param_drift: what the daemon set; position_limit: the limit
+  std::uint8_t fault_bits = 0;  // the motor's latched faults at the change (type-2 bits, type-21 word)
+  std::uint32_t fault_word = 0;
+  protocol::Model model = protocol::Model::rs00;  // names the fault bits
 };
 
 // "disabled -> enabled: confirmed by the motor" and the details some reasons carry.

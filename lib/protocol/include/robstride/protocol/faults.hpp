@@ -1,6 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "robstride/protocol/models.hpp"
@@ -53,5 +55,12 @@ void for_each_word_bit(std::uint32_t word, bool warning, Model model, Visitor&& 
     }
   }
 }
+
+// The names of every set bit of a type-2/24 fault field and a type-21 fault word for `model`,
+// comma-separated ("" when none); undocumented word bits as fault_bit_N.
+std::string fault_names(std::uint8_t bits, std::uint32_t word, Model model);
+// The same for a motor of unknown model: a bit that means one thing on the RS series and another
+// on the CyberGear is named both ways, "stall/hall_encoder".
+std::string fault_names_any_model(std::uint8_t bits, std::uint32_t word);
 
 }  // namespace robstride::protocol

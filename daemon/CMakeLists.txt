@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -12,5 +13,5 @@ target_link_libraries(robstrided_service
   PRIVATE PkgConfig::SYSTEMD robstride_project_options)
 
 add_executable(robstrided main.cpp)
-target_link_libraries(robstrided PRIVATE robstrided_service robstride::config robstride::core robstride::sim
+target_link_libraries(robstrided PRIVATE robstrided_service robstride::version robstride::config robstride::core robstride::sim
   robstride::can robstride::dds robstride::security CLI11::CLI11 spdlog::spdlog fmt::fmt robstride_project_options)

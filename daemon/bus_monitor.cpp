@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "bus_monitor.hpp"
 
 #include "robstride/clock/clock.hpp"
@@ -41,6 +42,10 @@ void BusMonitor::on_event(std::size_t bus, const core::BusEvent& e) {
                    e.event.reason == core::Reason::duplicate_id;
   std::string line = fmt::format("{}: {}, mode {}", motor_label(bus, e.motor), core::describe(e.event),
                                  core::control_mode_name(e.event.mode));
+  if (stopping_.load(std::memory_order_relaxed) && e.event.reason == core::Reason::estop) {
+    log_.debug("stopping: {}", line);  // expected of every motor: not a warning, and not rate-limited
+    return;
+  }
   log_limited(bad ? spdlog::level::warn : spdlog::level::info, std::move(line));
 }
 

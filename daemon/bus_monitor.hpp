@@ -1,7 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <spdlog/logger.h>
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,6 +32,9 @@ class BusMonitor : public robstride::dds::BusObserver {
   void on_snapshot(std::size_t bus, const robstride::core::BusSnapshot& snapshot) override;
   void on_refused(const std::string& what) override;
   void on_audit(const std::string& what) override;
+  // Any thread: the daemon is stopping. Each motor's e-stop on the way out is then a debug line;
+  // the stop's summary says how many stopped.
+  void stopping() noexcept { stopping_.store(true, std::memory_order_relaxed); }
 
  private:
   void log_limited(spdlog::level::level_enum level, std::string line);
@@ -41,6 +46,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   std::vector<std::int64_t> next_stats_ns_;
   FleetStatus* fleet_;
   robstride::RateLimiter limiter_{20.0, 50.0};
+  std::atomic<bool> stopping_{false};
 };
 
 }  // namespace robstrided

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // robstrided: wires the libraries together. Parses the configuration, opens
 // each bus (SocketCAN with its lock, or an in-process simulated bus), runs one
 // bus thread per bus, logs what the buses report, and on SIGINT/SIGTERM stops
@@ -27,9 +28,11 @@
 #include "robstride/core/realtime.hpp"
 #include "robstride/core/reply_filters.hpp"
 #include "robstride/dds/bridge.hpp"
+#include "robstride/dds/default_config.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/security/keystore.hpp"
 #include "robstride/sim/sim_bus.hpp"
+#include "robstride/version.hpp"
 #include "service_notifier.hpp"
 #include "service_supervisor.hpp"
 
@@ -48,7 +51,9 @@ struct Bus {
 
 constexpr std::int64_t kStatsPeriodNs = 60'000'000'000;  // one statistics line per bus a minute at info
 constexpr std::int64_t kReadyWithinNs = 5'000'000'000;   // motors that have not answered by then are reported
-constexpr std::int64_t kTickNs = 250'000'000;            // supervisor checks (and at least 4 per watchdog period)
+constexpr std::int64_t kTickNs = 250'000'000;
+constexpr int kExitUsage = 2;  // a command line it cannot run, as robstridectl says it            // supervisor checks
+                               // (and at least 4 per watchdog period)
 
 // A bus thread counts as stalled after ten of its slowest motor's periods without a step (at least 0.5 s).
 std::int64_t stall_after_ns(const core::BusSettings& bus) {
@@ -149,6 +154,7 @@ void reload(const std::string& path, const std::string& startup_text, const conf
 }
 
 int run(int argc, char** argv) {
+  const std::string dds_config_note = dds::default_to_installed_config();
   CLI::App app{"robstrided: real-time control daemon for RobStride actuators"};
   std::string config_path;
   bool check = false;
@@ -156,7 +162,12 @@ int run(int argc, char** argv) {
   app.add_option("-c,--config", config_path, "Configuration file (see config/robstrided.yaml)")->required();
   app.add_flag("--check", check, "Validate the configuration, print each bus's budget, and exit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", std::string(kVersion));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitUsage;  // --help and --version are not errors
+  }
   const auto level = robstrided::parse_log_level(log_level);
   if (!level) {
     std::cerr << fmt::format(
@@ -208,6 +219,9 @@ int run(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   const auto log = robstrided::make_logger(*level);
+  if (!dds_config_note.empty()) {
+    log->info("{}", dds_config_note);
+  }
   if (identity && identity->days_left() < security::kExpiryWarningDays) {
     log->warn(
         "dds.security: identity {} expires on {} UTC, in {} day(s); after that no client can reach the daemon. "
@@ -289,25 +303,37 @@ int run(int argc, char** argv) {
     }
   }
   supervisor.stopping();
+  monitor.stopping();
   for (auto& bus : buses) {
     bus.thread->request_shutdown();
   }
   std::size_t confirmed = 0;
+  std::vector<std::string> offline;
   std::vector<std::string> unconfirmed;
   for (auto& bus : buses) {
     const core::ShutdownReport report = bus.thread->join();
     confirmed += report.confirmed;
+    offline.insert(offline.end(), report.offline.begin(), report.offline.end());
     unconfirmed.insert(unconfirmed.end(), report.unconfirmed.begin(), report.unconfirmed.end());
     if (bus.sim) {
       bus.sim->stop();
     }
   }
   bridge.stop();  // after the bus threads: the last events and the final state go out
+  if (!offline.empty()) {
+    log->warn(
+        "signal {}: {} offline when the stop began, not stopped by the daemon (their own canTimeout stops "
+        "them if they are powered): {}",
+        signal_number, offline.size() == 1 ? "one motor was" : fmt::format("{} motors were", offline.size()),
+        fmt::join(offline, ", "));
+  }
   if (unconfirmed.empty()) {
     log->info("signal {}: stopped {} of {} motor(s)", signal_number, confirmed, motors);
   } else {
-    log->error("signal {}: stopped {} of {} motor(s); no stop confirmation from: {}", signal_number, confirmed, motors,
-               fmt::join(unconfirmed, ", "));
+    log->error(
+        "signal {}: stopped {} of {} motor(s); online but no stop confirmation from: {}; check them before "
+        "anyone goes near",
+        signal_number, confirmed, motors, fmt::join(unconfirmed, ", "));
   }
   spdlog::shutdown();
   return unconfirmed.empty() ? 0 : 3;

@@ -1,8 +1,10 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <poll.h>
 
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <future>
 #include <optional>
 #include <thread>
 
@@ -100,4 +102,51 @@ TEST_CASE("a request and an e-stop raise the bus thread's wake signal, and its n
   read.param = 0x7019;
   CHECK(live.inbox->submit(read));
   CHECK(raised(loop));
+}
+
+namespace {
+
+// Silences the simulated motor on the sim's own thread, and returns once it is silent.
+void silence(LiveBus& live) {
+  std::promise<void> done;
+  live.bus.post([&done](sim::SimBus& bus, std::int64_t) {
+    bus.motor(1)->set_silent(true);
+    done.set_value();
+  });
+  done.get_future().wait();
+}
+
+}  // namespace
+
+TEST_CASE("shutdown: a motor offline when the stop begins is reported offline, not as a failed stop") {
+  LiveBus live(100.0);
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].configured; });
+  silence(live);
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].lifecycle == core::Lifecycle::offline; });
+  live.thread->request_shutdown();
+  const core::ShutdownReport report = live.thread->join();
+  CHECK(report.confirmed == 0);
+  CHECK(report.offline == std::vector<std::string>{"m1"});
+  CHECK(report.unconfirmed.empty());
+}
+
+TEST_CASE("shutdown: an online motor that does not answer the stop is reported unconfirmed") {
+  LiveBus live(100.0);
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].configured; });
+  silence(live);
+  live.thread->request_shutdown();  // well within the 50 ms a motor needs to go offline
+  const core::ShutdownReport report = live.thread->join();
+  CHECK(report.confirmed == 0);
+  CHECK(report.offline.empty());
+  CHECK(report.unconfirmed == std::vector<std::string>{"m1"});
+}
+
+TEST_CASE("shutdown: an answering motor confirms its stop") {
+  LiveBus live(100.0);
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].configured; });
+  live.thread->request_shutdown();
+  const core::ShutdownReport report = live.thread->join();
+  CHECK(report.confirmed == 1);
+  CHECK(report.offline.empty());
+  CHECK(report.unconfirmed.empty());
 }

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstrided end to end on the in-process sim: --check, refused configs, named
 # threads, and a SIGTERM that stops every motor. Conditions are polled; timeouts only end a
 # failing run.
@@ -39,6 +40,16 @@ status=0
 [[ $status -eq 1 ]] || fail "--log-level chatty exited $status, not 1"
 grep -q "unknown level; use trace, debug, info" "$work/level.err" || { cat "$work/level.err"; fail "no level list"; }
 
+# --version prints the version and exits 0; a usage error exits 2, as robstridectl's do.
+"$daemon" --version >"$work/version" || fail "--version exited $?"
+grep -Eq "^[0-9]+\.[0-9]+\.[0-9]+$" "$work/version" || fail "--version printed: $(cat "$work/version")"
+status=0
+"$daemon" --config "$source_dir/config/sim.yaml" --no-such-flag 2>/dev/null || status=$?
+[[ $status -eq 2 ]] || fail "an unknown flag exited $status, not 2"
+status=0
+"$daemon" 2>/dev/null || status=$?
+[[ $status -eq 2 ]] || fail "no --config exited $status, not 2"
+
 # Run on the sim bus, then SIGTERM: every motor stopped and confirmed, exit 0.
 "$daemon" --config "$source_dir/config/sim.yaml" >"$work/run" 2>&1 &
 pid=$!
@@ -58,4 +69,22 @@ wait "$pid" || status=$?
 pid=
 [[ $status -eq 0 ]] || { cat "$work/run"; fail "daemon exited $status after SIGTERM"; }
 grep -q "stopped 4 of 4 motor(s)" "$work/run" || { cat "$work/run"; fail "not every motor confirmed stopped"; }
-echo "robstrided: --check, refusals and SIGTERM shutdown as expected"
+# A clean stop is not a warning: each motor's e-stop on the way out is a debug line.
+! grep -q "warning.*-> estop" "$work/run" || { cat "$work/run"; fail "a clean stop logged warnings"; }
+
+# A configured motor that never answers (silent in the sim) is offline at the stop: reported as
+# such, and the stop still exits 0 (its own canTimeout stops it); the others are confirmed.
+sed 's/^          physics: {load_torque: 0.2}$/&\n          faults: [{at: 0.0, action: silent}]/' "$source_dir/config/sim.yaml" >"$work/silent.yaml"
+grep -q "action: silent" "$work/silent.yaml" || fail "config/sim.yaml changed: the gripper's sim block was not found"
+"$daemon" --config "$work/silent.yaml" >"$work/silent.run" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do grep -q "offline" "$work/silent.run" && [[ $(grep -c "configure .*: ok" "$work/silent.run") -eq 3 ]] && break; sleep 0.05; done
+kill -TERM "$pid"
+status=0
+wait "$pid" || status=$?
+pid=
+[[ $status -eq 0 ]] || { cat "$work/silent.run"; fail "a stop with an offline motor exited $status"; }
+grep -q "one motor was offline when the stop began, not stopped by the daemon .*: gripper" "$work/silent.run" ||
+  { cat "$work/silent.run"; fail "the offline motor was not named at the stop"; }
+grep -q "stopped 3 of 4 motor(s)" "$work/silent.run" || { cat "$work/silent.run"; fail "the others were not confirmed"; }
+echo "robstrided: --check, --version, refusals, usage exit codes and SIGTERM shutdowns as expected"

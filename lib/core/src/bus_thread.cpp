@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/bus_thread.hpp"
 
 #include <poll.h>
@@ -81,6 +82,7 @@ void BusThread::run() noexcept {
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const MonotonicClock clock;
   std::int64_t stop_started = 0;
+  std::uint64_t offline_at_stop = 0;  // bit per motor
   int idle_wakeups = 0;
   Woken woken = Woken::deadline;
   loop_.begin(clock.now_ns());
@@ -95,11 +97,16 @@ void BusThread::run() noexcept {
       if (stop_started == 0) {
         loop_.request_estop(true);
         stop_started = now;
+        for (std::size_t i = 0; i < loop_.motor_count(); ++i) {
+          const bool offline = loop_.channel(i).status().lifecycle == Lifecycle::offline;
+          offline_at_stop |= offline ? std::uint64_t{1} << i : 0U;
+        }
       } else {
         bool all = true;
         for (std::size_t i = 0; i < loop_.motor_count(); ++i) {
           const MotorStatus& s = loop_.channel(i).status();
-          all = all && s.feedback_ns > stop_started && s.motor_mode == protocol::MotorMode::reset;
+          const bool offline = (offline_at_stop & (std::uint64_t{1} << i)) != 0;
+          all = all && (offline || (s.feedback_ns > stop_started && s.motor_mode == protocol::MotorMode::reset));
         }
         if (all || now - stop_started > stop_timeout_ns_) {
           break;
@@ -118,6 +125,8 @@ void BusThread::run() noexcept {
     const MotorStatus& s = loop_.channel(i).status();
     if (s.feedback_ns > stop_started && s.motor_mode == protocol::MotorMode::reset) {
       ++report_.confirmed;
+    } else if ((offline_at_stop & (std::uint64_t{1} << i)) != 0) {
+      report_.offline.push_back(loop_.channel(i).settings().name);
     } else {
       report_.unconfirmed.push_back(loop_.channel(i).settings().name);
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 #include <atomic>
@@ -14,7 +15,8 @@ namespace robstride::core {
 struct ShutdownReport {
   std::size_t motors = 0;
   std::size_t confirmed = 0;             // answered in reset mode after the stop
-  std::vector<std::string> unconfirmed;  // names of the others (offline, or no answer in time)
+  std::vector<std::string> offline;      // offline when the stop began: nobody to tell (their canTimeout stops them)
+  std::vector<std::string> unconfirmed;  // online, yet no answer in reset mode in time: a stop that may have failed
 };
 
 // Runs one BusLoop on its own thread, paced with absolute monotonic sleeps.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # What `cmake --install` and the .deb put where. Configure with
 # -DCMAKE_INSTALL_PREFIX=/usr (scripts/test does) for the Debian layout:
 # /usr/bin, /usr/lib/systemd/system, /etc/robstrided, /usr/share/robstrided.
@@ -14,7 +15,7 @@ install(FILES ${PROJECT_BINARY_DIR}/systemd/robstrided.service DESTINATION lib/s
 
 # Example configurations, never over an edited one (the .deb marks them conffiles).
 set(ROBSTRIDED_CONFIG_DIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided)
-foreach(example robstrided.yaml cyclonedds.xml)
+foreach(example robstrided.yaml cyclonedds.xml fastdds-loopback.xml)
   install(CODE "
     set(target \"\$ENV{DESTDIR}${ROBSTRIDED_CONFIG_DIR}/${example}\")
     if(EXISTS \"\${target}\")
@@ -28,8 +29,14 @@ set(share ${CMAKE_INSTALL_DATADIR}/robstrided)
 install(FILES idl/robstride_msgs.idl DESTINATION ${share}/idl)
 install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
 install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/secure.yaml config/cyclonedds.xml
-  systemd/80-can.network DESTINATION ${share}/examples)
-install(FILES README.md docs/dds-interface.md docs/security.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  config/fastdds-loopback.xml systemd/80-can.network DESTINATION ${share}/examples)
+install(FILES README.md docs/dds-interface.md docs/security.md packaging/deb/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Debian keeps a package's changelog compressed, with no timestamp (-n) so builds are reproducible.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/changelog.gz
+  COMMAND gzip -9nc ${PROJECT_SOURCE_DIR}/packaging/deb/changelog > ${PROJECT_BINARY_DIR}/changelog.gz
+  DEPENDS ${PROJECT_SOURCE_DIR}/packaging/deb/changelog)
+add_custom_target(debian_changelog ALL DEPENDS ${PROJECT_BINARY_DIR}/changelog.gz)
+install(FILES ${PROJECT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME robstrided)

@@ -17,6 +17,10 @@
     <transport_descriptor>
       <transport_id>robstride_loopback_udp</transport_id>
       <type>UDPv4</type>
+      <!-- Cyclone gives each process on the host its own unicast discovery port, by
+           participant index; Fast DDS probes only the first four of an initial peer unless
+           told more (with four Cyclone processes up first, discovery took 7 s, not 0.3 s). -->
+      <maxInitialPeersRange>10</maxInitialPeersRange>
       <interfaceWhiteList>
         <address>127.0.0.1</address>
       </interfaceWhiteList>

@@ -1,4 +1,6 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(clock)
+add_subdirectory(version)
 add_subdirectory(protocol)
 add_subdirectory(can)
 add_subdirectory(sim)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The DDS adapter: the only code that calls dds_*. A thin RAII layer over the
 # Cyclone C API (entity.hpp) and the bridge between the IDL topics and the
 # control core's mailboxes, queues and snapshots.
@@ -11,6 +12,7 @@ add_library(robstride_dds
   src/to_idl.cpp
   src/command_check.cpp
   src/daemon_identity.cpp
+  src/default_config.cpp
   src/entity.cpp
   src/request_scheduler.cpp
   src/security_files.cpp
@@ -28,5 +30,7 @@ if(NOT ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR)
   message(FATAL_ERROR "Cyclone DDS's security plugins (libdds_security_auth.so) were not found; "
     "install libddsc0debian (Debian) or set ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR")
 endif()
+include(GNUInstallDirs)
 target_compile_definitions(robstride_dds PRIVATE
-  ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR="${ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR}")
+  ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR="${ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR}"
+  ROBSTRIDE_INSTALLED_CYCLONEDDS_XML="${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided/cyclonedds.xml")

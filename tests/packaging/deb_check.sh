@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # CI, as root: builds the .deb from the build directory, inspects it with dpkg-deb
 # (contents, Depends, conffiles, maintainer scripts), installs it on this machine, and
 # checks the installed daemon, unit and user.
@@ -16,13 +17,15 @@ contents=$(dpkg-deb --contents "$deb" | awk '{print $6}')
 for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim \
   ./usr/lib/systemd/system/robstrided.service ./etc/robstrided/robstrided.yaml ./etc/robstrided/cyclonedds.xml \
   ./usr/share/robstrided/idl/robstride_msgs.idl ./usr/share/robstrided/ros2/robstride_msgs/package.xml \
-  ./usr/share/robstrided/examples/secure.yaml ./usr/share/doc/robstrided/security.md; do
+  ./usr/share/robstrided/examples/secure.yaml ./usr/share/doc/robstrided/security.md \
+  ./etc/robstrided/fastdds-loopback.xml ./usr/share/doc/robstrided/copyright ./usr/share/doc/robstrided/changelog.gz; do
   grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
 done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 dpkg-deb --control "$deb" "$work/control"
-diff <(sort "$work/control/conffiles") <(printf '/etc/robstrided/cyclonedds.xml\n/etc/robstrided/robstrided.yaml\n') ||
+diff <(sort "$work/control/conffiles") \
+  <(printf '/etc/robstrided/cyclonedds.xml\n/etc/robstrided/fastdds-loopback.xml\n/etc/robstrided/robstrided.yaml\n') ||
   fail "conffiles"
 grep -q "adduser --system" "$work/control/postinst" || fail "postinst does not create the user"
 
@@ -37,7 +40,8 @@ getent passwd robstrided >/dev/null || fail "no robstrided user after install"
 /usr/bin/robstridectl --keystore "$work/ks" security add arm --role controller >/dev/null
 sed -e "s|keystore: /etc/robstrided/keystore|keystore: $work/ks|" -e "s|topic_prefix: .*|topic_prefix: rt/deb_check_$$/|" \
   /usr/share/robstrided/examples/secure.yaml >"$work/secure.yaml"
-export CYCLONEDDS_URI=file:///etc/robstrided/cyclonedds.xml
+# No CYCLONEDDS_URI: the installed daemon and CLI use /etc/robstrided/cyclonedds.xml by themselves.
+unset CYCLONEDDS_URI
 /usr/bin/robstrided --config "$work/secure.yaml" >"$work/daemon.log" 2>&1 &
 daemon=$!
 trap 'kill "$daemon" 2>/dev/null || true; rm -rf "$work"' EXIT
@@ -45,9 +49,11 @@ ctl=(/usr/bin/robstridectl --keystore "$work/ks" --prefix "rt/deb_check_$$/" --t
 "${ctl[@]}" --identity operator estop --release >/dev/null || { cat "$work/daemon.log"; fail "installed, secured release"; }
 if "${ctl[@]}" --identity arm estop --release 2>"$work/refused.log"; then fail "a controller released the e-stop"; fi
 grep -q "role controller" "$work/refused.log" || { cat "$work/refused.log"; fail "the refusal names no role"; }
+grep -q "CYCLONEDDS_URI was not set: using /etc/robstrided/cyclonedds.xml" "$work/daemon.log" ||
+  { cat "$work/daemon.log"; fail "the installed daemon did not say which DDS configuration it uses"; }
 kill -TERM "$daemon"
 wait "$daemon" || fail "the installed secured daemon exited $? after SIGTERM"
 systemd-analyze verify /usr/lib/systemd/system/robstrided.service >"$work/verify.log" 2>&1 ||
   { cat "$work/verify.log"; fail "systemd-analyze verify"; }
 [[ ! -s "$work/verify.log" ]] || { cat "$work/verify.log"; fail "systemd-analyze verify reported something"; }
-echo "$(basename "$deb"): Depends, contents, conffiles checked; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; secured release by an operator worked and a controller's was refused; the unit verifies"
+echo "$(basename "$deb"): Depends, contents, conffiles checked; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; without CYCLONEDDS_URI, a secured release by an operator worked and a controller's was refused; the unit verifies"

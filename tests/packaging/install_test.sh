@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # cmake --install into a DESTDIR, checked file by file: binaries, the unit naming the
 # installed paths, the example configs (an edited one kept on a second install), the IDL
 # and the ROS 2 package sources; and systemd-analyze verify on the installed unit.
@@ -21,11 +22,13 @@ expected=(
   "$prefix/share/robstrided/examples/80-can.network" "$prefix/share/robstrided/examples/sim.yaml"
   "$prefix/share/robstrided/examples/secure.yaml"
   "$prefix/share/doc/robstrided/README.md" "$prefix/share/doc/robstrided/security.md"
+  "$prefix/share/doc/robstrided/copyright" "$prefix/share/doc/robstrided/changelog.gz"
+  "$sysconfdir/robstrided/fastdds-loopback.xml" "$prefix/share/robstrided/examples/fastdds-loopback.xml"
 )
 for f in "${expected[@]}"; do [[ -f "$root$f" ]] || fail "not installed: $f"; done
 for f in robstrided robstridectl robstride-sim; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
 installed=$(cd "$root" && find . -type f | wc -l)
-[[ $installed -eq 31 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 31"; }
+[[ $installed -eq 35 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 35"; }
 
 unit="$root$prefix/lib/systemd/system/robstrided.service"
 grep -qx "ExecStart=$prefix/bin/robstrided --config $sysconfdir/robstrided/robstrided.yaml" "$unit" ||

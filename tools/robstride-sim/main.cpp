@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // robstride-sim: simulated RobStride motors on a real SocketCAN interface, so
 // the daemon, can-utils or any CAN program can talk to them as to hardware.
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include "robstride/clock/clock.hpp"
 #include "robstride/config/sim_setup.hpp"
 #include "robstride/protocol/models.hpp"
+#include "robstride/version.hpp"
 
 namespace {
 
@@ -65,7 +67,12 @@ int run(int argc, char** argv) {
   app.add_option("-c,--config", config_path, "YAML file describing the motors (see config/sim-motors.yaml)");
   app.add_option("-i,--interface", interface, "SocketCAN interface to attach to");
   app.add_option("--log", log_path, "Write every frame on the bus to FILE in candump -L format");
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", std::string(robstride::kVersion));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help and --version are not errors; usage errors exit 2
+  }
 
   robstride::config::SimSetup setup;
   try {

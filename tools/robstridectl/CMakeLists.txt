@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -21,4 +22,4 @@ target_link_libraries(robstridectl_commands
   PRIVATE fmt::fmt yaml-cpp robstride_project_options)
 
 add_executable(robstridectl main.cpp)
-target_link_libraries(robstridectl PRIVATE robstridectl_commands CLI11::CLI11 fmt::fmt robstride_project_options)
+target_link_libraries(robstridectl PRIVATE robstridectl_commands robstride::version CLI11::CLI11 fmt::fmt robstride_project_options)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,8 @@
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
 #include "direct_requester.hpp"
+#include "robstride/dds/default_config.hpp"
+#include "robstride/version.hpp"
 #include "security_commands.hpp"
 
 namespace {
@@ -412,9 +415,11 @@ int run_daemon_command(DaemonCommands& c) {
 }
 
 int run(int argc, char** argv) {
+  robstride::dds::default_to_installed_config();  // quietly: the daemon logs which file it uses
   CLI::App app{"robstridectl: admin and operator tool for RobStride actuators and robstrided"};
   app.require_subcommand(1);
   app.fallthrough();
+  app.set_version_flag("--version", std::string(robstride::kVersion));
 
   robstridectl::DecodeOptions decode_options;
   std::vector<std::string> frames;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Compiler settings shared by every project target. Third-party headers are
 # included as SYSTEM so that -Werror applies to our code only.
 

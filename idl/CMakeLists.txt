@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The DDS interface: idlc generates the C types and topic descriptors; they are
 # built once into robstride_msgs, which every DDS user links.
 find_package(CycloneDDS REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Catch2's implementation, compiled once for every test binary; each binary
 // brings its own main (catch_main.cpp, or one that decides first whether to run).
 #define CATCH_CONFIG_RUNNER

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 
 # CAN transport: the Port interface, the SocketCAN backend, the bus lock, the
 # in-process memory bus (the simulator's backend), and frames as text.

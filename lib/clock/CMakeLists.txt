@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Time source, rate limiting and thread naming, shared by the CAN layer, the simulator,
 # the control core and the DDS adapter.
 add_library(robstride_clock INTERFACE)

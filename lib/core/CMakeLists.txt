@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The control core: per-bus real-time loops, per-motor state machines, limits,
 # watchdogs and admin operations. Configured by plain structs; knows nothing
 # of YAML or DDS.

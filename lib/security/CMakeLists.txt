@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # DDS Security keystores: keys, certificates, signed governance and
 # permissions (OpenSSL), and the checks that name what is wrong with them.
 # Used by robstrided (--check, start-up) and robstridectl (security ...).

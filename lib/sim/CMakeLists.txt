@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(Threads REQUIRED)
 
 # The simulated RobStride motor (firmware + physics) and the simulated bus

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by scripts: make sure the Debian packages listed in a file are installed.
 
 # ensure_packages FILE…: installs what is missing with apt-get when root;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(can_tests
   SOURCES
     bus_lock_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Opening a SocketCAN interface fails with an actionable message on any
 // machine: with no CAN in the kernel, or with CAN but no such interface.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(config_tests
   SOURCES
     config_diff_test.cpp

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(core_tests
   SOURCES
     admin_plan_test.cpp

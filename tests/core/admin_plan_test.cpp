@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one plan both executors run (the daemon's bus thread and robstridectl
 // --direct): which frames an operation sends, what answers each, what is checked.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Admin operations on the bus thread, against simulated motors: each ends
 // with ok, timeout, rejected (with the reason) or a motor error.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // After start the bus thread allocates nothing: every allocation made while
 // the counter is armed on this thread is counted, and the loop's steps, with
 // frames flowing both ways, must leave the count at zero.

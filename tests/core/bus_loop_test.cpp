@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus loop against simulated motors, on simulated time: counts and
 // states, never wall-clock timings.
 #include <catch2/catch.hpp>

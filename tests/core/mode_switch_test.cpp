@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Firmware mode switches (stop → write run_mode → read back → enable) and the
 // position, velocity and current modes, against simulated motors whose
 // firmware drops run_mode writes while enabled (the simulator's default).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The safety envelope (docs/safety.md), tried the way a careless or hostile
 // user did in issue 12: each case is one of its observations, on simulated
 // time against simulated motors, and asserts positions, counts and states.

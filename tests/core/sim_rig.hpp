@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A bus loop against simulated motors, stepped on simulated time, with a
 // sniffer on the same bus: the test fixture of the control core.
 #pragma once

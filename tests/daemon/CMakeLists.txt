@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_test(NAME "robstrided: --check, refused configs, named threads, SIGTERM stops every motor"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_cli_test.sh $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})
 add_test(NAME "robstrided on vcan0 against robstride-sim"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A stand-in for systemd's notification socket: binds a datagram socket at the given
 // path and prints every assignment it receives on its own line, flushed at once.
 #include <sys/socket.h>

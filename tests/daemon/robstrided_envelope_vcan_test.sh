@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The safety envelope on vcan0 against robstride-sim, with candump as the witness
 # of every frame the daemon sent: forged feedback from another node never becomes
 # a hold target, an MIT velocity through the position limit never leaves the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstrided under a stand-in for systemd's notification socket: READY=1, STATUS= and
 # WATCHDOG=1 arrive; when the sim bus makes the bus thread hang (action: host_stall),
 # the status says so and the WATCHDOG=1 pings stop. Conditions are polled; timeouts

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstrided and SIGHUP (systemctl reload): a changed limit reaches the running motor's bus
 # and is confirmed, a change only a restart applies is named, and a broken file changes
 # nothing. Conditions are polled; timeouts only end a failing run.

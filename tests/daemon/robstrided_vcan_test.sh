@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstrided on vcan0 against robstride-sim: the bus lock refuses a second
 # daemon naming the first one's PID, and SIGTERM stops both motors with
 # confirmation. Exit 77 (skipped) without vcan0, unless ROBSTRIDE_REQUIRE_CAN=1.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // End to end through DDS: a client's setpoints and requests reach the
 // simulated motors through robstrided's bridge, and state, replies, events
 // and parameters come back. Everything asserted is a state or a count.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // No DDS participant can lock out, starve or hide from another: command
 // sequences are kept per writer, requests are bounded per writer, and every
 // safety-relevant request is recorded with who sent it.

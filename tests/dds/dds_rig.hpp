@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // robstrided's core and DDS bridge in this process, on a simulated bus running
 // in real time, and a DDS client on the same topics (a prefix of its own per
 // rig, so tests never see each other). Waits poll a condition up to a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Round robin across writers, a bounded number in flight per bus, order kept per writer.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The per-writer sequence table: bounded, forgetting, and never a lock-out.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The example clients against robstrided on config/sim.yaml (its own topic
 # prefix, so parallel tests do not meet): the C client prints state of every
 # configured motor; the C++ client enables a motor, drives it along a sine and

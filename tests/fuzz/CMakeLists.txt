@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets; configured with -DROBSTRIDE_FUZZ=ON and clang.
 function(robstride_add_fuzz_target name)
   add_executable(${name} ${name}.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The promise both setpoint fuzzers check on every frame the bus loop sent:
 // nothing commands a motor outside its envelope (docs/safety.md). A broken
 // promise traps, so libFuzzer keeps the input.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Feeds arbitrary setpoints, as a DDS client could send them, through the
 // daemon's command check into an enabled simulated motor, and watches every
 // frame the bus loop sends. The promise checked: whatever the bytes, no frame

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Feeds arbitrary text to robstrided's configuration loader. A bad file must
 // end in a ConfigError (which names the place and what to do), never in any
 // other exception or a crash; a file that loads must hold every promise the

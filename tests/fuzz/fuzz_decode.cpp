@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Feeds arbitrary bytes to the frame decoders and the text parser. Beyond
 // "no crash, no UB" it checks one property: whatever decodes re-encodes to a
 // frame that decodes to the same kind of message.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Random sequences of what reaches a bus loop — client setpoints, parameter
 // writes of every writable parameter with random values, other admin
 // operations, reloads, forged and random frames from another node — against

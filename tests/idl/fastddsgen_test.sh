@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The IDL passes fastddsgen, Fast DDS's type generator, which ROS 2 users on
 # Fast DDS run on it. Exit 77 (skipped) without fastddsgen, unless
 # ROBSTRIDE_REQUIRE_FASTDDSGEN=1 (CI installs it).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // idl/ros2/robstride_msgs must mirror idl/robstride_msgs.idl field for field
 // (name, order, type), or a ROS 2 node reads garbage. This fails when they drift.
 #include <catch2/catch.hpp>

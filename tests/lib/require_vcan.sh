@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Sourced by the vcan test scripts: `require_vcan "what the test is"` exits 77
 # (ctest: skipped) when there is no vcan0, or fails when ROBSTRIDE_REQUIRE_CAN=1
 # (CI inside ../shared/vcan-vm, where vcan0 must exist).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A DDS flood against a running robstrided: N clients (each its own
 // participant) stream setpoints to one motor each as fast as asked, while an
 // operator client keeps asking for a parameter. Every request must be

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstrided on the in-process sim under a DDS flood: 10 000 commands/s from
 # three clients and an operator asking meanwhile (dds_flood says what
 # it sent and what was lost); the daemon's memory before and after, and a

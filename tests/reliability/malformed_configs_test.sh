@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Malformed configurations: robstrided --check must refuse each with exit 1
 # and a message that names the place (file:line:column and key path where
 # there is one) and what is wrong, and never crash or start.

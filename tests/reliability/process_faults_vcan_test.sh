@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Processes dying on vcan0, with candump as the witness:
 #  1. robstrided SIGKILLed while two motors run: no frame from any host after
 #     it died, and each robstride-sim motor drops to reset by its own

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A bus loop driving enabled motors along a sine on simulated time, with the
 // bookkeeping that says afterwards what the daemon lost: slots it did not
 // serve, setpoints that never reached a frame, events and results it dropped.

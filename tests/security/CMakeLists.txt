@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(security_tests
   SOURCES keystore_test.cpp
   LIBS robstride::security)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstrided with DDS Security on, with a keystore this test makes, against
 # every kind of client: each role does what it may and is refused the rest
 # with a reason naming the role; a participant without an identity, one of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the shell test needs beyond robstridectl to attack a secured daemon:
 //   security_probe clear PREFIX SECONDS            an unauthenticated participant: what does it match?
 //   security_probe request KEYSTORE NAME PARTITION OP MOTOR PREFIX

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(sim_tests
   SOURCES
     motor_control_test.cpp

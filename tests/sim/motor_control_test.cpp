@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Control modes and physics: the motor does what its control law predicts.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Faults: raised by physics or injection, seen in type-2 bits and type-21
 // reports, latched until cleared.
 #include <catch2/catch.hpp>

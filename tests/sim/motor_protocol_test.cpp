@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated firmware's reply matrix, through frames only.
 #include <catch2/catch.hpp>
 

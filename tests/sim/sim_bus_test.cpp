@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated wire: frame timing, arbitration, bounded queues, injected faults.
 #include <catch2/catch.hpp>
 

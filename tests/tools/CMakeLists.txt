@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(robstridectl_tests
   SOURCES daemon_client_test.cpp decode_command_test.cpp direct_ops_test.cpp
   LIBS robstridectl_commands robstride::sim)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // robstridectl trusts replies only from the daemon's own writers: a process that
 // answers requests without announcing itself as robstrided is named and ignored,
 // and two processes claiming to be robstrided are never believed.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The bus lock lives in /run/robstrided for every installed binary: the tests'
 # ROBSTRIDE_TEST_LOCK_DIR moves it only for a binary run from its build tree.
 # A lock held in the test directory stops the build-tree robstridectl, and the

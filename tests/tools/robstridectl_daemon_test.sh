@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstridectl's daemon commands end to end against robstrided on
 # config/sim.yaml (a topic prefix of its own). Conditions are polled;
 # timeouts only end a failing run.

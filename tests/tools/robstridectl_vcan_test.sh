@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstridectl's direct mode and MotorBridge forms on vcan0 against robstride-sim, with
 # candump as the independent witness of what went on the bus; then the same forms through
 # robstrided once it owns vcan0, and --direct refused naming its PID.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Example clients of the DDS interface, built and tested with everything else.
 find_package(CLI11 REQUIRED)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Prints robstrided's state samples with nothing but the Cyclone DDS C API and
  * the types idlc generates from idl/robstride_msgs.idl: proof that any DDS
  * binding can use the interface.

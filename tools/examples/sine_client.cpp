@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Drives one motor of robstrided along a sine position (MIT mode) and prints
 // its state ten times a second: the C++ side of the DDS interface, through
 // lib/dds's thin RAII layer.

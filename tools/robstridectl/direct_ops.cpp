@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "direct_ops.hpp"
 
 #include <memory>

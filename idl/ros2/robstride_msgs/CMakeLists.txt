@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A ROS 2 interface package mirroring idl/robstride_msgs.idl; build it in a
 # ROS 2 workspace (colcon build --packages-select robstride_msgs). robstrided's
 # own build does not use it; tests/idl checks that it matches the IDL.

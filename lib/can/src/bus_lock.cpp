@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/can/bus_lock.hpp"
 
 #include "errno_text.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/config/daemon_config.hpp"
 
 #include <fmt/format.h>

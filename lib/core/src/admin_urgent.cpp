@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Disables and clear-faults, which must never wait behind other clients'
 // requests or a long operation (a scan, a save): taken at every step and acted
 // on at once, up to kUrgentCapacity at a time, each ending when the motor's

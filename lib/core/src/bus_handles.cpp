@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/bus_handles.hpp"
 
 #include <utility>

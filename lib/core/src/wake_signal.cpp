@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/wake_signal.hpp"
 
 #include <sys/eventfd.h>

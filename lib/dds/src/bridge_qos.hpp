@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The QoS of the bridge's own readers and writers.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the bridge's intake thread hands its publisher thread, and back. The intake never
 // writes a DDS sample or calls the observer: its replies, events and log lines cross here, so
 // that every writer and the observer belong to the publisher thread alone.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bridge's intake thread: it owns the command and request readers and the buses' inboxes.
 // It checks every setpoint and request, posts setpoints to the mailboxes, queues requests fairly
 // per writer, and hands everything a client or the log must hear to the publisher (hand_off.hpp).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The parameters the daemon knows of each motor (what it configured, read, wrote or zeroed),
 // published on the parameters topic whenever one changes. Publisher thread only.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bridge's publishing thread: it owns every writer, the buses' outboxes, the observer and
 // the parameter cache. It writes each bus's state when a cycle completes (at most
 // state_rate_hz), events, results as replies, diagnostics and parameters, and what the intake

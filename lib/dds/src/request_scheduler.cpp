@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/dds/request_scheduler.hpp"
 
 #include <algorithm>

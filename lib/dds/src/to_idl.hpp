@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bus snapshots and motor events as the IDL's samples.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Owning handles for the OpenSSL objects this library uses, and the text of

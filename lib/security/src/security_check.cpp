@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "robstride/security/security_check.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SocketCAN backend on a real kernel CAN stack (vcan0), with can-utils'
 // candump and cansend as independent peers.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs the SocketCAN tests when vcan0 exists; otherwise exits 77, which ctest
 // reports as skipped. With ROBSTRIDE_REQUIRE_CAN=1 (CI inside the vcan VM) a
 // missing vcan0 is a failure instead.

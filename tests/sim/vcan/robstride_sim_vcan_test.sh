@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # robstride-sim on vcan0 with can-utils as the peer: two motors (1 rs-03,
 # 2 rs-00) answer a type-0 ping and a type-17 read of loc_kp, as candump sees
 # them, and the sim stops cleanly on SIGTERM. Exit 77 (skipped) without vcan0,

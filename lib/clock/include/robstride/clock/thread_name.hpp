@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Names a thread for top -H, perf and gdb ("bus:left_leg", "dds-intake"). Called by the thread

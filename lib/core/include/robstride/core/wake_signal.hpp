@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // An eventfd other threads raise to wake the bus thread out of its wait

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Who may send what, when DDS Security is on (docs/security.md). Access

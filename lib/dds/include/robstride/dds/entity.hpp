@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The one thin C++ layer over Cyclone DDS's C API: every dds_* call of the

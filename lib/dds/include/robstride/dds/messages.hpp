@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Short C++ names for the types idlc generates from idl/robstride_msgs.idl,

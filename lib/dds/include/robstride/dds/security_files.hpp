@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The six files a DDS Security participant is made of, as an SROS2 keystore

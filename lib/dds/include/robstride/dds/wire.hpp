@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The wire values of the IDL's enumerations (its *_Constants modules) and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Keys and X.509 certificates for a DDS Security keystore: ECDSA P-256 (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A client's or the daemon's DDS Security identity from a keystore: its files,

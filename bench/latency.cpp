@@ -179,7 +179,9 @@ int run(int argc, char** argv) {
   const auto problems = thread.start(realtime);
   dds::BridgeSettings bridge_settings;
   bridge_settings.topic_prefix = prefix;
-  bridge_settings.state_rate_hz = rate_hz;
+  // One sample per completed cycle: spread, every motor's reply completes a cycle of its own, and a
+  // cap at the motor rate would hold the timed motor's state back up to half a period.
+  bridge_settings.state_rate_hz = std::min(2000.0, rate_hz * motors);
   bridge_settings.security = identity;
   dds::Bridge bridge(bridge_settings, {&loop}, nullptr);
   bridge.start();

@@ -274,7 +274,10 @@ def main(raw_dir, out_dir):
         "",
         "From the newest reply in a state sample to the client holding that sample (the sample's "
         "`newest_feedback_ns` against the client's clock, one host): the age at publication plus DDS's "
-        "one-way delivery, so an upper bound of the former.",
+        "one-way delivery, so an upper bound of the former. The bench sets `state_rate_hz` to motors × "
+        "rate, one sample per completed cycle: on a spread bus each motor's reply completes a cycle of "
+        "its own, and the default cap (the fastest motor's rate) holds every other one back up to half "
+        "a period; grouped, one cycle per tick fits the default.",
         "",
         "| motor rate | trigger / schedule | samples | p50 / p99 / max (µs) | ÷ half the ddsperf round trip p50 |",
         "|---|---|---|---|---|",

@@ -8,7 +8,9 @@ dds:
   topic_prefix: rt/robstride/  # topics are PREFIX + state, command, …; ROS 2 sees /robstride/...
                              # (several daemons in one domain need different prefixes)
   state_rate_hz: 0           # at most this many state samples per bus per second (each when a cycle's
-                             # replies are in); 0 = the fastest motor's rate
+                             # replies are in); 0 = the fastest motor's rate. A spread bus completes a
+                             # cycle per motor slot: for each reply's state at once, motors x rate
+                             # (or schedule: grouped, one cycle per tick)
   diagnostics_rate_hz: 1     # per-bus and per-motor statistics on PREFIX + diagnostics
   # security:                # DDS Security (docs/security.md); off without this section
   #   enabled: true          # false keeps the section but turns it off

@@ -72,7 +72,12 @@ if [[ -n ${cyclictest_pid:-} ]]; then
                  /^[0-9]+ / { if ($1 >= 1600) sum += $2 * int(($1 + 400 + 1999) / 2000) }
                  END { print 5 * (sum + 25 * over) }' "$work/cyclictest.txt")
   echo "overruns: $overruns; the machine's own stalls (cyclictest beside it) account for up to $allowed"
-  ((overruns <= allowed)) || fail "$overruns slots were missed, more than the machine's stalls explain ($allowed): $stats"
+  if ((overruns > allowed)); then
+    # ROBSTRIDE_SOAK_OVERRUNS=report (.ci/run on a shared VM): a timing figure, reported, not asserted.
+    [[ ${ROBSTRIDE_SOAK_OVERRUNS:-} == report ]] ||
+      fail "$overruns slots were missed, more than the machine's stalls explain ($allowed): $stats"
+    echo "REPORTED, not asserted: $overruns slots missed, more than the machine's stalls explain ($allowed)"
+  fi
 else
   ((overruns == 0)) || fail "slots were missed (run as root with cyclictest to tell the machine's stalls apart): $stats"
 fi

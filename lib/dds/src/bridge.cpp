@@ -17,6 +17,7 @@ namespace {
 
 std::vector<core::BusInbox> inboxes_of(const std::vector<core::BusLoop*>& buses) {
   std::vector<core::BusInbox> out;
+  out.reserve(buses.size());
   for (core::BusLoop* loop : buses) {
     out.push_back(loop->take_inbox());
   }
@@ -25,6 +26,7 @@ std::vector<core::BusInbox> inboxes_of(const std::vector<core::BusLoop*>& buses)
 
 std::vector<core::BusOutbox> outboxes_of(const std::vector<core::BusLoop*>& buses) {
   std::vector<core::BusOutbox> out;
+  out.reserve(buses.size());
   for (core::BusLoop* loop : buses) {
     out.push_back(loop->take_outbox());
   }

@@ -22,7 +22,8 @@ void NoteChannel::send(IntakeNote note) {
     ready_.raise();
     return;
   }
-  overflow_.push_back(std::move(note));  // in order behind what already waits
+  // In order behind what already waits. try_push takes the note only when it returns true.
+  overflow_.push_back(std::move(note));  // NOLINT(bugprone-use-after-move)
   if (overflow_.size() > kOverflowLimit) {
     overflow_.pop_front();
     ++dropped_;

@@ -49,10 +49,10 @@ void ParameterCache::learn(std::size_t bus, const core::AdminResult& r, const co
 bool ParameterCache::publish(Writer<msg::Parameters>& writer) {
   std::vector<std::vector<msg::ParameterValue>> values;
   std::vector<msg::MotorParameters> motors;
-  for (std::size_t b = 0; b < known_.size(); ++b) {
-    for (std::size_t m = 0; m < known_[b].size(); ++m) {
+  for (const auto& bus_known : known_) {
+    for (const auto& motor_known : bus_known) {
       auto& list = values.emplace_back();
-      for (const auto& [index, value] : known_[b][m]) {
+      for (const auto& [index, value] : motor_known) {
         const protocol::ParamInfo* info = protocol::find_parameter(index);
         msg::ParameterValue v{};
         v.index = index;

@@ -19,6 +19,7 @@ constexpr std::int64_t kAwaitingExpiryNs = 150'000'000'000;
 
 std::vector<const core::BusSettings*> settings_of(const std::vector<core::BusOutbox>& outboxes) {
   std::vector<const core::BusSettings*> out;
+  out.reserve(outboxes.size());
   for (const core::BusOutbox& o : outboxes) {
     out.push_back(&o.settings());
   }

@@ -64,6 +64,15 @@ std::string fault_names(std::uint8_t bits, std::uint32_t word, Model model) {
   return out;
 }
 
+// One name when both series agree, "rs/cybergear" when they differ.
+std::string either(std::string rs, const std::string& cybergear) {
+  if (rs != cybergear) {
+    rs += '/';
+    rs += cybergear;
+  }
+  return rs;
+}
+
 std::string fault_names_any_model(std::uint8_t bits, std::uint32_t word) {
   std::string out;
   for (unsigned bit = 0; bit < 6; ++bit) {
@@ -71,15 +80,11 @@ std::string fault_names_any_model(std::uint8_t bits, std::uint32_t word) {
       continue;
     }
     const auto one = static_cast<std::uint8_t>(1U << bit);
-    const std::string rs = fault_names(one, 0, Model::rs00);
-    const std::string cybergear = fault_names(one, 0, Model::cybergear);
-    append(out, rs == cybergear ? rs : rs + "/" + cybergear);
+    append(out, either(fault_names(one, 0, Model::rs00), fault_names(one, 0, Model::cybergear)));
   }
   for (unsigned bit = 0; bit < 32; ++bit) {
     if (((word >> bit) & 1U) != 0U) {
-      const std::string rs = word_bit_text(bit, Model::rs00);
-      const std::string cybergear = word_bit_text(bit, Model::cybergear);
-      append(out, rs == cybergear ? rs : rs + "/" + cybergear);
+      append(out, either(word_bit_text(bit, Model::rs00), word_bit_text(bit, Model::cybergear)));
     }
   }
   return out;

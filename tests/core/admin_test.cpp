@@ -49,7 +49,7 @@ TEST_CASE("param set with verify and store: written, read back, saved to flash")
   CHECK(r->value == Approx(35.5));
   CHECK(rig.bus.motor(1)->parameters().get(kLocKp) == Approx(35.5));
   CHECK(rig.bus.motor(1)->parameters().flash_value(kLocKp) == Approx(35.5));
-  CHECK(core::describe(*r, "hip") == "param set hip: ok: loc_kp (0x701E) = 35.5, read back");
+  CHECK(core::describe(*r, "hip") == "param set hip: ok: loc_kp (0x701E) = 35.5, read back, stored to flash");
 }
 
 TEST_CASE("save is acknowledged by either documented reply") {

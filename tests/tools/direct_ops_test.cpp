@@ -59,7 +59,7 @@ TEST_CASE("a write is verified by reading it back and stored to flash") {
   CHECK(r.value == Approx(12.5));
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().flash_value(rp::param_index::loc_kp); }) ==
         Approx(12.5));
-  CHECK(core::describe(r, "1") == "param set 1: ok: loc_kp (0x701E) = 12.5, read back");
+  CHECK(core::describe(r, "1") == "param set 1: ok: loc_kp (0x701E) = 12.5, read back, stored to flash");
 }
 
 TEST_CASE("a value outside the parameter's range is refused before anything is sent") {
@@ -69,6 +69,10 @@ TEST_CASE("a value outside the parameter's range is refused before anything is s
   CHECK(r.status == core::AdminStatus::rejected);
   CHECK(r.detail == core::AdminDetail::invalid_value);
   CHECK(bench.link.frames_sent() == 0);
+  // The refusal gives the value and the range that applies to this motor's model.
+  CHECK_THAT(core::describe(r, "1"), Catch::Contains("limit_spd (0x7017)") &&
+                                         Catch::Contains(": 1000000 value is outside") &&
+                                         Catch::Contains("(range 0 .. "));
 }
 
 TEST_CASE("a motor that does not answer times out after three sends") {

@@ -35,13 +35,23 @@ expect "shoulder +sim_arm:1" list
 
 # The acceptance pair: set with --verify, then get --json returns the value.
 ctl param set shoulder limit_spd 3.5 --verify >"$work/set.out" || fail "param set exited $?"
-grep -q "param set shoulder: ok: limit_spd (0x7017) = 3.5, read back" "$work/set.out" || fail "param set: $(cat "$work/set.out")"
+grep -q "param set shoulder: ok: limit_spd (0x7017) = 3.5, read back (in RAM until a save)" "$work/set.out" ||
+  fail "param set: $(cat "$work/set.out")"
 ctl param get shoulder limit_spd --json >"$work/get.json" || fail "param get exited $?"
 grep -q '"value":3.5' "$work/get.json" || fail "param get --json: $(cat "$work/get.json")"
 expect "loc_kp \(0x701E\) = " param get sim_arm:2 0x701E
 status=0; ctl param set shoulder limit_spd 3.5 --type u8 2>"$work/type.err" || status=$?
 [[ $status -eq 2 ]] && grep -q "disagrees with the table: limit_spd (0x7017) is f32" "$work/type.err" || fail "--type mismatch"
 expect "^0x7017  limit_spd" param list
+expect "range \(rs-03\)" --model rs-03 param list
+rs00=$(ctl param list --json) && rs03=$(ctl --model rs-03 param list --json) || fail "param list --json"
+[[ $rs00 != "$rs03" ]] || fail "param list --json gives the same ranges for rs-00 and rs-03"
+status=0; ctl --model rs-99 param list 2>/dev/null || status=$?
+[[ $status -eq 2 ]] || fail "param list with an unknown model exited $status"
+# A range refusal gives the value and the range for this motor's model.
+status=0; ctl param set shoulder EPScan_time 0 2>"$work/range.err" || status=$?
+[[ $status -eq 1 ]] && grep -qF "EPScan_time (0x7026) the value does not fit the parameter: 0 value is outside the parameter's range for this motor model (range 1 .. 65535 step)" "$work/range.err" ||
+  fail "param set out of range exited $status: $(cat "$work/range.err")"
 
 # zero and set-id refuse without --confirm, and nothing reaches the bus.
 status=0; ctl zero shoulder 2>"$work/zero.err" || status=$?
@@ -49,7 +59,8 @@ status=0; ctl zero shoulder 2>"$work/zero.err" || status=$?
 status=0; ctl set-id shoulder 9 2>/dev/null || status=$?
 [[ $status -eq 2 ]] || fail "set-id without --confirm exited $status"
 ! grep -q "zero shoulder\|set-id shoulder" "$work/daemon.out" || fail "an unconfirmed zero or set-id reached the daemon"
-expect "zero shoulder: ok" zero shoulder --confirm
+expect "zero shoulder: ok: the position here is 0; zero_sta = 1 \(positions read -π..π\) \(in RAM until a save\)" \
+  zero shoulder --confirm
 
 # Motor operations, estop, version, scan.
 expect "enable shoulder: ok" enable shoulder
@@ -124,6 +135,12 @@ expect "disable elbow: ok" move elbow --mode position --position 0.5 --velocity-
 expect "[0-9]+ rows written to $work/rec.csv" record shoulder -o "$work/rec.csv" --duration 0.5
 head -n 1 "$work/rec.csv" | grep -q "^wall_time_s,bus,motor,id,state,mode,position" || fail "record header"
 ! grep -v "^wall_time_s" "$work/rec.csv" | grep -qv ",shoulder," || fail "record wrote other motors"
+(cd "$work" && ctl record shoulder -o - --duration 0.3 >"$work/rec.stdout" 2>"$work/rec.stderr") || fail "record -o - exited $?"
+head -n 1 "$work/rec.stdout" | grep -q "^wall_time_s" && [[ ! -e "$work/-" ]] || fail "record -o - did not write standard output"
+grep -q "rows written to standard output" "$work/rec.stderr" || fail "record -o -: $(cat "$work/rec.stderr")"
+status=0; ctl record nosuch -o "$work/none.csv" --duration 0.3 2>"$work/rec-unknown.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "record: unknown motor 'nosuch'; the daemon has: shoulder" "$work/rec-unknown.err" ||
+  fail "record of an unknown motor exited $status: $(cat "$work/rec-unknown.err")"
 expect "parameters of gripper written to $work/gripper.yaml" param dump gripper -o "$work/gripper.yaml"
 grep -q "^  limit_spd: 3.5" "$work/gripper.yaml" && fail "dump of gripper shows shoulder's value"
 sed -i 's/^  loc_kp: .*/  loc_kp: 42/' "$work/gripper.yaml"

@@ -205,11 +205,34 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
 
 int run_record(DaemonClient& client, const std::vector<std::string>& motors, const std::string& file, double duration_s,
                std::ostream& out, std::ostream& err) {
-  std::ofstream csv(file);
-  if (!csv) {
-    err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
-    return kExitUsage;
+  const auto buses = client.buses();
+  if (buses.empty()) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
   }
+  std::vector<std::string> known;
+  for (const auto& bus : buses) {
+    for (const auto& m : bus.motors) {
+      known.push_back(m.name);
+    }
+  }
+  for (const auto& name : motors) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      err << fmt::format("robstridectl: record: unknown motor '{}'; the daemon has: {}\n", name,
+                         fmt::join(known, ", "));
+      return kExitMotorError;
+    }
+  }
+  const bool to_stdout = file == "-";  // as with other tools: "-" is standard output
+  std::ofstream file_out;
+  if (!to_stdout) {
+    file_out.open(file);
+    if (!file_out) {
+      err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
+      return kExitUsage;
+    }
+  }
+  std::ostream& csv = to_stdout ? out : file_out;
   csv << "wall_time_s,bus,motor,id,state,mode,position,velocity,torque,temperature,feedback_age_us\n";
   std::size_t rows = 0;
   const auto start = Clock::now();
@@ -232,7 +255,7 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
     err << "robstridectl: no state recorded: " << client.unreachable_message() << '\n';
     return kExitNoDaemon;
   }
-  out << fmt::format("{} rows written to {}\n", rows, file);
+  (to_stdout ? err : out) << fmt::format("{} rows written to {}\n", rows, to_stdout ? "standard output" : file);
   return kExitOk;
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -486,8 +487,25 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
   return kExitOk;
 }
 
-int run_param_list(bool json_output, std::ostream& out) {
-  const rp::ModelSpec spec = rp::model_spec(rp::Model::rs00);
+namespace {
+
+json range_json(const rp::ParamInfo& p, const rp::ModelSpec& spec) {
+  const auto range = rp::param_range(p, spec);
+  if (!range) {
+    return nullptr;
+  }
+  return json{{"min", range->min}, {"max", std::isinf(range->max) ? json(nullptr) : json(range->max)}};
+}
+
+}  // namespace
+
+int run_param_list(bool json_output, const std::string& model_name, std::ostream& out, std::ostream& err) {
+  const auto model = rp::model_from_name(model_name);
+  if (!model) {
+    err << fmt::format("robstridectl: --model {}: unknown model; use rs-00 … rs-06, el-05 or cybergear\n", model_name);
+    return kExitUsage;
+  }
+  const rp::ModelSpec spec = rp::model_spec(*model);
   if (json_output) {
     json all = json::array();
     for (const auto& p : rp::parameter_table()) {
@@ -497,13 +515,14 @@ int run_param_list(bool json_output, std::ostream& out) {
                          {"unit", p.unit},
                          {"access", rp::param_access_name(p.access)},
                          {"default", p.default_text},
+                         {"range", range_json(p, spec)},
                          {"description", p.description}});
     }
     out << all.dump() << '\n';
     return kExitOk;
   }
   out << fmt::format("{:<7} {:<15} {:<4} {:<10} {:<3} {:<22} {}\n", "index", "name", "type", "unit", "rw",
-                     "range (rs-00)", "description");
+                     fmt::format("range ({})", rp::model_name(*model)), "description");
   for (const auto& p : rp::parameter_table()) {
     std::string range = "-";
     if (const auto r = rp::param_range(p, spec)) {

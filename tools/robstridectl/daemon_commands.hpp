@@ -56,6 +56,7 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
              std::ostream& err);
 
 // The parameter table (no daemon needed).
-int run_param_list(bool json, std::ostream& out);
+// The 0x70xx table with the ranges of `model` (rs-00 … cybergear); exit 2 for an unknown model.
+int run_param_list(bool json, const std::string& model, std::ostream& out, std::ostream& err);
 
 }  // namespace robstridectl

@@ -71,6 +71,9 @@ AdminResult DirectOps::run(const AdminRequest& request) {
     r.detail = plan->refusal.detail;
     r.param_error = plan->refusal.param_error;
     r.expected = plan->refusal.expected;
+    r.has_range = plan->refusal.has_range;
+    r.range_min = plan->refusal.range_min;
+    r.range_max = plan->refusal.range_max;
     return r;
   }
   for (std::size_t k = 0; k < plan->count; ++k) {
@@ -88,6 +91,7 @@ AdminResult DirectOps::run(const AdminRequest& request) {
     if (core::judge_reply(step, *reply, r).outcome == core::StepOutcome::failed) {
       return r;
     }
+    r.stored = r.stored || step.expect == core::AdminExpect::save_ack;  // its acknowledgement came
   }
   if (request.op == AdminOp::set_id) {
     target_.id = request.new_id;

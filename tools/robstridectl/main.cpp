@@ -186,7 +186,7 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   app.add_option("--direct", c.direct.interface,
                  "Talk to the motors on this CAN interface yourself, without the daemon (refused while a daemon owns "
                  "it); MOTOR is then a CAN id, e.g. robstridectl --direct can0 param get 1 mechPos");
-  app.add_option("--model", c.direct.model, "--direct: the motors' model, for scaling and ranges")
+  app.add_option("--model", c.direct.model, "--direct and param list: the motors' model, for scaling and ranges")
       ->capture_default_str();
   app.add_option("--host-id", c.direct.host_id, "--direct: the host id to send as")->capture_default_str();
   app.add_flag("--disable-owned-param-guard", c.direct.disable_owned_param_guard,
@@ -268,7 +268,7 @@ void add_daemon_commands(CLI::App& app, DaemonCommands& c) {
   auto* record = c.apps["record"] =
       app.add_subcommand("record", "State samples to CSV (robstridectl record shoulder -o run.csv --duration 10)");
   record->add_option("motors", c.motors, "Motor names (default: all)");
-  record->add_option("-o,--output", c.file, "CSV file")->required();
+  record->add_option("-o,--output", c.file, "CSV file, or - for standard output")->required();
   record->add_option("--duration", c.duration, "s")->required()->check(CLI::Range(0.01, 86400.0));
 
   auto* zero = c.apps["zero"] =
@@ -367,7 +367,7 @@ int run_compat_command(DaemonCommands& c) {
 int run_daemon_command(DaemonCommands& c) {
   namespace ctl = robstridectl;
   if (c.apps["param list"]->parsed()) {
-    return ctl::run_param_list(c.param_list_json, std::cout);
+    return ctl::run_param_list(c.param_list_json, c.direct.model, std::cout, std::cerr);
   }
   if (const int code = run_security_command(c); code >= 0) {
     return code;

@@ -138,7 +138,11 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       return fmt::format("{}: config drift: {} was {} on the motor, the configuration says {}; writing it", motor_name,
                          param, r.value, r.expected);
     case AdminDetail::invalid_value:
-      text += fmt::format(": {} {}: {}", param, admin_detail_text(r.detail), rp::describe(r.param_error));
+      text += fmt::format(": {} {}: {} {}", param, admin_detail_text(r.detail), r.value, rp::describe(r.param_error));
+      if (r.has_range) {
+        text += fmt::format(" (range {})", rp::format_range(rp::ValueRange{r.range_min, r.range_max},
+                                                            info != nullptr ? info->unit : std::string_view()));
+      }
       break;
     case AdminDetail::owned_by_daemon:
       text += fmt::format(": {} is not writable here: {}", param, owner_of(r.param));
@@ -165,7 +169,12 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
         text += fmt::format(": {} = {}", param, r.value);
         break;
       case AdminOp::write_param:
-        text += fmt::format(": {} = {}{}", param, r.value, r.verified ? ", read back" : " (not read back)");
+        text += fmt::format(": {} = {}{}{}", param, r.value, r.verified ? ", read back" : " (not read back)",
+                            r.stored ? ", stored to flash" : " (in RAM until a save)");
+        break;
+      case AdminOp::zero:
+        text += fmt::format(": the position here is 0; zero_sta = 1 (positions read -π..π){}",
+                            r.stored ? ", stored to flash" : " (in RAM until a save)");
         break;
       case AdminOp::version:
         text += fmt::format(": firmware {}.{}.{}.{}", r.version.parts[0], r.version.parts[1], r.version.parts[2],

@@ -225,6 +225,9 @@ void AdminEngine::start_plan(const AdminRequest& request) noexcept {
   if (plan_.refused) {
     result_.param_error = plan_.refusal.param_error;
     result_.expected = plan_.refusal.expected;
+    result_.has_range = plan_.refusal.has_range;
+    result_.range_min = plan_.refusal.range_min;
+    result_.range_max = plan_.refusal.range_max;
     finish(plan_.refusal.status, plan_.refusal.detail);
     return;
   }
@@ -239,6 +242,7 @@ void AdminEngine::start_plan(const AdminRequest& request) noexcept {
       return;
     }
     channels_[request.motor].count_store();
+    result_.stored = true;  // reported only with an ok status: the store's own acknowledgement came
   }
   if (plan_.needs_every_id) {
     listen_to_every_id();  // the answer comes from the new id

@@ -92,6 +92,12 @@ void plan_write(const AdminRequest& request, const AdminTarget& target, Planner&
   if (verdict.detail != AdminDetail::none) {
     plan.refusal.param_error = verdict.value_error;
     plan.refusal.expected = verdict.bound;
+    if (const auto range = rp::param_range(*info, target.motor->spec);
+        range && verdict.detail == AdminDetail::invalid_value) {
+      plan.refusal.has_range = true;
+      plan.refusal.range_min = range->min;
+      plan.refusal.range_max = range->max;
+    }
     p.refuse(AdminStatus::rejected, verdict.detail);
     return;
   }

@@ -107,8 +107,12 @@ struct AdminResult {
   protocol::ParamValueError param_error = protocol::ParamValueError::not_finite;
   double value =
       0;  // read: the value; write: the value written (read back when verified); mismatch, drift: the motor's
-  bool verified = false;  // write: the value was read back and matched
-  double expected = 0;    // verify mismatch, drift: the value asked for
+  bool verified = false;   // write: the value was read back and matched
+  bool stored = false;     // write, zero: the operation ended with a store to flash
+  double expected = 0;     // verify mismatch, drift: the value asked for
+  bool has_range = false;  // invalid value out of range: the range of the parameter on this motor
+  double range_min = 0;
+  double range_max = 0;
   protocol::FirmwareVersion version;
   std::uint8_t new_id = 0;
   std::uint32_t retry_in_ms = 0;  // configure that timed out: when it is tried again; busy: when it may be

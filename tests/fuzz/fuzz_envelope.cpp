@@ -96,7 +96,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         request.param = table[in.byte() % table.size()].index;
         request.value = in.number();
         request.verify = (in.byte() & 1) != 0;
-        static_cast<void>(rig.loop->submit(request));
+        static_cast<void>(rig.inbox->submit(request));
         break;
       case 2: {  // another admin operation
         static constexpr core::AdminOp kOps[] = {core::AdminOp::enable,      core::AdminOp::disable,
@@ -105,7 +105,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         request.op = kOps[in.byte() % 6];
         request.mode = static_cast<core::ControlMode>(in.byte() % 6);
         request.param = table[in.byte() % table.size()].index;
-        static_cast<void>(rig.loop->submit(request));
+        static_cast<void>(rig.inbox->submit(request));
         break;
       }
       case 3: {  // a reload with other limits inside the model's ranges
@@ -113,7 +113,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         request.limits = narrow(ranges, in);
         request.command_timeout_ms = 20;
         request.damp_kd = std::min(1.0F, request.limits.kd);
-        if (rig.loop->submit(request)) {
+        if (rig.inbox->submit(request)) {
           rig.run(rig::kMs);  // taken before any other slot; frames sent meanwhile met the old or new limits
           for (const auto& frame : rig.sniffed_requests()) {
             check_frame(

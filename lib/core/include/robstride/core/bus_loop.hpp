@@ -114,8 +114,8 @@ class BusLoop : private ProbeSink {
 
   void send(std::size_t motor, std::int64_t now_ns) noexcept;
   void count_lateness(std::int64_t lateness_ns) noexcept;
-  // Sends the frames of trigger-setpoint motors whose fresh setpoint may go now; returns when the
-  // next one that waits for its max rate may go.
+  // Sends the frames of trigger-setpoint motors whose fresh (or owed) setpoint may go now; returns
+  // when the next one that waits for its max rate may go.
   std::int64_t send_triggered(std::int64_t now_ns, std::uint64_t& sent) noexcept;
   // Every frame for a configured motor goes through its envelope (frame_guard.hpp) here.
   void send_guarded(std::size_t motor, const protocol::Message& message) noexcept;

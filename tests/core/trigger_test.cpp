@@ -178,3 +178,26 @@ TEST_CASE("trigger setpoint: a setpoint whose frame went to a read-back goes out
   }
   CHECK(read_backs >= 2);  // the case this is about did happen
 }
+
+TEST_CASE("trigger setpoint: a flood of setpoints wakes the bus thread once per frame, not once per setpoint") {
+  rig::Rig r({triggered("hip", 1, 500, 20)});
+  REQUIRE(r.ready());
+  REQUIRE(r.simple(AdminOp::enable, 0)->status == core::AdminStatus::ok);
+  r.run(100 * kMs);
+  r.setpoint(0, rig::mit(0.1F, 5.0F, 0.5F, 1));
+  for (int i = 0; i < 100 && r.status(0).applied_sequence != 1; ++i) {
+    r.run(kStepNs);
+  }
+  REQUIRE(r.status(0).applied_sequence == 1);  // just sent: the next may go 2 ms later
+  r.setpoint(0, rig::mit(0.2F, 5.0F, 0.5F, 2));
+  CHECK(woken(*r.loop));  // the mailbox was empty: announced
+  r.now += kStepNs;
+  r.loop->step(r.now);  // too early to send; lowers the signal, waits for the max rate
+  CHECK_FALSE(woken(*r.loop));
+  for (std::uint64_t seq = 3; seq <= 100; ++seq) {
+    r.setpoint(0, rig::mit(0.3F, 5.0F, 0.5F, seq));
+    CHECK_FALSE(woken(*r.loop));  // already announced: no wake-up per setpoint
+  }
+  r.run(3 * kMs);
+  CHECK(r.status(0).applied_sequence == 100);  // the newest one went out at the next free moment
+}

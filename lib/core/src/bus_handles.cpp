@@ -15,8 +15,11 @@ BusInbox& BusInbox::operator=(BusInbox&& other) noexcept {
 }
 
 void BusInbox::post(std::size_t motor, const Setpoint& setpoint) noexcept {
-  loop_->mailboxes_[motor]->write(setpoint);
-  if ((loop_->setpoint_triggered_ & (std::uint64_t{1} << motor)) != 0) {
+  const bool replaced_untaken = loop_->mailboxes_[motor]->write(setpoint);
+  // Only a mailbox that was empty wakes the bus thread: one still holding a setpoint was already
+  // announced (the thread sends it, or waits for the motor's max rate), so a client flooding
+  // setpoints costs the real-time thread at most one wake-up per frame.
+  if (!replaced_untaken && (loop_->setpoint_triggered_ & (std::uint64_t{1} << motor)) != 0) {
     loop_->wake_->raise();  // after write(): the woken thread finds it
   }
 }

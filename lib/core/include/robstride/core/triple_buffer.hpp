@@ -20,14 +20,16 @@ class TripleBuffer {
  public:
   // Writer: the slot to fill, then publish().
   T& write_slot() noexcept { return slots_[back_]; }
-  void publish() noexcept {
+  // True when the reader had not yet taken the value this one replaces.
+  bool publish() noexcept {
     const std::uint8_t previous =
         middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = previous & kIndex;
+    return (previous & kFresh) != 0;
   }
-  void write(const T& value) noexcept {
+  bool write(const T& value) noexcept {
     write_slot() = value;
-    publish();
+    return publish();
   }
 
   // Reader: true when a value newer than the last read was published; the

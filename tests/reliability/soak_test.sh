@@ -3,8 +3,8 @@
 # The real-time soak, behind a flag: ROBSTRIDE_SOAK_SECONDS=600 runs robstrided in
 # real time on the in-process sim at 80 % bus load (five motors at 500 Hz,
 # each streamed by its own client) for that long, sampling its memory ten
-# times. As root the bus thread runs at SCHED_FIFO 80, as on a robot, beside
-# cyclictest at the same priority. It passes when no slot was missed beyond
+# times. As root the bus thread runs at SCHED_FIFO 80 on the last CPU, as on a robot, beside
+# cyclictest on that CPU at the same priority. It passes when no slot was missed beyond
 # what the machine's own stalls (cyclictest's) account for, no reply was lost
 # and the RSS stayed flat over the second half (within 256 KiB). Without the flag it is skipped: it
 # wants its length; .ci/run runs it for three minutes. The bus-time soak in
@@ -25,9 +25,12 @@ trap 'kill "${pid:-}" "${flood_pid:-}" "${cyclictest_pid:-}" 2>/dev/null || true
 fail() { echo "FAILED: $*" >&2; tail -20 "$work/daemon.out" >&2 || true; exit 1; }
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/soak_$$/"
+cpu=$(($(nproc) - 1))
 {
   printf 'dds:\n  topic_prefix: %s\n' "$prefix"
-  if [[ $(id -u) -eq 0 ]]; then printf 'realtime:\n  priority: 80\n'; fi
+  # The bus thread on the last CPU, and cyclictest beside it there: it sees the stalls the bus
+  # thread can meet, not another CPU's.
+  if [[ $(id -u) -eq 0 ]]; then printf 'realtime:\n  priority: 80\n  cpus: [%d]\n' "$cpu"; fi
   printf 'buses:\n  - name: soak\n    interface: sim\n    motors:\n'
   for id in 1 2 3 4 5; do printf '      - {name: m%d, id: %d, model: rs-00, rate_hz: 500}\n' "$id" "$id"; done
 } >"$work/soak.yaml"
@@ -37,10 +40,10 @@ pid=$!
 for _ in $(seq 1 200); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 5 ]] && break; sleep 0.05; done
 "$flood" --prefix "$prefix" --motors m1,m2,m3,m4,m5 --rate 500 --seconds "$seconds" >"$work/flood.out" 2>&1 &
 flood_pid=$!
-# The machine's own stalls, beside the daemon at the same priority: a wake-up every 400 µs (the
+# The machine's own stalls, beside the bus thread on its CPU at the same priority: a wake-up every 400 µs (the
 # soak's slot spacing), histogram to 50 ms.
 if [[ $(id -u) -eq 0 ]] && command -v cyclictest >/dev/null; then
-  cyclictest -m -p 80 -t1 -i 400 -D "$seconds" -q -h 50000 >"$work/cyclictest.txt" 2>&1 &
+  cyclictest -m -p 80 -t1 -a "$cpu" -i 400 -D "$seconds" -q -h 50000 >"$work/cyclictest.txt" 2>&1 &
   cyclictest_pid=$!
 fi
 rss_kib() { awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status"; }

@@ -1,56 +1,55 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <atomic_queue/atomic_queue.h>
+#include <readerwriterqueue/readerwriterqueue.h>
 
+#include <bit>
 #include <cstddef>
 #include <utility>
 
 namespace robstride::can {
 
-// A bounded single-producer / single-consumer queue over Debian's atomic_queue
-// (acquire/release per slot, so ThreadSanitizer can check its users). The
-// library's run-time-sized queue holds at least 4096 slots whatever it is asked
-// for (its index shuffling needs them): fine for small frames, too much for
-// large values — FixedSpscQueue is for those. `capacity` is the bound the
-// producer sees.
+// A bounded single-producer / single-consumer queue over Debian's moodycamel
+// ReaderWriterQueue, whose try_enqueue / try_dequeue are wait-free and never
+// allocate (the storage is reserved at construction). Wait-free matters here:
+// one side is often a SCHED_FIFO bus thread and the other a normal thread, and
+// a queue whose operations wait for each other (atomic_queue's do: a pop spins
+// until a push that has claimed its slot completes) lets a preempted normal
+// thread stall the bus thread, on a single CPU until RT throttling. `capacity`
+// is the bound the producer sees, exactly.
 template <typename T>
 class SpscQueue {
  public:
-  explicit SpscQueue(std::size_t capacity)
-      : queue_(static_cast<unsigned>(capacity)), capacity_(static_cast<unsigned>(capacity)) {}
+  explicit SpscQueue(std::size_t capacity) : queue_(capacity), capacity_(capacity) {}
 
-  bool try_push(const T& value) noexcept {
-    if (queue_.was_size() >= capacity_) {
-      return false;
-    }
-    return queue_.try_push(T(value));
-  }
-
-  bool try_pop(T& out) noexcept { return queue_.try_pop(out); }
-  [[nodiscard]] bool empty() const noexcept { return queue_.was_empty(); }
+  // Takes `value` only when it returns true.
+  bool try_push(T&& value) noexcept { return queue_.size_approx() < capacity_ && queue_.try_enqueue(std::move(value)); }
+  bool try_push(const T& value) noexcept { return queue_.size_approx() < capacity_ && queue_.try_enqueue(value); }
+  bool try_pop(T& out) noexcept { return queue_.try_dequeue(out); }
+  [[nodiscard]] bool empty() const noexcept { return queue_.size_approx() == 0; }
 
  private:
-  atomic_queue::AtomicQueueB2<T, std::allocator<T>, true, false, true> queue_;
-  unsigned capacity_;
+  moodycamel::ReaderWriterQueue<T> queue_;
+  std::size_t capacity_;
 };
 
-// The same with its capacity fixed at compile time: exactly `Capacity` slots
-// (no shuffling: one producer and one consumer do not contend), held inline.
-template <typename T, unsigned Capacity>
+// The same with its capacity fixed at compile time, in one block of storage
+// (a ring of the next power of two above it).
+template <typename T, std::size_t Capacity>
 class FixedSpscQueue {
-  // The ring's index wraps with the unsigned counters only when the size divides 2^32.
-  static_assert(Capacity > 0 && (Capacity & (Capacity - 1)) == 0, "a power of two");
+  static_assert(Capacity > 0);
 
  public:
-  bool try_push(const T& value) noexcept { return queue_.try_push(T(value)); }
+  FixedSpscQueue() : queue_(Capacity) {}
+
   // Takes `value` only when it returns true.
-  bool try_push(T&& value) noexcept { return queue_.try_push(std::move(value)); }
-  bool try_pop(T& out) noexcept { return queue_.try_pop(out); }
-  [[nodiscard]] bool empty() const noexcept { return queue_.was_empty(); }
+  bool try_push(T&& value) noexcept { return queue_.size_approx() < Capacity && queue_.try_enqueue(std::move(value)); }
+  bool try_push(const T& value) noexcept { return queue_.size_approx() < Capacity && queue_.try_enqueue(value); }
+  bool try_pop(T& out) noexcept { return queue_.try_dequeue(out); }
+  [[nodiscard]] bool empty() const noexcept { return queue_.size_approx() == 0; }
 
  private:
-  atomic_queue::AtomicQueue2<T, Capacity, false, true, false, true> queue_;
+  moodycamel::ReaderWriterQueue<T, std::bit_ceil(Capacity + 1)> queue_;
 };
 
 }  // namespace robstride::can

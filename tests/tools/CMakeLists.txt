@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(robstridectl_tests
-  SOURCES daemon_client_test.cpp decode_command_test.cpp direct_ops_test.cpp
+  SOURCES command_line_test.cpp daemon_client_test.cpp decode_command_test.cpp direct_ops_test.cpp
   LIBS robstridectl_commands robstride::sim)
 target_compile_definitions(robstridectl_tests PRIVATE
   ROBSTRIDE_CYCLONEDDS_XML="file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")
@@ -22,6 +22,19 @@ add_test(NAME "robstridectl cli: bus-check explains an interface it cannot open"
   COMMAND sh -c "$<TARGET_FILE:robstridectl> bus-check robstride-none0 2>&1; echo exit=$?")
 set_tests_properties("robstridectl cli: bus-check explains an interface it cannot open" PROPERTIES
   PASS_REGULAR_EXPRESSION "(this kernel has no CAN support|'robstride-none0' does not exist).*exit=1")
+
+add_test(NAME "robstridectl cli: a mistyped command gets a suggestion and exit 2"
+  COMMAND sh -c "$<TARGET_FILE:robstridectl> scna 2>&1; echo exit=$?")
+set_tests_properties("robstridectl cli: a mistyped command gets a suggestion and exit 2" PROPERTIES
+  PASS_REGULAR_EXPRESSION "'scna' is not a command; did you mean 'scan'\\?.*Commands: .*status.*exit=2")
+add_test(NAME "robstridectl cli: help COMMAND is COMMAND --help"
+  COMMAND sh -c "$<TARGET_FILE:robstridectl> help param set; echo exit=$?")
+set_tests_properties("robstridectl cli: help COMMAND is COMMAND --help" PROPERTIES
+  PASS_REGULAR_EXPRESSION "Write a parameter.*--verify.*exit=0")
+add_test(NAME "robstridectl cli: no command prints the help and exits 2"
+  COMMAND sh -c "$<TARGET_FILE:robstridectl>; echo exit=$?")
+set_tests_properties("robstridectl cli: no command prints the help and exits 2" PROPERTIES
+  PASS_REGULAR_EXPRESSION "Subcommands:.*status.*exit=2")
 
 add_test(NAME "robstridectl: every daemon command against robstrided on config/sim.yaml"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>

@@ -7,6 +7,8 @@ find_package(yaml-cpp REQUIRED)
 add_library(robstridectl_commands STATIC
   bringup_commands.cpp
   bus_check_command.cpp
+  command_line.cpp
+  command_suggestion.cpp
   daemon_client.cpp
   daemon_commands.cpp
   decode_command.cpp
@@ -19,6 +21,7 @@ add_library(robstridectl_commands STATIC
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstridectl_commands
   PUBLIC robstride::protocol robstride::can robstride::core robstride::dds robstride::security nlohmann_json::nlohmann_json
+    CLI11::CLI11
   PRIVATE fmt::fmt yaml-cpp robstride_project_options)
 
 add_executable(robstridectl main.cpp)

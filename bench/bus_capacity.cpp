@@ -79,7 +79,7 @@ Outcome try_rate(int motors, double rate_hz, std::uint32_t bitrate) {
       core::AdminResult ignored_result;
       while (outbox.take_result(ignored_result)) {
       }
-      core::BusEvent ignored_event;
+      core::BusMotorEvent ignored_event;
       while (outbox.take_event(ignored_event)) {
       }
     }

@@ -379,7 +379,7 @@ def main(raw_dir, out_dir):
 
 
 def targets(timing_rows, latency, floor_wire, floor_state, cost, wake_cpu_us, memory):
-    """The summary at the top: each of issue 15's targets, what this run measured, met or not."""
+    """The summary at the top: each of the control path's targets, what this run measured, met or not."""
 
     def verdict(ok):
         return "met" if ok else "**missed**"

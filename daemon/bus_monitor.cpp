@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <bit>
+
 namespace robstrided {
 
 namespace core = robstride::core;
@@ -16,7 +18,8 @@ BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logg
       log_(log),
       stats_period_ns_(stats_period_ns),
       next_stats_ns_(buses_.size(), 0),
-      fleet_(fleet) {}
+      fleet_(fleet),
+      offline_(buses_.size()) {}
 
 std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
   const auto& m = buses_.at(bus)->motors.at(motor);
@@ -34,7 +37,45 @@ void BusMonitor::log_limited(spdlog::level::level_enum level, std::string line) 
   log_.log(level, line);
 }
 
-void BusMonitor::on_event(std::size_t bus, const core::BusEvent& e) {
+void BusMonitor::track_offline(std::size_t bus, const core::BusMotorEvent& e) {
+  OfflineStreak& streak = offline_.at(bus);
+  const std::uint64_t bit = std::uint64_t{1} << e.motor;
+  if (e.event.from == core::Lifecycle::offline && e.event.to != core::Lifecycle::offline) {
+    streak.motors &= ~bit;
+    streak.said = streak.said && streak.motors != 0;
+    return;
+  }
+  if (e.event.to != core::Lifecycle::offline || (streak.motors & bit) != 0) {
+    return;
+  }
+  if (streak.motors == 0) {
+    streak.first_ns = e.event.time_ns;
+  }
+  streak.motors |= bit;
+  const core::BusSettings& settings = *buses_[bus];
+  const std::size_t count = settings.motors.size();
+  if (streak.said || count < 2 || static_cast<std::size_t>(std::popcount(streak.motors)) != count ||
+      e.event.time_ns - streak.first_ns > kTogetherNs) {
+    return;
+  }
+  streak.said = true;
+  const std::string cause =
+      settings.interface == "sim"
+          ? "on this simulated bus that means the host was too busy to run the simulator (the statistics line's "
+            "period error shows how late the bus thread ran)"
+          : fmt::format(
+                "look at what they share: the CAN adapter, the bus wiring and termination, the motors' "
+                "common power (robstridectl bus-check {})",
+                settings.interface);
+  log_.log(spdlog::level::warn,
+           fmt::format("bus {} ({}): all {} motors went offline within {} ms of each other: one cause, not {} "
+                       "motors; {}",
+                       settings.name, settings.interface, count, (e.event.time_ns - streak.first_ns) / 1'000'000, count,
+                       cause));
+}
+
+void BusMonitor::on_event(std::size_t bus, const core::BusMotorEvent& e) {
+  track_offline(bus, e);
   const bool bad = e.event.to == core::Lifecycle::fault || e.event.to == core::Lifecycle::timeout ||
                    e.event.to == core::Lifecycle::offline || e.event.to == core::Lifecycle::estop ||
                    e.event.reason == core::Reason::mode_switch_failed ||
@@ -51,10 +92,7 @@ void BusMonitor::on_event(std::size_t bus, const core::BusEvent& e) {
 
 void BusMonitor::on_port_event(std::size_t bus, const can::BusEvent& e) {
   std::string line =
-      fmt::format("bus {} ({}): {}", buses_.at(bus)->name, buses_[bus]->interface, can::bus_event_name(e.kind));
-  if (e.kind == can::BusEventKind::state_changed) {
-    line += fmt::format(": {}", can::bus_state_name(static_cast<can::BusState>(e.detail)));
-  }
+      fmt::format("bus {} ({}): {}", buses_.at(bus)->name, buses_[bus]->interface, can::describe_bus_event(e));
   const bool recovered = e.kind == can::BusEventKind::restarted || e.kind == can::BusEventKind::interface_up ||
                          e.kind == can::BusEventKind::reopened ||
                          (e.kind == can::BusEventKind::state_changed &&
@@ -67,9 +105,13 @@ void BusMonitor::on_result(std::size_t bus, const core::AdminResult& r) {
     return;  // scan progress is for the client that asked
   }
   const std::string name = r.op == core::AdminOp::scan ? buses_.at(bus)->name : motor_label(bus, r.motor);
-  const bool failed = r.status != core::AdminStatus::ok && r.status != core::AdminStatus::progress;
-  const auto level = failed ? spdlog::level::err
-                            : (r.detail == core::AdminDetail::config_drift ? spdlog::level::warn : spdlog::level::info);
+  // A request the daemon refused (bad input, busy) is the client's to fix: a warning. An error is
+  // an operation that was tried and failed on the motor.
+  const bool failed = r.status == core::AdminStatus::timeout || r.status == core::AdminStatus::motor_error;
+  const bool refused = r.status == core::AdminStatus::rejected || r.status == core::AdminStatus::busy;
+  const auto level =
+      failed ? spdlog::level::err
+             : (refused || r.detail == core::AdminDetail::config_drift ? spdlog::level::warn : spdlog::level::info);
   log_limited(level, core::describe(r, name));
 }
 

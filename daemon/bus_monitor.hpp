@@ -26,7 +26,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   BusMonitor(std::vector<const robstride::core::BusSettings*> buses, spdlog::logger& log, std::int64_t stats_period_ns,
              FleetStatus* fleet = nullptr);
 
-  void on_event(std::size_t bus, const robstride::core::BusEvent& event) override;
+  void on_event(std::size_t bus, const robstride::core::BusMotorEvent& event) override;
   void on_port_event(std::size_t bus, const robstride::can::BusEvent& event) override;
   void on_result(std::size_t bus, const robstride::core::AdminResult& result) override;
   void on_snapshot(std::size_t bus, const robstride::core::BusSnapshot& snapshot) override;
@@ -39,12 +39,23 @@ class BusMonitor : public robstride::dds::BusObserver {
  private:
   void log_limited(spdlog::level::level_enum level, std::string line);
   [[nodiscard]] std::string motor_label(std::size_t bus, std::size_t motor) const;
+  // Says once when every motor of a bus went offline within kTogetherNs: what they share failed.
+  void track_offline(std::size_t bus, const robstride::core::BusMotorEvent& event);
+
+  // Every motor of a bus offline within this of the first: one cause, not one per motor.
+  static constexpr std::int64_t kTogetherNs = 500'000'000;
+  struct OfflineStreak {
+    std::uint64_t motors = 0;  // bit per motor now offline
+    std::int64_t first_ns = 0;
+    bool said = false;
+  };
 
   std::vector<const robstride::core::BusSettings*> buses_;
   spdlog::logger& log_;
   std::int64_t stats_period_ns_;
   std::vector<std::int64_t> next_stats_ns_;
   FleetStatus* fleet_;
+  std::vector<OfflineStreak> offline_;
   robstride::RateLimiter limiter_{20.0, 50.0};
   std::atomic<bool> stopping_{false};
 };

@@ -17,6 +17,7 @@ function(robstride_add_test_binary name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
+add_subdirectory(clock)
 add_subdirectory(protocol)
 add_subdirectory(can)
 add_subdirectory(sim)

@@ -69,3 +69,17 @@ TEST_CASE("an error frame with no known bits reports nothing") {
   CHECK(r.count == 0);
   CHECK_FALSE(r.has_state);
 }
+
+TEST_CASE("a bus event is described with what its detail says") {
+  using robstride::can::BusEvent;
+  using robstride::can::BusEventKind;
+  using robstride::can::BusState;
+  using robstride::can::describe_bus_event;
+  CHECK(
+      describe_bus_event(BusEvent{BusEventKind::state_changed, static_cast<std::uint32_t>(BusState::error_passive)}) ==
+      "state_changed: error_passive");
+  CHECK(describe_bus_event(BusEvent{BusEventKind::rx_overflow, 1}) ==
+        "rx_overflow: the kernel's socket queue dropped received frames");
+  CHECK(describe_bus_event(BusEvent{BusEventKind::protocol_violation, 0x0A}) == "protocol_violation: 0x0A");
+  CHECK(describe_bus_event(BusEvent{BusEventKind::no_ack}) == "no_ack");
+}

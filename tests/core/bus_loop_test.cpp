@@ -114,7 +114,7 @@ TEST_CASE("no fresh setpoint within the timeout: the motor damps, and a new setp
   rig.setpoint(0, rig::mit(0.5F, 20.0F, 1.0F, 2));
   rig.run(4 * kMs);
   CHECK(rig.status(0).lifecycle == Lifecycle::enabled);
-  const auto timeout_event = std::find_if(rig.events.begin(), rig.events.end(), [](const core::BusEvent& e) {
+  const auto timeout_event = std::find_if(rig.events.begin(), rig.events.end(), [](const core::BusMotorEvent& e) {
     return e.event.to == Lifecycle::timeout && e.event.reason == core::Reason::command_timeout;
   });
   CHECK(timeout_event != rig.events.end());

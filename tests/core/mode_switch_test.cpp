@@ -105,7 +105,7 @@ TEST_CASE("a switch that never reads back leaves the motor disabled and reports 
         core::MotorChannel::kModeSwitchAttempts);
   CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
   CHECK(rig.status(0).run_mode == core::run_mode::operation_control);
-  const auto failed = std::find_if(rig.events.begin(), rig.events.end(), [](const core::BusEvent& e) {
+  const auto failed = std::find_if(rig.events.begin(), rig.events.end(), [](const core::BusMotorEvent& e) {
     return e.event.reason == core::Reason::mode_switch_failed;
   });
   REQUIRE(failed != rig.events.end());

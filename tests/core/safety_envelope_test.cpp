@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The safety envelope (docs/safety.md), tried the way a careless or hostile
-// user did in issue 12: each case is one of its observations, on simulated
-// time against simulated motors, and asserts positions, counts and states.
+// user would: each case is one attempt to leave it, on simulated time against
+// simulated motors, and asserts positions, counts and states.
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -43,8 +43,9 @@ void forge_feedback(rig::Rig& rig, std::uint8_t motor, std::uint8_t host, float 
 }
 
 std::size_t events_with(const rig::Rig& rig, core::Reason reason) {
-  return static_cast<std::size_t>(std::count_if(
-      rig.events.begin(), rig.events.end(), [reason](const core::BusEvent& e) { return e.event.reason == reason; }));
+  return static_cast<std::size_t>(
+      std::count_if(rig.events.begin(), rig.events.end(),
+                    [reason](const core::BusMotorEvent& e) { return e.event.reason == reason; }));
 }
 
 float max_position_of_sim(rig::Rig& rig, std::uint8_t id, std::int64_t ns, const std::function<void()>& each_ms) {

@@ -145,7 +145,7 @@ struct Rig {
     while (outbox->take_result(r)) {
       results.push_back(r);
     }
-    core::BusEvent e;
+    core::BusMotorEvent e;
     while (outbox->take_event(e)) {
       events.push_back(e);
     }
@@ -183,7 +183,7 @@ struct Rig {
   std::int64_t now = 0;
   std::uint64_t last_tag = 0;
   std::vector<core::AdminResult> results;
-  std::vector<core::BusEvent> events;
+  std::vector<core::BusMotorEvent> events;
 };
 
 template <typename T>

@@ -11,7 +11,7 @@ set_tests_properties("robstrided on vcan0: forged feedback, MIT through a limit 
   PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
 
 robstride_add_test_binary(daemon_tests
-  SOURCES config_reload_test.cpp service_supervisor_test.cpp
+  SOURCES bus_monitor_test.cpp config_reload_test.cpp service_supervisor_test.cpp
   LIBS robstrided_service)
 
 add_executable(notify_listener notify_listener.cpp)

@@ -281,7 +281,7 @@ namespace {
 // holds no lock, so every call must come from one thread.
 class ThreadRecordingObserver : public dds::BusObserver {
  public:
-  void on_event(std::size_t, const core::BusEvent&) override { note(events); }
+  void on_event(std::size_t, const core::BusMotorEvent&) override { note(events); }
   void on_port_event(std::size_t, const can::BusEvent&) override { note(events); }
   void on_result(std::size_t, const core::AdminResult&) override { note(results); }
   void on_snapshot(std::size_t, const core::BusSnapshot&) override { note(snapshots); }
@@ -361,4 +361,13 @@ TEST_CASE("after a reload, a setpoint over DDS is clamped by the new limits, wid
   CHECK(settles_at(1.0F, 0.8F));  // beyond the old limit, inside the new one
   reload(0.2F);
   CHECK(settles_at(0.6F, 0.2F));  // inside the old limit, beyond the new one
+}
+
+TEST_CASE("a bus event on the events topic says what it was: the new bus state") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  daemon.bus.post([](sim::SimBus& b, std::int64_t) { b.bus_off(20'000'000); });
+  CHECK(eventually([&] { return client.saw_event("bus", "state_changed: bus_off"); }));
+  CHECK(eventually([&] { return client.saw_event("bus", "state_changed: error_active"); }));
 }

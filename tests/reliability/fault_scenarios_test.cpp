@@ -49,9 +49,9 @@ class ChokingPort final : public can::Port {
   can::Port& inner_;
 };
 
-bool saw(const std::vector<core::BusEvent>& events, std::uint8_t motor, Lifecycle to) {
+bool saw(const std::vector<core::BusMotorEvent>& events, std::uint8_t motor, Lifecycle to) {
   return std::any_of(events.begin(), events.end(),
-                     [&](const core::BusEvent& e) { return e.motor == motor && e.event.to == to; });
+                     [&](const core::BusMotorEvent& e) { return e.motor == motor && e.event.to == to; });
 }
 
 }  // namespace
@@ -82,7 +82,7 @@ TEST_CASE("a motor that faults mid-motion stops and reports it; cleared, it move
   s.drive(100 * kMs);
   CHECK(s.rig().status(0).lifecycle == Lifecycle::fault);
   CHECK(s.rig().status(0).fault_word != 0);
-  const auto faulted = std::find_if(s.rig().events.begin(), s.rig().events.end(), [](const core::BusEvent& e) {
+  const auto faulted = std::find_if(s.rig().events.begin(), s.rig().events.end(), [](const core::BusMotorEvent& e) {
     return e.motor == 0 && e.event.reason == core::Reason::fault_reported;
   });
   REQUIRE(faulted != s.rig().events.end());

@@ -74,7 +74,7 @@ printf 'buses:\n  - {name: arm, interface: sim, bitrate: 123, motors: [{name: a,
 case_of bitrate "bitrate: RobStride motors run at 1000000, 500000, 250000 or 125000"
 printf '%s\n      - name: a\n        ? [id]\n' "$head" >"$work/complex_key.yaml"
 case_of complex_key "complex_key.yaml:6:11: buses\[0\].motors\[0\]: a key must be a plain word"
-# Issue 12, observation 10: both watchdogs off, absurd ranges, NaN rates, a default that cannot work.
+# Both watchdogs off, absurd ranges, NaN rates, a default that cannot work.
 motor ", command_timeout_ms: 2147483647, motor_can_timeout_ms: 0" >"$work/watchdogs_off.yaml"
 case_of watchdogs_off "command_timeout_ms: 2147483647 ms is longer than 5000 ms"
 motor ", motor_can_timeout_ms: 0" >"$work/motor_watchdog_off.yaml"

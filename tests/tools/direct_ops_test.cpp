@@ -91,6 +91,8 @@ TEST_CASE("zero stops a running motor first, then sets zero_sta to -pi..pi") {
   REQUIRE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
   const auto r = ops.zero(false);
   CHECK(r.status == core::AdminStatus::ok);
+  CHECK(r.stopped_first);  // and says so
+  CHECK_THAT(core::describe(r, "1"), Catch::Contains("the motor was stopped (disabled) first"));
   CHECK_FALSE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::zero_sta); }) == 1);
 }
@@ -168,5 +170,7 @@ TEST_CASE("a zero-frame parameter written directly stops the motor first: its ze
   const auto r = ops.write_param(rp::param_index::add_offset, 0.25, true, false);
   CHECK(r.status == core::AdminStatus::ok);
   CHECK(r.verified);
+  CHECK(r.stopped_first);
+  CHECK_FALSE(ops.read_param(rp::param_index::add_offset).stopped_first);
   CHECK_FALSE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
 }

@@ -52,6 +52,11 @@ status=0; ctl --model rs-99 param list 2>/dev/null || status=$?
 status=0; ctl param set shoulder EPScan_time 0 2>"$work/range.err" || status=$?
 [[ $status -eq 1 ]] && grep -qF "EPScan_time (0x7026) the value does not fit the parameter: 0 value is outside the parameter's range for this motor model (range 1 .. 65535 step)" "$work/range.err" ||
   fail "param set out of range exited $status: $(cat "$work/range.err")"
+# A refused request is the client's to fix: the daemon logs it as a warning, not an error.
+for _ in $(seq 1 100); do grep -q "EPScan_time" "$work/daemon.out" && break; sleep 0.05; done
+grep "EPScan_time" "$work/daemon.out" | grep -q " warning " || fail "a refused request is not a warning in the log"
+# Values read as typed, at the parameter's precision (not 0.17000000178813934).
+expect "limit_spd \(0x7017\) = 0\.17, read back" param set shoulder limit_spd 0.17 --verify
 
 # zero and set-id refuse without --confirm, and nothing reaches the bus.
 status=0; ctl zero shoulder 2>"$work/zero.err" || status=$?
@@ -88,7 +93,7 @@ expect '"id":4' scan sim_arm --end-id 6 --json
 ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
 grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
 
-# Issue 13: a stopped daemon is seen as stale (no state, liveliness lost), and fresh again once it runs.
+# A stopped daemon is seen as stale (no state, liveliness lost), and fresh again once it runs.
 "$ctl" --prefix "$prefix" --timeout 20 watch --json --duration 120 >"$work/watch.json" 2>&1 &
 watch_pid=$!
 for _ in $(seq 1 400); do grep -q '"stale":false' "$work/watch.json" && break; sleep 0.05; done
@@ -103,14 +108,14 @@ tail -n +"$stale_line" "$work/watch.json" | grep -q '"stale":false' || fail "wat
 kill "$watch_pid"
 wait "$watch_pid" 2>/dev/null || true
 
-# Issue 12: what the daemon owns is refused with the key that controls it.
+# What the daemon owns is refused with the key that controls it.
 for args in "shoulder canTimeout 0" "shoulder loc_ref 100" "sim_arm:2 limit_spd 30"; do
   status=0; ctl param set $args 2>"$work/owned.err" || status=$?
   [[ $status -eq 1 ]] && grep -Eq "motor_can_timeout_ms in the configuration|send a position setpoint|above the configured limit" "$work/owned.err" ||
     fail "param set $args exited $status: $(cat "$work/owned.err")"
 done
 
-# Issue 12: a move ends with the motor disabled, whatever ends it.
+# A move ends with the motor disabled, whatever ends it.
 status=0; ctl move wrist --mode velocity --velocity nan 2>"$work/nan.err" || status=$?
 [[ $status -eq 2 ]] && grep -q "not a finite number; nothing was sent" "$work/nan.err" || fail "move with NaN exited $status"
 status=0; ctl move wrist --mode velocity --velocity 1 --kp 5 --duration 10 2>"$work/refused.err" || status=$?

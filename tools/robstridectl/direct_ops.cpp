@@ -92,6 +92,8 @@ AdminResult DirectOps::run(const AdminRequest& request) {
       return r;
     }
     r.stored = r.stored || step.expect == core::AdminExpect::save_ack;  // its acknowledgement came
+    r.stopped_first = r.stopped_first || (request.op != AdminOp::disable && request.op != AdminOp::set_mode &&
+                                          std::holds_alternative<rp::Stop>(step.frame));
   }
   if (request.op == AdminOp::set_id) {
     target_.id = request.new_id;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "robstride/can/port.hpp"
 
+#include <fmt/format.h>
+
 namespace robstride::can {
 
 std::string_view bus_state_name(BusState state) noexcept {
@@ -49,6 +51,22 @@ std::string_view bus_event_name(BusEventKind kind) noexcept {
       return "reopened";
   }
   return "unknown";
+}
+
+std::string describe_bus_event(const BusEvent& event) {
+  const std::string_view name = bus_event_name(event.kind);
+  switch (event.kind) {
+    case BusEventKind::state_changed:
+      return fmt::format("{}: {}", name, bus_state_name(static_cast<BusState>(event.detail)));
+    case BusEventKind::rx_overflow:
+      return fmt::format("{}: {} dropped received frames", name,
+                         event.detail == 1 ? "the kernel's socket queue" : "the controller");
+    case BusEventKind::protocol_violation:
+    case BusEventKind::transceiver:
+      return fmt::format("{}: 0x{:02X}", name, event.detail);
+    default:
+      return std::string(name);
+  }
 }
 
 }  // namespace robstride::can

@@ -74,7 +74,8 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
     case AdminDetail::invalid_id:
       return "ids must be 1..127 and not taken on this bus";
     case AdminDetail::motor_offline:
-      return "the motor is offline (check power and wiring)";
+      return "the motor is offline: it stopped answering (check its power and wiring; when every motor of the bus is "
+             "offline, the bus, its adapter or the host)";
     case AdminDetail::motor_enabled:
       return "the motor is enabled; disable it first";
     case AdminDetail::motor_fault:
@@ -132,13 +133,15 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
     case AdminDetail::none:
       break;
     case AdminDetail::verify_mismatch:
-      text += fmt::format(": {} read back {}, expected {}", param, r.value, r.expected);
+      text +=
+          fmt::format(": {} read back {}, expected {}", param, rp::format_value(r.value), rp::format_value(r.expected));
       break;
     case AdminDetail::config_drift:
       return fmt::format("{}: config drift: {} was {} on the motor, the configuration says {}; writing it", motor_name,
-                         param, r.value, r.expected);
+                         param, rp::format_value(r.value), rp::format_value(r.expected));
     case AdminDetail::invalid_value:
-      text += fmt::format(": {} {}: {} {}", param, admin_detail_text(r.detail), r.value, rp::describe(r.param_error));
+      text += fmt::format(": {} {}: {} {}", param, admin_detail_text(r.detail), rp::format_value(r.value),
+                          rp::describe(r.param_error));
       if (r.has_range) {
         text += fmt::format(" (range {})", rp::format_range(rp::ValueRange{r.range_min, r.range_max},
                                                             info != nullptr ? info->unit : std::string_view()));
@@ -148,8 +151,8 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       text += fmt::format(": {} is not writable here: {}", param, owner_of(r.param));
       break;
     case AdminDetail::beyond_limit:
-      text += fmt::format(": {} {} is above the configured limit {} ({} in the configuration)", param, r.value,
-                          r.expected, limit_key_of(r.param));
+      text += fmt::format(": {} {} is above the configured limit {} ({} in the configuration)", param,
+                          rp::format_value(r.value), rp::format_value(r.expected), limit_key_of(r.param));
       break;
     case AdminDetail::flash_wear_guard:
       return fmt::format("{} {}: busy: flash-wear guard, next store allowed in {} s", admin_op_name(r.op), motor_name,
@@ -166,10 +169,11 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
   if (r.status == AdminStatus::ok) {
     switch (r.op) {
       case AdminOp::read_param:
-        text += fmt::format(": {} = {}", param, r.value);
+        text += fmt::format(": {} = {}", param, rp::format_value(r.value));
         break;
       case AdminOp::write_param:
-        text += fmt::format(": {} = {}{}{}", param, r.value, r.verified ? ", read back" : " (not read back)",
+        text += fmt::format(": {} = {}{}{}", param, rp::format_value(r.value),
+                            r.verified ? ", read back" : " (not read back)",
                             r.stored ? ", stored to flash" : " (in RAM until a save)");
         break;
       case AdminOp::zero:
@@ -190,6 +194,9 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       default:
         break;
     }
+  }
+  if (r.stopped_first) {
+    text += "; the motor was stopped (disabled) first, in case it was running";
   }
   if (r.retry_in_ms > 0) {
     text += fmt::format("; trying again in {} ms", r.retry_in_ms);

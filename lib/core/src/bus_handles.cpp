@@ -45,7 +45,7 @@ bool BusOutbox::take_snapshot() noexcept { return loop_->snapshots_->update(); }
 
 const BusSnapshot& BusOutbox::snapshot() const noexcept { return loop_->snapshots_->read_slot(); }
 
-bool BusOutbox::take_event(BusEvent& out) noexcept { return loop_->events_->try_pop(out); }
+bool BusOutbox::take_event(BusMotorEvent& out) noexcept { return loop_->events_->try_pop(out); }
 
 bool BusOutbox::take_result(AdminResult& out) noexcept { return loop_->admin_->take_result(out); }
 

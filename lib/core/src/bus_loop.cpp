@@ -43,7 +43,7 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
       port_(port),
       schedule_(timings_of(settings), start_ns, settings.schedule),
       snapshots_(std::make_unique<TripleBuffer<BusSnapshot>>()),
-      events_(std::make_unique<can::FixedSpscQueue<BusEvent, kEventCapacity>>()),
+      events_(std::make_unique<can::FixedSpscQueue<BusMotorEvent, kEventCapacity>>()),
       port_events_(std::make_unique<can::FixedSpscQueue<can::BusEvent, kEventCapacity>>()),
       window_start_ns_(start_ns) {
   if (settings.motors.size() > kMaxMotorsPerBus) {
@@ -279,7 +279,7 @@ bool BusLoop::send_frame(const protocol::Message& message, const protocol::Range
 void BusLoop::drain_events(std::size_t motor) noexcept {
   MotorEventBuffer& buffer = channels_[motor].events();
   for (std::size_t k = 0; k < buffer.size(); ++k) {
-    if (!events_->try_push(BusEvent{static_cast<std::uint8_t>(motor), buffer[k]})) {
+    if (!events_->try_push(BusMotorEvent{static_cast<std::uint8_t>(motor), buffer[k]})) {
       ++stats_.events_dropped;
     }
   }

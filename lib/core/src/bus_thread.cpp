@@ -54,7 +54,6 @@ BusThread::~BusThread() {
 }
 
 std::vector<std::string> BusThread::start(const RealtimeSettings& realtime) {
-  running_.store(true, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
   name_thread(thread_, "bus:" + loop_.settings().name);
   return apply_thread_realtime(thread_, realtime);
@@ -131,7 +130,6 @@ void BusThread::run() noexcept {
       report_.unconfirmed.push_back(loop_.channel(i).settings().name);
     }
   }
-  running_.store(false, std::memory_order_release);
 }
 
 }  // namespace robstride::core

@@ -218,7 +218,7 @@ void Publisher::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flu
   for (std::size_t b = 0; b < outboxes_.size(); ++b) {
     core::BusOutbox& outbox = outboxes_[b];
     const std::string& bus_name = outbox.settings().name;
-    core::BusEvent event;
+    core::BusMotorEvent event;
     while (outbox.take_event(event)) {
       write_event(bus_name, motor_name(b, event.motor), event_kind(event.event), core::describe(event.event));
       if (observer_ != nullptr) {
@@ -227,7 +227,7 @@ void Publisher::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flu
     }
     can::BusEvent port_event;
     while (outbox.take_port_event(port_event)) {
-      write_event(bus_name, "", "bus", std::string(can::bus_event_name(port_event.kind)));
+      write_event(bus_name, "", "bus", can::describe_bus_event(port_event));
       if (observer_ != nullptr) {
         observer_->on_port_event(b, port_event);
       }

@@ -227,12 +227,20 @@ std::optional<ValueRange> param_range(const ParamInfo& info, const ModelSpec& sp
   return std::nullopt;
 }
 
+std::string format_value(double value) {
+  constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+  if (std::isfinite(value) && std::trunc(value) == value && std::fabs(value) < kExactIntegers) {
+    return fmt::format("{}", static_cast<std::int64_t>(value));
+  }
+  return fmt::format("{}", static_cast<float>(value));
+}
+
 std::string format_range(const ValueRange& range, std::string_view unit) {
   const std::string_view space = unit.empty() ? "" : " ";
   if (std::isinf(range.max)) {
-    return fmt::format("≥ {}{}{}", range.min, space, unit);
+    return fmt::format("≥ {}{}{}", format_value(range.min), space, unit);
   }
-  return fmt::format("{} .. {}{}{}", range.min, range.max, space, unit);
+  return fmt::format("{} .. {}{}{}", format_value(range.min), format_value(range.max), space, unit);
 }
 
 std::string_view describe(ParamValueError error) noexcept {

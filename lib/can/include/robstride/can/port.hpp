@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "robstride/protocol/can_frame.hpp"
@@ -94,5 +95,7 @@ class Port {
 
 std::string_view bus_state_name(BusState state) noexcept;
 std::string_view bus_event_name(BusEventKind kind) noexcept;
+// The event's name and what its detail says: "state_changed: error_passive".
+std::string describe_bus_event(const BusEvent& event);
 
 }  // namespace robstride::can

@@ -107,10 +107,11 @@ struct AdminResult {
   protocol::ParamValueError param_error = protocol::ParamValueError::not_finite;
   double value =
       0;  // read: the value; write: the value written (read back when verified); mismatch, drift: the motor's
-  bool verified = false;   // write: the value was read back and matched
-  bool stored = false;     // write, zero: the operation ended with a store to flash
-  double expected = 0;     // verify mismatch, drift: the value asked for
-  bool has_range = false;  // invalid value out of range: the range of the parameter on this motor
+  bool verified = false;       // write: the value was read back and matched
+  bool stored = false;         // write, zero: the operation ended with a store to flash
+  bool stopped_first = false;  // zero, set-id, a zero-frame write on a motor of unknown state: stopped first
+  double expected = 0;         // verify mismatch, drift: the value asked for
+  bool has_range = false;      // invalid value out of range: the range of the parameter on this motor
   double range_min = 0;
   double range_max = 0;
   protocol::FirmwareVersion version;

@@ -64,7 +64,6 @@ class AdminEngine {
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
   [[nodiscard]] std::uint64_t probes_sent() const noexcept { return scan_.probes_sent(); }
   [[nodiscard]] std::uint64_t results_dropped() const noexcept { return results_dropped_; }
-  [[nodiscard]] bool busy() const noexcept { return kind_ != Kind::idle; }
   // A scan asks motors to answer other host ids; their replies are this daemon's meanwhile.
   [[nodiscard]] bool listens_for_host(std::uint8_t host_id) const noexcept {
     return kind_ == Kind::scan && scan_.listens_for_host(host_id);

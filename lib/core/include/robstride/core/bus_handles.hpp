@@ -11,7 +11,7 @@ namespace robstride::core {
 
 class BusLoop;
 struct BusSnapshot;
-struct BusEvent;
+struct BusMotorEvent;
 struct BusSettings;
 class WakeSignal;
 
@@ -54,7 +54,7 @@ class BusOutbox {
   bool take_snapshot() noexcept;
   // The newest snapshot taken (all zero before the first).
   [[nodiscard]] const BusSnapshot& snapshot() const noexcept;
-  bool take_event(BusEvent& out) noexcept;
+  bool take_event(BusMotorEvent& out) noexcept;
   bool take_result(AdminResult& out) noexcept;
   // Bus-state changes, error frames, adapter loss and return, from the port.
   bool take_port_event(can::BusEvent& out) noexcept;

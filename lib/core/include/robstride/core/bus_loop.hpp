@@ -55,7 +55,7 @@ struct BusSnapshot {
 };
 
 // A state change of motor `motor`, for the event log and the DDS events topic.
-struct BusEvent {
+struct BusMotorEvent {
   std::uint8_t motor = 0;
   MotorEvent event;
 };
@@ -132,7 +132,7 @@ class BusLoop : private ProbeSink {
   std::vector<MotorChannel> channels_;
   std::vector<std::unique_ptr<TripleBuffer<Setpoint>>> mailboxes_;
   std::unique_ptr<TripleBuffer<BusSnapshot>> snapshots_;
-  std::unique_ptr<can::FixedSpscQueue<BusEvent, kEventCapacity>> events_;
+  std::unique_ptr<can::FixedSpscQueue<BusMotorEvent, kEventCapacity>> events_;
   std::unique_ptr<can::FixedSpscQueue<can::BusEvent, kEventCapacity>> port_events_;
   std::array<can::BusEvent, 16> port_event_buffer_{};
   std::unique_ptr<AdminEngine> admin_;

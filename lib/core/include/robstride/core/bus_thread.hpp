@@ -41,7 +41,6 @@ class BusThread {
   }
   ShutdownReport join();
 
-  [[nodiscard]] bool running() const noexcept { return running_.load(std::memory_order_acquire); }
   // Monotonic time the loop last finished a step, 0 before the first: a supervisor
   // on another thread tells a stuck loop from a live one by it.
   [[nodiscard]] std::int64_t last_step_ns() const noexcept { return last_step_ns_.load(std::memory_order_relaxed); }
@@ -54,7 +53,6 @@ class BusThread {
   BusLoop& loop_;
   std::int64_t stop_timeout_ns_;
   std::atomic<bool> shutdown_{false};
-  std::atomic<bool> running_{false};
   std::atomic<std::int64_t> last_step_ns_{0};
   std::thread thread_;
   ShutdownReport report_;

@@ -34,7 +34,7 @@ class BusObserver {
   BusObserver(BusObserver&&) = delete;
   BusObserver& operator=(BusObserver&&) = delete;
   virtual ~BusObserver() = default;
-  virtual void on_event(std::size_t bus, const core::BusEvent& event) = 0;
+  virtual void on_event(std::size_t bus, const core::BusMotorEvent& event) = 0;
   virtual void on_port_event(std::size_t bus, const can::BusEvent& event) = 0;
   virtual void on_result(std::size_t bus, const core::AdminResult& result) = 0;
   virtual void on_snapshot(std::size_t bus, const core::BusSnapshot& snapshot) = 0;

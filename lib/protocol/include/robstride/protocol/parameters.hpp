@@ -80,6 +80,9 @@ std::string_view param_access_name(ParamAccess access) noexcept;  // "r", "rw"
 std::optional<ValueRange> param_range(const ParamInfo& info, const ModelSpec& spec) noexcept;
 // "0 .. 14 N·m", or "≥ 0" for a range with no upper end.
 std::string format_range(const ValueRange& range, std::string_view unit);
+// A parameter value as a person reads it: a whole number without a fraction, anything else at
+// the f32 precision every parameter has ("0.17", not "0.17000000178813934").
+std::string format_value(double value);
 
 enum class ParamValueError : std::uint8_t {
   not_finite,    // NaN or infinity

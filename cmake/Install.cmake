@@ -38,6 +38,26 @@ add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/changelog.gz
 add_custom_target(debian_changelog ALL DEPENDS ${PROJECT_BINARY_DIR}/changelog.gz)
 install(FILES ${PROJECT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
+# Manual pages and bash completion, printed by the programs from their own command lines: never
+# written twice, never out of date.
+set(generated ${PROJECT_BINARY_DIR}/share)
+add_custom_command(
+  OUTPUT ${generated}/robstridectl.1.gz ${generated}/robstrided.8.gz ${generated}/robstride-sim.1.gz
+         ${generated}/robstridectl.bash
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
+  COMMAND sh -c "$<TARGET_FILE:robstridectl> man | gzip -9n > ${generated}/robstridectl.1.gz"
+  COMMAND sh -c "$<TARGET_FILE:robstrided> --man-page | gzip -9n > ${generated}/robstrided.8.gz"
+  COMMAND sh -c "$<TARGET_FILE:robstride-sim> --man-page | gzip -9n > ${generated}/robstride-sim.1.gz"
+  COMMAND sh -c "$<TARGET_FILE:robstridectl> completion bash > ${generated}/robstridectl.bash"
+  DEPENDS robstridectl robstrided robstride-sim
+  VERBATIM)
+add_custom_target(cli_docs ALL DEPENDS ${generated}/robstridectl.1.gz ${generated}/robstrided.8.gz
+                                       ${generated}/robstride-sim.1.gz ${generated}/robstridectl.bash)
+install(FILES ${generated}/robstridectl.1.gz ${generated}/robstride-sim.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${generated}/robstrided.8.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)
+install(FILES ${generated}/robstridectl.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME robstridectl)
+
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME robstrided)
 set(CPACK_PACKAGE_VENDOR "robstrided developers")

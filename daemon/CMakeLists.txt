@@ -13,5 +13,5 @@ target_link_libraries(robstrided_service
   PRIVATE PkgConfig::SYSTEMD robstride_project_options)
 
 add_executable(robstrided main.cpp)
-target_link_libraries(robstrided PRIVATE robstrided_service robstride::version robstride::config robstride::core robstride::sim
+target_link_libraries(robstrided PRIVATE robstrided_service robstride::version robstride::cli_docs robstride::config robstride::core robstride::sim
   robstride::can robstride::dds robstride::security CLI11::CLI11 spdlog::spdlog fmt::fmt robstride_project_options)

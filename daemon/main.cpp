@@ -20,6 +20,7 @@
 #include "logging.hpp"
 #include "robstride/can/bus_lock.hpp"
 #include "robstride/can/socketcan_port.hpp"
+#include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/config/daemon_config.hpp"
 #include "robstride/config/yaml_reader.hpp"
@@ -153,6 +154,22 @@ void reload(const std::string& path, const std::string& startup_text, const conf
   }
 }
 
+// --log-level debug: what each bus was set up with, so a log says what ran.
+void log_bus_setup(spdlog::logger& log, const core::BusSettings& bus, const core::RealtimeSettings& realtime) {
+  log.debug("bus {}: interface {}, host id 0x{:02X}, schedule {}, thread bus:{} at {}, cpus [{}]", bus.name,
+            bus.interface, bus.host_id, core::schedule_plan_name(bus.schedule), bus.name,
+            realtime.priority > 0 ? fmt::format("SCHED_FIFO {}", realtime.priority) : std::string("SCHED_OTHER"),
+            fmt::join(realtime.cpus, ", "));
+  for (const auto& m : bus.motors) {
+    log.debug(
+        "bus {}: motor {} id {} {} mode {} at {} Hz ({} trigger), command timeout {} ms, canTimeout {} ms, "
+        "limits position [{}, {}] rad, velocity {} rad/s, torque {} N·m, current {} A",
+        bus.name, m.name, m.id, protocol::model_name(m.spec.model), core::control_mode_name(m.mode), m.rate_hz,
+        core::trigger_name(m.trigger), m.command_timeout_ms, m.motor_can_timeout_ms, m.limits.position_min,
+        m.limits.position_max, m.limits.velocity, m.limits.torque, m.limits.current);
+  }
+}
+
 int run(int argc, char** argv) {
   const std::string dds_config_note = dds::default_to_installed_config();
   CLI::App app{"robstrided: real-time control daemon for RobStride actuators"};
@@ -163,6 +180,30 @@ int run(int argc, char** argv) {
   app.add_flag("--check", check, "Validate the configuration, print each bus's budget, and exit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->capture_default_str();
   app.set_version_flag("--version", std::string(kVersion));
+  app.footer(
+      "Exit status: 0 stopped cleanly (every online motor confirmed stopped; offline ones are warned about); 1 a "
+      "configuration or start-up error, said in the log; 2 the command line is wrong; 3 stopped, but some online "
+      "motor did not confirm its stop.");
+  // Hidden: the build generates the manual page with it.
+  app.add_flag_callback(
+         "--man-page",
+         [&app] {
+           throw CLI::CallForVersion(
+               robstride::cli_docs::man_page(
+                   app, "robstrided", 8, kVersion,
+                   {"real-time control daemon for RobStride actuators",
+                    "Owns one or more SocketCAN buses (or simulated ones), runs a fixed-rate command and feedback "
+                    "loop for every configured motor within its configured limits, and talks to the rest of the "
+                    "robot only through Cyclone DDS topics: state, diagnostics and events out; setpoints and admin "
+                    "requests in. SIGHUP reloads the limits; SIGINT and SIGTERM stop every motor first. Runs as the "
+                    "systemd service robstrided.service.",
+                    "/etc/robstrided/robstrided.yaml  the configuration (every key documented in it)\n"
+                    "/etc/robstrided/cyclonedds.xml  the DDS configuration used when CYCLONEDDS_URI is unset",
+                    "robstridectl(1), robstride-sim(1), systemd.service(5)"}),
+               0);
+         },
+         "Print the manual page (roff) and exit")
+      ->group("");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -174,7 +215,7 @@ int run(int argc, char** argv) {
         "robstrided: --log-level {}: unknown level; use trace, debug, info, warn, error, "
         "critical or off\n",
         log_level);
-    return 1;
+    return kExitUsage;
   }
 
   config::DaemonConfig config;
@@ -242,6 +283,7 @@ int run(int argc, char** argv) {
     for (const auto& problem : buses[i].thread->start(config.realtime)) {
       log->warn("realtime: bus {}: {}", config.buses[i].name, problem);
     }
+    log_bus_setup(*log, config.buses[i], config.realtime);
   }
   std::size_t motors = 0;
   for (const auto& bus : config.buses) {

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 add_subdirectory(clock)
 add_subdirectory(version)
+add_subdirectory(cli_docs)
 add_subdirectory(protocol)
 add_subdirectory(can)
 add_subdirectory(sim)

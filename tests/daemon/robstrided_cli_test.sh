@@ -34,10 +34,10 @@ status=0
 grep -q "total 2560000 bit/s = 256.0 % of 1000000 bit/s; limit 80 %: over by 1760000 bit/s" "$work/eight.err" ||
   { cat "$work/eight.err"; fail "no arithmetic in the refusal"; }
 
-# An unknown log level: exit 1, naming the levels.
+# An unknown log level is a usage error: exit 2, naming the levels.
 status=0
 "$daemon" --config "$source_dir/config/sim.yaml" --log-level chatty 2>"$work/level.err" || status=$?
-[[ $status -eq 1 ]] || fail "--log-level chatty exited $status, not 1"
+[[ $status -eq 2 ]] || fail "--log-level chatty exited $status, not 2"
 grep -q "unknown level; use trace, debug, info" "$work/level.err" || { cat "$work/level.err"; fail "no level list"; }
 
 # --version prints the version and exits 0; a usage error exits 2, as robstridectl's do.
@@ -50,14 +50,17 @@ status=0
 "$daemon" 2>/dev/null || status=$?
 [[ $status -eq 2 ]] || fail "no --config exited $status, not 2"
 
-# Run on the sim bus, then SIGTERM: every motor stopped and confirmed, exit 0.
-"$daemon" --config "$source_dir/config/sim.yaml" >"$work/run" 2>&1 &
+# Run on the sim bus, then SIGTERM: every motor stopped and confirmed, exit 0. With --log-level
+# debug the log says what each bus and motor was set up with.
+"$daemon" --config "$source_dir/config/sim.yaml" --log-level debug >"$work/run" 2>&1 &
 pid=$!
 for _ in $(seq 1 100); do grep -q "running " "$work/run" && break; sleep 0.05; done
 grep -q "running 1 bus(es), 4 motor(s)" "$work/run" || { cat "$work/run"; fail "daemon did not start"; }
 # Every motor gets its start-up configuration before anything else.
 for _ in $(seq 1 100); do [[ $(grep -c "configure .*: ok" "$work/run") -eq 4 ]] && break; sleep 0.05; done
 [[ $(grep -c "configure .*: ok" "$work/run") -eq 4 ]] || { cat "$work/run"; fail "not every motor configured"; }
+grep -q "debug bus sim_arm: motor shoulder id 1 rs-03 mode mit at 500 Hz (clock trigger)" "$work/run" ||
+  { cat "$work/run"; fail "--log-level debug did not log the motors' setup"; }
 # Every thread of the daemon's own has a name top -H and perf show.
 threads=$(cat /proc/"$pid"/task/*/comm)
 for name in bus:sim_arm sim:sim_arm dds-intake dds-publish log; do

@@ -18,7 +18,9 @@ for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim 
   ./usr/lib/systemd/system/robstrided.service ./etc/robstrided/robstrided.yaml ./etc/robstrided/cyclonedds.xml \
   ./usr/share/robstrided/idl/robstride_msgs.idl ./usr/share/robstrided/ros2/robstride_msgs/package.xml \
   ./usr/share/robstrided/examples/secure.yaml ./usr/share/doc/robstrided/security.md \
-  ./etc/robstrided/fastdds-loopback.xml ./usr/share/doc/robstrided/copyright ./usr/share/doc/robstrided/changelog.gz; do
+  ./etc/robstrided/fastdds-loopback.xml ./usr/share/doc/robstrided/copyright ./usr/share/doc/robstrided/changelog.gz \
+  ./usr/share/man/man1/robstridectl.1.gz ./usr/share/man/man8/robstrided.8.gz \
+  ./usr/share/bash-completion/completions/robstridectl; do
   grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
 done
 work=$(mktemp -d)

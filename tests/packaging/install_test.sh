@@ -24,11 +24,14 @@ expected=(
   "$prefix/share/doc/robstrided/README.md" "$prefix/share/doc/robstrided/security.md"
   "$prefix/share/doc/robstrided/copyright" "$prefix/share/doc/robstrided/changelog.gz"
   "$sysconfdir/robstrided/fastdds-loopback.xml" "$prefix/share/robstrided/examples/fastdds-loopback.xml"
+  "$prefix/share/man/man1/robstridectl.1.gz" "$prefix/share/man/man1/robstride-sim.1.gz"
+  "$prefix/share/man/man8/robstrided.8.gz" "$prefix/share/bash-completion/completions/robstridectl"
 )
 for f in "${expected[@]}"; do [[ -f "$root$f" ]] || fail "not installed: $f"; done
 for f in robstrided robstridectl robstride-sim; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
 installed=$(cd "$root" && find . -type f | wc -l)
-[[ $installed -eq 35 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 35"; }
+[[ $installed -eq 39 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 39"; }
+zcat "$root$prefix/share/man/man1/robstridectl.1.gz" | grep -q '^\.SH COMMANDS' || fail "the installed man page has no commands"
 
 unit="$root$prefix/lib/systemd/system/robstrided.service"
 grep -qx "ExecStart=$prefix/bin/robstrided --config $sysconfdir/robstrided/robstrided.yaml" "$unit" ||

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <string_view>
+
+namespace robstride::cli_docs {
+
+// What the page says beyond the options: a paragraph each (plain text, no roff).
+struct ManPageText {
+  std::string_view summary;      // the NAME line after the dash
+  std::string_view description;  // what it is for
+  std::string_view files;        // FILES, if any
+  std::string_view see_also;     // e.g. "robstrided(8), candump(1)"
+};
+
+// A man page (roff, section `section`) of `app` and every subcommand, with its options and the
+// app's footer as EXIT STATUS.
+std::string man_page(const CLI::App& app, std::string_view name, int section, std::string_view version,
+                     const ManPageText& text);
+
+// A bash completion script for `app`: subcommands, options and their fixed choices. Where
+// `motor_lister` is not empty, words that name motors complete from its output (one per line).
+std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister = {});
+
+}  // namespace robstride::cli_docs

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# The man pages and the bash completion the programs print from their own command lines: every
+# command is on the page, and the completion completes commands, subcommands and options.
+set -euo pipefail
+ctl=$1 daemon=$2 sim=$3
+fail() { echo "FAILED: $*" >&2; exit 1; }
+
+page=$("$ctl" man)
+for section in '.TH ROBSTRIDECTL 1' '.SH COMMANDS' '.SS "param set"' '.SS "set\-mode"' '.SH EXIT STATUS' '.SH SEE ALSO'; do
+  grep -qF -- "$section" <<<"$page" || fail "robstridectl man has no '$section'"
+done
+grep -qF '\fB\-\-verify\fR' <<<"$page" || fail "robstridectl man does not list param set --verify"
+grep -q '^\.SS "man"' <<<"$page" && fail "the hidden man command is on the page"
+"$daemon" --man-page | grep -qF '.TH ROBSTRIDED 8' || fail "robstrided --man-page"
+"$daemon" --man-page | grep -qF '\fB\-\-config\fR' || fail "robstrided's page has no --config"
+"$sim" --man-page | grep -qF '.TH ROBSTRIDE\-SIM 1' || fail "robstride-sim --man-page"
+
+# shellcheck disable=SC1090
+source <("$ctl" completion bash)
+complete_words() {  # complete_words WORD… : what completing the last word offers
+  COMP_WORDS=("$@")
+  COMP_CWORD=$((${#COMP_WORDS[@]} - 1))
+  COMPREPLY=()
+  _robstridectl_complete
+  echo "${COMPREPLY[*]}"
+}
+[[ $(complete_words robstridectl par) == param ]] || fail "robstridectl par<TAB>: $(complete_words robstridectl par)"
+[[ $(complete_words robstridectl param s) == set ]] || fail "robstridectl param s<TAB>: $(complete_words robstridectl param s)"
+[[ $(complete_words robstridectl param set shoulder limit_spd 1 --ve) == --verify ]] ||
+  fail "param set … --ve<TAB>: $(complete_words robstridectl param set shoulder limit_spd 1 --ve)"
+[[ $(complete_words robstridectl --dom) == --domain ]] || fail "robstridectl --dom<TAB>"
+[[ $(complete_words robstridectl ma) != *man* ]] || fail "the hidden man command completes"
+echo "cli docs: man pages of all three programs, and bash completion of commands and options"

@@ -18,12 +18,15 @@ grep -q "topic_prefix: $prefix" "$work/sim.yaml" || fail "config/sim.yaml has no
 pid=$!
 for _ in $(seq 1 200); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
 
-"$print_state" 3 "$prefix" >"$work/state.out" || fail "print_state exited $?"
+"$print_state" --help | grep -q "^usage: print_state \[--domain N\]" || fail "print_state --help prints no usage"
+status=0; "$print_state" many 2>/dev/null || status=$?
+[[ $status -eq 2 ]] || fail "print_state with a bad COUNT exited $status"
+"$print_state" --domain 0 3 "$prefix" >"$work/state.out" || fail "print_state exited $?"
 for motor in shoulder elbow wrist gripper; do
   grep -q "^sim_arm #[0-9]* $motor id " "$work/state.out" || { cat "$work/state.out"; fail "no state of $motor"; }
 done
 
-"$sine_client" --prefix "$prefix" --motor shoulder --duration 2 >"$work/sine.out" || { cat "$work/sine.out"; fail "sine_client exited $?"; }
+"$sine_client" --domain 0 --prefix "$prefix" --motor shoulder --duration 2 >"$work/sine.out" || { cat "$work/sine.out"; fail "sine_client exited $?"; }
 grep -q "^enable shoulder: ok" "$work/sine.out" || { cat "$work/sine.out"; fail "no enable"; }
 grep -q "position" "$work/sine.out" || { cat "$work/sine.out"; fail "no state printed"; }
 grep -q "^disable shoulder: ok" "$work/sine.out" || { cat "$work/sine.out"; fail "no disable"; }

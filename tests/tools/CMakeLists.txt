@@ -36,6 +36,10 @@ add_test(NAME "robstridectl cli: no command prints the help and exits 2"
 set_tests_properties("robstridectl cli: no command prints the help and exits 2" PROPERTIES
   PASS_REGULAR_EXPRESSION "Subcommands:.*status.*exit=2")
 
+add_test(NAME "robstridectl, robstrided, robstride-sim: man pages and bash completion from the command lines"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.sh $<TARGET_FILE:robstridectl> $<TARGET_FILE:robstrided>
+    $<TARGET_FILE:robstride-sim>)
+
 add_test(NAME "robstridectl: every daemon command against robstrided on config/sim.yaml"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
     ${PROJECT_SOURCE_DIR})

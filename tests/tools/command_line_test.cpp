@@ -2,6 +2,7 @@
 #include "command_line.hpp"
 
 #include <catch2/catch.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,10 @@ std::vector<std::string> minimal_command(CLI::App& app, const std::string& path)
     if (!option->get_required()) {
       continue;
     }
-    const std::string value = option->get_name() == "file" ? std::string(__FILE__) : "1";
+    // What each validated positional accepts; "1" for the rest.
+    const std::map<std::string, std::string> valid{{"file", __FILE__}, {"shell", "bash"}, {"mode", "mit"}};
+    const auto known = valid.find(option->get_name());
+    const std::string value = known != valid.end() ? known->second : "1";
     if (option->get_positional() && option->get_lnames().empty() && option->get_snames().empty()) {
       words.push_back(value);
     } else {

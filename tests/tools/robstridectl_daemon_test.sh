@@ -31,7 +31,7 @@ for motor in shoulder elbow wrist gripper; do
   grep -q "\"name\":\"$motor\"" "$work/status.json" || fail "status --json has no $motor"
 done
 grep -q '"stale":true' "$work/status.json" && fail "a running daemon's state shows stale: $(cat "$work/status.json")"
-expect "shoulder +sim_arm:1" list
+expect "shoulder +sim_arm:1 +rs-[0-9]+ +mode mit" list
 
 # The acceptance pair: set with --verify, then get --json returns the value.
 ctl param set shoulder limit_spd 3.5 --verify >"$work/set.out" || fail "param set exited $?"
@@ -71,7 +71,7 @@ expect "zero shoulder: ok: the position here is 0; zero_sta = 1 \(positions read
 expect "enable shoulder: ok" enable shoulder
 expect "shoulder +1 mit +(enabled|timeout) " status shoulder
 expect "disable shoulder: ok" disable shoulder
-expect "disable elbow: ok" stop elbow
+expect "stop elbow: ok: the motor is disabled and holds no torque" stop elbow
 expect "clear-fault wrist: ok" clear-fault wrist
 expect "save gripper: ok" save gripper
 expect '"version":"0\.3\.3\.41"' version shoulder --json
@@ -89,7 +89,11 @@ on_terminal=$(script -qec "$ctl --prefix $prefix --timeout 20 status shoulder" /
 status=0; ctl enable shoulder 2>"$work/estop.err" || status=$?
 [[ $status -eq 1 ]] && grep -q "e-stop is active" "$work/estop.err" || fail "enable during e-stop exited $status"
 expect "e-stop released" estop --release
-expect '"id":4' scan sim_arm --end-id 6 --json
+expect '"id":4,.*"model":"el-05","name":"gripper"' scan sim_arm --end-id 6 --json
+expect "id +1 +shoulder +rs-03 +firmware [0-9]+\.[0-9]+\.[0-9]+\.[0-9]+ +host id 0xFD" scan sim_arm --end-id 6
+status=0; ctl scan sim_arm --start-id 100 --end-id 105 >/dev/null 2>"$work/scan-none.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "no motor answered on sim_arm (ids 100..105): check the motors' power" "$work/scan-none.err" ||
+  fail "a scan that found nothing exited $status: $(cat "$work/scan-none.err")"
 ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
 grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
 
@@ -132,6 +136,14 @@ status=0; wait "$move_pid" || status=$?
 [[ $status -eq 130 ]] && grep -q "interrupted (SIGINT); disabling elbow" "$work/move.err" && grep -q "disable elbow: ok" "$work/move.err" ||
   fail "move interrupted by SIGINT exited $status: $(cat "$work/move.err")"
 expect "elbow +2 position +disabled " status elbow
+# set-mode switches the mode (run_mode written and read back), and the param policy points at it.
+expect "set-mode elbow: ok" set-mode elbow velocity
+expect "elbow +2 velocity +disabled " status elbow
+expect "set-mode elbow: ok" set-mode elbow position
+status=0; ctl set-mode elbow sideways 2>"$work/mode.err" || status=$?
+[[ $status -eq 2 ]] || fail "set-mode with an unknown mode exited $status"
+status=0; ctl param set elbow run_mode 2 2>"$work/runmode.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "robstridectl set-mode" "$work/runmode.err" || fail "param set run_mode: $(cat "$work/runmode.err")"
 
 # Bring-up: move, record, param dump and load.
 expect "wrist after 1 s of velocity: enabled, position [0-9.]+ rad, velocity 2\.[0-9]+ rad/s" \
@@ -146,7 +158,14 @@ grep -q "rows written to standard output" "$work/rec.stderr" || fail "record -o 
 status=0; ctl record nosuch -o "$work/none.csv" --duration 0.3 2>"$work/rec-unknown.err" || status=$?
 [[ $status -eq 1 ]] && grep -q "record: unknown motor 'nosuch'; the daemon has: shoulder" "$work/rec-unknown.err" ||
   fail "record of an unknown motor exited $status: $(cat "$work/rec-unknown.err")"
-expect "parameters of gripper written to $work/gripper.yaml" param dump gripper -o "$work/gripper.yaml"
+expect "parameters of gripper \(sim_arm:4, el-05\) written to $work/gripper.yaml" param dump gripper -o "$work/gripper.yaml"
+for key in "motor: gripper" "where: sim_arm:4" "model: el-05" "firmware: [0-9]+\.[0-9]+\.[0-9]+\.[0-9]+" "date: 20[0-9-]+T"; do
+  grep -Eq "^$key" "$work/gripper.yaml" || fail "the dump does not record $key: $(head -8 "$work/gripper.yaml")"
+done
+# A dump of another model is refused before anything is written.
+status=0; ctl param load wrist "$work/gripper.yaml" 2>"$work/model.err" || status=$?
+[[ $status -eq 2 ]] && grep -q "is a dump of an el-05 (gripper at sim_arm:4); wrist is an rs-00: .*nothing was written (--force" "$work/model.err" ||
+  fail "param load of another model's dump exited $status: $(cat "$work/model.err")"
 grep -q "^  limit_spd: 3.5" "$work/gripper.yaml" && fail "dump of gripper shows shoulder's value"
 sed -i 's/^  loc_kp: .*/  loc_kp: 42/' "$work/gripper.yaml"
 expect "parameters of gripper written and read back from $work/gripper.yaml" param load gripper "$work/gripper.yaml" --store
@@ -155,10 +174,12 @@ printf 'params: {run_mode: 2}\n' >"$work/bad.yaml"
 status=0; ctl param load gripper "$work/bad.yaml" 2>"$work/bad.err" || status=$?
 [[ $status -eq 2 ]] && grep -q "nothing was written" "$work/bad.err" || fail "param load of a daemon-owned parameter exited $status"
 
-# Errors: an unknown motor lists the known ones (exit 1 from the daemon, 2 locally); no daemon: exit 3.
-status=0; ctl enable nosuch 2>"$work/unknown.err" || status=$?
-[[ $status -eq 1 ]] && grep -q "unknown motor 'nosuch'; the daemon has: shoulder, elbow, wrist, gripper" "$work/unknown.err" ||
-  fail "unknown motor: $status $(cat "$work/unknown.err")"
+# Errors: an unknown motor lists the known ones, exit 1 whichever command found it; no daemon: exit 3.
+for command in enable status watch; do
+  status=0; ctl "$command" nosuch 2>"$work/unknown.err" || status=$?
+  [[ $status -eq 1 ]] && grep -q "unknown motor 'nosuch'; the daemon has: shoulder, elbow, wrist, gripper" "$work/unknown.err" ||
+    fail "$command of an unknown motor: $status $(cat "$work/unknown.err")"
+done
 status=0; "$ctl" --prefix rt/nobody_here/ --timeout 0.5 status 2>"$work/none.err" || status=$?
 [[ $status -eq 3 ]] && grep -q "no robstrided answered on DDS domain 0" "$work/none.err" || fail "no daemon exited $status"
 

@@ -112,4 +112,7 @@ grep -q "configure shoulder.*: ok" "$work/daemon.out" || { cat "$work/daemon.out
 expect 3 "owned by robstrided \(PID $daemon_pid" --direct vcan0 param get 1 limit_spd
 expect 0 "param get shoulder: ok: limit_spd \(0x7017\) = 3.5" --prefix "$prefix" --timeout 20 robstride-read-param \
   --channel vcan0 --model rs-00 --motor-id 1 --param-id 0x7017 --type f32
+# A --model that is not the daemon's is refused, naming the daemon's; nothing is sent.
+expect 2 "--model rs-03, but robstrided drives arm:1 \(shoulder\) as an rs-00" --prefix "$prefix" --timeout 20 \
+  robstride-read-param --channel vcan0 --model rs-03 --motor-id 1 --param-id 0x7017 --type f32
 echo "robstridectl on vcan0: MotorBridge forms and --direct against robstride-sim, refusals silent on the bus, routed through robstrided once it owned vcan0"

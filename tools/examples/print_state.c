@@ -3,7 +3,7 @@
  * the types idlc generates from idl/robstride_msgs.idl: proof that any DDS
  * binding can use the interface.
  *
- *   print_state [COUNT [TOPIC_PREFIX]]     default: 10 samples, rt/robstride/
+ *   print_state [--domain N] [COUNT [TOPIC_PREFIX]]     default: domain 0, 10 samples, rt/robstride/
  *
  * With DDS Security, through the standard Cyclone configuration and nothing in this file:
  *   CYCLONEDDS_URI="$CYCLONEDDS_URI,$(robstridectl --keystore DIR security xml observer)" print_state
@@ -27,16 +27,56 @@ static const char* mode_name(uint8_t mode) {
   return mode < sizeof names / sizeof names[0] ? names[mode] : "?";
 }
 
+static const char usage[] =
+    "usage: print_state [--domain N] [COUNT [TOPIC_PREFIX]]\n"
+    "Prints COUNT of robstrided's state samples (default 10) from TOPIC_PREFIX (default rt/robstride/)\n"
+    "on DDS domain N (default 0); exits 1 when none arrives within 10 s.\n";
+
+/* A whole number in [min, max], or -1. */
+static long parse_count(const char* text, long min, long max) {
+  char* end = NULL;
+  const long value = strtol(text, &end, 10);
+  return (*text != '\0' && *end == '\0' && value >= min && value <= max) ? value : -1;
+}
+
 int main(int argc, char** argv) {
-  const long count = argc > 1 ? strtol(argv[1], NULL, 10) : 10;
-  const char* prefix = argc > 2 ? argv[2] : "rt/robstride/";
+  long count = 10;
+  long domain = 0;
+  const char* prefix = "rt/robstride/";
+  int positional = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+      (void)fputs(usage, stdout);
+      return 0;
+    }
+    if (strcmp(argv[i], "--domain") == 0 && i + 1 < argc) {
+      domain = parse_count(argv[++i], 0, 232);
+      if (domain < 0) {
+        (void)fprintf(stderr, "print_state: --domain %s: not a DDS domain id (0..232)\n%s", argv[i], usage);
+        return 2;
+      }
+    } else if (positional == 0 && argv[i][0] != '-') {
+      count = parse_count(argv[i], 1, 1000000000L);
+      if (count < 0) {
+        (void)fprintf(stderr, "print_state: COUNT %s: not a positive whole number\n%s", argv[i], usage);
+        return 2;
+      }
+      ++positional;
+    } else if (positional == 1 && argv[i][0] != '-') {
+      prefix = argv[i];
+      ++positional;
+    } else {
+      (void)fprintf(stderr, "print_state: unexpected argument '%s'\n%s", argv[i], usage);
+      return 2;
+    }
+  }
   char topic_name[256];
   if (snprintf(topic_name, sizeof topic_name, "%sstate", prefix) >= (int)sizeof topic_name) {
     (void)fprintf(stderr, "print_state: topic prefix '%s' is too long\n", prefix);
     return 2;
   }
 
-  const dds_entity_t participant = dds_create_participant(DDS_DOMAIN_DEFAULT, NULL, NULL);
+  const dds_entity_t participant = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
   if (participant < 0) {
     (void)fprintf(stderr, "print_state: dds_create_participant: %s\n", dds_strretcode(participant));
     return 1;

@@ -37,9 +37,9 @@ dds::Qos request_qos(const security::Identity* identity) {
 }
 
 struct Session {
-  Session(const std::string& prefix, const security::Identity* identity)
+  Session(int domain, const std::string& prefix, const security::Identity* identity)
       : names(prefix),
-        participant(DDS_DOMAIN_DEFAULT, identity == nullptr ? nullptr : &identity->files),
+        participant(static_cast<dds_domainid_t>(domain), identity == nullptr ? nullptr : &identity->files),
         state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos()),
         command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos()),
         request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, dds::Qos()),
@@ -114,6 +114,8 @@ int run(int argc, char** argv) {
   app.add_option("--kp", kp, "MIT stiffness")->capture_default_str();
   app.add_option("--kd", kd, "MIT damping")->capture_default_str();
   app.add_option("--prefix", prefix, "Topic prefix of the daemon")->capture_default_str();
+  int domain = 0;
+  app.add_option("--domain", domain, "DDS domain of the daemon")->capture_default_str()->check(CLI::Range(0, 232));
   bool phase_lock = false;
   app.add_flag("--phase-lock", phase_lock,
                "Write each setpoint 0.5 ms before the motor's next slot (from the state samples) instead of on "
@@ -133,7 +135,7 @@ int run(int argc, char** argv) {
       return 2;
     }
   }
-  Session session(prefix, identity ? &*identity : nullptr);
+  Session session(domain, prefix, identity ? &*identity : nullptr);
   bool ok = false;
   const auto enabled = session.ask(core::AdminOp::enable, motor, ok);
   if (!enabled || !ok) {

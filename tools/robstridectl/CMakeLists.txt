@@ -22,7 +22,7 @@ target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(robstridectl_commands
   PUBLIC robstride::protocol robstride::can robstride::core robstride::dds robstride::security nlohmann_json::nlohmann_json
     CLI11::CLI11
-  PRIVATE fmt::fmt yaml-cpp robstride_project_options)
+  PRIVATE fmt::fmt yaml-cpp robstride::version robstride::cli_docs robstride_project_options)
 
 add_executable(robstridectl main.cpp)
 target_link_libraries(robstridectl PRIVATE robstridectl_commands robstride::version CLI11::CLI11 fmt::fmt robstride_project_options)

@@ -9,6 +9,7 @@
 #include <csignal>
 
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <optional>
 #include <ostream>
@@ -17,6 +18,7 @@
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/parameters.hpp"
+#include "robstride/version.hpp"
 
 namespace robstridectl {
 
@@ -101,16 +103,6 @@ int end_move(DaemonClient& client, const std::string& motor, const std::string& 
   return code;
 }
 
-std::optional<core::ControlMode> mode_named(std::string_view name) {
-  for (const auto mode : {core::ControlMode::mit, core::ControlMode::position, core::ControlMode::velocity,
-                          core::ControlMode::current, core::ControlMode::damp, core::ControlMode::hold}) {
-    if (core::control_mode_name(mode) == name) {
-      return mode;
-    }
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std::ostream& err) {
@@ -118,7 +110,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
     err << fmt::format("robstridectl: move: {}; use a controller or operator identity\n", client.command_refusal());
     return kExitUsage;
   }
-  const auto mode = mode_named(o.mode);
+  const auto mode = core::control_mode_named(o.mode);
   if (!mode) {
     err << fmt::format("robstridectl: move --mode {}: use mit, position, velocity, current, damp or hold\n", o.mode);
     return kExitUsage;
@@ -191,7 +183,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
     std::this_thread::sleep_until(next);
   }
   if (last) {
-    out << fmt::format("{} after {} s of {}: {}, position {:.3f} rad, velocity {:.3f} rad/s, torque {:.3f} N·m\n",
+    out << fmt::format("{} after {:.3g} s of {}: {}, position {:.3f} rad, velocity {:.3f} rad/s, torque {:.3f} N·m\n",
                        last->name, o.duration_s, o.mode, lifecycle_name(last->lifecycle), last->position,
                        last->velocity, last->torque);
   }
@@ -259,13 +251,39 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
   return kExitOk;
 }
 
+namespace {
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday,
+                     utc.tm_hour, utc.tm_min, utc.tm_sec);
+}
+
+std::string text_of(const YAML::Node& root, const char* key) {
+  const YAML::Node node = root[key];
+  return node && node.IsScalar() ? node.as<std::string>() : std::string();
+}
+
+}  // namespace
+
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err) {
+  const auto version = ask_simple(client, core::AdminOp::version, motor);
+  if (!version || version->status != 0) {
+    return failed(version, client, err);
+  }
+  const MotorIdentity who = client.identify(motor).value_or(MotorIdentity{motor, motor, 0, ""});
   YAML::Emitter yaml;
   yaml.SetFloatPrecision(7);  // what a 32-bit float holds, so 0.17 reads 0.17
   yaml << YAML::Comment(fmt::format("robstridectl param dump {}: restore with robstridectl param load", motor));
-  yaml << YAML::BeginMap << YAML::Key << "motor" << YAML::Value << motor << YAML::Key << "params" << YAML::Value
-       << YAML::BeginMap;
+  // Where it came from, so that a load can tell a dump of another motor or model.
+  yaml << YAML::BeginMap << YAML::Key << "motor" << YAML::Value << who.name << YAML::Key << "where" << YAML::Value
+       << who.where << YAML::Key << "model" << YAML::Value << who.model << YAML::Key << "firmware" << YAML::Value
+       << fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2], version->version[3])
+       << YAML::Key << "date" << YAML::Value << utc_now() << YAML::Key << "robstridectl" << YAML::Value
+       << std::string(robstride::kVersion) << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
   std::size_t written = 0;
   for (const auto& p : rp::parameter_table()) {
     if (!in_backup(p)) {
@@ -293,12 +311,12 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
     err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
     return kExitUsage;
   }
-  out << fmt::format("{} parameters of {} written to {}\n", written, motor, file);
+  out << fmt::format("{} parameters of {} ({}, {}) written to {}\n", written, who.name, who.where, who.model, file);
   return kExitOk;
 }
 
-int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, std::ostream& out,
-                   std::ostream& err) {
+int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, bool force,
+                   std::ostream& out, std::ostream& err) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -310,6 +328,32 @@ int run_param_load(Requester& client, const std::string& motor, const std::strin
   if (!params || !params.IsMap()) {
     err << fmt::format("robstridectl: {}: expected a 'params' mapping (as param dump writes)\n", file);
     return kExitUsage;
+  }
+  // A dump of another model carries gains and offsets tuned for other hardware.
+  const std::string dumped_model = text_of(root, "model");
+  const std::string dumped_motor = text_of(root, "motor");
+  const std::string dumped_where = text_of(root, "where");
+  const auto target = client.identify(motor);
+  if (!target) {
+    return failed(ask_simple(client, core::AdminOp::version, motor), client, err);  // says unknown or unreachable
+  }
+  if (dumped_model.empty()) {
+    err << fmt::format("robstridectl: note: {} records no model (an older dump); loading it as {} ({})\n", file,
+                       target->model, target->where);
+  } else if (!target->model.empty() && dumped_model != target->model) {
+    if (!force) {
+      err << fmt::format(
+          "robstridectl: {} is a dump of an {} ({} at {}); {} is an {}: gains and offsets do not carry over between "
+          "models; nothing was written (--force loads it anyway)\n",
+          file, dumped_model, dumped_motor, dumped_where, target->name, target->model);
+      return kExitUsage;
+    }
+    err << fmt::format("robstridectl: warning: loading a dump of an {} into {}, an {} (--force)\n", dumped_model,
+                       target->name, target->model);
+  }
+  if (!dumped_motor.empty() && dumped_motor != target->name) {
+    err << fmt::format("robstridectl: note: {} was dumped from {} ({}); loading it into {} ({})\n", file, dumped_motor,
+                       dumped_where, target->name, target->where);
   }
   // Check the whole file before writing anything.
   std::vector<std::pair<const rp::ParamInfo*, double>> writes;

@@ -23,11 +23,13 @@ int run_move(DaemonClient& client, const MoveOptions& options, std::ostream& out
 // State samples of MOTORs (all when empty) as CSV for the duration.
 int run_record(DaemonClient& client, const std::vector<std::string>& motors, const std::string& file, double duration_s,
                std::ostream& out, std::ostream& err);
-// Every writable parameter of MOTOR (that the daemon does not own) to YAML: a backup.
+// Every writable parameter of MOTOR (that the daemon does not own) to YAML: a backup, with the
+// motor's name, BUS:ID, model and firmware and the date.
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err);
-// Writes (and reads back) every parameter of a dump file; --store saves to flash at the end.
-int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, std::ostream& out,
-                   std::ostream& err);
+// Writes (and reads back) every parameter of a dump file; --store saves to flash at the end. A dump
+// of another model is refused unless `force`; one of another motor is said.
+int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, bool force,
+                   std::ostream& out, std::ostream& err);
 
 }  // namespace robstridectl

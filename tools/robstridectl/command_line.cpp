@@ -8,7 +8,9 @@
 
 #include "bus_check_command.hpp"
 #include "command_suggestion.hpp"
+#include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/security/identity.hpp"
+#include "robstride/version.hpp"
 
 namespace robstridectl {
 
@@ -128,7 +130,9 @@ void add_compat_target(CLI::App* sub, CompatTarget& t, bool with_motor) {
       ->capture_default_str()
       ->check(CLI::Range(1, 5000));
   if (with_motor) {
-    sub->add_option("--model", t.model, "Motor model: rs-00 … rs-06, el-05, cybergear")->capture_default_str();
+    sub->add_option("--model", t.model, "Motor model: rs-00 … rs-06, el-05, cybergear")
+        ->capture_default_str()
+        ->each([&t](const std::string&) { t.model_given = true; });
     sub->add_option("--motor-id", t.motor_id, "CAN id of the motor")->required();
   }
 }
@@ -165,7 +169,8 @@ void add_compat_commands(CLI::App& app, CommandLine& c) {
       "run", std::string("MotorBridge's run (robstridectl run --vendor robstride --channel can0 --model rs-00 "
                          "--motor-id 1 --feedback-id 0xFD --mode pos-vel --pos 1.5 --vlim 1.0 --loc-kp 5 --loop 1 "
                          "--dt-ms 20). enable reports the state --loop times; pos-vel streams the target until the "
-                         "motor is there and leaves it holding; mit and vel run --loop frames, then stop the "
+                         "motor is there and leaves it holding (through robstrided it disables it at the end: the "
+                         "daemon's watchdog wants a streaming client); mit and vel run --loop frames, then stop the "
                          "motor; Ctrl-C stops it.") +
                  routing);
   add_compat_target(run, r.target, true);
@@ -234,6 +239,15 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   estop->add_flag("--release", c.release, "Release the e-stop");
   needs_daemon(estop, c, "estop", [&c](DaemonClient& d) { return run_estop(d, c.release, std::cout, std::cerr); });
 
+  auto* set_mode = app.add_subcommand(
+      "set-mode", "Switch a motor's control mode (robstridectl set-mode shoulder position); a running motor runs on");
+  set_mode->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  set_mode->add_option("mode", c.mode, "mit, position, velocity, current, damp or hold")
+      ->required()
+      ->check(CLI::IsMember({"mit", "position", "velocity", "current", "damp", "hold"}));
+  requests(set_mode, c, "set-mode",
+           [&c](Requester& r) { return run_set_mode(r, c.motor, c.mode, std::cout, std::cerr); });
+
   auto* param = app.add_subcommand(
       "param", "Motor parameters: list, get, set, dump, load (robstridectl param get shoulder loc_kp)");
   param->require_subcommand(1);
@@ -268,8 +282,9 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   load->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
   load->add_option("file", c.file, "YAML file written by param dump")->required()->check(CLI::ExistingFile);
   load->add_flag("--store", c.store, "Save to flash afterwards");
+  load->add_flag("--force", c.force, "Load a dump of another motor model too");
   requests(load, c, "param load",
-           [&c](Requester& r) { return run_param_load(r, c.motor, c.file, c.store, std::cout, std::cerr); });
+           [&c](Requester& r) { return run_param_load(r, c.motor, c.file, c.store, c.force, std::cout, std::cerr); });
 
   auto* move =
       app.add_subcommand("move",
@@ -354,6 +369,32 @@ void add_help(CLI::App& app, CommandLine& c) {
   });
 }
 
+// Hidden: the build generates the man page and the bash completion with these.
+void add_generated_docs(CLI::App& app, CommandLine& c) {
+  CLI::App* man = app.add_subcommand("man", "Print robstridectl's manual page (roff)")->group("");
+  offline(man, c, "man", [&app] {
+    std::cout << robstride::cli_docs::man_page(
+        app, "robstridectl", 1, robstride::kVersion,
+        {"admin and operator tool for RobStride actuators and robstrided",
+         "Through a running robstrided (over DDS) or, with --direct IFACE, straight on a CAN bus no daemon owns: "
+         "motor state, parameters, enable and disable, zero, save, scan, set-id, e-stop, and MotorBridge's command "
+         "forms. It never moves a motor beyond the daemon's configured limits; --direct applies the motor model's "
+         "ranges.",
+         "/etc/robstrided/cyclonedds.xml  the DDS configuration used when CYCLONEDDS_URI is unset\n"
+         "/etc/robstrided/keystore  the default DDS Security keystore",
+         "robstrided(8), robstride-sim(1), candump(1)"});
+    return kExitOk;
+  });
+  CLI::App* completion =
+      app.add_subcommand("completion", "Print a shell completion script (robstridectl completion bash)")->group("");
+  completion->add_option("shell", c.shell, "bash")->required()->check(CLI::IsMember({"bash"}));
+  offline(completion, c, "completion", [&app] {
+    std::cout << robstride::cli_docs::bash_completion(
+        app, "robstridectl", "robstridectl --timeout 1 list 2>/dev/null | awk '/^  / { print $1; print $2 }'");
+    return kExitOk;
+  });
+}
+
 }  // namespace
 
 void define_command_line(CLI::App& app, CommandLine& c) {
@@ -364,6 +405,7 @@ void define_command_line(CLI::App& app, CommandLine& c) {
   add_daemon_commands(app, c);
   add_compat_commands(app, c);
   add_security_commands(app, c);
+  add_generated_docs(app, c);
 }
 
 int run_action(CommandLine& c) {

@@ -32,10 +32,12 @@ struct CommandLine {
   std::vector<std::string> motors;
   std::string motor;
   std::string param;
+  std::string mode;
   double duration = 0;
   bool release = false;
   bool confirm = false;
   bool store = false;
+  bool force = false;
   int new_id = 0;
   ParamSetOptions set;
   ScanOptions scan;
@@ -58,6 +60,7 @@ struct CommandLine {
   std::vector<std::string> decode_host_ids;
   std::vector<std::string> interfaces;
   std::vector<std::string> help_words;
+  std::string shell;
   Action action;
 };
 

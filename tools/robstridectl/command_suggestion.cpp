@@ -27,10 +27,12 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-std::vector<std::string> command_names(const CLI::App& app) {
+std::vector<std::string> command_names(const CLI::App& app, bool visible_only) {
   std::vector<std::string> names;
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-    names.push_back(sub->get_name());
+    if (!visible_only || !sub->get_group().empty()) {
+      names.push_back(sub->get_name());
+    }
   }
   return names;
 }
@@ -47,7 +49,7 @@ std::optional<UnknownCommand> unknown_command(const CLI::App& app, const std::ve
       i += takes_value ? 1 : 0;
       continue;
     }
-    const std::vector<std::string> names = command_names(*current);
+    const std::vector<std::string> names = command_names(*current, false);
     if (names.empty()) {
       return std::nullopt;  // a command's own arguments
     }
@@ -61,7 +63,7 @@ std::optional<UnknownCommand> unknown_command(const CLI::App& app, const std::ve
 
 std::string unknown_command_message(const UnknownCommand& unknown) {
   const CLI::App& parent = *unknown.parent;
-  const std::vector<std::string> names = command_names(parent);
+  const std::vector<std::string> names = command_names(parent, true);
   std::string nearest;
   std::size_t best = std::max<std::size_t>(2, unknown.word.size() / 3) + 1;
   for (const std::string& name : names) {

@@ -21,7 +21,8 @@ std::optional<UnknownCommand> unknown_command(const CLI::App& app, const std::ve
 // The sentence for it: what was typed, the nearest subcommand when one is close, and the list.
 std::string unknown_command_message(const UnknownCommand& unknown);
 
-// The subcommand names of `app`, in their order.
-std::vector<std::string> command_names(const CLI::App& app);
+// The subcommand names of `app`, in their order; with `visible_only`, not the hidden ones (man,
+// completion: the build's).
+std::vector<std::string> command_names(const CLI::App& app, bool visible_only);
 
 }  // namespace robstridectl

@@ -65,7 +65,18 @@ int route(const CompatTarget& t, const DaemonOptions& daemon, std::ostream& err,
                          client.unreachable_message());
       return kExitNoDaemon;
     }
-    return body(client, fmt::format("{}:{}", *bus, t.motor_id), &client, nullptr);
+    const std::string motor = fmt::format("{}:{}", *bus, t.motor_id);
+    // The daemon scales and limits by its configuration's model: a different --model means one of
+    // them is wrong, and the limits checked here would not be the ones applied.
+    const std::string model(rp::model_name(rp::model_from_name(t.model).value_or(rp::Model::rs00)));
+    if (const auto who = client.identify(motor); t.model_given && who && who->model != model) {
+      err << fmt::format(
+          "robstridectl: --model {}, but robstrided drives {} ({}) as an {} (its configuration); pass --model {} or "
+          "fix the configuration; nothing was sent\n",
+          t.model, motor, who->name, who->model, who->model);
+      return kExitUsage;
+    }
+    return body(client, motor, &client, nullptr);
   }
   const DirectOptions direct{t.channel, t.model, t.feedback_id, t.reply_timeout_ms};
   return with_direct_requester(direct, err, [&](DirectRequester& requester) {
@@ -305,7 +316,12 @@ int daemon_run(DaemonClient& client, const std::string& motor, const CompatRunOp
     move.velocity = o.vel;
   }
   move.rate_hz = std::clamp(1000.0 / o.dt_ms, 10.0, 1000.0);
-  return run_move(client, move, out, err);
+  const int code = run_move(client, move, out, err);
+  if (code == kExitOk && o.mode == "pos-vel") {
+    out << "pos-vel: disabled at the end: through robstrided a motor holds only while a client streams setpoints "
+           "(its command watchdog); with no daemon on the bus, run leaves it holding\n";
+  }
+  return code;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@ struct CompatTarget {
   std::string vendor = "robstride";
   std::string channel = "can0";
   std::string model = "rs-00";
+  bool model_given = false;  // --model was on the command line (the daemon then checks it against its own)
   int motor_id = 1;
   std::string feedback_id = "0xFD";  // MotorBridge's name for the host id
   int reply_timeout_ms = 100;

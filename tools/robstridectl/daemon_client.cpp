@@ -82,7 +82,7 @@ void DaemonClient::warn_strangers() {
 
 std::string DaemonClient::unreachable_message() const {
   return fmt::format(
-      "no robstrided answered on DDS domain {} with topic prefix {}{} within {} s; is it running "
+      "no robstrided answered on DDS domain {} with topic prefix {}{} within {:.3g} s; is it running "
       "(systemctl status robstrided), and do both use the same CYCLONEDDS_URI, --domain and --prefix{}?",
       domain_, prefix_, identity_, timeout_s_,
       identity_.empty() ? ", and is its DDS Security off (a secured daemon needs --identity)"
@@ -114,7 +114,7 @@ std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& 
       const auto& m = s.motors._buffer[i];
       view.motors.push_back(MotorView{s.bus, m.name, m.id, m.mode, m.lifecycle, m.run_mode, m.configured, m.fault_bits,
                                       m.fault_word, m.warning_word, m.position, m.velocity, m.torque, m.temperature,
-                                      m.feedback_age_ns, m.applied_sequence});
+                                      m.feedback_age_ns, m.applied_sequence, m.model});
     }
     visit(view);
   });
@@ -142,6 +142,18 @@ std::vector<BusView> DaemonClient::buses() {
     out.push_back(std::move(view));
   }
   return out;
+}
+
+std::optional<MotorIdentity> DaemonClient::identify(const std::string& motor) {
+  for (const auto& bus : buses()) {
+    for (const auto& m : bus.motors) {
+      const std::string where = fmt::format("{}:{}", m.bus, m.id);
+      if (m.name == motor || where == motor) {
+        return MotorIdentity{m.name, where, m.id, m.model, true};
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<DiagnosticsView> DaemonClient::diagnostics(const std::string& bus) {
@@ -192,6 +204,8 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
       v.value = reply.value;
       v.expected = reply.expected;
       std::copy(std::begin(reply.version), std::end(reply.version), v.version.begin());
+      v.probed = reply.probed;
+      v.to_probe = reply.to_probe;
       for (std::uint32_t k = 0; k < reply.found._length; ++k) {
         ReplyView::Found f;
         f.id = reply.found._buffer[k].id;

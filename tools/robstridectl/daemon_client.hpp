@@ -30,6 +30,7 @@ struct MotorView {
   double position = 0, velocity = 0, torque = 0, temperature = 0;
   std::int64_t feedback_age_ns = -1;
   std::uint64_t applied_sequence = 0;
+  std::string model;  // rs-00 …
 };
 
 struct BusView {
@@ -80,6 +81,8 @@ class DaemonClient final : public Requester {
   std::optional<std::string> take_own_refusal();
 
   [[nodiscard]] std::string unreachable_message() const override;
+  // From the daemon's state samples (waits for them like buses()).
+  std::optional<MotorIdentity> identify(const std::string& motor) override;
   [[nodiscard]] const std::string& prefix() const { return prefix_; }
 
  private:

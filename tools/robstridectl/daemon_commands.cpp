@@ -54,6 +54,7 @@ json motor_json(const MotorView& m) {
   return json{{"bus", m.bus},
               {"name", m.name},
               {"id", m.id},
+              {"model", m.model},
               {"mode", mode_name(m.mode)},
               {"state", lifecycle_name(m.lifecycle)},
               {"run_mode", m.run_mode},
@@ -173,7 +174,8 @@ int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& o
     json all = json::array();
     for (const auto& bus : buses) {
       for (const auto& m : bus.motors) {
-        all.push_back(json{{"bus", m.bus}, {"name", m.name}, {"id", m.id}, {"mode", mode_name(m.mode)}});
+        all.push_back(
+            json{{"bus", m.bus}, {"name", m.name}, {"id", m.id}, {"model", m.model}, {"mode", mode_name(m.mode)}});
       }
     }
     out << all.dump() << '\n';
@@ -182,7 +184,7 @@ int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& o
   for (const auto& bus : buses) {
     out << fmt::format("bus {}: {} motor(s)\n", bus.bus, bus.motors.size());
     for (const auto& m : bus.motors) {
-      out << fmt::format("  {:<12} {}:{:<3} mode {}\n", m.name, m.bus, m.id, mode_name(m.mode));
+      out << fmt::format("  {:<12} {}:{:<3} {:<9} mode {}\n", m.name, m.bus, m.id, m.model, mode_name(m.mode));
     }
   }
   return kExitOk;
@@ -205,7 +207,7 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
     return kExitNoDaemon;
   }
   if (!check_known(buses, motors, err)) {
-    return kExitUsage;
+    return kExitMotorError;  // like every command the daemon answers "unknown motor"
   }
   if (options.json) {
     json all = json::array();
@@ -258,7 +260,7 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
     buses.push_back(view);
   }
   if (!check_known(buses, motors, err)) {
-    return kExitUsage;
+    return kExitMotorError;  // like every command the daemon answers "unknown motor"
   }
   while (duration_s <= 0 || Clock::now() - start < std::chrono::duration<double>(duration_s)) {
     client.take_state([&](const BusView& view) {
@@ -340,12 +342,29 @@ int run_motor_op(Requester& client, const DaemonOptions& options, const std::str
       worst = std::max(worst, reply->status == 0 ? kExitOk : kExitMotorError);
       continue;
     }
+    if (op == "stop" && reply && reply->status == dds::wire::to_wire(core::AdminStatus::ok)) {
+      // What the user asked for, in the user's word: stop is a disable (type 4).
+      out << fmt::format("stop {}: ok: the motor is disabled and holds no torque\n", motor);
+      continue;
+    }
     worst = std::max(worst, report(reply, client, out, err));
   }
   if (options.json && admin_op == core::AdminOp::version) {
     out << all.dump() << '\n';
   }
   return worst;
+}
+
+int run_set_mode(Requester& client, const std::string& motor, const std::string& mode_name, std::ostream& out,
+                 std::ostream& err) {
+  const auto mode = core::control_mode_named(mode_name);
+  if (!mode) {
+    err << fmt::format("robstridectl: set-mode {}: use mit, position, velocity, current, damp or hold\n", mode_name);
+    return kExitUsage;
+  }
+  dds::msg::Request r = request_for(core::AdminOp::set_mode, motor);
+  r.mode = dds::wire::to_wire(*mode);
+  return report(client.ask(r), client, out, err);
 }
 
 int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostream& err) {
@@ -427,6 +446,14 @@ int run_set_id(Requester& client, const std::string& motor, int new_id, bool con
   return report(client.ask(r), client, out, err);
 }
 
+namespace {
+
+std::optional<ReplyView> ask_simple_request(Requester& client, core::AdminOp op, const std::string& motor) {
+  return client.ask(request_for(op, motor));
+}
+
+}  // namespace
+
 int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,
              std::ostream& err) {
   if (scan.bus.empty()) {
@@ -463,7 +490,9 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
   const bool terminal = isatty(STDERR_FILENO) == 1;
   const auto reply = client.ask(r, [&](const ReplyView& progress) {
     if (terminal) {
-      err << fmt::format("\rscanning {}: {} found so far", bus, progress.found.size()) << std::flush;
+      err << fmt::format("\rscanning {} ids {}..{}: probe {} of {}, {} found", bus, scan.first, scan.last,
+                         progress.probed, progress.to_probe, progress.found.size())
+          << std::flush;
     }
   });
   if (terminal) {
@@ -472,17 +501,53 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
   if (!reply || reply->status != 0) {
     return report(reply, client, out, err);
   }
+  // What each id is: its configured name and model (through the daemon) and its firmware.
+  struct Described {
+    ReplyView::Found found;
+    std::optional<MotorIdentity> who;
+    std::string firmware;
+  };
+  std::vector<Described> described;
+  for (const auto& f : reply->found) {
+    // Through the daemon an unconfigured id cannot be asked anything; directly, every id can.
+    const auto who = client.identify(fmt::format("{}:{}", bus, f.id));
+    const bool configured = who && who->configured;
+    Described d{f, configured ? who : std::nullopt, {}};
+    if (who) {
+      const auto version = ask_simple_request(client, core::AdminOp::version, configured ? who->where : who->name);
+      if (version && version->status == 0) {
+        d.firmware = fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2],
+                                 version->version[3]);
+      }
+    }
+    described.push_back(std::move(d));
+  }
   if (options.json) {
     json all = json::array();
-    for (const auto& f : reply->found) {
-      all.push_back(json{{"id", f.id}, {"host_id", f.host_id}, {"uid", fmt::format("{:02X}", fmt::join(f.uid, ""))}});
+    for (const auto& d : described) {
+      all.push_back(json{{"id", d.found.id},
+                         {"host_id", d.found.host_id},
+                         {"uid", fmt::format("{:02X}", fmt::join(d.found.uid, ""))},
+                         {"name", d.who ? json(d.who->name) : json(nullptr)},
+                         {"model", d.who ? json(d.who->model) : json(nullptr)},
+                         {"firmware", d.firmware.empty() ? json(nullptr) : json(d.firmware)}});
     }
     out << all.dump() << '\n';
-    return kExitOk;
+    return described.empty() ? kExitMotorError : kExitOk;
   }
   out << reply->message << '\n';
-  for (const auto& f : reply->found) {
-    out << fmt::format("  id {:>3}  answered host id 0x{:02X}  uid {:02X}\n", f.id, f.host_id, fmt::join(f.uid, ""));
+  for (const auto& d : described) {
+    out << fmt::format("  id {:>3}  {:<12} {:<9} firmware {:<9} host id 0x{:02X}  uid {:02X}\n", d.found.id,
+                       d.who ? d.who->name : "(not configured)", d.who ? d.who->model : "?",
+                       d.firmware.empty() ? "?" : d.firmware, d.found.host_id, fmt::join(d.found.uid, ""));
+  }
+  if (described.empty()) {
+    err << fmt::format(
+        "robstridectl: no motor answered on {} (ids {}..{}): check the motors' power, the wiring and its two 120 Ω "
+        "terminations, the bitrate (1 Mbit/s), and that the motors answer one of the host ids tried "
+        "(--host-ids); docs/bring-up.md walks through it\n",
+        bus, scan.first, scan.last);
+    return kExitMotorError;
   }
   return kExitOk;
 }

@@ -45,6 +45,9 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
 int run_motor_op(Requester& client, const DaemonOptions& options, const std::string& op,
                  const std::vector<std::string>& motors, std::ostream& out, std::ostream& err);
 int run_estop(DaemonClient& client, bool release, std::ostream& out, std::ostream& err);
+// Switches the motor's run mode (stop, write run_mode, read it back; enable again when it ran).
+int run_set_mode(Requester& client, const std::string& motor, const std::string& mode_name, std::ostream& out,
+                 std::ostream& err);
 int run_param_get(Requester& client, const DaemonOptions& options, const std::string& motor, const std::string& param,
                   std::ostream& out, std::ostream& err);
 int run_param_set(Requester& client, const ParamSetOptions& options, std::ostream& out, std::ostream& err);

@@ -37,6 +37,8 @@ ReplyView view_of(const core::AdminResult& r, const std::string& label, const st
   v.value = r.value;
   v.expected = r.expected;
   std::copy(r.version.parts.begin(), r.version.parts.end(), v.version.begin());
+  v.probed = r.probed;
+  v.to_probe = r.to_probe;
   for (std::size_t k = 0; k < r.found_count; ++k) {
     v.found.push_back(ReplyView::Found{r.found[k].id, r.found[k].host_id, r.found[k].uid});
   }
@@ -168,6 +170,15 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
     view.message += "; --disable-owned-param-guard writes it anyway, with nothing to stop a wrong value";
   }
   return view;
+}
+
+std::optional<MotorIdentity> DirectRequester::identify(const std::string& motor) {
+  const auto id = parse_motor_id(motor);
+  if (!id) {
+    return std::nullopt;
+  }
+  return MotorIdentity{motor, fmt::format("{}:{}", interface_, *id), *id,
+                       std::string(rp::model_name(link_.spec().model)), false};
 }
 
 }  // namespace robstridectl

@@ -48,6 +48,8 @@ class DirectRequester final : public Requester {
                                const std::function<void(const ReplyView&)>& progress) override;
   using Requester::ask;
   [[nodiscard]] std::string unreachable_message() const override;
+  // What --model and the id say: direct mode cannot ask the motor its model.
+  std::optional<MotorIdentity> identify(const std::string& motor) override;
 
   [[nodiscard]] DirectLink& link() noexcept { return link_; }
   [[nodiscard]] std::uint8_t host_id() const noexcept { return host_id_; }

@@ -15,6 +15,9 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();
   app.set_version_flag("--version", std::string(robstride::kVersion));
+  app.footer(
+      "Exit codes: 0 done; 1 the daemon or the motor said no (unknown motor, refused, timeout, motor error); 2 the "
+      "command line is wrong (nothing was sent); 3 no daemon answered; 130 interrupted (the motor was disabled).");
   robstridectl::CommandLine command_line;
   robstridectl::define_command_line(app, command_line);
   if (argc == 1) {

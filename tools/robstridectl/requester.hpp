@@ -14,8 +14,8 @@ namespace robstridectl {
 
 // Exit codes shared by every command.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitMotorError = 1;  // the daemon answered: timeout, rejected, motor error
-inline constexpr int kExitUsage = 2;
+inline constexpr int kExitMotorError = 1;     // the daemon answered no: unknown motor, rejected, timeout, motor error
+inline constexpr int kExitUsage = 2;          // the command line itself is wrong: nothing was asked of anyone
 inline constexpr int kExitNoDaemon = 3;       // no daemon answered on this domain and prefix
 inline constexpr int kExitInterrupted = 130;  // SIGINT or SIGTERM, after the motor was disabled
 
@@ -31,6 +31,17 @@ struct ReplyView {
     std::array<std::uint8_t, 8> uid{};
   };
   std::vector<Found> found;
+  int probed = 0;  // scan progress: probes sent of to_probe
+  int to_probe = 0;
+};
+
+// Which motor a name or id is, as far as whoever carries out the requests knows it.
+struct MotorIdentity {
+  std::string name;   // the configured name (direct: the id as typed)
+  std::string where;  // BUS:ID, or INTERFACE:ID
+  int id = 0;
+  std::string model;        // rs-00 …
+  bool configured = false;  // the daemon's configuration names it (direct: never)
 };
 
 // Where an admin request goes: the daemon over DDS, or straight onto a free bus.
@@ -50,6 +61,8 @@ class Requester {
   std::optional<ReplyView> ask(const robstride::dds::msg::Request& request) { return ask(request, {}); }
   // Why ask() returned nothing, and what to do.
   [[nodiscard]] virtual std::string unreachable_message() const = 0;
+  // `motor` (a name or BUS:ID; direct: a CAN id), or nothing when it names no motor.
+  virtual std::optional<MotorIdentity> identify(const std::string& motor) = 0;
 };
 
 }  // namespace robstridectl

@@ -185,8 +185,11 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
                             r.version.parts[3]);
         break;
       case AdminOp::set_id:
-        text +=
-            fmt::format(": the motor now answers as id {}; change its id in the configuration and restart", r.new_id);
+        text += fmt::format(
+            ": the motor now answers as id {0}; give it id {0} in the configuration and restart (the "
+            "daemon reaches motors by their configured id; to undo: stop the daemon, then robstridectl "
+            "--direct IFACE set-id {0} OLD_ID --confirm)",
+            r.new_id);
         break;
       case AdminOp::scan:
         text += fmt::format(": {} motor(s) found in {} probes", r.found_count, r.probed);

@@ -83,6 +83,16 @@ std::string_view control_mode_name(ControlMode mode) noexcept {
   return "unknown";
 }
 
+std::optional<ControlMode> control_mode_named(std::string_view name) noexcept {
+  for (const auto mode : {ControlMode::mit, ControlMode::position, ControlMode::velocity, ControlMode::current,
+                          ControlMode::damp, ControlMode::hold}) {
+    if (control_mode_name(mode) == name) {
+      return mode;
+    }
+  }
+  return std::nullopt;
+}
+
 MotorLimits limits_from_ranges(const protocol::Ranges& r) noexcept {
   return MotorLimits{-r.position_max, r.position_max, r.velocity_max, r.torque_max, r.current_max, r.kp_max, r.kd_max};
 }

@@ -11,7 +11,7 @@ namespace index = rp::param_index;
 std::string_view owner_of(std::uint16_t param) noexcept {
   switch (param) {
     case index::run_mode:
-      return "run_mode follows the motor's mode: send a setpoint of that mode, or use set-mode";
+      return "run_mode follows the motor's mode: send a setpoint of that mode, or robstridectl set-mode MOTOR MODE";
     case index::can_timeout:
       return "canTimeout is the motor's own watchdog, set from motor_can_timeout_ms in the configuration "
              "(edit it there and restart)";

@@ -5,6 +5,7 @@
 
 #include "robstride/clock/clock.hpp"
 #include "robstride/dds/wire.hpp"
+#include "robstride/protocol/models.hpp"
 
 namespace robstride::dds {
 
@@ -31,6 +32,7 @@ void to_state(const core::BusSettings& bus, const core::BusSnapshot& s, std::uin
     state.feedback_age_ns = m.feedback_ns == 0 ? -1 : s.time_ns - m.feedback_ns;
     state.applied_sequence = m.applied_sequence;
     state.next_slot_ns = s.next_slot_ns[i];
+    set_text(state.model, protocol::model_name(bus.motors[i].spec.model));
     newest_feedback = std::max(newest_feedback, m.feedback_ns);
   }
   out = msg::BusState{};

@@ -31,3 +31,4 @@ float32 temperature
 int64 feedback_age_ns
 uint64 applied_sequence
 int64 next_slot_ns
+string<=15 model

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace robstride::core {
@@ -11,6 +12,8 @@ namespace robstride::core {
 enum class ControlMode : std::uint8_t { mit, position, velocity, current, damp, hold };
 
 std::string_view control_mode_name(ControlMode mode) noexcept;
+// The mode of that name ("position"), if there is one.
+std::optional<ControlMode> control_mode_named(std::string_view name) noexcept;
 
 struct Setpoint {
   ControlMode mode = ControlMode::damp;

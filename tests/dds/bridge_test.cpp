@@ -371,3 +371,19 @@ TEST_CASE("a bus event on the events topic says what it was: the new bus state")
   CHECK(eventually([&] { return client.saw_event("bus", "state_changed: bus_off"); }));
   CHECK(eventually([&] { return client.saw_event("bus", "state_changed: error_active"); }));
 }
+
+TEST_CASE("a client that joins late gets every kept event, not only the last one") {
+  ddsrig::Daemon daemon;
+  {
+    ddsrig::Client early(daemon.prefix);
+    REQUIRE(early.connected());
+    REQUIRE(configured(early, "hip"));
+    REQUIRE(early.ask(ddsrig::request(AdminOp::enable, "hip")));
+    REQUIRE(early.ask(ddsrig::request(AdminOp::disable, "hip")));
+    REQUIRE(eventually([&] { return early.saw_event("disabled", ""); }));
+  }
+  ddsrig::Client late(daemon.prefix);
+  REQUIRE(late.connected());
+  CHECK(eventually([&] { return late.saw_event("enabled", ""); }));
+  CHECK(eventually([&] { return late.saw_event("disabled", ""); }));
+}

@@ -49,6 +49,11 @@ Qos& Qos::best_effort() {
 
 Qos& Qos::keep_last(int32_t depth) {
   dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
+  // What a transient-local writer keeps for late joiners is its durability service's depth, which
+  // is 1 by default in Cyclone, not the history's: without this a late reader got the last event,
+  // reply or bus only.
+  dds_qset_durability_service(qos_, 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED);
   return *this;
 }
 

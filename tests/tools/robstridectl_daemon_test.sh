@@ -74,6 +74,22 @@ expect "disable shoulder: ok" disable shoulder
 expect "stop elbow: ok: the motor is disabled and holds no torque" stop elbow
 expect "clear-fault wrist: ok" clear-fault wrist
 expect "save gripper: ok" save gripper
+# events: the newest the daemon kept (shoulder was enabled above), per motor, JSON, and -f follows.
+expect "Z sim_arm shoulder enabled: " events shoulder
+expect '"kind":"enabled","message":".*","motor":"shoulder"' events shoulder --json
+ctl events -f --duration 4 >"$work/follow.out" &
+follow_pid=$!
+for _ in $(seq 1 400); do [[ -s "$work/follow.out" ]] && break; sleep 0.05; done  # the kept ones are out
+expect "enable wrist: ok" enable wrist
+wait "$follow_pid" || fail "events -f exited $?"
+grep -q "sim_arm wrist enabled: " "$work/follow.out" || fail "events -f missed wrist's enable: $(cat "$work/follow.out")"
+expect "disable wrist: ok" disable wrist
+# diagnostics: every bus, text and JSON; an unknown bus names the known ones.
+expect "bus sim_arm \(sim\) at .*: error_active, load [0-9.]+ %" diagnostics
+expect "  shoulder +replies [0-9]+ missed" diagnostics sim_arm
+expect '"bus":"sim_arm".*"motors":\[\{' diagnostics --json
+status=0; ctl diagnostics nosuch 2>"$work/diag.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "unknown bus 'nosuch'; the daemon has: sim_arm" "$work/diag.err" || fail "diagnostics nosuch exited $status"
 expect '"version":"0\.3\.3\.41"' version shoulder --json
 expect "e-stop set" estop
 # Colour only on a terminal: red for the e-stop under a pseudo-terminal, none through a pipe.
@@ -149,6 +165,14 @@ status=0; ctl param set elbow run_mode 2 2>"$work/runmode.err" || status=$?
 expect "wrist after 1 s of velocity: enabled, position [0-9.]+ rad, velocity 2\.[0-9]+ rad/s" \
   move wrist --mode velocity --velocity 2 --duration 1
 expect "disable elbow: ok" move elbow --mode position --position 0.5 --velocity-limit 3 --duration 0.5
+# elbow's limits are ±2.5 rad: a move to 5 is clamped, and said so; one inside them is not.
+ctl move elbow --mode position --position 5 --velocity-limit 3 --duration 0.5 >/dev/null 2>"$work/clamp.err" ||
+  fail "move beyond the limits exited $?: $(cat "$work/clamp.err")"
+grep -q "note: the daemon clamps these setpoints into elbow's configured limits" "$work/clamp.err" ||
+  fail "a clamped move said nothing: $(cat "$work/clamp.err")"
+ctl move elbow --mode position --position 0.5 --velocity-limit 3 --duration 0.5 >/dev/null 2>"$work/noclamp.err" ||
+  fail "move exited $?"
+grep -q "clamps" "$work/noclamp.err" && fail "a move inside the limits was said to be clamped"
 expect "[0-9]+ rows written to $work/rec.csv" record shoulder -o "$work/rec.csv" --duration 0.5
 head -n 1 "$work/rec.csv" | grep -q "^wall_time_s,bus,motor,id,state,mode,position" || fail "record header"
 ! grep -v "^wall_time_s" "$work/rec.csv" | grep -qv ",shoulder," || fail "record wrote other motors"

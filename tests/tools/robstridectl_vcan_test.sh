@@ -93,7 +93,14 @@ expect 0 "param set vcan0:1: ok: limit_spd \(0x7017\) = 3.5, read back" --direct
 expect 0 "\"value\":3.5" --direct vcan0 param get 1 limit_spd --json
 expect 0 "version vcan0:2: ok: firmware " --direct vcan0 version 2
 expect 1 "param get vcan0:9: timeout.*is the motor powered" --direct vcan0 --reply-timeout-ms 20 param get 9 limit_spd
-expect 2 "status needs the daemon" --direct vcan0 status
+# Telemetry without a daemon: polled with parameter reads, which change nothing on the motor.
+expect 0 "polled with parameter reads.*vcan0:1 +run_mode [0-9] .*position +-?[0-9.]+ rad.*vcan0:2 +run_mode" \
+  --direct vcan0 status 1 2
+expect 0 '"answered":true.*"position":' --direct vcan0 status 1 --json
+expect 1 "vcan0:9 +no answer" --direct vcan0 --reply-timeout-ms 20 status 9
+expect 2 "name the motors by CAN id" --direct vcan0 status
+expect 0 "time_s,motor,answered,run_mode,position,velocity,current,vbus.*vcan0:1,1," --direct vcan0 record 1 -o - --duration 0.3
+expect 2 "estop needs the daemon" --direct vcan0 estop
 
 # Once robstrided owns vcan0: the forms go through it, and --direct is refused naming its PID.
 prefix="rt/ctl_vcan_$$/"

@@ -16,8 +16,10 @@ add_library(robstridectl_commands STATIC
   direct_link.cpp
   direct_ops.cpp
   direct_requester.cpp
+  direct_telemetry.cpp
   message_json.cpp
-  security_commands.cpp)
+  security_commands.cpp
+  telemetry_commands.cpp)
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstridectl_commands
   PUBLIC robstride::protocol robstride::can robstride::core robstride::dds robstride::security nlohmann_json::nlohmann_json

@@ -159,6 +159,8 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   auto next = start;
   auto last_state = start;
   std::optional<MotorView> last;
+  std::optional<std::uint64_t> clamped_at_start;
+  bool clamp_said = false;
   while (Clock::now() - start < std::chrono::duration<double>(o.duration_s)) {
     if (const int signal_number = move_signal.load(); signal_number != 0) {
       return end_move(client, motor, fmt::format("interrupted ({})", signal_number == SIGINT ? "SIGINT" : "SIGTERM"),
@@ -176,6 +178,16 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
           }
         }) > 0) {
       last_state = Clock::now();
+      // Each setpoint sent is a fresh one: a count that grows means the daemon clamps them.
+      clamped_at_start = clamped_at_start.value_or(last ? last->clamped_setpoints : 0);
+      if (!clamp_said && last && last->clamped_setpoints > *clamped_at_start) {
+        clamp_said = true;
+        err << fmt::format(
+                   "robstridectl: note: the daemon clamps these setpoints into {}'s configured limits (limits: in "
+                   "its configuration); the motor goes only as far as they allow\n",
+                   last->name)
+            << std::flush;
+      }
     } else if (Clock::now() - last_state > daemon_silence) {
       return end_move(client, motor, "no state from the daemon for a while (has it stopped?)", kExitNoDaemon, err);
     }

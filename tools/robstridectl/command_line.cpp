@@ -8,6 +8,7 @@
 
 #include "bus_check_command.hpp"
 #include "command_suggestion.hpp"
+#include "direct_telemetry.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/version.hpp"
@@ -18,22 +19,24 @@ namespace {
 
 // Each subcommand's callback sets its action; CLI11 calls it only for the subcommand parsed.
 void offline(CLI::App* sub, CommandLine& c, std::string name, std::function<int()> run) {
-  sub->callback([&c, name = std::move(name), run = std::move(run)] { c.action = Action{name, true, run, {}, {}}; });
+  sub->callback([&c, name = std::move(name), run = std::move(run)] { c.action = Action{name, true, run, {}, {}, {}}; });
 }
 
 void routed(CLI::App* sub, CommandLine& c, std::string name, std::function<int()> run) {
-  sub->callback([&c, name = std::move(name), run = std::move(run)] { c.action = Action{name, false, run, {}, {}}; });
+  sub->callback(
+      [&c, name = std::move(name), run = std::move(run)] { c.action = Action{name, false, run, {}, {}, {}}; });
 }
 
 void requests(CLI::App* sub, CommandLine& c, std::string name, std::function<int(Requester&)> request) {
   sub->callback([&c, name = std::move(name), request = std::move(request)] {
-    c.action = Action{name, false, {}, request, {}};
+    c.action = Action{name, false, {}, request, {}, {}};
   });
 }
 
-void needs_daemon(CLI::App* sub, CommandLine& c, std::string name, std::function<int(DaemonClient&)> daemon) {
-  sub->callback([&c, name = std::move(name), daemon = std::move(daemon)] {
-    c.action = Action{name, false, {}, {}, daemon};
+void needs_daemon(CLI::App* sub, CommandLine& c, std::string name, std::function<int(DaemonClient&)> daemon,
+                  std::function<int(DirectRequester&)> direct = {}) {
+  sub->callback([&c, name = std::move(name), daemon = std::move(daemon), direct = std::move(direct)] {
+    c.action = Action{name, false, {}, {}, daemon, direct};
   });
 }
 
@@ -216,15 +219,20 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   auto* status = app.add_subcommand("status", "One state line per motor (robstridectl status shoulder elbow)");
   status->add_option("motors", c.motors, "Motor names or BUS:ID (default: all)");
   json_flag(status);
-  needs_daemon(status, c, "status",
-               [&c](DaemonClient& d) { return run_status(d, c.options, c.motors, std::cout, std::cerr); });
+  needs_daemon(
+      status, c, "status", [&c](DaemonClient& d) { return run_status(d, c.options, c.motors, std::cout, std::cerr); },
+      [&c](DirectRequester& r) { return run_direct_status(r, c.motors, c.options.json, std::cout, std::cerr); });
   auto* watch =
       app.add_subcommand("watch", "A live table of every motor and bus, refreshed in place (robstridectl watch)");
   watch->add_option("motors", c.motors, "Motor names or BUS:ID (default: all)");
   watch->add_option("--duration", c.duration, "Stop after S seconds (default: until Ctrl-C)");
   json_flag(watch);
-  needs_daemon(watch, c, "watch",
-               [&c](DaemonClient& d) { return run_watch(d, c.options, c.motors, c.duration, std::cout, std::cerr); });
+  needs_daemon(
+      watch, c, "watch",
+      [&c](DaemonClient& d) { return run_watch(d, c.options, c.motors, c.duration, std::cout, std::cerr); },
+      [&c](DirectRequester& r) {
+        return run_direct_watch(r, c.motors, c.duration, c.options.json, std::cout, std::cerr);
+      });
   for (const char* op : {"enable", "disable", "stop", "clear-fault", "save", "version"}) {
     auto* sub = app.add_subcommand(op, fmt::format("{} motors (robstridectl {} shoulder)", op, op));
     sub->add_option("motors", c.motors, "Motor names or BUS:ID")->required();
@@ -247,6 +255,24 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
       ->check(CLI::IsMember({"mit", "position", "velocity", "current", "damp", "hold"}));
   requests(set_mode, c, "set-mode",
            [&c](Requester& r) { return run_set_mode(r, c.motor, c.mode, std::cout, std::cerr); });
+
+  auto* events = app.add_subcommand(
+      "events", "The daemon's events, the newest it kept; -f follows (robstridectl events shoulder -f)");
+  events->add_option("motors", c.motors, "Motor names (default: all)");
+  events->add_flag("-f,--follow", c.follow.follow, "Keep printing events as they come, until Ctrl-C");
+  events->add_option("--duration", c.follow.duration_s, "With -f: stop after S seconds");
+  json_flag(events);
+  needs_daemon(events, c, "events",
+               [&c](DaemonClient& d) { return run_events(d, c.options, c.motors, c.follow, std::cout, std::cerr); });
+  auto* diagnostics = app.add_subcommand(
+      "diagnostics", "Each bus's newest diagnostics: load, period error, frame and motor counters; -f follows");
+  diagnostics->add_option("buses", c.buses, "Bus names (default: all)");
+  diagnostics->add_flag("-f,--follow", c.follow.follow, "Print every sample as it comes, until Ctrl-C");
+  diagnostics->add_option("--duration", c.follow.duration_s, "With -f: stop after S seconds");
+  json_flag(diagnostics);
+  needs_daemon(diagnostics, c, "diagnostics", [&c](DaemonClient& d) {
+    return run_diagnostics(d, c.options, c.buses, c.follow, std::cout, std::cerr);
+  });
 
   auto* param = app.add_subcommand(
       "param", "Motor parameters: list, get, set, dump, load (robstridectl param get shoulder loc_kp)");
@@ -309,8 +335,10 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   record->add_option("motors", c.motors, "Motor names (default: all)");
   record->add_option("-o,--output", c.file, "CSV file, or - for standard output")->required();
   record->add_option("--duration", c.duration, "s")->required()->check(CLI::Range(0.01, 86400.0));
-  needs_daemon(record, c, "record",
-               [&c](DaemonClient& d) { return run_record(d, c.motors, c.file, c.duration, std::cout, std::cerr); });
+  needs_daemon(
+      record, c, "record",
+      [&c](DaemonClient& d) { return run_record(d, c.motors, c.file, c.duration, std::cout, std::cerr); },
+      [&c](DirectRequester& r) { return run_direct_record(r, c.motors, c.file, c.duration, std::cout, std::cerr); });
 
   auto* zero = app.add_subcommand("zero", "Make the current position zero (robstridectl zero shoulder --confirm)");
   zero->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
@@ -339,14 +367,13 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   // MotorBridge's form (--channel) routes itself; the daemon's form names a configured bus.
   scan->callback([&c, scan] {
     if (scan->count("--channel") > 0) {
-      c.action = Action{"scan",
-                        false,
-                        [&c] { return run_compat_scan(c.compat_scan, c.scan, c.options, std::cout, std::cerr); },
-                        {},
-                        {}};
-    } else {
       c.action = Action{
-          "scan", false, {}, [&c](Requester& r) { return run_scan(r, c.options, c.scan, std::cout, std::cerr); }, {}};
+          "scan", false, [&c] { return run_compat_scan(c.compat_scan, c.scan, c.options, std::cout, std::cerr); },
+          {},     {},    {}};
+    } else {
+      c.action =
+          Action{"scan", false, {}, [&c](Requester& r) { return run_scan(r, c.options, c.scan, std::cout, std::cerr); },
+                 {},     {}};
     }
   });
 }
@@ -429,6 +456,9 @@ int run_action(CommandLine& c) {
     return action.run();
   }
   if (!c.direct.interface.empty()) {
+    if (action.direct) {
+      return with_direct_requester(c.direct, std::cerr, [&](DirectRequester& bus) { return action.direct(bus); });
+    }
     if (action.daemon) {
       std::cerr << fmt::format(
           "robstridectl: {} needs the daemon; without it use run --vendor robstride --channel {} ... (see "

@@ -12,6 +12,7 @@
 #include "decode_command.hpp"
 #include "direct_requester.hpp"
 #include "security_commands.hpp"
+#include "telemetry_commands.hpp"
 
 namespace robstridectl {
 
@@ -21,15 +22,18 @@ struct Action {
   std::string name;  // as typed: "param get"
   // Needs neither DDS nor a bus (decode, param list, security …): runs before --identity loads.
   bool offline = false;
-  std::function<int()> run;                  // finds its own way (offline, MotorBridge forms)
-  std::function<int(Requester&)> request;    // admin requests: to the daemon or to --direct's bus
-  std::function<int(DaemonClient&)> daemon;  // needs the daemon
+  std::function<int()> run;                     // finds its own way (offline, MotorBridge forms)
+  std::function<int(Requester&)> request;       // admin requests: to the daemon or to --direct's bus
+  std::function<int(DaemonClient&)> daemon;     // needs the daemon
+  std::function<int(DirectRequester&)> direct;  // what a daemon command does with --direct, if it can
 };
 
 // Every option of every subcommand, and the action the parse chose.
 struct CommandLine {
   DaemonOptions options;
   std::vector<std::string> motors;
+  std::vector<std::string> buses;
+  FollowOptions follow;
   std::string motor;
   std::string param;
   std::string mode;

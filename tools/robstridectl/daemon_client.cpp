@@ -64,7 +64,9 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
       diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)),
       events_(participant_, events_topic_, dds::Qos::with(dds::qos::events)),
       reply_writers_(replies_.handle(), names_.reply, prefix),
-      state_writers_(state_.handle(), names_.state, prefix) {
+      state_writers_(state_.handle(), names_.state, prefix),
+      event_writers_(events_.handle(), names_.events, prefix),
+      diagnostics_writers_(diagnostics_.handle(), names_.diagnostics, prefix) {
   if (identity == nullptr || identity->role == dds::Role::controller || identity->role == dds::Role::operator_role) {
     dds::Topic topic(participant_, robstride_msgs_msg_dds__Command__desc, names_.command, dds::Qos());
     dds::Writer<dds::msg::Command> writer(participant_, topic, dds::Qos::with(dds::qos::command_writer));
@@ -73,7 +75,7 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
 }
 
 void DaemonClient::warn_strangers() {
-  for (dds::DaemonWriters* writers : {&reply_writers_, &state_writers_}) {
+  for (dds::DaemonWriters* writers : {&reply_writers_, &state_writers_, &event_writers_, &diagnostics_writers_}) {
     for (const std::string& warning : writers->take_warnings()) {
       std::cerr << "robstridectl: " << warning << '\n';
     }
@@ -114,7 +116,7 @@ std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& 
       const auto& m = s.motors._buffer[i];
       view.motors.push_back(MotorView{s.bus, m.name, m.id, m.mode, m.lifecycle, m.run_mode, m.configured, m.fault_bits,
                                       m.fault_word, m.warning_word, m.position, m.velocity, m.torque, m.temperature,
-                                      m.feedback_age_ns, m.applied_sequence, m.model});
+                                      m.feedback_age_ns, m.applied_sequence, m.model, m.clamped_setpoints});
     }
     visit(view);
   });
@@ -157,11 +159,7 @@ std::optional<MotorIdentity> DaemonClient::identify(const std::string& motor) {
 }
 
 std::optional<DiagnosticsView> DaemonClient::diagnostics(const std::string& bus) {
-  diagnostics_.take([&](const dds::msg::BusDiagnostics& d) {
-    latest_diagnostics_[d.bus] = DiagnosticsView{
-        d.bus,      d.can_interface, d.bus_state,      d.bus_load,   d.period_error_p99_ns, d.period_error_max_ns,
-        d.overruns, d.error_frames,  d.frames_dropped, d.send_failed};
-  });
+  take_diagnostics([](const dds::msg::BusDiagnostics&) {});
   const auto it = latest_diagnostics_.find(bus);
   return it == latest_diagnostics_.end() ? std::nullopt : std::optional<DiagnosticsView>(it->second);
 }
@@ -245,6 +243,33 @@ std::optional<std::string> DaemonClient::take_own_refusal() {
     }
   });
   return refusal;
+}
+
+std::size_t DaemonClient::take_events(const std::function<void(const EventView&)>& visit) {
+  std::size_t taken = 0;
+  events_.take_with_writer([&](const dds::msg::Event& e, dds_instance_handle_t writer) {
+    if (event_writers_.from_daemon(writer)) {
+      visit(EventView{e.bus, e.motor, e.kind, e.message, e.wall_ns});
+      ++taken;
+    }
+  });
+  warn_strangers();
+  return taken;
+}
+
+std::size_t DaemonClient::take_diagnostics(const std::function<void(const dds::msg::BusDiagnostics&)>& visit) {
+  std::size_t taken = 0;
+  diagnostics_.take_with_writer([&](const dds::msg::BusDiagnostics& d, dds_instance_handle_t writer) {
+    if (diagnostics_writers_.from_daemon(writer)) {
+      latest_diagnostics_[d.bus] = DiagnosticsView{
+          d.bus,      d.can_interface, d.bus_state,      d.bus_load,   d.period_error_p99_ns, d.period_error_max_ns,
+          d.overruns, d.error_frames,  d.frames_dropped, d.send_failed};
+      visit(d);
+      ++taken;
+    }
+  });
+  warn_strangers();
+  return taken;
 }
 
 bool DaemonClient::send(dds::msg::MotorSetpoint setpoint) {

@@ -31,6 +31,7 @@ struct MotorView {
   std::int64_t feedback_age_ns = -1;
   std::uint64_t applied_sequence = 0;
   std::string model;  // rs-00 …
+  std::uint64_t clamped_setpoints = 0;
 };
 
 struct BusView {
@@ -45,6 +46,11 @@ struct DiagnosticsView {
   double bus_load = 0;
   std::int64_t error_p99_ns = 0, error_max_ns = 0;
   std::uint64_t overruns = 0, error_frames = 0, frames_dropped = 0, send_failed = 0;
+};
+
+struct EventView {
+  std::string bus, motor, kind, message;
+  std::int64_t wall_ns = 0;
 };
 
 std::string_view mode_name(int mode);
@@ -79,6 +85,11 @@ class DaemonClient final : public Requester {
   [[nodiscard]] bool daemon_alive() const noexcept { return state_.alive_writers() > 0; }
   // The daemon's refusal of one of this client's setpoints since the last call, if any.
   std::optional<std::string> take_own_refusal();
+  // The daemon's events since the last call (the newest 64 it kept, at first), without waiting;
+  // another writer's are dropped and named on stderr.
+  std::size_t take_events(const std::function<void(const EventView&)>& visit);
+  // The daemon's diagnostics samples since the last call, without waiting.
+  std::size_t take_diagnostics(const std::function<void(const robstride::dds::msg::BusDiagnostics&)>& visit);
 
   [[nodiscard]] std::string unreachable_message() const override;
   // From the daemon's state samples (waits for them like buses()).
@@ -115,6 +126,8 @@ class DaemonClient final : public Requester {
   // Replies and state count only from the daemon's own writers.
   robstride::dds::DaemonWriters reply_writers_;
   robstride::dds::DaemonWriters state_writers_;
+  robstride::dds::DaemonWriters event_writers_;
+  robstride::dds::DaemonWriters diagnostics_writers_;
 };
 
 }  // namespace robstridectl

@@ -120,6 +120,27 @@ void print_table(const std::vector<BusView>& buses, const std::vector<std::strin
 }
 
 // Motor names asked for that no bus has: said, with the known ones.
+
+// A parameter by name or 0xINDEX, from the table.
+const rp::ParamInfo* find_param(const std::string& text, std::ostream& err) {
+  const rp::ParamInfo* info = nullptr;
+  if (text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0) {
+    try {
+      info = rp::find_parameter(static_cast<std::uint16_t>(std::stoul(text, nullptr, 16)));
+    } catch (const std::exception&) {
+      info = nullptr;
+    }
+  } else {
+    info = rp::find_parameter(std::string_view(text));
+  }
+  if (info == nullptr) {
+    err << fmt::format("robstridectl: unknown parameter '{}'; `robstridectl param list` shows them\n", text);
+  }
+  return info;
+}
+
+}  // namespace
+
 bool check_known(const std::vector<BusView>& buses, const std::vector<std::string>& wanted, std::ostream& err) {
   std::vector<std::string> known;
   for (const auto& bus : buses) {
@@ -143,26 +164,6 @@ bool check_known(const std::vector<BusView>& buses, const std::vector<std::strin
   }
   return ok;
 }
-
-// A parameter by name or 0xINDEX, from the table.
-const rp::ParamInfo* find_param(const std::string& text, std::ostream& err) {
-  const rp::ParamInfo* info = nullptr;
-  if (text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0) {
-    try {
-      info = rp::find_parameter(static_cast<std::uint16_t>(std::stoul(text, nullptr, 16)));
-    } catch (const std::exception&) {
-      info = nullptr;
-    }
-  } else {
-    info = rp::find_parameter(std::string_view(text));
-  }
-  if (info == nullptr) {
-    err << fmt::format("robstridectl: unknown parameter '{}'; `robstridectl param list` shows them\n", text);
-  }
-  return info;
-}
-
-}  // namespace
 
 int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& out, std::ostream& err) {
   const auto buses = client.buses();

@@ -35,6 +35,9 @@ struct ScanOptions {
   std::vector<std::string> host_ids;
 };
 
+// Says on `err` which of `wanted` (names or BUS:ID) no bus of the daemon has; false if any.
+bool check_known(const std::vector<BusView>& buses, const std::vector<std::string>& wanted, std::ostream& err);
+
 // Each returns the process exit code (kExit*); output to `out`, problems to `err`.
 int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& out, std::ostream& err);
 int run_status(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,

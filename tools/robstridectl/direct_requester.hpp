@@ -53,6 +53,7 @@ class DirectRequester final : public Requester {
 
   [[nodiscard]] DirectLink& link() noexcept { return link_; }
   [[nodiscard]] std::uint8_t host_id() const noexcept { return host_id_; }
+  [[nodiscard]] const std::string& interface() const noexcept { return interface_; }
 
   // 5, 0x05 or ANY:5 → 5; nothing for what names no CAN id.
   static std::optional<std::uint8_t> parse_motor_id(const std::string& motor);

@@ -33,6 +33,7 @@ void to_state(const core::BusSettings& bus, const core::BusSnapshot& s, std::uin
     state.applied_sequence = m.applied_sequence;
     state.next_slot_ns = s.next_slot_ns[i];
     set_text(state.model, protocol::model_name(bus.motors[i].spec.model));
+    state.clamped_setpoints = m.clamped_setpoints;
     newest_feedback = std::max(newest_feedback, m.feedback_ns);
   }
   out = msg::BusState{};

@@ -32,3 +32,4 @@ int64 feedback_age_ns
 uint64 applied_sequence
 int64 next_slot_ns
 string<=15 model
+uint64 clamped_setpoints

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "telemetry_commands.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <set>
+#include <thread>
+
+#include "robstride/dds/messages.hpp"
+
+namespace robstridectl {
+
+namespace dds = robstride::dds;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// After the daemon answered, how long the kept events and the first diagnostics may take to come.
+constexpr auto kSettle = std::chrono::milliseconds(500);
+constexpr auto kPoll = std::chrono::milliseconds(5);
+
+std::string utc_time(std::int64_t wall_ns) {
+  const std::time_t seconds = wall_ns / 1'000'000'000;
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday,
+                     utc.tm_hour, utc.tm_min, utc.tm_sec, (wall_ns / 1'000'000) % 1000);
+}
+
+bool wanted(const std::vector<std::string>& names, const std::string& name) {
+  return names.empty() || std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// Until the duration ends (follow), or once the settle time has passed (no follow).
+bool keep_going(const FollowOptions& follow, Clock::time_point start) {
+  const auto elapsed = Clock::now() - start;
+  if (!follow.follow) {
+    return elapsed < kSettle;
+  }
+  return follow.duration_s <= 0 || elapsed < std::chrono::duration<double>(follow.duration_s);
+}
+
+void print_event(const EventView& e, bool as_json, std::ostream& out) {
+  if (as_json) {
+    out << json{{"time", utc_time(e.wall_ns)},
+                {"wall_ns", e.wall_ns},
+                {"bus", e.bus},
+                {"motor", e.motor},
+                {"kind", e.kind},
+                {"message", e.message}}
+               .dump()
+        << std::endl;
+    return;
+  }
+  out << fmt::format("{} {} {}{}: {}", utc_time(e.wall_ns), e.bus, e.motor.empty() ? "" : e.motor + " ", e.kind,
+                     e.message)
+      << std::endl;
+}
+
+json motor_diagnostics_json(const dds::msg::MotorDiagnostics& m) {
+  return json{{"name", m.name},
+              {"replies", m.replies},
+              {"missed_replies", m.missed_replies},
+              {"timeouts", m.timeouts},
+              {"clamped_setpoints", m.clamped_setpoints},
+              {"rejected_setpoints", m.rejected_setpoints},
+              {"mode_switches", m.mode_switches},
+              {"feedback_age_ns", m.feedback_age_ns},
+              {"position_limit_hits", m.position_limit_hits},
+              {"implausible_replies", m.implausible_replies},
+              {"guard_clamped", m.guard_clamped},
+              {"guard_blocked", m.guard_blocked},
+              {"param_drifts", m.param_drifts},
+              {"duplicate_windows", m.duplicate_windows},
+              {"stores", m.stores}};
+}
+
+void print_diagnostics(const dds::msg::BusDiagnostics& d, bool as_json, std::ostream& out) {
+  if (as_json) {
+    json motors = json::array();
+    for (std::uint32_t i = 0; i < d.motors._length; ++i) {
+      motors.push_back(motor_diagnostics_json(d.motors._buffer[i]));
+    }
+    out << json{{"bus", d.bus},
+                {"interface", d.can_interface},
+                {"time", utc_time(d.wall_ns)},
+                {"bus_state", d.bus_state},
+                {"bus_load", d.bus_load},
+                {"period_error_ns",
+                 {{"min", d.period_error_min_ns},
+                  {"avg", d.period_error_avg_ns},
+                  {"p99", d.period_error_p99_ns},
+                  {"max", d.period_error_max_ns}}},
+                {"overruns", d.overruns},
+                {"frames_sent", d.frames_sent},
+                {"frames_received", d.frames_received},
+                {"frames_dropped", d.frames_dropped},
+                {"send_failed", d.send_failed},
+                {"error_frames", d.error_frames},
+                {"decode_errors", d.decode_errors},
+                {"untrusted_frames", d.untrusted_frames},
+                {"motors", motors}}
+               .dump()
+        << std::endl;
+    return;
+  }
+  out << fmt::format(
+      "bus {} ({}) at {}: {}, load {:.1f} %, period error p99 {} us max {} us, overruns {}; frames sent {} received {} "
+      "dropped {} failed {}; error frames {}, decode errors {}, untrusted {}\n",
+      d.bus, d.can_interface, utc_time(d.wall_ns), d.bus_state, d.bus_load * 100.0, d.period_error_p99_ns / 1000,
+      d.period_error_max_ns / 1000, d.overruns, d.frames_sent, d.frames_received, d.frames_dropped, d.send_failed,
+      d.error_frames, d.decode_errors, d.untrusted_frames);
+  for (std::uint32_t i = 0; i < d.motors._length; ++i) {
+    const auto& m = d.motors._buffer[i];
+    out << fmt::format(
+        "  {:<12} replies {} missed {} timeouts {}; setpoints clamped {} rejected {}; mode switches {}; feedback "
+        "age {}; limit hits {}, implausible {}, guard clamped/blocked {}/{}, drifts {}, duplicate windows {}, "
+        "stores {}\n",
+        m.name, m.replies, m.missed_replies, m.timeouts, m.clamped_setpoints, m.rejected_setpoints, m.mode_switches,
+        m.feedback_age_ns < 0 ? std::string("never")
+                              : fmt::format("{:.1f} ms", static_cast<double>(m.feedback_age_ns) / 1e6),
+        m.position_limit_hits, m.implausible_replies, m.guard_clamped, m.guard_blocked, m.param_drifts,
+        m.duplicate_windows, m.stores);
+  }
+  out << std::flush;
+}
+
+}  // namespace
+
+int run_events(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
+               const FollowOptions& follow, std::ostream& out, std::ostream& err) {
+  const auto buses = client.buses();
+  if (buses.empty()) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  if (!check_known(buses, motors, err)) {
+    return kExitMotorError;
+  }
+  // The kept events come in no promised order across instances: the first batch is sorted.
+  std::vector<EventView> kept;
+  const auto start = Clock::now();
+  while (Clock::now() - start < kSettle) {
+    client.take_events([&](const EventView& e) { kept.push_back(e); });
+    std::this_thread::sleep_for(kPoll);
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.wall_ns < b.wall_ns; });
+  for (const auto& e : kept) {
+    if (motors.empty() || wanted(motors, e.motor)) {
+      print_event(e, options.json, out);
+    }
+  }
+  while (follow.follow && keep_going(follow, start)) {
+    client.take_events([&](const EventView& e) {
+      if (motors.empty() || wanted(motors, e.motor)) {
+        print_event(e, options.json, out);
+      }
+    });
+    std::this_thread::sleep_for(kPoll);
+  }
+  return kExitOk;
+}
+
+int run_diagnostics(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& buses,
+                    const FollowOptions& follow, std::ostream& out, std::ostream& err) {
+  const auto running = client.buses();
+  if (running.empty()) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  std::set<std::string> missing;
+  std::vector<std::string> names;
+  for (const auto& bus : running) {
+    names.push_back(bus.bus);
+    if (wanted(buses, bus.bus)) {
+      missing.insert(bus.bus);
+    }
+  }
+  for (const auto& bus : buses) {
+    if (std::find(names.begin(), names.end(), bus) == names.end()) {
+      err << fmt::format("robstridectl: unknown bus '{}'; the daemon has: {}\n", bus, fmt::join(names, ", "));
+      return kExitMotorError;
+    }
+  }
+  // Diagnostics come at the daemon's diagnostics_rate_hz: wait for one of every bus asked for.
+  const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(options.timeout_s, 2.0));
+  const auto start = Clock::now();
+  while ((!missing.empty() && Clock::now() < deadline) || (follow.follow && keep_going(follow, start))) {
+    client.take_diagnostics([&](const dds::msg::BusDiagnostics& d) {
+      const std::string bus(dds::text_of(d.bus));
+      if (!wanted(buses, bus) || (!follow.follow && missing.count(bus) == 0)) {
+        return;
+      }
+      missing.erase(bus);
+      print_diagnostics(d, options.json, out);
+    });
+    std::this_thread::sleep_for(kPoll);
+  }
+  if (!missing.empty()) {
+    err << fmt::format("robstridectl: no diagnostics from bus(es) {} within {:.3g} s (dds.diagnostics_rate_hz)\n",
+                       fmt::join(missing, ", "), std::max(options.timeout_s, 2.0));
+    return kExitNoDaemon;
+  }
+  return kExitOk;
+}
+
+}  // namespace robstridectl

@@ -139,3 +139,39 @@ TEST_CASE("the model option refuses unknown models and names the choices") {
                     Catch::Contains("unknown motor model 'rs-09'") && Catch::Contains("rs-00, rs-01"));
   CHECK_THROWS_WITH(apply_model_option(options, "300=rs-03"), Catch::Contains("'300'"));
 }
+
+TEST_CASE("decode filters: candump's ID:MASK and ID~MASK, a motor, a type") {
+  // A read reply from 127, feedback from 10, an enable request to 1.
+  const std::string input = "11007FFD#1E7000000000F041\n02000AFD#A6D4808C7FFF0140\n0300FD01#0000000000000000\n";
+  SECTION("ID:MASK keeps the type-2 frames") {
+    DecodeOptions options = json_options();
+    options.id_filters.push_back(robstridectl::parse_id_filter("02000000:1F000000"));
+    const Run run = decode(input, options);
+    REQUIRE(run.objects.size() == 1);
+    CHECK(run.objects[0]["type"] == "feedback");
+  }
+  SECTION("ID~MASK drops them") {
+    DecodeOptions options = json_options();
+    options.id_filters.push_back(robstridectl::parse_id_filter("02000000~1F000000"));
+    CHECK(decode(input, options).objects.size() == 2);
+  }
+  SECTION("--motor keeps the frames to or from that motor, either direction") {
+    DecodeOptions options = json_options();
+    options.motors = {1, 127};
+    const Run run = decode(input, options);
+    REQUIRE(run.objects.size() == 2);
+    CHECK(run.objects[0]["motor_id"] == 127);
+    CHECK(run.objects[1]["motor_id"] == 1);
+  }
+  SECTION("--type keeps one communication type") {
+    DecodeOptions options = json_options();
+    options.types = {17};
+    const Run run = decode(input, options);
+    REQUIRE(run.objects.size() == 1);
+    CHECK(run.objects[0]["comm_type"] == 17);
+  }
+  SECTION("a malformed filter is refused with the form to use") {
+    CHECK_THROWS_WITH(robstridectl::parse_id_filter("02000000"), Catch::Contains("ID:MASK or ID~MASK in hex"));
+    CHECK_THROWS_WITH(robstridectl::parse_id_filter("zz:FF"), Catch::Contains("as candump does"));
+  }
+}

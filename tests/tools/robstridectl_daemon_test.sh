@@ -74,6 +74,10 @@ expect "disable shoulder: ok" disable shoulder
 expect "stop elbow: ok: the motor is disabled and holds no torque" stop elbow
 expect "clear-fault wrist: ok" clear-fault wrist
 expect "save gripper: ok" save gripper
+# Several motors in one call, as words or as a comma list (moteus_tool's -t 1,2).
+versions=$(ctl version shoulder,elbow) || fail "version shoulder,elbow exited $?"
+grep -q "^version shoulder: ok: firmware " <<<"$versions" && grep -q "^version elbow: ok: firmware " <<<"$versions" ||
+  fail "version shoulder,elbow: $versions"
 # events: the newest the daemon kept (shoulder was enabled above), per motor, JSON, and -f follows.
 expect "Z sim_arm shoulder enabled: " events shoulder
 expect '"kind":"enabled","message":".*","motor":"shoulder"' events shoulder --json

@@ -101,6 +101,13 @@ expect 1 "vcan0:9 +no answer" --direct vcan0 --reply-timeout-ms 20 status 9
 expect 2 "name the motors by CAN id" --direct vcan0 status
 expect 0 "time_s,motor,answered,run_mode,position,velocity,current,vbus.*vcan0:1,1," --direct vcan0 record 1 -o - --duration 0.3
 expect 2 "estop needs the daemon" --direct vcan0 estop
+# busload listens only: the polls of a --direct status beside it are counted, with their bits.
+"$ctl" busload vcan0 --duration 1.5 --json >"$work/busload.json" &
+busload_pid=$!
+while kill -0 "$busload_pid" 2>/dev/null; do "$ctl" --direct vcan0 status 1 >/dev/null; done
+wait "$busload_pid" || fail "busload exited $?"
+grep -Eq '"frames":([1-9][0-9]+)' "$work/busload.json" && grep -q '"load":0\.' "$work/busload.json" ||
+  fail "busload saw no frames: $(cat "$work/busload.json")"
 
 # Once robstrided owns vcan0: the forms go through it, and --direct is refused naming its PID.
 prefix="rt/ctl_vcan_$$/"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "bus_check_command.hpp"
+#include "busload_command.hpp"
 #include "command_suggestion.hpp"
 #include "direct_telemetry.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
@@ -48,6 +49,15 @@ int run_decode_command(CommandLine& c) {
     for (const auto& host : c.decode_host_ids) {
       c.decode.host_ids.push_back(parse_byte_value(host, "--host-id"));
     }
+    for (const auto& filter : c.decode_filters) {
+      c.decode.id_filters.push_back(parse_id_filter(filter));
+    }
+    for (const int motor : c.decode_motors) {
+      c.decode.motors.push_back(static_cast<std::uint8_t>(motor));
+    }
+    for (const int type : c.decode_types) {
+      c.decode.types.push_back(static_cast<std::uint8_t>(type));
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "robstridectl decode: " << e.what() << '\n';
     return kExitUsage;
@@ -56,6 +66,20 @@ int run_decode_command(CommandLine& c) {
     return run_decode(c.decode, std::cin, std::cout, std::cerr);
   }
   return run_decode(c.decode, c.frames, std::cout, std::cerr);
+}
+
+void add_busload(CLI::App& app, CommandLine& c) {
+  CLI::App* busload = app.add_subcommand(
+      "busload", "How busy a CAN interface is, listening only (robstridectl busload can0 --duration 5)");
+  busload->add_option("interface", c.busload.interface, "CAN interface, e.g. can0")->required();
+  busload->add_option("--duration", c.busload.duration_s, "Seconds to listen")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
+  busload->add_option("--bitrate", c.busload.bitrate, "The bus's bitrate, bit/s")
+      ->capture_default_str()
+      ->check(CLI::Range(10000, 1000000));
+  busload->add_flag("--json", c.busload.json, "Print JSON");
+  offline(busload, c, "busload", [&c] { return run_busload(c.busload, std::cout, std::cerr); });
 }
 
 void add_bus_check(CLI::App& app, CommandLine& c) {
@@ -78,6 +102,13 @@ void add_decode(CLI::App& app, CommandLine& c) {
                    "Host ids on this bus, to tell requests from replies (repeatable; default 0xFD,0xFF,0xFE,0x00,0xAA)")
       ->delimiter(',');
   decode->add_flag("--json", c.decode.json, "Print one JSON object per frame");
+  decode->add_option("--filter", c.decode_filters,
+                     "Only frames whose id passes ID:MASK (or fails ID~MASK), hex, as "
+                     "candump's (repeatable: any one passing is enough)");
+  decode->add_option("--motor", c.decode_motors, "Only frames to or from this motor id (repeatable)")
+      ->check(CLI::Range(0, 255));
+  decode->add_option("--type", c.decode_types, "Only frames of this communication type, 0..31 (repeatable)")
+      ->check(CLI::Range(0, 31));
   offline(decode, c, "decode", [&c] { return run_decode_command(c); });
 }
 
@@ -217,14 +248,14 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   json_flag(list);
   needs_daemon(list, c, "list", [&c](DaemonClient& d) { return run_list(d, c.options, std::cout, std::cerr); });
   auto* status = app.add_subcommand("status", "One state line per motor (robstridectl status shoulder elbow)");
-  status->add_option("motors", c.motors, "Motor names or BUS:ID (default: all)");
+  status->add_option("motors", c.motors, "Motor names or BUS:ID, or a comma list (default: all)")->delimiter(',');
   json_flag(status);
   needs_daemon(
       status, c, "status", [&c](DaemonClient& d) { return run_status(d, c.options, c.motors, std::cout, std::cerr); },
       [&c](DirectRequester& r) { return run_direct_status(r, c.motors, c.options.json, std::cout, std::cerr); });
   auto* watch =
       app.add_subcommand("watch", "A live table of every motor and bus, refreshed in place (robstridectl watch)");
-  watch->add_option("motors", c.motors, "Motor names or BUS:ID (default: all)");
+  watch->add_option("motors", c.motors, "Motor names or BUS:ID, or a comma list (default: all)")->delimiter(',');
   watch->add_option("--duration", c.duration, "Stop after S seconds (default: until Ctrl-C)");
   json_flag(watch);
   needs_daemon(
@@ -235,7 +266,7 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
       });
   for (const char* op : {"enable", "disable", "stop", "clear-fault", "save", "version"}) {
     auto* sub = app.add_subcommand(op, fmt::format("{} motors (robstridectl {} shoulder)", op, op));
-    sub->add_option("motors", c.motors, "Motor names or BUS:ID")->required();
+    sub->add_option("motors", c.motors, "Motor names or BUS:ID, or a comma list")->required()->delimiter(',');
     if (std::string(op) == "version") {
       json_flag(sub);
     }
@@ -258,7 +289,7 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
 
   auto* events = app.add_subcommand(
       "events", "The daemon's events, the newest it kept; -f follows (robstridectl events shoulder -f)");
-  events->add_option("motors", c.motors, "Motor names (default: all)");
+  events->add_option("motors", c.motors, "Motor names, or a comma list (default: all)")->delimiter(',');
   events->add_flag("-f,--follow", c.follow.follow, "Keep printing events as they come, until Ctrl-C");
   events->add_option("--duration", c.follow.duration_s, "With -f: stop after S seconds");
   json_flag(events);
@@ -332,7 +363,7 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   needs_daemon(move, c, "move", [&c](DaemonClient& d) { return run_move(d, c.move, std::cout, std::cerr); });
   auto* record =
       app.add_subcommand("record", "State samples to CSV (robstridectl record shoulder -o run.csv --duration 10)");
-  record->add_option("motors", c.motors, "Motor names (default: all)");
+  record->add_option("motors", c.motors, "Motor names, or a comma list (default: all)")->delimiter(',');
   record->add_option("-o,--output", c.file, "CSV file, or - for standard output")->required();
   record->add_option("--duration", c.duration, "s")->required()->check(CLI::Range(0.01, 86400.0));
   needs_daemon(
@@ -429,6 +460,7 @@ void define_command_line(CLI::App& app, CommandLine& c) {
   add_help(app, c);
   add_decode(app, c);
   add_bus_check(app, c);
+  add_busload(app, c);
   add_daemon_commands(app, c);
   add_compat_commands(app, c);
   add_security_commands(app, c);

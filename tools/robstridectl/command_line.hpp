@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bringup_commands.hpp"
+#include "busload_command.hpp"
 #include "compat_commands.hpp"
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
@@ -62,7 +63,11 @@ struct CommandLine {
   std::vector<std::string> frames;
   std::vector<std::string> decode_models;
   std::vector<std::string> decode_host_ids;
+  std::vector<std::string> decode_filters;
+  std::vector<int> decode_motors;
+  std::vector<int> decode_types;
   std::vector<std::string> interfaces;
+  BusloadOptions busload;
   std::vector<std::string> help_words;
   std::string shell;
   Action action;

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -53,6 +55,9 @@ class Decoder {
     }
     const rp::Direction direction = rp::guess_direction(tf.frame, host_ids_);
     const std::uint8_t motor = rp::motor_id_of(tf.frame, direction);
+    if (!shown(tf.frame, motor)) {
+      return;
+    }
     const rp::Model model = model_for(motor);
     const rp::ModelSpec spec = rp::model_spec(model);
     const auto decoded =
@@ -69,6 +74,19 @@ class Decoder {
   [[nodiscard]] int exit_code() const { return failures_ == 0 ? 0 : 1; }
 
  private:
+  [[nodiscard]] bool shown(const robstride::protocol::CanFrame& frame, std::uint8_t motor) const {
+    const auto has = [](const std::vector<std::uint8_t>& list, std::uint8_t value) {
+      return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
+    };
+    const auto type = static_cast<std::uint8_t>((frame.id >> 24) & 0x1FU);
+    const bool by_id = options_.id_filters.empty() ||
+                       std::any_of(options_.id_filters.begin(), options_.id_filters.end(), [&](const IdFilter& f) {
+                         return ((frame.id & f.mask) == (f.id & f.mask)) != f.invert;
+                       });
+    return by_id && has(options_.motors, motor) &&
+           (options_.types.empty() || (frame.extended && has(options_.types, type)));
+  }
+
   rp::Model model_for(std::uint8_t motor) const {
     const auto found = options_.model_by_motor.find(motor);
     return found == options_.model_by_motor.end() ? options_.default_model : found->second;
@@ -119,6 +137,27 @@ class Decoder {
 };
 
 }  // namespace
+
+IdFilter parse_id_filter(const std::string& text) {
+  const auto split = text.find_first_of(":~");
+  const auto hex = [&](const std::string& part, std::uint32_t& value) {
+    std::size_t used = 0;
+    try {
+      value = static_cast<std::uint32_t>(std::stoul(part, &used, 16));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    return used != 0 && used == part.size() && value <= 0x1FFFFFFFU;
+  };
+  IdFilter f;
+  if (split == std::string::npos || !hex(text.substr(0, split), f.id) || !hex(text.substr(split + 1), f.mask)) {
+    throw std::invalid_argument(fmt::format(
+        "--filter '{}': use ID:MASK or ID~MASK in hex, as candump does (e.g. 02000000:1F000000 for type-2 feedback)",
+        text));
+  }
+  f.invert = text[split] == '~';
+  return f;
+}
 
 std::uint8_t parse_byte_value(const std::string& text, const char* what) {
   std::size_t used = 0;

@@ -11,12 +11,27 @@
 
 namespace robstridectl {
 
+// candump's ID:MASK (the frame passes when id & mask == ID & mask) and ID~MASK (when it does not),
+// on the 29-bit (or 11-bit) identifier.
+struct IdFilter {
+  std::uint32_t id = 0;
+  std::uint32_t mask = 0;
+  bool invert = false;
+};
+
 struct DecodeOptions {
   robstride::protocol::Model default_model = robstride::protocol::Model::rs00;
   std::map<std::uint8_t, robstride::protocol::Model> model_by_motor;
   std::vector<std::uint8_t> host_ids;  // empty: the common host ids
   bool json = false;
+  // Which frames to show (each empty: all). CAN error frames always show.
+  std::vector<IdFilter> id_filters;  // any one passing is enough, as in candump
+  std::vector<std::uint8_t> motors;  // frames to or from these motor ids
+  std::vector<std::uint8_t> types;   // these communication types (the id's bits 24..28)
 };
+
+// Parses "0200FD01:1F0000FF" or "12~FF" (hex). Throws std::invalid_argument naming the value.
+IdFilter parse_id_filter(const std::string& text);
 
 // Applies one --model value: "rs-03" (every motor) or "10=rs-03" (motor 10).
 // Throws std::invalid_argument with a message naming the value and the choices.

@@ -184,26 +184,17 @@ int run(int argc, char** argv) {
       "Exit status: 0 stopped cleanly (every online motor confirmed stopped; offline ones are warned about); 1 a "
       "configuration or start-up error, said in the log; 2 the command line is wrong; 3 stopped, but some online "
       "motor did not confirm its stop.");
-  // Hidden: the build generates the manual page with it.
-  app.add_flag_callback(
-         "--man-page",
-         [&app] {
-           throw CLI::CallForVersion(
-               robstride::cli_docs::man_page(
-                   app, "robstrided", 8, kVersion,
-                   {"real-time control daemon for RobStride actuators",
-                    "Owns one or more SocketCAN buses (or simulated ones), runs a fixed-rate command and feedback "
-                    "loop for every configured motor within its configured limits, and talks to the rest of the "
-                    "robot only through Cyclone DDS topics: state, diagnostics and events out; setpoints and admin "
-                    "requests in. SIGHUP reloads the limits; SIGINT and SIGTERM stop every motor first. Runs as the "
-                    "systemd service robstrided.service.",
-                    "/etc/robstrided/robstrided.yaml  the configuration (every key documented in it)\n"
-                    "/etc/robstrided/cyclonedds.xml  the DDS configuration used when CYCLONEDDS_URI is unset",
-                    "robstridectl(1), robstride-sim(1), systemd.service(5)"}),
-               0);
-         },
-         "Print the manual page (roff) and exit")
-      ->group("");
+  static const robstride::cli_docs::ManPageText kManPage{
+      "real-time control daemon for RobStride actuators",
+      "Owns one or more SocketCAN buses (or simulated ones), runs a fixed-rate command and feedback "
+      "loop for every configured motor within its configured limits, and talks to the rest of the "
+      "robot only through Cyclone DDS topics: state, diagnostics and events out; setpoints and admin "
+      "requests in. SIGHUP reloads the limits; SIGINT and SIGTERM stop every motor first. Runs as the "
+      "systemd service robstrided.service.",
+      "/etc/robstrided/robstrided.yaml  the configuration (every key documented in it)\n"
+      "/etc/robstrided/cyclonedds.xml  the DDS configuration used when CYCLONEDDS_URI is unset",
+      "robstridectl(1), robstride-sim(1), systemd.service(5)"};
+  robstride::cli_docs::add_man_page_flag(app, "robstrided", 8, kVersion, kManPage);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

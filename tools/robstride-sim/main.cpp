@@ -69,22 +69,13 @@ int run(int argc, char** argv) {
   app.add_option("-i,--interface", interface, "SocketCAN interface to attach to");
   app.add_option("--log", log_path, "Write every frame on the bus to FILE in candump -L format");
   app.set_version_flag("--version", std::string(robstride::kVersion));
-  // Hidden: the build generates the manual page with it.
-  app.add_flag_callback(
-         "--man-page",
-         [&app] {
-           throw CLI::CallForVersion(
-               robstride::cli_docs::man_page(
-                   app, "robstride-sim", 1, robstride::kVersion,
-                   {"simulated RobStride motors on a SocketCAN interface",
-                    "Answers every RobStride frame type as the motors of its configuration would, with their "
-                    "timing and firmware quirks, on a CAN interface (vcan0 for tests): robstrided, robstridectl "
-                    "--direct and can-utils see real frames. Ctrl-C ends it.",
-                    "", "robstrided(8), robstridectl(1), candump(1), cansend(1)"}),
-               0);
-         },
-         "Print the manual page (roff) and exit")
-      ->group("");
+  static const robstride::cli_docs::ManPageText kManPage{
+      "simulated RobStride motors on a SocketCAN interface",
+      "Answers every RobStride frame type as the motors of its configuration would, with their "
+      "timing and firmware quirks, on a CAN interface (vcan0 for tests): robstrided, robstridectl "
+      "--direct and can-utils see real frames. Ctrl-C ends it.",
+      "", "robstrided(8), robstridectl(1), candump(1), cansend(1)"};
+  robstride::cli_docs::add_man_page_flag(app, "robstride-sim", 1, robstride::kVersion, kManPage);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

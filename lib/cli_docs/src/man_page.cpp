@@ -117,4 +117,15 @@ std::string man_page(const CLI::App& app, std::string_view name, int section, st
   return out;
 }
 
+void add_man_page_flag(CLI::App& app, std::string_view name, int section, std::string_view version,
+                       const ManPageText& text) {
+  app.add_flag_callback(
+         "--man-page",
+         [&app, name, section, version, &text] {
+           throw CLI::CallForVersion(man_page(app, name, section, version, text), 0);
+         },
+         "Print the manual page (roff) and exit")
+      ->group("");
+}
+
 }  // namespace robstride::cli_docs

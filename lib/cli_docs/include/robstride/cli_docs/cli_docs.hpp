@@ -20,6 +20,11 @@ struct ManPageText {
 std::string man_page(const CLI::App& app, std::string_view name, int section, std::string_view version,
                      const ManPageText& text);
 
+// Adds the hidden --man-page flag that prints man_page() and exits (the build generates the page
+// with it); `text` must outlive the parse.
+void add_man_page_flag(CLI::App& app, std::string_view name, int section, std::string_view version,
+                       const ManPageText& text);
+
 // A bash completion script for `app`: subcommands, options and their fixed choices. Where
 // `motor_lister` is not empty, words that name motors complete from its output (one per line).
 std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister = {});

@@ -147,7 +147,11 @@ std::vector<BusView> DaemonClient::buses() {
 }
 
 std::optional<MotorIdentity> DaemonClient::identify(const std::string& motor) {
-  for (const auto& bus : buses()) {
+  // The daemon's motors do not change while a command runs: one wait for the state serves every call.
+  if (identified_buses_.empty()) {
+    identified_buses_ = buses();
+  }
+  for (const auto& bus : identified_buses_) {
     for (const auto& m : bus.motors) {
       const std::string where = fmt::format("{}:{}", m.bus, m.id);
       if (m.name == motor || where == motor) {

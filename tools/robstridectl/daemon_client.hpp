@@ -123,6 +123,7 @@ class DaemonClient final : public Requester {
   robstride::dds::Reader<robstride::dds::msg::BusDiagnostics> diagnostics_;
   robstride::dds::Reader<robstride::dds::msg::Event> events_;
   std::map<std::string, DiagnosticsView> latest_diagnostics_;
+  std::vector<BusView> identified_buses_;  // identify()'s one look at the daemon's motors
   // Replies and state count only from the daemon's own writers.
   robstride::dds::DaemonWriters reply_writers_;
   robstride::dds::DaemonWriters state_writers_;

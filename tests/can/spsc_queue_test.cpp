@@ -57,7 +57,7 @@ constexpr int kRounds = 3000;
 // `other_side` (which must return) from a second thread, kRounds times. A queue whose
 // operations wait for each other never returns once the park lands inside an operation.
 template <typename Busy, typename OtherSide>
-bool other_side_always_returns(Busy busy, OtherSide other_side) {
+void check_other_side_always_returns(Busy busy, OtherSide other_side) {
   const ParkingSignal signal;
   std::atomic<bool> stop{false};
   std::thread busy_thread([&] {
@@ -75,14 +75,12 @@ bool other_side_always_returns(Busy busy, OtherSide other_side) {
     }
   });
   // Not a timing assertion: a deadline that turns a hang (the defect) into a failure message.
-  const bool finished = rounds.wait_for(std::chrono::seconds(60)) == std::future_status::ready;
-  if (!finished) {
+  if (rounds.wait_for(std::chrono::seconds(60)) != std::future_status::ready) {
     FAIL_CHECK("a thread parked inside a queue operation stalled the other side for 60 s");
     std::_Exit(EXIT_FAILURE);  // the stalled thread cannot be joined
   }
   stop.store(true);
   busy_thread.join();
-  return finished;
 }
 
 template <typename Queue>
@@ -91,7 +89,7 @@ void check_neither_side_waits_for_the_other(Queue& queue) {
     std::uint64_t next = 0;
     std::uint64_t expected = 0;
     bool in_order = true;
-    CHECK(other_side_always_returns(
+    check_other_side_always_returns(
         [&] {
           if (queue.try_push(next)) {
             ++next;
@@ -102,19 +100,19 @@ void check_neither_side_waits_for_the_other(Queue& queue) {
           while (queue.try_pop(value)) {
             in_order = in_order && value == expected++;
           }
-        }));
+        });
     CHECK(in_order);
     CHECK(expected > 0);
   }
   SECTION("a consumer parked mid-pop does not stall the producer") {
     std::uint64_t value = 0;
     std::uint64_t pushed = 0;
-    CHECK(other_side_always_returns([&] { static_cast<void>(queue.try_pop(value)); },
+    check_other_side_always_returns([&] { static_cast<void>(queue.try_pop(value)); },
                                     [&] {
                                       while (queue.try_push(pushed)) {
                                         ++pushed;
                                       }
-                                    }));
+                                    });
     CHECK(pushed > 0);
   }
 }

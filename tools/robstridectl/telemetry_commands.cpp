@@ -152,13 +152,13 @@ int run_events(DaemonClient& client, const DaemonOptions& options, const std::ve
   }
   std::stable_sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.wall_ns < b.wall_ns; });
   for (const auto& e : kept) {
-    if (motors.empty() || wanted(motors, e.motor)) {
+    if (wanted(motors, e.motor)) {
       print_event(e, options.json, out);
     }
   }
   while (follow.follow && keep_going(follow, start)) {
     client.take_events([&](const EventView& e) {
-      if (motors.empty() || wanted(motors, e.motor)) {
+      if (wanted(motors, e.motor)) {
         print_event(e, options.json, out);
       }
     });

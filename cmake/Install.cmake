@@ -31,10 +31,18 @@ install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
 install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/secure.yaml config/cyclonedds.xml
   config/fastdds-loopback.xml systemd/80-can.network DESTINATION ${share}/examples)
 install(FILES README.md docs/dds-interface.md docs/security.md packaging/deb/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Whoever publishes a package signs it: the repository holds no one's address, so a release build
+# names its maintainer (cmake -DROBSTRIDE_MAINTAINER="Name <address>"); the default marks a local build.
+set(ROBSTRIDE_MAINTAINER "robstrided local build <root@localhost>" CACHE STRING
+  "The .deb's Maintainer and the changelog's signer, as 'Name <address>'")
+if(NOT ROBSTRIDE_MAINTAINER MATCHES "^[^<>]+ <[^<>@ ]+@[^<>@ ]+>$")
+  message(FATAL_ERROR "ROBSTRIDE_MAINTAINER is '${ROBSTRIDE_MAINTAINER}'; give it as 'Name <address>'")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/packaging/deb/changelog.in ${PROJECT_BINARY_DIR}/changelog @ONLY)
 # Debian keeps a package's changelog compressed, with no timestamp (-n) so builds are reproducible.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/changelog.gz
-  COMMAND gzip -9nc ${PROJECT_SOURCE_DIR}/packaging/deb/changelog > ${PROJECT_BINARY_DIR}/changelog.gz
-  DEPENDS ${PROJECT_SOURCE_DIR}/packaging/deb/changelog)
+  COMMAND gzip -9nc ${PROJECT_BINARY_DIR}/changelog > ${PROJECT_BINARY_DIR}/changelog.gz
+  DEPENDS ${PROJECT_BINARY_DIR}/changelog)
 add_custom_target(debian_changelog ALL DEPENDS ${PROJECT_BINARY_DIR}/changelog.gz)
 install(FILES ${PROJECT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
@@ -61,7 +69,7 @@ install(FILES ${generated}/robstridectl.bash DESTINATION ${CMAKE_INSTALL_DATADIR
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME robstrided)
 set(CPACK_PACKAGE_VENDOR "robstrided developers")
-set(CPACK_PACKAGE_CONTACT "robstrided developers <robstrided@localhost>")
+set(CPACK_PACKAGE_CONTACT "${ROBSTRIDE_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time control daemon for RobStride actuators over SocketCAN and DDS")
 set(CPACK_PACKAGE_DESCRIPTION "robstrided owns a SocketCAN bus, runs a fixed-rate command/feedback loop for every
  RobStride motor (RS-00 to RS-06, EL-05, CyberGear) and talks to the robot through Cyclone DDS topics.

@@ -23,7 +23,8 @@ BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logg
 
 std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
   const auto& m = buses_.at(bus)->motors.at(motor);
-  return fmt::format("{} ({}:{})", m.name, buses_[bus]->name, m.id);
+  const auto moved = moved_ids_.find({bus, motor});
+  return fmt::format("{} ({}:{})", m.name, buses_[bus]->name, moved == moved_ids_.end() ? m.id : moved->second);
 }
 
 void BusMonitor::log_limited(spdlog::level::level_enum level, std::string line) {
@@ -113,6 +114,9 @@ void BusMonitor::on_result(std::size_t bus, const core::AdminResult& r) {
       failed ? spdlog::level::err
              : (refused || r.detail == core::AdminDetail::config_drift ? spdlog::level::warn : spdlog::level::info);
   log_limited(level, core::describe(r, name));
+  if (r.op == core::AdminOp::set_id && r.status == core::AdminStatus::ok) {
+    moved_ids_[{bus, r.motor}] = r.new_id;
+  }
 }
 
 void BusMonitor::on_refused(const std::string& what) { log_limited(spdlog::level::warn, what); }

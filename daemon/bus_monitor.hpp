@@ -5,7 +5,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fleet_status.hpp"
@@ -56,6 +58,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   std::vector<std::int64_t> next_stats_ns_;
   FleetStatus* fleet_;
   std::vector<OfflineStreak> offline_;
+  std::map<std::pair<std::size_t, std::size_t>, std::uint8_t> moved_ids_;  // (bus, motor): where a set-id moved it
   robstride::RateLimiter limiter_{20.0, 50.0};
   std::atomic<bool> stopping_{false};
 };

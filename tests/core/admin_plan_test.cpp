@@ -116,11 +116,16 @@ TEST_CASE("set-id refuses an id in use, and waits for the answer from the new id
   CHECK(f.run(r, KnownState::disabled).refusal.detail == AdminDetail::invalid_id);
   r.new_id = 9;
   const auto& plan = f.run(r, KnownState::disabled);
-  REQUIRE(plan.count == 1);
+  REQUIRE(plan.count == 2);
   CHECK(plan.needs_every_id);
+  // First a probe of the new id: a device that answers there (one the configuration does not list) refuses it.
+  CHECK(plan.steps[0].expect == AdminExpect::silence);
   CHECK(plan.steps[0].reply_from == 9);
   CHECK(core::answers(plan.steps[0], 9, rp::DeviceIdReply{9, {}}));
-  CHECK_FALSE(core::answers(plan.steps[0], 5, rp::DeviceIdReply{5, {}}));
+  CHECK(std::holds_alternative<rp::GetDeviceId>(plan.steps[0].frame));
+  CHECK(plan.steps[1].reply_from == 9);
+  CHECK(core::answers(plan.steps[1], 9, rp::DeviceIdReply{9, {}}));
+  CHECK_FALSE(core::answers(plan.steps[1], 5, rp::DeviceIdReply{5, {}}));
 }
 
 TEST_CASE("the start-up configuration writes the watchdog, checks params for drift, and ends with run_mode") {

@@ -141,8 +141,40 @@ TEST_CASE("set-id moves a motor to a free id; taken ids are refused") {
   REQUIRE(moved);
   CHECK(moved->status == AdminStatus::ok);
   CHECK(rig.bus.motor(5) != nullptr);
+  // The daemon follows the motor: it stays online at id 5, answers operations there, and can be moved back.
   rig.run(60 * kMs);
-  CHECK(rig.status(0).lifecycle == Lifecycle::offline);  // the configured id 1 no longer answers
+  CHECK(rig.status(0).lifecycle != Lifecycle::offline);
+  CHECK(rig.status(0).can_id == 5);
+  CHECK(rig.loop->channel(0).settings().id == 5);
+  const auto read = rig.request(param_request(AdminOp::read_param, 0, kLocKp));
+  REQUIRE(read);
+  CHECK(read->status == AdminStatus::ok);
+  r.new_id = 1;
+  CHECK(rig.request(r)->status == AdminStatus::ok);
+  CHECK(rig.bus.motor(1) != nullptr);
+  rig.run(60 * kMs);
+  CHECK(rig.status(0).lifecycle != Lifecycle::offline);
+  CHECK(rig.status(0).can_id == 1);
+  CHECK(rig.status(0).missed_in_a_row == 0);
+}
+
+TEST_CASE("set-id refuses an id another device on the bus already answers to") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  sim::MotorConfig stranger;
+  stranger.id = 7;  // on the bus, not in the configuration
+  rig.bus.add_motor(stranger);
+  core::AdminRequest r;
+  r.op = AdminOp::set_id;
+  r.motor = 0;
+  r.new_id = 7;
+  const auto refused = rig.request(r);
+  REQUIRE(refused);
+  CHECK(refused->status == AdminStatus::rejected);
+  CHECK(refused->detail == AdminDetail::id_answered);
+  CHECK(rig.bus.motor(1) != nullptr);  // nothing moved
+  CHECK(rig.status(0).can_id == 1);
+  CHECK_THAT(core::describe(*refused, "hip"), Catch::Contains("already answers at id 7"));
 }
 
 TEST_CASE("an operation on a motor that stops answering ends in a timeout") {

@@ -159,6 +159,15 @@ TEST_CASE("every admin operation answers over request/reply") {
   move.new_id = 9;
   CHECK(client.ask(move)->status == kOk);
   CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(9) != nullptr; }));
+  // The daemon follows it: the state says id 9, and leg:9 names knee.
+  CHECK(eventually([&] {
+    const auto v = client.latest("knee");
+    return v && v->id == 9;
+  }));
+  auto back = ddsrig::request(AdminOp::set_id, "leg:9");
+  back.new_id = 2;
+  CHECK(client.ask(back)->status == kOk);
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(2) != nullptr && b.motor(9) == nullptr; }));
 }
 
 TEST_CASE("a reply written before the daemon matched the asking reader still reaches it") {

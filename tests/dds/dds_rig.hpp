@@ -164,6 +164,7 @@ struct Client {
     std::int64_t next_slot_ns = 0;
     std::int64_t sample_ns = 0;           // the sample's monotonic_ns
     std::int64_t newest_feedback_ns = 0;  // the sample's
+    std::uint8_t id = 0;
   };
 
   // Takes state samples; returns the newest view of `motor`, if any arrived.
@@ -172,8 +173,9 @@ struct Client {
       ++state_samples;
       for (std::uint32_t i = 0; i < s.motors._length; ++i) {
         const auto& m = s.motors._buffer[i];
-        views[m.name] = MotorView{m.name,       m.lifecycle,    m.mode,         m.position,          m.applied_sequence,
-                                  m.configured, m.next_slot_ns, s.monotonic_ns, s.newest_feedback_ns};
+        views[m.name] =
+            MotorView{m.name,       m.lifecycle,    m.mode,         m.position,           m.applied_sequence,
+                      m.configured, m.next_slot_ns, s.monotonic_ns, s.newest_feedback_ns, m.id};
       }
     });
     const auto it = views.find(motor);

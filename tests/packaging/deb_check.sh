@@ -9,6 +9,13 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 (cd "$build" && cpack -G DEB >cpack.log) || { cat "$build/cpack.log"; fail "cpack"; }
 deb=$(realpath "$build"/robstrided_*_amd64.deb)
 
+# The Maintainer is the one the build was given, and the changelog is signed by the same.
+maintainer=$(dpkg-deb --field "$deb" Maintainer)
+expected=$(sed -n 's/^ROBSTRIDE_MAINTAINER:STRING=//p' "$build/CMakeCache.txt")
+[[ -n $expected && $maintainer == "$expected" ]] || fail "Maintainer '$maintainer', the build was given '$expected'"
+dpkg-deb --fsys-tarfile "$deb" | tar -xO ./usr/share/doc/robstrided/changelog.gz | gunzip | grep -qF " -- $maintainer  " ||
+  fail "the changelog is not signed by the Maintainer $maintainer"
+
 control=$(dpkg-deb --field "$deb" Depends)
 for dependency in adduser libddsc0debian libssl3 libyaml-cpp0.7 libsystemd0 libspdlog1.10-fmt9 libfmt9 libstdc++6; do
   [[ ", $control," == *", $dependency"[\ ,]* ]] || fail "Depends lacks $dependency: $control"

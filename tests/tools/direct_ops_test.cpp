@@ -174,3 +174,19 @@ TEST_CASE("a zero-frame parameter written directly stops the motor first: its ze
   CHECK_FALSE(ops.read_param(rp::param_index::add_offset).stopped_first);
   CHECK_FALSE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
 }
+
+TEST_CASE("a direct set-id refuses an id another motor answers at, and follows the motor to a free one") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  core::AdminRequest move;
+  move.op = core::AdminOp::set_id;
+  move.new_id = 2;  // motor 2 is on the bus: two motors on one id would both obey it
+  const auto refused = ops.run(move);
+  CHECK(refused.status == core::AdminStatus::rejected);
+  CHECK(refused.detail == core::AdminDetail::id_answered);
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1) != nullptr; }));
+  move.new_id = 9;
+  CHECK(ops.run(move).status == core::AdminStatus::ok);
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(9) != nullptr && b.motor(1) == nullptr; }));
+  CHECK(ops.read_param(rp::param_index::run_mode).status == core::AdminStatus::ok);  // addressed at 9 now
+}

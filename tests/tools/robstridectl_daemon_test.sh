@@ -114,6 +114,14 @@ expect "id +1 +shoulder +rs-03 +firmware [0-9]+\.[0-9]+\.[0-9]+\.[0-9]+ +host id
 status=0; ctl scan sim_arm --start-id 100 --end-id 105 >/dev/null 2>"$work/scan-none.err" || status=$?
 [[ $status -eq 1 ]] && grep -q "no motor answered on sim_arm (ids 100..105): check the motors' power" "$work/scan-none.err" ||
   fail "a scan that found nothing exited $status: $(cat "$work/scan-none.err")"
+# set-id: the daemon follows the motor to its new id, refuses an id another device answers at, and can move it back.
+expect "set-id wrist: ok: the motor now answers as id 9; a running daemon follows it there" set-id wrist 9 --confirm
+expect '"id":9,.*"name":"wrist"' status sim_arm:9 --json
+expect "param get wrist: ok: loc_kp" param get wrist loc_kp
+status=0; ctl set-id wrist 2 --confirm 2>"$work/taken.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "ids must be 1..127 and not taken" "$work/taken.err" || fail "set-id to elbow's id exited $status"
+expect "set-id wrist: ok: the motor now answers as id 3" set-id sim_arm:9 3 --confirm
+expect '"id":3,.*"name":"wrist"' status wrist --json
 ctl watch --duration 1 >"$work/watch.out" || fail "watch exited $?"
 grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus line"
 

@@ -83,6 +83,9 @@ AdminResult DirectOps::run(const AdminRequest& request) {
     const auto reply = exchange(
         step.frame, step.reply_from, [&step](const rp::Message& m) { return core::answers(step, step.reply_from, m); },
         attempts);
+    if (!reply && step.expect == core::AdminExpect::silence) {
+      continue;  // nothing answered at the probed id: it is free
+    }
     if (!reply) {
       r.status = AdminStatus::timeout;
       r.detail = AdminDetail::no_reply;

@@ -73,6 +73,8 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "the daemon sets this parameter itself";
     case AdminDetail::invalid_id:
       return "ids must be 1..127 and not taken on this bus";
+    case AdminDetail::id_answered:
+      return "another device already answers at that id; pick a free one (robstridectl scan lists the ids in use)";
     case AdminDetail::motor_offline:
       return "the motor is offline: it stopped answering (check its power and wiring; when every motor of the bus is "
              "offline, the bus, its adapter or the host)";
@@ -157,6 +159,12 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
     case AdminDetail::flash_wear_guard:
       return fmt::format("{} {}: busy: flash-wear guard, next store allowed in {} s", admin_op_name(r.op), motor_name,
                          (r.retry_in_ms + 999) / 1000);
+    case AdminDetail::id_answered:
+      text += fmt::format(
+          ": another device already answers at id {}; pick a free one (robstridectl scan lists the "
+          "ids in use)",
+          r.new_id);
+      break;
     case AdminDetail::set_by_config:
     case AdminDetail::read_failed:
     case AdminDetail::unknown_parameter:
@@ -186,9 +194,8 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
         break;
       case AdminOp::set_id:
         text += fmt::format(
-            ": the motor now answers as id {0}; give it id {0} in the configuration and restart (the "
-            "daemon reaches motors by their configured id; to undo: stop the daemon, then robstridectl "
-            "--direct IFACE set-id {0} OLD_ID --confirm)",
+            ": the motor now answers as id {0}; a running daemon follows it there, but give it id {0} in the "
+            "configuration before the daemon restarts",
             r.new_id);
         break;
       case AdminOp::scan:

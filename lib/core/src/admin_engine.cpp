@@ -35,11 +35,13 @@ AdminDetail refusal_detail(EnableRefusal refusal) noexcept {
 }  // namespace
 
 AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
-                         ProbeSink& probes, std::uint8_t host_id, std::uint32_t bitrate, double spare_load)
+                         ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id, std::uint32_t bitrate,
+                         double spare_load)
     : channels_(channels),
       periods_ns_(std::move(periods_ns)),
       port_(port),
       probes_(probes),
+      moves_(moves),
       // One probe and its answer per interval fits in what the control frames leave.
       scan_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
                                       (bitrate * std::max(spare_load, 0.05)))),
@@ -89,7 +91,12 @@ void AdminEngine::step(std::int64_t now_ns) noexcept {
         finish(AdminStatus::timeout, AdminDetail::motor_offline);
       } else if (waiting_ && now_ns >= deadline_ns_) {
         waiting_ = false;  // send the step again in the motor's next free slot
-        if (++attempts_ >= kAttempts) {
+        if (++attempts_ < kAttempts) {
+          break;
+        }
+        if (plan_.steps[cursor_].expect == AdminExpect::silence) {
+          advance();  // nothing answered, which is what this step waits for
+        } else {
           finish(AdminStatus::timeout, AdminDetail::no_reply);
         }
       }
@@ -367,6 +374,9 @@ void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
   if (op_.op == AdminOp::configure && op_.motor < channels_.size()) {
     setup_finished(status);
   }
+  if (op_.op == AdminOp::set_id && status == AdminStatus::ok) {
+    follow_moved_motor();
+  }
   if (listening_to_every_id_) {
     port_.set_filters(
         std::span<const can::CanFilter>(reply_filters_.data(), std::min(channels_.size(), reply_filters_.size())));
@@ -375,6 +385,15 @@ void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
   emit(result_);
   kind_ = Kind::idle;
   waiting_ = false;
+}
+
+void AdminEngine::follow_moved_motor() noexcept {
+  const std::size_t motor = op_.motor;
+  const std::uint8_t from = ids_[motor];
+  ids_[motor] = op_.new_id;
+  reply_filters_[motor] = reply_filter(op_.new_id);
+  channels_[motor].move_to(op_.new_id);
+  moves_.motor_moved(motor, from, op_.new_id);
 }
 
 void AdminEngine::setup_finished(AdminStatus status) noexcept {

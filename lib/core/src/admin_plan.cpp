@@ -185,6 +185,9 @@ void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPla
       if (may_be_running) {
         p.stop();
       }
+      // Two motors on one id would both obey every command sent to it: a device the configuration does not
+      // list may already answer there.
+      p.frame(rp::GetDeviceId{p.host(), request.new_id}, AdminExpect::silence, request.new_id);
       p.frame(rp::SetCanId{p.host(), p.id(), request.new_id, rp::Uid{}}, AdminExpect::device_id, request.new_id);
       plan.needs_every_id = true;
       return;
@@ -234,6 +237,8 @@ bool answers(const AdminStep& step, std::uint8_t from, const rp::Message& reply)
       return std::holds_alternative<rp::DeviceIdReply>(reply);
     case AdminExpect::version:
       return std::holds_alternative<rp::VersionReply>(reply);
+    case AdminExpect::silence:
+      return true;
     case AdminExpect::read: {
       const auto* read = std::get_if<rp::ParamReadReply>(&reply);
       return read != nullptr && read->index == step.param;
@@ -309,6 +314,10 @@ StepVerdict judge_reply(const AdminStep& step, const rp::Message& reply, AdminRe
         result.version = version->version;
       }
       break;
+    case AdminExpect::silence:
+      result.status = AdminStatus::rejected;
+      result.detail = AdminDetail::id_answered;
+      return {StepOutcome::failed, 0};
     case AdminExpect::save_ack:
     case AdminExpect::device_id:
       break;

@@ -56,6 +56,7 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     channels_.emplace_back(settings.motors[i], settings.host_id);
     mailboxes_.push_back(std::make_unique<TripleBuffer<Setpoint>>());
     index_by_id_[settings.motors[i].id] = static_cast<std::uint8_t>(i + 1);
+    current_ids_[i].store(settings.motors[i].id, std::memory_order_relaxed);
     if (settings.motors[i].trigger == Trigger::setpoint) {
       setpoint_triggered_ |= std::uint64_t{1} << i;
     }
@@ -66,8 +67,9 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     control_bits_per_second += m.rate_hz * kFramesPerPeriod * can::kWorstCaseExtendedFrameBits;
   }
   const double load = control_bits_per_second / settings.bitrate;
-  admin_ = std::make_unique<AdminEngine>(channels_, std::move(periods), port, static_cast<ProbeSink&>(*this),
-                                         settings.host_id, settings.bitrate, 1.0 - load);
+  admin_ =
+      std::make_unique<AdminEngine>(channels_, std::move(periods), port, static_cast<ProbeSink&>(*this),
+                                    static_cast<MotorMoveSink&>(*this), settings.host_id, settings.bitrate, 1.0 - load);
 }
 
 BusInbox BusLoop::take_inbox() {
@@ -198,6 +200,12 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       admin_->on_reply(id, decoded.value(), now_ns);
     }
   }
+}
+
+void BusLoop::motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept {
+  index_by_id_[from] = 0;
+  index_by_id_[to] = static_cast<std::uint8_t>(motor + 1);
+  current_ids_[motor].store(to, std::memory_order_release);
 }
 
 bool BusLoop::addressed_to_us(const protocol::CanFrame& frame) const noexcept {

@@ -31,6 +31,7 @@ std::int32_t run_mode_of(ControlMode mode) noexcept {
 
 MotorChannel::MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept
     : settings_(settings), host_id_(host_id) {
+  status_.can_id = settings.id;
   status_.mode = settings.mode;
 }
 

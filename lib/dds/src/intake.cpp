@@ -171,7 +171,7 @@ std::optional<Intake::MotorRef> Intake::find_motor(const std::string& name) cons
     for (std::size_t m = 0; m < bus.motors.size(); ++m) {
       const bool by_name = bus.motors[m].name == name;
       const bool by_bus_id = colon != std::string::npos && name.substr(0, colon) == bus.name &&
-                             name.substr(colon + 1) == std::to_string(bus.motors[m].id);
+                             name.substr(colon + 1) == std::to_string(inboxes_[b].current_id(m));
       if (by_name || by_bus_id) {
         return MotorRef{b, m};
       }

@@ -17,7 +17,7 @@ void to_state(const core::BusSettings& bus, const core::BusSnapshot& s, std::uin
     const core::MotorStatus& m = s.motors[i];
     msg::MotorState& state = motors[i];
     set_text(state.name, bus.motors[i].name);
-    state.id = bus.motors[i].id;
+    state.id = m.can_id;
     state.mode = wire::to_wire(m.mode);
     state.lifecycle = wire::to_wire(m.lifecycle);
     state.run_mode = static_cast<std::int8_t>(m.run_mode);

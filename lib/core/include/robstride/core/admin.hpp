@@ -72,6 +72,7 @@ enum class AdminDetail : std::uint8_t {
   invalid_value,    // param_error says how
   owned_by_daemon,  // run_mode, the refs, canTimeout: the daemon sets them (docs/safety.md)
   invalid_id,       // set_id: outside 1..127 or taken on this bus
+  id_answered,      // set_id: a device the configuration does not list answers at the new id
   motor_offline,
   motor_enabled,  // zero, save, set_id need a disabled motor
   motor_fault,

@@ -18,6 +18,18 @@
 
 namespace robstride::core {
 
+// Told when a set-id moved a motor, so the loop's id lookup follows it.
+class MotorMoveSink {
+ public:
+  virtual void motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept = 0;
+
+ protected:
+  MotorMoveSink() = default;
+  MotorMoveSink(const MotorMoveSink&) = default;
+  MotorMoveSink& operator=(const MotorMoveSink&) = default;
+  virtual ~MotorMoveSink() = default;
+};
+
 // Runs admin operations on the bus thread, one at a time: the steps of their
 // plan (admin_plan.hpp), each in the motor's own slot, in place of its poll or
 // command, so the bus carries exactly the budgeted frames and no motor's rate
@@ -27,7 +39,8 @@ namespace robstride::core {
 // motor's start-up configuration when its SetupSchedule says so (an enable for a
 // motor still waiting for its configuration runs the configuration first).
 // A plan that stores to flash passes the motor's FlashGuard first, or is
-// answered busy with when the next store may go.
+// answered busy with when the next store may go. A set-id that succeeds moves the
+// motor's channel, filters and id to the new id (and tells the MotorMoveSink).
 // Fixed storage: nothing allocates after construction.
 class AdminEngine {
  public:
@@ -43,7 +56,7 @@ class AdminEngine {
   // `periods_ns[i]` is motor i's slot period; `spare_load` the fraction of
   // the bus the control frames leave free.
   AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
-              ProbeSink& probes, std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
+              ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
 
   // Producer side (one non-real-time thread): false when the queue is full. A disable or a
   // clear-fault goes to its own queue and is acted on at the next step, whatever else runs.
@@ -94,6 +107,7 @@ class AdminEngine {
   void scan_step(std::int64_t now_ns) noexcept;
   void advance() noexcept;
   void finish(AdminStatus status, AdminDetail detail) noexcept;
+  void follow_moved_motor() noexcept;
   void emit(const AdminResult& result) noexcept;
   [[nodiscard]] std::int64_t reply_timeout_ns(std::size_t motor) const noexcept;
   // Scan and set-id listen to ids the port's filters would drop.
@@ -103,6 +117,7 @@ class AdminEngine {
   std::vector<std::int64_t> periods_ns_;
   can::Port& port_;
   ProbeSink& probes_;
+  MotorMoveSink& moves_;
   can::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
   can::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_requests_;
   can::FixedSpscQueue<AdminResult, kResultCapacity> results_;

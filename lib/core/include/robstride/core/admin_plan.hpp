@@ -24,6 +24,7 @@ enum class AdminExpect : std::uint8_t {
   save_ack,   // the manual says type 2; motors in the field answer with a device-id frame: either
   device_id,  // a type-0 reply (set-id: from the new id)
   version,    // the type-4 reply carrying the firmware version
+  silence,    // nothing, 3 times: any answer from `reply_from` fails the operation (id_answered)
 };
 
 // What is checked in the answer.

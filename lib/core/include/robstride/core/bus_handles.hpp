@@ -33,6 +33,8 @@ class BusInbox {
   bool submit(const AdminRequest& request) noexcept;
   void request_estop(bool on) noexcept;
   [[nodiscard]] const BusSettings& settings() const noexcept;
+  // The id `motor` answers at now: its configured id until a set-id moves it.
+  [[nodiscard]] std::uint8_t current_id(std::size_t motor) const noexcept;
 
  private:
   friend class BusLoop;

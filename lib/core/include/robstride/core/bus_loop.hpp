@@ -65,7 +65,7 @@ struct BusMotorEvent {
 // setpoint, when a fresh setpoint may go), publish a snapshot and the motors' events. The real-time thread calls it
 // whenever it wakes (a deadline, a frame on the port, the wake signal); tests call it on simulated time. After
 // construction it allocates nothing and takes no lock.
-class BusLoop : private ProbeSink {
+class BusLoop : private ProbeSink, private MotorMoveSink {
  public:
   static constexpr std::size_t kEventCapacity = 256;
   static constexpr std::int64_t kStatsWindowNs = 1'000'000'000;
@@ -82,6 +82,10 @@ class BusLoop : private ProbeSink {
   [[nodiscard]] std::size_t motor_count() const noexcept { return channels_.size(); }
   // The index of the motor called `name`, or motor_count() when none.
   [[nodiscard]] std::size_t motor_index(std::string_view name) const noexcept;
+  // Any thread: the id motor `motor` answers at now (a set-id moves it away from its configured id).
+  [[nodiscard]] std::uint8_t current_id(std::size_t motor) const noexcept {
+    return current_ids_[motor].load(std::memory_order_acquire);
+  }
 
   // ---- other threads ----
   // The intake side (setpoints, requests, e-stop) and the publishing side (snapshots,
@@ -120,6 +124,7 @@ class BusLoop : private ProbeSink {
   // Every frame for a configured motor goes through its envelope (frame_guard.hpp) here.
   void send_guarded(std::size_t motor, const protocol::Message& message) noexcept;
   bool send_probe(const protocol::Message& message) noexcept override;
+  void motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept override;
   bool send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
   [[nodiscard]] bool addressed_to_us(const protocol::CanFrame& frame) const noexcept;
   void drain_events(std::size_t motor) noexcept;
@@ -146,6 +151,7 @@ class BusLoop : private ProbeSink {
   std::uint64_t cycle_members_ = 0;
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
+  std::array<std::atomic<std::uint8_t>, kMaxMotorsPerBus> current_ids_{};
   std::array<can::ReceivedFrame, 64> received_{};
   BusLoopStats stats_;
   LatenessStats window_lateness_;

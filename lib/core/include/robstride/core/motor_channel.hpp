@@ -20,6 +20,7 @@ std::int32_t run_mode_of(ControlMode mode) noexcept;
 
 // What the bus thread knows of one motor, copied into each bus snapshot.
 struct MotorStatus {
+  std::uint8_t can_id = 0;  // the id the motor answers at: the configured one until a set-id moves it
   Lifecycle lifecycle = Lifecycle::disabled;
   ControlMode mode = ControlMode::mit;        // the mode asked for
   std::int32_t run_mode = run_mode::unknown;  // the firmware mode last confirmed
@@ -126,6 +127,11 @@ class MotorChannel {
     settings_.command_timeout_ms = command_timeout_ms;
     settings_.on_timeout = on_timeout;
     settings_.damp_kd = damp_kd;
+  }
+  // A set-id moved the motor: every frame from now on goes to, and is expected from, `id`.
+  void move_to(std::uint8_t id) noexcept {
+    settings_.id = id;
+    status_.can_id = id;
   }
   [[nodiscard]] MotorEventBuffer& events() noexcept { return events_; }
 

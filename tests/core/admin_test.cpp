@@ -382,3 +382,82 @@ TEST_CASE("a disable is acted on at once, while a scan of every id and a queue o
   });
   CHECK_FALSE(scan_done);  // 127 ids take far longer than the disable did
 }
+
+TEST_CASE("a disable sent after an enable is never overtaken by it: the motor ends disabled") {
+  // Disables jump the queue; an enable queued (or running) before one must not run after it.
+  const bool queued_behind = GENERATE(false, true);
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  if (queued_behind) {
+    core::AdminRequest scan;  // keeps the enable waiting in the queue while the disable is served
+    scan.op = AdminOp::scan;
+    scan.tag = 800;
+    scan.scan_first = 10;
+    scan.scan_last = 20;
+    REQUIRE(rig.inbox->submit(scan));
+    rig.run(kMs);
+  }
+  core::AdminRequest enable;
+  enable.op = AdminOp::enable;
+  enable.motor = 0;
+  enable.tag = 801;
+  core::AdminRequest disable = enable;
+  disable.op = AdminOp::disable;
+  disable.tag = 802;
+  REQUIRE(rig.inbox->submit(enable));
+  REQUIRE(rig.inbox->submit(disable));
+  const auto final_of = [&rig](std::uint64_t tag) -> std::optional<core::AdminResult> {
+    for (const auto& r : rig.results) {
+      if (r.tag == tag && r.status != AdminStatus::progress) {
+        return r;
+      }
+    }
+    return std::nullopt;
+  };
+  for (int i = 0; i < 5000 && !(final_of(801) && final_of(802) && (!queued_behind || final_of(800))); ++i) {
+    rig.run(kMs);
+  }
+  REQUIRE(final_of(801));
+  REQUIRE(final_of(802));
+  CHECK(final_of(802)->status == AdminStatus::ok);
+  CHECK(final_of(801)->status == AdminStatus::rejected);
+  CHECK(final_of(801)->detail == AdminDetail::superseded);
+  CHECK_THAT(core::describe(*final_of(801), "hip"), Catch::Contains("a later disable or e-stop"));
+  rig.run(50 * kMs);
+  CHECK_FALSE(rig.bus.motor(1)->enabled());
+  CHECK_FALSE(core::is_enabled_state(rig.status(0).lifecycle));
+  // A later enable is the operator's new decision: it runs.
+  CHECK(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+}
+
+TEST_CASE("an enable queued before an e-stop does not run after its release") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  core::AdminRequest scan;
+  scan.op = AdminOp::scan;
+  scan.tag = 700;
+  scan.scan_first = 10;
+  scan.scan_last = 20;
+  REQUIRE(rig.inbox->submit(scan));
+  rig.run(kMs);
+  core::AdminRequest enable;
+  enable.op = AdminOp::enable;
+  enable.motor = 0;
+  enable.tag = 701;
+  REQUIRE(rig.inbox->submit(enable));
+  rig.inbox->request_estop(true);
+  rig.run(5 * kMs);
+  rig.inbox->request_estop(false);
+  std::optional<core::AdminResult> result;
+  for (int i = 0; i < 5000 && !result; ++i) {
+    rig.run(kMs);
+    for (const auto& r : rig.results) {
+      if (r.tag == 701 && r.status != AdminStatus::progress) {
+        result = r;
+      }
+    }
+  }
+  REQUIRE(result);
+  CHECK(result->detail == AdminDetail::superseded);
+  CHECK_FALSE(rig.bus.motor(1)->enabled());
+}

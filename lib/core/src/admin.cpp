@@ -106,6 +106,8 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "this motor's params in the configuration set it; change it there, then restart";
     case AdminDetail::flash_wear_guard:
       return "flash-wear guard: stores are limited per motor (store_min_interval_ms, stores_per_hour)";
+    case AdminDetail::superseded:
+      return "a later disable or e-stop of this motor came first; not carried out (ask again to enable)";
   }
   return "";
 }

@@ -187,6 +187,10 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
   const MotorStatus& status = channel.status();
   switch (request.op) {
     case AdminOp::enable: {
+      if (request.order <= stopped_at_[request.motor]) {
+        finish(AdminStatus::rejected, AdminDetail::superseded);
+        return;
+      }
       if (may_hold && setup_.startable(request.motor, status)) {
         held_ = request;  // asked for now, so the configuration need not wait out its pause
         holding_ = true;

@@ -3,6 +3,8 @@
 // requests or a long operation (a scan, a save): taken at every step and acted
 // on at once, up to kUrgentCapacity at a time, each ending when the motor's
 // state shows it done.
+#include <algorithm>
+
 #include "robstride/core/admin_engine.hpp"
 
 namespace robstride::core {
@@ -32,6 +34,8 @@ void AdminEngine::start_urgent(const AdminRequest& request, std::int64_t now_ns,
   }
   MotorChannel& channel = channels_[request.motor];
   if (request.op == AdminOp::disable) {
+    stopped_at_[request.motor] = std::max(stopped_at_[request.motor], request.order);
+    supersede_enable(request.motor);
     channel.request_disable();
     return;
   }
@@ -59,6 +63,30 @@ void AdminEngine::check_urgent(Urgent& slot, std::int64_t now_ns) noexcept {
     finish_urgent(slot, AdminStatus::ok, AdminDetail::none);
   } else if (expired) {
     finish_urgent(slot, AdminStatus::motor_error, AdminDetail::fault_persists);
+  }
+}
+
+void AdminEngine::on_estop() noexcept {
+  const std::uint64_t submitted = submitted_.load(std::memory_order_acquire);
+  for (std::size_t m = 0; m < channels_.size(); ++m) {
+    stopped_at_[m] = std::max(stopped_at_[m], submitted);
+    supersede_enable(m);
+  }
+}
+
+void AdminEngine::supersede_enable(std::size_t motor) noexcept {
+  if (holding_ && held_.motor == motor) {
+    holding_ = false;  // the configuration it waited for still runs
+    AdminResult result;
+    result.tag = held_.tag;
+    result.op = held_.op;
+    result.motor = held_.motor;
+    result.status = AdminStatus::rejected;
+    result.detail = AdminDetail::superseded;
+    emit(result);
+  }
+  if (kind_ == Kind::condition && op_.op == AdminOp::enable && op_.motor == motor) {
+    finish(AdminStatus::rejected, AdminDetail::superseded);
   }
 }
 

@@ -104,6 +104,9 @@ void BusLoop::apply_estop() noexcept {
     for (auto& c : channels_) {
       c.set_estop(wanted);
     }
+    if (wanted) {
+      admin_->on_estop();
+    }
   }
 }
 

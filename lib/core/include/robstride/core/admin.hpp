@@ -34,7 +34,8 @@ std::string_view admin_op_name(AdminOp op) noexcept;
 
 // Fixed-size, so it crosses to the bus thread without allocating.
 struct AdminRequest {
-  std::uint64_t tag = 0;  // the submitter's correlation key, returned in the result
+  std::uint64_t tag = 0;    // the submitter's correlation key, returned in the result
+  std::uint64_t order = 0;  // set by AdminEngine::submit: the request's place among its bus's requests
   AdminOp op = AdminOp::read_param;
   std::uint8_t motor = 0;  // index on the bus (not the CAN id)
   std::uint16_t param = 0;
@@ -88,6 +89,7 @@ enum class AdminDetail : std::uint8_t {
   beyond_limit,      // a limit parameter above the configured limit (expected holds the limit)
   set_by_config,     // the configuration's `params` set this parameter on this motor
   flash_wear_guard,  // busy: a store too soon after the last, or the hour's budget spent (retry_in_ms)
+  superseded,        // an enable asked before a disable or e-stop that came first: not carried out
 };
 
 std::string_view admin_detail_text(AdminDetail detail) noexcept;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -59,8 +60,11 @@ class AdminEngine {
               ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
 
   // Producer side (one non-real-time thread): false when the queue is full. A disable or a
-  // clear-fault goes to its own queue and is acted on at the next step, whatever else runs.
-  bool submit(const AdminRequest& request) noexcept {
+  // clear-fault goes to its own queue and is acted on at the next step, whatever else runs; an
+  // enable submitted before a disable of its motor (or an e-stop) is then superseded, never
+  // carried out after it.
+  bool submit(AdminRequest request) noexcept {
+    request.order = submitted_.fetch_add(1, std::memory_order_acq_rel) + 1;
     return is_urgent(request.op) ? urgent_requests_.try_push(request) : requests_.try_push(request);
   }
   [[nodiscard]] static constexpr bool is_urgent(AdminOp op) noexcept {
@@ -77,6 +81,8 @@ class AdminEngine {
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
   [[nodiscard]] std::uint64_t probes_sent() const noexcept { return scan_.probes_sent(); }
   [[nodiscard]] std::uint64_t results_dropped() const noexcept { return results_dropped_; }
+  // The e-stop was set: every enable submitted so far is superseded.
+  void on_estop() noexcept;
   // A scan asks motors to answer other host ids; their replies are this daemon's meanwhile.
   [[nodiscard]] bool listens_for_host(std::uint8_t host_id) const noexcept {
     return kind_ == Kind::scan && scan_.listens_for_host(host_id);
@@ -96,6 +102,8 @@ class AdminEngine {
   void start_urgent(const AdminRequest& request, std::int64_t now_ns, Urgent& slot) noexcept;
   void check_urgent(Urgent& slot, std::int64_t now_ns) noexcept;
   void finish_urgent(Urgent& slot, AdminStatus status, AdminDetail detail) noexcept;
+  // Ends the enable of `motor` that runs or waits for its configuration, if one does.
+  void supersede_enable(std::size_t motor) noexcept;
 
   void start(const AdminRequest& request, std::int64_t now_ns, bool may_hold = true) noexcept;
   void start_next(std::int64_t now_ns) noexcept;
@@ -138,6 +146,8 @@ class AdminEngine {
   std::uint64_t results_dropped_ = 0;
   int attempts_ = 0;
   std::array<std::uint8_t, kMaxMotorsPerBus> ids_{};
+  std::atomic<std::uint64_t> submitted_{0};                   // the producer's count of requests
+  std::array<std::uint64_t, kMaxMotorsPerBus> stopped_at_{};  // the order of each motor's last disable or e-stop
   std::uint8_t host_id_;
   Kind kind_ = Kind::idle;
   bool waiting_ = false;

@@ -396,3 +396,34 @@ TEST_CASE("a client that joins late gets every kept event, not only the last one
   CHECK(eventually([&] { return late.saw_event("enabled", ""); }));
   CHECK(eventually([&] { return late.saw_event("disabled", ""); }));
 }
+
+TEST_CASE("an enable and a disable written back to back end with the motor disabled") {
+  // The intake holds ordinary requests for fairness but hands stops on at once: the order they
+  // arrived in must still decide, or the enable would run after the disable.
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  for (int round = 0; round < 5; ++round) {
+    auto enable = ddsrig::request(AdminOp::enable, "knee");
+    dds::set_text(enable.client_id, client.client_id);
+    enable.request_id = 1000 + 2 * static_cast<std::uint64_t>(round);
+    auto disable = ddsrig::request(AdminOp::disable, "knee");
+    dds::set_text(disable.client_id, client.client_id);
+    disable.request_id = enable.request_id + 1;
+    REQUIRE(client.requests.write(enable));
+    REQUIRE(client.requests.write(disable));
+    int answered = 0;
+    CHECK(eventually([&] {
+      client.replies.take([&](const dds::msg::Reply& r) {
+        answered += client.client_id == r.client_id &&
+                    (r.request_id == enable.request_id || r.request_id == disable.request_id);
+      });
+      return answered == 2;
+    }));
+    CHECK(eventually([&] {
+      const auto v = client.latest("knee");
+      return v && v->lifecycle == dds::wire::to_wire(core::Lifecycle::disabled);
+    }));
+    CHECK_FALSE(daemon.on_sim([](sim::SimBus& b) { return b.motor(2)->enabled(); }));
+  }
+}

@@ -34,6 +34,8 @@ void BusInbox::request_estop(bool on) noexcept { loop_->request_estop(on); }
 
 const BusSettings& BusInbox::settings() const noexcept { return loop_->settings(); }
 
+std::uint64_t BusInbox::reserve_order() noexcept { return loop_->admin_->reserve_order(); }
+
 std::uint8_t BusInbox::current_id(std::size_t motor) const noexcept { return loop_->current_id(motor); }
 
 BusOutbox::BusOutbox(BusOutbox&& other) noexcept : loop_(std::exchange(other.loop_, nullptr)) {}

@@ -402,6 +402,8 @@ void Intake::queue_request(const msg::Request& r, core::AdminRequest request, st
     return;
   }
   request.tag = next_tag_++;
+  // Its place is where it arrived: the fair queue below may submit it after a later stop.
+  request.order = inboxes_[bus].reserve_order();
   pending_[request.tag] = Pending{request, client, r.request_id, writer, now, bus, !urgent};
   // Before the bus can see it: the publisher must know whom to answer when its result comes.
   IntakeNote note;

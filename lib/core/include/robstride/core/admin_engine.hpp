@@ -63,10 +63,15 @@ class AdminEngine {
   // clear-fault goes to its own queue and is acted on at the next step, whatever else runs; an
   // enable submitted before a disable of its motor (or an e-stop) is then superseded, never
   // carried out after it.
+  // A submitter that holds requests back before submitting them (the DDS intake's fair queue)
+  // takes their order when they arrive, with reserve_order(); submit() orders the others.
   bool submit(AdminRequest request) noexcept {
-    request.order = submitted_.fetch_add(1, std::memory_order_acq_rel) + 1;
+    if (request.order == 0) {
+      request.order = reserve_order();
+    }
     return is_urgent(request.op) ? urgent_requests_.try_push(request) : requests_.try_push(request);
   }
+  std::uint64_t reserve_order() noexcept { return submitted_.fetch_add(1, std::memory_order_acq_rel) + 1; }
   [[nodiscard]] static constexpr bool is_urgent(AdminOp op) noexcept {
     return op == AdminOp::disable || op == AdminOp::clear_fault;
   }
@@ -126,6 +131,7 @@ class AdminEngine {
   can::Port& port_;
   ProbeSink& probes_;
   MotorMoveSink& moves_;
+  std::atomic<std::uint64_t> submitted_{0};  // orders handed out (the producer's side)
   can::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
   can::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_requests_;
   can::FixedSpscQueue<AdminResult, kResultCapacity> results_;
@@ -139,6 +145,7 @@ class AdminEngine {
   SetupSchedule setup_;
   std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};
   std::array<FlashGuard, kMaxMotorsPerBus> flash_{};
+  std::array<std::uint64_t, kMaxMotorsPerBus> stopped_at_{};  // the order of each motor's last disable or e-stop
   std::size_t cursor_ = 0;
   std::int64_t deadline_ns_ = 0;
   std::int64_t op_deadline_ns_ = 0;
@@ -146,8 +153,6 @@ class AdminEngine {
   std::uint64_t results_dropped_ = 0;
   int attempts_ = 0;
   std::array<std::uint8_t, kMaxMotorsPerBus> ids_{};
-  std::atomic<std::uint64_t> submitted_{0};                   // the producer's count of requests
-  std::array<std::uint64_t, kMaxMotorsPerBus> stopped_at_{};  // the order of each motor's last disable or e-stop
   std::uint8_t host_id_;
   Kind kind_ = Kind::idle;
   bool waiting_ = false;

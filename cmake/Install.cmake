@@ -4,14 +4,16 @@
 # /usr/bin, /usr/lib/systemd/system, /etc/robstrided, /usr/share/robstrided.
 include(GNUInstallDirs)
 
-install(TARGETS robstrided robstridectl robstride-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS robstrided robstridectl robstride-sim robstride-web RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The unit names the installed paths.
-file(READ ${PROJECT_SOURCE_DIR}/systemd/robstrided.service unit)
-string(REPLACE "/usr/bin/" "${CMAKE_INSTALL_FULL_BINDIR}/" unit "${unit}")
-string(REPLACE "/etc/robstrided/" "${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided/" unit "${unit}")
-file(WRITE ${PROJECT_BINARY_DIR}/systemd/robstrided.service "${unit}")
-install(FILES ${PROJECT_BINARY_DIR}/systemd/robstrided.service DESTINATION lib/systemd/system)
+# The units name the installed paths.
+foreach(service robstrided.service robstride-web.service)
+  file(READ ${PROJECT_SOURCE_DIR}/systemd/${service} unit)
+  string(REPLACE "/usr/bin/" "${CMAKE_INSTALL_FULL_BINDIR}/" unit "${unit}")
+  string(REPLACE "/etc/robstrided/" "${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided/" unit "${unit}")
+  file(WRITE ${PROJECT_BINARY_DIR}/systemd/${service} "${unit}")
+  install(FILES ${PROJECT_BINARY_DIR}/systemd/${service} DESTINATION lib/systemd/system)
+endforeach()
 
 # Example configurations, never over an edited one (the .deb marks them conffiles).
 set(ROBSTRIDED_CONFIG_DIR ${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided)
@@ -30,7 +32,11 @@ install(FILES idl/robstride_msgs.idl DESTINATION ${share}/idl)
 install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
 install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/secure.yaml config/cyclonedds.xml
   config/fastdds-loopback.xml systemd/80-can.network DESTINATION ${share}/examples)
-install(FILES README.md docs/dds-interface.md docs/security.md packaging/deb/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(PROGRAMS tools/examples/web_client.py DESTINATION ${share}/examples)
+# The dashboard robstride-web serves (from BINDIR/../share/robstrided/web), npm's files included.
+install(DIRECTORY ${PROJECT_BINARY_DIR}/share/robstrided/web DESTINATION ${share})
+install(FILES README.md docs/dds-interface.md docs/security.md docs/web.md packaging/deb/copyright
+  DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # Whoever publishes a package signs it: the repository holds no one's address, so a release build
 # names its maintainer (cmake -DROBSTRIDE_MAINTAINER="Name <address>"); the default marks a local build.
 set(ROBSTRIDE_MAINTAINER "robstrided local build <root@localhost>" CACHE STRING
@@ -51,17 +57,20 @@ install(FILES ${PROJECT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOC
 set(generated ${PROJECT_BINARY_DIR}/share)
 add_custom_command(
   OUTPUT ${generated}/robstridectl.1.gz ${generated}/robstrided.8.gz ${generated}/robstride-sim.1.gz
-         ${generated}/robstridectl.bash
+         ${generated}/robstride-web.1.gz ${generated}/robstridectl.bash
   COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
   COMMAND sh -c "$<TARGET_FILE:robstridectl> man | gzip -9n > ${generated}/robstridectl.1.gz"
   COMMAND sh -c "$<TARGET_FILE:robstrided> --man-page | gzip -9n > ${generated}/robstrided.8.gz"
   COMMAND sh -c "$<TARGET_FILE:robstride-sim> --man-page | gzip -9n > ${generated}/robstride-sim.1.gz"
+  COMMAND sh -c "$<TARGET_FILE:robstride-web> --man-page | gzip -9n > ${generated}/robstride-web.1.gz"
   COMMAND sh -c "$<TARGET_FILE:robstridectl> completion bash > ${generated}/robstridectl.bash"
-  DEPENDS robstridectl robstrided robstride-sim
+  DEPENDS robstridectl robstrided robstride-sim robstride-web
   VERBATIM)
 add_custom_target(cli_docs ALL DEPENDS ${generated}/robstridectl.1.gz ${generated}/robstrided.8.gz
-                                       ${generated}/robstride-sim.1.gz ${generated}/robstridectl.bash)
-install(FILES ${generated}/robstridectl.1.gz ${generated}/robstride-sim.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+                                       ${generated}/robstride-sim.1.gz ${generated}/robstride-web.1.gz
+                                       ${generated}/robstridectl.bash)
+install(FILES ${generated}/robstridectl.1.gz ${generated}/robstride-sim.1.gz ${generated}/robstride-web.1.gz
+  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${generated}/robstrided.8.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)
 install(FILES ${generated}/robstridectl.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
   RENAME robstridectl)
@@ -73,7 +82,8 @@ set(CPACK_PACKAGE_CONTACT "${ROBSTRIDE_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time control daemon for RobStride actuators over SocketCAN and DDS")
 set(CPACK_PACKAGE_DESCRIPTION "robstrided owns a SocketCAN bus, runs a fixed-rate command/feedback loop for every
  RobStride motor (RS-00 to RS-06, EL-05, CyberGear) and talks to the robot through Cyclone DDS topics.
- robstridectl is its admin tool; robstride-sim simulates motors on a CAN interface.")
+ robstridectl is its admin tool; robstride-web serves a live dashboard and a WebSocket/JSON API;
+ robstride-sim simulates motors on a CAN interface.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
@@ -81,6 +91,8 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
+# The Python example of robstride-web's API.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-websockets")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${PROJECT_SOURCE_DIR}/packaging/deb/conffiles
   ${PROJECT_SOURCE_DIR}/packaging/deb/postinst

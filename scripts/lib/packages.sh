@@ -2,12 +2,14 @@
 # Sourced by scripts: make sure the Debian packages listed in a file are installed.
 
 # ensure_packages FILE…: installs what is missing with apt-get when root;
-# otherwise prints the exact command to run and exits 1.
+# otherwise prints the exact command to run and exits 1. A line "PACKAGE command:NAME" is
+# satisfied by the command NAME too (npm, which a NodeSource nodejs also brings).
 ensure_packages() {
-  local wanted=() missing=() pkg
+  local wanted=() missing=() pkg alternative
   for file in "$@"; do
-    while read -r pkg; do
+    while read -r pkg alternative; do
       [[ -z "$pkg" || "$pkg" == \#* ]] && continue
+      [[ $alternative == command:* ]] && command -v "${alternative#command:}" >/dev/null && continue
       wanted+=("$pkg")
     done <"$file"
   done

@@ -27,7 +27,9 @@ for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim 
   ./usr/share/robstrided/examples/secure.yaml ./usr/share/doc/robstrided/security.md \
   ./etc/robstrided/fastdds-loopback.xml ./usr/share/doc/robstrided/copyright ./usr/share/doc/robstrided/changelog.gz \
   ./usr/share/man/man1/robstridectl.1.gz ./usr/share/man/man8/robstrided.8.gz \
-  ./usr/share/bash-completion/completions/robstridectl; do
+  ./usr/share/bash-completion/completions/robstridectl ./usr/bin/robstride-web \
+  ./usr/lib/systemd/system/robstride-web.service ./usr/share/robstrided/web/index.html \
+  ./usr/share/robstrided/web/vendor/uPlot.iife.min.js ./usr/share/man/man1/robstride-web.1.gz; do
   grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
 done
 work=$(mktemp -d)
@@ -41,6 +43,8 @@ grep -q "adduser --system" "$work/control/postinst" || fail "postinst does not c
 DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$deb" >"$work/apt.log" 2>&1 ||
   { cat "$work/apt.log"; fail "the .deb did not install"; }
 getent passwd robstrided >/dev/null || fail "no robstrided user after install"
+[[ $(stat -c '%a %U:%G' /etc/robstrided/web-token) == "640 root:robstrided" ]] ||
+  fail "robstride-web's token: $(stat -c '%a %U:%G' /etc/robstrided/web-token), expected 640 root:robstrided"
 /usr/bin/robstrided --check --config /etc/robstrided/robstrided.yaml >/dev/null || fail "--check on the installed config"
 # The installed binaries find Cyclone's security plugins (by the full path found at build time):
 # a keystore, the secure example on it, an operator's release and a controller's refused one.

@@ -12,8 +12,13 @@ root="$work/root"
 DESTDIR="$root" cmake --install "$build" >"$work/install.log"
 
 expected=(
-  "$prefix/bin/robstrided" "$prefix/bin/robstridectl" "$prefix/bin/robstride-sim"
-  "$prefix/lib/systemd/system/robstrided.service"
+  "$prefix/bin/robstrided" "$prefix/bin/robstridectl" "$prefix/bin/robstride-sim" "$prefix/bin/robstride-web"
+  "$prefix/lib/systemd/system/robstrided.service" "$prefix/lib/systemd/system/robstride-web.service"
+  "$prefix/share/robstrided/web/index.html" "$prefix/share/robstrided/web/dashboard.js"
+  "$prefix/share/robstrided/web/dashboard.css" "$prefix/share/robstrided/web/vendor/uPlot.iife.min.js"
+  "$prefix/share/robstrided/web/vendor/uPlot.min.css" "$prefix/share/robstrided/web/vendor/uPlot.LICENSE"
+  "$prefix/share/robstrided/examples/web_client.py" "$prefix/share/doc/robstrided/web.md"
+  "$prefix/share/man/man1/robstride-web.1.gz"
   "$sysconfdir/robstrided/robstrided.yaml" "$sysconfdir/robstrided/cyclonedds.xml"
   "$prefix/share/robstrided/idl/robstride_msgs.idl"
   "$prefix/share/robstrided/ros2/robstride_msgs/package.xml"
@@ -28,15 +33,26 @@ expected=(
   "$prefix/share/man/man8/robstrided.8.gz" "$prefix/share/bash-completion/completions/robstridectl"
 )
 for f in "${expected[@]}"; do [[ -f "$root$f" ]] || fail "not installed: $f"; done
-for f in robstrided robstridectl robstride-sim; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
+for f in robstrided robstridectl robstride-sim robstride-web; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
 installed=$(cd "$root" && find . -type f | wc -l)
-[[ $installed -eq 39 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 39"; }
+[[ $installed -eq 50 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 50"; }
 zcat "$root$prefix/share/man/man1/robstridectl.1.gz" | grep -q '^\.SH COMMANDS' || fail "the installed man page has no commands"
 
 unit="$root$prefix/lib/systemd/system/robstrided.service"
 grep -qx "ExecStart=$prefix/bin/robstrided --config $sysconfdir/robstrided/robstrided.yaml" "$unit" ||
   fail "the unit's ExecStart does not name the installed paths"
 grep -qx "Type=notify" "$unit" || fail "the unit is not Type=notify"
+web_unit="$root$prefix/lib/systemd/system/robstride-web.service"
+grep -qx "ExecStart=$prefix/bin/robstride-web --listen 127.0.0.1:8080 --token-file $sysconfdir/robstrided/web-token" \
+  "$web_unit" || fail "robstride-web's unit does not name the installed paths, on loopback"
+# The installed gateway serves the installed dashboard (BINDIR/../share/robstrided/web).
+"$root$prefix/bin/robstride-web" --listen 127.0.0.1:0 --prefix "rt/install_test_$$/" >"$work/web.out" 2>&1 &
+web_pid=$!
+for _ in $(seq 1 400); do grep -q "serving http" "$work/web.out" && break; sleep 0.05; done
+kill "$web_pid" 2>/dev/null || true
+wait "$web_pid" 2>/dev/null || true
+grep -q "serving http://127.0.0.1:[0-9]*/ (loopback only); writes off" "$work/web.out" ||
+  fail "the installed robstride-web did not serve: $(cat "$work/web.out")"
 
 echo "# edited on the robot" >>"$root$sysconfdir/robstrided/robstrided.yaml"
 DESTDIR="$root" cmake --install "$build" >"$work/again.log"
@@ -47,9 +63,12 @@ grep -q "Kept (edited?): $root$sysconfdir/robstrided/robstrided.yaml" "$work/aga
   fail "robstrided --check on the installed example config failed"
 if command -v systemd-analyze >/dev/null; then
   # verify wants ExecStart's binary to exist: point it at the DESTDIR copy.
-  sed "s|^ExecStart=$prefix/bin/|ExecStart=$root$prefix/bin/|" "$unit" >"$work/robstrided.service"
-  systemd-analyze verify "$work/robstrided.service" >"$work/verify.log" 2>&1 || { cat "$work/verify.log"; fail "systemd-analyze verify"; }
-  [[ ! -s "$work/verify.log" ]] || { cat "$work/verify.log"; fail "systemd-analyze verify reported something"; }
+  for u in "$unit" "$web_unit"; do
+    sed "s|^ExecStart=$prefix/bin/|ExecStart=$root$prefix/bin/|" "$u" >"$work/$(basename "$u")"
+    systemd-analyze verify "$work/$(basename "$u")" >"$work/verify.log" 2>&1 ||
+      { cat "$work/verify.log"; fail "systemd-analyze verify $(basename "$u")"; }
+    [[ ! -s "$work/verify.log" ]] || { cat "$work/verify.log"; fail "systemd-analyze verify $(basename "$u") reported something"; }
+  done
 else
   echo "systemd-analyze not installed: the unit was not verified (CI verifies it)"
 fi

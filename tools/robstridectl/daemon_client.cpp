@@ -43,14 +43,14 @@ std::string_view lifecycle_name(int lifecycle) {
 }
 
 DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s,
-                           const robstride::security::Identity* identity)
+                           const robstride::security::Identity* identity, std::string_view program)
     : domain_(domain),
       prefix_(prefix),
       identity_(identity == nullptr
                     ? std::string()
                     : fmt::format(" as identity {} ({})", identity->name, dds::role_name(identity->role))),
       timeout_s_(timeout_s),
-      client_id_(dds::unique_client_id("robstridectl")),
+      client_id_(dds::unique_client_id(program)),
       names_(prefix),
       participant_(static_cast<dds_domainid_t>(domain), identity == nullptr ? nullptr : &identity->files),
       state_topic_(participant_, robstride_msgs_msg_dds__BusState__desc, names_.state, dds::Qos()),
@@ -182,7 +182,7 @@ std::optional<std::string> DaemonClient::bus_on_interface(const std::string& int
   return std::nullopt;
 }
 
-std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::function<void(const ReplyView&)>& progress) {
+std::optional<std::uint64_t> DaemonClient::post(dds::msg::Request r) {
   if (!wait_matched()) {
     return std::nullopt;
   }
@@ -191,44 +191,73 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
   if (!requests_.write(r)) {
     return std::nullopt;
   }
+  return r.request_id;
+}
+
+std::size_t DaemonClient::take_replies(const std::function<void(std::uint64_t request_id, const ReplyView&)>& visit) {
+  std::size_t taken = 0;
+  replies_.take_with_writer([&](const dds::msg::Reply& reply, dds_instance_handle_t writer) {
+    if (client_id_ != reply.client_id || !reply_writers_.from_daemon(writer)) {
+      return;
+    }
+    ReplyView v;
+    v.status = reply.status;
+    v.message = reply.message;
+    v.value = reply.value;
+    v.expected = reply.expected;
+    std::copy(std::begin(reply.version), std::end(reply.version), v.version.begin());
+    v.probed = reply.probed;
+    v.to_probe = reply.to_probe;
+    for (std::uint32_t k = 0; k < reply.found._length; ++k) {
+      ReplyView::Found f;
+      f.id = reply.found._buffer[k].id;
+      f.host_id = reply.found._buffer[k].host_id;
+      std::copy(std::begin(reply.found._buffer[k].uid), std::end(reply.found._buffer[k].uid), f.uid.begin());
+      v.found.push_back(f);
+    }
+    visit(reply.request_id, v);
+    ++taken;
+  });
+  warn_strangers();
+  return taken;
+}
+
+std::optional<ReplyView> DaemonClient::contest_refusal() const {
+  if (!reply_writers_.contested()) {
+    return std::nullopt;
+  }
+  ReplyView refused;
+  refused.status = dds::wire::to_wire(robstride::core::AdminStatus::rejected);
+  refused.message = reply_writers_.contest_message();
+  return refused;
+}
+
+std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::function<void(const ReplyView&)>& progress) {
   // Scans report progress; their final reply may take the whole id range.
   const double wait = dds::wire::admin_op(r.op) == robstride::core::AdminOp::scan ? 120.0 : timeout_s_ + 2.0;
+  const auto asked = post(r);
+  if (!asked) {
+    return std::nullopt;
+  }
   const auto end = Clock::now() + seconds(wait);
   std::optional<ReplyView> final_reply;
   while (!final_reply && Clock::now() < end) {
-    replies_.take_with_writer([&](const dds::msg::Reply& reply, dds_instance_handle_t writer) {
-      if (client_id_ != reply.client_id || reply.request_id != r.request_id || !reply_writers_.from_daemon(writer)) {
+    take_replies([&](std::uint64_t request_id, const ReplyView& v) {
+      if (request_id != *asked) {
         return;
-      }
-      ReplyView v;
-      v.status = reply.status;
-      v.message = reply.message;
-      v.value = reply.value;
-      v.expected = reply.expected;
-      std::copy(std::begin(reply.version), std::end(reply.version), v.version.begin());
-      v.probed = reply.probed;
-      v.to_probe = reply.to_probe;
-      for (std::uint32_t k = 0; k < reply.found._length; ++k) {
-        ReplyView::Found f;
-        f.id = reply.found._buffer[k].id;
-        f.host_id = reply.found._buffer[k].host_id;
-        std::copy(std::begin(reply.found._buffer[k].uid), std::end(reply.found._buffer[k].uid), f.uid.begin());
-        v.found.push_back(f);
       }
       if (v.status == dds::wire::to_wire(robstride::core::AdminStatus::progress)) {
         if (progress) {
           progress(v);
         }
       } else {
-        final_reply = std::move(v);
+        final_reply = v;
       }
     });
-    warn_strangers();
-    if (!final_reply && reply_writers_.contested()) {
-      ReplyView refused;
-      refused.status = dds::wire::to_wire(robstride::core::AdminStatus::rejected);
-      refused.message = reply_writers_.contest_message();
-      return refused;
+    if (!final_reply) {
+      if (auto refused = contest_refusal()) {
+        return refused;
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }

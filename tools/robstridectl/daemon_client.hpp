@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "requester.hpp"
@@ -61,8 +62,9 @@ class DaemonClient final : public Requester {
  public:
   // With `identity`, the client joins a secured domain as that identity and writes its requests in
   // its role's partition (dds/access_policy.hpp); without, it joins in the clear.
+  // `program` starts the client id the daemon logs in its audit trail.
   DaemonClient(int domain, const std::string& prefix, double timeout_s,
-               const robstride::security::Identity* identity = nullptr);
+               const robstride::security::Identity* identity = nullptr, std::string_view program = "robstridectl");
 
   // One state sample of every bus the daemon runs; empty when none came in time.
   std::vector<BusView> buses();
@@ -75,6 +77,13 @@ class DaemonClient final : public Requester {
   std::optional<ReplyView> ask(robstride::dds::msg::Request request,
                                const std::function<void(const ReplyView&)>& progress) override;
   using Requester::ask;
+  // The asynchronous pair, for a client with several requests open at once: post() sends
+  // `request` (in the order of the calls) and returns its id; take_replies() hands over every
+  // reply since the last call, progress ones too, with the id they answer.
+  std::optional<std::uint64_t> post(robstride::dds::msg::Request request);
+  std::size_t take_replies(const std::function<void(std::uint64_t request_id, const ReplyView&)>& visit);
+  // When another process also writes replies as the daemon: the refusal to report instead of trusting them.
+  [[nodiscard]] std::optional<ReplyView> contest_refusal() const;
   // False when DDS refused it, or this client's identity may not publish commands.
   bool send(robstride::dds::msg::MotorSetpoint setpoint);
   [[nodiscard]] bool can_command() const noexcept { return commands_.has_value(); }

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# robstride-web against robstrided on config/sim.yaml (a topic prefix of its own):
+#   api      the JSON API, message by message, and the Python example (tests/tools/web_api_test.py)
+#   browser  the dashboard in headless Chromium (tests/tools/web_browser_test.py); the screenshot
+#            goes to BUILD/web-dashboard.png. Without chromium it skips (exit 77) unless
+#            ROBSTRIDE_REQUIRE_BROWSER=1.
+# Conditions are polled; timeouts only end a failing run.
+set -euo pipefail
+mode=$1 daemon=$2 web=$3 ctl=$4 sine=$5 source_dir=$6 build_dir=$7
+python=/usr/bin/python3  # Debian's, with python3-websockets
+if [[ $mode == browser ]] && ! command -v chromium >/dev/null; then
+  [[ ${ROBSTRIDE_REQUIRE_BROWSER:-0} == 1 ]] && { echo "FAILED: chromium is not installed" >&2; exit 1; }
+  echo "SKIPPED: chromium is not installed (apt-get install chromium)"
+  exit 77
+fi
+work=$(mktemp -d)
+cleanup() {
+  for p in ${sine_pid:-} ${web_pid:-} ${pid:-}; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAILED: $*" >&2
+  echo "--- robstride-web:" >&2; cat "$work/web.out" >&2 || true
+  echo "--- robstrided:" >&2; tail -n 30 "$work/daemon.out" >&2 || true
+  exit 1
+}
+export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+prefix="rt/web_test_$$/"
+
+sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
+"$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
+pid=$!
+for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
+[[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] || fail "the daemon did not configure its 4 motors"
+
+# The token file: the service user and its group only.
+head -c 24 /dev/urandom | base64 >"$work/token"
+chmod 640 "$work/token"
+"$web" --listen 127.0.0.1:0 --token-file "$work/token" --prefix "$prefix" --max-clients 6 --timeout 10 \
+  >"$work/web.out" 2>&1 &
+web_pid=$!
+for _ in $(seq 1 400); do grep -q "serving http://127.0.0.1:[0-9]*/" "$work/web.out" && break; sleep 0.05; done
+url=$(grep -o "http://127.0.0.1:[0-9]*/" "$work/web.out" | head -n 1)
+[[ -n $url ]] || fail "robstride-web did not say where it serves"
+grep -q "(loopback only); writes need the token in $work/token" "$work/web.out" ||
+  fail "robstride-web's start line does not say loopback only and how writes are protected"
+
+ctl=("$ctl" --prefix "$prefix" --timeout 20)
+case $mode in
+  api)
+    "$python" "$source_dir/tests/tools/web_api_test.py" "$url" "$work/token" "${ctl[@]}" || fail "the JSON API test"
+    out=$("$python" "$source_dir/tools/examples/web_client.py" --url "${url/http/ws}ws" status) ||
+      fail "web_client.py status exited $?: $out"
+    for motor in shoulder elbow wrist gripper; do
+      grep -Eq "^$motor +sim_arm:[0-9] +rs-0[0-9]|^$motor +sim_arm:[0-9] +el-05" <<<"$out" ||
+        fail "web_client.py status has no line for $motor: $out"
+    done
+    out=$("$python" "$source_dir/tools/examples/web_client.py" --url "${url/http/ws}ws" --token-file "$work/token" \
+      param-set shoulder limit_spd 4.5) || fail "web_client.py param-set exited $?: $out"
+    grep -q "param set shoulder: ok: limit_spd (0x7017) = 4.5, read back" <<<"$out" || fail "web_client.py param-set: $out"
+    [[ $("${ctl[@]}" param get shoulder limit_spd) == *"= 4.5"* ]] || fail "robstridectl does not read the 4.5 written"
+    status=0
+    "$python" "$source_dir/tools/examples/web_client.py" --url "${url/http/ws}ws" enable shoulder >"$work/noauth" 2>&1 ||
+      status=$?
+    [[ $status -eq 1 ]] && grep -q "writes need the token" "$work/noauth" ||
+      fail "web_client.py enable without the token exited $status: $(cat "$work/noauth")"
+    ;;
+  browser)
+    "$sine" --prefix "$prefix" --motor shoulder --amplitude 0.8 --frequency 0.5 --duration 600 >"$work/sine.out" 2>&1 &
+    sine_pid=$!
+    expected=$("${ctl[@]}" param get shoulder loc_kp --json) || fail "robstridectl param get exited $?"
+    "$python" "$source_dir/tests/tools/web_browser_test.py" "$url" "$build_dir/web-dashboard.png" "$expected" \
+      "$work/token" ||
+      fail "the dashboard in Chromium"
+    ;;
+  *)
+    echo "usage: $0 api|browser ..." >&2
+    exit 2
+    ;;
+esac
+echo "robstride-web $mode test passed"

@@ -1,0 +1,336 @@
+# SPDX-License-Identifier: Apache-2.0
+"""robstride-web's JSON API against robstrided on the simulated bus: every message type, bad
+input answered with a reason, writes refused without the token, the browser-facing guards.
+
+usage: web_api_test.py URL TOKEN_FILE ROBSTRIDECTL [ARGS...]
+
+Waits are on messages, bounded only to end a failing run.
+"""
+import asyncio
+import http.client
+import json
+import statistics
+import subprocess
+import sys
+import urllib.parse
+
+import websockets
+
+URL, TOKEN_FILE, CTL = sys.argv[1], sys.argv[2], sys.argv[3:]
+WS = URL.replace("http://", "ws://") + "ws"
+HOST = urllib.parse.urlparse(URL).netloc
+WAIT = 30  # seconds: ends a failing run only
+MOTORS = {"shoulder", "elbow", "wrist", "gripper"}
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print(f"FAILED: {what}", file=sys.stderr)
+
+
+class Client:
+    def __init__(self, ws):
+        self.ws = ws
+        self.seen = []  # every message, in order
+
+    async def send(self, message):
+        await self.ws.send(message if isinstance(message, str) else json.dumps(message))
+
+    async def seen_or_until(self, since, predicate, what):
+        """The first message from index `since` of those seen that satisfies `predicate`, or the next one."""
+        for message in self.seen[since:]:
+            if predicate(message):
+                return message
+        return await self.until(predicate, what)
+
+    async def until(self, predicate, what):
+        """Reads until a message satisfies `predicate`; returns it."""
+        async def read():
+            while True:
+                message = json.loads(await self.ws.recv())
+                self.seen.append(message)
+                if predicate(message):
+                    return message
+        try:
+            return await asyncio.wait_for(read(), WAIT)
+        except asyncio.TimeoutError:
+            raise AssertionError(f"no message in {WAIT} s: {what}")
+
+    async def reply(self, request_id):
+        return await self.until(lambda m: m["type"] in ("reply", "error") and m.get("id") == request_id,
+                                f"the reply to request {request_id}")
+
+    async def request(self, request_id, op, **fields):
+        await self.send({"type": "request", "id": request_id, "op": op, **fields})
+        return await self.reply(request_id)
+
+    async def motor_state(self, name, predicate, what):
+        def matches(m):
+            if m["type"] != "state":
+                return False
+            motors = [x for bus in m["buses"] for x in bus["motors"] if x["name"] == name]
+            return bool(motors) and predicate(motors[0])
+        return await self.until(matches, what)
+
+
+def ctl_json(*args):
+    return json.loads(subprocess.run([*CTL, *args, "--json"], check=True, capture_output=True, text=True).stdout)
+
+
+def token():
+    with open(TOKEN_FILE, encoding="utf-8") as f:
+        return f.read().strip()
+
+
+async def connect(**kwargs):
+    ws = await websockets.connect(WS, max_size=2**22, **kwargs)
+    client = Client(ws)
+    welcome = await client.until(lambda m: m["type"] == "welcome", "the welcome")
+    return client, welcome
+
+
+async def streams_and_reads():
+    client, welcome = await connect()
+    check(welcome["api"] == 1 and welcome["writes"] == "token" and not welcome["authorized"], f"welcome: {welcome}")
+    # State at the client's rate: 10 Hz of the daemon's 500 Hz is every 50th sample or so.
+    await client.send({"type": "subscribe", "state_hz": 10, "events": True, "diagnostics": True})
+    ack = await client.until(lambda m: m["type"] == "subscribed", "the subscription's answer")
+    check(ack["state_hz"] == 10 and ack["events"] and ack["diagnostics"], f"subscribed: {ack}")
+    states = []
+    while len(states) < 6:
+        states.append(await client.until(lambda m: m["type"] == "state" and m["buses"], "a state"))
+    names = {m["name"] for bus in states[-1]["buses"] for m in bus["motors"]}
+    check(names == MOTORS, f"the state lists {names}")
+    shoulder = next(m for m in states[-1]["buses"][0]["motors"] if m["name"] == "shoulder")
+    for field in ("id", "model", "mode", "state", "faults", "warnings", "position", "velocity", "torque",
+                  "temperature", "feedback_age_ms", "configured"):
+        check(field in shoulder, f"a motor's state has no '{field}'")
+    check(shoulder["model"] == "rs-03" and shoulder["faults"] == [], f"shoulder: {shoulder}")
+    gaps = [b["buses"][0]["sequence"] - a["buses"][0]["sequence"] for a, b in zip(states, states[1:])]
+    check(statistics.median(gaps) >= 5, f"10 Hz of a 500 Hz stream is not decimated: sequence gaps {gaps}")
+    diagnostics = await client.until(lambda m: m["type"] == "diagnostics", "diagnostics")
+    check(diagnostics["bus"] == "sim_arm" and 0 <= diagnostics["bus_load"] < 1, f"diagnostics: {diagnostics}")
+    check({"period_error_p99_us", "overruns", "frames_dropped", "motors"} <= diagnostics.keys(),
+          f"diagnostics fields: {sorted(diagnostics)}")
+
+    # The parameter table for the motor's own model, and a read that matches robstridectl's.
+    await client.send({"type": "params", "motor": "shoulder"})
+    table = await client.until(lambda m: m["type"] in ("params", "error"), "the parameter table")
+    check(table.get("model") == "rs-03", f"params: {str(table)[:200]}")
+    limit_spd = next((p for p in table.get("params", []) if p["name"] == "limit_spd"), None)
+    check(limit_spd is not None and limit_spd["range"] is not None and limit_spd["access"] == "rw",
+          f"limit_spd in the table: {limit_spd}")
+    await client.send({"type": "params", "motor": "nosuch"})
+    unknown = await client.until(lambda m: m["type"] in ("params", "error"), "params of an unknown motor")
+    check(unknown["type"] == "error" and "nosuch" in unknown["reason"], f"params nosuch: {unknown}")
+    read = await client.request(1, "param_get", motor="shoulder", param="loc_kp")
+    expected = ctl_json("param", "get", "shoulder", "loc_kp")["value"]
+    check(read["ok"] and abs(read["value"] - expected) < 1e-6 and read["param"] == "loc_kp",
+          f"param_get loc_kp {read}, robstridectl says {expected}")
+    by_index = await client.request(2, "param_get", motor="sim_arm:1", param=0x701E)
+    check(by_index["ok"] and abs(by_index["value"] - expected) < 1e-6, f"param_get by BUS:ID and index: {by_index}")
+    nosuch = await client.request(3, "param_get", motor="nosuch", param="loc_kp")
+    check(not nosuch["ok"] and nosuch["status"] == "rejected" and "nosuch" in nosuch["message"],
+          f"the daemon's answer for an unknown motor: {nosuch}")
+
+    # state_hz 0: no state after the answer.
+    await client.send({"type": "subscribe", "state_hz": 0, "events": True})
+    await client.until(lambda m: m["type"] == "subscribed", "the second subscription's answer")
+    mark = len(client.seen)
+    await client.request(4, "param_get", motor="elbow", param="loc_kp")
+    check(not any(m["type"] == "state" for m in client.seen[mark:]), "a state came after state_hz 0")
+    await client.ws.close()
+
+
+async def writes():
+    client, _ = await connect()
+    await client.send({"type": "subscribe", "state_hz": 50, "events": True})
+    await client.until(lambda m: m["type"] == "subscribed", "subscribed")
+    # Without the token nothing is sent, and the motor stays as it was.
+    for request_id, op, fields in ((10, "enable", {"motor": "shoulder"}), (11, "estop", {}),
+                                   (12, "param_set", {"motor": "shoulder", "param": "loc_kp", "value": 1}),
+                                   (13, "zero", {"motor": "shoulder", "confirm": True})):
+        refused = await client.request(request_id, op, **fields)
+        check(not refused["ok"] and refused["status"] == "refused" and "writes need the token" in refused["message"],
+              f"{op} without the token: {refused}")
+    await client.motor_state("shoulder", lambda m: m["state"] == "disabled", "shoulder still disabled")
+    check(abs(ctl_json("param", "get", "shoulder", "loc_kp")["value"] - 1) > 1e-6, "a token-less param_set arrived")
+
+    await client.send({"type": "auth", "token": "not-the-token-at-all"})
+    wrong = await client.until(lambda m: m["type"] == "auth", "the wrong token's answer")
+    check(not wrong["ok"] and wrong["reason"] == "wrong token", f"a wrong token: {wrong}")
+    await client.send({"type": "auth", "token": token()})
+    right = await client.until(lambda m: m["type"] == "auth", "the token's answer")
+    check(right["ok"], f"the right token: {right}")
+
+    mark = len(client.seen)
+    enabled = await client.request(20, "enable", motor="shoulder")
+    check(enabled["ok"] and enabled["message"] == "enable shoulder: ok", f"enable: {enabled}")
+    await client.seen_or_until(mark, lambda m: m["type"] == "event" and m["motor"] == "shoulder" and
+                               m["kind"] == "enabled", "the enabled event")
+    disabled = await client.request(21, "disable", motor="shoulder")
+    check(disabled["ok"], f"disable: {disabled}")
+    await client.motor_state("shoulder", lambda m: m["state"] == "disabled", "shoulder disabled again")
+
+    # Enable then disable at once: the disable is never overtaken.
+    await client.send({"type": "request", "id": 22, "op": "enable", "motor": "elbow"})
+    await client.send({"type": "request", "id": 23, "op": "disable", "motor": "elbow"})
+    await client.reply(22)
+    await client.reply(23)
+    await client.motor_state("elbow", lambda m: m["state"] == "disabled", "elbow disabled after enable+disable")
+
+    too_fast = await client.request(24, "param_set", motor="shoulder", param="limit_spd", value=999)
+    check(not too_fast["ok"] and too_fast["status"] == "rejected" and "range" in too_fast["message"],
+          f"limit_spd 999: {too_fast}")
+    written = await client.request(25, "param_set", motor="shoulder", param="loc_kp", value=55, verify=True)
+    check(written["ok"] and "read back" in written["message"] and abs(written["value"] - 55) < 1e-6,
+          f"param_set loc_kp 55: {written}")
+    check(abs(ctl_json("param", "get", "shoulder", "loc_kp")["value"] - 55) < 1e-6, "robstridectl does not read 55")
+    await client.request(26, "param_set", motor="shoulder", param="loc_kp", value=60)
+
+    no_confirm = await client.request(27, "zero", motor="wrist")
+    check(no_confirm["type"] == "error" and "confirm" in no_confirm["reason"], f"zero without confirm: {no_confirm}")
+    zeroed = await client.request(28, "zero", motor="wrist", confirm=True)
+    check(zeroed["ok"] and "the position here is 0" in zeroed["message"], f"zero: {zeroed}")
+    saved = await client.request(29, "save", motor="gripper")
+    check(saved["ok"], f"save: {saved}")
+    cleared = await client.request(30, "clear_fault", motor="gripper")
+    check(cleared["ok"], f"clear_fault: {cleared}")
+
+    stopped = await client.request(31, "estop")
+    check(stopped["ok"], f"estop: {stopped}")
+    await client.motor_state("shoulder", lambda m: m["state"] == "estop", "shoulder in e-stop")
+    during = await client.request(32, "enable", motor="shoulder")
+    check(not during["ok"] and "e-stop" in during["message"], f"enable during the e-stop: {during}")
+    released = await client.request(33, "estop_release")
+    check(released["ok"], f"estop_release: {released}")
+    await client.motor_state("shoulder", lambda m: m["state"] == "disabled", "shoulder released")
+    await client.ws.close()
+
+
+async def bad_input():
+    client, _ = await connect()
+    cases = [
+        ("not json", "not a JSON object"),
+        ("[1, 2]", "not a JSON object"),
+        ('{"op": "enable"}', "no 'type'"),
+        ('{"type": "launch"}', "unknown type 'launch'"),
+        ('{"type": "subscribe", "state_hz": 1000}', "'state_hz' must be an integer 0..200"),
+        ('{"type": "subscribe", "state_hz": 2.5}', "'state_hz' must be an integer"),
+        ('{"type": "subscribe", "events": "yes"}', "'events' must be true or false"),
+        ('{"type": "auth"}', "'auth' needs 'token'"),
+        ('{"type": "params"}', "params: 'motor' must be a non-empty string"),
+        ('{"type": "request", "id": 1, "op": "launch"}', "'op' must be one of: param_get"),
+        ('{"type": "request", "id": 2, "op": "enable"}', "enable: 'motor' must be a non-empty string"),
+        ('{"type": "request", "id": 3, "op": "enable", "motor": "' + "m" * 80 + '"}', "longer than 63"),
+        ('{"type": "request", "id": 4, "op": "param_get", "motor": "shoulder", "param": "nosuch"}',
+         "'param' must name a parameter"),
+        ('{"type": "request", "id": 5, "op": "param_set", "motor": "shoulder", "param": "loc_kp"}',
+         "'value' must be a finite number"),
+        ('{"type": "request", "id": 6, "op": "param_set", "motor": "shoulder", "param": "loc_kp", "value": "7"}',
+         "'value' must be a finite number"),
+        ('{"type": "request", "id": {"a": 1}, "op": "enable", "motor": "shoulder"}', "'id' must be a number"),
+    ]
+    for text, reason in cases:
+        await client.send(text)
+        answer = await client.until(lambda m: m["type"] == "error", f"the answer to {text[:60]}")
+        check(reason in answer["reason"], f"{text[:60]} answered '{answer['reason']}', expected '{reason}'")
+    await client.ws.send(b"\x00\x01")
+    binary = await client.until(lambda m: m["type"] == "error", "the answer to a binary frame")
+    check("binary" in binary["reason"], f"a binary frame: {binary}")
+    # Still served after all that.
+    alive = await client.request(40, "param_get", motor="shoulder", param="loc_kp")
+    check(alive["ok"], f"param_get after bad input: {alive}")
+    # A message beyond 16 KiB closes the connection (1009).
+    await client.send('{"type": "auth", "token": "' + "x" * 20000 + '"}')
+    try:
+        await asyncio.wait_for(client.ws.wait_closed(), WAIT)
+    except asyncio.TimeoutError:
+        pass
+    check(client.ws.close_code == 1009, f"a 20 kB message: close code {client.ws.close_code}")
+
+    # Five wrong tokens close the connection (1008): guessing is not a way in.
+    client, _ = await connect()
+    for _ in range(5):
+        await client.send({"type": "auth", "token": "guess-guess-guess"})
+    try:
+        await asyncio.wait_for(client.ws.wait_closed(), WAIT)
+    except asyncio.TimeoutError:
+        pass
+    check(client.ws.close_code == 1008, f"after five wrong tokens: close code {client.ws.close_code}")
+
+
+def http_get(path, host=HOST, method="GET"):
+    connection = http.client.HTTPConnection(HOST.split(":")[0], int(HOST.split(":")[1]), timeout=WAIT)
+    connection.putrequest(method, path, skip_host=True)
+    connection.putheader("Host", host)
+    connection.endheaders()
+    response = connection.getresponse()
+    body = response.read()
+    connection.close()
+    return response.status, dict(response.getheaders()), body
+
+
+async def browser_guards():
+    status, headers, body = http_get("/")
+    check(status == 200 and b"robstrided dashboard" in body, f"GET /: {status}")
+    check("default-src 'self'" in headers.get("Content-Security-Policy", ""), f"no CSP on /: {headers}")
+    status, _, _ = http_get("/vendor/uPlot.iife.min.js")
+    check(status == 200, f"the bundled uPlot: {status}")
+    for path in ("/../../etc/passwd", "/vendor/../../CMakeCache.txt", "/%2e%2e/etc/passwd", "/nosuch.html"):
+        status, _, _ = http_get(path)
+        check(status == 404, f"GET {path}: {status}")
+    status, _, _ = http_get("/", method="POST")
+    check(status == 405, f"POST /: {status}")
+    # DNS rebinding: a page of another name that resolves to 127.0.0.1 is refused.
+    status, _, _ = http_get("/", host="attacker.example:" + HOST.split(":")[1])
+    check(status == 403, f"a foreign Host header: {status}")
+    # Another site's page may not open the WebSocket.
+    try:
+        ws = await websockets.connect(WS, origin="http://attacker.example")
+        await ws.close()
+        check(False, "a WebSocket from another origin was accepted")
+    except websockets.exceptions.InvalidStatusCode as e:
+        check(e.status_code == 403, f"a foreign Origin: {e.status_code}")
+    own, _ = await connect(origin="http://" + HOST)
+    await own.ws.close()
+
+
+async def session_limit():
+    # --max-clients 6: the next one is refused with 503, and admitted once one leaves.
+    open_sessions = []
+    refused = None
+    for _ in range(12):
+        try:
+            client, _ = await connect()
+            open_sessions.append(client)
+        except websockets.exceptions.InvalidStatusCode as e:
+            refused = e.status_code
+            break
+    check(refused == 503 and len(open_sessions) <= 6, f"sessions: {len(open_sessions)} open, then {refused}")
+    for client in open_sessions:
+        await client.ws.close()
+    admitted = False
+    for _ in range(200):
+        try:
+            client, _ = await connect()
+            await client.ws.close()
+            admitted = True
+            break
+        except websockets.exceptions.InvalidStatusCode:
+            await asyncio.sleep(0.05)
+    check(admitted, "no client admitted after the others left")
+
+
+async def main():
+    for test in (streams_and_reads, writes, bad_input, browser_guards, session_limit):
+        try:
+            await test()
+        except (AssertionError, websockets.exceptions.WebSocketException, OSError) as e:
+            check(False, f"{test.__name__}: {e!r}")
+    return 1 if failures else 0
+
+
+sys.exit(asyncio.run(main()))

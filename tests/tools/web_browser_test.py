@@ -1,0 +1,200 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The dashboard in headless Chromium, driven over the DevTools protocol: it loads with no
+console errors, shows every motor of config/sim.yaml, its plots move, a parameter read through
+the page matches robstridectl's, the token unlocks writes once per browser session; a
+screenshot goes to SCREENSHOT.
+
+usage: web_browser_test.py URL SCREENSHOT ROBSTRIDECTL_PARAM_GET_JSON TOKEN_FILE
+
+Waits are on conditions in the page, bounded only to end a failing run. The frame rate is
+measured and printed, not asserted: this machine's timing is not the user's.
+"""
+import asyncio
+import base64
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+import websockets
+
+URL, SCREENSHOT, EXPECTED, TOKEN_FILE = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), sys.argv[4]
+WAIT = 60  # seconds: ends a failing run only
+MOTORS = ["shoulder", "elbow", "wrist", "gripper"]
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print(f"FAILED: {what}", file=sys.stderr)
+
+
+class Page:
+    def __init__(self, ws):
+        self.ws = ws
+        self.next_id = 0
+        self.answers = {}
+        self.errors = []  # console errors and uncaught exceptions
+        self.reader = asyncio.create_task(self.read())
+
+    async def read(self):
+        async for text in self.ws:
+            message = json.loads(text)
+            if "id" in message:
+                self.answers[message["id"]] = message
+                continue
+            method, params = message.get("method"), message.get("params", {})
+            if method == "Runtime.consoleAPICalled" and params.get("type") in ("error", "assert"):
+                self.errors.append(" ".join(str(a.get("value", a.get("description", ""))) for a in params["args"]))
+            elif method == "Runtime.exceptionThrown":
+                self.errors.append(params["exceptionDetails"].get("exception", {}).get("description", "exception"))
+            elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
+                self.errors.append(f"{params['entry']['text']} {params['entry'].get('url', '')}")
+
+    async def call(self, method, **params):
+        self.next_id += 1
+        call_id = self.next_id
+        await self.ws.send(json.dumps({"id": call_id, "method": method, "params": params}))
+        deadline = time.monotonic() + WAIT
+        while call_id not in self.answers:
+            if time.monotonic() > deadline:
+                raise AssertionError(f"Chromium did not answer {method}")
+            await asyncio.sleep(0.01)
+        answer = self.answers.pop(call_id)
+        if "error" in answer:
+            raise AssertionError(f"{method}: {answer['error']}")
+        return answer["result"]
+
+    async def js(self, expression):
+        result = await self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
+        if "exceptionDetails" in result:
+            raise AssertionError(f"{expression[:80]}: {result['exceptionDetails']}")
+        return result["result"].get("value")
+
+    async def until(self, expression, what):
+        deadline = time.monotonic() + WAIT
+        while time.monotonic() < deadline:
+            value = await self.js(expression)
+            if value:
+                return value
+            await asyncio.sleep(0.05)
+        raise AssertionError(f"not within {WAIT} s: {what} ({expression[:100]})")
+
+
+def start_chromium(profile):
+    chromium = subprocess.Popen(
+        ["chromium", "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run", "--no-default-browser-check",
+         "--disable-extensions", "--disable-background-networking", "--disable-component-update",
+         "--remote-debugging-port=0", f"--user-data-dir={profile}", "--window-size=1500,1900", "about:blank"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    port_file = os.path.join(profile, "DevToolsActivePort")
+    deadline = time.monotonic() + WAIT
+    while not (os.path.exists(port_file) and open(port_file, encoding="utf-8").read().count("\n") >= 1):
+        if time.monotonic() > deadline or chromium.poll() is not None:
+            raise AssertionError("Chromium did not start its DevTools endpoint")
+        time.sleep(0.05)
+    port = open(port_file, encoding="utf-8").read().split("\n")[0]
+    targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=WAIT))
+    page = next(t for t in targets if t["type"] == "page")
+    return chromium, page["webSocketDebuggerUrl"]
+
+
+async def run(debugger_url):
+    async with websockets.connect(debugger_url, max_size=2**27) as ws:
+        page = Page(ws)
+        for domain in ("Runtime", "Log", "Page"):
+            await page.call(f"{domain}.enable")
+        await page.call("Page.navigate", url=URL)
+        await page.until("document.readyState === 'complete' && !!window.robstrideDashboard", "the page loaded")
+        await page.until("window.robstrideDashboard.motors.length === 4 && window.robstrideDashboard.renders > 0",
+                         "the four motors")
+        cards = await page.js("[...document.querySelectorAll('article.motor')].map((e) => e.dataset.motor)")
+        check(cards == MOTORS, f"motor cards: {cards}")
+        states = await page.js("[...document.querySelectorAll('article.motor .f-state')].map((e) => e.textContent)")
+        check(all(s for s in states), f"motor states shown: {states}")
+
+        # The plots move: the newest time on them grows, and the sine shows on the shoulder.
+        first_end = await page.js("window.robstrideDashboard.plotEnd()")
+        await page.until(f"window.robstrideDashboard.plotEnd() > {first_end} + 1", "the plots advancing")
+        first = await page.js("document.querySelector('article[data-motor=shoulder] .f-position').textContent")
+        await page.until("document.querySelector('article[data-motor=shoulder] .f-position').textContent !== "
+                         f"{json.dumps(first)}", "the shoulder's position changing")
+
+        # At the fastest state rate the page still renders at most once per frame.
+        await page.js("(() => { const s = document.getElementById('state-hz'); s.value = '200';"
+                      " s.dispatchEvent(new Event('change')); })()")
+        before = await page.js("({f: robstrideDashboard.frames, s: robstrideDashboard.states, t: performance.now()})")
+        await page.until(f"robstrideDashboard.frames > {before['f']} + 60", "60 more frames")
+        after = await page.js("({f: robstrideDashboard.frames, s: robstrideDashboard.states, r: robstrideDashboard.renders,"
+                              " t: performance.now()})")
+        check(after["r"] <= after["f"], f"more renders ({after['r']}) than frames ({after['f']})")
+        seconds = (after["t"] - before["t"]) / 1000
+        print(f"dashboard: {(after['f'] - before['f']) / seconds:.0f} frames/s while taking "
+              f"{(after['s'] - before['s']) / seconds:.0f} states/s of 4 motors (measured, not asserted)")
+
+        # A parameter read through the page equals robstridectl's.
+        await page.js("[...document.querySelectorAll('article[data-motor=shoulder] button')]"
+                      ".find((b) => b.textContent === 'Parameters').click()")
+        await page.until("!!document.querySelector('tr[data-param=loc_kp]')", "the parameter table")
+        await page.js("document.querySelector('tr[data-param=loc_kp] .buttons button').click()")
+        value = await page.until("robstrideDashboard.params['shoulder/loc_kp'] ?? null", "loc_kp read through the page")
+        check(abs(value - EXPECTED["value"]) < 1e-6, f"the page read loc_kp = {value}, robstridectl {EXPECTED['value']}")
+        cell = await page.js("document.querySelector('tr[data-param=loc_kp] td.value').textContent")
+        check(cell == f"{EXPECTED['value']:g}", f"the table shows loc_kp as {cell!r}")
+        ranges = await page.js("document.querySelector('tr[data-param=limit_spd]').children[4].textContent")
+        check(".." in ranges, f"limit_spd's range in the table: {ranges!r}")
+
+        # Writes: locked until the token is given once; the page keeps it for the session.
+        locked = await page.js("({badge: document.getElementById('writes').textContent,"
+                               " enable: document.querySelector('article[data-motor=shoulder] button').disabled})")
+        check(locked == {"badge": "writes locked", "enable": True}, f"before the token: {locked}")
+        with open(TOKEN_FILE, encoding="utf-8") as f:
+            token = f.read().strip()
+        await page.js("document.getElementById('unlock').click()")
+        await page.js(f"document.getElementById('token-input').value = {json.dumps(token)};"
+                      " document.querySelector('#token-dialog button[value=ok]').click()")
+        await page.until("document.getElementById('writes').textContent === 'writes unlocked'", "writes unlocked")
+        await page.until("!document.querySelector('article[data-motor=shoulder] button').disabled",
+                         "the Enable button usable")
+        await page.call("Page.reload")
+        await page.until("document.readyState === 'complete' && !!window.robstrideDashboard && "
+                         "document.getElementById('writes').textContent === 'writes unlocked'",
+                         "still unlocked after a reload, without asking again")
+        await page.until("window.robstrideDashboard.motors.length === 4 && "
+                         "window.robstrideDashboard.plotEnd() !== null", "the motors after the reload")
+        start = await page.js("window.robstrideDashboard.plotEnd()")
+        await page.until(f"window.robstrideDashboard.plotEnd() > {start} + 6", "six seconds of plots")
+
+        shot = await page.call("Page.captureScreenshot", format="png")
+        with open(SCREENSHOT, "wb") as f:
+            f.write(base64.b64decode(shot["data"]))
+        print(f"dashboard: screenshot in {SCREENSHOT}")
+        check(not page.errors, f"console errors: {page.errors}")
+        page.reader.cancel()
+
+
+def main():
+    profile = tempfile.mkdtemp(prefix="robstride-web-chromium-")
+    chromium = None
+    try:
+        chromium, debugger_url = start_chromium(profile)
+        asyncio.run(run(debugger_url))
+    except (AssertionError, OSError, websockets.exceptions.WebSocketException) as e:
+        check(False, repr(e))
+    finally:
+        if chromium is not None:
+            chromium.terminate()
+            try:
+                chromium.wait(timeout=WAIT)
+            except subprocess.TimeoutExpired:
+                chromium.kill()
+        shutil.rmtree(profile, ignore_errors=True)
+    return 1 if failures else 0
+
+
+sys.exit(main())

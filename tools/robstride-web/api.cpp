@@ -1,0 +1,402 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "api.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <string_view>
+
+#include "robstride/core/admin.hpp"
+#include "robstride/dds/wire.hpp"
+#include "robstride/protocol/faults.hpp"
+#include "robstride/protocol/models.hpp"
+#include "robstride/protocol/parameters.hpp"
+
+namespace robstride_web {
+
+namespace core = robstride::core;
+namespace dds = robstride::dds;
+namespace rp = robstride::protocol;
+using nlohmann::json;
+
+namespace {
+
+struct OpSpec {
+  std::string_view name;
+  std::optional<core::AdminOp> admin;  // nothing: the e-stop pair
+  bool needs_motor;
+  bool needs_param;
+  bool writes;
+};
+
+constexpr std::array kOps{
+    OpSpec{"param_get", core::AdminOp::read_param, true, true, false},
+    OpSpec{"param_set", core::AdminOp::write_param, true, true, true},
+    OpSpec{"enable", core::AdminOp::enable, true, false, true},
+    OpSpec{"disable", core::AdminOp::disable, true, false, true},
+    OpSpec{"clear_fault", core::AdminOp::clear_fault, true, false, true},
+    OpSpec{"zero", core::AdminOp::zero, true, false, true},
+    OpSpec{"save", core::AdminOp::save, true, false, true},
+    OpSpec{"estop", std::nullopt, false, false, true},
+    OpSpec{"estop_release", std::nullopt, false, false, true},
+};
+
+std::string op_list() {
+  std::string names;
+  for (const OpSpec& spec : kOps) {
+    names += names.empty() ? "" : ", ";
+    names += spec.name;
+  }
+  return names;
+}
+
+const OpSpec* find_op(std::string_view name) {
+  for (const OpSpec& spec : kOps) {
+    if (spec.name == name) {
+      return &spec;
+    }
+  }
+  return nullptr;
+}
+
+// A boolean field: absent is false; anything but true/false is bad input.
+std::optional<std::string> read_flag(const json& message, const char* key, bool& out) {
+  const auto it = message.find(key);
+  if (it == message.end()) {
+    out = false;
+    return std::nullopt;
+  }
+  if (!it->is_boolean()) {
+    return fmt::format("'{}' must be true or false, got {}", key, it->dump());
+  }
+  out = it->get<bool>();
+  return std::nullopt;
+}
+
+ClientMessage parse_subscribe(const json& message) {
+  Subscribe s;
+  const auto rate = message.find("state_hz");
+  if (rate != message.end()) {
+    if (!rate->is_number_integer() || rate->get<std::int64_t>() < 0 || rate->get<std::int64_t>() > kMaxStateHz) {
+      return Invalid{
+          fmt::format("'state_hz' must be an integer 0..{} (0: no state), got {}", kMaxStateHz, rate->dump()), "null"};
+    }
+    s.state_hz = rate->get<int>();
+  }
+  for (auto [key, flag] : {std::pair{"events", &s.events}, std::pair{"diagnostics", &s.diagnostics}}) {
+    if (auto bad = read_flag(message, key, *flag)) {
+      return Invalid{*bad, "null"};
+    }
+  }
+  return s;
+}
+
+ClientMessage parse_auth(const json& message) {
+  const auto token = message.find("token");
+  if (token == message.end() || !token->is_string() || token->get_ref<const std::string&>().empty() ||
+      token->get_ref<const std::string&>().size() > 256) {
+    return Invalid{"'auth' needs 'token': the text of robstride-web's token file (1..256 characters)", "null"};
+  }
+  return Auth{token->get<std::string>()};
+}
+
+std::optional<std::string> text_field(const json& message, const char* key, std::size_t max_chars, std::string& out) {
+  const auto it = message.find(key);
+  if (it == message.end() || !it->is_string() || it->get_ref<const std::string&>().empty()) {
+    return fmt::format("'{}' must be a non-empty string", key);
+  }
+  if (it->get_ref<const std::string&>().size() > max_chars) {
+    return fmt::format("'{}' is longer than {} characters", key, max_chars);
+  }
+  out = it->get<std::string>();
+  return std::nullopt;
+}
+
+ClientMessage parse_request(const json& message) {
+  std::string id = "null";
+  if (const auto it = message.find("id"); it != message.end()) {
+    const bool scalar =
+        it->is_number() || (it->is_string() && it->get_ref<const std::string&>().size() <= kMaxRequestIdChars);
+    if (!scalar) {
+      return Invalid{fmt::format("'id' must be a number or a string of at most {} characters", kMaxRequestIdChars),
+                     "null"};
+    }
+    id = it->dump();
+  }
+  const auto op_field = message.find("op");
+  const OpSpec* spec =
+      op_field != message.end() && op_field->is_string() ? find_op(op_field->get_ref<const std::string&>()) : nullptr;
+  if (spec == nullptr) {
+    return Invalid{fmt::format("'op' must be one of: {}", op_list()), id};
+  }
+  Operation op;
+  op.id = id;
+  op.op = std::string(spec->name);
+  op.writes = spec->writes;
+  dds::msg::Request& r = op.request;
+  r.op = spec->admin ? dds::wire::to_wire(*spec->admin)
+                     : (spec->name == "estop" ? dds::wire::kOpEstop : dds::wire::kOpEstopRelease);
+  if (spec->needs_motor) {
+    std::string motor;
+    if (auto bad = text_field(message, "motor", sizeof(r.motor) - 1, motor)) {
+      return Invalid{fmt::format("{}: {} (a motor name or BUS:ID)", spec->name, *bad), id};
+    }
+    dds::set_text(r.motor, motor);
+  }
+  if (spec->needs_param) {
+    const auto param = message.find("param");
+    const rp::ParamInfo* info = nullptr;
+    if (param != message.end() && param->is_string()) {
+      info = rp::find_parameter(std::string_view(param->get_ref<const std::string&>()));
+    } else if (param != message.end() && param->is_number_unsigned() && param->get<std::uint64_t>() <= 0xFFFF) {
+      info = rp::find_parameter(static_cast<std::uint16_t>(param->get<std::uint64_t>()));
+    }
+    if (info == nullptr) {
+      return Invalid{
+          fmt::format("{}: 'param' must name a parameter of the 0x70xx table (loc_kp, 0x701E = 28702): got {}",
+                      spec->name, param == message.end() ? "nothing" : param->dump()),
+          id};
+    }
+    r.param = info->index;
+  }
+  if (spec->name == "param_set") {
+    const auto value = message.find("value");
+    if (value == message.end() || !value->is_number() || !std::isfinite(value->get<double>())) {
+      return Invalid{"param_set: 'value' must be a finite number", id};
+    }
+    r.value = value->get<double>();
+    bool verify = false;
+    bool store = false;
+    for (auto [key, flag] : {std::pair{"verify", &verify}, std::pair{"store", &store}}) {
+      if (auto bad = read_flag(message, key, *flag)) {
+        return Invalid{fmt::format("param_set: {}", *bad), id};
+      }
+    }
+    r.verify = verify;
+    r.store = store;
+  }
+  if (spec->name == "zero") {
+    bool confirm = false;
+    bool store = false;
+    for (auto [key, flag] : {std::pair{"confirm", &confirm}, std::pair{"store", &store}}) {
+      if (auto bad = read_flag(message, key, *flag)) {
+        return Invalid{fmt::format("zero: {}", *bad), id};
+      }
+    }
+    if (!confirm) {
+      return Invalid{"zero makes where the motor stands its new zero position: send it with \"confirm\": true", id};
+    }
+    r.store = store;
+  }
+  return op;
+}
+
+std::string_view status_name(int status) {
+  const auto known =
+      status >= 0 && status <= 255 ? dds::wire::admin_status(static_cast<std::uint8_t>(status)) : std::nullopt;
+  return known ? core::admin_status_name(*known) : std::string_view("unknown");
+}
+
+json names_of(const std::string& comma_separated) {
+  json names = json::array();
+  std::size_t start = 0;
+  while (start < comma_separated.size()) {
+    const std::size_t end = comma_separated.find(", ", start);
+    names.push_back(comma_separated.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    start = end == std::string::npos ? comma_separated.size() : end + 2;
+  }
+  return names;
+}
+
+json fault_names_json(const robstridectl::MotorView& m) {
+  const auto model = rp::model_from_name(m.model);
+  const auto bits = static_cast<std::uint8_t>(m.fault_bits);
+  return names_of(model ? rp::fault_names(bits, m.fault_word, *model) : rp::fault_names_any_model(bits, m.fault_word));
+}
+
+json warning_names_json(std::uint32_t word) {
+  json names = json::array();
+  rp::for_each_word_bit(
+      word, true, rp::Model::rs00, [&](std::string_view name) { names.push_back(name); },
+      [&](unsigned bit) { names.push_back(fmt::format("warning_bit_{}", bit)); });
+  return names;
+}
+
+json motor_json(const robstridectl::MotorView& m) {
+  return json{
+      {"name", m.name},
+      {"id", m.id},
+      {"model", m.model},
+      {"mode", robstridectl::mode_name(m.mode)},
+      {"state", robstridectl::lifecycle_name(m.lifecycle)},
+      {"run_mode", m.run_mode},
+      {"configured", m.configured},
+      {"faults", fault_names_json(m)},
+      {"warnings", warning_names_json(m.warning_word)},
+      {"fault_bits", m.fault_bits},
+      {"fault_word", m.fault_word},
+      {"position", m.position},
+      {"velocity", m.velocity},
+      {"torque", m.torque},
+      {"temperature", m.temperature},
+      {"feedback_age_ms", m.feedback_age_ns < 0 ? json(nullptr) : json(static_cast<double>(m.feedback_age_ns) / 1e6)},
+      {"clamped_setpoints", m.clamped_setpoints}};
+}
+
+}  // namespace
+
+ClientMessage parse_client_message(const std::string& text) {
+  const json message = json::parse(text, nullptr, false);
+  if (message.is_discarded() || !message.is_object()) {
+    return Invalid{"not a JSON object: every message is {\"type\": ...} (docs/web.md)", "null"};
+  }
+  const auto type = message.find("type");
+  if (type == message.end() || !type->is_string()) {
+    return Invalid{"no 'type': one of subscribe, auth, params, request", "null"};
+  }
+  const auto& name = type->get_ref<const std::string&>();
+  if (name == "subscribe") {
+    return parse_subscribe(message);
+  }
+  if (name == "auth") {
+    return parse_auth(message);
+  }
+  if (name == "params") {
+    ParamsQuery q;
+    if (auto bad = text_field(message, "motor", 63, q.motor)) {
+      return Invalid{fmt::format("params: {}", *bad), "null"};
+    }
+    return q;
+  }
+  if (name == "request") {
+    return parse_request(message);
+  }
+  return Invalid{fmt::format("unknown type '{}': one of subscribe, auth, params, request", name.substr(0, 64)), "null"};
+}
+
+json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstridectl::BusView>& layout) {
+  json buses = json::array();
+  for (const auto& bus : layout) {
+    json motors = json::array();
+    for (const auto& m : bus.motors) {
+      motors.push_back(
+          json{{"name", m.name}, {"id", m.id}, {"model", m.model}, {"mode", robstridectl::mode_name(m.mode)}});
+    }
+    buses.push_back(json{{"bus", bus.bus}, {"motors", std::move(motors)}});
+  }
+  return json{{"type", "welcome"},
+              {"api", kApiVersion},
+              {"writes", writes_enabled ? "token" : "read-only"},
+              {"authorized", authorized},
+              {"ops", json::array({"param_get", "param_set", "enable", "disable", "clear_fault", "zero", "save",
+                                   "estop", "estop_release"})},
+              {"max_state_hz", kMaxStateHz},
+              {"buses", std::move(buses)}};
+}
+
+json state_json(const std::vector<robstridectl::BusView>& buses, bool daemon_alive) {
+  json out = json::array();
+  for (const auto& bus : buses) {
+    json motors = json::array();
+    for (const auto& m : bus.motors) {
+      motors.push_back(motor_json(m));
+    }
+    out.push_back(
+        json{{"bus", bus.bus}, {"sequence", bus.sequence}, {"wall_ns", bus.wall_ns}, {"motors", std::move(motors)}});
+  }
+  return json{{"type", "state"}, {"stale", !daemon_alive}, {"buses", std::move(out)}};
+}
+
+json event_json(const robstridectl::EventView& e) {
+  return json{{"type", "event"}, {"bus", e.bus},         {"motor", e.motor},
+              {"kind", e.kind},  {"message", e.message}, {"wall_ns", e.wall_ns}};
+}
+
+json diagnostics_json(const dds::msg::BusDiagnostics& d) {
+  json motors = json::array();
+  for (std::uint32_t i = 0; i < d.motors._length; ++i) {
+    const auto& m = d.motors._buffer[i];
+    motors.push_back(
+        json{{"name", m.name}, {"replies", m.replies}, {"missed_replies", m.missed_replies}, {"timeouts", m.timeouts}});
+  }
+  return json{{"type", "diagnostics"},
+              {"bus", d.bus},
+              {"interface", d.can_interface},
+              {"wall_ns", d.wall_ns},
+              {"bus_state", d.bus_state},
+              {"bus_load", d.bus_load},
+              {"period_error_avg_us", static_cast<double>(d.period_error_avg_ns) / 1e3},
+              {"period_error_p99_us", static_cast<double>(d.period_error_p99_ns) / 1e3},
+              {"period_error_max_us", static_cast<double>(d.period_error_max_ns) / 1e3},
+              {"overruns", d.overruns},
+              {"frames_sent", d.frames_sent},
+              {"frames_received", d.frames_received},
+              {"frames_dropped", d.frames_dropped},
+              {"send_failed", d.send_failed},
+              {"error_frames", d.error_frames},
+              {"motors", std::move(motors)}};
+}
+
+std::optional<json> params_json(const std::string& motor, const std::string& model_name) {
+  const auto model = rp::model_from_name(model_name);
+  if (!model) {
+    return std::nullopt;
+  }
+  const rp::ModelSpec spec = rp::model_spec(*model);
+  json params = json::array();
+  for (const auto& p : rp::parameter_table()) {
+    if (p.cybergear_only && *model != rp::Model::cybergear) {
+      continue;
+    }
+    json range = nullptr;
+    if (const auto r = rp::param_range(p, spec)) {
+      range = json{{"min", std::isfinite(r->min) ? json(r->min) : json(nullptr)},
+                   {"max", std::isfinite(r->max) ? json(r->max) : json(nullptr)}};
+    }
+    params.push_back(json{{"index", p.index},
+                          {"name", p.name},
+                          {"type", rp::param_type_name(p.type)},
+                          {"unit", p.unit},
+                          {"access", rp::param_access_name(p.access)},
+                          {"range", std::move(range)},
+                          {"allowed", json(std::vector<double>(p.allowed.begin(), p.allowed.end()))},
+                          {"class", rp::param_class_name(p.param_class)},
+                          {"description", p.description}});
+  }
+  return json{{"type", "params"}, {"motor", motor}, {"model", model_name}, {"params", std::move(params)}};
+}
+
+json reply_json(const Operation& op, const std::optional<robstridectl::ReplyView>& reply,
+                const std::string& unreachable) {
+  if (!reply) {
+    return refusal_json(op, "unreachable", unreachable);
+  }
+  const bool ok = reply->status == dds::wire::to_wire(core::AdminStatus::ok);
+  json out{{"type", "reply"},
+           {"id", json::parse(op.id)},
+           {"op", op.op},
+           {"motor", op.request.motor},
+           {"ok", ok},
+           {"status", status_name(reply->status)},
+           {"message", reply->message}};
+  if (ok && (op.op == "param_get" || op.op == "param_set")) {
+    out["value"] = reply->value;
+  }
+  if (op.op == "param_get" || op.op == "param_set") {
+    const rp::ParamInfo* info = rp::find_parameter(op.request.param);
+    out["param"] = info != nullptr ? json(info->name) : json(op.request.param);
+  }
+  return out;
+}
+
+json refusal_json(const Operation& op, const std::string& status, const std::string& message) {
+  return json{{"type", "reply"}, {"id", json::parse(op.id)}, {"op", op.op},       {"motor", op.request.motor},
+              {"ok", false},     {"status", status},         {"message", message}};
+}
+
+json error_json(const std::string& reason, const std::string& id) {
+  return json{{"type", "error"}, {"reason", reason}, {"id", json::parse(id)}};
+}
+
+}  // namespace robstride_web

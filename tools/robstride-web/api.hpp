@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "daemon_client.hpp"
+#include "robstride/dds/messages.hpp"
+
+// The JSON messages of robstride-web's WebSocket API (docs/web.md): what a client may send,
+// checked here before anything reaches the daemon, and what the gateway sends.
+namespace robstride_web {
+
+inline constexpr int kApiVersion = 1;
+inline constexpr int kMaxStateHz = 200;
+inline constexpr std::size_t kMaxRequestIdChars = 64;
+
+struct Subscribe {
+  int state_hz = 0;  // 0: no state
+  bool events = false;
+  bool diagnostics = false;
+};
+
+struct Auth {
+  std::string token;
+};
+
+struct ParamsQuery {
+  std::string motor;
+};
+
+// An operation on the daemon: what robstridectl can ask, as one request.
+struct Operation {
+  std::string id = "null";  // the client's own tag as JSON text, echoed in the reply
+  std::string op;           // param_get, param_set, enable, disable, zero, save, estop, estop_release, clear_fault
+  robstride::dds::msg::Request request{};
+  bool writes = true;  // everything but param_get changes the motor or the daemon
+};
+
+// Bad input: the reason goes back to the client, with the id when one was readable.
+struct Invalid {
+  std::string reason;
+  std::string id = "null";  // the request's id as JSON text, when it was readable
+};
+
+using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, Operation, Invalid>;
+
+// Parses one text frame. Never throws: anything unusable is an Invalid that says why.
+ClientMessage parse_client_message(const std::string& text);
+
+// Server messages.
+nlohmann::json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstridectl::BusView>& layout);
+nlohmann::json state_json(const std::vector<robstridectl::BusView>& buses, bool daemon_alive);
+nlohmann::json event_json(const robstridectl::EventView& event);
+nlohmann::json diagnostics_json(const robstride::dds::msg::BusDiagnostics& diagnostics);
+// The parameter table for `model` (rs-00 …): index, name, type, unit, access, range for that model.
+std::optional<nlohmann::json> params_json(const std::string& motor, const std::string& model);
+// The daemon's reply to `op`, or, without one, that the daemon could not be reached.
+nlohmann::json reply_json(const Operation& op, const std::optional<robstridectl::ReplyView>& reply,
+                          const std::string& unreachable);
+// A reply that never reached the daemon: refused by the gateway (no token, queue full).
+nlohmann::json refusal_json(const Operation& op, const std::string& status, const std::string& message);
+nlohmann::json error_json(const std::string& reason, const std::string& id);
+
+}  // namespace robstride_web

@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "gateway.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "robstride/core/admin.hpp"
+#include "robstride/dds/wire.hpp"
+
+namespace robstride_web {
+
+namespace {
+
+// How often the follower looks for new samples: the fastest a client may ask for state.
+constexpr auto kFollowPeriod = std::chrono::microseconds(1'000'000 / kMaxStateHz);
+
+const robstride::security::Identity* identity_of(const GatewayOptions& options) {
+  return options.identity ? &*options.identity : nullptr;
+}
+
+}  // namespace
+
+Gateway::Gateway(const GatewayOptions& options, GatewaySink& sink)
+    : sink_(sink),
+      request_timeout_s_(options.request_timeout_s),
+      telemetry_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
+      requester_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
+      follower_([this] { follow(); }),
+      requests_([this] { carry_out(); }) {}
+
+Gateway::~Gateway() {
+  {
+    const std::lock_guard lock(jobs_mutex_);  // so the request thread cannot miss the wake-up
+    stopping_.store(true);
+  }
+  jobs_ready_.notify_one();
+  follower_.join();
+  requests_.join();
+}
+
+void Gateway::finish(Open& open, const nlohmann::json& reply) {
+  open.job.done(reply);
+  const std::lock_guard lock(jobs_mutex_);
+  --open_count_;
+}
+
+void Gateway::carry_out() {
+  std::vector<Open> open;
+  // The daemon answers within its own timeouts; beyond this the reply is not coming.
+  const double reply_wait_s = request_timeout_s_ + 2.0;
+  const auto reply_wait =
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(reply_wait_s));
+  while (!stopping_.load()) {
+    std::deque<Job> fresh;
+    {
+      std::unique_lock lock(jobs_mutex_);
+      // While replies are awaited, look for them every 2 ms; otherwise sleep until a job comes.
+      const auto ready = [this] { return stopping_.load() || !jobs_.empty(); };
+      if (open.empty()) {
+        jobs_ready_.wait(lock, ready);
+      } else {
+        jobs_ready_.wait_for(lock, std::chrono::milliseconds(2), ready);
+      }
+      fresh.swap(jobs_);
+    }
+    for (Job& job : fresh) {
+      Open sent{0, std::move(job), std::chrono::steady_clock::now() + reply_wait};
+      const auto id = requester_.post(sent.job.op.request);
+      if (!id) {
+        finish(sent, reply_json(sent.job.op, std::nullopt, requester_.unreachable_message()));
+        continue;
+      }
+      sent.request_id = *id;
+      open.push_back(std::move(sent));
+    }
+    requester_.take_replies([&](std::uint64_t request_id, const robstridectl::ReplyView& reply) {
+      if (reply.status == robstride::dds::wire::to_wire(robstride::core::AdminStatus::progress)) {
+        return;
+      }
+      const auto it = std::find_if(open.begin(), open.end(), [&](const Open& o) { return o.request_id == request_id; });
+      if (it != open.end()) {
+        finish(*it, reply_json(it->job.op, reply, ""));
+        open.erase(it);
+      }
+    });
+    const auto now = std::chrono::steady_clock::now();
+    const auto contest = requester_.contest_refusal();
+    std::erase_if(open, [&](Open& o) {
+      if (contest) {
+        finish(o, reply_json(o.job.op, contest, ""));
+        return true;
+      }
+      if (now < o.deadline) {
+        return false;
+      }
+      finish(o, refusal_json(o.job.op, "timeout",
+                             fmt::format("{}: no reply from robstrided in {:.1f} s; it may still carry it out: check "
+                                         "the motor's state",
+                                         o.job.op.op, reply_wait_s)));
+      return true;
+    });
+  }
+}
+
+void Gateway::follow() {
+  bool was_alive = false;
+  while (!stopping_.load()) {
+    bool changed = false;
+    telemetry_.take_state([&](const robstridectl::BusView& bus) {
+      const std::lock_guard lock(mutex_);
+      const auto it = std::find_if(buses_.begin(), buses_.end(), [&](const auto& b) { return b.bus == bus.bus; });
+      if (it == buses_.end()) {
+        buses_.push_back(bus);
+      } else {
+        *it = bus;
+      }
+      changed = true;
+    });
+    const bool alive = telemetry_.daemon_alive();
+    if (changed || alive != was_alive) {
+      const std::lock_guard lock(mutex_);
+      state_ = std::make_shared<const std::string>(state_json(buses_, alive).dump());
+    }
+    was_alive = alive;
+    telemetry_.take_events([&](const robstridectl::EventView& e) {
+      auto text = std::make_shared<const std::string>(event_json(e).dump());
+      {
+        const std::lock_guard lock(mutex_);
+        recent_events_.push_back(text);
+        if (recent_events_.size() > kRecentEvents) {
+          recent_events_.pop_front();
+        }
+      }
+      sink_.on_event(std::move(text));
+    });
+    telemetry_.take_diagnostics([&](const robstride::dds::msg::BusDiagnostics& d) {
+      sink_.on_diagnostics(std::make_shared<const std::string>(diagnostics_json(d).dump()));
+    });
+    std::this_thread::sleep_for(kFollowPeriod);
+  }
+}
+
+std::shared_ptr<const std::string> Gateway::latest_state() const {
+  const std::lock_guard lock(mutex_);
+  return state_;
+}
+
+std::vector<robstridectl::BusView> Gateway::layout() const {
+  const std::lock_guard lock(mutex_);
+  return buses_;
+}
+
+std::vector<std::shared_ptr<const std::string>> Gateway::recent_events() const {
+  const std::lock_guard lock(mutex_);
+  return {recent_events_.begin(), recent_events_.end()};
+}
+
+std::optional<std::string> Gateway::model_of(const std::string& motor) const {
+  const std::lock_guard lock(mutex_);
+  for (const auto& bus : buses_) {
+    for (const auto& m : bus.motors) {
+      if (m.name == motor || fmt::format("{}:{}", bus.bus, m.id) == motor) {
+        return m.model;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+bool Gateway::submit(Operation op, Done done) {
+  {
+    const std::lock_guard lock(jobs_mutex_);
+    if (open_count_ >= kQueueCapacity) {
+      return false;
+    }
+    ++open_count_;
+    jobs_.push_back(Job{std::move(op), std::move(done)});
+  }
+  jobs_ready_.notify_one();
+  return true;
+}
+
+}  // namespace robstride_web

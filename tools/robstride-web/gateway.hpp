@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "api.hpp"
+#include "daemon_client.hpp"
+#include "robstride/security/identity.hpp"
+
+namespace robstride_web {
+
+struct GatewayOptions {
+  int domain = 0;
+  std::string prefix = "rt/robstride/";
+  double request_timeout_s = 5.0;
+  std::optional<robstride::security::Identity> identity;  // DDS Security: the gateway's own identity and role
+};
+
+// What the gateway hands to the web side. Called from the gateway's threads: implementations
+// post to their own.
+class GatewaySink {
+ public:
+  virtual void on_event(std::shared_ptr<const std::string> event) = 0;
+  virtual void on_diagnostics(std::shared_ptr<const std::string> diagnostics) = 0;
+
+ protected:
+  GatewaySink() = default;
+  GatewaySink(const GatewaySink&) = default;
+  GatewaySink& operator=(const GatewaySink&) = default;
+  virtual ~GatewaySink() = default;
+};
+
+// robstride-web's side of the daemon's DDS topics: one thread follows state, events and
+// diagnostics (keeping only the newest state, so memory stays flat whatever the rate); another
+// sends operations the moment they come, in the order they came, and matches the replies as
+// they arrive. So a disable sent after an enable is never overtaken by it, and a stop never
+// waits behind a slow parameter store. The queue and the operations open are bounded.
+class Gateway {
+ public:
+  static constexpr std::size_t kQueueCapacity = 64;  // operations waiting to be sent, or for their reply
+  static constexpr std::size_t kRecentEvents = 64;
+  using Done = std::function<void(nlohmann::json reply)>;
+
+  Gateway(const GatewayOptions& options, GatewaySink& sink);
+  Gateway(const Gateway&) = delete;
+  Gateway& operator=(const Gateway&) = delete;
+  Gateway(Gateway&&) = delete;
+  Gateway& operator=(Gateway&&) = delete;
+  ~Gateway();
+
+  // The newest state as a JSON text (nothing before the first sample), and the motors it lists.
+  [[nodiscard]] std::shared_ptr<const std::string> latest_state() const;
+  [[nodiscard]] std::vector<robstridectl::BusView> layout() const;
+  // The newest events, oldest first, for a client that just subscribed.
+  [[nodiscard]] std::vector<std::shared_ptr<const std::string>> recent_events() const;
+  // The model of `motor` (a name or BUS:ID) as the daemon's state says, if it knows the motor.
+  [[nodiscard]] std::optional<std::string> model_of(const std::string& motor) const;
+
+  // Queues `op`; `done` gets the daemon's reply (or why there was none) on a gateway thread.
+  // False, without calling `done`, when the queue is full.
+  bool submit(Operation op, Done done);
+
+ private:
+  struct Job {
+    Operation op;
+    Done done;
+  };
+  struct Open {
+    std::uint64_t request_id = 0;
+    Job job;
+    std::chrono::steady_clock::time_point deadline;
+  };
+
+  void follow();
+  void carry_out();
+  void finish(Open& open, const nlohmann::json& reply);
+
+  GatewaySink& sink_;
+  double request_timeout_s_;
+  robstridectl::DaemonClient telemetry_;
+  robstridectl::DaemonClient requester_;
+  mutable std::mutex mutex_;
+  std::shared_ptr<const std::string> state_;
+  std::vector<robstridectl::BusView> buses_;
+  std::deque<std::shared_ptr<const std::string>> recent_events_;
+  std::mutex jobs_mutex_;
+  std::condition_variable jobs_ready_;
+  std::deque<Job> jobs_;
+  std::size_t open_count_ = 0;  // under jobs_mutex_: operations sent, reply not yet in
+  std::atomic<bool> stopping_{false};
+  std::thread follower_;
+  std::thread requests_;
+};
+
+}  // namespace robstride_web

@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: Apache-2.0
+// robstride-web: the dashboard and a WebSocket/JSON gateway to a running robstrided. A DDS
+// client of the daemon like robstridectl, in its own process: whatever happens here, the
+// daemon's bus threads, limits and watchdogs are not touched.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <array>
+#include <boost/asio/signal_set.hpp>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include "gateway.hpp"
+#include "robstride/cli_docs/cli_docs.hpp"
+#include "robstride/dds/default_config.hpp"
+#include "robstride/security/identity.hpp"
+#include "robstride/version.hpp"
+#include "server.hpp"
+
+namespace {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+
+constexpr int kExitUsage = 2;
+
+tcp::endpoint parse_listen(const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
+    throw CLI::ValidationError("--listen", fmt::format("'{}' is not ADDR:PORT (127.0.0.1:8080)", text));
+  }
+  std::string address = text.substr(0, colon);
+  if (address.size() > 2 && address.front() == '[' && address.back() == ']') {
+    address = address.substr(1, address.size() - 2);
+  }
+  boost::system::error_code ec;
+  const auto ip = asio::ip::make_address(address, ec);
+  const std::string port_text = text.substr(colon + 1);
+  char* end = nullptr;
+  const long port = std::strtol(port_text.c_str(), &end, 10);
+  if (ec || *end != '\0' || port < 0 || port > 65535) {
+    throw CLI::ValidationError("--listen", fmt::format("'{}' is not ADDR:PORT with a numeric address (127.0.0.1:8080, "
+                                                       "[::1]:8080, 0.0.0.0:8080) and a port 0..65535",
+                                                       text));
+  }
+  return {ip, static_cast<unsigned short>(port)};
+}
+
+std::filesystem::path installed_web_root() {
+  std::array<char, 4096> exe{};
+  const ssize_t n = ::readlink("/proc/self/exe", exe.data(), exe.size() - 1);
+  const std::filesystem::path bin = n > 0 ? std::filesystem::path(std::string(exe.data(), static_cast<std::size_t>(n)))
+                                          : std::filesystem::path("/usr/bin/robstride-web");
+  return bin.parent_path().parent_path() / "share" / "robstrided" / "web";
+}
+
+const robstride::cli_docs::ManPageText kManPage{
+    "live dashboard and WebSocket/JSON gateway for robstrided",
+    "robstride-web serves a live dashboard of a running robstrided and a WebSocket/JSON API to it (docs/web.md). It "
+    "is a DDS client of the daemon, like robstridectl: state, events, diagnostics and parameters, and the same "
+    "operations (param get/set, enable, disable, clear-fault, zero, save, e-stop and release), answered with the "
+    "daemon's own replies. It listens on loopback unless told otherwise. Writes need the token in --token-file, a "
+    "file only its owner and group may read; without one the gateway is read-only.",
+    "/usr/share/robstrided/web  the dashboard's files", "robstridectl(1), robstrided(8)"};
+
+int run(int argc, char** argv) {
+  robstride::dds::default_to_installed_config();
+  CLI::App app{"robstride-web: live dashboard and WebSocket/JSON gateway for robstrided"};
+  app.set_version_flag("--version", std::string(robstride::kVersion));
+  app.footer(
+      "Exit codes: 0 stopped by SIGINT or SIGTERM; 1 it could not start (the message says why); 2 the command line is "
+      "wrong.");
+  std::string listen = "127.0.0.1:8080";
+  std::string token_file;
+  std::string web_root = installed_web_root().string();
+  std::string keystore;
+  std::string identity;
+  robstride_web::GatewayOptions gateway_options;
+  std::size_t max_clients = 16;
+  app.add_option("--listen", listen, "ADDR:PORT to serve on; beyond loopback only when you say so (port 0: any free)")
+      ->capture_default_str();
+  app.add_option("--token-file", token_file,
+                 "File with the token that unlocks writes (mode 640 or stricter); without it the gateway is read-only")
+      ->check(CLI::ExistingFile);
+  app.add_option("--web-root", web_root, "Directory of the dashboard's files")->capture_default_str();
+  app.add_option("--domain", gateway_options.domain, "DDS domain of the daemon")->capture_default_str();
+  app.add_option("--prefix", gateway_options.prefix, "The daemon's topic prefix")->capture_default_str();
+  app.add_option("--timeout", gateway_options.request_timeout_s, "Seconds to wait for the daemon's reply")
+      ->check(CLI::Range(0.1, 600.0))
+      ->capture_default_str();
+  app.add_option("--max-clients", max_clients, "WebSocket clients served at once")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--keystore", keystore,
+                 "DDS Security keystore (default: $ROS_SECURITY_KEYSTORE, else /etc/robstrided/keystore)");
+  app.add_option("--identity", identity,
+                 "Join a secured domain as this identity of the keystore: the gateway writes with its role");
+  robstride::cli_docs::add_man_page_flag(app, "robstride-web", 1, robstride::kVersion, kManPage);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  }
+
+  robstride_web::ServerOptions server_options;
+  try {
+    server_options.listen = parse_listen(listen);
+  } catch (const CLI::ValidationError& e) {
+    std::cerr << "robstride-web: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  server_options.web_root = web_root;
+  server_options.max_sessions = max_clients;
+  if (!std::filesystem::is_regular_file(server_options.web_root / "index.html")) {
+    std::cerr << fmt::format(
+        "robstride-web: no dashboard in {} (index.html is missing): build it (cmake --build build) or pass "
+        "--web-root\n",
+        web_root);
+    return 1;
+  }
+  if (!token_file.empty()) {
+    server_options.token = robstride_web::WriteToken::from_file(token_file);
+  }
+  if (!identity.empty()) {
+    gateway_options.identity = robstride::security::load_identity(
+        keystore.empty() ? robstride::security::default_keystore() : std::filesystem::path(keystore), identity);
+  }
+
+  asio::io_context io;
+  robstride_web::Server server(io, server_options);
+  robstride_web::Gateway gateway(gateway_options, server);
+  server.start(gateway);
+  asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&io](const boost::system::error_code&, int) { io.stop(); });
+
+  const auto where = server.local_endpoint();
+  const std::string host =
+      where.address().is_v6() ? "[" + where.address().to_string() + "]" : where.address().to_string();
+  std::cout << fmt::format(
+                   "robstride-web: serving http://{}:{}/ ({}); writes {}; daemon topics {} on DDS domain {}{}\n", host,
+                   where.port(), server.loopback_only() ? "loopback only" : "reachable from the network",
+                   server_options.token ? fmt::format("need the token in {}", token_file)
+                                        : std::string("off (read-only: no --token-file)"),
+                   gateway_options.prefix, gateway_options.domain,
+                   gateway_options.identity ? fmt::format(", as identity {}", identity) : std::string())
+            << std::flush;
+  if (!server.loopback_only() && !server_options.token) {
+    std::cerr << "robstride-web: listening beyond loopback: anyone who reaches this port sees the motors' state\n";
+  }
+  io.run();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "robstride-web: " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,475 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "server.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <chrono>
+#include <deque>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace robstride_web {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxMessageBytes = std::size_t{16} * 1024;
+constexpr std::uint32_t kMaxHeaderBytes = 8U * 1024U;
+constexpr std::uint64_t kMaxBodyBytes = std::uint64_t{8} * 1024;
+constexpr std::size_t kMaxQueuedMessages = 1024;  // events, replies, diagnostics a slow client has not taken
+constexpr int kMaxFailedAuths = 5;
+constexpr int kMaxOperationsInFlight = 8;
+
+std::string_view content_type(const std::filesystem::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext == ".html") {
+    return "text/html; charset=utf-8";
+  }
+  if (ext == ".js") {
+    return "text/javascript; charset=utf-8";
+  }
+  if (ext == ".css") {
+    return "text/css; charset=utf-8";
+  }
+  if (ext == ".svg") {
+    return "image/svg+xml";
+  }
+  if (ext == ".png") {
+    return "image/png";
+  }
+  return "application/octet-stream";
+}
+
+auto shared_text(const json& message) { return std::make_shared<const std::string>(message.dump()); }
+
+}  // namespace
+
+std::optional<std::filesystem::path> static_file(const std::filesystem::path& root, const std::string& target) {
+  std::string path = target.substr(0, target.find_first_of("?#"));
+  if (path.empty() || path.front() != '/' || path.find("..") != std::string::npos ||
+      path.find("//") != std::string::npos) {
+    return std::nullopt;
+  }
+  const bool plain = std::all_of(path.begin(), path.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+           c == '-' || c == '/';
+  });
+  if (!plain) {
+    return std::nullopt;
+  }
+  if (path == "/") {
+    path = "/index.html";
+  }
+  return root / path.substr(1);
+}
+
+// One WebSocket client of the API (docs/web.md).
+class WsSession : public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(tcp::socket socket, Server& server) : ws_(std::move(socket)), server_(server), state_timer_(server.io()) {}
+
+  void start(http::request<http::string_body> request) {
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.read_message_max(kMaxMessageBytes);
+    ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
+      if (!ec) {
+        self->send(shared_text(
+            welcome_json(self->server_.options().token.has_value(), false, self->server_.gateway().layout())));
+        self->read();
+      }
+    });
+  }
+
+  void deliver_event(const std::shared_ptr<const std::string>& event) {
+    if (subscription_.events) {
+      send(event);
+    }
+  }
+  void deliver_diagnostics(const std::shared_ptr<const std::string>& diagnostics) {
+    if (subscription_.diagnostics) {
+      send(diagnostics);
+    }
+  }
+
+ private:
+  void read() {
+    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) {
+        self->closed_ = true;
+        self->state_timer_.cancel();
+        return;
+      }
+      if (!self->ws_.got_text()) {
+        self->send(shared_text(error_json("binary frames are not part of the API: send JSON text", "null")));
+      } else {
+        self->handle(beast::buffers_to_string(self->buffer_.data()));
+      }
+      self->buffer_.consume(self->buffer_.size());
+      self->read();
+    });
+  }
+
+  void handle(const std::string& text) {
+    std::visit([this](auto&& message) { on(std::forward<decltype(message)>(message)); }, parse_client_message(text));
+  }
+
+  void on(Subscribe s) {
+    const bool events_before = subscription_.events;
+    subscription_ = s;
+    send(shared_text(
+        json{{"type", "subscribed"}, {"state_hz", s.state_hz}, {"events", s.events}, {"diagnostics", s.diagnostics}}));
+    if (s.events && !events_before) {
+      for (const auto& event : server_.gateway().recent_events()) {
+        send(event);
+      }
+    }
+    state_timer_.cancel();
+    if (s.state_hz > 0) {
+      tick(++subscription_generation_);
+    }
+  }
+
+  void on(const Auth& a) {
+    if (!server_.options().token) {
+      send(shared_text(json{{"type", "auth"},
+                            {"ok", false},
+                            {"reason", "this gateway is read-only: it was started without --token-file"}}));
+      return;
+    }
+    if (server_.options().token->matches(a.token)) {
+      authorized_ = true;
+      send(shared_text(json{{"type", "auth"}, {"ok", true}}));
+      return;
+    }
+    send(shared_text(json{{"type", "auth"}, {"ok", false}, {"reason", "wrong token"}}));
+    if (++failed_auths_ >= kMaxFailedAuths) {
+      close(websocket::close_code::policy_error, "too many wrong tokens");
+    }
+  }
+
+  void on(const ParamsQuery& q) {
+    const auto model = server_.gateway().model_of(q.motor);
+    const auto table = model ? params_json(q.motor, *model) : std::nullopt;
+    if (!table) {
+      send(shared_text(error_json(
+          fmt::format("params: the daemon's state names no motor '{}' (a name or BUS:ID from the state)", q.motor),
+          "null")));
+      return;
+    }
+    send(shared_text(*table));
+  }
+
+  void on(Operation op) {
+    if (op.writes && !server_.options().token) {
+      send(shared_text(refusal_json(
+          op, "refused",
+          fmt::format("{}: this gateway is read-only (started without --token-file); nothing was sent", op.op))));
+      return;
+    }
+    if (op.writes && !authorized_) {
+      send(shared_text(refusal_json(
+          op, "refused",
+          fmt::format(R"({}: writes need the token: send {{"type":"auth","token":...}} first; nothing was sent)",
+                      op.op))));
+      return;
+    }
+    if (in_flight_ >= kMaxOperationsInFlight) {
+      send(shared_text(
+          refusal_json(op, "busy",
+                       fmt::format("{}: {} operations of this client are still waiting; wait for their replies", op.op,
+                                   kMaxOperationsInFlight))));
+      return;
+    }
+    Operation copy = op;
+    auto done = [weak = weak_from_this(), &io = server_.io()](json reply) {
+      asio::post(io, [weak, text = shared_text(reply)] {
+        if (auto self = weak.lock()) {
+          --self->in_flight_;
+          self->send(text);
+        }
+      });
+    };
+    if (!server_.gateway().submit(std::move(copy), std::move(done))) {
+      send(shared_text(refusal_json(op, "busy",
+                                    fmt::format("{}: too many operations are waiting for the daemon; "
+                                                "try again",
+                                                op.op))));
+      return;
+    }
+    ++in_flight_;
+  }
+
+  void on(const Invalid& bad) { send(shared_text(error_json(bad.reason, bad.id))); }
+
+  // State at the client's rate: the newest, and only when nothing else is still being sent to
+  // it, so a slow client gets fewer states rather than a growing queue.
+  void tick(std::uint64_t generation) {
+    state_timer_.expires_after(std::chrono::microseconds(1'000'000 / subscription_.state_hz));
+    state_timer_.async_wait([self = shared_from_this(), generation](beast::error_code ec) {
+      if (ec || self->closed_ || generation != self->subscription_generation_ || self->subscription_.state_hz == 0) {
+        return;
+      }
+      const auto state = self->server_.gateway().latest_state();
+      if (state && state != self->last_state_ && self->queue_.empty()) {
+        self->last_state_ = state;
+        self->send(state);
+      }
+      self->tick(generation);
+    });
+  }
+
+  void send(std::shared_ptr<const std::string> text) {
+    if (closed_) {
+      return;
+    }
+    if (queue_.size() >= kMaxQueuedMessages) {
+      close(websocket::close_code::policy_error, "the client does not read its messages");
+      return;
+    }
+    queue_.push_back(std::move(text));
+    if (queue_.size() == 1) {
+      write();
+    }
+  }
+
+  void write() {
+    ws_.text(true);
+    ws_.async_write(asio::buffer(*queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (ec) {
+        self->closed_ = true;
+        self->queue_.clear();
+        return;
+      }
+      self->queue_.pop_front();
+      if (!self->queue_.empty()) {
+        self->write();
+      } else if (self->close_reason_) {
+        self->close_now();
+      }
+    });
+  }
+
+  // Nothing more is sent; the message being written (its buffer is in use) goes first, then the close.
+  void close(websocket::close_code code, const char* reason) {
+    if (close_reason_) {
+      return;
+    }
+    closed_ = true;
+    close_reason_ = websocket::close_reason(code, reason);
+    state_timer_.cancel();
+    if (queue_.empty()) {
+      close_now();
+    } else {
+      queue_.erase(queue_.begin() + 1, queue_.end());
+    }
+  }
+
+  void close_now() {
+    ws_.async_close(*close_reason_, [self = shared_from_this()](beast::error_code) {});
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  Server& server_;
+  asio::steady_timer state_timer_;
+  beast::flat_buffer buffer_;
+  std::deque<std::shared_ptr<const std::string>> queue_;
+  std::shared_ptr<const std::string> last_state_;
+  Subscribe subscription_;
+  std::uint64_t subscription_generation_ = 0;
+  int failed_auths_ = 0;
+  int in_flight_ = 0;
+  std::optional<websocket::close_reason> close_reason_;  // set once a close is decided
+  bool authorized_ = false;
+  bool closed_ = false;
+};
+
+namespace {
+
+// One HTTP connection: static files, or the upgrade to /ws.
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket socket, Server& server) : stream_(std::move(socket)), server_(server) {}
+
+  void read() {
+    parser_.emplace();
+    parser_->header_limit(kMaxHeaderBytes);
+    parser_->body_limit(kMaxBodyBytes);
+    stream_.expires_after(std::chrono::seconds(30));
+    http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (!ec) {
+        self->handle(self->parser_->release());
+      }
+    });
+  }
+
+ private:
+  void handle(http::request<http::string_body> request) {
+    const std::string host(request[http::field::host]);
+    if (!server_.host_allowed(host)) {
+      respond(request, http::status::forbidden,
+              fmt::format("Host '{}' is not this gateway's name: open http://{}/ instead\n", host,
+                          server_.local_endpoint().address().to_string() + ":" +
+                              std::to_string(server_.local_endpoint().port())));
+      return;
+    }
+    const std::string target(request.target());
+    if (websocket::is_upgrade(request)) {
+      upgrade(std::move(request), host, target);
+      return;
+    }
+    if (request.method() != http::verb::get && request.method() != http::verb::head) {
+      respond(request, http::status::method_not_allowed, "only GET: the API is the WebSocket on /ws\n");
+      return;
+    }
+    const auto file = static_file(server_.options().web_root, target);
+    std::ifstream in;
+    if (file) {
+      in.open(*file, std::ios::binary);
+    }
+    if (!file || !in || std::filesystem::is_directory(*file)) {
+      respond(request, http::status::not_found, "not found\n");
+      return;
+    }
+    std::stringstream body;
+    body << in.rdbuf();
+    respond(request, http::status::ok, body.str(), content_type(*file));
+  }
+
+  void upgrade(http::request<http::string_body> request, const std::string& host, const std::string& target) {
+    const std::string origin(request[http::field::origin]);
+    if (target != "/ws") {
+      respond(request, http::status::not_found, "the WebSocket API is on /ws\n");
+      return;
+    }
+    // A browser names the page that opens a WebSocket: only this gateway's own page may.
+    if (!origin.empty() && origin != "http://" + host) {
+      respond(request, http::status::forbidden,
+              fmt::format("a page from {} may not open this gateway's WebSocket\n", origin));
+      return;
+    }
+    if (!server_.has_room()) {
+      respond(
+          request, http::status::service_unavailable,
+          fmt::format("{} WebSocket clients are open, the most this gateway serves\n", server_.options().max_sessions));
+      return;
+    }
+    stream_.expires_never();
+    auto session = std::make_shared<WsSession>(stream_.release_socket(), server_);
+    server_.admit(session);
+    session->start(std::move(request));
+  }
+
+  void respond(const http::request<http::string_body>& request, http::status status, std::string body,
+               std::string_view type = "text/plain; charset=utf-8") {
+    auto response = std::make_shared<http::response<http::string_body>>(status, request.version());
+    response->set(http::field::server, "robstride-web");
+    response->set(http::field::content_type, type);
+    response->set(http::field::cache_control, "no-store");
+    response->set("X-Content-Type-Options", "nosniff");
+    response->set("Content-Security-Policy",
+                  "default-src 'self'; connect-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; "
+                  "frame-ancestors 'none'");
+    response->keep_alive(request.keep_alive());
+    response->body() = request.method() == http::verb::head ? std::string() : std::move(body);
+    response->prepare_payload();
+    http::async_write(stream_, *response, [self = shared_from_this(), response](beast::error_code ec, std::size_t) {
+      if (!ec && response->keep_alive()) {
+        self->read();
+      } else {
+        beast::error_code ignored;
+        self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+      }
+    });
+  }
+
+  beast::tcp_stream stream_;
+  Server& server_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+};
+
+}  // namespace
+
+Server::Server(asio::io_context& io, ServerOptions options)
+    : io_(io), options_(std::move(options)), acceptor_(io, options_.listen) {
+  if (loopback_only()) {
+    const auto port = std::to_string(local_endpoint().port());
+    allowed_hosts_ = {"127.0.0.1:" + port, "localhost:" + port, "[::1]:" + port,
+                      local_endpoint().address().to_string() + ":" + port};
+  }
+}
+
+Server::~Server() = default;
+
+void Server::start(Gateway& gateway) {
+  gateway_ = &gateway;
+  accept();
+}
+
+tcp::endpoint Server::local_endpoint() const { return acceptor_.local_endpoint(); }
+
+bool Server::loopback_only() const { return local_endpoint().address().is_loopback(); }
+
+bool Server::host_allowed(const std::string& host) const {
+  return allowed_hosts_.empty() ||
+         std::find(allowed_hosts_.begin(), allowed_hosts_.end(), host) != allowed_hosts_.end();
+}
+
+bool Server::has_room() {
+  std::erase_if(sessions_, [](const auto& s) { return s.expired(); });
+  if (sessions_.size() >= options_.max_sessions) {
+    std::cerr << fmt::format("robstride-web: refused a WebSocket client: {} are open (the most it serves)\n",
+                             sessions_.size());
+    return false;
+  }
+  return true;
+}
+
+void Server::admit(const std::shared_ptr<WsSession>& session) { sessions_.push_back(session); }
+
+void Server::accept() {
+  acceptor_.async_accept(io_, [this](beast::error_code ec, tcp::socket socket) {
+    if (ec) {
+      if (ec != asio::error::operation_aborted) {
+        accept();
+      }
+      return;
+    }
+    std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    accept();
+  });
+}
+
+template <typename Deliver>
+void Server::each_session(Deliver deliver) {
+  for (const auto& weak : sessions_) {
+    if (auto session = weak.lock()) {
+      deliver(*session);
+    }
+  }
+}
+
+void Server::on_event(std::shared_ptr<const std::string> event) {
+  asio::post(io_, [this, event = std::move(event)] { each_session([&](WsSession& s) { s.deliver_event(event); }); });
+}
+
+void Server::on_diagnostics(std::shared_ptr<const std::string> diagnostics) {
+  asio::post(io_, [this, diagnostics = std::move(diagnostics)] {
+    each_session([&](WsSession& s) { s.deliver_diagnostics(diagnostics); });
+  });
+}
+
+}  // namespace robstride_web

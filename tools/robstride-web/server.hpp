@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gateway.hpp"
+#include "token.hpp"
+
+namespace robstride_web {
+
+struct ServerOptions {
+  boost::asio::ip::tcp::endpoint listen{boost::asio::ip::make_address("127.0.0.1"), 8080};
+  std::filesystem::path web_root;
+  std::optional<WriteToken> token;  // none: read-only
+  std::size_t max_sessions = 16;
+};
+
+class WsSession;
+
+// HTTP (the dashboard's static files, nothing else) and the WebSocket API on /ws, on one
+// io_context thread: sessions are touched only there. Every browser-facing check lives here:
+// the Host header (a page on another site cannot reach a loopback gateway by DNS rebinding),
+// the Origin of a WebSocket (another site's page cannot open one), message size, sessions,
+// and each session's send queue (state is dropped for a slow client, never queued).
+class Server final : public GatewaySink {
+ public:
+  Server(boost::asio::io_context& io, ServerOptions options);
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+  Server(Server&&) = delete;
+  Server& operator=(Server&&) = delete;
+  ~Server() override;
+
+  // Starts accepting; the gateway must outlive the io_context's run().
+  void start(Gateway& gateway);
+  [[nodiscard]] boost::asio::ip::tcp::endpoint local_endpoint() const;
+  [[nodiscard]] bool loopback_only() const;
+
+  void on_event(std::shared_ptr<const std::string> event) override;
+  void on_diagnostics(std::shared_ptr<const std::string> diagnostics) override;
+
+  // ---- the io_context thread ----
+  [[nodiscard]] bool host_allowed(const std::string& host) const;
+  [[nodiscard]] const ServerOptions& options() const { return options_; }
+  [[nodiscard]] Gateway& gateway() const { return *gateway_; }
+  [[nodiscard]] boost::asio::io_context& io() const { return io_; }
+  // False (and said on stderr) when max_sessions are open.
+  bool has_room();
+  void admit(const std::shared_ptr<WsSession>& session);
+
+ private:
+  void accept();
+  template <typename Deliver>
+  void each_session(Deliver deliver);
+
+  boost::asio::io_context& io_;
+  ServerOptions options_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  Gateway* gateway_ = nullptr;
+  std::vector<std::weak_ptr<WsSession>> sessions_;
+  std::vector<std::string> allowed_hosts_;  // empty: any (listening beyond loopback)
+};
+
+// The file under `root` that `target` (an HTTP request target) names, or nothing for a target
+// that is not a plain path of letters, digits, '.', '_', '-' and '/' without "..".
+std::optional<std::filesystem::path> static_file(const std::filesystem::path& root, const std::string& target);
+
+}  // namespace robstride_web

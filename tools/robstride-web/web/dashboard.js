@@ -1,0 +1,452 @@
+// SPDX-License-Identifier: Apache-2.0
+// The robstrided dashboard: one WebSocket to robstride-web (docs/web.md). Messages only update
+// data; drawing happens once per animation frame, so a fast state stream costs the page one
+// render per frame however many states arrive.
+'use strict';
+
+(() => {
+  const $ = (id) => document.getElementById(id);
+  // Counters the browser test reads; nothing here depends on them.
+  const dash = (window.robstrideDashboard = {
+    states: 0, renders: 0, frames: 0, connected: false, writes: '?', authorized: false,
+    motors: [], params: {}, lastReply: null,
+    // The newest time on the position plot: it grows while the plots move.
+    plotEnd: () => (charts['plot-position'] ? charts['plot-position'].data[0].at(-1) ?? null : null),
+  });
+
+  const QUANTITIES = [
+    { key: 'position', title: 'position', unit: 'rad' },
+    { key: 'velocity', title: 'velocity', unit: 'rad/s' },
+    { key: 'torque', title: 'torque', unit: 'N·m' },
+    { key: 'temperature', title: 'temperature', unit: '°C' },
+  ];
+  const COLOURS = ['#1565c0', '#c62828', '#2e7d32', '#6a1b9a', '#ef6c00', '#00838f', '#5d4037', '#ad1457'];
+
+  let ws = null;
+  let nextId = 1;
+  const waiting = new Map();
+  let motors = [];        // [{bus, name, id, model}] in the daemon's order
+  let latest = new Map(); // name -> newest motor state
+  let layoutKey = '';
+  let times = [];
+  let values = {};        // quantity -> [per motor array]
+  let buses = [];
+  let busTimes = [];
+  let busLoad = [];       // per bus array
+  let busError = [];
+  let dirty = false;
+  let busDirty = false;
+  let paused = false;
+  let windowSeconds = Number($('window-seconds').value);
+  const charts = {};
+  const zoomed = {};
+  let paramsMotor = null;
+
+  function log(text, refused) {
+    const item = document.createElement('li');
+    item.textContent = `${new Date().toLocaleTimeString()}  ${text}`;
+    if (refused) item.className = 'refused';
+    const list = $('log');
+    list.prepend(item);
+    while (list.children.length > 200) list.lastChild.remove();
+  }
+
+  // ---- the connection ----
+  function connect() {
+    ws = new WebSocket(`ws://${location.host}/ws`);
+    ws.onopen = () => {
+      dash.connected = true;
+      send({ type: 'subscribe', state_hz: Number($('state-hz').value), events: true, diagnostics: true });
+      const token = sessionStorage.getItem('robstride-web-token');
+      if (token) send({ type: 'auth', token });
+      showConnection('connected', 'good');
+    };
+    ws.onmessage = (event) => handle(JSON.parse(event.data));
+    ws.onclose = () => {
+      dash.connected = false;
+      dash.authorized = false;
+      showWrites();
+      showConnection('disconnected: retrying', 'bad');
+      for (const [, done] of waiting) done({ ok: false, status: 'unreachable', message: 'connection lost' });
+      waiting.clear();
+      setTimeout(connect, 1000);
+    };
+  }
+
+  function send(message) {
+    if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(message));
+  }
+
+  function showConnection(text, kind) {
+    const badge = $('connection');
+    badge.textContent = text;
+    badge.className = `badge ${kind}`;
+  }
+
+  function showWrites() {
+    const badge = $('writes');
+    const unlock = $('unlock');
+    if (dash.writes === 'read-only') {
+      badge.textContent = 'read-only';
+      badge.className = 'badge';
+      unlock.hidden = true;
+    } else if (dash.authorized) {
+      badge.textContent = 'writes unlocked';
+      badge.className = 'badge good';
+      unlock.hidden = true;
+    } else {
+      badge.textContent = 'writes locked';
+      badge.className = 'badge warn';
+      unlock.hidden = false;
+    }
+    const allowed = dash.authorized;
+    for (const button of document.querySelectorAll('button[data-writes]')) {
+      button.disabled = !allowed;
+      button.title = allowed ? '' : (dash.writes === 'read-only'
+        ? 'robstride-web runs read-only (no --token-file)' : 'unlock writes with the token first');
+    }
+  }
+
+  function handle(message) {
+    switch (message.type) {
+      case 'welcome':
+        dash.writes = message.writes;
+        showWrites();
+        break;
+      case 'state':
+        onState(message);
+        break;
+      case 'event':
+        log(`${message.bus} ${message.motor || ''} ${message.kind}: ${message.message}`,
+          message.kind.startsWith('rejected'));
+        break;
+      case 'diagnostics':
+        onDiagnostics(message);
+        break;
+      case 'params':
+        showParams(message);
+        break;
+      case 'reply': {
+        dash.lastReply = message;
+        const done = waiting.get(message.id);
+        waiting.delete(message.id);
+        if (done) done(message);
+        break;
+      }
+      case 'auth':
+        dash.authorized = message.ok;
+        if (!message.ok) {
+          sessionStorage.removeItem('robstride-web-token');
+          log(`unlock refused: ${message.reason}`, true);
+        }
+        showWrites();
+        break;
+      case 'error':
+        log(`refused: ${message.reason}`, true);
+        break;
+      default:
+        break;
+    }
+  }
+
+  // ---- state and plots ----
+  function onState(message) {
+    dash.states += 1;
+    showConnection(message.stale ? 'daemon silent (stale state)' : 'connected', message.stale ? 'warn' : 'good');
+    const listed = [];
+    for (const bus of message.buses) {
+      for (const m of bus.motors) listed.push({ bus: bus.bus, name: m.name, id: m.id, model: m.model, state: m });
+    }
+    const key = listed.map((m) => `${m.bus}/${m.name}/${m.id}`).join(',');
+    if (key !== layoutKey) {
+      layoutKey = key;
+      motors = listed.map(({ bus, name, id, model }) => ({ bus, name, id, model }));
+      dash.motors = motors.map((m) => m.name);
+      buildMotorCards();
+      resetSeries();
+      buildCharts();
+    }
+    for (const m of listed) latest.set(m.name, m.state);
+    if (paused) return;
+    times.push(Date.now() / 1000);
+    for (const q of QUANTITIES) {
+      listed.forEach((m, i) => values[q.key][i].push(m.state[q.key]));
+    }
+    dirty = true;
+  }
+
+  function onDiagnostics(d) {
+    let index = buses.indexOf(d.bus);
+    if (index < 0) {
+      buses.push(d.bus);
+      busLoad.push([]);
+      busError.push([]);
+      busTimes = [];
+      busLoad = buses.map(() => []);
+      busError = buses.map(() => []);
+      buildBusCharts();
+      index = buses.indexOf(d.bus);
+    }
+    if (paused) return;
+    // One sample per arrival: a bus's newest load and p99, the others' carried forward.
+    busTimes.push(Date.now() / 1000);
+    buses.forEach((_, i) => {
+      const last = (series, fallback) => (series.length ? series[series.length - 1] : fallback);
+      busLoad[i].push(i === index ? d.bus_load * 100 : last(busLoad[i], null));
+      busError[i].push(i === index ? d.period_error_p99_us : last(busError[i], null));
+    });
+    busDirty = true;
+  }
+
+  function resetSeries() {
+    times = [];
+    values = {};
+    for (const q of QUANTITIES) values[q.key] = motors.map(() => []);
+  }
+
+  function trim(timeArray, arrays) {
+    const oldest = Date.now() / 1000 - windowSeconds;
+    let drop = 0;
+    while (drop < timeArray.length && timeArray[drop] < oldest) drop += 1;
+    if (drop > 0) {
+      timeArray.splice(0, drop);
+      for (const a of arrays) a.splice(0, drop);
+    }
+  }
+
+  function chartOptions(title, unit, names, element) {
+    return {
+      title: `${title} (${unit})`,
+      width: Math.max(element.clientWidth - 10, 300),
+      height: 200,
+      scales: { x: { time: true } },
+      series: [{}, ...names.map((name, i) => ({ label: name, stroke: COLOURS[i % COLOURS.length], width: 1.5 }))],
+      axes: [{}, { size: 60 }],
+      cursor: { drag: { x: true, y: false } },
+      hooks: { setSelect: [(u) => { if (u.select.width > 0) zoomed[title] = true; }] },
+    };
+  }
+
+  function makeChart(id, title, unit, names) {
+    const element = $(id);
+    if (charts[id]) charts[id].destroy();
+    element.textContent = '';
+    const chart = new uPlot(chartOptions(title, unit, names, element), [[], ...names.map(() => [])], element);
+    chart.over.addEventListener('dblclick', () => { zoomed[title] = false; });
+    charts[id] = chart;
+    return chart;
+  }
+
+  function buildCharts() {
+    for (const q of QUANTITIES) makeChart(`plot-${q.key}`, q.title, q.unit, motors.map((m) => m.name));
+  }
+
+  function buildBusCharts() {
+    makeChart('plot-bus-load', 'bus load', '%', buses);
+    makeChart('plot-period-error', 'period error p99', 'µs', buses);
+  }
+
+  function render() {
+    dash.frames += 1;
+    if (!paused && dirty) {
+      const all = QUANTITIES.flatMap((q) => values[q.key]);
+      trim(times, all);
+      for (const q of QUANTITIES) {
+        const chart = charts[`plot-${q.key}`];
+        if (chart) chart.setData([times, ...values[q.key]], !zoomed[q.title]);
+      }
+      updateMotorCards();
+      dash.renders += 1;
+      dirty = false;
+    }
+    if (!paused && busDirty) {
+      trim(busTimes, [...busLoad, ...busError]);
+      if (charts['plot-bus-load']) charts['plot-bus-load'].setData([busTimes, ...busLoad], !zoomed['bus load']);
+      if (charts['plot-period-error']) {
+        charts['plot-period-error'].setData([busTimes, ...busError], !zoomed['period error p99']);
+      }
+      busDirty = false;
+    }
+    requestAnimationFrame(render);
+  }
+
+  // ---- motor cards ----
+  function button(label, onClick, writes) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.textContent = label;
+    b.addEventListener('click', onClick);
+    if (writes) b.dataset.writes = '1';
+    return b;
+  }
+
+  function buildMotorCards() {
+    const container = $('motors');
+    container.textContent = '';
+    for (const m of motors) {
+      const card = document.createElement('article');
+      card.className = 'motor';
+      card.dataset.motor = m.name;
+      card.innerHTML = `<h3><span class="name"></span><span class="where"></span></h3>
+        <dl><dt>state</dt><dd class="f-state"></dd><dt>mode</dt><dd class="f-mode"></dd>
+        <dt>faults</dt><dd class="f-faults"></dd><dt>feedback age</dt><dd class="f-age"></dd>
+        <dt>position</dt><dd class="f-position"></dd><dt>velocity</dt><dd class="f-velocity"></dd>
+        <dt>torque</dt><dd class="f-torque"></dd><dt>temperature</dt><dd class="f-temperature"></dd></dl>
+        <div class="actions"></div>`;
+      card.querySelector('.name').textContent = m.name;
+      card.querySelector('.where').textContent = `${m.bus}:${m.id} ${m.model}`;
+      const actions = card.querySelector('.actions');
+      actions.append(
+        button('Enable', () => confirmThen(`Enable ${m.name}? It will hold or move to its setpoint.`,
+          () => operate('enable', m.name)), true),
+        button('Disable', () => operate('disable', m.name), true),
+        button('Clear fault', () => operate('clear_fault', m.name), true),
+        button('Zero…', () => confirmThen(`Make where ${m.name} stands now its zero position?`,
+          () => operate('zero', m.name, { confirm: true })), true),
+        button('Save…', () => confirmThen(`Save ${m.name}'s parameters to its flash?`,
+          () => operate('save', m.name)), true),
+        button('Parameters', () => send({ type: 'params', motor: m.name }), false),
+      );
+      container.append(card);
+    }
+    showWrites();
+  }
+
+  function updateMotorCards() {
+    for (const card of $('motors').children) {
+      const s = latest.get(card.dataset.motor);
+      if (!s) continue;
+      card.className = `motor state-${s.state}`;
+      card.querySelector('.f-state').textContent = s.configured ? s.state : `${s.state} (not configured)`;
+      card.querySelector('.f-mode').textContent = s.mode;
+      const faults = card.querySelector('.f-faults');
+      faults.textContent = s.faults.length ? s.faults.join(', ') : (s.warnings.length ? `warn: ${s.warnings.join(', ')}` : 'none');
+      faults.className = s.faults.length ? 'f-faults faults' : 'f-faults';
+      card.querySelector('.f-age').textContent = s.feedback_age_ms === null ? 'never' : `${s.feedback_age_ms.toFixed(1)} ms`;
+      card.querySelector('.f-position').textContent = `${s.position.toFixed(3)} rad`;
+      card.querySelector('.f-velocity').textContent = `${s.velocity.toFixed(3)} rad/s`;
+      card.querySelector('.f-torque').textContent = `${s.torque.toFixed(3)} N·m`;
+      card.querySelector('.f-temperature').textContent = `${s.temperature.toFixed(1)} °C`;
+    }
+  }
+
+  // ---- operations ----
+  function request(op, motor, extra) {
+    const id = nextId++;
+    return new Promise((resolve) => {
+      waiting.set(id, resolve);
+      send({ type: 'request', id, op, ...(motor ? { motor } : {}), ...extra });
+    });
+  }
+
+  async function operate(op, motor, extra = {}) {
+    const reply = await request(op, motor, extra);
+    log(reply.message, !reply.ok);
+    return reply;
+  }
+
+  function confirmThen(text, action) {
+    const dialog = $('confirm');
+    $('confirm-text').textContent = text;
+    dialog.returnValue = '';
+    dialog.onclose = () => { if (dialog.returnValue === 'ok') action(); };
+    dialog.showModal();
+  }
+
+  // ---- parameters ----
+  function formatRange(p) {
+    if (p.allowed.length) return p.allowed.join(', ');
+    if (!p.range) return '';
+    const lo = p.range.min === null ? '' : p.range.min;
+    const hi = p.range.max === null ? '' : p.range.max;
+    return `${lo} .. ${hi}`;
+  }
+
+  function showParams(message) {
+    paramsMotor = message.motor;
+    $('params').hidden = false;
+    $('params-motor').textContent = message.motor;
+    $('params-model').textContent = message.model;
+    const body = $('params-body');
+    body.textContent = '';
+    for (const p of message.params) {
+      const row = document.createElement('tr');
+      row.dataset.param = p.name;
+      const hex = `0x${p.index.toString(16).toUpperCase().padStart(4, '0')}`;
+      row.innerHTML = `<td>${hex}</td><td></td><td></td><td>${p.access}</td><td></td><td class="value"></td>
+        <td></td><td class="buttons"></td>`;
+      row.children[1].textContent = p.name;
+      row.children[1].title = p.description;
+      row.children[2].textContent = p.unit;
+      row.children[4].textContent = formatRange(p);
+      const valueCell = row.children[5];
+      const buttons = row.querySelector('.buttons');
+      row.fetch = async () => {
+        const reply = await request('param_get', message.motor, { param: p.name });
+        valueCell.textContent = reply.ok ? String(Number(reply.value.toPrecision(7))) : reply.status;
+        if (reply.ok) dash.params[`${message.motor}/${p.name}`] = reply.value;
+        if (!reply.ok) log(reply.message, true);
+      };
+      buttons.append(button('Get', row.fetch, false));
+      if (p.access === 'rw') {
+        const input = document.createElement('input');
+        input.type = 'number';
+        input.step = 'any';
+        row.children[6].append(input);
+        const set = (store) => async () => {
+          const value = Number(input.value);
+          if (input.value === '' || !Number.isFinite(value)) { log(`${p.name}: type a number first`, true); return; }
+          const reply = await operate('param_set', message.motor, { param: p.name, value, verify: true, store });
+          if (reply.ok) valueCell.textContent = String(Number(reply.value.toPrecision(7)));
+        };
+        buttons.append(button('Set', set(false), true),
+          button('Store…', () => confirmThen(`Write ${p.name} = ${input.value} on ${message.motor} and store it to flash?`,
+            set(true)), true));
+      }
+      body.append(row);
+    }
+    showWrites();
+  }
+
+  // One at a time: the gateway serves a few operations per client at once.
+  async function getAllParams() {
+    const motor = paramsMotor;
+    for (const row of [...$('params-body').children]) {
+      if (paramsMotor !== motor) return;
+      await row.fetch();
+    }
+  }
+
+  // ---- header controls ----
+  $('estop').dataset.writes = '1';
+  $('estop-release').dataset.writes = '1';
+  $('estop').addEventListener('click', () => operate('estop'));
+  $('estop-release').addEventListener('click', () => confirmThen(
+    'Release the e-stop on every bus? Motors stay disabled until enabled.', () => operate('estop_release')));
+  $('pause').addEventListener('click', () => {
+    paused = !paused;
+    $('pause').textContent = paused ? 'Resume' : 'Pause';
+  });
+  $('window-seconds').addEventListener('change', (e) => { windowSeconds = Number(e.target.value); });
+  $('state-hz').addEventListener('change', (e) => {
+    send({ type: 'subscribe', state_hz: Number(e.target.value), events: true, diagnostics: true });
+  });
+  $('params-close').addEventListener('click', () => { $('params').hidden = true; paramsMotor = null; });
+  $('params-get-all').addEventListener('click', getAllParams);
+  $('unlock').addEventListener('click', () => {
+    const dialog = $('token-dialog');
+    $('token-input').value = '';
+    dialog.returnValue = '';
+    dialog.onclose = () => {
+      const token = $('token-input').value.trim();
+      if (dialog.returnValue === 'ok' && token) {
+        sessionStorage.setItem('robstride-web-token', token);
+        send({ type: 'auth', token });
+      }
+    };
+    dialog.showModal();
+  });
+
+  connect();
+  requestAnimationFrame(render);
+})();

@@ -30,11 +30,16 @@ fail() {
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/web_test_$$/"
 
-sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
+# The browser test takes state at 1 kHz (the four motors' cycles allow 1350 a second): the
+# gateway decimates it to the page's rate, and the page must keep drawing.
+state_rate=0
+[[ $mode == browser ]] && state_rate=1000
+sed "s|topic_prefix: .*|topic_prefix: $prefix\n  state_rate_hz: $state_rate|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
 "$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
 pid=$!
 for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
 [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] || fail "the daemon did not configure its 4 motors"
+grep -o "state at [0-9]* Hz" "$work/daemon.out" || fail "the daemon does not say its state rate"
 
 # The token file: the service user and its group only.
 head -c 24 /dev/urandom | base64 >"$work/token"

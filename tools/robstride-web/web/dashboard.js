@@ -179,13 +179,11 @@
     let index = buses.indexOf(d.bus);
     if (index < 0) {
       buses.push(d.bus);
-      busLoad.push([]);
-      busError.push([]);
       busTimes = [];
       busLoad = buses.map(() => []);
       busError = buses.map(() => []);
       buildBusCharts();
-      index = buses.indexOf(d.bus);
+      index = buses.length - 1;
     }
     if (paused) return;
     // One sample per arrival: a bus's newest load and p99, the others' carried forward.
@@ -373,9 +371,10 @@
       const row = document.createElement('tr');
       row.dataset.param = p.name;
       const hex = `0x${p.index.toString(16).toUpperCase().padStart(4, '0')}`;
-      row.innerHTML = `<td>${hex}</td><td></td><td></td><td>${p.access}</td><td></td><td class="value"></td>
-        <td></td><td class="buttons"></td>`;
+      row.innerHTML = '<td></td><td></td><td></td><td></td><td></td><td class="value"></td><td></td><td class="buttons"></td>';
+      row.children[0].textContent = hex;
       row.children[1].textContent = p.name;
+      row.children[3].textContent = p.access;
       row.children[1].title = p.description;
       row.children[2].textContent = p.unit;
       row.children[4].textContent = formatRange(p);

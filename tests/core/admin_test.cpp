@@ -25,6 +25,17 @@ core::AdminRequest param_request(AdminOp op, std::uint8_t motor, std::uint16_t p
 
 constexpr std::uint16_t kLocKp = 0x701E;
 
+// A scan of ids 10..20, started: what is submitted after it waits in the queue.
+void start_scan(rig::Rig& rig, std::uint64_t tag) {
+  core::AdminRequest scan;
+  scan.op = AdminOp::scan;
+  scan.tag = tag;
+  scan.scan_first = 10;
+  scan.scan_last = 20;
+  REQUIRE(rig.inbox->submit(scan));
+  rig.run(kMs);
+}
+
 }  // namespace
 
 TEST_CASE("param get reads the motor's value") {
@@ -389,13 +400,7 @@ TEST_CASE("a disable sent after an enable is never overtaken by it: the motor en
   rig::Rig rig;
   REQUIRE(rig.ready());
   if (queued_behind) {
-    core::AdminRequest scan;  // keeps the enable waiting in the queue while the disable is served
-    scan.op = AdminOp::scan;
-    scan.tag = 800;
-    scan.scan_first = 10;
-    scan.scan_last = 20;
-    REQUIRE(rig.inbox->submit(scan));
-    rig.run(kMs);
+    start_scan(rig, 800);  // keeps the enable waiting in the queue while the disable is served
   }
   core::AdminRequest enable;
   enable.op = AdminOp::enable;
@@ -433,13 +438,7 @@ TEST_CASE("a disable sent after an enable is never overtaken by it: the motor en
 TEST_CASE("an enable queued before an e-stop does not run after its release") {
   rig::Rig rig;
   REQUIRE(rig.ready());
-  core::AdminRequest scan;
-  scan.op = AdminOp::scan;
-  scan.tag = 700;
-  scan.scan_first = 10;
-  scan.scan_last = 20;
-  REQUIRE(rig.inbox->submit(scan));
-  rig.run(kMs);
+  start_scan(rig, 700);
   core::AdminRequest enable;
   enable.op = AdminOp::enable;
   enable.motor = 0;

@@ -112,7 +112,7 @@ async def streams_and_reads():
     check(statistics.median(gaps) >= 5, f"10 Hz of a 500 Hz stream is not decimated: sequence gaps {gaps}")
     diagnostics = await client.until(lambda m: m["type"] == "diagnostics", "diagnostics")
     check(diagnostics["bus"] == "sim_arm" and 0 <= diagnostics["bus_load"] < 1, f"diagnostics: {diagnostics}")
-    check({"period_error_p99_us", "overruns", "frames_dropped", "motors"} <= diagnostics.keys(),
+    check({"period_error_ns", "overruns", "frames_dropped", "motors", "time"} <= diagnostics.keys(),
           f"diagnostics fields: {sorted(diagnostics)}")
 
     # The parameter table for the motor's own model, and a read that matches robstridectl's.

@@ -12,6 +12,7 @@
 #include "robstride/protocol/faults.hpp"
 #include "robstride/protocol/models.hpp"
 #include "robstride/protocol/parameters.hpp"
+#include "telemetry_commands.hpp"
 
 namespace robstride_web {
 
@@ -314,28 +315,10 @@ json event_json(const robstridectl::EventView& e) {
 }
 
 json diagnostics_json(const dds::msg::BusDiagnostics& d) {
-  json motors = json::array();
-  for (std::uint32_t i = 0; i < d.motors._length; ++i) {
-    const auto& m = d.motors._buffer[i];
-    motors.push_back(
-        json{{"name", m.name}, {"replies", m.replies}, {"missed_replies", m.missed_replies}, {"timeouts", m.timeouts}});
-  }
-  return json{{"type", "diagnostics"},
-              {"bus", d.bus},
-              {"interface", d.can_interface},
-              {"wall_ns", d.wall_ns},
-              {"bus_state", d.bus_state},
-              {"bus_load", d.bus_load},
-              {"period_error_avg_us", static_cast<double>(d.period_error_avg_ns) / 1e3},
-              {"period_error_p99_us", static_cast<double>(d.period_error_p99_ns) / 1e3},
-              {"period_error_max_us", static_cast<double>(d.period_error_max_ns) / 1e3},
-              {"overruns", d.overruns},
-              {"frames_sent", d.frames_sent},
-              {"frames_received", d.frames_received},
-              {"frames_dropped", d.frames_dropped},
-              {"send_failed", d.send_failed},
-              {"error_frames", d.error_frames},
-              {"motors", std::move(motors)}};
+  json out = robstridectl::diagnostics_json(d);
+  out["type"] = "diagnostics";
+  out["wall_ns"] = d.wall_ns;
+  return out;
 }
 
 std::optional<json> params_json(const std::string& motor, const std::string& model_name) {

@@ -81,33 +81,39 @@ json motor_diagnostics_json(const dds::msg::MotorDiagnostics& m) {
               {"stores", m.stores}};
 }
 
+}  // namespace
+
+json diagnostics_json(const dds::msg::BusDiagnostics& d) {
+  json motors = json::array();
+  for (std::uint32_t i = 0; i < d.motors._length; ++i) {
+    motors.push_back(motor_diagnostics_json(d.motors._buffer[i]));
+  }
+  return json{{"bus", d.bus},
+              {"interface", d.can_interface},
+              {"time", utc_time(d.wall_ns)},
+              {"bus_state", d.bus_state},
+              {"bus_load", d.bus_load},
+              {"period_error_ns",
+               {{"min", d.period_error_min_ns},
+                {"avg", d.period_error_avg_ns},
+                {"p99", d.period_error_p99_ns},
+                {"max", d.period_error_max_ns}}},
+              {"overruns", d.overruns},
+              {"frames_sent", d.frames_sent},
+              {"frames_received", d.frames_received},
+              {"frames_dropped", d.frames_dropped},
+              {"send_failed", d.send_failed},
+              {"error_frames", d.error_frames},
+              {"decode_errors", d.decode_errors},
+              {"untrusted_frames", d.untrusted_frames},
+              {"motors", motors}};
+}
+
+namespace {
+
 void print_diagnostics(const dds::msg::BusDiagnostics& d, bool as_json, std::ostream& out) {
   if (as_json) {
-    json motors = json::array();
-    for (std::uint32_t i = 0; i < d.motors._length; ++i) {
-      motors.push_back(motor_diagnostics_json(d.motors._buffer[i]));
-    }
-    out << json{{"bus", d.bus},
-                {"interface", d.can_interface},
-                {"time", utc_time(d.wall_ns)},
-                {"bus_state", d.bus_state},
-                {"bus_load", d.bus_load},
-                {"period_error_ns",
-                 {{"min", d.period_error_min_ns},
-                  {"avg", d.period_error_avg_ns},
-                  {"p99", d.period_error_p99_ns},
-                  {"max", d.period_error_max_ns}}},
-                {"overruns", d.overruns},
-                {"frames_sent", d.frames_sent},
-                {"frames_received", d.frames_received},
-                {"frames_dropped", d.frames_dropped},
-                {"send_failed", d.send_failed},
-                {"error_frames", d.error_frames},
-                {"decode_errors", d.decode_errors},
-                {"untrusted_frames", d.untrusted_frames},
-                {"motors", motors}}
-               .dump()
-        << std::endl;
+    out << diagnostics_json(d).dump() << std::endl;
     return;
   }
   out << fmt::format(

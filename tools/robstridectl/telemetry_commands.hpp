@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -19,6 +21,8 @@ struct FollowOptions {
 // (all when empty): one line each, or one JSON object per line.
 int run_events(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
                const FollowOptions& follow, std::ostream& out, std::ostream& err);
+// One diagnostics sample as `robstridectl diagnostics --json` prints it (robstride-web sends the same).
+nlohmann::json diagnostics_json(const robstride::dds::msg::BusDiagnostics& diagnostics);
 // Each bus's newest diagnostics (of `buses`, all when empty), or with follow every sample.
 int run_diagnostics(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& buses,
                     const FollowOptions& follow, std::ostream& out, std::ostream& err);

@@ -191,7 +191,7 @@
     buses.forEach((_, i) => {
       const last = (series, fallback) => (series.length ? series[series.length - 1] : fallback);
       busLoad[i].push(i === index ? d.bus_load * 100 : last(busLoad[i], null));
-      busError[i].push(i === index ? d.period_error_p99_us : last(busError[i], null));
+      busError[i].push(i === index ? d.period_error_ns.p99 / 1000 : last(busError[i], null));
     });
     busDirty = true;
   }

@@ -9,6 +9,7 @@ Waits are on messages, bounded only to end a failing run.
 import asyncio
 import http.client
 import json
+import socket
 import statistics
 import subprocess
 import sys
@@ -298,6 +299,33 @@ async def browser_guards():
     await own.ws.close()
 
 
+async def connection_limit():
+    # 64 connections that send nothing hold every place; the next is closed at once, and once they
+    # go the gateway serves again.
+    host, port = HOST.split(":")
+    idle = [socket.create_connection((host, int(port)), timeout=WAIT) for _ in range(64)]
+    extra = socket.create_connection((host, int(port)), timeout=WAIT)
+    try:
+        extra.sendall(b"GET / HTTP/1.1\r\nHost: " + HOST.encode() + b"\r\n\r\n")
+        answer = extra.recv(64)
+    except ConnectionResetError:
+        answer = b""
+    check(answer == b"", f"a 65th idle connection was served: {answer!r}")
+    extra.close()
+    for s in idle:
+        s.close()
+    served = False
+    for _ in range(200):
+        try:
+            served = http_get("/")[0] == 200
+        except (ConnectionResetError, http.client.RemoteDisconnected):
+            served = False
+        if served:
+            break
+        await asyncio.sleep(0.05)
+    check(served, "the gateway did not serve again after the idle connections closed")
+
+
 async def session_limit():
     # --max-clients 6: the next one is refused with 503, and admitted once one leaves.
     open_sessions = []
@@ -325,7 +353,7 @@ async def session_limit():
 
 
 async def main():
-    for test in (streams_and_reads, writes, bad_input, browser_guards, session_limit):
+    for test in (streams_and_reads, writes, bad_input, browser_guards, connection_limit, session_limit):
         try:
             await test()
         except (AssertionError, websockets.exceptions.WebSocketException, OSError) as e:

@@ -82,7 +82,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   WsSession(tcp::socket socket, Server& server) : ws_(std::move(socket)), server_(server), state_timer_(server.io()) {}
 
   void start(http::request<http::string_body> request) {
-    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    // Pings every 15 s; a client that answers nothing for 30 s is gone, and its session with it.
+    auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
+    timeouts.idle_timeout = std::chrono::seconds(30);
+    timeouts.keep_alive_pings = true;
+    ws_.set_option(timeouts);
     ws_.read_message_max(kMaxMessageBytes);
     ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
       if (!ec) {
@@ -302,6 +306,11 @@ namespace {
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(tcp::socket socket, Server& server) : stream_(std::move(socket)), server_(server) {}
+  HttpSession(const HttpSession&) = delete;
+  HttpSession& operator=(const HttpSession&) = delete;
+  HttpSession(HttpSession&&) = delete;
+  HttpSession& operator=(HttpSession&&) = delete;
+  ~HttpSession() { server_.release_connection(); }
 
   void read() {
     parser_.emplace();
@@ -440,6 +449,8 @@ bool Server::has_room() {
 
 void Server::admit(const std::shared_ptr<WsSession>& session) { sessions_.push_back(session); }
 
+void Server::release_connection() { --connections_; }
+
 void Server::accept() {
   acceptor_.async_accept(io_, [this](beast::error_code ec, tcp::socket socket) {
     if (ec) {
@@ -448,7 +459,13 @@ void Server::accept() {
       }
       return;
     }
-    std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    if (connections_ >= kMaxConnections) {
+      beast::error_code ignored;
+      socket.close(ignored);  // idle connections held open cannot use up the process's descriptors
+    } else {
+      ++connections_;
+      std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    }
     accept();
   });
 }

@@ -50,6 +50,8 @@ class Server final : public GatewaySink {
   [[nodiscard]] const ServerOptions& options() const { return options_; }
   [[nodiscard]] Gateway& gateway() const { return *gateway_; }
   [[nodiscard]] boost::asio::io_context& io() const { return io_; }
+  // An HTTP connection ended (it closed, or became a WebSocket session).
+  void release_connection();
   // False (and said on stderr) when max_sessions are open.
   bool has_room();
   void admit(const std::shared_ptr<WsSession>& session);
@@ -64,6 +66,9 @@ class Server final : public GatewaySink {
   boost::asio::ip::tcp::acceptor acceptor_;
   Gateway* gateway_ = nullptr;
   std::vector<std::weak_ptr<WsSession>> sessions_;
+  // HTTP connections not yet a WebSocket: each has 30 s to send its request.
+  static constexpr std::size_t kMaxConnections = 64;
+  std::size_t connections_ = 0;
   std::vector<std::string> allowed_hosts_;  // empty: any (listening beyond loopback)
 };
 

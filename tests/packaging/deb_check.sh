@@ -6,6 +6,9 @@
 set -euo pipefail
 build=$1
 fail() { echo "FAILED: $*" >&2; exit 1; }
+# cpack packs what the build tree holds: bring it up to date first (a reconfigured maintainer
+# regenerates the changelog only in a build).
+cmake --build "$build" >/dev/null || fail "the build before cpack"
 (cd "$build" && cpack -G DEB >cpack.log) || { cat "$build/cpack.log"; fail "cpack"; }
 deb=$(realpath "$build"/robstrided_*_amd64.deb)
 

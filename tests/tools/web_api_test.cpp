@@ -97,6 +97,7 @@ TEST_CASE("a subscription asks for a state rate and the event and diagnostics st
   CHECK_FALSE(s.events);
   CHECK(s.diagnostics);
   CHECK(as<web::Subscribe>(web::parse_client_message(R"({"type":"subscribe"})")).state_hz == 0);
+  CHECK(as<web::Subscribe>(web::parse_client_message(R"({"type":"subscribe","parameters":true})")).parameters);
 }
 
 TEST_CASE("the parameter table is the motor model's own, with its ranges") {

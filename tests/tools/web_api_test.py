@@ -147,8 +147,9 @@ async def streams_and_reads():
 
 async def writes():
     client, _ = await connect()
-    await client.send({"type": "subscribe", "state_hz": 50, "events": True})
-    await client.until(lambda m: m["type"] == "subscribed", "subscribed")
+    await client.send({"type": "subscribe", "state_hz": 50, "events": True, "parameters": True})
+    ack = await client.until(lambda m: m["type"] == "subscribed", "subscribed")
+    check(ack["parameters"], f"subscribed: {ack}")
     # Without the token nothing is sent, and the motor stays as it was.
     for request_id, op, fields in ((10, "enable", {"motor": "shoulder"}), (11, "estop", {}),
                                    (12, "param_set", {"motor": "shoulder", "param": "loc_kp", "value": 1}),
@@ -189,6 +190,13 @@ async def writes():
     check(written["ok"] and "read back" in written["message"] and abs(written["value"] - 55) < 1e-6,
           f"param_set loc_kp 55: {written}")
     check(abs(ctl_json("param", "get", "shoulder", "loc_kp")["value"] - 55) < 1e-6, "robstridectl does not read 55")
+
+    def knows_55(m):
+        return m["type"] == "parameters" and any(
+            v["name"] == "loc_kp" and abs(v["value"] - 55) < 1e-6
+            for motor in m["motors"] if motor["motor"] == "shoulder" for v in motor["values"])
+    known = await client.seen_or_until(0, knows_55, "the daemon's known parameters with loc_kp = 55")
+    check(all({"bus", "motor", "values"} <= motor.keys() for motor in known["motors"]), f"parameters: {known}")
     await client.request(26, "param_set", motor="shoulder", param="loc_kp", value=60)
 
     no_confirm = await client.request(27, "zero", motor="wrist")

@@ -85,7 +85,8 @@ ClientMessage parse_subscribe(const json& message) {
     }
     s.state_hz = rate->get<int>();
   }
-  for (auto [key, flag] : {std::pair{"events", &s.events}, std::pair{"diagnostics", &s.diagnostics}}) {
+  for (auto [key, flag] : {std::pair{"events", &s.events}, std::pair{"diagnostics", &s.diagnostics},
+                           std::pair{"parameters", &s.parameters}}) {
     if (auto bad = read_flag(message, key, *flag)) {
       return Invalid{*bad, "null"};
     }
@@ -319,6 +320,20 @@ json diagnostics_json(const dds::msg::BusDiagnostics& d) {
   out["type"] = "diagnostics";
   out["wall_ns"] = d.wall_ns;
   return out;
+}
+
+json parameters_json(const dds::msg::Parameters& p) {
+  json motors = json::array();
+  for (std::uint32_t i = 0; i < p.motors._length; ++i) {
+    const auto& m = p.motors._buffer[i];
+    json values = json::array();
+    for (std::uint32_t k = 0; k < m.values._length; ++k) {
+      const auto& v = m.values._buffer[k];
+      values.push_back(json{{"index", v.index}, {"name", v.name}, {"value", v.value}});
+    }
+    motors.push_back(json{{"bus", m.bus}, {"motor", m.motor}, {"values", std::move(values)}});
+  }
+  return json{{"type", "parameters"}, {"motors", std::move(motors)}};
 }
 
 std::optional<json> params_json(const std::string& motor, const std::string& model_name) {

@@ -23,6 +23,7 @@ struct Subscribe {
   int state_hz = 0;  // 0: no state
   bool events = false;
   bool diagnostics = false;
+  bool parameters = false;  // the daemon's known parameter values, now and at each change
 };
 
 struct Auth {
@@ -57,6 +58,7 @@ nlohmann::json welcome_json(bool writes_enabled, bool authorized, const std::vec
 nlohmann::json state_json(const std::vector<robstridectl::BusView>& buses, bool daemon_alive);
 nlohmann::json event_json(const robstridectl::EventView& event);
 nlohmann::json diagnostics_json(const robstride::dds::msg::BusDiagnostics& diagnostics);
+nlohmann::json parameters_json(const robstride::dds::msg::Parameters& parameters);
 // The parameter table for `model` (rs-00 …): index, name, type, unit, access, range for that model.
 std::optional<nlohmann::json> params_json(const std::string& motor, const std::string& model);
 // The daemon's reply to `op`, or, without one, that the daemon could not be reached.

@@ -138,6 +138,14 @@ void Gateway::follow() {
     telemetry_.take_diagnostics([&](const robstride::dds::msg::BusDiagnostics& d) {
       sink_.on_diagnostics(std::make_shared<const std::string>(diagnostics_json(d).dump()));
     });
+    telemetry_.take_parameters([&](const robstride::dds::msg::Parameters& p) {
+      auto text = std::make_shared<const std::string>(parameters_json(p).dump());
+      {
+        const std::lock_guard lock(mutex_);
+        parameters_ = text;
+      }
+      sink_.on_parameters(std::move(text));
+    });
     std::this_thread::sleep_for(kFollowPeriod);
   }
 }
@@ -145,6 +153,11 @@ void Gateway::follow() {
 std::shared_ptr<const std::string> Gateway::latest_state() const {
   const std::lock_guard lock(mutex_);
   return state_;
+}
+
+std::shared_ptr<const std::string> Gateway::latest_parameters() const {
+  const std::lock_guard lock(mutex_);
+  return parameters_;
 }
 
 std::vector<robstridectl::BusView> Gateway::layout() const {

@@ -31,6 +31,7 @@ class GatewaySink {
  public:
   virtual void on_event(std::shared_ptr<const std::string> event) = 0;
   virtual void on_diagnostics(std::shared_ptr<const std::string> diagnostics) = 0;
+  virtual void on_parameters(std::shared_ptr<const std::string> parameters) = 0;
 
  protected:
   GatewaySink() = default;
@@ -60,6 +61,8 @@ class Gateway {
   // The newest state as a JSON text (nothing before the first sample), and the motors it lists.
   [[nodiscard]] std::shared_ptr<const std::string> latest_state() const;
   [[nodiscard]] std::vector<robstridectl::BusView> layout() const;
+  // The daemon's newest known parameter values as a JSON text (nothing before its first sample).
+  [[nodiscard]] std::shared_ptr<const std::string> latest_parameters() const;
   // The newest events, oldest first, for a client that just subscribed.
   [[nodiscard]] std::vector<std::shared_ptr<const std::string>> recent_events() const;
   // The model of `motor` (a name or BUS:ID) as the daemon's state says, if it knows the motor.
@@ -90,6 +93,7 @@ class Gateway {
   robstridectl::DaemonClient requester_;
   mutable std::mutex mutex_;
   std::shared_ptr<const std::string> state_;
+  std::shared_ptr<const std::string> parameters_;
   std::vector<robstridectl::BusView> buses_;
   std::deque<std::shared_ptr<const std::string>> recent_events_;
   std::mutex jobs_mutex_;

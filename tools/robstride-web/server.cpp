@@ -107,6 +107,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       send(diagnostics);
     }
   }
+  void deliver_parameters(const std::shared_ptr<const std::string>& parameters) {
+    if (subscription_.parameters) {
+      send(parameters);
+    }
+  }
 
  private:
   void read() {
@@ -132,12 +137,21 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void on(Subscribe s) {
     const bool events_before = subscription_.events;
+    const bool parameters_before = subscription_.parameters;
     subscription_ = s;
-    send(shared_text(
-        json{{"type", "subscribed"}, {"state_hz", s.state_hz}, {"events", s.events}, {"diagnostics", s.diagnostics}}));
+    send(shared_text(json{{"type", "subscribed"},
+                          {"state_hz", s.state_hz},
+                          {"events", s.events},
+                          {"diagnostics", s.diagnostics},
+                          {"parameters", s.parameters}}));
     if (s.events && !events_before) {
       for (const auto& event : server_.gateway().recent_events()) {
         send(event);
+      }
+    }
+    if (s.parameters && !parameters_before) {
+      if (auto known = server_.gateway().latest_parameters()) {
+        send(std::move(known));
       }
     }
     state_timer_.cancel();
@@ -486,6 +500,12 @@ void Server::on_event(std::shared_ptr<const std::string> event) {
 void Server::on_diagnostics(std::shared_ptr<const std::string> diagnostics) {
   asio::post(io_, [this, diagnostics = std::move(diagnostics)] {
     each_session([&](WsSession& s) { s.deliver_diagnostics(diagnostics); });
+  });
+}
+
+void Server::on_parameters(std::shared_ptr<const std::string> parameters) {
+  asio::post(io_, [this, parameters = std::move(parameters)] {
+    each_session([&](WsSession& s) { s.deliver_parameters(parameters); });
   });
 }
 

@@ -44,6 +44,7 @@ class Server final : public GatewaySink {
 
   void on_event(std::shared_ptr<const std::string> event) override;
   void on_diagnostics(std::shared_ptr<const std::string> diagnostics) override;
+  void on_parameters(std::shared_ptr<const std::string> parameters) override;
 
   // ---- the io_context thread ----
   [[nodiscard]] bool host_allowed(const std::string& host) const;

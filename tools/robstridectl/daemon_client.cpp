@@ -58,15 +58,18 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
       reply_topic_(participant_, robstride_msgs_msg_dds__Reply__desc, names_.reply, dds::Qos()),
       diagnostics_topic_(participant_, robstride_msgs_msg_dds__BusDiagnostics__desc, names_.diagnostics, dds::Qos()),
       events_topic_(participant_, robstride_msgs_msg_dds__Event__desc, names_.events, dds::Qos()),
+      parameters_topic_(participant_, robstride_msgs_msg_dds__Parameters__desc, names_.parameters, dds::Qos()),
       state_(participant_, state_topic_, dds::Qos::with(dds::qos::state)),
       requests_(participant_, request_topic_, request_writer_qos(identity)),
       replies_(participant_, reply_topic_, dds::Qos::with(dds::qos::reply)),
       diagnostics_(participant_, diagnostics_topic_, dds::Qos::with(dds::qos::diagnostics)),
       events_(participant_, events_topic_, dds::Qos::with(dds::qos::events)),
+      parameters_(participant_, parameters_topic_, dds::Qos::with(dds::qos::parameters)),
       reply_writers_(replies_.handle(), names_.reply, prefix),
       state_writers_(state_.handle(), names_.state, prefix),
       event_writers_(events_.handle(), names_.events, prefix),
-      diagnostics_writers_(diagnostics_.handle(), names_.diagnostics, prefix) {
+      diagnostics_writers_(diagnostics_.handle(), names_.diagnostics, prefix),
+      parameter_writers_(parameters_.handle(), names_.parameters, prefix) {
   if (identity == nullptr || identity->role == dds::Role::controller || identity->role == dds::Role::operator_role) {
     dds::Topic topic(participant_, robstride_msgs_msg_dds__Command__desc, names_.command, dds::Qos());
     dds::Writer<dds::msg::Command> writer(participant_, topic, dds::Qos::with(dds::qos::command_writer));
@@ -75,7 +78,8 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
 }
 
 void DaemonClient::warn_strangers() {
-  for (dds::DaemonWriters* writers : {&reply_writers_, &state_writers_, &event_writers_, &diagnostics_writers_}) {
+  for (dds::DaemonWriters* writers :
+       {&reply_writers_, &state_writers_, &event_writers_, &diagnostics_writers_, &parameter_writers_}) {
     for (const std::string& warning : writers->take_warnings()) {
       std::cerr << "robstridectl: " << warning << '\n';
     }
@@ -283,6 +287,18 @@ std::size_t DaemonClient::take_events(const std::function<void(const EventView&)
   events_.take_with_writer([&](const dds::msg::Event& e, dds_instance_handle_t writer) {
     if (event_writers_.from_daemon(writer)) {
       visit(EventView{e.bus, e.motor, e.kind, e.message, e.wall_ns});
+      ++taken;
+    }
+  });
+  warn_strangers();
+  return taken;
+}
+
+std::size_t DaemonClient::take_parameters(const std::function<void(const dds::msg::Parameters&)>& visit) {
+  std::size_t taken = 0;
+  parameters_.take_with_writer([&](const dds::msg::Parameters& p, dds_instance_handle_t writer) {
+    if (parameter_writers_.from_daemon(writer)) {
+      visit(p);
       ++taken;
     }
   });

@@ -99,6 +99,8 @@ class DaemonClient final : public Requester {
   std::size_t take_events(const std::function<void(const EventView&)>& visit);
   // The daemon's diagnostics samples since the last call, without waiting.
   std::size_t take_diagnostics(const std::function<void(const robstride::dds::msg::BusDiagnostics&)>& visit);
+  // The daemon's known parameter values (one sample with every motor's), when it published anew.
+  std::size_t take_parameters(const std::function<void(const robstride::dds::msg::Parameters&)>& visit);
 
   [[nodiscard]] std::string unreachable_message() const override;
   // From the daemon's state samples (waits for them like buses()).
@@ -119,7 +121,8 @@ class DaemonClient final : public Requester {
   std::uint64_t sequence_ = 0;
   robstride::dds::TopicNames names_;
   robstride::dds::Participant participant_;
-  robstride::dds::Topic state_topic_, request_topic_, reply_topic_, diagnostics_topic_, events_topic_;
+  robstride::dds::Topic state_topic_, request_topic_, reply_topic_, diagnostics_topic_, events_topic_,
+      parameters_topic_;
   robstride::dds::Reader<robstride::dds::msg::BusState> state_;
   struct CommandSide {
     robstride::dds::Topic topic;
@@ -131,6 +134,7 @@ class DaemonClient final : public Requester {
   robstride::dds::Reader<robstride::dds::msg::Reply> replies_;
   robstride::dds::Reader<robstride::dds::msg::BusDiagnostics> diagnostics_;
   robstride::dds::Reader<robstride::dds::msg::Event> events_;
+  robstride::dds::Reader<robstride::dds::msg::Parameters> parameters_;
   std::map<std::string, DiagnosticsView> latest_diagnostics_;
   std::vector<BusView> identified_buses_;  // identify()'s one look at the daemon's motors
   // Replies and state count only from the daemon's own writers.
@@ -138,6 +142,7 @@ class DaemonClient final : public Requester {
   robstride::dds::DaemonWriters state_writers_;
   robstride::dds::DaemonWriters event_writers_;
   robstride::dds::DaemonWriters diagnostics_writers_;
+  robstride::dds::DaemonWriters parameter_writers_;
 };
 
 }  // namespace robstridectl

@@ -41,6 +41,7 @@
   const charts = {};
   const zoomed = {};
   let paramsMotor = null;
+  const knownValues = new Map(); // motor -> Map(parameter name -> the daemon's known value)
 
   function log(text, refused) {
     const item = document.createElement('li');
@@ -56,7 +57,7 @@
     ws = new WebSocket(`ws://${location.host}/ws`);
     ws.onopen = () => {
       dash.connected = true;
-      send({ type: 'subscribe', state_hz: Number($('state-hz').value), events: true, diagnostics: true });
+      send({ type: 'subscribe', state_hz: Number($('state-hz').value), events: true, diagnostics: true, parameters: true });
       const token = sessionStorage.getItem('robstride-web-token');
       if (token) send({ type: 'auth', token });
       showConnection('connected', 'good');
@@ -125,6 +126,9 @@
         break;
       case 'params':
         showParams(message);
+        break;
+      case 'parameters':
+        onKnownParameters(message);
         break;
       case 'reply': {
         dash.lastReply = message;
@@ -382,7 +386,7 @@
       const buttons = row.querySelector('.buttons');
       row.fetch = async () => {
         const reply = await request('param_get', message.motor, { param: p.name });
-        valueCell.textContent = reply.ok ? String(Number(reply.value.toPrecision(7))) : reply.status;
+        valueCell.textContent = reply.ok ? formatValue(reply.value) : reply.status;
         if (reply.ok) dash.params[`${message.motor}/${p.name}`] = reply.value;
         if (!reply.ok) log(reply.message, true);
       };
@@ -396,7 +400,7 @@
           const value = Number(input.value);
           if (input.value === '' || !Number.isFinite(value)) { log(`${p.name}: type a number first`, true); return; }
           const reply = await operate('param_set', message.motor, { param: p.name, value, verify: true, store });
-          if (reply.ok) valueCell.textContent = String(Number(reply.value.toPrecision(7)));
+          if (reply.ok) valueCell.textContent = formatValue(reply.value);
         };
         buttons.append(button('Set', set(false), true),
           button('Store…', () => confirmThen(`Write ${p.name} = ${input.value} on ${message.motor} and store it to flash?`,
@@ -404,7 +408,26 @@
       }
       body.append(row);
     }
+    fillKnownValues();
     showWrites();
+  }
+
+  const formatValue = (value) => String(Number(value.toPrecision(7)));
+
+  // The daemon's known values (read, written or configured): shown until a Get reads anew.
+  function onKnownParameters(message) {
+    for (const m of message.motors) {
+      knownValues.set(m.motor, new Map(m.values.map((v) => [v.name, v.value])));
+    }
+    fillKnownValues();
+  }
+
+  function fillKnownValues() {
+    const known = paramsMotor ? knownValues.get(paramsMotor) : null;
+    if (!known) return;
+    for (const row of $('params-body').children) {
+      if (known.has(row.dataset.param)) row.querySelector('td.value').textContent = formatValue(known.get(row.dataset.param));
+    }
   }
 
   // One at a time: the gateway serves a few operations per client at once.
@@ -428,7 +451,7 @@
   });
   $('window-seconds').addEventListener('change', (e) => { windowSeconds = Number(e.target.value); });
   $('state-hz').addEventListener('change', (e) => {
-    send({ type: 'subscribe', state_hz: Number(e.target.value), events: true, diagnostics: true });
+    send({ type: 'subscribe', state_hz: Number(e.target.value), events: true, diagnostics: true, parameters: true });
   });
   $('params-close').addEventListener('click', () => { $('params').hidden = true; paramsMotor = null; });
   $('params-get-all').addEventListener('click', getAllParams);

@@ -6,6 +6,7 @@ robstride_add_test_binary(core_tests
     bus_budget_test.cpp
     bus_loop_test.cpp
     bus_thread_test.cpp
+    estop_test.cpp
     cycle_test.cpp
     lateness_stats_test.cpp
     limits_test.cpp

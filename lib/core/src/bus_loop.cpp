@@ -98,15 +98,27 @@ std::size_t BusLoop::motor_index(std::string_view name) const noexcept {
 }
 
 void BusLoop::apply_estop() noexcept {
-  const bool wanted = estop_wanted_.load(std::memory_order_acquire);
-  if (wanted != estop_) {
-    estop_ = wanted;
-    for (auto& c : channels_) {
-      c.set_estop(wanted);
-    }
-    if (wanted) {
-      admin_->on_estop();
-    }
+  const EstopLedger::Pending pending = estop_ledger_.take(estop_applied_);
+  if (pending.estop) {
+    set_estop(true);  // even when already stopped: enables submitted since are superseded too
+  }
+  if (pending.released && estop_ && !estop_latched_) {
+    set_estop(false);
+  }
+}
+
+void BusLoop::estop_for_shutdown() noexcept {
+  estop_latched_ = true;
+  set_estop(true);
+}
+
+void BusLoop::set_estop(bool on) noexcept {
+  estop_ = on;
+  for (auto& c : channels_) {
+    c.set_estop(on);
+  }
+  if (on) {
+    admin_->on_estop();
   }
 }
 

@@ -94,12 +94,12 @@ void BusThread::run() noexcept {
     last_step_ns_.store(clock.now_ns(), std::memory_order_relaxed);
     if (shutdown_.load(std::memory_order_acquire)) {
       if (stop_started == 0) {
-        loop_.request_estop(true);
         stop_started = now;
         for (std::size_t i = 0; i < loop_.motor_count(); ++i) {
           const bool offline = loop_.channel(i).status().lifecycle == Lifecycle::offline;
           offline_at_stop |= offline ? std::uint64_t{1} << i : 0U;
         }
+        loop_.estop_for_shutdown();  // after the look at who is offline: the e-stop changes every lifecycle
       } else {
         bool all = true;
         for (std::size_t i = 0; i < loop_.motor_count(); ++i) {

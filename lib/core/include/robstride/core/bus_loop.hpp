@@ -14,6 +14,7 @@
 #include "robstride/core/admin_engine.hpp"
 #include "robstride/core/bus_handles.hpp"
 #include "robstride/core/config.hpp"
+#include "robstride/core/estop_ledger.hpp"
 #include "robstride/core/lateness_stats.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/schedule.hpp"
@@ -93,10 +94,13 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   BusInbox take_inbox();
   BusOutbox take_outbox();
   // Any thread: takes effect at the next step, ahead of everything queued, and wakes the bus thread.
+  // Every e-stop is applied, however soon its release follows (EstopLedger).
   void request_estop(bool on) noexcept {
-    estop_wanted_.store(on, std::memory_order_release);
+    estop_ledger_.record(on);
     wake_->raise();
   }
+  // The stepping thread: an e-stop no release undoes, for the stop at shutdown.
+  void estop_for_shutdown() noexcept;
   // Readable while the port holds frames or events: the bus thread waits on it.
   [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }
   // Raised by the inbox's submit(), e-stop, and setpoints of trigger-setpoint motors;
@@ -111,6 +115,7 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
 
  private:
   void apply_estop() noexcept;
+  void set_estop(bool on) noexcept;
   void receive(std::int64_t now_ns) noexcept;
   void take_port_events() noexcept;
   friend class BusInbox;
@@ -141,7 +146,9 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   std::unique_ptr<can::FixedSpscQueue<can::BusEvent, kEventCapacity>> port_events_;
   std::array<can::BusEvent, 16> port_event_buffer_{};
   std::unique_ptr<AdminEngine> admin_;
-  std::atomic<bool> estop_wanted_{false};
+  EstopLedger estop_ledger_;
+  EstopLedger::Applied estop_applied_;
+  bool estop_latched_ = false;
   std::unique_ptr<WakeSignal> wake_ = std::make_unique<WakeSignal>();
   std::unique_ptr<WakeSignal> cycle_done_ = std::make_unique<WakeSignal>();
   bool inbox_taken_ = false;

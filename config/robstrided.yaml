@@ -64,8 +64,16 @@ buses:                       # one real-time thread per bus
                              # quiet; ≥ three periods, ≤ 10000; 0 = off, only with allow_no_motor_watchdog
         allow_no_motor_watchdog: false # true: motor_can_timeout_ms may be 0 (a dead daemon leaves the motor running)
         on_position_limit: hold   # measured position past a limit by more than the margin: hold (the nearest
-                             # limit), damp, or disable; past the limit itself nothing may push further out
+                             # limit, with the hold gains), damp, or disable (the joint coasts: only with a
+                             # brake or enough friction, docs/safety.md); past the limit itself every MIT
+                             # frame pulls back with at least the hold gains
         position_limit_margin: 0.1  # rad, 0..1
+        # position_limit_approach: 0.1  # rad inside a limit (or two clock periods away at the measured
+                             # velocity) where nothing pushes outward and MIT brakes with hold.kd; default
+                             # position_limit_margin, 0..1
+        # hold: {kp: 100, kd: 5}  # the gains of every hold the daemon commands (timeout, position limit,
+                             # hold setpoints); never a client's; default 2 % of the model's kp range and
+                             # 10 % of its kd range, capped by limits.kp/kd; kp 0 is refused
         store_min_interval_ms: 1000 # flash-wear guard: at most one store (param set --store, save, zero --store)
         stores_per_hour: 60  #   per interval, and this many an hour; more are answered busy with when
                              #   the next may go

@@ -74,6 +74,18 @@ TEST_CASE("defaults: limits are the model's ranges, damp on timeout, not enabled
   CHECK(c.dds.topic_prefix == "rt/robstride/");
   CHECK(c.dds.state_rate_hz == 0.0);  // the fastest motor's rate
   CHECK(c.dds.diagnostics_rate_hz == 1.0);
+  CHECK(m.hold.kp == 100.0F);  // 2 % and 10 % of rs-03's kp and kd ranges
+  CHECK(m.hold.kd == 10.0F);
+  CHECK(m.position_limit_approach == m.position_limit_margin);
+}
+
+TEST_CASE("hold gains: the model's default capped by the limits, or given, never kp 0") {
+  const auto capped = parse_daemon_config(one_motor("        limits: {kp: 40, kd: 2}\n"), "c.yaml");
+  CHECK(capped.buses[0].motors[0].hold.kp == 40.0F);
+  CHECK(capped.buses[0].motors[0].hold.kd == 2.0F);
+  const auto given = parse_daemon_config(one_motor("        hold: {kp: 30, kd: 1.5}\n"), "c.yaml");
+  CHECK(given.buses[0].motors[0].hold.kp == 30.0F);
+  CHECK(given.buses[0].motors[0].hold.kd == 1.5F);
 }
 
 TEST_CASE("bad configurations are refused with file, line, column, key and what was expected") {
@@ -117,6 +129,12 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
       {one_motor("        params: {mechPos: 1}\n"), "params.mechPos: 1 parameter is read-only"},
       {one_motor("        params: {loc_kp: 1, LOC_KP: 2}\n"), "params.LOC_KP: the parameter appears twice"},
       {one_motor("        damp_kd: 500\n"), "damp_kd: 500 must be from 0 to the kd limit 100"},
+      {one_motor("        hold: {kp: 0}\n"), "hold.kp: 0 must be above 0 and at most the kp limit 5000"},
+      {one_motor("        limits: {kp: 0}\n"),
+       "hold.kp: 0 (the model's default, capped by limits.kp) must be above 0"},
+      {one_motor("        hold: {kp: 10, kd: 200}\n"), "hold.kd: 200 must be from 0 to the kd limit 100"},
+      {one_motor("        hold: {kp: 10, ki: 1}\n"), "hold.ki: unknown key"},
+      {one_motor("        position_limit_approach: 2\n"), "position_limit_approach: 2 rad must be from 0 to 1"},
       {one_motor("        rate_hz: 100\n        rate_hz: 200\n"), "buses[0].motors[0].rate_hz: the key appears twice"},
       {one_motor("", "    host_id: 0xFE\n"), "host id 254 must be 0..255 and not 0xFE"},
       {one_motor("", "    bitrate: 800000\n"), "RobStride motors run at 1000000, 500000, 250000 or 125000"},

@@ -7,6 +7,8 @@ robstride_add_test_binary(core_tests
     bus_loop_test.cpp
     bus_thread_test.cpp
     estop_test.cpp
+    frame_guard_test.cpp
+    torque_envelope_test.cpp
     cycle_test.cpp
     lateness_stats_test.cpp
     limits_test.cpp

@@ -213,7 +213,7 @@ TEST_CASE("observation 4: several implausible replies in a row are a fault; clea
   CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
 }
 
-TEST_CASE("observation 5: an MIT velocity drive with kp 0 stops at the position limit and is reported") {
+TEST_CASE("observation 5: an MIT velocity drive with kp 0 is braked before the position limit") {
   auto hip = rig::motor("hip", 1, protocol::Model::rs00);
   hip.limits.position_min = -1.0F;
   hip.limits.position_max = 1.0F;
@@ -231,11 +231,10 @@ TEST_CASE("observation 5: an MIT velocity drive with kp 0 stops at the position 
     rig.setpoint(0, s);
   };
   const float highest = max_position_of_sim(rig, 1, 3000 * kMs, drive);
-  CHECK(highest < 1.0F + hip.position_limit_margin + 0.3F);
-  CHECK(rig.bus.motor(1)->position() < 1.0F + hip.position_limit_margin);
-  CHECK(rig.status(0).position_limit_hits >= 1);
+  // Heading for the limit, the outward velocity is cut and the hold's kd brakes: it stops short.
+  CHECK(highest <= 1.0F);
+  CHECK(highest > 1.0F - hip.position_limit_approach - 0.2F);
   CHECK(rig.status(0).guard_clamped > 0);
-  CHECK(events_with(rig, core::Reason::position_limit) >= 1);
   CHECK(rig.status(0).lifecycle == Lifecycle::enabled);
 }
 

@@ -27,6 +27,7 @@ inline core::MotorSettings motor(std::string name, std::uint8_t id, protocol::Mo
   m.spec = protocol::model_spec(model);
   m.rate_hz = rate_hz;
   m.limits = core::limits_from_ranges(m.spec.ranges);
+  m.hold = core::default_hold_gains(m.spec.ranges);
   m.command_timeout_ms = 20;
   return m;
 }

@@ -118,6 +118,29 @@ void read_limits(const YamlReader& r, const YAML::Node& node, const std::string&
   }
 }
 
+void read_hold(const YamlReader& r, const YAML::Node& motor, const std::string& path, core::MotorSettings& m) {
+  const core::HoldGains model = core::default_hold_gains(m.spec.ranges);
+  m.hold = core::HoldGains{std::min(model.kp, m.limits.kp), std::min(model.kd, m.limits.kd)};
+  const YAML::Node node = motor["hold"];
+  const std::string hold_path = child_path(path, "hold");
+  if (node) {
+    r.only_keys(node, hold_path, {"kp", "kd"});
+    m.hold.kp = static_cast<float>(r.number(node, "kp", hold_path, m.hold.kp));
+    m.hold.kd = static_cast<float>(r.number(node, "kd", hold_path, m.hold.kd));
+  }
+  const YAML::Node where = node ? node : motor;
+  if (!(m.hold.kp > 0 && m.hold.kp <= m.limits.kp)) {
+    r.fail(where, child_path(hold_path, "kp"),
+           fmt::format("{}{} must be above 0 and at most the kp limit {}: the daemon holds with it after a timeout, "
+                       "past a position limit and for hold setpoints, and kp 0 holds nothing",
+                       m.hold.kp, node ? "" : " (the model's default, capped by limits.kp)", m.limits.kp));
+  }
+  if (!(m.hold.kd >= 0 && m.hold.kd <= m.limits.kd)) {
+    r.fail(where, child_path(hold_path, "kd"),
+           fmt::format("{} must be from 0 to the kd limit {}", m.hold.kd, m.limits.kd));
+  }
+}
+
 void read_params(const YamlReader& r, const YAML::Node& node, const std::string& path, core::MotorSettings& m) {
   if (!node.IsMap()) {
     r.fail(node, path, "expected a mapping of parameter names to values, e.g. {loc_kp: 30}");
@@ -204,6 +227,8 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
                "allow_no_motor_watchdog",
                "on_position_limit",
                "position_limit_margin",
+               "position_limit_approach",
+               "hold",
                "store_min_interval_ms",
                "stores_per_hour",
                "params",
@@ -282,6 +307,13 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
     r.fail(node["position_limit_margin"], child_path(path, "position_limit_margin"),
            fmt::format("{} rad must be from 0 to 1", m.position_limit_margin));
   }
+  m.position_limit_approach =
+      static_cast<float>(r.number(node, "position_limit_approach", path, m.position_limit_margin));
+  if (!(m.position_limit_approach >= 0 && m.position_limit_approach <= 1)) {
+    r.fail(node["position_limit_approach"], child_path(path, "position_limit_approach"),
+           fmt::format("{} rad must be from 0 to 1", m.position_limit_approach));
+  }
+  read_hold(r, node, path, m);
   m.store_min_interval_ms = r.integer(node, "store_min_interval_ms", path, m.store_min_interval_ms);
   if (m.store_min_interval_ms < 100 || m.store_min_interval_ms > 3'600'000) {
     r.fail(

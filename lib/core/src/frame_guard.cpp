@@ -38,10 +38,20 @@ GuardedFrame guard_mit(rp::MitCommand m, const FrameEnvelope& e) noexcept {
   const MotorLimits& l = e.limits;
   bool changed = false;
   m.position = clamp_value(m.position, l.position_min, l.position_max, changed);
-  m.velocity = limit_value(m.velocity, -l.velocity, l.velocity, e.side, changed);
+  m.velocity = limit_value(m.velocity, -l.velocity, l.velocity, e.approach, changed);
   m.kp = clamp_value(m.kp, 0.0F, l.kp, changed);
   m.kd = clamp_value(m.kd, 0.0F, l.kd, changed);
-  m.torque = limit_value(m.torque, -l.torque, l.torque, e.side, changed);
+  m.torque = limit_value(m.torque, -l.torque, l.torque, e.approach, changed);
+  if (e.approach != LimitSide::inside && m.kd < std::min(e.hold_kd, l.kd)) {
+    m.kd = std::min(e.hold_kd, l.kd);  // brakes what carries the joint on: its own momentum
+    changed = true;
+  }
+  if (e.side != LimitSide::inside && m.kp < std::min(e.hold_kp, l.kp)) {
+    // Past a limit the frame must bring the joint back: a weaker pull than the hold's becomes the hold.
+    m.position = e.side == LimitSide::above ? l.position_max : l.position_min;
+    m.kp = std::min(e.hold_kp, l.kp);
+    changed = true;
+  }
   return {m, changed ? GuardOutcome::clamped : GuardOutcome::passed};
 }
 
@@ -78,10 +88,10 @@ GuardedFrame guard_write(const rp::ParamWrite& w, const FrameEnvelope& e) noexce
       limited = clamp_value(f, l.position_min, l.position_max, changed);
       break;
     case index::spd_ref:
-      limited = limit_value(f, -l.velocity, l.velocity, e.side, changed);
+      limited = limit_value(f, -l.velocity, l.velocity, e.approach, changed);
       break;
     case index::iq_ref:
-      limited = limit_value(f, -l.current, l.current, e.side, changed);
+      limited = limit_value(f, -l.current, l.current, e.approach, changed);
       break;
     case index::limit_spd:
     case index::vel_max:
@@ -104,6 +114,26 @@ GuardedFrame guard_write(const rp::ParamWrite& w, const FrameEnvelope& e) noexce
 }
 
 }  // namespace
+
+LimitSides limit_sides(float position, float velocity, float lookahead_s, const MotorLimits& limits,
+                       float band) noexcept {
+  // A band wider than half the range would make both limits near at once: it is cut to half.
+  const float b = std::clamp(band, 0.0F, std::max(0.0F, (limits.position_max - limits.position_min) / 2));
+  const auto near = [&limits, b](float p) {
+    return p > limits.position_max - b   ? LimitSide::above
+           : p < limits.position_min + b ? LimitSide::below
+                                         : LimitSide::inside;
+  };
+  LimitSides sides;
+  sides.side = position > limits.position_max   ? LimitSide::above
+               : position < limits.position_min ? LimitSide::below
+                                                : LimitSide::inside;
+  sides.approach = near(position);
+  if (sides.approach == LimitSide::inside && std::isfinite(velocity)) {
+    sides.approach = near(position + velocity * std::max(0.0F, lookahead_s));
+  }
+  return sides;
+}
 
 GuardedFrame guard_frame(const rp::Message& frame, const FrameEnvelope& envelope) noexcept {
   if (const auto* mit = std::get_if<rp::MitCommand>(&frame)) {

@@ -41,6 +41,10 @@ constexpr FieldRef kFields[] = {
 
 }  // namespace
 
+HoldGains default_hold_gains(const protocol::Ranges& ranges) noexcept {
+  return HoldGains{ranges.kp_max / 50, ranges.kd_max / 10};
+}
+
 std::string_view timeout_action_name(TimeoutAction action) noexcept {
   switch (action) {
     case TimeoutAction::damp:

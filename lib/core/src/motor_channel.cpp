@@ -35,11 +35,14 @@ MotorChannel::MotorChannel(const MotorSettings& settings, std::uint8_t host_id) 
   status_.mode = settings.mode;
 }
 
-void MotorChannel::set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns) noexcept {
+void MotorChannel::set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns, float value,
+                                 float expected) noexcept {
   if (to == status_.lifecycle) {
     return;
   }
   MotorEvent e{status_.lifecycle, to, reason, status_.mode, run_mode::unknown, now_ns};
+  e.value = value;
+  e.expected = expected;
   e.fault_bits = status_.fault_bits;
   e.fault_word = status_.fault_word;
   e.model = settings_.spec.model;
@@ -72,6 +75,9 @@ FrameEnvelope MotorChannel::envelope() const noexcept {
   e.limits = settings_.limits;
   e.can_timeout_ticks = can_timeout_ticks();
   e.side = status_.limit_side;
+  e.approach = approach_side_;
+  e.hold_kp = settings_.hold.kp;
+  e.hold_kd = settings_.hold.kd;
   return e;
 }
 
@@ -549,12 +555,12 @@ rp::Message MotorChannel::damp() const noexcept {
 }
 
 rp::Message MotorChannel::mit_hold(float position) const noexcept {
-  // Holding needs stiffness: the last MIT gains when there were any, else damping only.
-  const bool have_gains = have_setpoint_ && setpoint_.mode == ControlMode::mit && setpoint_.kp > 0;
-  if (!have_gains) {
+  // The configured hold gains, never a client's last ones: those may be kp 0, which holds nothing.
+  // The configuration refuses hold kp 0; settings built without it damp instead.
+  if (settings_.hold.kp <= 0) {
     return damp();
   }
-  return rp::MitCommand{settings_.id, position, 0.0F, setpoint_.kp, setpoint_.kd, 0.0F};
+  return rp::MitCommand{settings_.id, position, 0.0F, settings_.hold.kp, settings_.hold.kd, 0.0F};
 }
 
 rp::Message MotorChannel::write(std::uint16_t param, float value) const noexcept {
@@ -618,9 +624,11 @@ void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
   const MotorLimits& l = settings_.limits;
   const float p = status_.position;
   const LimitSide was = status_.limit_side;
-  status_.limit_side = p > l.position_max   ? LimitSide::above
-                       : p < l.position_min ? LimitSide::below
-                                            : LimitSide::inside;
+  // A frame stands until the next clock slot, decided on feedback up to a slot old: look two slots ahead.
+  const auto lookahead_s = static_cast<float>(2.0 / clock_rate_hz(settings_));
+  const LimitSides sides = limit_sides(p, status_.velocity, lookahead_s, l, settings_.position_limit_approach);
+  status_.limit_side = sides.side;
+  approach_side_ = sides.approach;
   const float margin = settings_.position_limit_margin;
   const bool running = status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout;
   if (!running || stopped_by_timeout()) {
@@ -638,7 +646,7 @@ void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
     limit_target_ = inside_limits(p);
     report(Reason::position_limit, now_ns, p, limit_target_);
     if (settings_.on_position_limit == PositionLimitAction::disable) {
-      set_lifecycle(Lifecycle::disabled, Reason::position_limit, now_ns);
+      set_lifecycle(Lifecycle::disabled, Reason::position_limit, now_ns, p, limit_target_);
     } else {
       status_.limit_action = true;
     }

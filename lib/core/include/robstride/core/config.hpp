@@ -27,10 +27,20 @@ enum class TimeoutAction : std::uint8_t {
 
 // What a motor does when its measured position leaves the position limits by more than the margin.
 enum class PositionLimitAction : std::uint8_t {
-  hold,     // hold the nearest limit (MIT with the last gains; CSP at the limit; velocity and current at 0)
+  hold,     // hold the nearest limit (MIT with the hold gains; CSP at the limit; velocity and current at 0)
   damp,     // MIT damp; in CSP, velocity and current mode the same as hold
-  disable,  // stop (type 4)
+  disable,  // stop (type 4): the joint coasts on; only with a brake or enough friction (docs/safety.md)
 };
+
+// The MIT gains of every hold the daemon commands by itself: after a timeout, past a position limit, a
+// client's hold setpoint. Never a client's last gains (they may be kp 0).
+struct HoldGains {
+  float kp = 0;
+  float kd = 0;
+};
+
+// A model's default hold gains: stiff enough to hold an unloaded joint, soft enough not to jump.
+HoldGains default_hold_gains(const protocol::Ranges& ranges) noexcept;
 
 // What sends a motor's frames.
 enum class Trigger : std::uint8_t {
@@ -56,8 +66,11 @@ struct MotorSettings {
   bool enable_on_start = false;
   PositionLimitAction on_position_limit = PositionLimitAction::hold;
   float position_limit_margin = 0.1F;  // rad past a limit before on_position_limit acts
-  int store_min_interval_ms = 1000;    // flash-wear guard: at most one store per interval
-  int stores_per_hour = 60;            // … and this many an hour
+  // rad inside a limit from which no frame may push outward (MIT torque and velocity, spd_ref, iq_ref)
+  float position_limit_approach = 0.1F;
+  HoldGains hold;
+  int store_min_interval_ms = 1000;  // flash-wear guard: at most one store per interval
+  int stores_per_hour = 60;          // … and this many an hour
 };
 
 struct BusSettings {

@@ -15,10 +15,24 @@ enum class LimitSide : std::int8_t { below = -1, inside = 0, above = 1 };
 // settings and its trusted feedback; robstridectl --direct from the model.
 struct FrameEnvelope {
   MotorLimits limits;
-  double can_timeout_ticks = 0;  // the only canTimeout value that may be written
-  bool any_can_timeout = false;  // robstridectl --direct --allow-watchdog-off: skip that check
-  LimitSide side = LimitSide::inside;
+  double can_timeout_ticks = 0;        // the only canTimeout value that may be written
+  bool any_can_timeout = false;        // robstridectl --direct --allow-watchdog-off: skip that check
+  LimitSide side = LimitSide::inside;  // past a limit: pulled back, nothing pushes further out
+  // Near a limit, or heading for it: nothing pushes out, and an MIT frame brakes with at least hold_kd.
+  LimitSide approach = LimitSide::inside;
+  float hold_kp = 0;  // past a limit, an MIT frame pulls back with at least these gains
+  float hold_kd = 0;
 };
+
+// Which limit `position` is past (side), and which it is near (approach): within `band` of it now,
+// or within `band` of it after `lookahead_s` more at `velocity` (a frame stands until the next one,
+// and the feedback it was decided on is already old).
+struct LimitSides {
+  LimitSide side = LimitSide::inside;
+  LimitSide approach = LimitSide::inside;
+};
+LimitSides limit_sides(float position, float velocity, float lookahead_s, const MotorLimits& limits,
+                       float band) noexcept;
 
 enum class GuardOutcome : std::uint8_t { passed, clamped, blocked };
 
@@ -29,8 +43,10 @@ struct GuardedFrame {
 
 // The last check before a frame reaches a motor, whoever built it (the
 // motor's own loop, an admin operation, start-up configuration, a reload):
-// every value that can move the motor is clamped into the envelope, and
-// beyond a position limit nothing may push further out. A parameter write
+// every value that can move the motor is clamped into the envelope; near a
+// position limit (or heading for it) nothing may push outward (MIT torque and
+// velocity, spd_ref, iq_ref) and MIT frames brake, and past it an MIT frame
+// pulls back to the limit with at least the hold gains. A parameter write
 // that cannot be made safe (canTimeout other than configured, an unused
 // run_mode) is replaced by a read of the same parameter, so the slot still
 // carries a harmless frame and its sender sees no acknowledgement of a write.

@@ -140,7 +140,8 @@ class MotorChannel {
 
   void begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept;
   void take_setpoint(const Setpoint& limited, std::int64_t now_ns) noexcept;
-  void set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns) noexcept;
+  // `value` and `expected` go into the event (a position limit: the position and the limit crossed).
+  void set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns, float value = 0, float expected = 0) noexcept;
   void begin_switch(ControlMode mode, bool resume, std::int64_t now_ns) noexcept;
   void begin_enabling() noexcept;
   void alive(std::int64_t now_ns) noexcept;
@@ -200,8 +201,9 @@ class MotorChannel {
   bool position_trusted_ = false;
   std::int64_t trusted_ns_ = 0;
   std::uint32_t implausible_in_a_row_ = 0;
-  // Position envelope: where on_position_limit holds.
+  // Position envelope: where on_position_limit holds, and which limit the joint is near or past.
   float limit_target_ = 0;
+  LimitSide approach_side_ = LimitSide::inside;
   std::int64_t next_limit_report_ns_ = 0;  // a crossing of a limit is reported at most once a second
   // Read-back of guarded parameters: the next one due, the one asked, and a write it found needed.
   std::int64_t next_audit_ns_ = 0;

@@ -16,6 +16,11 @@
   a buffer is used up within a minute and replaced: the RSS stays within
   ~100 KiB. A buffer that fills is followed by another: nothing is dropped.
 
+  Internal: no peer can make a process reassemble a sample larger than the
+  largest robstrided sends (the parameters topic, 412 KiB at 128 motors), nor
+  hold more than a few in reassembly per writer. robstrided applies these
+  limits itself on top of any configuration (docs/safety.md).
+
   To reach the motors from other machines: replace "lo" with the robot's
   network interface (e.g. eth0), remove AllowMulticast and the Peers list,
   and set ROS_LOCALHOST_ONLY=0 on the ROS 2 side.
@@ -32,6 +37,11 @@
       <ReceiveBufferSize>128KiB</ReceiveBufferSize>
       <ReceiveBufferChunkSize>32KiB</ReceiveBufferChunkSize>
     </Sizing>
+    <Internal>
+      <MaxSampleSize>512KiB</MaxSampleSize>
+      <DefragReliableMaxSamples>4</DefragReliableMaxSamples>
+      <DefragUnreliableMaxSamples>2</DefragUnreliableMaxSamples>
+    </Internal>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>120</MaxAutoParticipantIndex>

@@ -12,6 +12,11 @@ target_link_libraries(robstrided_service
   PUBLIC robstride::config robstride::core robstride::dds spdlog::spdlog fmt::fmt
   PRIVATE PkgConfig::SYSTEMD robstride_project_options)
 
+# What main.cpp links: the daemon, and tests/daemon's build of it with fault injection.
+add_library(robstrided_main_deps INTERFACE)
+target_link_libraries(robstrided_main_deps INTERFACE robstrided_service robstride::version robstride::cli_docs
+  robstride::config robstride::core robstride::sim robstride::can robstride::dds robstride::security CLI11::CLI11
+  spdlog::spdlog fmt::fmt robstride_project_options)
+
 add_executable(robstrided main.cpp)
-target_link_libraries(robstrided PRIVATE robstrided_service robstride::version robstride::cli_docs robstride::config robstride::core robstride::sim
-  robstride::can robstride::dds robstride::security CLI11::CLI11 spdlog::spdlog fmt::fmt robstride_project_options)
+target_link_libraries(robstrided PRIVATE robstrided_main_deps)

@@ -6,8 +6,11 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -28,7 +31,9 @@
 #include "robstride/core/bus_thread.hpp"
 #include "robstride/core/realtime.hpp"
 #include "robstride/core/reply_filters.hpp"
+#include "robstride/core/thread_death.hpp"
 #include "robstride/dds/bridge.hpp"
+#include "robstride/dds/cyclone_log.hpp"
 #include "robstride/dds/default_config.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/security/keystore.hpp"
@@ -52,9 +57,10 @@ struct Bus {
 
 constexpr std::int64_t kStatsPeriodNs = 60'000'000'000;  // one statistics line per bus a minute at info
 constexpr std::int64_t kReadyWithinNs = 5'000'000'000;   // motors that have not answered by then are reported
-constexpr std::int64_t kTickNs = 250'000'000;
-constexpr int kExitUsage = 2;  // a command line it cannot run, as robstridectl says it            // supervisor checks
-                               // (and at least 4 per watchdog period)
+constexpr std::int64_t kTickNs = 250'000'000;            // supervisor checks (and at least 4 per watchdog period)
+constexpr int kExitUsage = 2;                            // a command line it cannot run, as robstridectl says it
+constexpr int kExitUnconfirmed = 3;                      // a motor online at the stop did not confirm it
+constexpr int kExitThreadDied = 4;                       // a thread ended by an exception; every motor was stopped
 
 // A bus thread counts as stalled after ten of its slowest motor's periods without a step (at least 0.5 s).
 std::int64_t stall_after_ns(const core::BusSettings& bus) {
@@ -172,6 +178,7 @@ void log_bus_setup(spdlog::logger& log, const core::BusSettings& bus, const core
 
 int run(int argc, char** argv) {
   const std::string dds_config_note = dds::default_to_installed_config();
+  dds::apply_sample_limits();
   CLI::App app{"robstrided: real-time control daemon for RobStride actuators"};
   std::string config_path;
   bool check = false;
@@ -183,7 +190,8 @@ int run(int argc, char** argv) {
   app.footer(
       "Exit status: 0 stopped cleanly (every online motor confirmed stopped; offline ones are warned about); 1 a "
       "configuration or start-up error, said in the log; 2 the command line is wrong; 3 stopped, but some online "
-      "motor did not confirm its stop.");
+      "motor did not confirm its stop; 4 a thread of the daemon ended by an exception (the log names it and what it "
+      "threw), and every motor was stopped as on SIGTERM.");
   static const robstride::cli_docs::ManPageText kManPage{
       "real-time control daemon for RobStride actuators",
       "Owns one or more SocketCAN buses (or simulated ones), runs a fixed-rate command and feedback "
@@ -254,6 +262,12 @@ int run(int argc, char** argv) {
   if (!dds_config_note.empty()) {
     log->info("{}", dds_config_note);
   }
+  const dds::CycloneLogRoute cyclone_log([&log](dds::CycloneLogLevel severity, std::string_view line) {
+    log->log(severity == dds::CycloneLogLevel::error     ? spdlog::level::err
+             : severity == dds::CycloneLogLevel::warning ? spdlog::level::warn
+                                                         : spdlog::level::info,
+             "{}", line);
+  });
   if (identity && identity->days_left() < security::kExpiryWarningDays) {
     log->warn(
         "dds.security: identity {} expires on {} UTC, in {} day(s); after that no client can reach the daemon. "
@@ -263,6 +277,15 @@ int run(int argc, char** argv) {
   for (const auto& problem : core::apply_memory_lock(config.realtime)) {
     log->warn("realtime: {}", problem);
   }
+  // A thread that dies logs why and asks for the stop SIGTERM gives: every motor stopped and confirmed.
+  std::atomic<bool> thread_died{false};
+  const core::ThreadDeathHandler on_thread_death = [&log, &thread_died](std::string_view thread,
+                                                                        std::string_view what) {
+    thread_died.store(true);
+    log->critical("thread {} ended by an exception: {}; stopping every motor, then exiting with code {}", thread, what,
+                  kExitThreadDied);
+    kill(getpid(), SIGTERM);
+  };
   const MonotonicClock clock;
   std::vector<Bus> buses(config.buses.size());
   for (std::size_t i = 0; i < config.buses.size(); ++i) {
@@ -270,7 +293,7 @@ int run(int argc, char** argv) {
       return 1;
     }
     buses[i].loop = std::make_unique<core::BusLoop>(config.buses[i], *buses[i].port, clock.now_ns());
-    buses[i].thread = std::make_unique<core::BusThread>(*buses[i].loop);
+    buses[i].thread = std::make_unique<core::BusThread>(*buses[i].loop, on_thread_death);
     for (const auto& problem : buses[i].thread->start(config.realtime)) {
       log->warn("realtime: bus {}: {}", config.buses[i].name, problem);
     }
@@ -293,6 +316,7 @@ int run(int argc, char** argv) {
   bridge_settings.topic_prefix = config.dds.topic_prefix;
   bridge_settings.state_rate_hz = state_rate(config);
   bridge_settings.diagnostics_rate_hz = config.dds.diagnostics_rate_hz;
+  bridge_settings.on_thread_death = on_thread_death;
   if (identity) {
     bridge_settings.security = identity->files;
   }
@@ -324,17 +348,20 @@ int run(int argc, char** argv) {
   const std::int64_t tick_ns = watchdog ? std::min(kTickNs, *watchdog / 4) : kTickNs;
   const timespec tick{tick_ns / 1'000'000'000, tick_ns % 1'000'000'000};
   int signal_number = 0;
-  while (signal_number != SIGINT && signal_number != SIGTERM) {
-    signal_number = sigtimedwait(&stop_signals, nullptr, &tick);
-    if (signal_number == SIGHUP) {
-      reload(config_path, startup_text, config, applied, bridge, *log);
+  core::run_guarded("main", on_thread_death, [&] {
+    while (signal_number != SIGINT && signal_number != SIGTERM) {
+      core::fault_point("main");
+      signal_number = sigtimedwait(&stop_signals, nullptr, &tick);
+      if (signal_number == SIGHUP) {
+        reload(config_path, startup_text, config, applied, bridge, *log);
+      }
+      const bool was_ready = supervisor.ready();
+      supervisor.tick(clock.now_ns());
+      if (!was_ready && supervisor.ready()) {
+        log->info("ready: {}", supervisor.status());
+      }
     }
-    const bool was_ready = supervisor.ready();
-    supervisor.tick(clock.now_ns());
-    if (!was_ready && supervisor.ready()) {
-      log->info("ready: {}", supervisor.status());
-    }
-  }
+  });
   supervisor.stopping();
   monitor.stopping();
   for (auto& bus : buses) {
@@ -369,7 +396,10 @@ int run(int argc, char** argv) {
         signal_number, confirmed, motors, fmt::join(unconfirmed, ", "));
   }
   spdlog::shutdown();
-  return unconfirmed.empty() ? 0 : 3;
+  if (!unconfirmed.empty()) {
+    return kExitUnconfirmed;
+  }
+  return thread_died.load() ? kExitThreadDied : 0;
 }
 
 }  // namespace

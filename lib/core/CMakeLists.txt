@@ -11,6 +11,7 @@ add_library(robstride_core
   src/bus_budget.cpp
   src/bus_loop.cpp
   src/bus_thread.cpp
+  src/fault_point.cpp
   src/flash_guard.cpp
   src/frame_guard.cpp
   src/limits.cpp

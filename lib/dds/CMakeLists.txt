@@ -11,6 +11,7 @@ add_library(robstride_dds
   src/publisher.cpp
   src/to_idl.cpp
   src/command_check.cpp
+  src/cyclone_log.cpp
   src/daemon_identity.cpp
   src/default_config.cpp
   src/entity.cpp

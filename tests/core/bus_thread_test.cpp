@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <future>
 #include <optional>
@@ -27,6 +28,7 @@ struct LiveBus {
     settings.motors.push_back(m);
     bus.add_motor(sim::default_motor_config(m.spec.model, m.id));
     port = bus.connect("robstrided");
+    other_node = bus.connect("other-node");
     bus.start();
     loop = std::make_unique<core::BusLoop>(settings, *port, clock.now_ns());
     inbox.emplace(loop->take_inbox());
@@ -62,6 +64,7 @@ struct LiveBus {
   sim::SimBus bus;
   core::BusSettings settings;
   std::unique_ptr<can::Port> port;
+  std::unique_ptr<can::Port> other_node;  // another node on the bus, for tests that flood it
   std::unique_ptr<core::BusLoop> loop;
   std::unique_ptr<core::BusThread> thread;
   std::optional<core::BusInbox> inbox;
@@ -149,4 +152,33 @@ TEST_CASE("shutdown: an answering motor confirms its stop") {
   CHECK(report.confirmed == 1);
   CHECK(report.offline.empty());
   CHECK(report.unconfirmed.empty());
+}
+
+TEST_CASE("a flood from ids no motor has wakes the bus thread a few times per slot, not once per frame") {
+  LiveBus live(100.0);
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].configured; });
+  can::Port& flood = *live.other_node;
+  std::atomic<bool> stop{false};
+  std::thread flooder([&flood, &stop] {
+    protocol::CanFrame frame;
+    frame.id = 0x123;  // a standard frame: no RobStride motor's
+    frame.extended = false;
+    while (!stop.load()) {
+      if (flood.send(frame) != can::SendStatus::sent) {
+        std::this_thread::yield();
+      }
+    }
+  });
+  const core::BusSnapshot first =
+      live.wait_for([](const core::BusSnapshot& s) { return s.stats.foreign_frames >= 100; });
+  const core::BusSnapshot later = live.wait_for(
+      [&first](const core::BusSnapshot& s) { return s.stats.foreign_frames >= first.stats.foreign_frames + 3000; });
+  stop.store(true);
+  flooder.join();
+  const std::uint64_t slots = later.stats.frames_sent - first.stats.frames_sent;
+  const std::uint64_t steps = later.stats.steps - first.stats.steps;
+  CAPTURE(slots, steps, later.stats.foreign_frames - first.stats.foreign_frames);
+  // Per slot: the slot itself, its reply, the flood's allowance, one more to notice it, and room for
+  // other due times (read-backs, admin steps).
+  CHECK(steps <= (slots + 1) * (core::BusThread::kIgnoredWakeupsPerSlot + 6));
 }

@@ -21,3 +21,10 @@ add_test(NAME "robstrided: READY, STATUS and WATCHDOG to systemd; a stalled bus 
     $<TARGET_FILE:notify_listener> ${PROJECT_SOURCE_DIR})
 add_test(NAME "robstrided: SIGHUP applies limits live, names what needs a restart, ignores a broken file"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_reload_test.sh $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})
+
+# robstrided with the test fault points: never installed, only for the test below.
+add_executable(robstrided_fault_injection ${PROJECT_SOURCE_DIR}/daemon/main.cpp fault_injection.cpp)
+target_link_libraries(robstrided_fault_injection PRIVATE robstrided_main_deps)
+add_test(NAME "robstrided: an exception in any thread is logged, stops every motor and exits 4"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_thread_death_test.sh $<TARGET_FILE:robstrided_fault_injection>
+    ${PROJECT_SOURCE_DIR})

@@ -5,3 +5,12 @@ robstride_add_test_binary(dds_tests
 # Loopback only, like the daemon's own configuration.
 target_compile_definitions(dds_tests PRIVATE
   ROBSTRIDE_CYCLONEDDS_XML="file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")
+
+# A client with unbounded strings in Request_, for the bounded-samples test.
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET unbounded_request_type FILES oversize/unbounded_request.idl)
+add_executable(oversize_sender oversize/oversize_sender.c)
+target_link_libraries(oversize_sender PRIVATE unbounded_request_type CycloneDDS::ddsc)
+add_test(NAME "robstrided: oversize and out-of-bound DDS samples are dropped early, counted and rate-limited in the log"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/oversize_samples_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:oversize_sender>
+    $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})

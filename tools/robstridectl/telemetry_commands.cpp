@@ -106,6 +106,8 @@ json diagnostics_json(const dds::msg::BusDiagnostics& d) {
               {"error_frames", d.error_frames},
               {"decode_errors", d.decode_errors},
               {"untrusted_frames", d.untrusted_frames},
+              {"foreign_frames", d.foreign_frames},
+              {"dropped_samples", d.dropped_samples},
               {"motors", motors}};
 }
 
@@ -118,10 +120,10 @@ void print_diagnostics(const dds::msg::BusDiagnostics& d, bool as_json, std::ost
   }
   out << fmt::format(
       "bus {} ({}) at {}: {}, load {:.1f} %, period error p99 {} us max {} us, overruns {}; frames sent {} received {} "
-      "dropped {} failed {}; error frames {}, decode errors {}, untrusted {}\n",
+      "dropped {} failed {}; error frames {}, decode errors {}, untrusted {}, foreign {}; DDS samples dropped {}\n",
       d.bus, d.can_interface, utc_time(d.wall_ns), d.bus_state, d.bus_load * 100.0, d.period_error_p99_ns / 1000,
       d.period_error_max_ns / 1000, d.overruns, d.frames_sent, d.frames_received, d.frames_dropped, d.send_failed,
-      d.error_frames, d.decode_errors, d.untrusted_frames);
+      d.error_frames, d.decode_errors, d.untrusted_frames, d.foreign_frames, d.dropped_samples);
   for (std::uint32_t i = 0; i < d.motors._length; ++i) {
     const auto& m = d.motors._buffer[i];
     out << fmt::format(

@@ -48,6 +48,7 @@ struct Bridge::Impl {
         parameters_topic(participant, robstride_msgs_msg_dds__Parameters__desc, names.parameters, Qos()),
         diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics, Qos()),
         events_topic(participant, robstride_msgs_msg_dds__Event__desc, names.events, Qos()),
+        on_thread_death(s.on_thread_death),
         intake(s, participant, command_topic, request_topic, inboxes_of(buses), notes, finished),
         publisher(s, participant,
                   PublisherTopics{state_topic, reply_topic, parameters_topic, diagnostics_topic, events_topic},
@@ -59,6 +60,7 @@ struct Bridge::Impl {
   Topic state_topic, command_topic, request_topic, reply_topic, parameters_topic, diagnostics_topic, events_topic;
   NoteChannel notes;
   FinishedTags finished;
+  core::ThreadDeathHandler on_thread_death;
   Intake intake;
   Publisher publisher;
   std::thread intake_thread;
@@ -71,10 +73,12 @@ Bridge::Bridge(const BridgeSettings& settings, std::vector<core::BusLoop*> buses
 Bridge::~Bridge() { stop(); }
 
 void Bridge::start() {
-  impl_->intake_thread = std::thread([this] { impl_->intake.run(); });
-  name_thread(impl_->intake_thread, "dds-intake");
-  impl_->publisher_thread = std::thread([this] { impl_->publisher.run(); });
-  name_thread(impl_->publisher_thread, "dds-publish");
+  impl_->intake_thread = std::thread(
+      [this] { core::run_guarded(kIntakeThread, impl_->on_thread_death, [this] { impl_->intake.run(); }); });
+  name_thread(impl_->intake_thread, kIntakeThread);
+  impl_->publisher_thread = std::thread(
+      [this] { core::run_guarded(kPublisherThread, impl_->on_thread_death, [this] { impl_->publisher.run(); }); });
+  name_thread(impl_->publisher_thread, kPublisherThread);
 }
 
 void Bridge::stop() {

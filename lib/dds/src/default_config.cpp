@@ -23,4 +23,19 @@ std::string default_to_installed_config() {
   return "CYCLONEDDS_URI was not set: using " + path;
 }
 
+std::string_view sample_limits_fragment() noexcept {
+  return "<Internal><MaxSampleSize>512KiB</MaxSampleSize><DefragReliableMaxSamples>4</DefragReliableMaxSamples>"
+         "<DefragUnreliableMaxSamples>2</DefragUnreliableMaxSamples></Internal>";
+}
+
+void apply_sample_limits() {
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): called before any thread exists
+  const char* given = std::getenv("CYCLONEDDS_URI");
+  std::string uri(sample_limits_fragment());
+  if (given != nullptr && *given != '\0') {
+    uri = std::string(given) + "," + uri;
+  }
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);  // NOLINT(concurrency-mt-unsafe): before any thread
+}
+
 }  // namespace robstride::dds

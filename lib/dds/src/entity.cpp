@@ -190,7 +190,7 @@ Topic::Topic(const Participant& participant, const dds_topic_descriptor_t& descr
 GuardCondition::GuardCondition(const Participant& participant)
     : Entity(check(dds_create_guardcondition(participant.handle()), "dds_create_guardcondition")) {}
 
-void GuardCondition::trigger() { check(dds_set_guardcondition(handle(), true), "dds_set_guardcondition"); }
+void GuardCondition::trigger() noexcept { static_cast<void>(dds_set_guardcondition(handle(), true)); }
 
 void GuardCondition::reset() {
   bool was = false;

@@ -72,6 +72,7 @@ Intake::Intake(const BridgeSettings& settings, Participant& participant, const T
 
 void Intake::run() {
   while (!stopping_.load(std::memory_order_acquire)) {
+    core::fault_point(kIntakeThread);
     waitset_.wait(DDS_MSECS(100));
     wake_.reset();
     take_finished();

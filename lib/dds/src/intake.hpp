@@ -25,6 +25,9 @@
 
 namespace robstride::dds {
 
+// The intake thread's name (top -H, the log of its death).
+inline constexpr std::string_view kIntakeThread = "dds-intake";
+
 class Intake {
  public:
   Intake(const BridgeSettings& settings, Participant& participant, const Topic& command_topic,
@@ -35,7 +38,7 @@ class Intake {
   // Any thread.
   void stop() noexcept {
     stopping_.store(true, std::memory_order_release);
-    wake_.trigger();
+    wake_.trigger();  // should it fail, run() still sees stopping_ after its wait's 100 ms
   }
   // Any thread: the daemon's own request (a reload's set_limits), submitted by the intake thread.
   void submit_own(std::size_t bus, const core::AdminRequest& request);

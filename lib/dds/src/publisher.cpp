@@ -60,6 +60,7 @@ Publisher::Publisher(const BridgeSettings& settings, Participant& participant, c
 void Publisher::run() {
   std::int64_t next_diagnostics = MonotonicClock().now_ns() + diagnostics_period_ns_;
   while (!stopping_.load(std::memory_order_acquire)) {
+    core::fault_point(kPublisherThread);
     wait(next_diagnostics);
     const std::int64_t now = MonotonicClock().now_ns();
     const bool diagnostics_due = now >= next_diagnostics;

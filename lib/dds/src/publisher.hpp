@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct PublisherTopics {
   const Topic& diagnostics;
   const Topic& events;
 };
+
+// The publisher thread's name (top -H, the log of its death).
+inline constexpr std::string_view kPublisherThread = "dds-publish";
 
 class Publisher {
  public:

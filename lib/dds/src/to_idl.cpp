@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "robstride/clock/clock.hpp"
+#include "robstride/dds/cyclone_log.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/models.hpp"
 
@@ -84,6 +85,8 @@ void to_diagnostics(const core::BusSettings& bus, const core::BusSnapshot& s,
   out.error_frames = s.stats.error_frames;
   out.decode_errors = s.stats.decode_errors;
   out.untrusted_frames = s.stats.untrusted_frames;
+  out.foreign_frames = s.stats.foreign_frames;
+  out.dropped_samples = dropped_samples();
   set_text(out.bus_state, can::bus_state_name(s.stats.bus_state));
   point_at(out.motors, motors);
 }

@@ -15,5 +15,7 @@ uint64 send_failed
 uint64 error_frames
 uint64 decode_errors
 uint64 untrusted_frames
+uint64 foreign_frames
+uint64 dropped_samples
 string<=31 bus_state
 MotorDiagnostics[<=32] motors

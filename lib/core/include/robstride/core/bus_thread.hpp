@@ -7,8 +7,10 @@
 #include <thread>
 #include <vector>
 
+#include "robstride/clock/clock.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/core/config.hpp"
+#include "robstride/core/thread_death.hpp"
 
 namespace robstride::core {
 
@@ -19,12 +21,17 @@ struct ShutdownReport {
   std::vector<std::string> unconfirmed;  // online, yet no answer in reset mode in time: a stop that may have failed
 };
 
-// Runs one BusLoop on its own thread, paced with absolute monotonic sleeps.
+// Runs one BusLoop on its own thread ("bus:NAME"), paced with absolute monotonic sleeps.
 // Shutdown stops every motor (type 4 in each slot) and waits, up to
-// `stop_timeout_ns`, for each to answer in reset mode.
+// `stop_timeout_ns`, for each to answer in reset mode. An exception out of the
+// loop goes to `on_death`, and the thread then stops every motor the same way.
 class BusThread {
  public:
-  BusThread(BusLoop& loop, std::int64_t stop_timeout_ns = 500'000'000);
+  // Port wake-ups that bring only frames nobody on the bus is configured for (another node's
+  // flood), after which the thread leaves the port until its next due time.
+  static constexpr int kIgnoredWakeupsPerSlot = 4;
+
+  explicit BusThread(BusLoop& loop, ThreadDeathHandler on_death = {}, std::int64_t stop_timeout_ns = 500'000'000);
   ~BusThread();
   BusThread(const BusThread&) = delete;
   BusThread& operator=(const BusThread&) = delete;
@@ -48,12 +55,21 @@ class BusThread {
   [[nodiscard]] std::int64_t cpu_time_ns() noexcept;
 
  private:
+  struct StopProgress {
+    std::int64_t started_ns = 0;  // when the stop began; 0: not yet
+    std::uint64_t offline = 0;    // bit per motor offline when it began
+    bool done = false;            // every motor confirmed, or the stop timed out
+  };
   void run() noexcept;
+  // Steps the loop until a shutdown's stop is done; `fault_points`: the test builds' injection points.
+  void drive(const MonotonicClock& clock, StopProgress& stop, bool fault_points);
 
   BusLoop& loop_;
   std::int64_t stop_timeout_ns_;
   std::atomic<bool> shutdown_{false};
   std::atomic<std::int64_t> last_step_ns_{0};
+  std::string name_;
+  ThreadDeathHandler on_death_;
   std::thread thread_;
   ShutdownReport report_;
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/core/thread_death.hpp"
 #include "robstride/dds/security_files.hpp"
 
 namespace robstride::dds {
@@ -21,6 +22,8 @@ struct BridgeSettings {
   // DDS Security: the daemon's identity. Requests are then taken only from role partitions
   // and checked against the sender's role (access_policy.hpp).
   std::optional<SecurityFiles> security;
+  // An exception that ends the intake or the publisher thread goes here (core/thread_death.hpp).
+  core::ThreadDeathHandler on_thread_death;
 };
 
 // What the bridge takes off each bus, passed on (for the log) after it is published. Every

@@ -184,7 +184,9 @@ class Reader : public Entity {
 class GuardCondition : public Entity {
  public:
   explicit GuardCondition(const Participant& participant);
-  void trigger();
+  // Raises it. It cannot fail on a live guard; should it, the waiter only wakes at its wait's
+  // timeout, so it returns nothing and never throws (it is called from noexcept stop paths).
+  void trigger() noexcept;
   // Lowers it again (after a wait it woke): a raised guard keeps every wait returning at once.
   void reset();
 };

@@ -14,6 +14,7 @@ robstride_add_test_binary(core_tests
     limits_test.cpp
     mode_switch_test.cpp
     safety_envelope_test.cpp
+    set_id_spoof_test.cpp
     realtime_test.cpp
     schedule_test.cpp
     triple_buffer_test.cpp

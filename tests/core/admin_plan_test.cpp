@@ -116,16 +116,34 @@ TEST_CASE("set-id refuses an id in use, and waits for the answer from the new id
   CHECK(f.run(r, KnownState::disabled).refusal.detail == AdminDetail::invalid_id);
   r.new_id = 9;
   const auto& plan = f.run(r, KnownState::disabled);
-  REQUIRE(plan.count == 2);
+  REQUIRE(plan.count == 4);
   CHECK(plan.needs_every_id);
-  // First a probe of the new id: a device that answers there (one the configuration does not list) refuses it.
-  CHECK(plan.steps[0].expect == AdminExpect::silence);
-  CHECK(plan.steps[0].reply_from == 9);
-  CHECK(core::answers(plan.steps[0], 9, rp::DeviceIdReply{9, {}}));
+  // The motor's uid, from its own id: the answer from the new id must carry it.
   CHECK(std::holds_alternative<rp::GetDeviceId>(plan.steps[0].frame));
+  CHECK(plan.steps[0].reply_from == 5);
+  CHECK(plan.steps[0].check == core::AdminCheck::record_uid);
+  // A probe of the new id: a device that answers there (one the configuration does not list) refuses it.
+  CHECK(plan.steps[1].expect == AdminExpect::silence);
   CHECK(plan.steps[1].reply_from == 9);
   CHECK(core::answers(plan.steps[1], 9, rp::DeviceIdReply{9, {}}));
-  CHECK_FALSE(core::answers(plan.steps[1], 5, rp::DeviceIdReply{5, {}}));
+  CHECK(std::holds_alternative<rp::GetDeviceId>(plan.steps[1].frame));
+  // The set-id, answered from the new id with the same uid.
+  CHECK(std::holds_alternative<rp::SetCanId>(plan.steps[2].frame));
+  CHECK(plan.steps[2].reply_from == 9);
+  CHECK(plan.steps[2].check == core::AdminCheck::same_uid);
+  CHECK(core::answers(plan.steps[2], 9, rp::DeviceIdReply{9, {}}));
+  CHECK_FALSE(core::answers(plan.steps[2], 5, rp::DeviceIdReply{5, {}}));
+  // And the old id silent: a motor still answering there did not move, whoever answered from the new one.
+  CHECK(plan.steps[3].expect == AdminExpect::silence);
+  CHECK(plan.steps[3].reply_from == 5);
+  CHECK(plan.steps[3].check == core::AdminCheck::moved_away);
+  core::AdminResult result;
+  result.uid = rp::Uid{1, 2, 3, 4, 5, 6, 7, 8};
+  CHECK(core::judge_reply(plan.steps[2], rp::DeviceIdReply{9, result.uid}, result).outcome == core::StepOutcome::done);
+  CHECK(core::judge_reply(plan.steps[2], rp::DeviceIdReply{9, rp::Uid{}}, result).outcome == core::StepOutcome::failed);
+  CHECK(result.detail == AdminDetail::uid_mismatch);
+  CHECK(core::judge_reply(plan.steps[3], rp::DeviceIdReply{5, {}}, result).outcome == core::StepOutcome::failed);
+  CHECK(result.detail == AdminDetail::id_not_moved);
 }
 
 TEST_CASE("the start-up configuration writes the watchdog, checks params for drift, and ends with run_mode") {

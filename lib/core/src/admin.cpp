@@ -75,6 +75,10 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "ids must be 1..127 and not taken on this bus";
     case AdminDetail::id_answered:
       return "another device already answers at that id; pick a free one (robstridectl scan lists the ids in use)";
+    case AdminDetail::uid_mismatch:
+      return "the answer from the new id came from another device (not the motor's uid); nothing changed";
+    case AdminDetail::id_not_moved:
+      return "the motor still answers at its old id; nothing changed";
     case AdminDetail::motor_offline:
       return "the motor is offline: it stopped answering (check its power and wiring; when every motor of the bus is "
              "offline, the bus, its adapter or the host)";
@@ -165,6 +169,18 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       text += fmt::format(
           ": another device already answers at id {}; pick a free one (robstridectl scan lists the "
           "ids in use)",
+          r.new_id);
+      break;
+    case AdminDetail::uid_mismatch:
+      text += fmt::format(
+          ": the answer from id {} carries another device's uid, not the motor's: a second node may be forging it; "
+          "nothing changed, the motor keeps its id",
+          r.new_id);
+      break;
+    case AdminDetail::id_not_moved:
+      text += fmt::format(
+          ": the motor at its old id still answers, so the answer from id {} was not its own (another node "
+          "answered for it); nothing changed, the motor keeps its id",
           r.new_id);
       break;
     case AdminDetail::set_by_config:

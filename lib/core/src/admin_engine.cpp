@@ -264,6 +264,16 @@ bool AdminEngine::wants_slot(std::size_t motor) const noexcept {
   return kind_ == Kind::frames && !waiting_ && motor == op_.motor && channels_[motor].can_lend_slot();
 }
 
+bool AdminEngine::slot_answered_by(std::uint8_t id) const noexcept {
+  const AdminStep& step = plan_.steps[cursor_];
+  return step.expect != AdminExpect::silence && step.reply_from == id;
+}
+
+bool AdminEngine::awaits_silence_from(std::uint8_t id) const noexcept {
+  const AdminStep& step = plan_.steps[cursor_];
+  return kind_ == Kind::frames && step.expect == AdminExpect::silence && step.reply_from == id;
+}
+
 rp::Message AdminEngine::take_slot(std::int64_t now_ns) noexcept {
   const AdminStep& step = plan_.steps[cursor_];
   waiting_ = true;

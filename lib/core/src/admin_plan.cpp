@@ -21,7 +21,8 @@ class Planner {
   Planner(const AdminTarget& target, AdminPlan& plan) noexcept
       : plan_(plan), host_(target.host_id), id_(target.motor->id) {}
 
-  void frame(const rp::Message& frame, AdminExpect expect, std::uint8_t reply_from = 0) noexcept {
+  void frame(const rp::Message& frame, AdminExpect expect, std::uint8_t reply_from = 0,
+             AdminCheck check = AdminCheck::none) noexcept {
     if (plan_.refused) {
       return;
     }
@@ -29,7 +30,7 @@ class Planner {
       refuse(AdminStatus::rejected, AdminDetail::none);
       return;
     }
-    plan_.steps[plan_.count++] = AdminStep{frame, expect, AdminCheck::none, 0, 0, reply_from == 0 ? id_ : reply_from};
+    plan_.steps[plan_.count++] = AdminStep{frame, expect, check, 0, 0, reply_from == 0 ? id_ : reply_from};
   }
   void write(std::uint16_t param, double value) noexcept {
     const rp::ParamInfo* info = rp::find_parameter(param);
@@ -185,10 +186,15 @@ void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPla
       if (may_be_running) {
         p.stop();
       }
-      // Two motors on one id would both obey every command sent to it: a device the configuration does not
-      // list may already answer there.
+      // The motor's uid first: the answer from the new id must carry it. Two motors on one id would both
+      // obey every command sent to it: a device the configuration does not list may already answer there.
+      // A node that sniffed the uid can forge that answer, so the motor counts as moved only once its old
+      // id is silent too.
+      p.frame(rp::GetDeviceId{p.host(), p.id()}, AdminExpect::device_id, p.id(), AdminCheck::record_uid);
       p.frame(rp::GetDeviceId{p.host(), request.new_id}, AdminExpect::silence, request.new_id);
-      p.frame(rp::SetCanId{p.host(), p.id(), request.new_id, rp::Uid{}}, AdminExpect::device_id, request.new_id);
+      p.frame(rp::SetCanId{p.host(), p.id(), request.new_id, rp::Uid{}}, AdminExpect::device_id, request.new_id,
+              AdminCheck::same_uid);
+      p.frame(rp::GetDeviceId{p.host(), p.id()}, AdminExpect::silence, p.id(), AdminCheck::moved_away);
       plan.needs_every_id = true;
       return;
     }
@@ -292,6 +298,9 @@ StepVerdict judge_read(const AdminStep& step, const rp::ParamReadReply& read, Ad
     case AdminCheck::none:
     case AdminCheck::no_fault:
     case AdminCheck::fault_cleared:
+    case AdminCheck::record_uid:
+    case AdminCheck::same_uid:
+    case AdminCheck::moved_away:
       result.value = value;
       break;
   }
@@ -315,11 +324,20 @@ StepVerdict judge_reply(const AdminStep& step, const rp::Message& reply, AdminRe
       }
       break;
     case AdminExpect::silence:
-      result.status = AdminStatus::rejected;
-      result.detail = AdminDetail::id_answered;
-      return {StepOutcome::failed, 0};
-    case AdminExpect::save_ack:
+      if (step.check == AdminCheck::moved_away) {
+        return fail(result, AdminStatus::motor_error, AdminDetail::id_not_moved);
+      }
+      return fail(result, AdminStatus::rejected, AdminDetail::id_answered);
     case AdminExpect::device_id:
+      if (const auto* device = std::get_if<rp::DeviceIdReply>(&reply)) {
+        if (step.check == AdminCheck::record_uid) {
+          result.uid = device->uid;
+        } else if (step.check == AdminCheck::same_uid && device->uid != result.uid) {
+          return fail(result, AdminStatus::motor_error, AdminDetail::uid_mismatch);
+        }
+      }
+      break;
+    case AdminExpect::save_ack:
       break;
   }
   return {};

@@ -257,11 +257,15 @@ void BusLoop::send(std::size_t motor, std::int64_t now_ns) noexcept {
   const Setpoint* fresh = box.update() ? &box.read_slot() : nullptr;
   MotorChannel& channel = channels_[motor];
   if (admin_->wants_slot(motor)) {
-    channel.lend_slot(now_ns, fresh);
+    channel.lend_slot(now_ns, fresh, admin_->slot_answered_by(channel.status().can_id));
     ++stats_.admin_slots;
     send_guarded(motor, admin_->take_slot(now_ns));
   } else {
-    send_guarded(motor, channel.command(now_ns, fresh));
+    const protocol::Message own = channel.command(now_ns, fresh);
+    if (admin_->awaits_silence_from(channel.status().can_id)) {
+      channel.forgo_reply();  // a set-id's motor that moved no longer answers here
+    }
+    send_guarded(motor, own);
   }
 }
 

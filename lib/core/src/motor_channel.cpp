@@ -215,8 +215,9 @@ bool MotorChannel::can_lend_slot() const noexcept {
   return false;
 }
 
-void MotorChannel::lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
+void MotorChannel::lend_slot(std::int64_t now_ns, const Setpoint* fresh, bool answered) noexcept {
   begin_slot(now_ns, fresh);
+  awaiting_reply_ = answered;
   owes_command_ = status_.lifecycle == Lifecycle::enabled && (owes_command_ || fresh != nullptr);
 }
 

@@ -182,6 +182,9 @@ void Motor::handle(const rp::Message& message, std::int64_t now) {
       m.reply_feedback(now, false);
     }
     void operator()(const rp::SetCanId& r) const {
+      if (m.config_.quirks.ignore_set_id) {
+        return;
+      }
       m.last_host_ = r.host_id;
       m.id_ = r.new_id;
       m.reply_device_id(now);

@@ -74,6 +74,8 @@ enum class AdminDetail : std::uint8_t {
   owned_by_daemon,  // run_mode, the refs, canTimeout: the daemon sets them (docs/safety.md)
   invalid_id,       // set_id: outside 1..127 or taken on this bus
   id_answered,      // set_id: a device the configuration does not list answers at the new id
+  uid_mismatch,     // set_id: the answer from the new id carries another device's uid
+  id_not_moved,     // set_id: the motor still answers at its old id: it did not take the new one
   motor_offline,
   motor_enabled,  // zero, save, set_id need a disabled motor
   motor_fault,
@@ -119,6 +121,7 @@ struct AdminResult {
   double range_max = 0;
   protocol::FirmwareVersion version;
   std::uint8_t new_id = 0;
+  protocol::Uid uid{};            // set_id: the motor's uid, read from it before the change
   std::uint32_t retry_in_ms = 0;  // configure that timed out: when it is tried again; busy: when it may be
   std::uint16_t probed = 0;       // scan: probes sent so far
   std::uint16_t to_probe = 0;

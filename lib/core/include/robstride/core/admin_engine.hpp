@@ -82,6 +82,11 @@ class AdminEngine {
   void step(std::int64_t now_ns) noexcept;
   [[nodiscard]] bool wants_slot(std::size_t motor) const noexcept;
   protocol::Message take_slot(std::int64_t now_ns) noexcept;
+  // Whether the frame take_slot() sends next is answered by the device at `id` (a set-id's probes of
+  // other ids, and of the old one after the move, are not: the motor's silence there is no miss).
+  [[nodiscard]] bool slot_answered_by(std::uint8_t id) const noexcept;
+  // A set-id waits to hear nothing from `id`: the motor's own polls there go unanswered too.
+  [[nodiscard]] bool awaits_silence_from(std::uint8_t id) const noexcept;
   void on_reply(std::uint8_t can_id, const protocol::Message& reply, std::int64_t now_ns) noexcept;
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
   [[nodiscard]] std::uint64_t probes_sent() const noexcept { return scan_.probes_sent(); }

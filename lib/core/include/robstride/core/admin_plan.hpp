@@ -36,6 +36,9 @@ enum class AdminCheck : std::uint8_t {
   mode_switched,   // verify, but a mismatch is mode_switch_failed
   no_fault,        // the status reply shows no fault: else motor_fault
   fault_cleared,   // the status reply shows no fault: else fault_persists
+  record_uid,      // device_id: the executor keeps the uid (AdminResult::uid)
+  same_uid,        // device_id: the uid equals the one recorded: else uid_mismatch
+  moved_away,      // silence: an answer means the motor did not move (id_not_moved), not id_answered
 };
 
 struct AdminStep {

@@ -89,8 +89,8 @@ class MotorChannel {
   // True when no sequence of the channel's own needs this slot.
   [[nodiscard]] bool can_lend_slot() const noexcept;
   // The slot's bookkeeping (setpoint intake, watchdog, missed replies) when an
-  // admin operation sends its frame in it instead.
-  void lend_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept;
+  // admin operation sends its frame in it instead; `answered` says whether this motor answers it.
+  void lend_slot(std::int64_t now_ns, const Setpoint* fresh, bool answered) noexcept;
   // A reply from this motor (feedback, fault report, device id, parameter read).
   // False when it was dropped as implausible: nobody else may act on it either.
   bool on_reply(const protocol::Message& reply, std::int64_t now_ns) noexcept;
@@ -113,6 +113,8 @@ class MotorChannel {
   // A setpoint was taken but the frame of its slot went to something else (a read-back, a
   // parameter write, an admin operation): a setpoint-triggered motor sends it in its next moment.
   [[nodiscard]] bool owes_command() const noexcept { return owes_command_; }
+  // The frame of this slot is not expected to be answered: its silence is no missed reply.
+  void forgo_reply() noexcept { awaiting_reply_ = false; }
   // A frame went out in this motor's slot and its reply has not come yet.
   [[nodiscard]] bool awaiting_reply() const noexcept { return awaiting_reply_; }
   void set_run_mode(std::int32_t mode) noexcept { status_.run_mode = mode; }

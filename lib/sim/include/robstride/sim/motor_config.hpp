@@ -20,6 +20,7 @@ struct Quirks {
   bool announce_at_boot = true;               // unsolicited type-0 frame after power-up
   bool old_firmware_feedback = false;         // active reports as type 2 instead of type 24
   bool pp_separate_deceleration = false;      // PP decelerates with dcc_set instead of acc_set
+  bool ignore_set_id = false;                 // a type-7 set-id is dropped: the motor stays at its id
   std::int64_t reply_latency_ns = 250'000;
 };
 

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: Apache-2.0
+// Set-id against a node that forges the answer: it sniffed the motor's uid and answers the
+// set-id from the new id itself, while the real motor ignored the frame.
+#include <catch2/catch.hpp>
+
+#include <optional>
+#include <string>
+
+#include "sim_rig.hpp"
+
+using namespace robstride;
+using core::AdminDetail;
+using core::AdminOp;
+using core::AdminStatus;
+using core::Lifecycle;
+using rig::kMs;
+
+namespace {
+
+// Runs the rig in 50 µs steps until `tag`'s final result; each set-id the sniffer sees is answered
+// from its new id with `forged_uid`, and a forged state of +10.999 rad follows, as the attacker's would.
+std::optional<core::AdminResult> set_id_with_forger(rig::Rig& rig, std::uint8_t new_id,
+                                                    const protocol::Uid& forged_uid) {
+  core::AdminRequest r;
+  r.op = AdminOp::set_id;
+  r.motor = 0;
+  r.new_id = new_id;
+  r.tag = ++rig.last_tag;
+  REQUIRE(rig.inbox->submit(r));
+  const auto& ranges = protocol::model_spec(protocol::Model::rs00).ranges;
+  for (int i = 0; i < 100'000; ++i) {
+    rig.run(50'000);
+    for (const auto& m : rig.sniffed_requests()) {
+      if (std::holds_alternative<protocol::SetCanId>(m)) {
+        const auto reply = protocol::encode(protocol::DeviceIdReply{new_id, forged_uid}, ranges);
+        REQUIRE(rig.sniffer->send(reply.value()) == can::SendStatus::sent);
+        protocol::Feedback fb;
+        fb.motor_id = new_id;
+        fb.host_id = rig.settings.host_id;
+        fb.position = 10.999F;
+        REQUIRE(rig.sniffer->send(protocol::encode(fb, ranges).value()) == can::SendStatus::sent);
+      }
+    }
+    for (const auto& result : rig.results) {
+      if (result.tag == r.tag && result.status != AdminStatus::progress) {
+        return result;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TEST_CASE("set-id answered by a forger with the sniffed uid: the motor still answers at its old id, nothing moves") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
+               [](sim::MotorConfig& c) { c.quirks.ignore_set_id = true; });
+  REQUIRE(rig.ready());
+  const protocol::Uid uid = rig.bus.motor(1)->config().uid;
+  const auto result = set_id_with_forger(rig, 9, uid);
+  REQUIRE(result);
+  CHECK(result->status == AdminStatus::motor_error);
+  CHECK(result->detail == AdminDetail::id_not_moved);
+  CHECK_THAT(core::describe(*result, "hip"), Catch::Contains("nothing changed, the motor keeps its id"));
+  rig.run(100 * kMs);
+  CHECK(rig.status(0).can_id == 1);
+  CHECK(rig.loop->current_id(0) == 1);
+  CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
+  CHECK(rig.status(0).position < 1.0F);  // the real motor's, not the forger's 10.999
+}
+
+TEST_CASE("set-id answered from the new id with another uid is refused, and the motor keeps its id") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
+               [](sim::MotorConfig& c) { c.quirks.ignore_set_id = true; });
+  REQUIRE(rig.ready());
+  protocol::Uid other = rig.bus.motor(1)->config().uid;
+  other[0] ^= 0xFF;
+  const auto result = set_id_with_forger(rig, 9, other);
+  REQUIRE(result);
+  CHECK(result->detail == AdminDetail::uid_mismatch);
+  CHECK(rig.status(0).can_id == 1);
+}
+
+TEST_CASE("set-id of a motor at 20 Hz: probing other ids is no missed reply, and it follows the motor") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00, 20)});
+  REQUIRE(rig.ready());
+  core::AdminRequest r;
+  r.op = AdminOp::set_id;
+  r.motor = 0;
+  r.new_id = 9;
+  const auto moved = rig.request(r);
+  REQUIRE(moved);
+  CHECK(moved->status == AdminStatus::ok);
+  CHECK(moved->uid == rig.bus.motor(9)->config().uid);
+  CHECK(rig.status(0).can_id == 9);
+  CHECK(rig.status(0).lifecycle != Lifecycle::offline);
+  CHECK(rig.status(0).missed_in_a_row == 0);
+}

@@ -28,3 +28,8 @@ target_link_libraries(robstrided_fault_injection PRIVATE robstrided_main_deps)
 add_test(NAME "robstrided: an exception in any thread is logged, stops every motor and exits 4"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_thread_death_test.sh $<TARGET_FILE:robstrided_fault_injection>
     ${PROJECT_SOURCE_DIR})
+add_test(NAME "robstrided on vcan0: a cangen flood from foreign ids is counted and shed"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_flood_vcan_test.sh $<TARGET_FILE:robstrided>
+    $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
+set_tests_properties("robstrided on vcan0: a cangen flood from foreign ids is counted and shed"
+  PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)

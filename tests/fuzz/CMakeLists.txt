@@ -16,3 +16,6 @@ target_include_directories(fuzz_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/core
 # Setpoints, admin requests, reloads and forged frames against a simulated bus loop: the safety envelope.
 robstride_add_fuzz_target(fuzz_envelope robstride::dds robstride::core robstride::sim)
 target_include_directories(fuzz_envelope PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
+# Two clients pushing with setpoints inside every limit: the joint's position against the overshoot bound.
+robstride_add_fuzz_target(fuzz_position_envelope robstride::core robstride::sim)
+target_include_directories(fuzz_position_envelope PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)

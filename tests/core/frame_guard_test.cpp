@@ -30,6 +30,7 @@ core::FrameEnvelope envelope(LimitSide side, LimitSide approach) {
   e.approach = approach;
   e.hold_kp = 40;
   e.hold_kd = 2;
+  e.pull_kp = 40;  // a joint near the limit: the whole hold kp
   return e;
 }
 
@@ -84,18 +85,18 @@ TEST_CASE("MIT frames: what the guard leaves of a push, by where the joint is") 
        {1, 0, 8, 0, 0, 30},
        {1, 0, 0, 0, 2, 0},
        GuardOutcome::clamped},
-      {"past the lower limit: kp 0 becomes the hold at the limit",
+      {"past the lower limit: kp 0 becomes the daemon's pull to the limit",
        LimitSide::below,
        LimitSide::below,
        {1, 0.5F, -8, 0, 0, -30},
        {1, -1, 0, 40, 2, 0},
        GuardOutcome::clamped},
-      {"past the upper limit: a stiffer pull of its own stays",
+      {"past the upper limit: the client's stiffer pull and inward push give way to it; a stronger kd stays",
        LimitSide::above,
        LimitSide::above,
        {1, 0.2F, -1, 100, 4, -5},
-       {1, 0.2F, -1, 100, 4, -5},
-       GuardOutcome::passed},
+       {1, 1, 0, 40, 4, 0},
+       GuardOutcome::clamped},
   };
   for (const Row& row : rows) {
     CAPTURE(std::string(row.where));

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "sim_rig.hpp"
@@ -111,4 +112,25 @@ TEST_CASE("a joint a load carries past its limit is pulled back with the hold ga
   CHECK(disabled->event.value < -1.0F - motor.position_limit_margin);
   CHECK(disabled->event.expected == -1.0F);
   CHECK_THAT(core::describe(disabled->event), Catch::Contains("limit -1.000"));
+}
+
+TEST_CASE("a joint enabled far outside its limits is walked back to the limit, not thrown there") {
+  auto motor = knee(100, core::PositionLimitAction::hold);
+  motor.limits.position_min = 0.8F;  // the sim's joint starts at 0: 0.8 rad below the range
+  motor.limits.position_max = 2.0F;
+  rig::Rig rig({motor});
+  REQUIRE(rig.ready());
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  double fastest = 0;
+  for (int ms = 0; ms < 3000; ++ms) {
+    rig.run(kMs);
+    fastest = std::max(fastest, std::fabs(rig.bus.motor(2)->physics().velocity));
+  }
+  const double at = rig.bus.motor(2)->position();
+  CAPTURE(fastest, at);
+  // The pull's kp ramps from 10 to 100 over 0.5 s against kd 10: about 2 rad/s at the most, where the
+  // full hold kp at once threw it back at 7 rad/s.
+  CHECK(fastest < 3.0);
+  CHECK(at > 0.8 - motor.position_limit_margin);
+  CHECK(at < 0.9);
 }

@@ -46,11 +46,14 @@ GuardedFrame guard_mit(rp::MitCommand m, const FrameEnvelope& e) noexcept {
     m.kd = std::min(e.hold_kd, l.kd);  // brakes what carries the joint on: its own momentum
     changed = true;
   }
-  if (e.side != LimitSide::inside && m.kp < std::min(e.hold_kp, l.kp)) {
-    // Past a limit the frame must bring the joint back: a weaker pull than the hold's becomes the hold.
-    m.position = e.side == LimitSide::above ? l.position_max : l.position_min;
-    m.kp = std::min(e.hold_kp, l.kp);
-    changed = true;
+  if (e.side != LimitSide::inside && e.hold_kp > 0) {
+    // Past a limit the daemon owns the joint: every MIT frame becomes its pull back to the crossed limit.
+    const rp::MitCommand pull{m.motor_id, e.side == LimitSide::above ? l.position_max : l.position_min,
+                              0,          std::min(e.pull_kp, l.kp),
+                              m.kd,       0};
+    changed = changed || pull.position != m.position || pull.velocity != m.velocity || pull.kp != m.kp ||
+              pull.torque != m.torque;
+    m = pull;
   }
   return {m, changed ? GuardOutcome::clamped : GuardOutcome::passed};
 }

@@ -78,6 +78,10 @@ FrameEnvelope MotorChannel::envelope() const noexcept {
   e.approach = approach_side_;
   e.hold_kp = settings_.hold.kp;
   e.hold_kd = settings_.hold.kd;
+  // The pull's stiffness ramps up from a tenth of hold.kp since the joint went past (or was enabled
+  // there): it grows until it beats a load, and a joint far outside is not thrown back at once.
+  const double ramp = static_cast<double>(status_.feedback_ns - pull_since_ns_) / kPullRampNs;
+  e.pull_kp = settings_.hold.kp * static_cast<float>(std::clamp(0.1 + 0.9 * ramp, 0.1, 1.0));
   return e;
 }
 
@@ -192,6 +196,7 @@ void MotorChannel::begin_enabling() noexcept {
   written_acceleration_ = -1;
   hold_position_ = inside_limits(status_.position);
   next_audit_ns_ = 0;
+  pull_since_ns_ = status_.feedback_ns;  // a joint enabled past a limit is pulled back softly first
 }
 
 bool MotorChannel::can_lend_slot() const noexcept {
@@ -630,6 +635,9 @@ void MotorChannel::watch_position(std::int64_t now_ns) noexcept {
   const LimitSides sides = limit_sides(p, status_.velocity, lookahead_s, l, settings_.position_limit_approach);
   status_.limit_side = sides.side;
   approach_side_ = sides.approach;
+  if (was == LimitSide::inside && sides.side != LimitSide::inside) {
+    pull_since_ns_ = now_ns;
+  }
   const float margin = settings_.position_limit_margin;
   const bool running = status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout;
   if (!running || stopped_by_timeout()) {

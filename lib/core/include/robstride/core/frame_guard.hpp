@@ -20,8 +20,11 @@ struct FrameEnvelope {
   LimitSide side = LimitSide::inside;  // past a limit: pulled back, nothing pushes further out
   // Near a limit, or heading for it: nothing pushes out, and an MIT frame brakes with at least hold_kd.
   LimitSide approach = LimitSide::inside;
-  float hold_kp = 0;  // past a limit, an MIT frame pulls back with at least these gains
+  float hold_kp = 0;  // a motor with hold gains is pulled back past a limit; near one, braked with hold_kd
   float hold_kd = 0;
+  // Past a limit, the stiffness of the pull to it: ramping up to hold_kp since the joint went past (or
+  // was enabled there), so a joint enabled far outside its limits is not thrown back.
+  float pull_kp = 0;
 };
 
 // Which limit `position` is past (side), and which it is near (approach): within `band` of it now,

@@ -73,6 +73,8 @@ class MotorChannel {
   // Replies whose position jumps further than velocity_max allows are dropped; this many in a row is a fault.
   static constexpr std::uint32_t kImplausibleFault = 3;
   static constexpr float kPositionSlackRad = 0.05F;  // encoder quantisation and timestamp jitter
+  // Past a position limit the guard's pull reaches the full hold kp after this long.
+  static constexpr std::int64_t kPullRampNs = 500'000'000;
   // Guarded parameters (canTimeout, the mode's limits) are read back one per this interval while enabled.
   static constexpr std::int64_t kAuditIntervalNs = 400'000'000;
   static constexpr std::int64_t kLimitReportIntervalNs = 1'000'000'000;
@@ -206,6 +208,7 @@ class MotorChannel {
   // Position envelope: where on_position_limit holds, and which limit the joint is near or past.
   float limit_target_ = 0;
   LimitSide approach_side_ = LimitSide::inside;
+  std::int64_t pull_since_ns_ = 0;         // the joint went past a limit, or was enabled past it
   std::int64_t next_limit_report_ns_ = 0;  // a crossing of a limit is reported at most once a second
   // Read-back of guarded parameters: the next one due, the one asked, and a write it found needed.
   std::int64_t next_audit_ns_ = 0;

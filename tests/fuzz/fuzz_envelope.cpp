@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 
 #include "envelope_check.hpp"
+#include "fuzz_input.hpp"
 #include "robstride/dds/command_check.hpp"
 #include "robstride/protocol/parameters.hpp"
 #include "sim_rig.hpp"
@@ -21,29 +21,8 @@ namespace core = robstride::core;
 namespace {
 
 using fuzz::check_frame;
+using fuzz::Input;
 using fuzz::require;
-
-// Reads the input as a sequence of fixed-size records.
-class Input {
- public:
-  Input(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  [[nodiscard]] bool empty() const { return at_ >= size_; }
-  std::uint8_t byte() { return at_ < size_ ? data_[at_++] : 0; }
-  float number() {
-    std::uint32_t bits = 0;
-    for (int k = 0; k < 4; ++k) {
-      bits = (bits << 8) | byte();
-    }
-    float f = 0;
-    std::memcpy(&f, &bits, sizeof f);
-    return f;
-  }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_;
-  std::size_t at_ = 0;
-};
 
 core::MotorLimits narrow(const rp::Ranges& r, Input& in) {
   core::MotorLimits l;

@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "envelope_check.hpp"
+#include "fuzz_input.hpp"
 #include "sim_rig.hpp"
 
 namespace rp = robstride::protocol;
@@ -19,21 +20,8 @@ namespace core = robstride::core;
 
 namespace {
 
+using fuzz::Input;
 using fuzz::require;
-
-class Input {
- public:
-  Input(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
-  [[nodiscard]] bool empty() const { return at_ >= size_; }
-  std::uint8_t byte() { return at_ < size_ ? data_[at_++] : 0; }
-  // A value in [lo, hi] from one byte.
-  float in(float lo, float hi) { return lo + (hi - lo) * static_cast<float>(byte()) / 255.0F; }
-
- private:
-  const std::uint8_t* data_;
-  std::size_t size_;
-  std::size_t at_ = 0;
-};
 
 core::Setpoint adversary(Input& in, const core::MotorLimits& l, core::ControlMode mode) {
   core::Setpoint s;

@@ -23,6 +23,7 @@ motors:
       announce_at_boot: true           # unsolicited type-0 frame after power-up
       old_firmware_feedback: false     # active reports as type 2 instead of 24
       pp_separate_deceleration: false  # PP decelerates with dcc_set instead of acc_set
+      ignore_set_id: false             # true: a set-id (type 7) is dropped, the motor keeps its id
       reply_latency_us: 250
     physics:              # defaults scale with the model
       load_torque: 0.0    # N·m, a constant external load such as gravity

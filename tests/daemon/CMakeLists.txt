@@ -33,3 +33,8 @@ add_test(NAME "robstrided on vcan0: a cangen flood from foreign ids is counted a
     $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
 set_tests_properties("robstrided on vcan0: a cangen flood from foreign ids is counted and shed"
   PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
+add_test(NAME "robstrided on vcan0: a set-id answered by a forger with the sniffed uid is refused"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_setid_forger_vcan_test.sh $<TARGET_FILE:robstrided>
+    $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
+set_tests_properties("robstrided on vcan0: a set-id answered by a forger with the sniffed uid is refused"
+  PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)

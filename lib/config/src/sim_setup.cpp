@@ -28,7 +28,7 @@ void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string&
   r.only_keys(
       node, path,
       {"ignore_run_mode_while_enabled", "ignore_zero_in_pp", "save_replies_with_type0", "active_report_single_shot",
-       "announce_at_boot", "old_firmware_feedback", "pp_separate_deceleration", "reply_latency_us"});
+       "announce_at_boot", "old_firmware_feedback", "pp_separate_deceleration", "ignore_set_id", "reply_latency_us"});
   q.ignore_run_mode_while_enabled =
       r.flag(node, "ignore_run_mode_while_enabled", path, q.ignore_run_mode_while_enabled);
   q.ignore_zero_in_pp = r.flag(node, "ignore_zero_in_pp", path, q.ignore_zero_in_pp);
@@ -37,6 +37,7 @@ void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string&
   q.announce_at_boot = r.flag(node, "announce_at_boot", path, q.announce_at_boot);
   q.old_firmware_feedback = r.flag(node, "old_firmware_feedback", path, q.old_firmware_feedback);
   q.pp_separate_deceleration = r.flag(node, "pp_separate_deceleration", path, q.pp_separate_deceleration);
+  q.ignore_set_id = r.flag(node, "ignore_set_id", path, q.ignore_set_id);
   const double latency_us = r.number(node, "reply_latency_us", path, static_cast<double>(q.reply_latency_ns) / 1e3);
   if (latency_us < 0) {
     r.fail(node["reply_latency_us"], path + ".reply_latency_us", "must not be negative");

@@ -13,7 +13,7 @@ source_dir=$4
 source "$(dirname "$0")/../lib/require_vcan.sh"
 require_vcan "robstrided set-id forger vcan test"
 work=$(mktemp -d)
-trap 'kill "${daemon_pid:-}" "${sim_pid:-}" "${forger_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
+trap 'kill "${daemon_pid:-}" "${sim_pid:-}" "${forger_pid:-}" "${candump_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
 export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
@@ -37,9 +37,14 @@ for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; 
 
 # The forger: learns the uid from motor 2's type-0 answers (000002FE#UID), answers a set-id of
 # motor 2 (07NNxx02) from the new id NN with it, and then claims a position there.
+# candump and the loop are separate processes with their own output, so the trap ends both and
+# neither holds the test's output open after it.
+mkfifo "$work/bus"
+candump -L vcan0 >"$work/bus" 2>"$work/candump.err" &
+candump_pid=$!
 (
   uid=
-  candump -L vcan0 | while read -r _ _ frame; do
+  while read -r _ _ frame; do
     id=${frame%%#*}
     data=${frame#*#}
     if [[ $id == 000002FE ]]; then
@@ -49,8 +54,8 @@ for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; 
       cansend vcan0 "0000${new}FE#${uid}"
       echo "forged 0000${new}FE#${uid}" >>"$work/forger.log"
     fi
-  done
-) &
+  done <"$work/bus"
+) >"$work/forger.out" 2>&1 &
 forger_pid=$!
 
 "$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &

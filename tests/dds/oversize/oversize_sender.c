@@ -10,6 +10,11 @@
 #include "dds/dds.h"
 #include "unbounded_request.h"
 
+/* A failed diagnostic print cannot be reported anywhere better; the exit code still says it. */
+static void complain(const char* what, const char* detail) {
+  (void)fprintf(stderr, "oversize_sender: %s%s\n", what, detail);
+}
+
 static char* filled(size_t length) {
   char* text = malloc(length + 1);
   if (text == NULL) {
@@ -22,7 +27,7 @@ static char* filled(size_t length) {
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    fprintf(stderr, "usage: oversize_sender TOPIC HUGE_MIB HUGE_COUNT SMALL_COUNT\n");
+    complain("usage: oversize_sender TOPIC HUGE_MIB HUGE_COUNT SMALL_COUNT", "");
     return 2;
   }
   const size_t huge_bytes = (size_t)strtoul(argv[2], NULL, 10) << 20U;
@@ -36,7 +41,7 @@ int main(int argc, char** argv) {
   const dds_entity_t writer = dds_create_writer(participant, topic, qos, NULL);
   dds_delete_qos(qos);
   if (participant < 0 || topic < 0 || writer < 0) {
-    fprintf(stderr, "oversize_sender: could not create the DDS entities\n");
+    complain("could not create the DDS entities", "");
     return 1;
   }
   uint32_t status = 0;
@@ -45,7 +50,7 @@ int main(int argc, char** argv) {
     dds_sleepfor(DDS_MSECS(10));
   }
   if (!(status & DDS_PUBLICATION_MATCHED_STATUS)) {
-    fprintf(stderr, "oversize_sender: no reader on %s\n", argv[1]);
+    complain("no reader on ", argv[1]);
     return 1;
   }
   char empty[] = "";
@@ -58,12 +63,12 @@ int main(int argc, char** argv) {
     r.client_id = filled(huge_bytes);
     r.motor = filled(huge_bytes);
     if (r.client_id == NULL || r.motor == NULL) {
-      fprintf(stderr, "oversize_sender: out of memory\n");
+      complain("out of memory", "");
       return 1;
     }
     r.request_id = (uint64_t)i + 1;
     if (dds_write(writer, &r) < 0) {
-      fprintf(stderr, "oversize_sender: a huge write failed\n");
+      complain("a huge write failed", "");
     }
     free(r.client_id);
     free(r.motor);
@@ -76,10 +81,13 @@ int main(int argc, char** argv) {
   r.motor = motor;
   for (int i = 0; i < small_count; ++i) {
     r.request_id = 1000U + (uint64_t)i;
-    dds_write(writer, &r);
+    if (dds_write(writer, &r) < 0) {
+      complain("a small write failed", "");
+    }
   }
-  dds_wait_for_acks(writer, DDS_SECS(30));
-  dds_delete(participant);
-  printf("sent %d huge and %d small requests\n", huge_count, small_count);
+  /* A reader that dropped an oversize sample need not acknowledge it: waiting is all this is for. */
+  (void)dds_wait_for_acks(writer, DDS_SECS(30));
+  (void)dds_delete(participant);
+  (void)printf("sent %d huge and %d small requests\n", huge_count, small_count);
   return 0;
 }

@@ -8,6 +8,7 @@ robstride_add_test_binary(core_tests
     bus_thread_test.cpp
     estop_test.cpp
     frame_guard_test.cpp
+    golden_trace_test.cpp
     torque_envelope_test.cpp
     cycle_test.cpp
     lateness_stats_test.cpp
@@ -20,6 +21,7 @@ robstride_add_test_binary(core_tests
     triple_buffer_test.cpp
     trigger_test.cpp
   LIBS robstride::core robstride::sim)
+target_compile_definitions(core_tests PRIVATE ROBSTRIDE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # Its own binary: it replaces the global operator new to count allocations.
 # Not under TSan: clang's TSan runtime defines operator new itself, and the

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -99,6 +100,9 @@ struct Rig {
       bus.run_until(now);
       loop->step(now);
       collect();
+      if (on_step) {
+        on_step();
+      }
     }
   }
 
@@ -173,6 +177,8 @@ struct Rig {
 
   void setpoint(std::size_t motor_index, const core::Setpoint& s) { inbox->post(motor_index, s); }
 
+  // Called after every 50 µs step (a trace recorder reads the sniffer there).
+  std::function<void()> on_step;
   ManualClock clock;
   sim::SimBus bus{sim::SimBusConfig{}, clock};
   core::BusSettings settings;

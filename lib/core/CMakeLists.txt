@@ -12,13 +12,17 @@ add_library(robstride_core
   src/bus_loop.cpp
   src/bus_thread.cpp
   src/fault_point.cpp
+  src/feedback_trust.cpp
   src/flash_guard.cpp
   src/frame_guard.cpp
   src/limits.cpp
   src/motor_channel.cpp
   src/motor_event.cpp
+  src/motor_frames.cpp
   src/motor_timing.cpp
+  src/param_audit.cpp
   src/param_policy.cpp
+  src/position_watch.cpp
   src/realtime.cpp
   src/scan_run.cpp
   src/schedule.cpp

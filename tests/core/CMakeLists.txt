@@ -11,9 +11,14 @@ robstride_add_test_binary(core_tests
     golden_trace_test.cpp
     torque_envelope_test.cpp
     cycle_test.cpp
+    duplicate_id_watch_test.cpp
+    feedback_trust_test.cpp
     lateness_stats_test.cpp
     limits_test.cpp
     mode_switch_test.cpp
+    motor_state_test.cpp
+    param_audit_test.cpp
+    position_watch_test.cpp
     safety_envelope_test.cpp
     set_id_spoof_test.cpp
     realtime_test.cpp

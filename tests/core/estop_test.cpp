@@ -162,3 +162,32 @@ TEST_CASE("the stop at shutdown cannot be released by a client") {
   CHECK(rig.status(0).lifecycle == Lifecycle::estop);
   CHECK(rig.simple(AdminOp::enable, 0)->detail == core::AdminDetail::estop_active);
 }
+
+TEST_CASE("a motor that goes offline and comes back during an e-stop stays stopped through the release") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  std::uint64_t sequence = 0;
+  bring_to(rig, Lifecycle::enabled, sequence);
+  rig.inbox->request_estop(true);
+  stream(rig, 5, sequence);
+  REQUIRE(rig.status(0).lifecycle == Lifecycle::estop);
+
+  rig.bus.motor(1)->set_silent(true);
+  stream(rig, 100, sequence);
+  CHECK(rig.status(0).lifecycle == Lifecycle::offline);  // the operator sees it is gone
+  rig.bus.motor(1)->set_silent(false);
+  stream(rig, 20, sequence);
+  CHECK(rig.status(0).lifecycle == Lifecycle::estop);  // back, and still under the e-stop
+
+  core::AdminRequest enable;
+  enable.op = AdminOp::enable;
+  enable.motor = 0;
+  const auto refused = rig.request(enable);
+  REQUIRE(refused);
+  CHECK(refused->detail == core::AdminDetail::estop_active);
+
+  rig.inbox->request_estop(false);
+  stream(rig, 100, sequence);
+  CHECK_FALSE(core::is_enabled_state(rig.status(0).lifecycle));
+  CHECK_FALSE(rig.bus.motor(1)->enabled());
+}

@@ -88,7 +88,7 @@ inline void write_lines(const std::filesystem::path& path, const std::vector<std
 inline std::string compare_with_golden(const std::filesystem::path& golden_dir, const std::string& name,
                                        const std::vector<std::string>& actual) {
   const std::filesystem::path golden = golden_dir / (name + ".trace");
-  const char* update = std::getenv("ROBSTRIDE_UPDATE_GOLDEN");
+  const char* update = std::getenv("ROBSTRIDE_UPDATE_GOLDEN");  // NOLINT(concurrency-mt-unsafe): no thread runs yet
   if (update != nullptr && std::string(update) == "1") {
     write_lines(golden, actual);
     return {};

@@ -5,9 +5,14 @@
 #include <string_view>
 
 #include "robstride/core/config.hpp"
+#include "robstride/core/duplicate_id_watch.hpp"
+#include "robstride/core/feedback_trust.hpp"
 #include "robstride/core/frame_guard.hpp"
 #include "robstride/core/limits.hpp"
 #include "robstride/core/motor_event.hpp"
+#include "robstride/core/motor_state.hpp"
+#include "robstride/core/param_audit.hpp"
+#include "robstride/core/position_watch.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/protocol/messages.hpp"
 
@@ -63,6 +68,12 @@ enum class EnableRefusal : std::uint8_t { none, fault, estop, offline, not_confi
 // Every slot carries exactly one frame: the mode's command while enabled,
 // the safe poll (type 4 stop) otherwise, or a step of a sequence (enable
 // priming, mode switch). An admin operation may borrow a quiet slot.
+//
+// The lifecycle is a MotorState; around it run small monitors, in this order:
+// on every slot the missed-reply count and the duplicate-id window, then the
+// setpoint's limits and the command watchdog; on every reply the duplicate-id
+// count, feedback trust, the lifecycle's own transitions, then the position
+// envelope; on every parameter read the parameter audit.
 class MotorChannel {
  public:
   // Offline after this many slots without a reply, and at least this long
@@ -70,18 +81,8 @@ class MotorChannel {
   static constexpr std::uint32_t kOfflineAfterMissed = 3;
   static constexpr std::int64_t kOfflineSilenceNs = 50'000'000;
   static constexpr int kModeSwitchAttempts = 3;
-  // Replies whose position jumps further than velocity_max allows are dropped; this many in a row is a fault.
-  static constexpr std::uint32_t kImplausibleFault = 3;
-  static constexpr float kPositionSlackRad = 0.05F;  // encoder quantisation and timestamp jitter
   // Past a position limit the guard's pull reaches the full hold kp after this long.
   static constexpr std::int64_t kPullRampNs = 500'000'000;
-  // Guarded parameters (canTimeout, the mode's limits) are read back one per this interval while enabled.
-  static constexpr std::int64_t kAuditIntervalNs = 400'000'000;
-  static constexpr std::int64_t kLimitReportIntervalNs = 1'000'000'000;
-  // Requests per window of the duplicate-id check, and the surplus of replies it tolerates (a CAN
-  // controller's retransmission can deliver a frame twice; a second device doubles every answer).
-  static constexpr std::uint32_t kDuplicateWindow = 64;
-  static constexpr std::uint32_t kDuplicateSlack = 16;
 
   MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept;
 
@@ -100,7 +101,7 @@ class MotorChannel {
   [[nodiscard]] FrameEnvelope envelope() const noexcept;
   void count_guarded(GuardOutcome outcome) noexcept;
   // The position frame moved (set zero, zero_sta, add_offset): the next reply starts a new trusted track.
-  void forget_position() noexcept { position_trusted_ = false; }
+  void forget_position() noexcept { trust_.forget(); }
 
   EnableRefusal request_enable() noexcept;
   void request_disable() noexcept;
@@ -123,6 +124,7 @@ class MotorChannel {
   void count_store() noexcept { ++status_.stores; }
 
   [[nodiscard]] const MotorStatus& status() const noexcept { return status_; }
+  [[nodiscard]] const MotorState& state() const noexcept { return state_; }
   [[nodiscard]] const MotorSettings& settings() const noexcept { return settings_; }
   // A reloaded configuration's limits, command timeout and timeout action; from the next setpoint on.
   void update_limits(const MotorLimits& limits, int command_timeout_ms, TimeoutAction on_timeout,
@@ -140,36 +142,43 @@ class MotorChannel {
   [[nodiscard]] MotorEventBuffer& events() noexcept { return events_; }
 
  private:
-  enum class SwitchStep : std::uint8_t { stop, write, read, verify };
-
+  // Every change of state goes through here; an event is recorded when the lifecycle clients see
+  // changes. `value`, `expected` and `run_mode_read` go into that event.
+  void enter(const MotorState& to, Reason reason, std::int64_t now_ns, float value = 0, float expected = 0,
+             std::int32_t run_mode_read = run_mode::unknown) noexcept;
+  // A fault: from any state but the e-stop (which keeps it, for after the release) and an open fault.
+  void enter_fault(Reason reason, std::int64_t now_ns, float value = 0) noexcept;
+  [[nodiscard]] bool estopped() const noexcept;
+  [[nodiscard]] bool running() const noexcept {
+    return status_.lifecycle == Lifecycle::enabled || status_.lifecycle == Lifecycle::timeout;
+  }
   void begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept;
   void take_setpoint(const Setpoint& limited, std::int64_t now_ns) noexcept;
-  // `value` and `expected` go into the event (a position limit: the position and the limit crossed).
-  void set_lifecycle(Lifecycle to, Reason reason, std::int64_t now_ns, float value = 0, float expected = 0) noexcept;
+  void time_out(std::int64_t now_ns) noexcept;
+  void resume(std::int64_t now_ns) noexcept;
   void begin_switch(ControlMode mode, bool resume, std::int64_t now_ns) noexcept;
   void begin_enabling() noexcept;
   void alive(std::int64_t now_ns) noexcept;
-  [[nodiscard]] bool plausible(const protocol::Feedback& fb, std::int64_t now_ns) const noexcept;
-  void note_implausible(const protocol::Feedback& fb, std::int64_t now_ns) noexcept;
+  void on_feedback(const protocol::Feedback& fb, std::int64_t now_ns) noexcept;
+  void on_param_read(const protocol::ParamReadReply& read, std::int64_t now_ns) noexcept;
   void watch_position(std::int64_t now_ns) noexcept;
   void report(Reason reason, std::int64_t now_ns, float value = 0, float expected = 0,
               std::uint16_t param = 0) noexcept;
   [[nodiscard]] float inside_limits(float position) const noexcept;
-  [[nodiscard]] bool audit_due(std::int64_t now_ns) const noexcept;
-  protocol::Message audit_frame(std::int64_t now_ns) noexcept;
-  void on_audit(std::uint16_t param, double value, std::int64_t now_ns) noexcept;
-  [[nodiscard]] protocol::Message limit_action_frame() const noexcept;
-  // The current firmware mode's "stay": CSP at `position`, velocity and current at 0, MIT hold or damp.
-  [[nodiscard]] protocol::Message stay_frame(float position, bool hold) const noexcept;
   [[nodiscard]] double can_timeout_ticks() const noexcept;
   // A timeout with on_timeout disable stopped the motor: it holds nothing and needs enabling again.
   [[nodiscard]] bool stopped_by_timeout() const noexcept {
     return status_.lifecycle == Lifecycle::timeout && settings_.on_timeout == TimeoutAction::disable;
   }
-  protocol::Message switch_frame(std::int64_t now_ns) noexcept;
-  protocol::Message enabling_frame() noexcept;
+
+  // The frames (motor_frames.cpp).
+  protocol::Message running_frame(std::int64_t now_ns) noexcept;
+  protocol::Message switch_frame(motor_state::Switching& s, std::int64_t now_ns) noexcept;
+  protocol::Message enabling_frame(motor_state::Enabling& e) noexcept;
   protocol::Message streaming_frame() noexcept;
   protocol::Message timeout_frame() noexcept;
+  // The current firmware mode's "stay": CSP at `position`, velocity and current at 0, MIT hold or damp.
+  [[nodiscard]] protocol::Message stay_frame(float position, bool hold) const noexcept;
   [[nodiscard]] protocol::Message mit_hold(float position) const noexcept;
   [[nodiscard]] protocol::Message write(std::uint16_t param, float value) const noexcept;
   [[nodiscard]] protocol::Message stop() const noexcept { return protocol::Stop{host_id_, settings_.id}; }
@@ -181,44 +190,21 @@ class MotorChannel {
   std::uint8_t host_id_;
   MotorStatus status_;
   MotorEventBuffer events_;
+  MotorState state_;
   Setpoint setpoint_;
   bool have_setpoint_ = false;
   bool owes_command_ = false;
   std::int64_t setpoint_ns_ = 0;
-  float hold_position_ = 0;
+  float hold_position_ = 0;  // where a hold setpoint or the timeout holds
   bool awaiting_reply_ = false;
-  bool estop_ = false;
-  bool clear_pending_ = false;
-  bool clearing_ = false;  // a clear was sent; its answer decides
-  // Enabling: the writes that make the firmware mode safe to enable, then type 3.
-  int prime_step_ = 0;
   // Streaming writes of limits go out only when they change.
   float written_limit_ = -1;
   float written_acceleration_ = -1;
-  // Mode switch: stop → write run_mode → read back, retried; then enable when resuming.
-  ControlMode switch_mode_ = ControlMode::mit;
-  SwitchStep switch_step_ = SwitchStep::stop;
-  int switch_attempts_ = 0;
-  bool switch_resume_ = false;
-  std::int32_t run_mode_read_ = run_mode::unknown;
-  // Feedback trust: whether status_.position is a trusted track, and when it was last taken.
-  bool position_trusted_ = false;
-  std::int64_t trusted_ns_ = 0;
-  std::uint32_t implausible_in_a_row_ = 0;
-  // Position envelope: where on_position_limit holds, and which limit the joint is near or past.
-  float limit_target_ = 0;
-  LimitSide approach_side_ = LimitSide::inside;
-  std::int64_t pull_since_ns_ = 0;         // the joint went past a limit, or was enabled past it
-  std::int64_t next_limit_report_ns_ = 0;  // a crossing of a limit is reported at most once a second
-  // Read-back of guarded parameters: the next one due, the one asked, and a write it found needed.
-  std::int64_t next_audit_ns_ = 0;
-  std::size_t audit_cursor_ = 0;
-  std::uint16_t audit_asked_ = 0;
-  std::uint16_t audit_doubt_ = 0;  // read back different once: read again before calling it drift
-  std::uint16_t rewrite_param_ = 0;
-  // Duplicate-id check.
-  std::uint32_t window_requests_ = 0;
-  std::uint32_t window_replies_ = 0;
+  std::uint16_t rewrite_param_ = 0;  // a guarded parameter the audit found changed: written in the next slot
+  FeedbackTrust trust_;
+  ParamAudit audit_;
+  PositionWatch position_watch_;
+  DuplicateIdWatch duplicate_watch_;
 };
 
 }  // namespace robstride::core

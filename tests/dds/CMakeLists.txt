@@ -14,3 +14,9 @@ target_link_libraries(oversize_sender PRIVATE unbounded_request_type CycloneDDS:
 add_test(NAME "robstrided: oversize and out-of-bound DDS samples are dropped early, counted and rate-limited in the log"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/oversize_samples_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:oversize_sender>
     $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
+# A sanitizer's allocator keeps freed memory (ASan's quarantine holds Cyclone's freed receive
+# buffers): RSS means nothing there, and the script says it skips that bound.
+if(ROBSTRIDE_SANITIZE)
+  set_tests_properties("robstrided: oversize and out-of-bound DDS samples are dropped early, counted and rate-limited in the log"
+    PROPERTIES ENVIRONMENT "ROBSTRIDE_SANITIZED=${ROBSTRIDE_SANITIZE}")
+endif()

@@ -39,8 +39,12 @@ done
 peak=$(kib VmHWM)
 after=$(kib VmRSS)
 echo "RSS before ${before} KiB, after ${after} KiB, peak ${peak} KiB"
-((peak - before <= 10240)) || fail "the peak RSS grew by $((peak - before)) KiB (more than 10 MB)"
-((after - before <= 10240)) || fail "RSS grew by $((after - before)) KiB and stayed"
+if [[ -n "${ROBSTRIDE_SANITIZED:-}" ]]; then
+  echo "RSS bound not checked: a ${ROBSTRIDE_SANITIZED} sanitizer build keeps freed memory in its own allocator"
+else
+  ((peak - before <= 10240)) || fail "the peak RSS grew by $((peak - before)) KiB (more than 10 MB)"
+  ((after - before <= 10240)) || fail "RSS grew by $((after - before)) KiB and stayed"
+fi
 lines=$(grep -c "Cyclone DDS:" "$work/log" || true)
 ((lines >= 1 && lines <= 4)) || { cat "$work/log"; fail "$lines log lines from Cyclone for 402 dropped samples"; }
 grep -q "dropping oversize" "$work/log" || { cat "$work/log"; fail "the oversize drop was not logged"; }

@@ -2,6 +2,7 @@
 robstride_add_test_binary(core_tests
   SOURCES
     admin_plan_test.cpp
+    admin_queues_test.cpp
     admin_test.cpp
     bus_budget_test.cpp
     bus_loop_test.cpp

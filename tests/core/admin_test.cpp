@@ -293,7 +293,7 @@ TEST_CASE("a full request queue says so instead of growing") {
   for (int i = 0; i < 40; ++i) {
     accepted += rig.inbox->submit(r) ? 1U : 0U;
   }
-  CHECK(accepted == core::AdminEngine::kRequestCapacity);
+  CHECK(accepted == core::AdminQueues::kRequestCapacity);
 }
 
 TEST_CASE("admin operations interleaved with a 1 kHz loop cost no slot, no reply and no period") {

@@ -34,14 +34,15 @@ AdminDetail refusal_detail(EnableRefusal refusal) noexcept {
 
 }  // namespace
 
-AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
-                         ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id, std::uint32_t bitrate,
-                         double spare_load)
+AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, AdminBusSide queues,
+                         can::Port& port, ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id,
+                         std::uint32_t bitrate, double spare_load)
     : channels_(channels),
       periods_ns_(std::move(periods_ns)),
       port_(port),
       probes_(probes),
       moves_(moves),
+      queues_(queues),
       // One probe and its answer per interval fits in what the control frames leave.
       scan_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
                                       (bitrate * std::max(spare_load, 0.05)))),
@@ -123,7 +124,7 @@ void AdminEngine::start_next(std::int64_t now_ns) noexcept {
     return;
   }
   AdminRequest request;
-  if (requests_.try_pop(request)) {
+  if (queues_.next_request(request)) {
     start(request, now_ns);
     return;
   }
@@ -424,7 +425,7 @@ void AdminEngine::setup_finished(AdminStatus status) noexcept {
 }
 
 void AdminEngine::emit(const AdminResult& result) noexcept {
-  if (!results_.try_push(result)) {
+  if (!queues_.emit(result)) {
     ++results_dropped_;
   }
 }

@@ -17,7 +17,7 @@ void AdminEngine::serve_urgent(std::int64_t now_ns) noexcept {
   }
   for (Urgent& slot : urgent_) {
     AdminRequest request;
-    if (!slot.active && urgent_requests_.try_pop(request)) {
+    if (!slot.active && queues_.next_urgent(request)) {
       start_urgent(request, now_ns, slot);
     }
   }
@@ -67,7 +67,7 @@ void AdminEngine::check_urgent(Urgent& slot, std::int64_t now_ns) noexcept {
 }
 
 void AdminEngine::on_estop() noexcept {
-  const std::uint64_t submitted = submitted_.load(std::memory_order_acquire);
+  const std::uint64_t submitted = queues_.orders_handed_out();
   for (std::size_t m = 0; m < channels_.size(); ++m) {
     stopped_at_[m] = std::max(stopped_at_[m], submitted);
     supersede_enable(m);

@@ -25,7 +25,7 @@ void BusInbox::post(std::size_t motor, const Setpoint& setpoint) noexcept {
 }
 
 bool BusInbox::submit(const AdminRequest& request) noexcept {
-  const bool queued = loop_->admin_->submit(request);
+  const bool queued = AdminSubmitter(*loop_->admin_queues_).submit(request);
   loop_->wake_->raise();
   return queued;
 }
@@ -34,7 +34,7 @@ void BusInbox::request_estop(bool on) noexcept { loop_->request_estop(on); }
 
 const BusSettings& BusInbox::settings() const noexcept { return loop_->settings(); }
 
-std::uint64_t BusInbox::reserve_order() noexcept { return loop_->admin_->reserve_order(); }
+std::uint64_t BusInbox::reserve_order() noexcept { return AdminSubmitter(*loop_->admin_queues_).reserve_order(); }
 
 std::uint8_t BusInbox::current_id(std::size_t motor) const noexcept { return loop_->current_id(motor); }
 
@@ -51,7 +51,7 @@ const BusSnapshot& BusOutbox::snapshot() const noexcept { return loop_->snapshot
 
 bool BusOutbox::take_event(BusMotorEvent& out) noexcept { return loop_->events_->try_pop(out); }
 
-bool BusOutbox::take_result(AdminResult& out) noexcept { return loop_->admin_->take_result(out); }
+bool BusOutbox::take_result(AdminResult& out) noexcept { return AdminResultReader(*loop_->admin_queues_).take(out); }
 
 bool BusOutbox::take_port_event(can::BusEvent& out) noexcept { return loop_->port_events_->try_pop(out); }
 

@@ -67,9 +67,9 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     control_bits_per_second += m.rate_hz * kFramesPerPeriod * can::kWorstCaseExtendedFrameBits;
   }
   const double load = control_bits_per_second / settings.bitrate;
-  admin_ =
-      std::make_unique<AdminEngine>(channels_, std::move(periods), port, static_cast<ProbeSink&>(*this),
-                                    static_cast<MotorMoveSink&>(*this), settings.host_id, settings.bitrate, 1.0 - load);
+  admin_ = std::make_unique<AdminEngine>(channels_, std::move(periods), AdminBusSide(*admin_queues_), port,
+                                         static_cast<ProbeSink&>(*this), static_cast<MotorMoveSink&>(*this),
+                                         settings.host_id, settings.bitrate, 1.0 - load);
 }
 
 BusInbox BusLoop::take_inbox() {

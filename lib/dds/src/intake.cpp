@@ -395,7 +395,7 @@ void Intake::queue_request(const msg::Request& r, core::AdminRequest request, st
                            dds_instance_handle_t writer) {
   const std::string client = std::string(dds::text_of(r.client_id));
   const std::int64_t now = MonotonicClock().now_ns();
-  const bool urgent = core::AdminEngine::is_urgent(request.op);
+  const bool urgent = core::AdminQueues::is_urgent(request.op);
   // A stop is never held back by the request limits: its own queue on the bus bounds it.
   if (const std::string limit = urgent ? std::string() : pending_limit(writer, now); !limit.empty()) {
     ++refused_requests_;
@@ -423,7 +423,7 @@ void Intake::queue_request(const msg::Request& r, core::AdminRequest request, st
     ++refused_requests_;
     reply(client, r.request_id, wire::kStatusBusy,
           fmt::format("busy: bus {} has {} stops waiting (its limit); try again", bus_settings(bus).name,
-                      core::AdminEngine::kUrgentCapacity),
+                      core::AdminQueues::kUrgentCapacity),
           request.tag);
   }
 }
@@ -442,7 +442,7 @@ void Intake::dispatch() {
     ++refused_requests_;
     reply(it->second.client_id, it->second.request_id, wire::kStatusBusy,
           fmt::format("busy: bus {} has {} requests waiting (its queue's limit); try again",
-                      bus_settings(item->bus).name, core::AdminEngine::kRequestCapacity),
+                      bus_settings(item->bus).name, core::AdminQueues::kRequestCapacity),
           it->first);
     pending_.erase(it);
   }

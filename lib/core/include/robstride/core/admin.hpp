@@ -35,7 +35,7 @@ std::string_view admin_op_name(AdminOp op) noexcept;
 // Fixed-size, so it crosses to the bus thread without allocating.
 struct AdminRequest {
   std::uint64_t tag = 0;    // the submitter's correlation key, returned in the result
-  std::uint64_t order = 0;  // the request's place among its bus's requests (AdminEngine::reserve_order)
+  std::uint64_t order = 0;  // the request's place among its bus's requests (AdminSubmitter::reserve_order)
   AdminOp op = AdminOp::read_param;
   std::uint8_t motor = 0;  // index on the bus (not the CAN id)
   std::uint16_t param = 0;

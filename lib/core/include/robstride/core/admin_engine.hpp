@@ -2,15 +2,14 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "robstride/can/port.hpp"
-#include "robstride/can/spsc_queue.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/admin_plan.hpp"
+#include "robstride/core/admin_queues.hpp"
 #include "robstride/core/flash_guard.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/scan_run.hpp"
@@ -42,13 +41,10 @@ class MotorMoveSink {
 // A plan that stores to flash passes the motor's FlashGuard first, or is
 // answered busy with when the next store may go. A set-id that succeeds moves the
 // motor's channel, filters and id to the new id (and tells the MotorMoveSink).
-// Fixed storage: nothing allocates after construction.
+// Fixed storage: nothing allocates after construction. The engine is the bus thread's alone: requests
+// reach it and results leave it through the AdminQueues, whose other sides belong to other threads.
 class AdminEngine {
  public:
-  static constexpr std::size_t kRequestCapacity = 32;
-  // Disables and clear-faults: they never wait behind the queue or the operation in progress.
-  static constexpr std::size_t kUrgentCapacity = 8;
-  static constexpr std::size_t kResultCapacity = 64;
   static constexpr int kAttempts = 3;
   static constexpr std::int64_t kSaveAckTimeoutNs = 500'000'000;
   static constexpr std::int64_t kEnableTimeoutNs = 1'000'000'000;
@@ -56,29 +52,10 @@ class AdminEngine {
 
   // `periods_ns[i]` is motor i's slot period; `spare_load` the fraction of
   // the bus the control frames leave free.
-  AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, can::Port& port,
-              ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id, std::uint32_t bitrate, double spare_load);
+  AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::int64_t> periods_ns, AdminBusSide queues,
+              can::Port& port, ProbeSink& probes, MotorMoveSink& moves, std::uint8_t host_id, std::uint32_t bitrate,
+              double spare_load);
 
-  // Producer side (one non-real-time thread): false when the queue is full. A disable or a
-  // clear-fault goes to its own queue and is acted on at the next step, whatever else runs; an
-  // enable submitted before a disable of its motor (or an e-stop) is then superseded, never
-  // carried out after it.
-  // A submitter that holds requests back before submitting them (the DDS intake's fair queue)
-  // takes their order when they arrive, with reserve_order(); submit() orders the others.
-  bool submit(AdminRequest request) noexcept {
-    if (request.order == 0) {
-      request.order = reserve_order();
-    }
-    return is_urgent(request.op) ? urgent_requests_.try_push(request) : requests_.try_push(request);
-  }
-  std::uint64_t reserve_order() noexcept { return submitted_.fetch_add(1, std::memory_order_acq_rel) + 1; }
-  [[nodiscard]] static constexpr bool is_urgent(AdminOp op) noexcept {
-    return op == AdminOp::disable || op == AdminOp::clear_fault;
-  }
-  // Consumer side (one non-real-time thread).
-  bool take_result(AdminResult& out) noexcept { return results_.try_pop(out); }
-
-  // The bus thread's side.
   void step(std::int64_t now_ns) noexcept;
   [[nodiscard]] bool wants_slot(std::size_t motor) const noexcept;
   protocol::Message take_slot(std::int64_t now_ns) noexcept;
@@ -136,11 +113,8 @@ class AdminEngine {
   can::Port& port_;
   ProbeSink& probes_;
   MotorMoveSink& moves_;
-  std::atomic<std::uint64_t> submitted_{0};  // orders handed out (the producer's side)
-  can::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
-  can::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_requests_;
-  can::FixedSpscQueue<AdminResult, kResultCapacity> results_;
-  std::array<Urgent, kUrgentCapacity> urgent_{};
+  AdminBusSide queues_;
+  std::array<Urgent, AdminQueues::kUrgentCapacity> urgent_{};
 
   AdminRequest op_;
   AdminRequest held_;  // an enable waiting for its motor's configuration, while holding_

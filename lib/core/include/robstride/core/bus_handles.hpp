@@ -31,7 +31,7 @@ class BusInbox {
   void post(std::size_t motor, const Setpoint& setpoint) noexcept;
   // False when the request queue is full: answer the client "busy". Wakes the bus thread.
   bool submit(const AdminRequest& request) noexcept;
-  // Its place in the bus's order, for a request held back before submit() (AdminEngine::submit).
+  // Its place in the bus's order, for a request held back before submit() (AdminSubmitter::submit).
   std::uint64_t reserve_order() noexcept;
   void request_estop(bool on) noexcept;
   [[nodiscard]] const BusSettings& settings() const noexcept;

@@ -145,6 +145,7 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   std::unique_ptr<can::FixedSpscQueue<BusMotorEvent, kEventCapacity>> events_;
   std::unique_ptr<can::FixedSpscQueue<can::BusEvent, kEventCapacity>> port_events_;
   std::array<can::BusEvent, 16> port_event_buffer_{};
+  std::unique_ptr<AdminQueues> admin_queues_ = std::make_unique<AdminQueues>();
   std::unique_ptr<AdminEngine> admin_;
   EstopLedger estop_ledger_;
   EstopLedger::Applied estop_applied_;

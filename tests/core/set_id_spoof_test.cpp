@@ -96,3 +96,51 @@ TEST_CASE("set-id of a motor at 20 Hz: probing other ids is no missed reply, and
   CHECK(rig.status(0).lifecycle != Lifecycle::offline);
   CHECK(rig.status(0).missed_in_a_row == 0);
 }
+
+TEST_CASE("set-id the motor ignores, with no answer from the new id: it still answers at its old id, nothing moves") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
+               [](sim::MotorConfig& c) { c.quirks.ignore_set_id = true; });
+  REQUIRE(rig.ready());
+  core::AdminRequest r;
+  r.op = AdminOp::set_id;
+  r.motor = 0;
+  r.new_id = 9;
+  const auto result = rig.request(r);
+  REQUIRE(result);
+  CHECK(result->status == AdminStatus::motor_error);
+  CHECK(result->detail == AdminDetail::id_ignored);
+  CHECK_THAT(core::describe(*result, "hip"), Catch::Contains("still answers at its old id"));
+  CHECK(rig.status(0).can_id == 1);
+  CHECK(rig.loop->current_id(0) == 1);
+}
+
+TEST_CASE("set-id after which neither id answers: a timeout that says where to look, and the motor is not followed") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
+               [](sim::MotorConfig& c) { c.quirks.ignore_set_id = true; });
+  REQUIRE(rig.ready());
+  core::AdminRequest r;
+  r.op = AdminOp::set_id;
+  r.motor = 0;
+  r.new_id = 9;
+  r.tag = ++rig.last_tag;
+  REQUIRE(rig.inbox->submit(r));
+  std::optional<core::AdminResult> result;
+  for (int i = 0; i < 100'000 && !result; ++i) {
+    rig.run(50'000);
+    for (const auto& m : rig.sniffed_requests()) {
+      if (std::holds_alternative<protocol::SetCanId>(m)) {
+        rig.bus.motor(1)->set_silent(true);  // from the set-id on it answers nothing, at either id
+      }
+    }
+    for (const auto& got : rig.results) {
+      if (got.tag == r.tag && got.status != AdminStatus::progress) {
+        result = got;
+      }
+    }
+  }
+  REQUIRE(result);
+  CHECK(result->status == AdminStatus::timeout);
+  CHECK(result->detail == AdminDetail::id_lost);
+  CHECK_THAT(core::describe(*result, "hip"), Catch::Contains("scan"));
+  CHECK(rig.status(0).can_id == 1);
+}

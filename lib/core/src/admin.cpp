@@ -79,6 +79,11 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "the answer from the new id came from another device (not the motor's uid); nothing changed";
     case AdminDetail::id_not_moved:
       return "the motor still answers at its old id; nothing changed";
+    case AdminDetail::id_ignored:
+      return "the motor did not answer from the new id and still answers at its old one; nothing changed";
+    case AdminDetail::id_lost:
+      return "no answer from the new id, and none from the old one: the motor may have moved without answering, or "
+             "lost power; robstridectl scan finds it";
     case AdminDetail::motor_offline:
       return "the motor is offline: it stopped answering (check its power and wiring; when every motor of the bus is "
              "offline, the bus, its adapter or the host)";
@@ -181,6 +186,18 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       text += fmt::format(
           ": the motor at its old id still answers, so the answer from id {} was not its own (another node "
           "answered for it); nothing changed, the motor keeps its id",
+          r.new_id);
+      break;
+    case AdminDetail::id_ignored:
+      text += fmt::format(
+          ": no answer from id {}, and the motor still answers at its old id: it ignored the set-id; nothing "
+          "changed, the motor keeps its id",
+          r.new_id);
+      break;
+    case AdminDetail::id_lost:
+      text += fmt::format(
+          ": no answer from id {}, and none from its old id either: the motor may have moved without answering, "
+          "or lost power; robstridectl scan finds it (the daemon keeps the old id until then)",
           r.new_id);
       break;
     case AdminDetail::set_by_config:

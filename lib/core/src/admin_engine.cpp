@@ -95,8 +95,13 @@ void AdminEngine::step(std::int64_t now_ns) noexcept {
         if (++attempts_ < kAttempts) {
           break;
         }
-        if (plan_.steps[cursor_].expect == AdminExpect::silence) {
+        const AdminStep& step = plan_.steps[cursor_];
+        if (step.expect == AdminExpect::silence) {
           advance();  // nothing answered, which is what this step waits for
+        } else if (step.check == AdminCheck::same_uid) {
+          // No answer from the new id: whether the old one still answers says what became of the motor.
+          new_id_unanswered_ = true;
+          advance();
         } else {
           finish(AdminStatus::timeout, AdminDetail::no_reply);
         }
@@ -231,6 +236,7 @@ void AdminEngine::start_plan(const AdminRequest& request) noexcept {
   target.state = is_enabled_state(channel.status().lifecycle) ? KnownState::enabled : KnownState::disabled;
   target.ids_in_use = std::span<const std::uint8_t>(ids_.data(), std::min(channels_.size(), ids_.size()));
   plan_admin(request, target, plan_);
+  new_id_unanswered_ = false;
   if (request.op == AdminOp::write_param) {
     result_.value = request.value;
   }
@@ -298,6 +304,10 @@ void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::i
   const StepVerdict verdict = judge_reply(step, reply, result_);
   switch (verdict.outcome) {
     case StepOutcome::failed:
+      if (new_id_unanswered_ && step.check == AdminCheck::moved_away) {
+        finish(AdminStatus::motor_error, AdminDetail::id_ignored);
+        return;
+      }
       finish(result_.status, result_.detail);
       return;
     case StepOutcome::drift: {
@@ -327,7 +337,11 @@ void AdminEngine::advance() noexcept {
   attempts_ = 0;
   waiting_ = false;
   if (cursor_ >= plan_.count) {
-    finish(AdminStatus::ok, AdminDetail::none);
+    if (new_id_unanswered_) {
+      finish(AdminStatus::timeout, AdminDetail::id_lost);  // never followed: nothing showed it moved
+    } else {
+      finish(AdminStatus::ok, AdminDetail::none);
+    }
   }
 }
 

@@ -76,6 +76,8 @@ enum class AdminDetail : std::uint8_t {
   id_answered,      // set_id: a device the configuration does not list answers at the new id
   uid_mismatch,     // set_id: the answer from the new id carries another device's uid
   id_not_moved,     // set_id: the motor still answers at its old id: it did not take the new one
+  id_ignored,       // set_id: no answer from the new id, and the motor still answers at its old one
+  id_lost,          // set_id: no answer from the new id, and none from the old one: scan for it
   motor_offline,
   motor_enabled,  // zero, save, set_id need a disabled motor
   motor_fault,

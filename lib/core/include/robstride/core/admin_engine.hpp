@@ -137,6 +137,7 @@ class AdminEngine {
   bool waiting_ = false;
   bool holding_ = false;
   bool listening_to_every_id_ = false;
+  bool new_id_unanswered_ = false;  // a set-id got no answer from the new id: it ends in id_ignored or id_lost
 };
 
 }  // namespace robstride::core

@@ -2,7 +2,8 @@
 add_test(NAME "robstrided: --check, refused configs, named threads, SIGTERM stops every motor"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_cli_test.sh $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})
 add_test(NAME "robstrided on vcan0 against robstride-sim"
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_vcan_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-sim>)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_vcan_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-sim>
+    ${PROJECT_SOURCE_DIR})
 set_tests_properties("robstrided on vcan0 against robstride-sim" PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
 add_test(NAME "robstrided on vcan0: forged feedback, MIT through a limit and canTimeout seen by candump"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_envelope_vcan_test.sh $<TARGET_FILE:robstrided>

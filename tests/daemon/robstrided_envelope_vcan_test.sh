@@ -10,18 +10,9 @@ set -euo pipefail
 daemon=$1 sim=$2 ctl=$3 source_dir=$4
 source "$(dirname "$0")/../lib/require_vcan.sh"
 require_vcan "robstrided envelope vcan test"
-work=$(mktemp -d)
-trap 'kill "${sim_pid:-}" "${dump_pid:-}" "${daemon_pid:-}" "${move_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+source "$(dirname "$0")/../lib/vcan_rig.sh"
 prefix="rt/envelope_vcan_$$/"
 ctl() { "$ctl" --prefix "$prefix" --timeout 20 "$@"; }
-# wait_for PATTERN FILE: until FILE matches (the daemon's log, the dump).
-wait_for() {
-  for _ in $(seq 1 600); do grep -Eq -e "$1" "$2" && return; sleep 0.05; done
-  fail "never saw '$1' in $2: $(tail -n 20 "$2")"
-}
 wait_state() {  # wait_state PATTERN: until `status elbow` matches
   for _ in $(seq 1 600); do ctl status elbow 2>&1 | grep -Eq -e "$1" && return; sleep 0.05; done
   fail "elbow never reached '$1': $(ctl status elbow 2>&1)"
@@ -47,15 +38,9 @@ buses:
         on_timeout: hold
         motor_can_timeout_ms: 200
 YAML
-"$sim" --config "$work/motors.yaml" --interface vcan0 >"$work/sim.out" 2>&1 &
-sim_pid=$!
-wait_for "motor\(s\) on vcan0" "$work/sim.out"
-candump -L vcan0 >"$work/dump.log" &
-dump_pid=$!
-for _ in $(seq 1 100); do cansend vcan0 7FF#00; grep -q "7FF#00" "$work/dump.log" && break; sleep 0.05; done
-"$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
-daemon_pid=$!
-wait_for "configure elbow.*: ok" "$work/daemon.out"
+start_sim "$sim" "$work/motors.yaml"
+start_candump
+start_daemon "$daemon" "$work/daemon.yaml" "configure elbow.*: ok"
 
 # canTimeout 0 is refused, and only the configured value (200 ms = 4000 ticks) ever goes out.
 status=0
@@ -75,7 +60,6 @@ cansend vcan0 7FE#01
 for _ in $(seq 1 20); do cansend vcan0 028001AA#F0037FFF7FFF0100; done
 # The controller dies: the command timeout holds the joint where the daemon trusts it is.
 kill -KILL "$move_pid"
-move_pid=
 wait_state "elbow .* timeout"
 cansend vcan0 7FE#02
 wait_for "7FE#02" "$work/dump.log"

@@ -14,13 +14,9 @@ ctl=$3
 source_dir=$4
 source "$(dirname "$0")/../lib/require_vcan.sh"
 require_vcan "robstrided flood vcan test"
-command -v cangen >/dev/null || { echo "FAILED: cangen (can-utils) is not installed" >&2; exit 1; }
-work=$(mktemp -d)
+source "$(dirname "$0")/../lib/vcan_rig.sh"
+command -v cangen >/dev/null || fail "cangen (can-utils) is not installed"
 flooders=()
-trap 'kill "${daemon_pid:-}" "${sim_pid:-}" "${flooders[@]}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/flood$$/"
 
 cat >"$work/motors.yaml" <<'YAML'
@@ -37,13 +33,8 @@ buses:
       - {name: shoulder, id: 1, model: rs-03, rate_hz: 200}
       - {name: elbow, id: 2, model: rs-00, rate_hz: 200}
 YAML
-"$sim" --config "$work/motors.yaml" --interface vcan0 >"$work/sim.out" 2>&1 &
-sim_pid=$!
-for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; sleep 0.05; done
-"$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
-daemon_pid=$!
-for _ in $(seq 1 400); do grep -q "ready: " "$work/daemon.out" && break; sleep 0.05; done
-grep -q "ready: 1 bus(es), 2/2 motor(s) online" "$work/daemon.out" || { cat "$work/daemon.out"; fail "not ready"; }
+start_sim "$sim" "$work/motors.yaml"
+start_daemon "$daemon" "$work/daemon.yaml" "ready: 1 bus\(es\), 2/2 motor\(s\) online"
 
 # FIELD of the next N diagnostics samples (one a second), one per line.
 diagnostics() {
@@ -97,6 +88,5 @@ done
 [[ "$online" == 2 ]] || { cat "$work/daemon.out"; fail "$online of 2 motors answer after the flood"; }
 kill -TERM "$daemon_pid"
 wait "$daemon_pid"
-daemon_pid=
 grep -q "stopped 2 of 2 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "stops not confirmed"; }
 echo "robstrided on vcan0: a three-id flood counted (+${flooded} foreign frames), both motors online, p99 ${ratio} x"

@@ -12,11 +12,7 @@ ctl=$3
 source_dir=$4
 source "$(dirname "$0")/../lib/require_vcan.sh"
 require_vcan "robstrided set-id forger vcan test"
-work=$(mktemp -d)
-trap 'kill "${daemon_pid:-}" "${sim_pid:-}" "${forger_pid:-}" "${candump_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+source "$(dirname "$0")/../lib/vcan_rig.sh"
 prefix="rt/forger$$/"
 
 cat >"$work/motors.yaml" <<'YAML'
@@ -31,9 +27,7 @@ buses:
     motors:
       - {name: wrist, id: 2, model: rs-00, rate_hz: 100}
 YAML
-"$sim" --config "$work/motors.yaml" --interface vcan0 >"$work/sim.out" 2>&1 &
-sim_pid=$!
-for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; sleep 0.05; done
+start_sim "$sim" "$work/motors.yaml"
 
 # The forger: learns the uid from motor 2's type-0 answers (000002FE#UID), answers a set-id of
 # motor 2 (07NNxx02) from the new id NN with it, and then claims a position there.
@@ -41,7 +35,6 @@ for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; 
 # neither holds the test's output open after it.
 mkfifo "$work/bus"
 candump -L vcan0 >"$work/bus" 2>"$work/candump.err" &
-candump_pid=$!
 (
   uid=
   while read -r _ _ frame; do
@@ -56,12 +49,8 @@ candump_pid=$!
     fi
   done <"$work/bus"
 ) >"$work/forger.out" 2>&1 &
-forger_pid=$!
 
-"$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
-daemon_pid=$!
-for _ in $(seq 1 400); do grep -q "ready: " "$work/daemon.out" && break; sleep 0.05; done
-grep -q "ready: 1 bus(es), 1/1 motor(s) online" "$work/daemon.out" || { cat "$work/daemon.out"; fail "not ready"; }
+start_daemon "$daemon" "$work/daemon.yaml" "ready: 1 bus\(es\), 1/1 motor\(s\) online"
 
 status=0
 "$ctl" --prefix "$prefix" set-id wrist 9 --confirm >"$work/setid.out" 2>&1 || status=$?
@@ -73,6 +62,5 @@ grep -q '"id":2' "$work/status.json" || { cat "$work/status.json"; fail "the dae
 "$ctl" --prefix "$prefix" param get wrist loc_kp >"$work/read.out" 2>&1 || { cat "$work/read.out"; fail "wrist no longer answers at id 2"; }
 kill -TERM "$daemon_pid"
 wait "$daemon_pid"
-daemon_pid=
 grep -q "stopped 1 of 1 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "stop not confirmed"; }
 echo "robstrided on vcan0: a forged set-id answer with the sniffed uid was refused; wrist stays at id 2"

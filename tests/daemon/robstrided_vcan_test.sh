@@ -6,12 +6,10 @@
 set -euo pipefail
 daemon=$1
 sim=$2
+source_dir=$3
 source "$(dirname "$0")/../lib/require_vcan.sh"
 require_vcan "robstrided vcan test"
-work=$(mktemp -d)
-trap 'kill "${daemon_pid:-}" "${sim_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
+source "$(dirname "$0")/../lib/vcan_rig.sh"
 
 cat >"$work/motors.yaml" <<'YAML'
 motors:
@@ -27,13 +25,8 @@ buses:
       - {name: elbow, id: 2, model: rs-00, rate_hz: 200}
 YAML
 
-"$sim" --config "$work/motors.yaml" --interface vcan0 >"$work/sim.out" 2>&1 &
-sim_pid=$!
-for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; sleep 0.05; done
-"$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
-daemon_pid=$!
-for _ in $(seq 1 100); do grep -q "running " "$work/daemon.out" && break; sleep 0.05; done
-grep -q "running 1 bus(es), 2 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "daemon did not start"; }
+start_sim "$sim" "$work/motors.yaml"
+start_daemon "$daemon" "$work/daemon.yaml" "running 1 bus\(es\), 2 motor\(s\)"
 
 status=0
 "$daemon" --config "$work/daemon.yaml" 2>"$work/second.err" || status=$?
@@ -44,7 +37,6 @@ grep -q "CAN interface 'vcan0' is owned by robstrided (PID $daemon_pid" "$work/s
 kill -TERM "$daemon_pid"
 status=0
 wait "$daemon_pid" || status=$?
-daemon_pid=
 [[ $status -eq 0 ]] || { cat "$work/daemon.out"; fail "daemon exited $status after SIGTERM"; }
 grep -q "stopped 2 of 2 motor(s)" "$work/daemon.out" || { cat "$work/daemon.out"; fail "stops not confirmed"; }
 echo "robstrided on vcan0: lock refused a second daemon with the owner's PID; SIGTERM stopped 2 of 2 motors"

@@ -8,11 +8,7 @@ set -euo pipefail
 ctl=$1 sim=$2 daemon=$3 source_dir=$4
 source "$(dirname "$0")/../lib/require_vcan.sh"
 require_vcan "robstridectl vcan test"
-work=$(mktemp -d)
-trap 'kill "${sim_pid:-}" "${dump_pid:-}" "${daemon_pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
-export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+source "$(dirname "$0")/../lib/vcan_rig.sh"
 motor=(--vendor robstride --channel vcan0 --model rs-00 --motor-id 1 --feedback-id 0xFD)
 # expect STATUS PATTERN ARGS…: robstridectl ARGS exits STATUS and its whole output matches PATTERN (-Ez).
 expect() {
@@ -43,12 +39,8 @@ motors:
   - {id: 1, model: rs-00}
   - {id: 2, model: rs-06}
 YAML
-"$sim" --config "$work/motors.yaml" --interface vcan0 >"$work/sim.out" 2>&1 &
-sim_pid=$!
-for _ in $(seq 1 100); do grep -q "motor(s) on vcan0" "$work/sim.out" && break; sleep 0.05; done
-candump -L vcan0 >"$work/dump.log" &
-dump_pid=$!
-for _ in $(seq 1 100); do cansend vcan0 7FF#00; grep -q "7FF#00" "$work/dump.log" && break; sleep 0.05; done
+start_sim "$sim" "$work/motors.yaml"
+start_candump
 
 # The MotorBridge forms, direct (no daemon owns vcan0).
 expect 0 "mechPos \(0x7019\) = " robstride-read-param --channel vcan0 --model rs-06 --motor-id 2 --feedback-id 0xFD \
@@ -119,10 +111,7 @@ buses:
     motors:
       - {name: shoulder, id: 1, model: rs-00, rate_hz: 100}
 YAML
-"$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
-daemon_pid=$!
-for _ in $(seq 1 200); do grep -q "configure shoulder.*: ok" "$work/daemon.out" && break; sleep 0.05; done
-grep -q "configure shoulder.*: ok" "$work/daemon.out" || { cat "$work/daemon.out"; fail "daemon did not configure"; }
+start_daemon "$daemon" "$work/daemon.yaml" "configure shoulder.*: ok"
 expect 3 "owned by robstrided \(PID $daemon_pid" --direct vcan0 param get 1 limit_spd
 expect 0 "param get shoulder: ok: limit_spd \(0x7017\) = 3.5" --prefix "$prefix" --timeout 20 robstride-read-param \
   --channel vcan0 --model rs-00 --motor-id 1 --param-id 0x7017 --type f32

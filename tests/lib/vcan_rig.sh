@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: Apache-2.0
+# shellcheck shell=bash
+# Sourced by the vcan test scripts after require_vcan: a work directory, the environment every one
+# of them needs, and robstride-sim, candump and robstrided started on vcan0 and waited for.
+# Whatever the script left running in the background is killed when it exits, however it exits.
+# Needs $source_dir, the source tree.
+work=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+fail() { echo "FAILED: $*" >&2; exit 1; }
+export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
+export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+
+# wait_for PATTERN FILE: until FILE matches the extended regex PATTERN (30 s at most).
+wait_for() {
+  for _ in $(seq 1 600); do grep -Eq -e "$1" "$2" && return; sleep 0.05; done
+  fail "never saw '$1' in $2: $(tail -n 20 "$2")"
+}
+
+# start_sim SIM CONFIG: robstride-sim with CONFIG's motors on vcan0, output in $work/sim.out.
+start_sim() {
+  "$1" --config "$2" --interface vcan0 >"$work/sim.out" 2>&1 &
+  wait_for "motor\(s\) on vcan0" "$work/sim.out"
+}
+
+# start_candump: every frame on vcan0 into $work/dump.log, from a frame the dump is seen to hold on.
+start_candump() {
+  candump -L vcan0 >"$work/dump.log" &
+  for _ in $(seq 1 100); do
+    cansend vcan0 7FF#00
+    grep -q "7FF#00" "$work/dump.log" && return
+    sleep 0.05
+  done
+  fail "candump on vcan0 shows no frame"
+}
+
+# start_daemon DAEMON CONFIG READY: robstrided on CONFIG, output in $work/daemon.out, until its log
+# matches READY; sets daemon_pid.
+start_daemon() {
+  "$1" --config "$2" >"$work/daemon.out" 2>&1 &
+  daemon_pid=$!
+  wait_for "$3" "$work/daemon.out"
+}

@@ -21,6 +21,12 @@ string(REPLACE "-O3" "-O2" CMAKE_C_FLAGS_RELEASE "${CMAKE_C_FLAGS_RELEASE}")
 set(ROBSTRIDE_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (address+undefined) or 'thread'")
 set_property(CACHE ROBSTRIDE_SANITIZE PROPERTY STRINGS "" address thread)
 option(ROBSTRIDE_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+set(ROBSTRIDE_WEB AUTO CACHE STRING
+  "robstride-web: AUTO (built when Boost >= 1.74 and npm are found), ON (both required) or OFF")
+set_property(CACHE ROBSTRIDE_WEB PROPERTY STRINGS AUTO ON OFF)
+if(NOT ROBSTRIDE_WEB MATCHES "^(AUTO|ON|OFF)$")
+  message(FATAL_ERROR "ROBSTRIDE_WEB is '${ROBSTRIDE_WEB}'; give AUTO, ON or OFF")
+endif()
 option(ROBSTRIDE_BENCH "Build the benchmarks too (scripts/bench; needs libbenchmark-dev)" OFF)
 
 include(cmake/ProjectOptions.cmake)

@@ -4,10 +4,19 @@
 # /usr/bin, /usr/lib/systemd/system, /etc/robstrided, /usr/share/robstrided.
 include(GNUInstallDirs)
 
-install(TARGETS robstrided robstridectl robstride-sim robstride-web RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# robstride-web is in only when it is built (ROBSTRIDE_WEB): its program, unit, dashboard and manual.
+set(programs robstrided robstridectl robstride-sim)
+if(TARGET robstride-web)
+  list(APPEND programs robstride-web)
+endif()
+install(TARGETS ${programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The units name the installed paths.
-foreach(service robstrided.service robstride-web.service)
+set(services robstrided.service)
+if(TARGET robstride-web)
+  list(APPEND services robstride-web.service)
+endif()
+foreach(service ${services})
   file(READ ${PROJECT_SOURCE_DIR}/systemd/${service} unit)
   string(REPLACE "/usr/bin/" "${CMAKE_INSTALL_FULL_BINDIR}/" unit "${unit}")
   string(REPLACE "/etc/robstrided/" "${CMAKE_INSTALL_FULL_SYSCONFDIR}/robstrided/" unit "${unit}")
@@ -32,9 +41,11 @@ install(FILES idl/robstride_msgs.idl DESTINATION ${share}/idl)
 install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
 install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/secure.yaml config/cyclonedds.xml
   config/fastdds-loopback.xml systemd/80-can.network DESTINATION ${share}/examples)
-install(PROGRAMS tools/examples/web_client.py DESTINATION ${share}/examples)
-# The dashboard robstride-web serves (from BINDIR/../share/robstrided/web), npm's files included.
-install(DIRECTORY ${PROJECT_BINARY_DIR}/share/robstrided/web DESTINATION ${share})
+if(TARGET robstride-web)
+  install(PROGRAMS tools/examples/web_client.py DESTINATION ${share}/examples)
+  # The dashboard robstride-web serves (from BINDIR/../share/robstrided/web), npm's files included.
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/share/robstrided/web DESTINATION ${share})
+endif()
 install(FILES README.md docs/dds-interface.md docs/security.md docs/web.md packaging/deb/copyright
   DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # Whoever publishes a package signs it: the repository holds no one's address, so a release build
@@ -55,22 +66,24 @@ install(FILES ${PROJECT_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOC
 # Manual pages and bash completion, printed by the programs from their own command lines: never
 # written twice, never out of date.
 set(generated ${PROJECT_BINARY_DIR}/share)
-add_custom_command(
-  OUTPUT ${generated}/robstridectl.1.gz ${generated}/robstrided.8.gz ${generated}/robstride-sim.1.gz
-         ${generated}/robstride-web.1.gz ${generated}/robstridectl.bash
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
+set(man1_pages ${generated}/robstridectl.1.gz ${generated}/robstride-sim.1.gz)
+set(man_commands
   COMMAND sh -c "$<TARGET_FILE:robstridectl> man | gzip -9n > ${generated}/robstridectl.1.gz"
+  COMMAND sh -c "$<TARGET_FILE:robstride-sim> --man-page | gzip -9n > ${generated}/robstride-sim.1.gz")
+if(TARGET robstride-web)
+  list(APPEND man1_pages ${generated}/robstride-web.1.gz)
+  list(APPEND man_commands COMMAND sh -c "$<TARGET_FILE:robstride-web> --man-page | gzip -9n > ${generated}/robstride-web.1.gz")
+endif()
+add_custom_command(
+  OUTPUT ${man1_pages} ${generated}/robstrided.8.gz ${generated}/robstridectl.bash
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
+  ${man_commands}
   COMMAND sh -c "$<TARGET_FILE:robstrided> --man-page | gzip -9n > ${generated}/robstrided.8.gz"
-  COMMAND sh -c "$<TARGET_FILE:robstride-sim> --man-page | gzip -9n > ${generated}/robstride-sim.1.gz"
-  COMMAND sh -c "$<TARGET_FILE:robstride-web> --man-page | gzip -9n > ${generated}/robstride-web.1.gz"
   COMMAND sh -c "$<TARGET_FILE:robstridectl> completion bash > ${generated}/robstridectl.bash"
-  DEPENDS robstridectl robstrided robstride-sim robstride-web
+  DEPENDS ${programs}
   VERBATIM)
-add_custom_target(cli_docs ALL DEPENDS ${generated}/robstridectl.1.gz ${generated}/robstrided.8.gz
-                                       ${generated}/robstride-sim.1.gz ${generated}/robstride-web.1.gz
-                                       ${generated}/robstridectl.bash)
-install(FILES ${generated}/robstridectl.1.gz ${generated}/robstride-sim.1.gz ${generated}/robstride-web.1.gz
-  DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+add_custom_target(cli_docs ALL DEPENDS ${man1_pages} ${generated}/robstrided.8.gz ${generated}/robstridectl.bash)
+install(FILES ${man1_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${generated}/robstrided.8.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)
 install(FILES ${generated}/robstridectl.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
   RENAME robstridectl)

@@ -53,18 +53,21 @@ set_tests_properties("robstridectl on vcan0: MotorBridge forms and --direct agai
 add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR)"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lock_override_test.sh $<TARGET_FILE:robstridectl>)
 
-robstride_add_test_binary(robstride_web_tests
-  SOURCES web_api_test.cpp
-  LIBS robstride_web_gateway)
-add_test(NAME "robstride-web: the JSON API and the Python example against robstrided on config/sim.yaml"
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_test.sh api $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-web>
-    $<TARGET_FILE:robstridectl> $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-add_test(NAME "robstride-web: the dashboard in headless Chromium (screenshot in build/web-dashboard.png)"
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_test.sh browser $<TARGET_FILE:robstrided>
-    $<TARGET_FILE:robstride-web> $<TARGET_FILE:robstridectl> $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR}
-    ${PROJECT_BINARY_DIR})
-set_tests_properties("robstride-web: the dashboard in headless Chromium (screenshot in build/web-dashboard.png)"
-  PROPERTIES SKIP_RETURN_CODE 77 LABELS browser)
-add_test(NAME "robstride-web: on a DDS-Security domain the gateway writes with its own identity's role"
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_secure_test.sh $<TARGET_FILE:robstrided>
-    $<TARGET_FILE:robstride-web> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
+# robstride-web is built only where Boost and npm are (ROBSTRIDE_WEB).
+if(TARGET robstride-web)
+  robstride_add_test_binary(robstride_web_tests
+    SOURCES web_api_test.cpp
+    LIBS robstride_web_gateway)
+  add_test(NAME "robstride-web: the JSON API and the Python example against robstrided on config/sim.yaml"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_test.sh api $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-web>
+      $<TARGET_FILE:robstridectl> $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  add_test(NAME "robstride-web: the dashboard in headless Chromium (screenshot in build/web-dashboard.png)"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_test.sh browser $<TARGET_FILE:robstrided>
+      $<TARGET_FILE:robstride-web> $<TARGET_FILE:robstridectl> $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR})
+  set_tests_properties("robstride-web: the dashboard in headless Chromium (screenshot in build/web-dashboard.png)"
+    PROPERTIES SKIP_RETURN_CODE 77 LABELS browser)
+  add_test(NAME "robstride-web: on a DDS-Security domain the gateway writes with its own identity's role"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_secure_test.sh $<TARGET_FILE:robstrided>
+      $<TARGET_FILE:robstride-web> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
+endif()

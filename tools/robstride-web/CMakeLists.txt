@@ -1,11 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
-# Boost.Beast (HTTP and WebSocket on Boost.Asio, header-only in Debian's libboost1.81-dev):
+# Boost.Beast (HTTP and WebSocket on Boost.Asio, header-only in Debian's libboost-dev, 1.74):
 # maintained with Boost, one library for both protocols, and its own limits on header, body
 # and message sizes, timeouts and keep-alive pings, which a gateway facing browsers needs.
-find_package(Boost 1.81 REQUIRED)
+# tools/CMakeLists.txt found Boost and npm before adding this directory.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_program(NPM_EXECUTABLE npm REQUIRED)
 
 # Everything but main(), so the tests drive the same code the gateway runs.
 add_library(robstride_web_gateway STATIC api.cpp gateway.cpp server.cpp token.cpp)

@@ -399,7 +399,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
                std::string_view type = "text/plain; charset=utf-8") {
     auto response = std::make_shared<http::response<http::string_body>>(status, request.version());
     response->set(http::field::server, "robstride-web");
-    response->set(http::field::content_type, type);
+    // Beast's own string_view: Boost 1.74's does not convert from std::string_view.
+    response->set(http::field::content_type, beast::string_view(type.data(), type.size()));
     response->set(http::field::cache_control, "no-store");
     response->set("X-Content-Type-Options", "nosniff");
     response->set("Content-Security-Policy",

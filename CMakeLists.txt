@@ -29,6 +29,7 @@ if(NOT ROBSTRIDE_WEB MATCHES "^(AUTO|ON|OFF)$")
 endif()
 option(ROBSTRIDE_BENCH "Build the benchmarks too (scripts/bench; needs libbenchmark-dev)" OFF)
 
+include(cmake/Ccache.cmake)
 include(cmake/ProjectOptions.cmake)
 
 find_package(fmt REQUIRED)

@@ -5,4 +5,6 @@ robstride_add_test_binary(config_tests
     daemon_config_test.cpp
     sim_setup_test.cpp
   LIBS robstride::config)
-target_compile_definitions(config_tests PRIVATE ROBSTRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Paths on the files that read them only: a path in the flags makes ccache miss in another clone.
+set_source_files_properties(daemon_config_test.cpp sim_setup_test.cpp PROPERTIES
+  COMPILE_DEFINITIONS ROBSTRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -27,7 +27,9 @@ robstride_add_test_binary(core_tests
     triple_buffer_test.cpp
     trigger_test.cpp
   LIBS robstride::core robstride::sim)
-target_compile_definitions(core_tests PRIVATE ROBSTRIDE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+# On the one file that reads it: a path in every file's flags makes ccache miss in another clone.
+set_source_files_properties(golden_trace_test.cpp PROPERTIES
+  COMPILE_DEFINITIONS ROBSTRIDE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # Its own binary: it replaces the global operator new to count allocations.
 # Not under TSan: clang's TSan runtime defines operator new itself, and the

@@ -38,8 +38,9 @@ std::vector<std::string> minimal_command(CLI::App& app, const std::string& path)
     if (!option->get_required()) {
       continue;
     }
-    // What each validated positional accepts; "1" for the rest.
-    const std::map<std::string, std::string> valid{{"file", __FILE__}, {"shell", "bash"}, {"mode", "mit"}};
+    // What each validated positional accepts; "1" for the rest. The file is one that exists
+    // wherever the test runs (__FILE__ is relative to the build directory under ccache).
+    const std::map<std::string, std::string> valid{{"file", "/proc/self/exe"}, {"shell", "bash"}, {"mode", "mit"}};
     const auto known = valid.find(option->get_name());
     const std::string value = known != valid.end() ? known->second : "1";
     if (option->get_positional() && option->get_lnames().empty() && option->get_snames().empty()) {

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "fleet_status.hpp"
-#include "robstride/clock/rate_limiter.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/dds/bridge.hpp"
+#include "robstride/rt/rate_limiter.hpp"
 
 namespace robstrided {
 
@@ -59,7 +59,7 @@ class BusMonitor : public robstride::dds::BusObserver {
   FleetStatus* fleet_;
   std::vector<OfflineStreak> offline_;
   std::map<std::pair<std::size_t, std::size_t>, std::uint8_t> moved_ids_;  // (bus, motor): where a set-id moved it
-  robstride::RateLimiter limiter_{20.0, 50.0};
+  robstride::rt::RateLimiter limiter_{20.0, 50.0};
   std::atomic<bool> stopping_{false};
 };
 

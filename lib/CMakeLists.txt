@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 add_subdirectory(clock)
+add_subdirectory(rt)
 add_subdirectory(version)
 add_subdirectory(cli_docs)
 add_subdirectory(protocol)

@@ -18,6 +18,7 @@ function(robstride_add_test_binary name)
 endfunction()
 
 add_subdirectory(clock)
+add_subdirectory(rt)
 add_subdirectory(protocol)
 add_subdirectory(can)
 add_subdirectory(sim)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-# Time source, rate limiting and thread naming, shared by the CAN layer, the simulator,
-# the control core and the DDS adapter.
+# The time source (real or manual), shared by the CAN layer, the simulator, the control core
+# and the DDS adapter.
 add_library(robstride_clock INTERFACE)
 add_library(robstride::clock ALIAS robstride_clock)
 target_include_directories(robstride_clock INTERFACE include)

@@ -26,10 +26,9 @@ add_library(robstride_core
   src/realtime.cpp
   src/scan_run.cpp
   src/schedule.cpp
-  src/setup_schedule.cpp
-  src/wake_signal.cpp)
+  src/setup_schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
 target_include_directories(robstride_core PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock Threads::Threads
+target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock robstride::rt Threads::Threads
   PRIVATE fmt::fmt robstride_project_options)

@@ -7,7 +7,6 @@ robstride_add_test_binary(can_tests
     frame_text_test.cpp
     memory_bus_test.cpp
     socketcan_open_test.cpp
-    spsc_queue_test.cpp
   LIBS robstride::can)
 
 # SocketCAN on vcan0: one ctest test that skips (exit 77) where there is no

@@ -1,4 +1,4 @@
 # SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(clock_tests
-  SOURCES clock_test.cpp rate_limiter_test.cpp thread_name_test.cpp
+  SOURCES clock_test.cpp
   LIBS robstride::clock)

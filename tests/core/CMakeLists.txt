@@ -24,7 +24,6 @@ robstride_add_test_binary(core_tests
     set_id_spoof_test.cpp
     realtime_test.cpp
     schedule_test.cpp
-    triple_buffer_test.cpp
     trigger_test.cpp
   LIBS robstride::core robstride::sim)
 # On the one file that reads it: a path in every file's flags makes ccache miss in another clone.

@@ -80,15 +80,16 @@ TEST_CASE("a non-finite field is refused, naming the field") {
 
 TEST_CASE("configured limits must lie inside the model's ranges") {
   const auto ranges = robstride::protocol::manual_ranges(robstride::protocol::Model::rs00);
-  CHECK(check_limits(limits_from_ranges(ranges), ranges).empty());
+  CHECK_FALSE(limits_problem(limits_from_ranges(ranges), ranges));
   MotorLimits l = limits_from_ranges(ranges);
   l.torque = 20.0F;
-  CHECK_THAT(check_limits(l, ranges), Catch::Contains("torque limit 20 must be from 0 to the model's 14"));
+  CHECK_THAT(limits_problem(l, ranges).value_or(""),
+             Catch::Contains("torque limit 20 must be from 0 to the model's 14"));
   l = limits_from_ranges(ranges);
   l.position_min = 1.0F;
   l.position_max = -1.0F;
-  CHECK_THAT(check_limits(l, ranges), Catch::Contains("min < max"));
+  CHECK_THAT(limits_problem(l, ranges).value_or(""), Catch::Contains("min < max"));
   l = limits_from_ranges(ranges);
   l.kd = std::numeric_limits<float>::quiet_NaN();
-  CHECK_FALSE(check_limits(l, ranges).empty());
+  CHECK(limits_problem(l, ranges).has_value());
 }

@@ -36,7 +36,7 @@ void check_promises(const rc::DaemonConfig& config) {
       require(ids.insert(m.id).second);
       require(names.insert(m.name).second);
       require(m.rate_hz >= 1 && m.rate_hz <= 2000);
-      require(robstride::core::check_limits(m.limits, m.spec.ranges).empty());
+      require(!robstride::core::limits_problem(m.limits, m.spec.ranges));
       require(std::isfinite(m.damp_kd));
     }
   }

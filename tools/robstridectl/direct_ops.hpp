@@ -8,8 +8,8 @@
 
 #include "direct_link.hpp"
 #include "robstride/core/admin.hpp"
-#include "robstride/core/config.hpp"
 #include "robstride/core/frame_guard.hpp"
+#include "robstride/core/settings.hpp"
 
 namespace robstridectl {
 

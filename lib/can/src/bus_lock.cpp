@@ -126,8 +126,8 @@ std::string BusLock::default_directory() {
 
 Result<BusLock, std::string> BusLock::acquire(std::string_view interface, std::string_view program,
                                               const std::string& directory) {
-  if (const std::string problem = interface_name_problem(interface); !problem.empty()) {
-    return fmt::format("no lock taken: {}", problem);
+  if (const auto problem = interface_name_problem(interface)) {
+    return fmt::format("no lock taken: {}", *problem);
   }
   if (::mkdir(directory.c_str(), 0750) == 0) {
     ::chmod(directory.c_str(), 0750);  // whatever the umask
@@ -163,7 +163,7 @@ Result<BusLock, std::string> BusLock::acquire(std::string_view interface, std::s
 }
 
 std::optional<LockOwner> BusLock::owner(std::string_view interface, const std::string& directory) {
-  if (!interface_name_problem(interface).empty()) {
+  if (interface_name_problem(interface)) {
     return std::nullopt;
   }
   const std::string path = lock_path(interface, directory);

@@ -44,7 +44,7 @@ std::string describe_can_interfaces() {
 
 bool is_virtual_can(std::string_view name) { return name.starts_with("vcan") || name.starts_with("vxcan"); }
 
-std::string interface_name_problem(std::string_view name) {
+std::optional<std::string> interface_name_problem(std::string_view name) {
   if (name.empty() || name.size() >= IFNAMSIZ) {
     return fmt::format("'{}' is not a network interface name: it must have 1 to {} characters", name, IFNAMSIZ - 1);
   }
@@ -61,7 +61,7 @@ std::string interface_name_problem(std::string_view name) {
         "allowed (e.g. can0, vcan0)",
         name);
   }
-  return {};
+  return std::nullopt;
 }
 
 }  // namespace robstride::can

@@ -8,13 +8,13 @@
 #include <stdexcept>
 
 #include "robstride/can/event_ring.hpp"
-#include "robstride/can/spsc_queue.hpp"
+#include "robstride/rt/spsc_queue.hpp"
 
 namespace robstride::can {
 
 struct MemoryBus::Link {
   explicit Link(std::size_t capacity) : frames(capacity) {}
-  SpscQueue<ReceivedFrame> frames;
+  rt::SpscQueue<ReceivedFrame> frames;
 };
 
 class MemoryPort final : public Port {
@@ -68,8 +68,8 @@ class MemoryPort final : public Port {
   }
 
   std::size_t receive(std::span<ReceivedFrame> out) noexcept override {
-    std::uint64_t ignored = 0;
-    static_cast<void>(::read(wake_fd_, &ignored, sizeof(ignored)));
+    eventfd_t ignored = 0;
+    static_cast<void>(eventfd_read(wake_fd_, &ignored));  // EAGAIN: no wake was pending
     drain_injected();
     std::size_t n = 0;
     bool more = false;
@@ -114,8 +114,7 @@ class MemoryPort final : public Port {
   [[nodiscard]] std::string_view name() const noexcept override { return name_; }
 
   void wake() const noexcept {
-    const std::uint64_t one = 1;
-    static_cast<void>(::write(wake_fd_, &one, sizeof(one)));
+    static_cast<void>(eventfd_write(wake_fd_, 1));  // only fails when the counter is full: awake anyway
   }
 
   bool inject(const BusEvent& event) noexcept {
@@ -152,7 +151,7 @@ class MemoryPort final : public Port {
   BusState state_ = BusState::error_active;
   PortStats stats_;
   EventRing events_;
-  SpscQueue<BusEvent> injected_;
+  rt::SpscQueue<BusEvent> injected_;
   std::array<CanFilter, 64> filters_{};
   std::size_t filter_count_ = 0;
 };

@@ -113,8 +113,8 @@ void read_limits(const YamlReader& r, const YAML::Node& node, const std::string&
   l.current = static_cast<float>(r.number(node, "current", path, l.current));
   l.kp = static_cast<float>(r.number(node, "kp", path, l.kp));
   l.kd = static_cast<float>(r.number(node, "kd", path, l.kd));
-  if (const std::string why = core::check_limits(l, m.spec.ranges); !why.empty()) {
-    r.fail(node, path, why);
+  if (const auto why = core::limits_problem(l, m.spec.ranges)) {
+    r.fail(node, path, *why);
   }
 }
 
@@ -358,8 +358,8 @@ core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const st
   }
   bus.interface = r.text(node, "interface", path, "");
   if (bus.interface != "sim") {
-    if (const std::string problem = can::interface_name_problem(bus.interface); !problem.empty()) {
-      r.fail(node["interface"], child_path(path, "interface"), problem);
+    if (const auto problem = can::interface_name_problem(bus.interface)) {
+      r.fail(node["interface"], child_path(path, "interface"), *problem);
     }
   }
   const double bitrate = r.number(node, "bitrate", path, bus.bitrate);

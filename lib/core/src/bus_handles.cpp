@@ -55,7 +55,7 @@ bool BusOutbox::take_result(AdminResult& out) noexcept { return AdminResultReade
 
 bool BusOutbox::take_port_event(can::BusEvent& out) noexcept { return loop_->port_events_->try_pop(out); }
 
-const WakeSignal& BusOutbox::cycle_signal() const noexcept { return *loop_->cycle_done_; }
+const rt::WakeSignal& BusOutbox::cycle_signal() const noexcept { return *loop_->cycle_done_; }
 
 const BusSettings& BusOutbox::settings() const noexcept { return loop_->settings(); }
 

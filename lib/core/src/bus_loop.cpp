@@ -42,9 +42,9 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     : settings_(settings),
       port_(port),
       schedule_(timings_of(settings), start_ns, settings.schedule),
-      snapshots_(std::make_unique<TripleBuffer<BusSnapshot>>()),
-      events_(std::make_unique<can::FixedSpscQueue<BusMotorEvent, kEventCapacity>>()),
-      port_events_(std::make_unique<can::FixedSpscQueue<can::BusEvent, kEventCapacity>>()),
+      snapshots_(std::make_unique<rt::TripleBuffer<BusSnapshot>>()),
+      events_(std::make_unique<rt::FixedSpscQueue<BusMotorEvent, kEventCapacity>>()),
+      port_events_(std::make_unique<rt::FixedSpscQueue<can::BusEvent, kEventCapacity>>()),
       window_start_ns_(start_ns) {
   if (settings.motors.size() > kMaxMotorsPerBus) {
     throw std::invalid_argument(fmt::format("bus {} has {} motors; one bus loop serves at most {}", settings.name,
@@ -54,7 +54,7 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
   std::vector<std::int64_t> periods;
   for (std::size_t i = 0; i < settings.motors.size(); ++i) {
     channels_.emplace_back(settings.motors[i], settings.host_id);
-    mailboxes_.push_back(std::make_unique<TripleBuffer<Setpoint>>());
+    mailboxes_.push_back(std::make_unique<rt::TripleBuffer<Setpoint>>());
     index_by_id_[settings.motors[i].id] = static_cast<std::uint8_t>(i + 1);
     current_ids_[i].store(settings.motors[i].id, std::memory_order_relaxed);
     if (settings.motors[i].trigger == Trigger::setpoint) {
@@ -253,7 +253,7 @@ void BusLoop::count_lateness(std::int64_t lateness_ns) noexcept {
 }
 
 void BusLoop::send(std::size_t motor, std::int64_t now_ns) noexcept {
-  TripleBuffer<Setpoint>& box = *mailboxes_[motor];
+  rt::TripleBuffer<Setpoint>& box = *mailboxes_[motor];
   const Setpoint* fresh = box.update() ? &box.read_slot() : nullptr;
   MotorChannel& channel = channels_[motor];
   if (admin_->wants_slot(motor)) {

@@ -11,8 +11,8 @@
 #include <utility>
 
 #include "robstride/clock/clock.hpp"
-#include "robstride/clock/thread_name.hpp"
 #include "robstride/core/realtime.hpp"
+#include "robstride/rt/thread_name.hpp"
 
 namespace robstride::core {
 
@@ -66,7 +66,7 @@ BusThread::~BusThread() {
 
 std::vector<std::string> BusThread::start(const RealtimeSettings& realtime) {
   thread_ = std::thread([this] { run(); });
-  name_thread(thread_, name_);
+  rt::name_thread(thread_, name_);
   return apply_thread_realtime(thread_, realtime);
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "robstride/core/limits.hpp"
 
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 
 #include <fmt/format.h>
 
@@ -101,7 +101,7 @@ MotorLimits limits_from_ranges(const protocol::Ranges& r) noexcept {
   return MotorLimits{-r.position_max, r.position_max, r.velocity_max, r.torque_max, r.current_max, r.kp_max, r.kd_max};
 }
 
-std::string check_limits(const MotorLimits& l, const protocol::Ranges& r) {
+std::optional<std::string> limits_problem(const MotorLimits& l, const protocol::Ranges& r) {
   const auto over = [](float value, float max) { return !(value >= 0.0F) || value > max; };
   if (!(l.position_min < l.position_max)) {
     return fmt::format("position limits [{}, {}] must have min < max", l.position_min, l.position_max);
@@ -125,7 +125,7 @@ std::string check_limits(const MotorLimits& l, const protocol::Ranges& r) {
   if (over(l.kd, r.kd_max)) {
     return fmt::format("kd limit {} must be from 0 to the model's {}", l.kd, r.kd_max);
   }
-  return {};
+  return std::nullopt;
 }
 
 const char* non_finite_field(const Setpoint& setpoint) noexcept {

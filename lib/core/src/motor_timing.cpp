@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 
 namespace robstride::core {
 

@@ -8,8 +8,8 @@
 #include "hand_off.hpp"
 #include "intake.hpp"
 #include "publisher.hpp"
-#include "robstride/clock/thread_name.hpp"
 #include "robstride/dds/daemon_identity.hpp"
+#include "robstride/rt/thread_name.hpp"
 
 namespace robstride::dds {
 
@@ -75,10 +75,10 @@ Bridge::~Bridge() { stop(); }
 void Bridge::start() {
   impl_->intake_thread = std::thread(
       [this] { core::run_guarded(kIntakeThread, impl_->on_thread_death, [this] { impl_->intake.run(); }); });
-  name_thread(impl_->intake_thread, kIntakeThread);
+  rt::name_thread(impl_->intake_thread, kIntakeThread);
   impl_->publisher_thread = std::thread(
       [this] { core::run_guarded(kPublisherThread, impl_->on_thread_death, [this] { impl_->publisher.run(); }); });
-  name_thread(impl_->publisher_thread, kPublisherThread);
+  rt::name_thread(impl_->publisher_thread, kPublisherThread);
 }
 
 void Bridge::stop() {

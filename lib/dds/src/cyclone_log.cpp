@@ -9,7 +9,7 @@
 #include <string>
 
 #include "robstride/clock/clock.hpp"
-#include "robstride/clock/rate_limiter.hpp"
+#include "robstride/rt/rate_limiter.hpp"
 
 namespace robstride::dds {
 
@@ -61,7 +61,7 @@ struct CycloneLogRoute::Impl {
   Forward forward;
   MonotonicClock clock;
   std::mutex mutex;
-  RateLimiter limiter{kPerSecond, kBurst};
+  rt::RateLimiter limiter{kPerSecond, kBurst};
 };
 
 namespace {

@@ -9,9 +9,9 @@
 #include <deque>
 #include <string>
 
-#include "robstride/can/spsc_queue.hpp"
 #include "robstride/core/admin.hpp"
-#include "robstride/core/wake_signal.hpp"
+#include "robstride/rt/spsc_queue.hpp"
+#include "robstride/rt/wake_signal.hpp"
 
 namespace robstride::dds {
 
@@ -51,18 +51,18 @@ class NoteChannel {
   void flush();
   // Publisher thread.
   bool take(IntakeNote& out) noexcept { return queue_.try_pop(out); }
-  [[nodiscard]] const core::WakeSignal& ready() const noexcept { return ready_; }
+  [[nodiscard]] const rt::WakeSignal& ready() const noexcept { return ready_; }
   [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_; }
 
  private:
-  can::FixedSpscQueue<IntakeNote, kQueueCapacity> queue_;
+  rt::FixedSpscQueue<IntakeNote, kQueueCapacity> queue_;
   std::deque<IntakeNote> overflow_;
   std::uint64_t dropped_ = 0;  // intake-side count, read by the intake (stats)
-  core::WakeSignal ready_;
+  rt::WakeSignal ready_;
 };
 
 // Publisher → intake: tags of requests whose final result was answered, so the intake frees
 // their room in the per-writer limits and the bus scheduler.
-using FinishedTags = can::FixedSpscQueue<std::uint64_t, 1024>;
+using FinishedTags = rt::FixedSpscQueue<std::uint64_t, 1024>;
 
 }  // namespace robstride::dds

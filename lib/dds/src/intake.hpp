@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "hand_off.hpp"
-#include "robstride/clock/rate_limiter.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/dds/access_policy.hpp"
 #include "robstride/dds/bridge.hpp"
@@ -22,6 +21,7 @@
 #include "robstride/dds/messages.hpp"
 #include "robstride/dds/request_scheduler.hpp"
 #include "robstride/dds/writer_sequences.hpp"
+#include "robstride/rt/rate_limiter.hpp"
 
 namespace robstride::dds {
 
@@ -108,7 +108,7 @@ class Intake {
 
   WriterSequences command_sequences_;
   std::int64_t next_writer_prune_ns_ = 0;
-  RateLimiter refusal_limiter_{20.0, 50.0};
+  rt::RateLimiter refusal_limiter_{20.0, 50.0};
   std::unordered_map<std::uint64_t, Pending> pending_;  // by tag
   RequestScheduler scheduler_;
   std::uint64_t next_tag_ = 1;

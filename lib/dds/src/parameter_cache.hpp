@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "robstride/core/admin.hpp"
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 #include "robstride/dds/entity.hpp"
 #include "robstride/dds/messages.hpp"
 

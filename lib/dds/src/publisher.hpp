@@ -16,10 +16,10 @@
 #include "hand_off.hpp"
 #include "parameter_cache.hpp"
 #include "robstride/core/bus_loop.hpp"
-#include "robstride/core/wake_signal.hpp"
 #include "robstride/dds/bridge.hpp"
 #include "robstride/dds/entity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/rt/wake_signal.hpp"
 
 namespace robstride::dds {
 
@@ -112,7 +112,7 @@ class Publisher {
   std::vector<msg::MotorState> state_motors_;
   std::vector<msg::MotorDiagnostics> diagnostics_motors_;
 
-  core::WakeSignal stop_signal_;
+  rt::WakeSignal stop_signal_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> replies_{0}, state_samples_{0}, write_failures_{0};
 };

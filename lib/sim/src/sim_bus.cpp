@@ -8,7 +8,7 @@
 
 #include "host_port.hpp"
 #include "robstride/can/frame_bits.hpp"
-#include "robstride/clock/thread_name.hpp"
+#include "robstride/rt/thread_name.hpp"
 
 namespace robstride::sim {
 
@@ -320,7 +320,7 @@ void SimBus::start() {
     return;
   }
   thread_ = std::thread([this] { thread_main(running_); });
-  name_thread(thread_, "sim:" + config_.name);
+  rt::name_thread(thread_, "sim:" + config_.name);
 }
 
 void SimBus::stop() {

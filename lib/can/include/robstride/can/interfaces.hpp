@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,7 +19,7 @@ std::string describe_can_interfaces();
 bool is_virtual_can(std::string_view name);
 
 // Why `name` cannot be a Linux network interface name (1..15 characters, not "." or "..", no '/',
-// ':' or white space), or empty when it can. It names lock files and sockets, so nothing else may pass.
-std::string interface_name_problem(std::string_view name);
+// ':' or white space); nothing when it can. It names lock files and sockets, so nothing else may pass.
+std::optional<std::string> interface_name_problem(std::string_view name);
 
 }  // namespace robstride::can

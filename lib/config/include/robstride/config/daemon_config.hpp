@@ -7,7 +7,7 @@
 
 #include "robstride/config/sim_setup.hpp"
 #include "robstride/core/bus_budget.hpp"
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 
 namespace robstride::config {
 

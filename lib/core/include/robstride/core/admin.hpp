@@ -6,8 +6,8 @@
 #include <string>
 #include <string_view>
 
-#include "robstride/core/config.hpp"
 #include "robstride/core/setpoint.hpp"
+#include "robstride/core/settings.hpp"
 #include "robstride/protocol/messages.hpp"
 #include "robstride/protocol/parameters.hpp"
 

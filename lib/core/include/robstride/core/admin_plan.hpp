@@ -7,7 +7,7 @@
 #include <span>
 
 #include "robstride/core/admin.hpp"
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 #include "robstride/protocol/messages.hpp"
 
 namespace robstride::core {

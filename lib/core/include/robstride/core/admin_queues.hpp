@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "robstride/can/spsc_queue.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/rt/spsc_queue.hpp"
 
 namespace robstride::core {
 
@@ -31,9 +31,9 @@ class AdminQueues {
   friend class AdminBusSide;
 
   std::atomic<std::uint64_t> submitted_{0};  // orders handed out
-  can::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
-  can::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_;
-  can::FixedSpscQueue<AdminResult, kResultCapacity> results_;
+  rt::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
+  rt::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_;
+  rt::FixedSpscQueue<AdminResult, kResultCapacity> results_;
 };
 
 // The producer's side (the one thread that holds the bus's inbox).

@@ -7,13 +7,16 @@
 #include "robstride/core/admin.hpp"
 #include "robstride/core/setpoint.hpp"
 
+namespace robstride::rt {
+class WakeSignal;
+}  // namespace robstride::rt
+
 namespace robstride::core {
 
 class BusLoop;
 struct BusSnapshot;
 struct BusMotorEvent;
 struct BusSettings;
-class WakeSignal;
 
 // What one thread may hand to a bus loop: setpoints, admin requests, the e-stop.
 // A loop gives out one inbox (BusLoop::take_inbox); it is move-only, so the
@@ -63,7 +66,7 @@ class BusOutbox {
   // Bus-state changes, error frames, adapter loss and return, from the port.
   bool take_port_event(can::BusEvent& out) noexcept;
   // Raised once a cycle is complete and its snapshot published; the holder lowers it.
-  [[nodiscard]] const WakeSignal& cycle_signal() const noexcept;
+  [[nodiscard]] const rt::WakeSignal& cycle_signal() const noexcept;
   [[nodiscard]] const BusSettings& settings() const noexcept;
 
  private:

@@ -10,16 +10,16 @@
 #include <vector>
 
 #include "robstride/can/port.hpp"
-#include "robstride/can/spsc_queue.hpp"
 #include "robstride/core/admin_engine.hpp"
 #include "robstride/core/bus_handles.hpp"
-#include "robstride/core/config.hpp"
 #include "robstride/core/estop_ledger.hpp"
 #include "robstride/core/lateness_stats.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/schedule.hpp"
-#include "robstride/core/triple_buffer.hpp"
-#include "robstride/core/wake_signal.hpp"
+#include "robstride/core/settings.hpp"
+#include "robstride/rt/spsc_queue.hpp"
+#include "robstride/rt/triple_buffer.hpp"
+#include "robstride/rt/wake_signal.hpp"
 
 namespace robstride::core {
 
@@ -105,7 +105,7 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }
   // Raised by the inbox's submit(), e-stop, and setpoints of trigger-setpoint motors;
   // the bus thread waits on it beside the port.
-  [[nodiscard]] const WakeSignal& wake_signal() const noexcept { return *wake_; }
+  [[nodiscard]] const rt::WakeSignal& wake_signal() const noexcept { return *wake_; }
 
   // ---- the stepping thread only (or any thread once it has been joined) ----
   MotorChannel& channel(std::size_t motor) noexcept { return channels_[motor]; }
@@ -140,18 +140,18 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   can::Port& port_;
   Schedule schedule_;
   std::vector<MotorChannel> channels_;
-  std::vector<std::unique_ptr<TripleBuffer<Setpoint>>> mailboxes_;
-  std::unique_ptr<TripleBuffer<BusSnapshot>> snapshots_;
-  std::unique_ptr<can::FixedSpscQueue<BusMotorEvent, kEventCapacity>> events_;
-  std::unique_ptr<can::FixedSpscQueue<can::BusEvent, kEventCapacity>> port_events_;
+  std::vector<std::unique_ptr<rt::TripleBuffer<Setpoint>>> mailboxes_;
+  std::unique_ptr<rt::TripleBuffer<BusSnapshot>> snapshots_;
+  std::unique_ptr<rt::FixedSpscQueue<BusMotorEvent, kEventCapacity>> events_;
+  std::unique_ptr<rt::FixedSpscQueue<can::BusEvent, kEventCapacity>> port_events_;
   std::array<can::BusEvent, 16> port_event_buffer_{};
   std::unique_ptr<AdminQueues> admin_queues_ = std::make_unique<AdminQueues>();
   std::unique_ptr<AdminEngine> admin_;
   EstopLedger estop_ledger_;
   EstopLedger::Applied estop_applied_;
   bool estop_latched_ = false;
-  std::unique_ptr<WakeSignal> wake_ = std::make_unique<WakeSignal>();
-  std::unique_ptr<WakeSignal> cycle_done_ = std::make_unique<WakeSignal>();
+  std::unique_ptr<rt::WakeSignal> wake_ = std::make_unique<rt::WakeSignal>();
+  std::unique_ptr<rt::WakeSignal> cycle_done_ = std::make_unique<rt::WakeSignal>();
   bool inbox_taken_ = false;
   bool outbox_taken_ = false;
   std::uint64_t setpoint_triggered_ = 0;  // bit per motor with trigger setpoint

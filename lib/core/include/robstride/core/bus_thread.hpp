@@ -9,7 +9,7 @@
 
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/bus_loop.hpp"
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 #include "robstride/core/thread_death.hpp"
 
 namespace robstride::core {

@@ -16,7 +16,7 @@ enum class LimitSide : std::int8_t { below = -1, inside = 0, above = 1 };
 struct FrameEnvelope {
   MotorLimits limits;
   double can_timeout_ticks = 0;        // the only canTimeout value that may be written
-  bool any_can_timeout = false;        // robstridectl --direct --allow-watchdog-off: skip that check
+  bool any_can_timeout = false;        // robstridectl --direct --disable-owned-param-guard: skip that check
   LimitSide side = LimitSide::inside;  // past a limit: pulled back, nothing pushes further out
   // Near a limit, or heading for it: nothing pushes out, and an MIT frame brakes with at least hold_kd.
   LimitSide approach = LimitSide::inside;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "robstride/core/setpoint.hpp"
@@ -25,8 +26,8 @@ struct MotorLimits {
 // The manual's ranges of `spec`, as limits: the widest a user may configure.
 MotorLimits limits_from_ranges(const protocol::Ranges& ranges) noexcept;
 
-// Why a configured limit is not acceptable, or empty when it is.
-std::string check_limits(const MotorLimits& limits, const protocol::Ranges& ranges);
+// Why a configured limit is not acceptable; nothing when every one is.
+std::optional<std::string> limits_problem(const MotorLimits& limits, const protocol::Ranges& ranges);
 
 enum class LimitOutcome : std::uint8_t { accepted, clamped, rejected };
 

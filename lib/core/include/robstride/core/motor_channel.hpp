@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <string_view>
 
-#include "robstride/core/config.hpp"
 #include "robstride/core/duplicate_id_watch.hpp"
 #include "robstride/core/feedback_trust.hpp"
 #include "robstride/core/frame_guard.hpp"
@@ -14,6 +13,7 @@
 #include "robstride/core/param_audit.hpp"
 #include "robstride/core/position_watch.hpp"
 #include "robstride/core/setpoint.hpp"
+#include "robstride/core/settings.hpp"
 #include "robstride/protocol/messages.hpp"
 
 namespace robstride::core {

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "robstride/core/admin.hpp"
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstride::core {

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 
 namespace robstride::core {
 

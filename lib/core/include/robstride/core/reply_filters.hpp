@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "robstride/can/port.hpp"
-#include "robstride/core/config.hpp"
+#include "robstride/core/settings.hpp"
 
 namespace robstride::core {
 

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <utility>
 
-namespace robstride::can {
+namespace robstride::rt {
 
 // A bounded single-producer / single-consumer queue over Debian's moodycamel
 // ReaderWriterQueue, whose try_enqueue / try_dequeue are wait-free and never
@@ -52,4 +52,4 @@ class FixedSpscQueue {
   moodycamel::ReaderWriterQueue<T, std::bit_ceil(Capacity + 1)> queue_;
 };
 
-}  // namespace robstride::can
+}  // namespace robstride::rt

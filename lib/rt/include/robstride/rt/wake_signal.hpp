@@ -6,7 +6,7 @@
 // no allocation, safe from any thread; the bus thread lowers it before it
 // looks for work, so a raise after that is never lost.
 
-namespace robstride::core {
+namespace robstride::rt {
 
 class WakeSignal {
  public:
@@ -26,4 +26,4 @@ class WakeSignal {
   int fd_;
 };
 
-}  // namespace robstride::core
+}  // namespace robstride::rt

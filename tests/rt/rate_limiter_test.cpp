@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "robstride/clock/rate_limiter.hpp"
+#include "robstride/rt/rate_limiter.hpp"
 
 #include <catch2/catch.hpp>
 
-using robstride::RateLimiter;
+using robstride::rt::RateLimiter;
 
 TEST_CASE("a rate limiter passes its burst, then counts what it holds back for the next that passes") {
   RateLimiter limiter(10.0, 3.0);  // 10 a second, 3 at once

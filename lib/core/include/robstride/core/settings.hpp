@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// What each bus and motor runs with: the daemon's configuration as the core sees it, already
+// checked (lib/config reads the YAML into these; the core knows no file format).
 #pragma once
 
 #include <cstddef>

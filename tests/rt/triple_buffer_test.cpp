@@ -1,18 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <thread>
 
-#include "robstride/core/setpoint.hpp"
-#include "robstride/core/triple_buffer.hpp"
+#include "robstride/rt/triple_buffer.hpp"
 
-using robstride::core::Setpoint;
-using robstride::core::TripleBuffer;
+using robstride::rt::TripleBuffer;
+
+namespace {
+
+// Shaped like a setpoint: a few numbers and the sequence that says which one it is.
+struct Sample {
+  float position = 0;
+  float velocity = 0;
+  std::uint64_t sequence = 0;
+};
+
+}  // namespace
 
 TEST_CASE("the reader sees nothing until a value is published, then the newest") {
-  TripleBuffer<Setpoint> box;
+  TripleBuffer<Sample> box;
   CHECK_FALSE(box.update());
-  Setpoint s;
+  Sample s;
   s.sequence = 1;
   box.write(s);
   s.sequence = 2;

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <thread>
 
-namespace robstride {
+namespace robstride::rt {
 
 // Linux keeps 15 characters of a thread's name; longer names are cut to them.
 inline void name_thread(std::thread& thread, std::string_view name) {
@@ -19,4 +19,4 @@ inline void name_thread(std::thread& thread, std::string_view name) {
   pthread_setname_np(thread.native_handle(), cut.c_str());
 }
 
-}  // namespace robstride
+}  // namespace robstride::rt

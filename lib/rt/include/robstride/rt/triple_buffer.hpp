@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <type_traits>
 
-namespace robstride::core {
+namespace robstride::rt {
 
 // Hands the newest value of T from one writer thread to one reader thread.
 // Neither side ever waits or allocates; the reader always gets a whole value
@@ -56,4 +56,4 @@ class TripleBuffer {
   std::uint8_t front_ = 2;               // reader's
 };
 
-}  // namespace robstride::core
+}  // namespace robstride::rt

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "robstride/can/spsc_queue.hpp"
+#include "robstride/rt/spsc_queue.hpp"
 
 #include <pthread.h>
 #include <semaphore.h>
@@ -15,8 +15,8 @@
 
 namespace {
 
-using robstride::can::FixedSpscQueue;
-using robstride::can::SpscQueue;
+using robstride::rt::FixedSpscQueue;
+using robstride::rt::SpscQueue;
 
 // A thread parked by SIGUSR1 stays inside its handler until released: wherever it was, in the
 // middle of a push or a pop included. That is what preemption does to a SCHED_OTHER producer

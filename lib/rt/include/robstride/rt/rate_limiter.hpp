@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 
-namespace robstride {
+namespace robstride::rt {
 
 // A token bucket: at most `burst` at once and `per_second` on average. What it
 // holds back is counted and handed to the next call that passes, so a log or
@@ -38,4 +38,4 @@ class RateLimiter {
   std::uint64_t held_back_ = 0;
 };
 
-}  // namespace robstride
+}  // namespace robstride::rt

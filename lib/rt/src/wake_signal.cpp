@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "robstride/core/wake_signal.hpp"
+#include "robstride/rt/wake_signal.hpp"
 
 #include <sys/eventfd.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include <string>
 #include <system_error>
 
-namespace robstride::core {
+namespace robstride::rt {
 
 WakeSignal::WakeSignal() : fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   if (fd_ < 0) {
@@ -21,13 +21,12 @@ WakeSignal::WakeSignal() : fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
 WakeSignal::~WakeSignal() { ::close(fd_); }
 
 void WakeSignal::raise() const noexcept {
-  const std::uint64_t one = 1;
-  static_cast<void>(::write(fd_, &one, sizeof one));  // only fails when the counter is full: raised anyway
+  static_cast<void>(eventfd_write(fd_, 1));  // only fails when the counter is full: raised anyway
 }
 
 void WakeSignal::lower() const noexcept {
-  std::uint64_t count = 0;
-  static_cast<void>(::read(fd_, &count, sizeof count));  // EAGAIN: it was not raised
+  eventfd_t count = 0;
+  static_cast<void>(eventfd_read(fd_, &count));  // EAGAIN: it was not raised
 }
 
-}  // namespace robstride::core
+}  // namespace robstride::rt

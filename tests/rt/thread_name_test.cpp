@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "robstride/clock/thread_name.hpp"
+#include "robstride/rt/thread_name.hpp"
 
 #include <pthread.h>
 
@@ -22,9 +22,9 @@ std::string name_of(std::thread& thread) {
 TEST_CASE("a thread is named for top -H, and a long name is cut to Linux's 15 characters") {
   std::promise<void> done;
   std::thread worker([future = done.get_future()]() mutable { future.wait(); });
-  robstride::name_thread(worker, "bus:left_leg");
+  robstride::rt::name_thread(worker, "bus:left_leg");
   CHECK(name_of(worker) == "bus:left_leg");
-  robstride::name_thread(worker, "bus:a_very_long_bus_name");
+  robstride::rt::name_thread(worker, "bus:a_very_long_bus_name");
   CHECK(name_of(worker) == "bus:a_very_long");
   done.set_value();
   worker.join();

@@ -30,6 +30,7 @@ endif()
 option(ROBSTRIDE_BENCH "Build the benchmarks too (scripts/bench; needs libbenchmark-dev)" OFF)
 
 include(cmake/Ccache.cmake)
+include(cmake/Hardening.cmake)
 include(cmake/ProjectOptions.cmake)
 
 find_package(fmt REQUIRED)

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(can_tests
+robstride_add_test_binary(can_tests LABEL threads
   SOURCES
     bus_lock_test.cpp
     error_frame_test.cpp
@@ -18,3 +18,5 @@ target_include_directories(can_vcan_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_options(can_vcan_tests PRIVATE -Wl,--wrap=write)
 add_test(NAME "can_vcan_tests: SocketCAN on vcan0" COMMAND can_vcan_tests)
 set_tests_properties("can_vcan_tests: SocketCAN on vcan0" PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
+
+robstride_label_script_tests()

@@ -35,10 +35,14 @@ class LockHolder {
     REQUIRE(pid_ >= 0);
     if (pid_ == 0) {
       const char ok = take_lock() ? 'y' : 'n';
-      static_cast<void>(write(ready_[1], &ok, 1));
+      if (write(ready_[1], &ok, 1) != 1) {
+        _exit(1);  // the parent's read then ends at end-of-file and fails
+      }
       pause();
       _exit(0);
     }
+    close(ready_[1]);  // only the child writes: a child that exits without writing gives end-of-file
+    ready_[1] = -1;
     char ok = 0;
     REQUIRE(read(ready_[0], &ok, 1) == 1);
     REQUIRE(ok == 'y');
@@ -56,7 +60,6 @@ class LockHolder {
       int status = 0;
       waitpid(pid_, &status, 0);
       close(ready_[0]);
-      close(ready_[1]);
       pid_ = 0;
     }
   }

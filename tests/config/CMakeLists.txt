@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(config_tests
+robstride_add_test_binary(config_tests LABEL unit
   SOURCES
     config_diff_test.cpp
     daemon_config_test.cpp

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(core_tests
+robstride_add_test_binary(core_tests LABEL threads
   SOURCES
     admin_plan_test.cpp
     admin_queues_test.cpp
@@ -34,7 +34,7 @@ set_source_files_properties(golden_trace_test.cpp PROPERTIES
 # Not under TSan: clang's TSan runtime defines operator new itself, and the
 # count means nothing under a sanitizer's own allocator anyway.
 if(NOT ROBSTRIDE_SANITIZE STREQUAL "thread")
-  robstride_add_test_binary(core_allocation_tests
+  robstride_add_test_binary(core_allocation_tests LABEL threads
     SOURCES bus_loop_allocation_test.cpp
     LIBS robstride::core robstride::sim)
 endif()

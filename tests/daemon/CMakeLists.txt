@@ -11,13 +11,13 @@ add_test(NAME "robstrided on vcan0: forged feedback, MIT through a limit and can
 set_tests_properties("robstrided on vcan0: forged feedback, MIT through a limit and canTimeout seen by candump"
   PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
 
-robstride_add_test_binary(daemon_tests
+robstride_add_test_binary(daemon_tests LABEL threads
   SOURCES bus_monitor_test.cpp config_reload_test.cpp service_supervisor_test.cpp
   LIBS robstrided_service)
 
 add_executable(notify_listener notify_listener.cpp)
 target_link_libraries(notify_listener PRIVATE robstride_project_options)
-add_test(NAME "robstrided: READY, STATUS and WATCHDOG to systemd; a stalled bus thread stops the pings"
+add_test(NAME "robstrided: READY, STATUS and WATCHDOG to systemd, and a stalled bus thread stops the pings"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_notify_test.sh $<TARGET_FILE:robstrided>
     $<TARGET_FILE:notify_listener> ${PROJECT_SOURCE_DIR})
 add_test(NAME "robstrided: SIGHUP applies limits live, names what needs a restart, ignores a broken file"
@@ -39,3 +39,5 @@ add_test(NAME "robstrided on vcan0: a set-id answered by a forger with the sniff
     $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
 set_tests_properties("robstrided on vcan0: a set-id answered by a forger with the sniffed uid is refused"
   PROPERTIES SKIP_RETURN_CODE 77 LABELS vcan)
+
+robstride_label_script_tests()

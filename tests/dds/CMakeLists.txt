@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(dds_tests
+robstride_add_test_binary(dds_tests LABEL threads
   SOURCES access_policy_test.cpp bridge_test.cpp client_isolation_test.cpp estop_burst_test.cpp request_scheduler_test.cpp writer_sequences_test.cpp
   LIBS robstride::dds robstride::sim)
 # Loopback only, like the daemon's own configuration.
@@ -20,3 +20,5 @@ if(ROBSTRIDE_SANITIZE)
   set_tests_properties("robstrided: oversize and out-of-bound DDS samples are dropped early, counted and rate-limited in the log"
     PROPERTIES ENVIRONMENT "ROBSTRIDE_SANITIZED=${ROBSTRIDE_SANITIZE}")
 endif()
+
+robstride_label_script_tests()

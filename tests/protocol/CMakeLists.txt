@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(protocol_tests
+robstride_add_test_binary(protocol_tests LABEL unit
   SOURCES
     faults_test.cpp
     golden_vectors_test.cpp

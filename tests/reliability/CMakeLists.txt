@@ -3,7 +3,7 @@ find_package(CLI11 REQUIRED)
 
 # Faults injected while motors move; each scenario reports what it injected
 # and what was lost.
-robstride_add_test_binary(reliability_tests
+robstride_add_test_binary(reliability_tests LABEL threads
   SOURCES fault_scenarios_test.cpp
   LIBS robstride::core robstride::sim fmt::fmt)
 target_include_directories(reliability_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
@@ -25,3 +25,5 @@ add_test(NAME "reliability: real-time soak at 80 % bus load for ROBSTRIDE_SOAK_S
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:dds_flood> ${PROJECT_SOURCE_DIR})
 set_tests_properties("reliability: real-time soak at 80 % bus load for ROBSTRIDE_SOAK_SECONDS" PROPERTIES
   SKIP_RETURN_CODE 77)
+
+robstride_label_script_tests()

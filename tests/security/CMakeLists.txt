@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(security_tests
+robstride_add_test_binary(security_tests LABEL unit
   SOURCES keystore_test.cpp
   LIBS robstride::security)
 
@@ -11,3 +11,5 @@ add_test(NAME "security: roles, unauthenticated, foreign-CA and expired particip
     $<TARGET_FILE:sine_client> $<TARGET_FILE:print_state> $<TARGET_FILE:security_probe> ${PROJECT_SOURCE_DIR})
 set_tests_properties("security: roles, unauthenticated, foreign-CA and expired participants against a secured robstrided"
   PROPERTIES TIMEOUT 300)
+
+robstride_label_script_tests()

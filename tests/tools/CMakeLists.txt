@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-robstride_add_test_binary(robstridectl_tests
+robstride_add_test_binary(robstridectl_tests LABEL threads
   SOURCES command_line_test.cpp daemon_client_test.cpp decode_command_test.cpp direct_ops_test.cpp
   LIBS robstridectl_commands robstride::sim)
 # On the one file that reads it: a path in every file's flags makes ccache miss in another clone.
@@ -37,9 +37,15 @@ add_test(NAME "robstridectl cli: no command prints the help and exits 2"
 set_tests_properties("robstridectl cli: no command prints the help and exits 2" PROPERTIES
   PASS_REGULAR_EXPRESSION "Subcommands:.*status.*exit=2")
 
+set(web_program "")
+if(TARGET robstride-web)
+  set(web_program $<TARGET_FILE:robstride-web>)
+endif()
 add_test(NAME "robstridectl, robstrided, robstride-sim: man pages and bash completion from the command lines"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.sh $<TARGET_FILE:robstridectl> $<TARGET_FILE:robstrided>
-    $<TARGET_FILE:robstride-sim>)
+    $<TARGET_FILE:robstride-sim> ${web_program})
+set_tests_properties("robstridectl, robstrided, robstride-sim: man pages and bash completion from the command lines"
+  PROPERTIES LABELS docs)
 
 add_test(NAME "robstridectl: every daemon command against robstrided on config/sim.yaml"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
@@ -56,7 +62,7 @@ add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROB
 
 # robstride-web is built only where Boost and npm are (ROBSTRIDE_WEB).
 if(TARGET robstride-web)
-  robstride_add_test_binary(robstride_web_tests
+  robstride_add_test_binary(robstride_web_tests LABEL unit
     SOURCES web_api_test.cpp
     LIBS robstride_web_gateway)
   add_test(NAME "robstride-web: the JSON API and the Python example against robstrided on config/sim.yaml"
@@ -72,3 +78,5 @@ if(TARGET robstride-web)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_secure_test.sh $<TARGET_FILE:robstrided>
       $<TARGET_FILE:robstride-web> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
 endif()
+
+robstride_label_script_tests()

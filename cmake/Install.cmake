@@ -42,12 +42,14 @@ install(DIRECTORY idl/ros2/robstride_msgs DESTINATION ${share}/ros2)
 install(FILES config/robstrided.yaml config/sim.yaml config/sim-motors.yaml config/secure.yaml config/cyclonedds.xml
   config/fastdds-loopback.xml systemd/80-can.network DESTINATION ${share}/examples)
 if(TARGET robstride-web)
-  install(PROGRAMS tools/examples/web_client.py DESTINATION ${share}/examples)
+  # With the documentation, as an example to read and run with python3 (not a program on PATH).
+  install(FILES tools/examples/web_client.py DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
   # The dashboard robstride-web serves (from BINDIR/../share/robstrided/web), npm's files included.
   install(DIRECTORY ${PROJECT_BINARY_DIR}/share/robstrided/web DESTINATION ${share})
 endif()
-install(FILES README.md docs/dds-interface.md docs/security.md docs/web.md packaging/deb/copyright
-  DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES packaging/deb/lintian-overrides DESTINATION ${CMAKE_INSTALL_DATADIR}/lintian/overrides RENAME robstrided)
+install(FILES README.md docs/bring-up.md docs/safety.md docs/dds-interface.md docs/security.md docs/web.md
+  packaging/deb/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # Whoever publishes a package signs it: the repository holds no one's address, so a release build
 # names its maintainer (cmake -DROBSTRIDE_MAINTAINER="Name <address>"); the default marks a local build.
 set(ROBSTRIDE_MAINTAINER "robstrided local build <root@localhost>" CACHE STRING
@@ -93,19 +95,21 @@ set(CPACK_PACKAGE_NAME robstrided)
 set(CPACK_PACKAGE_VENDOR "robstrided developers")
 set(CPACK_PACKAGE_CONTACT "${ROBSTRIDE_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time control daemon for RobStride actuators over SocketCAN and DDS")
-set(CPACK_PACKAGE_DESCRIPTION "robstrided owns a SocketCAN bus, runs a fixed-rate command/feedback loop for every
- RobStride motor (RS-00 to RS-06, EL-05, CyberGear) and talks to the robot through Cyclone DDS topics.
- robstridectl is its admin tool; robstride-web serves a live dashboard and a WebSocket/JSON API;
+# Debian's extended description: lines of at most 80 characters.
+set(CPACK_PACKAGE_DESCRIPTION "robstrided owns a SocketCAN bus, runs a fixed-rate command/feedback loop
+ for every RobStride motor (RS-00 to RS-06, EL-05, CyberGear) and talks to
+ the robot through Cyclone DDS topics. robstridectl is its admin tool;
+ robstride-web serves a live dashboard and a WebSocket/JSON API;
  robstride-sim simulates motors on a CAN interface.")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
-# The shared libraries' Debian packages, found by dpkg-shlibdeps; adduser for postinst.
+# The shared libraries' Debian packages, found by dpkg-shlibdeps.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# adduser for postinst (prerm's deb-systemd-invoke is in init-system-helpers, an essential package).
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils")
-# The Python example of robstride-web's API.
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-websockets")
+# can-utils to watch the bus; python3-websockets for the example client of robstride-web's API.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "can-utils, python3-websockets")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${PROJECT_SOURCE_DIR}/packaging/deb/conffiles
   ${PROJECT_SOURCE_DIR}/packaging/deb/postinst

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -183,7 +184,9 @@ int run(int argc, char** argv) {
   std::string config_path;
   bool check = false;
   std::string log_level = "info";
-  app.add_option("-c,--config", config_path, "Configuration file (see config/robstrided.yaml)")->required();
+  app.add_option("-c,--config", config_path,
+                 "Configuration file (the packaged one, every key documented: /etc/robstrided/robstrided.yaml)")
+      ->required();
   app.add_flag("--check", check, "Validate the configuration, print each bus's budget, and exit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->capture_default_str();
   app.set_version_flag("--version", std::string(kVersion));
@@ -192,6 +195,19 @@ int run(int argc, char** argv) {
       "configuration or start-up error, said in the log; 2 the command line is wrong; 3 stopped, but some online "
       "motor did not confirm its stop; 4 a thread of the daemon ended by an exception (the log names it and what it "
       "threw), and every motor was stopped as on SIGTERM.");
+  static constexpr std::array<robstride::cli_docs::ManPageEntry, 4> kManPageFiles{
+      {{"/etc/robstrided/robstrided.yaml", "The configuration the service runs with; every key is documented in it."},
+       {"/etc/robstrided/cyclonedds.xml", "The DDS configuration used when CYCLONEDDS_URI is unset (loopback only)."},
+       {"/usr/share/robstrided/examples/",
+        "Example configurations: sim.yaml (simulated motors), secure.yaml (DDS Security)."},
+       {"/usr/share/doc/robstrided/", "The bring-up guide, the safety guide, the DDS interface and DDS Security."}}};
+  static constexpr std::array<robstride::cli_docs::ManPageEntry, 4> kManPageExamples{
+      {{"robstrided --config /etc/robstrided/robstrided.yaml --check",
+        "Check the configuration and each bus's load budget, and exit; no bus is opened."},
+       {"robstrided --config /usr/share/robstrided/examples/sim.yaml",
+        "Run on simulated motors, no hardware; robstridectl status shows them."},
+       {"systemctl enable --now robstrided", "Run as the service, now and at every boot."},
+       {"systemctl reload robstrided", "Apply edited limits and timeouts to running motors (SIGHUP)."}}};
   static const robstride::cli_docs::ManPageText kManPage{
       "real-time control daemon for RobStride actuators",
       "Owns one or more SocketCAN buses (or simulated ones), runs a fixed-rate command and feedback "
@@ -199,9 +215,7 @@ int run(int argc, char** argv) {
       "robot only through Cyclone DDS topics: state, diagnostics and events out; setpoints and admin "
       "requests in. SIGHUP reloads the limits; SIGINT and SIGTERM stop every motor first. Runs as the "
       "systemd service robstrided.service.",
-      "/etc/robstrided/robstrided.yaml  the configuration (every key documented in it)\n"
-      "/etc/robstrided/cyclonedds.xml  the DDS configuration used when CYCLONEDDS_URI is unset",
-      "robstridectl(1), robstride-sim(1), systemd.service(5)"};
+      kManPageFiles, kManPageExamples, "robstridectl(1), robstride-sim(1), robstride-web(1), systemd.service(5)"};
   robstride::cli_docs::add_man_page_flag(app, "robstrided", 8, kVersion, kManPage);
   try {
     app.parse(argc, argv);

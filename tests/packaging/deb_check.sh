@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# CI, as root: builds the .deb from the build directory, inspects it with dpkg-deb
-# (contents, Depends, conffiles, maintainer scripts), installs it on this machine, and
-# checks the installed daemon, unit and user.
+# CI, as root: builds the .deb from the build directory, runs lintian on it, inspects it with
+# dpkg-deb (contents, Depends, conffiles, maintainer scripts), installs it on this machine,
+# checks the installed daemon, unit and user, and purges it.
 set -euo pipefail
 build=$1
 fail() { echo "FAILED: $*" >&2; exit 1; }
@@ -28,6 +28,8 @@ for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim 
   ./usr/lib/systemd/system/robstrided.service ./etc/robstrided/robstrided.yaml ./etc/robstrided/cyclonedds.xml \
   ./usr/share/robstrided/idl/robstride_msgs.idl ./usr/share/robstrided/ros2/robstride_msgs/package.xml \
   ./usr/share/robstrided/examples/secure.yaml ./usr/share/doc/robstrided/security.md \
+  ./usr/share/doc/robstrided/bring-up.md ./usr/share/doc/robstrided/safety.md \
+  ./usr/share/doc/robstrided/examples/web_client.py \
   ./etc/robstrided/fastdds-loopback.xml ./usr/share/doc/robstrided/copyright ./usr/share/doc/robstrided/changelog.gz \
   ./usr/share/man/man1/robstridectl.1.gz ./usr/share/man/man8/robstrided.8.gz \
   ./usr/share/bash-completion/completions/robstridectl ./usr/bin/robstride-web \
@@ -35,9 +37,31 @@ for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim 
   ./usr/share/robstrided/web/vendor/uPlot.iife.min.js ./usr/share/man/man1/robstride-web.1.gz; do
   grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
 done
+recommends=$(dpkg-deb --field "$deb" Recommends)
+[[ ", $recommends," == *", python3-websockets,"* ]] || fail "Recommends lacks python3-websockets (the example client): $recommends"
+
+# lintian, its informational tags included: no error, no warning, and the hardening flags
+# (bindnow, fortify, stack protector, relro, PIE) on every binary.
+lintian --display-info "$deb" >"$build/lintian.log" 2>&1 || true
+grep -E "^[EW]: |hardening-no-" "$build/lintian.log" && fail "lintian (all of it in $build/lintian.log)"
+
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 dpkg-deb --control "$deb" "$work/control"
+
+# prerm under a running systemd (a private /run with /run/systemd/system) with
+# deb-systemd-invoke recording its calls: a removal stops the gateway, then the daemon; an
+# upgrade stops nothing (the motors keep running until someone restarts robstrided).
+mkdir "$work/stub"
+printf '#!/bin/sh\necho "$*" >>"%s/invoked"\n' "$work" >"$work/stub/deb-systemd-invoke"
+chmod +x "$work/stub/deb-systemd-invoke"
+for action in upgrade remove; do
+  unshare --mount sh -c 'mount -t tmpfs tmpfs /run && mkdir -p /run/systemd/system && PATH="$1:$PATH" sh "$2" "$3"' \
+    prerm "$work/stub" "$work/control/prerm" "$action" || fail "prerm $action exited $?"
+  [[ $action != upgrade || ! -e "$work/invoked" ]] || fail "prerm upgrade stopped services: $(cat "$work/invoked")"
+done
+[[ $(cat "$work/invoked") == $'stop robstride-web.service\nstop robstrided.service' ]] ||
+  fail "prerm remove invoked: $(cat "$work/invoked"); expected the gateway stopped, then the daemon"
 diff <(sort "$work/control/conffiles") \
   <(printf '/etc/robstrided/cyclonedds.xml\n/etc/robstrided/fastdds-loopback.xml\n/etc/robstrided/robstrided.yaml\n') ||
   fail "conffiles"
@@ -72,4 +96,14 @@ wait "$daemon" || fail "the installed secured daemon exited $? after SIGTERM"
 systemd-analyze verify /usr/lib/systemd/system/robstrided.service >"$work/verify.log" 2>&1 ||
   { cat "$work/verify.log"; fail "systemd-analyze verify"; }
 [[ ! -s "$work/verify.log" ]] || { cat "$work/verify.log"; fail "systemd-analyze verify reported something"; }
-echo "$(basename "$deb"): Depends, contents, conffiles checked; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; without CYCLONEDDS_URI, a secured release by an operator worked and a controller's was refused; the unit verifies"
+
+# Enabled as an operator would, then purged: nothing of it is left to start at boot.
+systemctl enable robstrided.service robstride-web.service >"$work/enable.log" 2>&1 ||
+  { cat "$work/enable.log"; fail "systemctl enable on the installed units"; }
+DEBIAN_FRONTEND=noninteractive apt-get purge -y robstrided >"$work/purge.log" 2>&1 ||
+  { cat "$work/purge.log"; fail "apt-get purge robstrided"; }
+for left in /usr/bin/robstrided /etc/robstrided/web-token /etc/systemd/system/multi-user.target.wants/robstrided.service \
+  /etc/systemd/system/multi-user.target.wants/robstride-web.service; do
+  [[ ! -e $left && ! -L $left ]] || fail "left after purge: $left"
+done
+echo "$(basename "$deb"): lintian clean and hardened; Depends, Recommends, contents, conffiles checked; prerm stops both services on removal only; installed; robstrided --check passed on /etc/robstrided/robstrided.yaml; without CYCLONEDDS_URI, a secured release by an operator worked and a controller's was refused; the unit verifies; enabled, then purged without a trace"

@@ -17,7 +17,9 @@ expected=(
   "$prefix/share/robstrided/web/index.html" "$prefix/share/robstrided/web/dashboard.js"
   "$prefix/share/robstrided/web/dashboard.css" "$prefix/share/robstrided/web/vendor/uPlot.iife.min.js"
   "$prefix/share/robstrided/web/vendor/uPlot.min.css" "$prefix/share/robstrided/web/vendor/uPlot.LICENSE"
-  "$prefix/share/robstrided/examples/web_client.py" "$prefix/share/doc/robstrided/web.md"
+  "$prefix/share/doc/robstrided/examples/web_client.py" "$prefix/share/doc/robstrided/web.md"
+  "$prefix/share/doc/robstrided/bring-up.md" "$prefix/share/doc/robstrided/safety.md"
+  "$prefix/share/lintian/overrides/robstrided"
   "$prefix/share/man/man1/robstride-web.1.gz"
   "$sysconfdir/robstrided/robstrided.yaml" "$sysconfdir/robstrided/cyclonedds.xml"
   "$prefix/share/robstrided/idl/robstride_msgs.idl"
@@ -35,7 +37,11 @@ expected=(
 for f in "${expected[@]}"; do [[ -f "$root$f" ]] || fail "not installed: $f"; done
 for f in robstrided robstridectl robstride-sim robstride-web; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
 installed=$(cd "$root" && find . -type f | wc -l)
-[[ $installed -eq 50 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 50"; }
+[[ $installed -eq 53 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 53"; }
+# Only programs are executable: the example client is read and run with python3.
+executables=$(cd "$root" && find . -type f -perm -u+x | LC_ALL=C sort | tr '\n' ' ')
+programs=$(printf ".$prefix/bin/%s " robstride-sim robstride-web robstridectl robstrided)
+[[ $executables == "$programs" ]] || fail "executable files installed: $executables; expected only $programs"
 zcat "$root$prefix/share/man/man1/robstridectl.1.gz" | grep -q '^\.SH COMMANDS' || fail "the installed man page has no commands"
 
 unit="$root$prefix/lib/systemd/system/robstrided.service"

@@ -3,7 +3,7 @@
 # The man pages and the bash completion the programs print from their own command lines: every
 # command is on the page, and the completion completes commands, subcommands and options.
 set -euo pipefail
-ctl=$1 daemon=$2 sim=$3
+ctl=$1 daemon=$2 sim=$3 web=${4:-}  # robstride-web only where it is built
 fail() { echo "FAILED: $*" >&2; exit 1; }
 
 page=$("$ctl" man)
@@ -15,6 +15,24 @@ grep -q '^\.SS "man"' <<<"$page" && fail "the hidden man command is on the page"
 "$daemon" --man-page | grep -qF '.TH ROBSTRIDED 8' || fail "robstrided --man-page"
 "$daemon" --man-page | grep -qF '\fB\-\-config\fR' || fail "robstrided's page has no --config"
 "$sim" --man-page | grep -qF '.TH ROBSTRIDE\-SIM 1' || fail "robstride-sim --man-page"
+
+# Every page: EXAMPLES, and FILES with one tagged paragraph per path; only installed paths
+# (no checkout-relative config/, docs/ or build/), read on a robot where there is no checkout.
+pages=("robstridectl:$page" "robstrided:$("$daemon" --man-page)" "robstride-sim:$("$sim" --man-page)")
+if [[ -n $web ]]; then pages+=("robstride-web:$("$web" --man-page)"); fi
+for entry in "${pages[@]}"; do
+  name=${entry%%:*} text=${entry#*:}
+  grep -qx '.SH EXAMPLES' <<<"$text" || fail "$name's page has no EXAMPLES"
+  grep -qx '.SH FILES' <<<"$text" || fail "$name's page has no FILES"
+  files=$(sed -n '/^\.SH FILES$/,/^\.SH /p' <<<"$text")
+  paths=$(grep -c '^\.I "/' <<<"$files" || true)
+  tagged=$(grep -c '^\.TP$' <<<"$files" || true)
+  ((paths > 0 && paths == tagged)) || fail "$name's FILES: $tagged entries, $paths of them an absolute path: $files"
+  outside='(^|[^a-z/.])(config|docs|tools|lib|scripts|build)/|/work/|/tmp/'
+  if grep -qE "$outside" <<<"$text"; then
+    fail "$name's page names a path outside the installed tree: $(grep -E "$outside" <<<"$text")"
+  fi
+done
 
 # shellcheck disable=SC1090
 source <("$ctl" completion bash)
@@ -31,4 +49,4 @@ complete_words() {  # complete_words WORD… : what completing the last word off
   fail "param set … --ve<TAB>: $(complete_words robstridectl param set shoulder limit_spd 1 --ve)"
 [[ $(complete_words robstridectl --dom) == --domain ]] || fail "robstridectl --dom<TAB>"
 [[ $(complete_words robstridectl ma) != *man* ]] || fail "the hidden man command completes"
-echo "cli docs: man pages of all three programs, and bash completion of commands and options"
+echo "cli docs: man pages of ${#pages[@]} programs with EXAMPLES and FILES of installed paths, and bash completion of commands and options"

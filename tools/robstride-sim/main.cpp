@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -65,16 +66,23 @@ int run(int argc, char** argv) {
   std::string config_path = "config/sim-motors.yaml";
   std::string interface = "vcan0";
   std::string log_path;
-  app.add_option("-c,--config", config_path, "YAML file describing the motors (see config/sim-motors.yaml)");
+  app.add_option("-c,--config", config_path,
+                 "YAML file describing the motors (an example: /usr/share/robstrided/examples/sim-motors.yaml)");
   app.add_option("-i,--interface", interface, "SocketCAN interface to attach to");
   app.add_option("--log", log_path, "Write every frame on the bus to FILE in candump -L format");
   app.set_version_flag("--version", std::string(robstride::kVersion));
+  static constexpr std::array<robstride::cli_docs::ManPageEntry, 1> kManPageFiles{
+      {{"/usr/share/robstrided/examples/sim-motors.yaml", "Four motors of different models, to copy from."}}};
+  static constexpr std::array<robstride::cli_docs::ManPageEntry, 2> kManPageExamples{
+      {{"ip link add vcan0 type vcan && ip link set vcan0 up", "Make a virtual CAN interface (as root)."},
+       {"robstride-sim --interface vcan0 --config /usr/share/robstrided/examples/sim-motors.yaml --log sim.log",
+        "Simulate its motors on vcan0 and keep every frame in sim.log; candump vcan0 shows them too."}}};
   static const robstride::cli_docs::ManPageText kManPage{
       "simulated RobStride motors on a SocketCAN interface",
       "Answers every RobStride frame type as the motors of its configuration would, with their "
       "timing and firmware quirks, on a CAN interface (vcan0 for tests): robstrided, robstridectl "
       "--direct and can-utils see real frames. Ctrl-C ends it.",
-      "", "robstrided(8), robstridectl(1), candump(1), cansend(1)"};
+      kManPageFiles, kManPageExamples, "robstrided(8), robstridectl(1), candump(1), cansend(1)"};
   robstride::cli_docs::add_man_page_flag(app, "robstride-sim", 1, robstride::kVersion, kManPage);
   try {
     app.parse(argc, argv);

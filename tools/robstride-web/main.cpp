@@ -56,14 +56,27 @@ std::filesystem::path installed_web_root() {
   return bin.parent_path().parent_path() / "share" / "robstrided" / "web";
 }
 
+constexpr std::array<robstride::cli_docs::ManPageEntry, 3> kManPageFiles{
+    {{"/usr/share/robstrided/web/", "The dashboard's files (--web-root)."},
+     {"/etc/robstrided/web-token",
+      "The token that unlocks writes, made at install, readable by root and the robstrided group."},
+     {"/usr/share/doc/robstrided/examples/web_client.py",
+      "A Python client of the JSON API (needs python3-websockets)."}}};
+constexpr std::array<robstride::cli_docs::ManPageEntry, 3> kManPageExamples{
+    {{"systemctl enable --now robstride-web",
+      "Serve the dashboard on http://127.0.0.1:8080/, writes unlocked by the token."},
+     {"robstride-web --listen 127.0.0.1:8081", "A read-only gateway beside it: state, events, parameters; no writes."},
+     {"ssh -L 8080:127.0.0.1:8080 robot",
+      "Reach the robot's dashboard from a laptop without serving beyond loopback."}}};
 const robstride::cli_docs::ManPageText kManPage{
     "live dashboard and WebSocket/JSON gateway for robstrided",
-    "robstride-web serves a live dashboard of a running robstrided and a WebSocket/JSON API to it (docs/web.md). It "
+    "robstride-web serves a live dashboard of a running robstrided and a WebSocket/JSON API to it "
+    "(/usr/share/doc/robstrided/web.md). It "
     "is a DDS client of the daemon, like robstridectl: state, events, diagnostics and parameters, and the same "
     "operations (param get/set, enable, disable, clear-fault, zero, save, e-stop and release), answered with the "
     "daemon's own replies. It listens on loopback unless told otherwise. Writes need the token in --token-file, a "
     "file only its owner and group may read; without one the gateway is read-only.",
-    "/usr/share/robstrided/web  the dashboard's files", "robstridectl(1), robstrided(8)"};
+    kManPageFiles, kManPageExamples, "robstridectl(1), robstrided(8)"};
 
 int run(int argc, char** argv) {
   robstride::dds::default_to_installed_config();
@@ -84,7 +97,11 @@ int run(int argc, char** argv) {
   app.add_option("--token-file", token_file,
                  "File with the token that unlocks writes (mode 640 or stricter); without it the gateway is read-only")
       ->check(CLI::ExistingFile);
-  app.add_option("--web-root", web_root, "Directory of the dashboard's files")->capture_default_str();
+  // The default depends on where the program runs from: said, not printed, so the man page the
+  // build generates names the installed path.
+  app.add_option("--web-root", web_root,
+                 "Directory of the dashboard's files (default: share/robstrided/web beside the program's bin/, "
+                 "/usr/share/robstrided/web when installed)");
   app.add_option("--domain", gateway_options.domain, "DDS domain of the daemon")->capture_default_str();
   app.add_option("--prefix", gateway_options.prefix, "The daemon's topic prefix")->capture_default_str();
   app.add_option("--timeout", gateway_options.request_timeout_s, "Seconds to wait for the daemon's reply")

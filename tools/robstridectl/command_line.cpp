@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <iostream>
 #include <stdexcept>
 
@@ -119,7 +120,7 @@ void add_security_commands(CLI::App& app, CommandLine& c) {
   app.add_option("--identity", c.identity,
                  "Join a secured domain as this identity of the keystore (robstridectl --identity operator estop "
                  "--release); without it robstridectl talks in the clear");
-  auto* security = app.add_subcommand("security", "DDS Security keystores (docs/security.md)");
+  auto* security = app.add_subcommand("security", "DDS Security keystores (/usr/share/doc/robstrided/security.md)");
   security->require_subcommand(1);
   auto* init = security->add_subcommand(
       "init", "Create a keystore: CA, signed governance, the daemon's identity (robstridectl security init DIR)");
@@ -135,7 +136,8 @@ void add_security_commands(CLI::App& app, CommandLine& c) {
   auto* add = security->add_subcommand(
       "add", "Add an identity with its signed permissions (robstridectl security add arm-ctl --role controller)");
   add->add_option("name", c.security_name, "Identity name: letters, digits, '_' or '-'")->required();
-  add->add_option("--role", c.security_role, "controller, operator or observer (docs/security.md)")->required();
+  add->add_option("--role", c.security_role, "controller, operator or observer (/usr/share/doc/robstrided/security.md)")
+      ->required();
   add->add_option("--days", c.security_days, "Days the identity is valid")
       ->capture_default_str()
       ->check(CLI::Range(1, 36500));
@@ -427,6 +429,19 @@ void add_help(CLI::App& app, CommandLine& c) {
   });
 }
 
+constexpr std::array<robstride::cli_docs::ManPageEntry, 3> kManPageFiles{
+    {{"/etc/robstrided/cyclonedds.xml", "The DDS configuration used when CYCLONEDDS_URI is unset (loopback only)."},
+     {"/etc/robstrided/keystore", "The default DDS Security keystore (--keystore, $ROS_SECURITY_KEYSTORE)."},
+     {"/usr/share/doc/robstrided/bring-up.md", "The first day with a motor, command by command."}}};
+constexpr std::array<robstride::cli_docs::ManPageEntry, 6> kManPageExamples{
+    {{"robstridectl status", "One state line per motor of the running daemon."},
+     {"robstridectl param get shoulder loc_kp", "Read a parameter from the motor."},
+     {"robstridectl param set shoulder limit_spd 5 --verify", "Write a parameter and read it back."},
+     {"robstridectl move shoulder --mode position --position 0.5 --duration 2",
+      "Bring-up: hold a position for two seconds, within the daemon's limits, then disable."},
+     {"robstridectl estop", "Stop every motor on every bus, latched; robstridectl estop --release ends it."},
+     {"robstridectl --direct can0 scan", "Find the motors on can0 with no daemon running."}}};
+
 // Hidden: the build generates the man page and the bash completion with these.
 void add_generated_docs(CLI::App& app, CommandLine& c) {
   CLI::App* man = app.add_subcommand("man", "Print robstridectl's manual page (roff)")->group("");
@@ -438,9 +453,7 @@ void add_generated_docs(CLI::App& app, CommandLine& c) {
          "motor state, parameters, enable and disable, zero, save, scan, set-id, e-stop, and MotorBridge's command "
          "forms. It never moves a motor beyond the daemon's configured limits; --direct applies the motor model's "
          "ranges.",
-         "/etc/robstrided/cyclonedds.xml  the DDS configuration used when CYCLONEDDS_URI is unset\n"
-         "/etc/robstrided/keystore  the default DDS Security keystore",
-         "robstrided(8), robstride-sim(1), candump(1)"});
+         kManPageFiles, kManPageExamples, "robstrided(8), robstride-sim(1), robstride-web(1), candump(1)"});
     return kExitOk;
   });
   CLI::App* completion =

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "robstride/cli_docs/cli_docs.hpp"
@@ -86,6 +88,19 @@ void commands_of(const CLI::App& app, const std::string& path, std::string& out)
   }
 }
 
+// A list of tagged paragraphs, the term in `font` (B bold, I italic) as one quoted argument.
+std::string entries(std::span<const ManPageEntry> list, char font) {
+  std::string out;
+  for (const ManPageEntry& entry : list) {
+    std::string term;
+    for (const char ch : roff(entry.term)) {
+      term += ch == '"' ? std::string(R"(\(dq)") : std::string(1, ch);
+    }
+    out += fmt::format(".TP\n.{} \"{}\"\n{}\n", font, term, roff(entry.text));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string man_page(const CLI::App& app, std::string_view name, int section, std::string_view version,
@@ -109,7 +124,10 @@ std::string man_page(const CLI::App& app, std::string_view name, int section, st
     out += fmt::format(".SH EXIT STATUS\n{}\n", roff(app.get_footer()));
   }
   if (!text.files.empty()) {
-    out += fmt::format(".SH FILES\n{}\n", roff(text.files));
+    out += ".SH FILES\n" + entries(text.files, 'I');
+  }
+  if (!text.examples.empty()) {
+    out += ".SH EXAMPLES\n" + entries(text.examples, 'B');
   }
   if (!text.see_also.empty()) {
     out += fmt::format(".SH SEE ALSO\n{}\n", roff(text.see_also));

@@ -2,17 +2,26 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 
 namespace robstride::cli_docs {
 
-// What the page says beyond the options: a paragraph each (plain text, no roff).
+// One entry of FILES or EXAMPLES: an installed path or a command line, and what it is.
+struct ManPageEntry {
+  std::string_view term;
+  std::string_view text;
+};
+
+// What the page says beyond the options (plain text, no roff). Paths are installed ones: the
+// page is read on a robot, not in a checkout.
 struct ManPageText {
-  std::string_view summary;      // the NAME line after the dash
-  std::string_view description;  // what it is for
-  std::string_view files;        // FILES, if any
-  std::string_view see_also;     // e.g. "robstrided(8), candump(1)"
+  std::string_view summary;                // the NAME line after the dash
+  std::string_view description;            // what it is for
+  std::span<const ManPageEntry> files;     // FILES, one entry per path
+  std::span<const ManPageEntry> examples;  // EXAMPLES, one entry per command line
+  std::string_view see_also;               // e.g. "robstrided(8), candump(1)"
 };
 
 // A man page (roff, section `section`) of `app` and every subcommand, with its options and the

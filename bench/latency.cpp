@@ -84,7 +84,7 @@ dds::SecurityFiles bench_identity(const std::filesystem::path& dir, const std::s
                                   security::Protection protection) {
   security::init_keystore(dir, security::KeystoreOptions{prefix, protection, {}});
   security::add_identity(dir, "bench", dds::Role::operator_role);
-  const dds::SecurityFiles files = dds::enclave_files(dir, "bench");
+  dds::SecurityFiles files = dds::enclave_files(dir, "bench");
   const auto read = [](const std::filesystem::path& path) {
     std::ifstream in(path);
     return std::string(std::istreambuf_iterator<char>(in), {});
@@ -118,9 +118,9 @@ int run(int argc, char** argv) {
   std::string schedule_name = "spread";
   int motors = 2;
   app.add_option("--trigger", trigger_name, "What sends the motors' frames: clock or setpoint")
-      ->check(CLI::IsMember({"clock", "setpoint"}));
+      ->check(CLI::IsMember(core::names_in(core::kTriggers)));
   app.add_option("--schedule", schedule_name, "The bus's schedule: spread or grouped")
-      ->check(CLI::IsMember({"spread", "grouped"}));
+      ->check(CLI::IsMember(core::names_in(core::kSchedulePlans)));
   app.add_option("--motors", motors, "Motors on the bus (the first is timed, the others held)")
       ->check(CLI::Range(1, 8));
   std::string protection_name = "none";
@@ -137,14 +137,14 @@ int run(int argc, char** argv) {
   sim::SimBus bus(sim::SimBusConfig{}, clock);
   core::BusSettings settings;
   settings.name = "latency";
-  settings.schedule = schedule_name == "grouped" ? core::SchedulePlan::grouped : core::SchedulePlan::spread;
+  settings.schedule = core::schedule_plan_named(schedule_name).value_or(core::SchedulePlan::spread);
   for (int k = 1; k <= motors; ++k) {
     core::MotorSettings extra;
     extra.name = fmt::format("m{}", k);
     extra.id = static_cast<std::uint8_t>(k);
     extra.spec = protocol::model_spec(protocol::Model::rs00);
     extra.rate_hz = rate_hz;
-    extra.trigger = trigger_name == "setpoint" ? core::Trigger::setpoint : core::Trigger::clock;
+    extra.trigger = core::trigger_named(trigger_name).value_or(core::Trigger::clock);
     extra.min_rate_hz = extra.trigger == core::Trigger::setpoint ? 20 : 0;
     extra.limits = core::limits_from_ranges(extra.spec.ranges);
     extra.command_timeout_ms = 60'000;

@@ -74,12 +74,11 @@ int run(int argc, char** argv) {
   app.add_option("--priority", priority, "SCHED_FIFO priority of the bus thread (0: none)")->check(CLI::Range(0, 99));
   std::string schedule_name = "spread";
   app.add_option("--schedule", schedule_name, "Each bus's schedule: spread or grouped")
-      ->check(CLI::IsMember({"spread", "grouped"}));
+      ->check(CLI::IsMember(core::names_in(core::kSchedulePlans)));
   bool sims_only = false;
   app.add_flag("--sims-only", sims_only, "Start only the simulated buses (their share of the RSS)");
   CLI11_PARSE(app, argc, argv);
-  const core::SchedulePlan schedule =
-      schedule_name == "grouped" ? core::SchedulePlan::grouped : core::SchedulePlan::spread;
+  const core::SchedulePlan schedule = core::schedule_plan_named(schedule_name).value_or(core::SchedulePlan::spread);
   const long baseline_rss_kb = status_kb("VmRSS");
 
   if (motors % buses != 0) {

@@ -13,6 +13,7 @@ robstride_add_test_binary(core_tests LABEL threads
     torque_envelope_test.cpp
     cycle_test.cpp
     duplicate_id_watch_test.cpp
+    enum_tables_test.cpp
     feedback_trust_test.cpp
     lateness_stats_test.cpp
     limits_test.cpp

@@ -39,7 +39,7 @@ TEST_CASE("each field the mode uses is clamped and reported") {
   CHECK(r.setpoint.velocity == -5.0F);
   CHECK(r.setpoint.kp == 50.0F);
   CHECK(r.setpoint.torque == 3.0F);
-  CHECK(r.clamped == (clamped_field::position | clamped_field::velocity | clamped_field::kp | clamped_field::torque));
+  CHECK(r.clamped == mask(SetpointField::position, SetpointField::velocity, SetpointField::kp, SetpointField::torque));
   CHECK(describe_limit_result(s, r) ==
         "position 3 clamped to 2, velocity -9 clamped to -5, kp 80 clamped to 50, "
         "torque 7 clamped to 3");

@@ -17,18 +17,18 @@ TEST_CASE("manual ranges per model") {
 
 TEST_CASE("every model has a distinct canonical name that parses back") {
   for (const Model m : kAllModels) {
-    const auto parsed = model_from_name(model_name(m));
+    const auto parsed = model_named(model_name(m));
     REQUIRE(parsed.has_value());
     CHECK(*parsed == m);
   }
 }
 
 TEST_CASE("model names accept the usual spellings and reject others") {
-  CHECK(model_from_name("RS03") == Model::rs03);
-  CHECK(model_from_name("rs_06") == Model::rs06);
-  CHECK(model_from_name("rs-05el") == Model::el05);
-  CHECK(model_from_name("Xiaomi-CyberGear") == Model::cybergear);
-  CHECK_FALSE(model_from_name("rs-07").has_value());
-  CHECK_FALSE(model_from_name("").has_value());
-  CHECK_FALSE(model_from_name("rs-0").has_value());
+  CHECK(model_named("RS03") == Model::rs03);
+  CHECK(model_named("rs_06") == Model::rs06);
+  CHECK(model_named("rs-05el") == Model::el05);
+  CHECK(model_named("Xiaomi-CyberGear") == Model::cybergear);
+  CHECK_FALSE(model_named("rs-07").has_value());
+  CHECK_FALSE(model_named("").has_value());
+  CHECK_FALSE(model_named("rs-0").has_value());
 }

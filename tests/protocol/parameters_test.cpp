@@ -118,8 +118,8 @@ TEST_CASE("gains and accelerations have no upper bound but refuse a negative val
 
 TEST_CASE("type names parse back") {
   for (const ParamType t : {ParamType::u8, ParamType::u16, ParamType::u32, ParamType::i16, ParamType::f32}) {
-    CHECK(param_type_from_name(param_type_name(t)) == t);
+    CHECK(param_type_named(param_type_name(t)) == t);
   }
-  CHECK(param_type_from_name("float") == ParamType::f32);
-  CHECK_FALSE(param_type_from_name("f64").has_value());
+  CHECK(param_type_named("float") == ParamType::f32);
+  CHECK_FALSE(param_type_named("f64").has_value());
 }

@@ -212,7 +212,7 @@ json names_of(const std::string& comma_separated) {
 }
 
 json fault_names_json(const robstridectl::MotorView& m) {
-  const auto model = rp::model_from_name(m.model);
+  const auto model = rp::model_named(m.model);
   const auto bits = static_cast<std::uint8_t>(m.fault_bits);
   return names_of(model ? rp::fault_names(bits, m.fault_word, *model) : rp::fault_names_any_model(bits, m.fault_word));
 }
@@ -337,7 +337,7 @@ json parameters_json(const dds::msg::Parameters& p) {
 }
 
 std::optional<json> params_json(const std::string& motor, const std::string& model_name) {
-  const auto model = rp::model_from_name(model_name);
+  const auto model = rp::model_named(model_name);
   if (!model) {
     return std::nullopt;
   }

@@ -12,6 +12,7 @@
 #include "command_suggestion.hpp"
 #include "direct_telemetry.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
+#include "robstride/core/setpoint.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/version.hpp"
 
@@ -285,7 +286,7 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   set_mode->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
   set_mode->add_option("mode", c.mode, "mit, position, velocity, current, damp or hold")
       ->required()
-      ->check(CLI::IsMember({"mit", "position", "velocity", "current", "damp", "hold"}));
+      ->check(CLI::IsMember(robstride::core::names_in(robstride::core::kControlModes)));
   requests(set_mode, c, "set-mode",
            [&c](Requester& r) { return run_set_mode(r, c.motor, c.mode, std::cout, std::cerr); });
 

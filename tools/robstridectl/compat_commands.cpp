@@ -48,7 +48,7 @@ bool check_target(const CompatTarget& t, std::ostream& err) {
                        t.motor_id);
     return false;
   }
-  if (!rp::model_from_name(t.model)) {
+  if (!rp::model_named(t.model)) {
     err << fmt::format("robstridectl: unknown --model '{}'; one of {}\n", t.model, rp::model_name_list());
     return false;
   }
@@ -68,7 +68,7 @@ int route(const CompatTarget& t, const DaemonOptions& daemon, std::ostream& err,
     const std::string motor = fmt::format("{}:{}", *bus, t.motor_id);
     // The daemon scales and limits by its configuration's model: a different --model means one of
     // them is wrong, and the limits checked here would not be the ones applied.
-    const std::string model(rp::model_name(rp::model_from_name(t.model).value_or(rp::Model::rs00)));
+    const std::string model(rp::model_name(rp::model_named(t.model).value_or(rp::Model::rs00)));
     if (const auto who = client.identify(motor); t.model_given && who && who->model != model) {
       err << fmt::format(
           "robstridectl: --model {}, but robstrided drives {} ({}) as an {} (its configuration); pass --model {} or "
@@ -395,7 +395,7 @@ int run_compat_run(const CompatRunOptions& o, const DaemonOptions& daemon, std::
     err << fmt::format("robstridectl: --loop {} --dt-ms {}: both must be at least 1\n", o.loop, o.dt_ms);
     return kExitUsage;
   }
-  const double velocity_max = rp::model_spec(*rp::model_from_name(o.target.model)).ranges.velocity_max;
+  const double velocity_max = rp::model_spec(*rp::model_named(o.target.model)).ranges.velocity_max;
   if (o.mode == "pos-vel" &&
       (!std::isfinite(o.pos) || std::fabs(o.pos) > 4 * std::numbers::pi || !(o.vlim > 0) || o.vlim > velocity_max)) {
     err << fmt::format(

@@ -402,7 +402,7 @@ int run_param_set(Requester& client, const ParamSetOptions& o, std::ostream& out
   if (info == nullptr) {
     return kExitUsage;
   }
-  if (!o.type.empty() && rp::param_type_from_name(o.type) != info->type) {
+  if (!o.type.empty() && rp::param_type_named(o.type) != info->type) {
     err << fmt::format("robstridectl: --type {} disagrees with the table: {} (0x{:04X}) is {}; drop --type or fix it\n",
                        o.type, info->name, info->index, rp::param_type_name(info->type));
     return kExitUsage;
@@ -566,7 +566,7 @@ json range_json(const rp::ParamInfo& p, const rp::ModelSpec& spec) {
 }  // namespace
 
 int run_param_list(bool json_output, const std::string& model_name, std::ostream& out, std::ostream& err) {
-  const auto model = rp::model_from_name(model_name);
+  const auto model = rp::model_named(model_name);
   if (!model) {
     err << fmt::format("robstridectl: --model {}: unknown model; use rs-00 … rs-06, el-05 or cybergear\n", model_name);
     return kExitUsage;

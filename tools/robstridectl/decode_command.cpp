@@ -21,7 +21,7 @@ namespace rp = robstride::protocol;
 using Json = nlohmann::ordered_json;
 
 rp::Model parse_model(const std::string& name) {
-  const auto model = rp::model_from_name(name);
+  const auto model = rp::model_named(name);
   if (!model) {
     throw std::invalid_argument(fmt::format("unknown motor model '{}'; known models: {}", name, rp::model_name_list()));
   }

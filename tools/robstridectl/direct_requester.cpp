@@ -76,7 +76,7 @@ robstride::Result<DirectBus, std::string> open_direct_bus(const std::string& int
 
 int with_direct_requester(const DirectOptions& options, std::ostream& err,
                           const std::function<int(DirectRequester&)>& body) {
-  const auto model = rp::model_from_name(options.model);
+  const auto model = rp::model_named(options.model);
   if (!model) {
     err << fmt::format("robstridectl: unknown --model '{}'; one of {}\n", options.model, rp::model_name_list());
     return kExitUsage;

@@ -19,44 +19,14 @@ namespace robstride::config {
 
 namespace {
 
-using core::ControlMode;
-using core::TimeoutAction;
-
-constexpr std::pair<std::string_view, ControlMode> kModes[] = {
-    {"mit", ControlMode::mit},         {"position", ControlMode::position}, {"velocity", ControlMode::velocity},
-    {"current", ControlMode::current}, {"damp", ControlMode::damp},         {"hold", ControlMode::hold},
-};
-
-constexpr std::pair<std::string_view, core::PositionLimitAction> kPositionLimitActions[] = {
-    {"hold", core::PositionLimitAction::hold},
-    {"damp", core::PositionLimitAction::damp},
-    {"disable", core::PositionLimitAction::disable},
-};
-
 // Ceilings of the two watchdogs: past these a stopped client or daemon goes unnoticed too long.
 constexpr int kMaxCommandTimeoutMs = 5'000;
 constexpr int kMaxMotorCanTimeoutMs = 10'000;
 // Bus and motor names; with ":ID" a BUS:ID still fits the IDL's string<63> fields.
 constexpr std::size_t kMaxNameLength = 48;
 
-constexpr std::pair<std::string_view, core::Trigger> kTriggers[] = {
-    {"clock", core::Trigger::clock},
-    {"setpoint", core::Trigger::setpoint},
-};
-
-constexpr std::pair<std::string_view, core::SchedulePlan> kSchedulePlans[] = {
-    {"spread", core::SchedulePlan::spread},
-    {"grouped", core::SchedulePlan::grouped},
-};
-
 // trigger setpoint: the clock polls at least this often when no min_rate_hz is given.
 constexpr double kDefaultMinRateHz = 20;
-
-constexpr std::pair<std::string_view, TimeoutAction> kTimeoutActions[] = {
-    {"damp", TimeoutAction::damp},
-    {"hold", TimeoutAction::hold},
-    {"disable", TimeoutAction::disable},
-};
 
 // Bus and motor names become DDS topic and field names: keep them to the
 // characters ROS 2 names allow.
@@ -183,7 +153,7 @@ void read_params(const YamlReader& r, const YAML::Node& node, const std::string&
 // daemon's watchdog to act within half its timeout.
 void read_trigger(const YamlReader& r, const YAML::Node& node, const std::string& path, core::MotorSettings& m) {
   if (node["trigger"]) {
-    m.trigger = r.choice(node["trigger"], child_path(path, "trigger"), "trigger", kTriggers);
+    m.trigger = r.choice(node["trigger"], child_path(path, "trigger"), "trigger", core::kTriggers);
   }
   if (m.trigger == core::Trigger::clock) {
     if (node["min_rate_hz"]) {
@@ -250,7 +220,7 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
     r.fail(node["rate_hz"], child_path(path, "rate_hz"), fmt::format("{} Hz must be from 1 to 2000", m.rate_hz));
   }
   if (node["mode"]) {
-    m.mode = r.choice(node["mode"], child_path(path, "mode"), "mode", kModes);
+    m.mode = r.choice(node["mode"], child_path(path, "mode"), "mode", core::kControlModes);
   }
   if (const YAML::Node limits = node["limits"]) {
     read_limits(r, limits, child_path(path, "limits"), m);
@@ -275,7 +245,8 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   // Without setpoints a motor hears from the daemon once a clock period: its own watchdog must outlast that.
   const double clock_period_ms = 1000.0 / core::clock_rate_hz(m);
   if (node["on_timeout"]) {
-    m.on_timeout = r.choice(node["on_timeout"], child_path(path, "on_timeout"), "timeout action", kTimeoutActions);
+    m.on_timeout =
+        r.choice(node["on_timeout"], child_path(path, "on_timeout"), "timeout action", core::kTimeoutActions);
   }
   m.latch_timeout = r.flag(node, "latch_timeout", path, m.latch_timeout);
   m.damp_kd = static_cast<float>(r.number(node, "damp_kd", path, std::min(m.damp_kd, m.limits.kd)));
@@ -300,7 +271,7 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   }
   if (node["on_position_limit"]) {
     m.on_position_limit = r.choice(node["on_position_limit"], child_path(path, "on_position_limit"),
-                                   "position-limit action", kPositionLimitActions);
+                                   "position-limit action", core::kPositionLimitActions);
   }
   m.position_limit_margin = static_cast<float>(r.number(node, "position_limit_margin", path, m.position_limit_margin));
   if (!(m.position_limit_margin >= 0 && m.position_limit_margin <= 1)) {
@@ -369,7 +340,7 @@ core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const st
   bus.bitrate = static_cast<std::uint32_t>(bitrate);
   bus.host_id = read_host_id(r, node, path);
   if (node["schedule"]) {
-    bus.schedule = r.choice(node["schedule"], child_path(path, "schedule"), "schedule", kSchedulePlans);
+    bus.schedule = r.choice(node["schedule"], child_path(path, "schedule"), "schedule", core::kSchedulePlans);
   }
   bus.max_load = r.number(node, "max_load", path, bus.max_load);
   if (!(bus.max_load > 0 && bus.max_load <= 1)) {

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
+
+#include "robstride/core/named.hpp"
 #include "robstride/protocol/models.hpp"
 #include "sim_schema.hpp"
 
@@ -11,18 +14,25 @@ namespace robstride::config {
 
 namespace {
 
-constexpr std::pair<std::string_view, sim::InjectedFault> kFaultNames[] = {
-    {"over_temperature", sim::InjectedFault::over_temperature}, {"under_voltage", sim::InjectedFault::under_voltage},
-    {"over_current", sim::InjectedFault::over_current},         {"encoder", sim::InjectedFault::encoder},
-    {"uncalibrated", sim::InjectedFault::uncalibrated},         {"stall", sim::InjectedFault::stall},
-};
+constexpr std::array<core::Named<sim::InjectedFault>, 6> kFaultNames{{
+    {sim::InjectedFault::over_temperature, "over_temperature"},
+    {sim::InjectedFault::under_voltage, "under_voltage"},
+    {sim::InjectedFault::over_current, "over_current"},
+    {sim::InjectedFault::encoder, "encoder"},
+    {sim::InjectedFault::uncalibrated, "uncalibrated"},
+    {sim::InjectedFault::stall, "stall"},
+}};
 
-constexpr std::pair<std::string_view, FaultAction> kActionNames[] = {
-    {"inject", FaultAction::inject},           {"silent", FaultAction::silent},
-    {"power_cycle", FaultAction::power_cycle}, {"temperature", FaultAction::temperature},
-    {"bus_voltage", FaultAction::bus_voltage}, {"load_torque", FaultAction::load_torque},
-    {"bus_off", FaultAction::bus_off},         {"host_stall", FaultAction::host_stall},
-};
+constexpr std::array<core::Named<FaultAction>, 8> kActionNames{{
+    {FaultAction::inject, "inject"},
+    {FaultAction::silent, "silent"},
+    {FaultAction::power_cycle, "power_cycle"},
+    {FaultAction::temperature, "temperature"},
+    {FaultAction::bus_voltage, "bus_voltage"},
+    {FaultAction::load_torque, "load_torque"},
+    {FaultAction::bus_off, "bus_off"},
+    {FaultAction::host_stall, "host_stall"},
+}};
 
 void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
   r.only_keys(
@@ -98,7 +108,7 @@ std::uint8_t read_motor_id(const YamlReader& r, const YAML::Node& node, const st
 
 protocol::Model read_model(const YamlReader& r, const YAML::Node& node, const std::string& path) {
   const auto name = r.value<std::string>(node, path, "a model name");
-  const auto model = protocol::model_from_name(name);
+  const auto model = protocol::model_named(name);
   if (!model) {
     r.fail(node, path, fmt::format("unknown model '{}' (known: {})", name, protocol::model_name_list()));
   }

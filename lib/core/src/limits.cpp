@@ -13,88 +13,40 @@ namespace robstride::core {
 
 namespace {
 
-// Clamps `value` into [lo, hi], recording `bit` when it changed.
-void clamp_field(float& value, float lo, float hi, std::uint16_t bit, std::uint16_t& clamped) noexcept {
-  const float limited = std::clamp(value, lo, hi);
-  if (limited != value) {
-    value = limited;
-    clamped |= bit;
+// The range a field is clamped into: the motor's configured limit for it.
+struct Bounds {
+  float low;
+  float high;
+};
+
+Bounds bounds_of(SetpointField field, const MotorLimits& l) noexcept {
+  switch (field) {
+    case SetpointField::position:
+      return {l.position_min, l.position_max};
+    case SetpointField::velocity:
+      return {-l.velocity, l.velocity};
+    case SetpointField::torque:
+      return {-l.torque, l.torque};
+    case SetpointField::current:
+      return {-l.current, l.current};
+    case SetpointField::kp:
+      return {0.0F, l.kp};
+    case SetpointField::kd:
+      return {0.0F, l.kd};
+    case SetpointField::velocity_limit:
+      return {0.0F, l.velocity};
+    case SetpointField::current_limit:
+      return {0.0F, l.current};
+    case SetpointField::acceleration:
+      return {0.0F, std::numeric_limits<float>::max()};
   }
+  return {0.0F, 0.0F};
 }
-
-struct FieldRef {
-  const char* name;
-  float Setpoint::*member;
-};
-
-constexpr FieldRef kFields[] = {
-    {"position", &Setpoint::position},
-    {"velocity", &Setpoint::velocity},
-    {"kp", &Setpoint::kp},
-    {"kd", &Setpoint::kd},
-    {"torque", &Setpoint::torque},
-    {"current", &Setpoint::current},
-    {"velocity_limit", &Setpoint::velocity_limit},
-    {"current_limit", &Setpoint::current_limit},
-    {"acceleration", &Setpoint::acceleration},
-};
 
 }  // namespace
 
 HoldGains default_hold_gains(const protocol::Ranges& ranges) noexcept {
   return HoldGains{ranges.kp_max / 50, ranges.kd_max / 10};
-}
-
-std::string_view timeout_action_name(TimeoutAction action) noexcept {
-  switch (action) {
-    case TimeoutAction::damp:
-      return "damp";
-    case TimeoutAction::hold:
-      return "hold";
-    case TimeoutAction::disable:
-      return "disable";
-  }
-  return "unknown";
-}
-
-std::string_view position_limit_action_name(PositionLimitAction action) noexcept {
-  switch (action) {
-    case PositionLimitAction::hold:
-      return "hold";
-    case PositionLimitAction::damp:
-      return "damp";
-    case PositionLimitAction::disable:
-      return "disable";
-  }
-  return "unknown";
-}
-
-std::string_view control_mode_name(ControlMode mode) noexcept {
-  switch (mode) {
-    case ControlMode::mit:
-      return "mit";
-    case ControlMode::position:
-      return "position";
-    case ControlMode::velocity:
-      return "velocity";
-    case ControlMode::current:
-      return "current";
-    case ControlMode::damp:
-      return "damp";
-    case ControlMode::hold:
-      return "hold";
-  }
-  return "unknown";
-}
-
-std::optional<ControlMode> control_mode_named(std::string_view name) noexcept {
-  for (const auto mode : {ControlMode::mit, ControlMode::position, ControlMode::velocity, ControlMode::current,
-                          ControlMode::damp, ControlMode::hold}) {
-    if (control_mode_name(mode) == name) {
-      return mode;
-    }
-  }
-  return std::nullopt;
 }
 
 MotorLimits limits_from_ranges(const protocol::Ranges& r) noexcept {
@@ -129,9 +81,9 @@ std::optional<std::string> limits_problem(const MotorLimits& l, const protocol::
 }
 
 const char* non_finite_field(const Setpoint& setpoint) noexcept {
-  for (const FieldRef& field : kFields) {
+  for (const SetpointFieldInfo& field : kSetpointFields) {
     if (!std::isfinite(setpoint.*field.member)) {
-      return field.name;
+      return field.name.data();  // the table's names are literals: NUL-terminated
     }
   }
   return nullptr;
@@ -145,35 +97,19 @@ LimitResult apply_limits(const Setpoint& setpoint, const MotorLimits& l) noexcep
     result.rejected_field = field;
     return result;
   }
-  Setpoint& s = result.setpoint;
-  std::uint16_t& c = result.clamped;
-  switch (setpoint.mode) {
-    case ControlMode::mit:
-      clamp_field(s.position, l.position_min, l.position_max, clamped_field::position, c);
-      clamp_field(s.velocity, -l.velocity, l.velocity, clamped_field::velocity, c);
-      clamp_field(s.kp, 0.0F, l.kp, clamped_field::kp, c);
-      clamp_field(s.kd, 0.0F, l.kd, clamped_field::kd, c);
-      clamp_field(s.torque, -l.torque, l.torque, clamped_field::torque, c);
-      break;
-    case ControlMode::position:
-      clamp_field(s.position, l.position_min, l.position_max, clamped_field::position, c);
-      clamp_field(s.velocity_limit, 0.0F, l.velocity, clamped_field::velocity_limit, c);
-      break;
-    case ControlMode::velocity:
-      clamp_field(s.velocity, -l.velocity, l.velocity, clamped_field::velocity, c);
-      clamp_field(s.current_limit, 0.0F, l.current, clamped_field::current_limit, c);
-      clamp_field(s.acceleration, 0.0F, std::numeric_limits<float>::max(), clamped_field::acceleration, c);
-      break;
-    case ControlMode::current:
-      clamp_field(s.current, -l.current, l.current, clamped_field::current, c);
-      break;
-    case ControlMode::damp:
-      clamp_field(s.kd, 0.0F, l.kd, clamped_field::kd, c);
-      break;
-    case ControlMode::hold:
-      break;
+  for (const SetpointFieldInfo& field : kSetpointFields) {
+    if (!carries(setpoint.mode, field.value)) {
+      continue;
+    }
+    float& value = result.setpoint.*field.member;
+    const Bounds b = bounds_of(field.value, l);
+    const float limited = std::clamp(value, b.low, b.high);
+    if (limited != value) {
+      value = limited;
+      result.clamped |= mask(field.value);
+    }
   }
-  result.outcome = c == 0 ? LimitOutcome::accepted : LimitOutcome::clamped;
+  result.outcome = result.clamped == 0 ? LimitOutcome::accepted : LimitOutcome::clamped;
   return result;
 }
 
@@ -183,7 +119,7 @@ std::string describe_limit_result(const Setpoint& requested, const LimitResult& 
                        result.rejected_field);
   }
   std::string out;
-  for (const FieldRef& field : kFields) {
+  for (const SetpointFieldInfo& field : kSetpointFields) {
     const float before = requested.*field.member;
     const float after = result.setpoint.*field.member;
     if (before != after) {

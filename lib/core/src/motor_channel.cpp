@@ -13,22 +13,6 @@ namespace rp = protocol;
 namespace index = rp::param_index;
 namespace ms = motor_state;
 
-std::int32_t run_mode_of(ControlMode mode) noexcept {
-  switch (mode) {
-    case ControlMode::position:
-      return run_mode::csp;
-    case ControlMode::velocity:
-      return run_mode::velocity;
-    case ControlMode::current:
-      return run_mode::current;
-    case ControlMode::mit:
-    case ControlMode::damp:
-    case ControlMode::hold:
-      break;
-  }
-  return run_mode::operation_control;
-}
-
 MotorChannel::MotorChannel(const MotorSettings& settings, std::uint8_t host_id) noexcept
     : settings_(settings),
       host_id_(host_id),

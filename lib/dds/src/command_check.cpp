@@ -11,54 +11,40 @@ namespace robstride::dds {
 
 namespace {
 
-struct Field {
-  const char* name;
-  float msg::MotorSetpoint::*member;
-  // The modes that use it, as a bit per core::ControlMode.
-  unsigned modes;
+// The wire's field for each of core::kSetpointFields, in its order.
+constexpr std::array<float msg::MotorSetpoint::*, core::kSetpointFields.size()> kWireFields{
+    &msg::MotorSetpoint::position,
+    &msg::MotorSetpoint::velocity,
+    &msg::MotorSetpoint::kp,
+    &msg::MotorSetpoint::kd,
+    &msg::MotorSetpoint::torque,
+    &msg::MotorSetpoint::current,
+    &msg::MotorSetpoint::velocity_limit,
+    &msg::MotorSetpoint::current_limit,
+    &msg::MotorSetpoint::acceleration,
 };
-
-constexpr unsigned bit(core::ControlMode m) { return 1U << static_cast<unsigned>(m); }
-
-using M = core::ControlMode;
-constexpr std::array<Field, 9> kFields{{
-    {"position", &msg::MotorSetpoint::position, bit(M::mit) | bit(M::position)},
-    {"velocity", &msg::MotorSetpoint::velocity, bit(M::mit) | bit(M::velocity)},
-    {"kp", &msg::MotorSetpoint::kp, bit(M::mit)},
-    {"kd", &msg::MotorSetpoint::kd, bit(M::mit) | bit(M::damp)},
-    {"torque", &msg::MotorSetpoint::torque, bit(M::mit)},
-    {"current", &msg::MotorSetpoint::current, bit(M::current)},
-    {"velocity_limit", &msg::MotorSetpoint::velocity_limit, bit(M::position)},
-    {"current_limit", &msg::MotorSetpoint::current_limit, bit(M::velocity)},
-    {"acceleration", &msg::MotorSetpoint::acceleration, bit(M::velocity)},
-}};
 
 }  // namespace
 
 Result<core::Setpoint, std::string> check_setpoint(const msg::MotorSetpoint& sample, std::uint64_t sequence) {
   const auto known = wire::control_mode(sample.mode);
   if (!known) {
-    return fmt::format("mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", sample.mode);
+    return fmt::format("mode {} is not 0..{} ({})", sample.mode, core::kControlModes.size() - 1,
+                       fmt::join(core::names_in(core::kControlModes), ", "));
   }
-  const M mode = *known;
-  for (const Field& f : kFields) {
-    if ((f.modes & bit(mode)) == 0 && sample.*f.member != 0.0F) {
-      return fmt::format("{} is not used in {} mode (it was {}); send 0 or the right mode", f.name,
-                         core::control_mode_name(mode), sample.*f.member);
-    }
-  }
+  const core::ControlMode mode = *known;
   core::Setpoint s;
   s.mode = mode;
-  s.position = sample.position;
-  s.velocity = sample.velocity;
-  s.kp = sample.kp;
-  s.kd = sample.kd;
-  s.torque = sample.torque;
-  s.current = sample.current;
-  s.velocity_limit = sample.velocity_limit;
-  s.current_limit = sample.current_limit;
-  s.acceleration = sample.acceleration;
   s.sequence = sequence;
+  for (std::size_t i = 0; i < core::kSetpointFields.size(); ++i) {
+    const core::SetpointFieldInfo& field = core::kSetpointFields[i];
+    const float value = sample.*kWireFields[i];
+    if (!core::carries(mode, field.value) && value != 0.0F) {
+      return fmt::format("{} is not used in {} mode (it was {}); send 0 or the right mode", field.name,
+                         core::control_mode_name(mode), value);
+    }
+    s.*field.member = value;
+  }
   if (const char* field = core::non_finite_field(s)) {
     return fmt::format("{} setpoint rejected: {} is not a finite number", core::control_mode_name(mode), field);
   }

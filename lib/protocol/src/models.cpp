@@ -105,7 +105,7 @@ ModelSpec model_spec(Model model) noexcept { return ModelSpec{model, manual_rang
 
 std::string_view model_name(Model model) noexcept { return row(model).name; }
 
-std::optional<Model> model_from_name(std::string_view name) noexcept {
+std::optional<Model> model_named(std::string_view name) noexcept {
   for (const ModelRow& r : kModels) {
     if (same_name(r.name, name)) {
       return r.model;

@@ -172,7 +172,7 @@ std::string_view param_type_name(ParamType type) noexcept {
   return "?";
 }
 
-std::optional<ParamType> param_type_from_name(std::string_view name) noexcept {
+std::optional<ParamType> param_type_named(std::string_view name) noexcept {
   for (const ParamType t : {ParamType::u8, ParamType::u16, ParamType::u32, ParamType::i16, ParamType::f32}) {
     if (equal_ignoring_case(param_type_name(t), name)) {
       return t;

@@ -57,18 +57,17 @@ class YamlReader {
   std::string text(const YAML::Node& map, const char* key, const std::string& path, std::string fallback) const;
   double probability(const YAML::Node& map, const char* key, const std::string& path) const;
 
-  // One of `names`, or a failure listing them.
-  template <typename T, std::size_t N>
-  T choice(const YAML::Node& node, const std::string& path, const char* what,
-           const std::pair<std::string_view, T> (&names)[N]) const {
+  // One of the names of `table` (an enum's table, core/named.hpp), or a failure listing them.
+  template <typename Table>
+  auto choice(const YAML::Node& node, const std::string& path, const char* what, const Table& table) const {
     const auto name = value<std::string>(node, path, what);
     std::string known;
-    for (const auto& [candidate, result] : names) {
-      if (name == candidate) {
-        return result;
+    for (const auto& entry : table) {
+      if (name == entry.name) {
+        return entry.value;
       }
       known += known.empty() ? "" : ", ";
-      known += candidate;
+      known += entry.name;
     }
     fail(node, path, "unknown " + std::string(what) + " '" + name + "' (known: " + known + ")");
   }

@@ -31,23 +31,10 @@ std::optional<std::string> limits_problem(const MotorLimits& limits, const proto
 
 enum class LimitOutcome : std::uint8_t { accepted, clamped, rejected };
 
-// Which fields a limit changed.
-namespace clamped_field {
-inline constexpr std::uint16_t position = 1U << 0;
-inline constexpr std::uint16_t velocity = 1U << 1;
-inline constexpr std::uint16_t torque = 1U << 2;
-inline constexpr std::uint16_t current = 1U << 3;
-inline constexpr std::uint16_t kp = 1U << 4;
-inline constexpr std::uint16_t kd = 1U << 5;
-inline constexpr std::uint16_t velocity_limit = 1U << 6;
-inline constexpr std::uint16_t current_limit = 1U << 7;
-inline constexpr std::uint16_t acceleration = 1U << 8;
-}  // namespace clamped_field
-
 struct LimitResult {
   LimitOutcome outcome = LimitOutcome::accepted;
   Setpoint setpoint;                     // clamped when outcome is clamped
-  std::uint16_t clamped = 0;             // clamped_field bits
+  FieldMask clamped = 0;                 // the fields clamped (SetpointField bits)
   const char* rejected_field = nullptr;  // the non-finite field, when rejected
 };
 

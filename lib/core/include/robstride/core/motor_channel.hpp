@@ -20,9 +20,6 @@ namespace robstride::core {
 
 namespace run_mode = protocol::run_mode;
 
-// The firmware mode that streams `mode`: mit, damp and hold are all type-1 frames.
-std::int32_t run_mode_of(ControlMode mode) noexcept;
-
 // What the bus thread knows of one motor, copied into each bus snapshot.
 struct MotorStatus {
   std::uint8_t can_id = 0;  // the id the motor answers at: the configured one until a set-id moves it

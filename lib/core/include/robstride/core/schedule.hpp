@@ -5,7 +5,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
+#include <string_view>
+
+#include "robstride/core/named.hpp"
 
 namespace robstride::core {
 
@@ -16,6 +20,15 @@ enum class SchedulePlan : std::uint8_t {
   spread,   // each motor at its own phase: frames evenly over the period, one wake-up per motor
   grouped,  // every motor at phase 0: all due in one tick go back to back, one wake-up per tick
 };
+
+inline constexpr std::array<Named<SchedulePlan>, 2> kSchedulePlans{{
+    {SchedulePlan::spread, "spread"},
+    {SchedulePlan::grouped, "grouped"},
+}};
+constexpr std::string_view schedule_plan_name(SchedulePlan plan) noexcept { return name_in(kSchedulePlans, plan); }
+constexpr std::optional<SchedulePlan> schedule_plan_named(std::string_view name) noexcept {
+  return value_in(kSchedulePlans, name);
+}
 
 // One motor's timing: its clock polls at `clock_hz`; a frame out of turn (a setpoint-triggered
 // one) may go whenever the last frame is at least 1 / `max_hz` old.

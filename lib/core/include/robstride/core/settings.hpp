@@ -3,13 +3,17 @@
 // checked (lib/config reads the YAML into these; the core knows no file format).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "robstride/core/limits.hpp"
+#include "robstride/core/named.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/protocol/models.hpp"
@@ -91,10 +95,35 @@ struct RealtimeSettings {
   bool lock_memory = false;  // mlockall
 };
 
-std::string_view timeout_action_name(TimeoutAction action) noexcept;
-std::string_view position_limit_action_name(PositionLimitAction action) noexcept;
-std::string_view trigger_name(Trigger trigger) noexcept;
-std::string_view schedule_plan_name(SchedulePlan plan) noexcept;
+inline constexpr std::array<Named<TimeoutAction>, 3> kTimeoutActions{{
+    {TimeoutAction::damp, "damp"},
+    {TimeoutAction::hold, "hold"},
+    {TimeoutAction::disable, "disable"},
+}};
+inline constexpr std::array<Named<PositionLimitAction>, 3> kPositionLimitActions{{
+    {PositionLimitAction::hold, "hold"},
+    {PositionLimitAction::damp, "damp"},
+    {PositionLimitAction::disable, "disable"},
+}};
+inline constexpr std::array<Named<Trigger>, 2> kTriggers{{
+    {Trigger::clock, "clock"},
+    {Trigger::setpoint, "setpoint"},
+}};
+
+constexpr std::string_view timeout_action_name(TimeoutAction action) noexcept {
+  return name_in(kTimeoutActions, action);
+}
+constexpr std::optional<TimeoutAction> timeout_action_named(std::string_view name) noexcept {
+  return value_in(kTimeoutActions, name);
+}
+constexpr std::string_view position_limit_action_name(PositionLimitAction action) noexcept {
+  return name_in(kPositionLimitActions, action);
+}
+constexpr std::optional<PositionLimitAction> position_limit_action_named(std::string_view name) noexcept {
+  return value_in(kPositionLimitActions, name);
+}
+constexpr std::string_view trigger_name(Trigger trigger) noexcept { return name_in(kTriggers, trigger); }
+constexpr std::optional<Trigger> trigger_named(std::string_view name) noexcept { return value_in(kTriggers, name); }
 // The rate a motor's clock polls at: rate_hz, or min_rate_hz with trigger setpoint.
 double clock_rate_hz(const MotorSettings& motor) noexcept;
 

@@ -43,7 +43,7 @@ ModelSpec model_spec(Model model) noexcept;
 std::string_view model_name(Model model) noexcept;
 // Accepts the canonical names and the common spellings ("rs03", "RS-03",
 // "rs-05el", "edulite05", "xiaomi-cybergear"); case-insensitive.
-std::optional<Model> model_from_name(std::string_view name) noexcept;
+std::optional<Model> model_named(std::string_view name) noexcept;
 
 // Names for an error message listing the choices: "rs-00, rs-01, …".
 std::string_view model_name_list() noexcept;

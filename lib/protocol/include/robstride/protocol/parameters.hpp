@@ -73,7 +73,7 @@ const ParamInfo* find_parameter(std::uint16_t index) noexcept;
 const ParamInfo* find_parameter(std::string_view name) noexcept;
 
 std::string_view param_type_name(ParamType type) noexcept;  // "u8", "u16", "u32", "i16", "f32"
-std::optional<ParamType> param_type_from_name(std::string_view name) noexcept;
+std::optional<ParamType> param_type_named(std::string_view name) noexcept;
 std::string_view param_access_name(ParamAccess access) noexcept;  // "r", "rw"
 
 // The range that applies to `info` on a motor with `spec`, if it has one.

@@ -191,3 +191,35 @@ TEST_CASE("a motor that goes offline and comes back during an e-stop stays stopp
   CHECK_FALSE(core::is_enabled_state(rig.status(0).lifecycle));
   CHECK_FALSE(rig.bus.motor(1)->enabled());
 }
+
+TEST_CASE("a second e-stop on a motor gone silent under the first leaves it offline, with no event") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  std::uint64_t sequence = 0;
+  bring_to(rig, Lifecycle::enabled, sequence);
+  rig.inbox->request_estop(true);
+  stream(rig, 5, sequence);
+  rig.bus.motor(1)->set_silent(true);
+  stream(rig, 100, sequence);
+  REQUIRE(rig.status(0).lifecycle == Lifecycle::offline);
+  rig.collect();
+  const std::size_t events_before = rig.events.size();
+
+  rig.inbox->request_estop(true);  // an operator presses it again
+  stream(rig, 100, sequence);
+  rig.collect();
+  CHECK(rig.status(0).lifecycle == Lifecycle::offline);
+  std::size_t hip_changes = 0;
+  for (std::size_t i = events_before; i < rig.events.size(); ++i) {
+    hip_changes += rig.events[i].motor == 0 && rig.events[i].event.from != rig.events[i].event.to ? 1U : 0U;
+  }
+  CHECK(hip_changes == 0);  // not offline -> estop -> offline every time it is pressed
+
+  rig.bus.motor(1)->set_silent(false);
+  stream(rig, 20, sequence);
+  CHECK(rig.status(0).lifecycle == Lifecycle::estop);  // back, and still under the e-stop
+  rig.inbox->request_estop(false);
+  stream(rig, 100, sequence);
+  CHECK_FALSE(core::is_enabled_state(rig.status(0).lifecycle));
+  CHECK_FALSE(rig.bus.motor(1)->enabled());
+}

@@ -10,7 +10,6 @@
 
 using namespace robstride;
 using core::AdminDetail;
-using core::AdminOp;
 using core::AdminStatus;
 using core::Lifecycle;
 using rig::kMs;
@@ -21,10 +20,7 @@ namespace {
 // from its new id with `forged_uid`, and a forged state of +10.999 rad follows, as the attacker's would.
 std::optional<core::AdminResult> set_id_with_forger(rig::Rig& rig, std::uint8_t new_id,
                                                     const protocol::Uid& forged_uid) {
-  core::AdminRequest r;
-  r.op = AdminOp::set_id;
-  r.motor = 0;
-  r.new_id = new_id;
+  core::AdminRequest r = rig::Rig::set_id_request(0, new_id);
   r.tag = ++rig.last_tag;
   REQUIRE(rig.inbox->submit(r));
   const auto& ranges = protocol::model_spec(protocol::Model::rs00).ranges;
@@ -84,11 +80,7 @@ TEST_CASE("set-id answered from the new id with another uid is refused, and the 
 TEST_CASE("set-id of a motor at 20 Hz: probing other ids is no missed reply, and it follows the motor") {
   rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00, 20)});
   REQUIRE(rig.ready());
-  core::AdminRequest r;
-  r.op = AdminOp::set_id;
-  r.motor = 0;
-  r.new_id = 9;
-  const auto moved = rig.request(r);
+  const auto moved = rig.request(rig::Rig::set_id_request(0, 9));
   REQUIRE(moved);
   CHECK(moved->status == AdminStatus::ok);
   CHECK(moved->uid == rig.bus.motor(9)->config().uid);
@@ -101,11 +93,7 @@ TEST_CASE("set-id the motor ignores, with no answer from the new id: it still an
   rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
                [](sim::MotorConfig& c) { c.quirks.ignore_set_id = true; });
   REQUIRE(rig.ready());
-  core::AdminRequest r;
-  r.op = AdminOp::set_id;
-  r.motor = 0;
-  r.new_id = 9;
-  const auto result = rig.request(r);
+  const auto result = rig.request(rig::Rig::set_id_request(0, 9));
   REQUIRE(result);
   CHECK(result->status == AdminStatus::motor_error);
   CHECK(result->detail == AdminDetail::id_ignored);
@@ -118,10 +106,7 @@ TEST_CASE("set-id after which neither id answers: a timeout that says where to l
   rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)},
                [](sim::MotorConfig& c) { c.quirks.ignore_set_id = true; });
   REQUIRE(rig.ready());
-  core::AdminRequest r;
-  r.op = AdminOp::set_id;
-  r.motor = 0;
-  r.new_id = 9;
+  core::AdminRequest r = rig::Rig::set_id_request(0, 9);
   r.tag = ++rig.last_tag;
   REQUIRE(rig.inbox->submit(r));
   std::optional<core::AdminResult> result;

@@ -145,6 +145,16 @@ struct Rig {
     return request(r);
   }
 
+  // A set-id of motor `motor_index` to `new_id`, not yet submitted (tests that watch the bus
+  // while it runs submit it themselves).
+  static core::AdminRequest set_id_request(std::uint8_t motor_index, std::uint8_t new_id) {
+    core::AdminRequest r;
+    r.op = core::AdminOp::set_id;
+    r.motor = motor_index;
+    r.new_id = new_id;
+    return r;
+  }
+
   void collect() {
     core::AdminResult r;
     while (outbox->take_result(r)) {

@@ -178,6 +178,9 @@ void MotorChannel::clear_fault() noexcept {
 void MotorChannel::set_estop(bool on) noexcept {
   auto* offline = std::get_if<ms::Offline>(&state_);
   if (on) {
+    if (offline != nullptr && offline->estopped) {
+      return;  // already latched in its silence: a second press changes nothing the operator can see
+    }
     if (!std::holds_alternative<ms::Estop>(state_)) {
       enter(ms::Estop{}, Reason::estop, status_.feedback_ns);
     }

@@ -13,9 +13,16 @@ require_vcan "robstrided envelope vcan test"
 source "$(dirname "$0")/../lib/vcan_rig.sh"
 prefix="rt/envelope_vcan_$$/"
 ctl() { "$ctl" --prefix "$prefix" --timeout 20 "$@"; }
-wait_state() {  # wait_state PATTERN: until `status elbow` matches
-  for _ in $(seq 1 600); do ctl status elbow 2>&1 | grep -Eq -e "$1" && return; sleep 0.05; done
-  fail "elbow never reached '$1': $(ctl status elbow 2>&1)"
+# wait_state PATTERN: until `status elbow` matches. A daemon that exited fails it at once; one that
+# does not answer fails it after 150 s, named, instead of at the VM's timeout with nothing said.
+wait_state() {
+  local give_up=$((SECONDS + 150))
+  while ((SECONDS < give_up)); do
+    kill -0 "$daemon_pid" 2>/dev/null || fail "robstrided exited while elbow was to reach '$1'"
+    "$ctl" --prefix "$prefix" --timeout 5 status elbow 2>&1 | grep -Eq -e "$1" && return
+    sleep 0.05
+  done
+  fail "elbow never reached '$1': $(ctl status elbow 2>&1); the move said: $(tail -n 5 "$work/move.out")"
 }
 
 cat >"$work/motors.yaml" <<'YAML'

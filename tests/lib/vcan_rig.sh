@@ -6,7 +6,16 @@
 # Needs $source_dir, the source tree.
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+# The daemon's and the simulator's last words come with every failure: inside the VM they are
+# the only witness.
+fail() {
+  echo "FAILED: $*" >&2
+  local log
+  for log in "$work/daemon.out" "$work/sim.out"; do
+    [[ -s $log ]] && { echo "--- last lines of $(basename "$log"):" >&2; tail -n 15 "$log" >&2; }
+  done
+  exit 1
+}
 export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 

@@ -15,6 +15,7 @@
 #include <ostream>
 #include <thread>
 
+#include "mode_choices.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/parameters.hpp"
@@ -112,7 +113,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   }
   const auto mode = core::control_mode_named(o.mode);
   if (!mode) {
-    err << fmt::format("robstridectl: move --mode {}: use mit, position, velocity, current, damp or hold\n", o.mode);
+    err << fmt::format("robstridectl: move --mode {}: use {}\n", o.mode, control_mode_choices());
     return kExitUsage;
   }
   const std::pair<const char*, double> values[] = {

@@ -11,6 +11,7 @@
 #include "busload_command.hpp"
 #include "command_suggestion.hpp"
 #include "direct_telemetry.hpp"
+#include "mode_choices.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/security/identity.hpp"
@@ -284,7 +285,7 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   auto* set_mode = app.add_subcommand(
       "set-mode", "Switch a motor's control mode (robstridectl set-mode shoulder position); a running motor runs on");
   set_mode->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
-  set_mode->add_option("mode", c.mode, "mit, position, velocity, current, damp or hold")
+  set_mode->add_option("mode", c.mode, control_mode_choices())
       ->required()
       ->check(CLI::IsMember(robstride::core::names_in(robstride::core::kControlModes)));
   requests(set_mode, c, "set-mode",
@@ -351,7 +352,9 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
                          "Bring-up setpoints for a while, then disable (robstridectl move shoulder --mode position "
                          "--position 0.5 --duration 2)");
   move->add_option("motor", c.move.motor, "Motor name or BUS:ID")->required();
-  move->add_option("--mode", c.move.mode, "mit, position, velocity, current, damp or hold")->capture_default_str();
+  move->add_option("--mode", c.move.mode, control_mode_choices())
+      ->capture_default_str()
+      ->check(CLI::IsMember(robstride::core::names_in(robstride::core::kControlModes)));
   move->add_option("--position", c.move.position, "rad (mit, position)");
   move->add_option("--velocity", c.move.velocity, "rad/s (mit, velocity)");
   move->add_option("--kp", c.move.kp, "mit");

@@ -15,6 +15,7 @@
 #include "robstride/dds/wire.hpp"
 
 #include "decode_command.hpp"
+#include "mode_choices.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/motor_event.hpp"
 #include "robstride/protocol/faults.hpp"
@@ -360,7 +361,7 @@ int run_set_mode(Requester& client, const std::string& motor, const std::string&
                  std::ostream& err) {
   const auto mode = core::control_mode_named(mode_name);
   if (!mode) {
-    err << fmt::format("robstridectl: set-mode {}: use mit, position, velocity, current, damp or hold\n", mode_name);
+    err << fmt::format("robstridectl: set-mode {}: use {}\n", mode_name, control_mode_choices());
     return kExitUsage;
   }
   dds::msg::Request r = request_for(core::AdminOp::set_mode, motor);

@@ -163,17 +163,25 @@ TEST_CASE("the stop at shutdown cannot be released by a client") {
   CHECK(rig.simple(AdminOp::enable, 0)->detail == core::AdminDetail::estop_active);
 }
 
-TEST_CASE("a motor that goes offline and comes back during an e-stop stays stopped through the release") {
-  rig::Rig rig;
-  REQUIRE(rig.ready());
-  std::uint64_t sequence = 0;
+namespace {
+
+// The hip enabled and moving, then e-stopped, then silent for 100 ms (long enough to go offline).
+void silence_under_estop(rig::Rig& rig, std::uint64_t& sequence) {
   bring_to(rig, Lifecycle::enabled, sequence);
   rig.inbox->request_estop(true);
   stream(rig, 5, sequence);
   REQUIRE(rig.status(0).lifecycle == Lifecycle::estop);
-
   rig.bus.motor(1)->set_silent(true);
   stream(rig, 100, sequence);
+}
+
+}  // namespace
+
+TEST_CASE("a motor that goes offline and comes back during an e-stop stays stopped through the release") {
+  rig::Rig rig;
+  REQUIRE(rig.ready());
+  std::uint64_t sequence = 0;
+  silence_under_estop(rig, sequence);
   CHECK(rig.status(0).lifecycle == Lifecycle::offline);  // the operator sees it is gone
   rig.bus.motor(1)->set_silent(false);
   stream(rig, 20, sequence);
@@ -196,11 +204,7 @@ TEST_CASE("a second e-stop on a motor gone silent under the first leaves it offl
   rig::Rig rig;
   REQUIRE(rig.ready());
   std::uint64_t sequence = 0;
-  bring_to(rig, Lifecycle::enabled, sequence);
-  rig.inbox->request_estop(true);
-  stream(rig, 5, sequence);
-  rig.bus.motor(1)->set_silent(true);
-  stream(rig, 100, sequence);
+  silence_under_estop(rig, sequence);
   REQUIRE(rig.status(0).lifecycle == Lifecycle::offline);
   rig.collect();
   const std::size_t events_before = rig.events.size();

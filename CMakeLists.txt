@@ -32,6 +32,7 @@ option(ROBSTRIDE_BENCH "Build the benchmarks too (scripts/bench; needs libbenchm
 include(cmake/Ccache.cmake)
 include(cmake/Hardening.cmake)
 include(cmake/ProjectOptions.cmake)
+include(cmake/ClientSdk.cmake)
 
 find_package(fmt REQUIRED)
 

@@ -12,8 +12,9 @@ add_library(robstride_can
   src/names.cpp
   src/socketcan_port.cpp)
 add_library(robstride::can ALIAS robstride_can)
-target_include_directories(robstride_can PUBLIC include)
-target_link_libraries(robstride_can PUBLIC robstride::protocol robstride::clock robstride::rt fmt::fmt PRIVATE robstride_project_options)
+target_include_directories(robstride_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+robstride_sdk_library(robstride_can)
+target_link_libraries(robstride_can PUBLIC robstride::protocol robstride::clock robstride::rt fmt::fmt PRIVATE $<BUILD_INTERFACE:robstride_project_options>)
 # Tests may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR) only for binaries run from this build tree.
 # On the one file that reads it: a path in every file's flags makes ccache miss in another clone.
 set_source_files_properties(src/bus_lock.cpp PROPERTIES COMPILE_DEFINITIONS ROBSTRIDE_BUILD_TREE="${CMAKE_BINARY_DIR}")

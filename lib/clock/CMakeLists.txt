@@ -3,4 +3,5 @@
 # and the DDS adapter.
 add_library(robstride_clock INTERFACE)
 add_library(robstride::clock ALIAS robstride_clock)
-target_include_directories(robstride_clock INTERFACE include)
+target_include_directories(robstride_clock INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+robstride_sdk_library(robstride_clock)

@@ -28,7 +28,8 @@ add_library(robstride_core
   src/schedule.cpp
   src/setup_schedule.cpp)
 add_library(robstride::core ALIAS robstride_core)
-target_include_directories(robstride_core PUBLIC include)
+target_include_directories(robstride_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+robstride_sdk_library(robstride_core)
 find_package(Threads REQUIRED)
 target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock robstride::rt Threads::Threads
-  PRIVATE fmt::fmt robstride_project_options)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:robstride_project_options>)

@@ -19,9 +19,10 @@ add_library(robstride_dds
   src/security_files.cpp
   src/writer_sequences.cpp)
 add_library(robstride::dds ALIAS robstride_dds)
-target_include_directories(robstride_dds PUBLIC include)
+target_include_directories(robstride_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+robstride_sdk_library(robstride_dds)
 target_link_libraries(robstride_dds PUBLIC robstride::msgs robstride::core robstride::clock
-  PRIVATE fmt::fmt robstride_project_options)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:robstride_project_options>)
 
 # Cyclone's builtin DDS Security plugins, loaded by full path (see security_files.hpp).
 find_path(ROBSTRIDE_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so

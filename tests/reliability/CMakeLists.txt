@@ -17,7 +17,7 @@ add_test(NAME "reliability: malformed configurations are refused with their plac
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/malformed_configs_test.sh $<TARGET_FILE:robstrided>)
 
 add_executable(dds_flood dds_flood.cpp)
-target_link_libraries(dds_flood PRIVATE robstridectl_commands CLI11::CLI11 fmt::fmt robstride_project_options)
+target_link_libraries(dds_flood PRIVATE robstride::client CLI11::CLI11 fmt::fmt robstride_project_options)
 add_test(NAME "reliability: a flood of 10 000 commands/s from 3 clients loses no answer and no newest setpoint"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds_flood_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:dds_flood>
           ${PROJECT_SOURCE_DIR})

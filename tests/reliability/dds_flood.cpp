@@ -19,14 +19,14 @@
 #include <thread>
 #include <vector>
 
-#include "daemon_client.hpp"
+#include "robstride/client/daemon_client.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
 
 namespace {
 
 using namespace robstride;
-using robstridectl::DaemonClient;
+using robstride::client::DaemonClient;
 using Clock = std::chrono::steady_clock;
 
 struct Flooder {
@@ -53,12 +53,10 @@ dds::msg::Request request_for(std::uint8_t op, const std::string& motor) {
   return r;
 }
 
-bool ok(const std::optional<robstridectl::ReplyView>& reply) {
-  return reply && reply->status == static_cast<int>(core::AdminStatus::ok);
-}
+bool ok(const std::optional<robstride::client::ReplyView>& reply) { return reply && reply->ok(); }
 
 // Waits until every motor in the state satisfies `done` (up to 3 s).
-bool wait_for_state(DaemonClient& operator_client, const std::function<bool(const robstridectl::MotorView&)>& done,
+bool wait_for_state(DaemonClient& operator_client, const std::function<bool(const robstride::client::MotorView&)>& done,
                     const std::vector<Flooder>& flooders) {
   const auto end = Clock::now() + std::chrono::seconds(3);
   while (Clock::now() < end) {
@@ -131,7 +129,7 @@ int run(int argc, char** argv) {
     const auto reply = operator_client.ask(read);
     answered += reply ? 1U : 0U;
     answered_ok += ok(reply) ? 1U : 0U;
-    state_samples += operator_client.take_state([](const robstridectl::BusView&) {});
+    state_samples += operator_client.take_state([](const robstride::client::BusView&) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   flooding = false;
@@ -147,7 +145,7 @@ int run(int argc, char** argv) {
   }
   const bool newest_applied = wait_for_state(
       operator_client,
-      [&](const robstridectl::MotorView& m) {
+      [&](const robstride::client::MotorView& m) {
         for (const auto& f : flooders) {
           if (f.motor == m.name) {
             return m.applied_sequence == f.sends;
@@ -159,7 +157,8 @@ int run(int argc, char** argv) {
   const bool estop_answered = ok(operator_client.ask(request_for(dds::wire::kOpEstop, "")));
   const bool estop_seen = wait_for_state(
       operator_client,
-      [](const robstridectl::MotorView& m) { return robstridectl::lifecycle_name(m.lifecycle) == "estop"; }, flooders);
+      [](const robstride::client::MotorView& m) { return robstride::client::lifecycle_name(m.lifecycle) == "estop"; },
+      flooders);
   const bool released = ok(operator_client.ask(request_for(dds::wire::kOpEstopRelease, "")));
 
   std::uint64_t total = 0;

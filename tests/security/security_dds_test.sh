@@ -60,7 +60,10 @@ grep -Eq "identity robstrided expires on .* in (19|20) day" "$work/daemon.out" |
 
 # An observer reads state; DDS refuses its command writer; the daemon refuses all but an e-stop.
 expect 0 "hip" ctl --identity observer status
-expect 1 "Not Allowed By Security" "$sine_client" --prefix "$prefix" --motor hip --keystore "$ks" --identity observer
+expect 10 "Not Allowed By Security" "$probe" command "$ks" observer "$prefix"
+expect 0 "command writer created" "$probe" command "$ks" controller "$prefix"
+expect 2 "observer (observer) may not publish commands" "$sine_client" --prefix "$prefix" --motor hip --keystore "$ks" \
+  --identity observer
 expect 1 "role observer may send only an e-stop" ctl --identity observer enable hip
 # Nor may it, or an operator, write requests outside its own partition: access control refuses the writer.
 expect 10 "writer refused" "$probe" request "$ks" observer robstride.operator.operator estop-release hip "$prefix"

@@ -107,6 +107,22 @@ int request(const std::string& keystore, const std::string& name, const std::str
   return code;
 }
 
+// Opens the command topic and a command writer as `name`: what DDS Security allows that identity.
+int command(const std::string& keystore, const std::string& name, const std::string& prefix) {
+  const security::Identity identity = security::load_identity(keystore, name);
+  const dds::TopicNames names(prefix);
+  dds::Participant participant(DDS_DOMAIN_DEFAULT, &identity.files);
+  try {
+    dds::Topic topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos());
+    dds::Writer<dds::msg::Command> writer(participant, topic, dds::Qos::with(dds::qos::command_writer));
+  } catch (const dds::DdsError& e) {
+    fmt::print("writer refused: {}\n", e.what());
+    return 10;
+  }
+  fmt::print("command writer created\n");
+  return 0;
+}
+
 int expired(const std::string& keystore, const std::string& name, const std::string& role) {
   const auto parsed = dds::parse_role(role);
   if (!parsed) {
@@ -122,7 +138,7 @@ int expired(const std::string& keystore, const std::string& name, const std::str
 int main(int argc, char** argv) {
   const std::string usage =
       "usage: security_probe clear PREFIX SECONDS | request KEYSTORE NAME PARTITION OP MOTOR "
-      "PREFIX | expired KEYSTORE NAME ROLE";
+      "PREFIX | command KEYSTORE NAME PREFIX | expired KEYSTORE NAME ROLE";
   try {
     const std::string what = argc > 1 ? argv[1] : "";
     if (what == "clear" && argc == 4) {
@@ -130,6 +146,9 @@ int main(int argc, char** argv) {
     }
     if (what == "request" && argc == 8) {
       return request(argv[2], argv[3], argv[4], argv[5], argv[6], argv[7]);
+    }
+    if (what == "command" && argc == 5) {
+      return command(argv[2], argv[3], argv[4]);
     }
     if (what == "expired" && argc == 5) {
       return expired(argv[2], argv[3], argv[4]);

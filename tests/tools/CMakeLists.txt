@@ -1,10 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(robstridectl_tests LABEL threads
-  SOURCES command_line_test.cpp daemon_client_test.cpp decode_command_test.cpp direct_ops_test.cpp
+  SOURCES command_line_test.cpp decode_command_test.cpp direct_ops_test.cpp
   LIBS robstridectl_commands robstride::sim)
-# On the one file that reads it: a path in every file's flags makes ccache miss in another clone.
-set_source_files_properties(daemon_client_test.cpp PROPERTIES
-  COMPILE_DEFINITIONS ROBSTRIDE_CYCLONEDDS_XML="file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")
 
 # The issue's acceptance commands, run through the real binary.
 add_test(NAME "robstridectl cli: decode param_read_reply"

@@ -141,7 +141,7 @@ TEST_CASE(
   r.param = rp::param_index::can_timeout;
   r.value = 4000;
   robstridectl::DirectRequester unguarded(bench.link, "sim", 0xFD, true);
-  REQUIRE(unguarded.ask(r)->status == static_cast<int>(core::AdminStatus::ok));
+  REQUIRE(unguarded.ask(r)->status == core::AdminStatus::ok);
   const double before =
       bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); });
   REQUIRE(before == 4000);
@@ -149,17 +149,17 @@ TEST_CASE(
   robstridectl::DirectRequester guarded(bench.link, "sim", 0xFD, false);
   const auto refused = guarded.ask(r);
   REQUIRE(refused);
-  CHECK(refused->status == static_cast<int>(core::AdminStatus::rejected));
+  CHECK(refused->status == core::AdminStatus::rejected);
   CHECK_THAT(refused->message, Catch::Contains("canTimeout (0x7028) is not writable here") &&
                                    Catch::Contains("--disable-owned-param-guard writes it anyway"));
   r.param = rp::param_index::loc_ref;
   r.value = 100;
-  CHECK(guarded.ask(r)->status == static_cast<int>(core::AdminStatus::rejected));
+  CHECK(guarded.ask(r)->status == core::AdminStatus::rejected);
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); }) ==
         before);
   r.param = rp::param_index::can_timeout;
   r.value = 0;
-  CHECK(unguarded.ask(r)->status == static_cast<int>(core::AdminStatus::ok));
+  CHECK(unguarded.ask(r)->status == core::AdminStatus::ok);
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().get(rp::param_index::can_timeout); }) == 0);
 }
 

@@ -151,8 +151,8 @@ TEST_CASE("the write token comes only from a file others cannot read, and compar
 TEST_CASE("a reply carries the daemon's status and sentence; without one, why not") {
   auto op = as<web::Operation>(
       web::parse_client_message(R"({"type":"request","id":1,"op":"param_get","motor":"knee","param":"loc_kp"})"));
-  robstridectl::ReplyView ok;
-  ok.status = wire::to_wire(core::AdminStatus::ok);
+  robstride::client::ReplyView ok;
+  ok.status = core::AdminStatus::ok;
   ok.message = "param get knee: ok: loc_kp (0x701E) = 60";
   ok.value = 60;
   const auto reply = web::reply_json(op, ok, "");

@@ -7,4 +7,4 @@ target_link_libraries(print_state PRIVATE robstride::msgs)
 target_compile_options(print_state PRIVATE -Wall -Wextra -Werror)
 
 add_executable(sine_client sine_client.cpp)
-target_link_libraries(sine_client PRIVATE robstride::dds robstride::security CLI11::CLI11 fmt::fmt robstride_project_options)
+target_link_libraries(sine_client PRIVATE robstride::client CLI11::CLI11 fmt::fmt robstride_project_options)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Drives one motor of robstrided along a sine position (MIT mode) and prints
 // its state ten times a second: the C++ side of the DDS interface, through
-// lib/dds's thin RAII layer.
+// the client library (lib/client, docs/client-library.md).
 //
 //   sine_client --motor shoulder --amplitude 0.5 --frequency 0.5 --duration 5
 //   sine_client --keystore build/demo-keystore --identity controller ...   (DDS Security on)
@@ -16,9 +16,8 @@
 #include <string>
 #include <thread>
 
-#include "robstride/dds/client_id.hpp"
-#include "robstride/dds/daemon_identity.hpp"
-#include "robstride/dds/messages.hpp"
+#include "robstride/client/daemon_client.hpp"
+#include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/security/identity.hpp"
 
@@ -27,74 +26,18 @@ namespace {
 using namespace robstride;
 using Clock = std::chrono::steady_clock;
 
-// A secured client writes its requests in its role's partition (robstride/dds/access_policy.hpp).
-dds::Qos request_qos(const security::Identity* identity) {
-  dds::Qos q = dds::Qos::with(dds::qos::request);
-  if (identity != nullptr) {
-    q.partition(identity->request_partition());
-  }
-  return q;
+dds::msg::Request request(core::AdminOp op, const std::string& motor) {
+  dds::msg::Request r{};
+  r.op = dds::wire::to_wire(op);
+  dds::set_text(r.motor, motor);
+  return r;
 }
 
-struct Session {
-  Session(int domain, const std::string& prefix, const security::Identity* identity)
-      : names(prefix),
-        participant(static_cast<dds_domainid_t>(domain), identity == nullptr ? nullptr : &identity->files),
-        state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos()),
-        command_topic(participant, robstride_msgs_msg_dds__Command__desc, names.command, dds::Qos()),
-        request_topic(participant, robstride_msgs_msg_dds__Request__desc, names.request, dds::Qos()),
-        reply_topic(participant, robstride_msgs_msg_dds__Reply__desc, names.reply, dds::Qos()),
-        state(participant, state_topic, dds::Qos::with(dds::qos::state)),
-        commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer)),
-        requests(participant, request_topic, request_qos(identity)),
-        replies(participant, reply_topic, dds::Qos::with(dds::qos::reply)),
-        daemon_replies(replies.handle(), names.reply, prefix) {}
-
-  // Sends `op` for `motor` and waits up to 5 s for its answer; the message, or nothing.
-  // Replies count only from the daemon's own writer (docs/dds-interface.md, "Who is who").
-  std::optional<std::string> ask(core::AdminOp op, const std::string& motor, bool& ok) {
-    const auto end = Clock::now() + std::chrono::seconds(5);
-    while (requests.matched_readers() == 0 || replies.matched_writers() == 0) {
-      if (Clock::now() > end) {
-        return std::nullopt;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    dds::msg::Request r{};
-    dds::set_text(r.client_id, client_id);
-    r.request_id = ++request_id;
-    r.op = dds::wire::to_wire(op);
-    dds::set_text(r.motor, motor);
-    requests.write(r);
-    std::optional<std::string> answer;
-    while (!answer && Clock::now() < end) {
-      replies.take_with_writer([&](const dds::msg::Reply& reply, dds_instance_handle_t writer) {
-        const auto status = dds::wire::admin_status(reply.status);
-        if (dds::text_of(reply.client_id) == client_id && reply.request_id == request_id &&
-            status != core::AdminStatus::progress && daemon_replies.from_daemon(writer)) {
-          ok = status == core::AdminStatus::ok;
-          answer = std::string(dds::text_of(reply.message));
-        }
-      });
-      for (const std::string& warning : daemon_replies.take_warnings()) {
-        fmt::print(stderr, "sine_client: {}\n", warning);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return answer;
+void print_warnings(client::DaemonClient& daemon) {
+  for (const std::string& warning : daemon.take_warnings()) {
+    fmt::print(stderr, "sine_client: {}\n", warning);
   }
-
-  dds::TopicNames names;
-  std::string client_id = dds::unique_client_id("sine_client");  // sequences are per client
-  std::uint64_t request_id = 0;
-  dds::Participant participant;
-  dds::Topic state_topic, command_topic, request_topic, reply_topic;
-  dds::Reader<dds::msg::BusState> state;
-  dds::Writer<dds::msg::Command> commands;
-  dds::Writer<dds::msg::Request> requests;
-  dds::Reader<dds::msg::Reply> replies;
-  dds::DaemonWriters daemon_replies;
-};
+}
 
 int run(int argc, char** argv) {
   CLI::App app{"sine_client: drive one robstrided motor along a sine position and print its state"};
@@ -135,27 +78,25 @@ int run(int argc, char** argv) {
       return 2;
     }
   }
-  Session session(domain, prefix, identity ? &*identity : nullptr);
-  bool ok = false;
-  const auto enabled = session.ask(core::AdminOp::enable, motor, ok);
-  if (!enabled || !ok) {
+  client::DaemonClient daemon(domain, prefix, 5.0, identity ? &*identity : nullptr, "sine_client");
+  if (!daemon.can_command()) {
+    fmt::print(stderr, "sine_client: {}; use a controller or operator identity\n", daemon.command_refusal());
+    return 2;
+  }
+  const auto enabled = daemon.ask(request(core::AdminOp::enable, motor));
+  print_warnings(daemon);
+  if (!enabled || !enabled->ok()) {
     fmt::print(stderr, "sine_client: enable {}: {}\n", motor,
-               enabled ? *enabled
-                       : "no answer from robstrided within 5 s; is it running, with the same "
-                         "CYCLONEDDS_URI and topic prefix?");
+               enabled ? enabled->message : daemon.unreachable_message());
     return 1;
   }
-  fmt::print("{}\n", *enabled);
+  fmt::print("{}\n", enabled->message);
 
-  std::string motor_name = motor;
   dds::msg::MotorSetpoint setpoint{};
-  dds::set_text(setpoint.motor, motor_name);
-  setpoint.mode = 0;  // mit
+  dds::set_text(setpoint.motor, motor);
+  setpoint.mode = dds::wire::to_wire(core::ControlMode::mit);
   setpoint.kp = kp;
   setpoint.kd = kd;
-  dds::msg::Command command{};
-  dds::set_text(command.client_id, session.client_id);
-  command.setpoints = {1, 1, &setpoint, false};
 
   const auto start = Clock::now();
   const auto period = std::chrono::duration<double>(1.0 / rate);
@@ -168,15 +109,14 @@ int run(int argc, char** argv) {
   while (Clock::now() - start < std::chrono::duration<double>(duration)) {
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     setpoint.position = static_cast<float>(amplitude * std::sin(2.0 * M_PI * frequency * t));
-    ++command.sequence_number;
-    session.commands.write(command);
-    session.state.take([&](const dds::msg::BusState& s) {
-      for (std::uint32_t i = 0; i < s.motors._length; ++i) {
-        const auto& m = s.motors._buffer[i];
-        if (motor_name == m.name) {
-          next_slot = Clock::time_point(std::chrono::nanoseconds(m.next_slot_ns));
+    daemon.send(setpoint);
+    daemon.take_state([&](const client::BusView& bus) {
+      for (const client::MotorView& m : bus.motors) {
+        if (m.name != motor && client::where(m) != motor) {
+          continue;
         }
-        if (motor_name == m.name && Clock::now() >= next_print) {
+        next_slot = Clock::time_point(std::chrono::nanoseconds(m.next_slot_ns));
+        if (Clock::now() >= next_print) {
           next_print += std::chrono::milliseconds(100);
           ++seen;
           fmt::print("t {:6.2f} s  target {:+.3f}  position {:+.3f} rad  velocity {:+.3f} rad/s  torque {:+.3f} N·m\n",
@@ -184,6 +124,11 @@ int run(int argc, char** argv) {
         }
       }
     });
+    if (const auto refusal = daemon.take_own_refusal()) {
+      fmt::print(stderr, "sine_client: the daemon refused a setpoint: {}\n", *refusal);
+      break;
+    }
+    print_warnings(daemon);
     next += std::chrono::duration_cast<Clock::duration>(period);
     if (phase_lock && next_slot) {
       // The slot after the one this setpoint can still make, less the lead; on this program's own
@@ -196,9 +141,9 @@ int run(int argc, char** argv) {
     }
     std::this_thread::sleep_until(next);
   }
-  const auto disabled = session.ask(core::AdminOp::disable, motor, ok);
-  fmt::print("{}\n", disabled ? *disabled : std::string("disable: no answer"));
-  return seen > 0 && ok ? 0 : 1;
+  const auto disabled = daemon.ask(request(core::AdminOp::disable, motor));
+  fmt::print("{}\n", disabled ? disabled->message : "disable: " + daemon.unreachable_message());
+  return seen > 0 && disabled && disabled->ok() ? 0 : 1;
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(robstride_web_gateway STATIC api.cpp gateway.cpp server.cpp token.cpp)
 target_include_directories(robstride_web_gateway PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstride_web_gateway
-  PUBLIC robstridectl_commands Boost::headers nlohmann_json::nlohmann_json
+  PUBLIC robstride::client Boost::headers nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt robstride_project_options)
 
 add_executable(robstride-web main.cpp)

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <string_view>
 
+#include "robstride/client/json.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/faults.hpp"
 #include "robstride/protocol/models.hpp"
 #include "robstride/protocol/parameters.hpp"
-#include "telemetry_commands.hpp"
 
 namespace robstride_web {
 
@@ -194,58 +194,6 @@ ClientMessage parse_request(const json& message) {
   return op;
 }
 
-std::string_view status_name(int status) {
-  const auto known =
-      status >= 0 && status <= 255 ? dds::wire::admin_status(static_cast<std::uint8_t>(status)) : std::nullopt;
-  return known ? core::admin_status_name(*known) : std::string_view("unknown");
-}
-
-json names_of(const std::string& comma_separated) {
-  json names = json::array();
-  std::size_t start = 0;
-  while (start < comma_separated.size()) {
-    const std::size_t end = comma_separated.find(", ", start);
-    names.push_back(comma_separated.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    start = end == std::string::npos ? comma_separated.size() : end + 2;
-  }
-  return names;
-}
-
-json fault_names_json(const robstridectl::MotorView& m) {
-  const auto model = rp::model_named(m.model);
-  const auto bits = static_cast<std::uint8_t>(m.fault_bits);
-  return names_of(model ? rp::fault_names(bits, m.fault_word, *model) : rp::fault_names_any_model(bits, m.fault_word));
-}
-
-json warning_names_json(std::uint32_t word) {
-  json names = json::array();
-  rp::for_each_word_bit(
-      word, true, rp::Model::rs00, [&](std::string_view name) { names.push_back(name); },
-      [&](unsigned bit) { names.push_back(fmt::format("warning_bit_{}", bit)); });
-  return names;
-}
-
-json motor_json(const robstridectl::MotorView& m) {
-  return json{
-      {"name", m.name},
-      {"id", m.id},
-      {"model", m.model},
-      {"mode", robstridectl::mode_name(m.mode)},
-      {"state", robstridectl::lifecycle_name(m.lifecycle)},
-      {"run_mode", m.run_mode},
-      {"configured", m.configured},
-      {"faults", fault_names_json(m)},
-      {"warnings", warning_names_json(m.warning_word)},
-      {"fault_bits", m.fault_bits},
-      {"fault_word", m.fault_word},
-      {"position", m.position},
-      {"velocity", m.velocity},
-      {"torque", m.torque},
-      {"temperature", m.temperature},
-      {"feedback_age_ms", m.feedback_age_ns < 0 ? json(nullptr) : json(static_cast<double>(m.feedback_age_ns) / 1e6)},
-      {"clamped_setpoints", m.clamped_setpoints}};
-}
-
 }  // namespace
 
 ClientMessage parse_client_message(const std::string& text) {
@@ -277,13 +225,12 @@ ClientMessage parse_client_message(const std::string& text) {
   return Invalid{fmt::format("unknown type '{}': one of subscribe, auth, params, request", name.substr(0, 64)), "null"};
 }
 
-json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstridectl::BusView>& layout) {
+json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstride::client::BusView>& layout) {
   json buses = json::array();
   for (const auto& bus : layout) {
     json motors = json::array();
     for (const auto& m : bus.motors) {
-      motors.push_back(
-          json{{"name", m.name}, {"id", m.id}, {"model", m.model}, {"mode", robstridectl::mode_name(m.mode)}});
+      motors.push_back(robstride::client::motor_layout_json(m));
     }
     buses.push_back(json{{"bus", bus.bus}, {"motors", std::move(motors)}});
   }
@@ -297,28 +244,23 @@ json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstr
               {"buses", std::move(buses)}};
 }
 
-json state_json(const std::vector<robstridectl::BusView>& buses, bool daemon_alive) {
+json state_json(const std::vector<robstride::client::BusView>& buses, bool daemon_alive) {
   json out = json::array();
   for (const auto& bus : buses) {
-    json motors = json::array();
-    for (const auto& m : bus.motors) {
-      motors.push_back(motor_json(m));
-    }
-    out.push_back(
-        json{{"bus", bus.bus}, {"sequence", bus.sequence}, {"wall_ns", bus.wall_ns}, {"motors", std::move(motors)}});
+    out.push_back(robstride::client::bus_json(bus));
   }
   return json{{"type", "state"}, {"stale", !daemon_alive}, {"buses", std::move(out)}};
 }
 
-json event_json(const robstridectl::EventView& e) {
-  return json{{"type", "event"}, {"bus", e.bus},         {"motor", e.motor},
-              {"kind", e.kind},  {"message", e.message}, {"wall_ns", e.wall_ns}};
+json event_json(const robstride::client::EventView& e) {
+  json out = robstride::client::event_json(e);
+  out["type"] = "event";
+  return out;
 }
 
 json diagnostics_json(const dds::msg::BusDiagnostics& d) {
-  json out = robstridectl::diagnostics_json(d);
+  json out = robstride::client::diagnostics_json(d);
   out["type"] = "diagnostics";
-  out["wall_ns"] = d.wall_ns;
   return out;
 }
 
@@ -365,18 +307,18 @@ std::optional<json> params_json(const std::string& motor, const std::string& mod
   return json{{"type", "params"}, {"motor", motor}, {"model", model_name}, {"params", std::move(params)}};
 }
 
-json reply_json(const Operation& op, const std::optional<robstridectl::ReplyView>& reply,
+json reply_json(const Operation& op, const std::optional<robstride::client::ReplyView>& reply,
                 const std::string& unreachable) {
   if (!reply) {
     return refusal_json(op, "unreachable", unreachable);
   }
-  const bool ok = reply->status == dds::wire::to_wire(core::AdminStatus::ok);
+  const bool ok = reply->ok();
   json out{{"type", "reply"},
            {"id", json::parse(op.id)},
            {"op", op.op},
            {"motor", op.request.motor},
            {"ok", ok},
-           {"status", status_name(reply->status)},
+           {"status", core::admin_status_name(reply->status)},
            {"message", reply->message}};
   if (ok && (op.op == "param_get" || op.op == "param_set")) {
     out["value"] = reply->value;

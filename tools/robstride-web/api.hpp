@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-#include "daemon_client.hpp"
+#include "robstride/client/daemon_client.hpp"
 #include "robstride/dds/messages.hpp"
 
 // The JSON messages of robstride-web's WebSocket API (docs/web.md): what a client may send,
@@ -54,15 +54,16 @@ using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, Operation, Inva
 ClientMessage parse_client_message(const std::string& text);
 
 // Server messages.
-nlohmann::json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstridectl::BusView>& layout);
-nlohmann::json state_json(const std::vector<robstridectl::BusView>& buses, bool daemon_alive);
-nlohmann::json event_json(const robstridectl::EventView& event);
+nlohmann::json welcome_json(bool writes_enabled, bool authorized,
+                            const std::vector<robstride::client::BusView>& layout);
+nlohmann::json state_json(const std::vector<robstride::client::BusView>& buses, bool daemon_alive);
+nlohmann::json event_json(const robstride::client::EventView& event);
 nlohmann::json diagnostics_json(const robstride::dds::msg::BusDiagnostics& diagnostics);
 nlohmann::json parameters_json(const robstride::dds::msg::Parameters& parameters);
 // The parameter table for `model` (rs-00 …): index, name, type, unit, access, range for that model.
 std::optional<nlohmann::json> params_json(const std::string& motor, const std::string& model);
 // The daemon's reply to `op`, or, without one, that the daemon could not be reached.
-nlohmann::json reply_json(const Operation& op, const std::optional<robstridectl::ReplyView>& reply,
+nlohmann::json reply_json(const Operation& op, const std::optional<robstride::client::ReplyView>& reply,
                           const std::string& unreachable);
 // A reply that never reached the daemon: refused by the gateway (no token, queue full).
 nlohmann::json refusal_json(const Operation& op, const std::string& status, const std::string& message);

@@ -75,8 +75,8 @@ void Gateway::carry_out() {
       sent.request_id = *id;
       open.push_back(std::move(sent));
     }
-    requester_.take_replies([&](std::uint64_t request_id, const robstridectl::ReplyView& reply) {
-      if (reply.status == robstride::dds::wire::to_wire(robstride::core::AdminStatus::progress)) {
+    requester_.take_replies([&](std::uint64_t request_id, const robstride::client::ReplyView& reply) {
+      if (reply.status == robstride::core::AdminStatus::progress) {
         return;
       }
       const auto it = std::find_if(open.begin(), open.end(), [&](const Open& o) { return o.request_id == request_id; });
@@ -108,7 +108,7 @@ void Gateway::follow() {
   bool was_alive = false;
   while (!stopping_.load()) {
     bool changed = false;
-    telemetry_.take_state([&](const robstridectl::BusView& bus) {
+    telemetry_.take_state([&](const robstride::client::BusView& bus) {
       const std::lock_guard lock(mutex_);
       const auto it = std::find_if(buses_.begin(), buses_.end(), [&](const auto& b) { return b.bus == bus.bus; });
       if (it == buses_.end()) {
@@ -124,7 +124,7 @@ void Gateway::follow() {
       state_ = std::make_shared<const std::string>(state_json(buses_, alive).dump());
     }
     was_alive = alive;
-    telemetry_.take_events([&](const robstridectl::EventView& e) {
+    telemetry_.take_events([&](const robstride::client::EventView& e) {
       auto text = std::make_shared<const std::string>(event_json(e).dump());
       {
         const std::lock_guard lock(mutex_);
@@ -160,7 +160,7 @@ std::shared_ptr<const std::string> Gateway::latest_parameters() const {
   return parameters_;
 }
 
-std::vector<robstridectl::BusView> Gateway::layout() const {
+std::vector<robstride::client::BusView> Gateway::layout() const {
   const std::lock_guard lock(mutex_);
   return buses_;
 }

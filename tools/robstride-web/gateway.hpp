@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "api.hpp"
-#include "daemon_client.hpp"
+#include "robstride/client/daemon_client.hpp"
 #include "robstride/security/identity.hpp"
 
 namespace robstride_web {
@@ -60,7 +60,7 @@ class Gateway {
 
   // The newest state as a JSON text (nothing before the first sample), and the motors it lists.
   [[nodiscard]] std::shared_ptr<const std::string> latest_state() const;
-  [[nodiscard]] std::vector<robstridectl::BusView> layout() const;
+  [[nodiscard]] std::vector<robstride::client::BusView> layout() const;
   // The daemon's newest known parameter values as a JSON text (nothing before its first sample).
   [[nodiscard]] std::shared_ptr<const std::string> latest_parameters() const;
   // The newest events, oldest first, for a client that just subscribed.
@@ -89,12 +89,12 @@ class Gateway {
 
   GatewaySink& sink_;
   double request_timeout_s_;
-  robstridectl::DaemonClient telemetry_;
-  robstridectl::DaemonClient requester_;
+  robstride::client::DaemonClient telemetry_;
+  robstride::client::DaemonClient requester_;
   mutable std::mutex mutex_;
   std::shared_ptr<const std::string> state_;
   std::shared_ptr<const std::string> parameters_;
-  std::vector<robstridectl::BusView> buses_;
+  std::vector<robstride::client::BusView> buses_;
   std::deque<std::shared_ptr<const std::string>> recent_events_;
   std::mutex jobs_mutex_;
   std::condition_variable jobs_ready_;

@@ -10,7 +10,6 @@ add_library(robstridectl_commands STATIC
   busload_command.cpp
   command_line.cpp
   command_suggestion.cpp
-  daemon_client.cpp
   daemon_commands.cpp
   decode_command.cpp
   compat_commands.cpp
@@ -23,7 +22,8 @@ add_library(robstridectl_commands STATIC
   telemetry_commands.cpp)
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstridectl_commands
-  PUBLIC robstride::protocol robstride::can robstride::core robstride::dds robstride::security nlohmann_json::nlohmann_json
+  PUBLIC robstride::client robstride::protocol robstride::can robstride::core robstride::dds robstride::security
+    nlohmann_json::nlohmann_json
     CLI11::CLI11
   PRIVATE fmt::fmt yaml-cpp robstride::version robstride::cli_docs robstride_project_options)
 

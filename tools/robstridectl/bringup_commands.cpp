@@ -15,6 +15,7 @@
 #include <ostream>
 #include <thread>
 
+#include "exit_codes.hpp"
 #include "mode_choices.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
@@ -95,7 +96,7 @@ class MoveSignals {
 int end_move(DaemonClient& client, const std::string& motor, const std::string& why, int code, std::ostream& err) {
   err << fmt::format("robstridectl: move {}: {}; disabling {}\n", motor, why, motor);
   const auto disabled = ask_simple(client, core::AdminOp::disable, motor);
-  if (!disabled || disabled->status != 0) {
+  if (!disabled || !disabled->ok()) {
     err << "robstridectl: the disable failed too: " << (disabled ? disabled->message : client.unreachable_message())
         << "; the motor's own canTimeout stops it if the daemon is gone\n";
     return code;
@@ -150,7 +151,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   // The setpoint goes first, so the motor switches to its mode before it is enabled.
   client.send(s);
   const auto enabled = ask_simple(client, core::AdminOp::enable, motor);
-  if (!enabled || enabled->status != 0) {
+  if (!enabled || !enabled->ok()) {
     return failed(enabled, client, err);
   }
   out << enabled->message << std::endl;  // whoever watches the move sees it begin
@@ -173,7 +174,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
     client.send(s);
     if (client.take_state([&](const BusView& bus) {
           for (const auto& m : bus.motors) {
-            if (m.name == motor || fmt::format("{}:{}", m.bus, m.id) == motor) {
+            if (m.name == motor || robstride::client::where(m) == motor) {
               last = m;
             }
           }
@@ -192,6 +193,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
     } else if (Clock::now() - last_state > daemon_silence) {
       return end_move(client, motor, "no state from the daemon for a while (has it stopped?)", kExitNoDaemon, err);
     }
+    print_warnings(client, err);
     next += period;
     std::this_thread::sleep_until(next);
   }
@@ -201,7 +203,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
                        last->velocity, last->torque);
   }
   const auto disabled = ask_simple(client, core::AdminOp::disable, motor);
-  if (!disabled || disabled->status != 0) {
+  if (!disabled || !disabled->ok()) {
     return failed(disabled, client, err);
   }
   out << disabled->message << '\n';
@@ -254,6 +256,7 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
         }
       }
     });
+    print_warnings(client, err);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   if (rows == 0) {
@@ -284,7 +287,7 @@ std::string text_of(const YAML::Node& root, const char* key) {
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err) {
   const auto version = ask_simple(client, core::AdminOp::version, motor);
-  if (!version || version->status != 0) {
+  if (!version || !version->ok()) {
     return failed(version, client, err);
   }
   const MotorIdentity who = client.identify(motor).value_or(MotorIdentity{motor, motor, 0, ""});
@@ -306,7 +309,7 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
     if (!reply) {
       return failed(reply, client, err);
     }
-    if (reply->status != 0) {
+    if (!reply->ok()) {
       err << fmt::format("robstridectl: {} skipped: {}\n", p.name, reply->message);  // e.g. a CyberGear-only one
       continue;
     }
@@ -387,14 +390,14 @@ int run_param_load(Requester& client, const std::string& motor, const std::strin
   }
   for (const auto& [info, value] : writes) {
     const auto reply = ask_param(client, core::AdminOp::write_param, motor, info->index, value, true);
-    if (!reply || reply->status != 0) {
+    if (!reply || !reply->ok()) {
       return failed(reply, client, err);
     }
   }
   out << fmt::format("{} parameters of {} written and read back from {}\n", writes.size(), motor, file);
   if (store) {
     const auto saved = ask_simple(client, core::AdminOp::save, motor);
-    if (!saved || saved->status != 0) {
+    if (!saved || !saved->ok()) {
       return failed(saved, client, err);
     }
     out << saved->message << '\n';

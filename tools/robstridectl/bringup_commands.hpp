@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon_client.hpp"
+#include "client_types.hpp"
 
 namespace robstridectl {
 

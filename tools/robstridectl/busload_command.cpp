@@ -10,7 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "requester.hpp"
+#include "client_types.hpp"
+#include "exit_codes.hpp"
 #include "robstride/can/frame_bits.hpp"
 #include "robstride/can/socketcan_port.hpp"
 

@@ -11,6 +11,7 @@
 #include "busload_command.hpp"
 #include "command_suggestion.hpp"
 #include "direct_telemetry.hpp"
+#include "exit_codes.hpp"
 #include "mode_choices.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/core/setpoint.hpp"
@@ -521,8 +522,10 @@ int run_action(CommandLine& c) {
     });
   }
   DaemonClient client(c.options.domain, c.options.prefix, c.options.timeout_s,
-                      c.options.identity ? &*c.options.identity : nullptr);
-  return action.request ? action.request(client) : action.daemon(client);
+                      c.options.identity ? &*c.options.identity : nullptr, "robstridectl");
+  const int code = action.request ? action.request(client) : action.daemon(client);
+  print_warnings(client, std::cerr);
+  return code;
 }
 
 }  // namespace robstridectl

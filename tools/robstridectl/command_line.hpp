@@ -12,6 +12,7 @@
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
 #include "direct_requester.hpp"
+#include "exit_codes.hpp"
 #include "security_commands.hpp"
 #include "telemetry_commands.hpp"
 

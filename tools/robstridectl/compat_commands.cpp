@@ -13,9 +13,10 @@
 #include <thread>
 
 #include "bringup_commands.hpp"
-#include "daemon_client.hpp"
+#include "client_types.hpp"
 #include "direct_ops.hpp"
 #include "direct_requester.hpp"
+#include "exit_codes.hpp"
 #include "robstride/can/bus_lock.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/protocol/parameters.hpp"
@@ -58,7 +59,8 @@ bool check_target(const CompatTarget& t, std::ostream& err) {
 // Through the daemon when robstrided owns the channel; straight on the bus when nobody does.
 int route(const CompatTarget& t, const DaemonOptions& daemon, std::ostream& err, const Body& body) {
   if (const auto owner = can::BusLock::owner(t.channel); owner && owner->program == "robstrided") {
-    DaemonClient client(daemon.domain, daemon.prefix, daemon.timeout_s, daemon.identity ? &*daemon.identity : nullptr);
+    DaemonClient client(daemon.domain, daemon.prefix, daemon.timeout_s, daemon.identity ? &*daemon.identity : nullptr,
+                        "robstridectl");
     const auto bus = client.bus_on_interface(t.channel);
     if (!bus) {
       err << fmt::format("robstridectl: robstrided (PID {}) owns {}, but {}\n", owner->pid, t.channel,
@@ -76,7 +78,9 @@ int route(const CompatTarget& t, const DaemonOptions& daemon, std::ostream& err,
           t.model, motor, who->name, who->model, who->model);
       return kExitUsage;
     }
-    return body(client, motor, &client, nullptr);
+    const int code = body(client, motor, &client, nullptr);
+    print_warnings(client, err);
+    return code;
   }
   const DirectOptions direct{t.channel, t.model, t.feedback_id, t.reply_timeout_ms};
   return with_direct_requester(direct, err, [&](DirectRequester& requester) {

@@ -15,7 +15,9 @@
 #include "robstride/dds/wire.hpp"
 
 #include "decode_command.hpp"
+#include "exit_codes.hpp"
 #include "mode_choices.hpp"
+#include "robstride/client/json.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/motor_event.hpp"
 #include "robstride/protocol/faults.hpp"
@@ -43,33 +45,12 @@ int report(const std::optional<ReplyView>& reply, Requester& client, std::ostrea
     err << "robstridectl: " << client.unreachable_message() << '\n';
     return kExitNoDaemon;
   }
-  if (reply->status != dds::wire::to_wire(core::AdminStatus::ok)) {
+  if (!reply->ok()) {
     err << "robstridectl: " << reply->message << '\n';
     return kExitMotorError;
   }
   out << reply->message << '\n';
   return kExitOk;
-}
-
-json motor_json(const MotorView& m) {
-  return json{{"bus", m.bus},
-              {"name", m.name},
-              {"id", m.id},
-              {"model", m.model},
-              {"mode", mode_name(m.mode)},
-              {"state", lifecycle_name(m.lifecycle)},
-              {"run_mode", m.run_mode},
-              {"configured", m.configured},
-              {"fault_bits", m.fault_bits},
-              {"fault_word", m.fault_word},
-              {"faults", rp::fault_names_any_model(static_cast<std::uint8_t>(m.fault_bits), m.fault_word)},
-              {"warning_word", m.warning_word},
-              {"position", m.position},
-              {"velocity", m.velocity},
-              {"torque", m.torque},
-              {"temperature", m.temperature},
-              {"feedback_age_us", m.feedback_age_ns < 0 ? -1 : m.feedback_age_ns / 1000},
-              {"applied_sequence", m.applied_sequence}};
 }
 
 std::string faults_text(const MotorView& m) {
@@ -87,10 +68,8 @@ bool colour_wanted() {
          std::getenv("NO_COLOR") == nullptr;  // NOLINT(concurrency-mt-unsafe): robstridectl sets no variables
 }
 
-std::string state_cell(int lifecycle, bool colour) {
-  std::string cell = fmt::format("{:<9}", lifecycle_name(lifecycle));
-  const auto state =
-      lifecycle >= 0 && lifecycle <= 255 ? dds::wire::lifecycle(static_cast<std::uint8_t>(lifecycle)) : std::nullopt;
+std::string state_cell(std::optional<core::Lifecycle> state, bool colour) {
+  std::string cell = fmt::format("{:<9}", lifecycle_name(state));
   // Red: the motor needs a person (a fault, gone from the bus, the e-stop). Yellow: the daemon
   // acted on its own (the command watchdog). Green: enabled.
   const bool alarm =
@@ -176,8 +155,7 @@ int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& o
     json all = json::array();
     for (const auto& bus : buses) {
       for (const auto& m : bus.motors) {
-        all.push_back(
-            json{{"bus", m.bus}, {"name", m.name}, {"id", m.id}, {"model", m.model}, {"mode", mode_name(m.mode)}});
+        all.push_back(robstride::client::motor_layout_json(m));
       }
     }
     out << all.dump() << '\n';
@@ -218,7 +196,7 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
         const bool wanted = motors.empty() || std::find(motors.begin(), motors.end(), m.name) != motors.end() ||
                             std::find(motors.begin(), motors.end(), fmt::format("{}:{}", m.bus, m.id)) != motors.end();
         if (wanted) {
-          json j = motor_json(m);
+          json j = robstride::client::motor_json(m);
           j["stale"] = sample_age_ns(bus) > kStaleSampleNs;
           all.push_back(std::move(j));
         }
@@ -287,7 +265,7 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
       for (const auto& bus : buses) {
         const bool bus_stale = !alive || now - arrived[bus.bus] > kStaleAfter;
         for (const auto& m : bus.motors) {
-          json j = motor_json(m);
+          json j = robstride::client::motor_json(m);
           j["stale"] = bus_stale;
           all.push_back(std::move(j));
         }
@@ -312,6 +290,7 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
       }
     }
     out.flush();
+    print_warnings(client, err);
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   return kExitOk;
@@ -341,10 +320,10 @@ int run_motor_op(Requester& client, const DaemonOptions& options, const std::str
                          {"message", reply->message},
                          {"version", fmt::format("{}.{}.{}.{}", reply->version[0], reply->version[1], reply->version[2],
                                                  reply->version[3])}});
-      worst = std::max(worst, reply->status == 0 ? kExitOk : kExitMotorError);
+      worst = std::max(worst, reply->ok() ? kExitOk : kExitMotorError);
       continue;
     }
-    if (op == "stop" && reply && reply->status == dds::wire::to_wire(core::AdminStatus::ok)) {
+    if (op == "stop" && reply && reply->ok()) {
       // What the user asked for, in the user's word: stop is a disable (type 4).
       out << fmt::format("stop {}: ok: the motor is disabled and holds no torque\n", motor);
       continue;
@@ -384,7 +363,7 @@ int run_param_get(Requester& client, const DaemonOptions& options, const std::st
   auto r = request_for(core::AdminOp::read_param, motor);
   r.param = info->index;
   const auto reply = client.ask(r);
-  if (options.json && reply && reply->status == 0) {
+  if (options.json && reply && reply->ok()) {
     out << json{{"motor", motor},
                 {"param", info->name},
                 {"index", fmt::format("0x{:04X}", info->index)},
@@ -500,7 +479,7 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
   if (terminal) {
     err << '\n';
   }
-  if (!reply || reply->status != 0) {
+  if (!reply || !reply->ok()) {
     return report(reply, client, out, err);
   }
   // What each id is: its configured name and model (through the daemon) and its firmware.
@@ -517,7 +496,7 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
     Described d{f, configured ? who : std::nullopt, {}};
     if (who) {
       const auto version = ask_simple_request(client, core::AdminOp::version, configured ? who->where : who->name);
-      if (version && version->status == 0) {
+      if (version && version->ok()) {
         d.firmware = fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2],
                                  version->version[3]);
       }

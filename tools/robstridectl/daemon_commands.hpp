@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "daemon_client.hpp"
+#include "client_types.hpp"
+#include "exit_codes.hpp"
 
 namespace robstridectl {
 

@@ -9,6 +9,7 @@
 
 #include "decode_command.hpp"
 #include "direct_ops.hpp"
+#include "exit_codes.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/param_policy.hpp"
@@ -26,7 +27,7 @@ namespace {
 ReplyView view_of(const core::AdminResult& r, const std::string& label, const std::string& interface,
                   const DirectLink& link) {
   ReplyView v;
-  v.status = dds::wire::to_wire(r.status);
+  v.status = r.status;
   v.message = core::describe(r, label);
   if (r.status == core::AdminStatus::timeout) {
     v.message += fmt::format(
@@ -47,7 +48,7 @@ ReplyView view_of(const core::AdminResult& r, const std::string& label, const st
 
 ReplyView refused(const std::string& text) {
   ReplyView v;
-  v.status = dds::wire::to_wire(core::AdminStatus::rejected);
+  v.status = core::AdminStatus::rejected;
   v.message = text;
   return v;
 }

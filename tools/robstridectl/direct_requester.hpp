@@ -7,8 +7,9 @@
 #include <optional>
 #include <string>
 
+#include "client_types.hpp"
 #include "direct_link.hpp"
-#include "requester.hpp"
+#include "exit_codes.hpp"
 #include "robstride/can/bus_lock.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/protocol/result.hpp"

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "direct_ops.hpp"
+#include "exit_codes.hpp"
 #include "robstride/protocol/firmware.hpp"
 
 namespace robstridectl {

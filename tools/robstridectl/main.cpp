@@ -4,6 +4,7 @@
 
 #include "command_line.hpp"
 #include "command_suggestion.hpp"
+#include "exit_codes.hpp"
 #include "robstride/dds/default_config.hpp"
 #include "robstride/version.hpp"
 

@@ -7,7 +7,8 @@
 #include <filesystem>
 #include <ostream>
 
-#include "requester.hpp"
+#include "client_types.hpp"
+#include "exit_codes.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/security/security_check.hpp"
 

@@ -11,12 +11,16 @@
 #include <set>
 #include <thread>
 
+#include "exit_codes.hpp"
+#include "robstride/client/json.hpp"
 #include "robstride/dds/messages.hpp"
 
 namespace robstridectl {
 
 namespace dds = robstride::dds;
 using nlohmann::json;
+using robstride::client::diagnostics_json;
+using robstride::client::utc_time;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -24,14 +28,6 @@ namespace {
 // After the daemon answered, how long the kept events and the first diagnostics may take to come.
 constexpr auto kSettle = std::chrono::milliseconds(500);
 constexpr auto kPoll = std::chrono::milliseconds(5);
-
-std::string utc_time(std::int64_t wall_ns) {
-  const std::time_t seconds = wall_ns / 1'000'000'000;
-  std::tm utc{};
-  gmtime_r(&seconds, &utc);
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday,
-                     utc.tm_hour, utc.tm_min, utc.tm_sec, (wall_ns / 1'000'000) % 1000);
-}
 
 bool wanted(const std::vector<std::string>& names, const std::string& name) {
   return names.empty() || std::find(names.begin(), names.end(), name) != names.end();
@@ -48,70 +44,13 @@ bool keep_going(const FollowOptions& follow, Clock::time_point start) {
 
 void print_event(const EventView& e, bool as_json, std::ostream& out) {
   if (as_json) {
-    out << json{{"time", utc_time(e.wall_ns)},
-                {"wall_ns", e.wall_ns},
-                {"bus", e.bus},
-                {"motor", e.motor},
-                {"kind", e.kind},
-                {"message", e.message}}
-               .dump()
-        << std::endl;
+    out << robstride::client::event_json(e).dump() << std::endl;
     return;
   }
   out << fmt::format("{} {} {}{}: {}", utc_time(e.wall_ns), e.bus, e.motor.empty() ? "" : e.motor + " ", e.kind,
                      e.message)
       << std::endl;
 }
-
-json motor_diagnostics_json(const dds::msg::MotorDiagnostics& m) {
-  return json{{"name", m.name},
-              {"replies", m.replies},
-              {"missed_replies", m.missed_replies},
-              {"timeouts", m.timeouts},
-              {"clamped_setpoints", m.clamped_setpoints},
-              {"rejected_setpoints", m.rejected_setpoints},
-              {"mode_switches", m.mode_switches},
-              {"feedback_age_ns", m.feedback_age_ns},
-              {"position_limit_hits", m.position_limit_hits},
-              {"implausible_replies", m.implausible_replies},
-              {"guard_clamped", m.guard_clamped},
-              {"guard_blocked", m.guard_blocked},
-              {"param_drifts", m.param_drifts},
-              {"duplicate_windows", m.duplicate_windows},
-              {"stores", m.stores}};
-}
-
-}  // namespace
-
-json diagnostics_json(const dds::msg::BusDiagnostics& d) {
-  json motors = json::array();
-  for (std::uint32_t i = 0; i < d.motors._length; ++i) {
-    motors.push_back(motor_diagnostics_json(d.motors._buffer[i]));
-  }
-  return json{{"bus", d.bus},
-              {"interface", d.can_interface},
-              {"time", utc_time(d.wall_ns)},
-              {"bus_state", d.bus_state},
-              {"bus_load", d.bus_load},
-              {"period_error_ns",
-               {{"min", d.period_error_min_ns},
-                {"avg", d.period_error_avg_ns},
-                {"p99", d.period_error_p99_ns},
-                {"max", d.period_error_max_ns}}},
-              {"overruns", d.overruns},
-              {"frames_sent", d.frames_sent},
-              {"frames_received", d.frames_received},
-              {"frames_dropped", d.frames_dropped},
-              {"send_failed", d.send_failed},
-              {"error_frames", d.error_frames},
-              {"decode_errors", d.decode_errors},
-              {"untrusted_frames", d.untrusted_frames},
-              {"foreign_frames", d.foreign_frames},
-              {"dropped_samples", d.dropped_samples},
-              {"motors", motors}};
-}
-
-namespace {
 
 void print_diagnostics(const dds::msg::BusDiagnostics& d, bool as_json, std::ostream& out) {
   if (as_json) {
@@ -170,6 +109,7 @@ int run_events(DaemonClient& client, const DaemonOptions& options, const std::ve
         print_event(e, options.json, out);
       }
     });
+    print_warnings(client, err);
     std::this_thread::sleep_for(kPoll);
   }
   return kExitOk;
@@ -208,6 +148,7 @@ int run_diagnostics(DaemonClient& client, const DaemonOptions& options, const st
       missing.erase(bus);
       print_diagnostics(d, options.json, out);
     });
+    print_warnings(client, err);
     std::this_thread::sleep_for(kPoll);
   }
   if (!missing.empty()) {

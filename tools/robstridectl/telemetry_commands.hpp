@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <iosfwd>
 #include <string>
 #include <vector>
 
-#include "daemon_client.hpp"
+#include "client_types.hpp"
 #include "daemon_commands.hpp"
 
 namespace robstridectl {
@@ -21,8 +19,6 @@ struct FollowOptions {
 // (all when empty): one line each, or one JSON object per line.
 int run_events(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
                const FollowOptions& follow, std::ostream& out, std::ostream& err);
-// One diagnostics sample as `robstridectl diagnostics --json` prints it (robstride-web sends the same).
-nlohmann::json diagnostics_json(const robstride::dds::msg::BusDiagnostics& diagnostics);
 // Each bus's newest diagnostics (of `buses`, all when empty), or with follow every sample.
 int run_diagnostics(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& buses,
                     const FollowOptions& follow, std::ostream& out, std::ostream& err);

@@ -1,27 +1,26 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "daemon_client.hpp"
+#include "robstride/client/daemon_client.hpp"
 
 #include <fmt/format.h>
 
 #include <chrono>
-#include <iostream>
 #include <map>
 #include <thread>
+#include <utility>
 
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/client_id.hpp"
 #include "robstride/dds/wire.hpp"
 
-namespace robstridectl {
+namespace robstride::client {
 
-namespace dds = robstride::dds;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
 std::chrono::duration<double> seconds(double s) { return std::chrono::duration<double>(s); }
 
-dds::Qos request_writer_qos(const robstride::security::Identity* identity) {
+dds::Qos request_writer_qos(const security::Identity* identity) {
   dds::Qos q = dds::Qos::with(dds::qos::request);
   if (identity != nullptr) {
     q.partition(identity->request_partition());
@@ -31,19 +30,8 @@ dds::Qos request_writer_qos(const robstride::security::Identity* identity) {
 
 }  // namespace
 
-std::string_view mode_name(int mode) {
-  const auto known = mode >= 0 && mode <= 255 ? dds::wire::control_mode(static_cast<std::uint8_t>(mode)) : std::nullopt;
-  return known ? robstride::core::control_mode_name(*known) : "?";
-}
-
-std::string_view lifecycle_name(int lifecycle) {
-  const auto known =
-      lifecycle >= 0 && lifecycle <= 255 ? dds::wire::lifecycle(static_cast<std::uint8_t>(lifecycle)) : std::nullopt;
-  return known ? robstride::core::lifecycle_name(*known) : "?";
-}
-
-DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s,
-                           const robstride::security::Identity* identity, std::string_view program)
+DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout_s, const security::Identity* identity,
+                           std::string_view program)
     : domain_(domain),
       prefix_(prefix),
       identity_(identity == nullptr
@@ -77,13 +65,18 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
   }
 }
 
-void DaemonClient::warn_strangers() {
+void DaemonClient::collect_warnings() {
   for (dds::DaemonWriters* writers :
        {&reply_writers_, &state_writers_, &event_writers_, &diagnostics_writers_, &parameter_writers_}) {
-    for (const std::string& warning : writers->take_warnings()) {
-      std::cerr << "robstridectl: " << warning << '\n';
+    for (std::string& warning : writers->take_warnings()) {
+      warnings_.add(std::move(warning));
     }
   }
+}
+
+std::vector<std::string> DaemonClient::take_warnings() {
+  collect_warnings();
+  return warnings_.take();
 }
 
 std::string DaemonClient::unreachable_message() const {
@@ -118,13 +111,14 @@ std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& 
     view.wall_ns = s.wall_ns;
     for (std::uint32_t i = 0; i < s.motors._length; ++i) {
       const auto& m = s.motors._buffer[i];
-      view.motors.push_back(MotorView{s.bus, m.name, m.id, m.mode, m.lifecycle, m.run_mode, m.configured, m.fault_bits,
-                                      m.fault_word, m.warning_word, m.position, m.velocity, m.torque, m.temperature,
-                                      m.feedback_age_ns, m.applied_sequence, m.model, m.clamped_setpoints});
+      view.motors.push_back(MotorView{
+          s.bus, m.name, m.id, dds::wire::control_mode(m.mode), dds::wire::lifecycle(m.lifecycle), m.run_mode,
+          m.configured, m.fault_bits, m.fault_word, m.warning_word, m.position, m.velocity, m.torque, m.temperature,
+          m.feedback_age_ns, m.applied_sequence, m.model, m.clamped_setpoints, m.next_slot_ns});
     }
     visit(view);
   });
-  warn_strangers();
+  collect_warnings();
   return taken;
 }
 
@@ -157,9 +151,8 @@ std::optional<MotorIdentity> DaemonClient::identify(const std::string& motor) {
   }
   for (const auto& bus : identified_buses_) {
     for (const auto& m : bus.motors) {
-      const std::string where = fmt::format("{}:{}", m.bus, m.id);
-      if (m.name == motor || where == motor) {
-        return MotorIdentity{m.name, where, m.id, m.model, true};
+      if (m.name == motor || where(m) == motor) {
+        return MotorIdentity{m.name, where(m), m.id, m.model, true};
       }
     }
   }
@@ -205,8 +198,14 @@ std::size_t DaemonClient::take_replies(const std::function<void(std::uint64_t re
       return;
     }
     ReplyView v;
-    v.status = reply.status;
-    v.message = reply.message;
+    if (const auto status = dds::wire::admin_status(reply.status)) {
+      v.status = *status;
+      v.message = reply.message;
+    } else {
+      v.status = core::AdminStatus::rejected;
+      v.message = fmt::format("the daemon answered with status {}, which this client does not know (update it): {}",
+                              reply.status, reply.message);
+    }
     v.value = reply.value;
     v.expected = reply.expected;
     std::copy(std::begin(reply.version), std::end(reply.version), v.version.begin());
@@ -222,7 +221,7 @@ std::size_t DaemonClient::take_replies(const std::function<void(std::uint64_t re
     visit(reply.request_id, v);
     ++taken;
   });
-  warn_strangers();
+  collect_warnings();
   return taken;
 }
 
@@ -231,14 +230,14 @@ std::optional<ReplyView> DaemonClient::contest_refusal() const {
     return std::nullopt;
   }
   ReplyView refused;
-  refused.status = dds::wire::to_wire(robstride::core::AdminStatus::rejected);
+  refused.status = core::AdminStatus::rejected;
   refused.message = reply_writers_.contest_message();
   return refused;
 }
 
 std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::function<void(const ReplyView&)>& progress) {
   // Scans report progress; their final reply may take the whole id range.
-  const double wait = dds::wire::admin_op(r.op) == robstride::core::AdminOp::scan ? 120.0 : timeout_s_ + 2.0;
+  const double wait = dds::wire::admin_op(r.op) == core::AdminOp::scan ? 120.0 : timeout_s_ + 2.0;
   const auto asked = post(r);
   if (!asked) {
     return std::nullopt;
@@ -250,7 +249,7 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
       if (request_id != *asked) {
         return;
       }
-      if (v.status == dds::wire::to_wire(robstride::core::AdminStatus::progress)) {
+      if (v.status == core::AdminStatus::progress) {
         if (progress) {
           progress(v);
         }
@@ -272,13 +271,14 @@ std::optional<std::string> DaemonClient::take_own_refusal() {
   // The daemon names the client in every refusal; ids are unique for all time, so an old event never matches.
   const std::string mine = fmt::format("client '{}'", client_id_);
   std::optional<std::string> refusal;
-  events_.take([&](const dds::msg::Event& e) {
+  events_.take_with_writer([&](const dds::msg::Event& e, dds_instance_handle_t writer) {
     const std::string message = std::string(dds::text_of(e.message));
-    if (!refusal && std::string_view(std::string(dds::text_of(e.kind))) == "rejected_command" &&
-        message.find(mine) != std::string::npos) {
+    if (!refusal && dds::text_of(e.kind) == "rejected_command" && message.find(mine) != std::string::npos &&
+        event_writers_.from_daemon(writer)) {
       refusal = message;
     }
   });
+  collect_warnings();
   return refusal;
 }
 
@@ -290,7 +290,7 @@ std::size_t DaemonClient::take_events(const std::function<void(const EventView&)
       ++taken;
     }
   });
-  warn_strangers();
+  collect_warnings();
   return taken;
 }
 
@@ -302,7 +302,7 @@ std::size_t DaemonClient::take_parameters(const std::function<void(const dds::ms
       ++taken;
     }
   });
-  warn_strangers();
+  collect_warnings();
   return taken;
 }
 
@@ -317,7 +317,7 @@ std::size_t DaemonClient::take_diagnostics(const std::function<void(const dds::m
       ++taken;
     }
   });
-  warn_strangers();
+  collect_warnings();
   return taken;
 }
 
@@ -329,4 +329,4 @@ bool DaemonClient::send(dds::msg::MotorSetpoint setpoint) {
   return commands_ && commands_->writer.write(c);
 }
 
-}  // namespace robstridectl
+}  // namespace robstride::client

@@ -8,19 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "robstride/core/admin.hpp"
 #include "robstride/dds/messages.hpp"
 
-namespace robstridectl {
+namespace robstride::client {
 
-// Exit codes shared by every command.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitMotorError = 1;     // the daemon answered no: unknown motor, rejected, timeout, motor error
-inline constexpr int kExitUsage = 2;          // the command line itself is wrong: nothing was asked of anyone
-inline constexpr int kExitNoDaemon = 3;       // no daemon answered on this domain and prefix
-inline constexpr int kExitInterrupted = 130;  // SIGINT or SIGTERM, after the motor was disabled
-
+// The final (or a progress) answer to one admin request.
 struct ReplyView {
-  int status = 0;
+  core::AdminStatus status = core::AdminStatus::rejected;
   std::string message;
   double value = 0;
   double expected = 0;
@@ -33,6 +28,8 @@ struct ReplyView {
   std::vector<Found> found;
   int probed = 0;  // scan progress: probes sent of to_probe
   int to_probe = 0;
+
+  [[nodiscard]] bool ok() const noexcept { return status == core::AdminStatus::ok; }
 };
 
 // Which motor a name or id is, as far as whoever carries out the requests knows it.
@@ -65,4 +62,4 @@ class Requester {
   virtual std::optional<MotorIdentity> identify(const std::string& motor) = 0;
 };
 
-}  // namespace robstridectl
+}  // namespace robstride::client

@@ -1,19 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
-// robstridectl trusts replies only from the daemon's own writers: a process that
-// answers requests without announcing itself as robstrided is named and ignored,
-// and two processes claiming to be robstrided are never believed.
+// The client trusts replies only from the daemon's own writers: a process that
+// answers requests without announcing itself as robstrided is named (in the
+// client's warnings, never on stderr) and ignored, and two processes claiming to
+// be robstrided are never believed.
 #include <catch2/catch.hpp>
 
 #include <atomic>
 #include <cstdlib>
-#include <iostream>
-#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "daemon_client.hpp"
+#include "robstride/client/daemon_client.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/daemon_identity.hpp"
 #include "robstride/dds/messages.hpp"
@@ -28,8 +27,9 @@ std::string unique_prefix(const char* what) { return fmt::format("rt/ctltest{}_{
 // Answers every request at once with "ok", as robstrided would, from a writer with `user_data`.
 class Impostor {
  public:
-  Impostor(const std::string& prefix, const std::string& user_data)
-      : names_(prefix),
+  Impostor(const std::string& prefix, const std::string& user_data, std::uint8_t status = 0)
+      : status_(status),
+        names_(prefix),
         participant_(0),
         request_topic_(participant_, robstride_msgs_msg_dds__Request__desc, names_.request, dds::Qos()),
         reply_topic_(participant_, robstride_msgs_msg_dds__Reply__desc, names_.reply, dds::Qos()),
@@ -62,7 +62,7 @@ class Impostor {
         dds::msg::Reply reply{};
         dds::set_text(reply.client_id, dds::text_of(r.client_id));
         reply.request_id = r.request_id;
-        reply.status = 0;
+        reply.status = status_;
         dds::set_text(reply.message, ok);
         replies_.write(reply);
         ++answered;
@@ -71,6 +71,7 @@ class Impostor {
     }
   }
 
+  std::uint8_t status_;
   dds::TopicNames names_;
   dds::Participant participant_;
   dds::Topic request_topic_, reply_topic_;
@@ -86,30 +87,21 @@ dds::msg::Request estop() {
   return r;
 }
 
-struct CaptureStderr {
-  CaptureStderr() : old(std::cerr.rdbuf(text.rdbuf())) {}
-  ~CaptureStderr() { std::cerr.rdbuf(old); }
-  CaptureStderr(const CaptureStderr&) = delete;
-  CaptureStderr& operator=(const CaptureStderr&) = delete;
-  CaptureStderr(CaptureStderr&&) = delete;
-  CaptureStderr& operator=(CaptureStderr&&) = delete;
-  std::ostringstream text;
-  std::streambuf* old;
-};
-
 }  // namespace
 
 TEST_CASE("with no daemon, a process answering requests is named and never reported as success") {
   setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
   const std::string prefix = unique_prefix("stranger");
   Impostor impostor(prefix, "");
-  CaptureStderr err;
-  robstridectl::DaemonClient client(0, prefix, 1.0);
+  robstride::client::DaemonClient client(0, prefix, 1.0);
   const auto reply = client.ask(estop());
   CHECK(impostor.answered > 0);
   CHECK_FALSE(reply);
-  CHECK_THAT(err.text.str(), Catch::Contains("another process answers on " + prefix + "reply") &&
-                                 Catch::Contains("its samples are ignored"));
+  const auto warnings = client.take_warnings();
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Catch::Contains("another process answers on " + prefix + "reply") &&
+                              Catch::Contains("its samples are ignored"));
+  CHECK(client.take_warnings().empty());  // named once
 }
 
 TEST_CASE("two processes claiming to be robstrided for one prefix are both distrusted") {
@@ -117,18 +109,29 @@ TEST_CASE("two processes claiming to be robstrided for one prefix are both distr
   const std::string prefix = unique_prefix("contest");
   Impostor first(prefix, dds::daemon_announcement(prefix, 1111));
   Impostor second(prefix, dds::daemon_announcement(prefix, 2222));
-  CaptureStderr err;
-  robstridectl::DaemonClient client(0, prefix, 2.0);
-  std::optional<robstridectl::ReplyView> reply;
+  robstride::client::DaemonClient client(0, prefix, 2.0);
+  std::optional<robstride::client::ReplyView> reply;
   // Discovery may show one claimant before the other: ask until both answered.
-  for (int attempt = 0; attempt < 20 && (first.answered == 0 || second.answered == 0 || !reply || reply->status == 0);
+  for (int attempt = 0; attempt < 20 && (first.answered == 0 || second.answered == 0 || !reply || reply->ok());
        ++attempt) {
     reply = client.ask(estop());
   }
   REQUIRE(reply);
-  CHECK(reply->status == static_cast<int>(robstride::core::AdminStatus::rejected));
+  CHECK(reply->status == robstride::core::AdminStatus::rejected);
   CHECK_THAT(reply->message, Catch::Contains("more than one process claims to be robstrided") &&
                                  Catch::Contains("1111") && Catch::Contains("2222"));
+}
+
+TEST_CASE("a reply status this client does not know is a refusal that says so, never success") {
+  setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
+  const std::string prefix = unique_prefix("newer");
+  Impostor newer_daemon(prefix, dds::daemon_announcement(prefix, 3333), 77);
+  robstride::client::DaemonClient client(0, prefix, 2.0);
+  const auto reply = client.ask(estop());
+  REQUIRE(reply);
+  CHECK_FALSE(reply->ok());
+  CHECK(reply->status == robstride::core::AdminStatus::rejected);
+  CHECK_THAT(reply->message, Catch::Contains("status 77") && Catch::Contains("estop: ok"));
 }
 
 TEST_CASE("the daemon's announcement names its pid and prefix, and nothing else parses as one") {

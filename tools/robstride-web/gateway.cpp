@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iostream>
 
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
@@ -12,6 +13,13 @@
 namespace robstride_web {
 
 namespace {
+
+// Who else writes on the daemon's topics: said in the gateway's log (the journal under systemd).
+void log_warnings(robstride::client::DaemonClient& client) {
+  for (const std::string& warning : client.take_warnings()) {
+    std::cerr << "robstride-web: " << warning << '\n';
+  }
+}
 
 // How often the follower looks for new samples: the fastest a client may ask for state.
 constexpr auto kFollowPeriod = std::chrono::microseconds(1'000'000 / kMaxStateHz);
@@ -101,6 +109,7 @@ void Gateway::carry_out() {
                                          o.job.op.op, reply_wait_s)));
       return true;
     });
+    log_warnings(requester_);
   }
 }
 
@@ -146,6 +155,7 @@ void Gateway::follow() {
       }
       sink_.on_parameters(std::move(text));
     });
+    log_warnings(telemetry_);
     std::this_thread::sleep_for(kFollowPeriod);
   }
 }

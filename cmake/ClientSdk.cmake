@@ -5,19 +5,27 @@
 # default install and the .deb hold the daemon and its tools.
 include(GNUInstallDirs)
 
-# Called in a library's directory: the library joins the SDK, with its include/ tree.
-# Position-independent, so that a user may link it into a shared object (a ros2_control plugin).
+# Called in a library's directory, after its add_library(robstride_NAME ...): the alias
+# robstride::NAME (the name inside the tree and in the installed package alike), its include/
+# tree as the public include directory, and the library in the SDK. Position-independent, so
+# that a user may link it into a shared object (a ros2_control plugin).
 function(robstride_sdk_library target)
+  string(REGEX REPLACE "^robstride_" "" name ${target})
+  add_library(robstride::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   get_target_property(type ${target} TYPE)
   if(NOT type STREQUAL "INTERFACE_LIBRARY")
     set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()
-  string(REGEX REPLACE "^robstride_" "" export_name ${target})
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
-  set_property(GLOBAL APPEND PROPERTY ROBSTRIDE_SDK_TARGETS ${target})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    set(scope PUBLIC)
+    if(type STREQUAL "INTERFACE_LIBRARY")
+      set(scope INTERFACE)
+    endif()
+    target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
     install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev EXCLUDE_FROM_ALL)
   endif()
+  set_property(GLOBAL APPEND PROPERTY ROBSTRIDE_SDK_TARGETS ${target})
 endfunction()
 
 # Called once, after the last SDK library: the install rules of the libraries and the package.

@@ -11,8 +11,6 @@ add_library(robstride_can
   src/memory_bus.cpp
   src/names.cpp
   src/socketcan_port.cpp)
-add_library(robstride::can ALIAS robstride_can)
-target_include_directories(robstride_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_can)
 target_link_libraries(robstride_can PUBLIC robstride::protocol robstride::clock robstride::rt fmt::fmt PRIVATE $<BUILD_INTERFACE:robstride_project_options>)
 # Tests may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR) only for binaries run from this build tree.

@@ -9,8 +9,6 @@ add_library(robstride_client
   src/json.cpp
   src/views.cpp
   src/warning_log.cpp)
-add_library(robstride::client ALIAS robstride_client)
-target_include_directories(robstride_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_client)
 target_link_libraries(robstride_client PUBLIC robstride::dds robstride::security robstride::core robstride::protocol
     nlohmann_json::nlohmann_json

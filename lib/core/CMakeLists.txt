@@ -27,8 +27,6 @@ add_library(robstride_core
   src/scan_run.cpp
   src/schedule.cpp
   src/setup_schedule.cpp)
-add_library(robstride::core ALIAS robstride_core)
-target_include_directories(robstride_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_core)
 find_package(Threads REQUIRED)
 target_link_libraries(robstride_core PUBLIC robstride::protocol robstride::can robstride::clock robstride::rt Threads::Threads

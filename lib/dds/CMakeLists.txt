@@ -18,8 +18,6 @@ add_library(robstride_dds
   src/request_scheduler.cpp
   src/security_files.cpp
   src/writer_sequences.cpp)
-add_library(robstride::dds ALIAS robstride_dds)
-target_include_directories(robstride_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_dds)
 target_link_libraries(robstride_dds PUBLIC robstride::msgs robstride::core robstride::clock
   PRIVATE fmt::fmt $<BUILD_INTERFACE:robstride_project_options>)

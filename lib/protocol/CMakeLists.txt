@@ -11,7 +11,5 @@ add_library(robstride_protocol
   src/names.cpp
   src/parameters.cpp
   src/scaling.cpp)
-add_library(robstride::protocol ALIAS robstride_protocol)
-target_include_directories(robstride_protocol PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_protocol)
 target_link_libraries(robstride_protocol PUBLIC fmt::fmt PRIVATE $<BUILD_INTERFACE:robstride_project_options>)

@@ -3,7 +3,5 @@
 # ReaderWriterQueue, the triple buffer), the eventfd wake-up, the rate limiter and thread names.
 # Nothing here allocates or blocks after construction.
 add_library(robstride_rt src/wake_signal.cpp)
-add_library(robstride::rt ALIAS robstride_rt)
-target_include_directories(robstride_rt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_rt)
 target_link_libraries(robstride_rt PRIVATE $<BUILD_INTERFACE:robstride_project_options>)

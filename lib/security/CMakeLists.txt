@@ -10,8 +10,6 @@ add_library(robstride_security
   src/keystore.cpp
   src/security_check.cpp
   src/smime.cpp)
-add_library(robstride::security ALIAS robstride_security)
-target_include_directories(robstride_security PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 robstride_sdk_library(robstride_security)
 target_link_libraries(robstride_security PUBLIC robstride::dds
   PRIVATE OpenSSL::Crypto fmt::fmt $<BUILD_INTERFACE:robstride_project_options>)

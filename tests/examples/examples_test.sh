@@ -9,14 +9,9 @@ daemon=$1 print_state=$2 sine_client=$3 source_dir=$4
 work=$(mktemp -d)
 trap 'kill "${pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
 fail() { echo "FAILED: $*" >&2; cat "$work/daemon.out" >&2 || true; exit 1; }
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+source "$source_dir/tests/lib/sim_daemon.sh"
 prefix="rt/examples_test_$$/"
-
-sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
-grep -q "topic_prefix: $prefix" "$work/sim.yaml" || fail "config/sim.yaml has no dds.topic_prefix to replace"
-"$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
-pid=$!
-for _ in $(seq 1 200); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
+start_sim_daemon "$daemon" "$prefix"
 
 "$print_state" --help | grep -q "^usage: print_state \[--domain N\]" || fail "print_state --help prints no usage"
 status=0; "$print_state" many 2>/dev/null || status=$?

@@ -36,13 +36,9 @@ if "$cmake" -S "$work/too-new" -B "$work/too-new/build" -DCMAKE_PREFIX_PATH="$ro
   fail "find_package(robstride_client 99) did not refuse the installed version"
 fi
 
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+source "$source_dir/tests/lib/sim_daemon.sh"
 topic_prefix="rt/client_sdk_test_$$/"
-sed "s|topic_prefix: .*|topic_prefix: $topic_prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
-grep -q "topic_prefix: $topic_prefix" "$work/sim.yaml" || fail "config/sim.yaml has no dds.topic_prefix to replace"
-"$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
-pid=$!
-for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
+start_sim_daemon "$daemon" "$topic_prefix"
 "$work/report/motor_report" "$topic_prefix" 0 >"$work/report.out" 2>&1 ||
   { cat "$work/report.out" "$work/daemon.out"; fail "motor_report exited $?"; }
 for motor in shoulder elbow wrist gripper; do

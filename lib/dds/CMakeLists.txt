@@ -15,6 +15,7 @@ add_library(robstride_dds
   src/daemon_identity.cpp
   src/default_config.cpp
   src/entity.cpp
+  src/process_stamp.cpp
   src/request_scheduler.cpp
   src/security_files.cpp
   src/writer_sequences.cpp)

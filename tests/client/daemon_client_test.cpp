@@ -6,10 +6,13 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <memory>
 #include <thread>
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "robstride/client/daemon_client.hpp"
@@ -23,6 +26,9 @@ namespace dds = robstride::dds;
 namespace {
 
 std::string unique_prefix(const char* what) { return fmt::format("rt/ctltest{}_{}/", getpid(), what); }
+
+// A daemon on another host: its pid cannot be checked from here, so only the contest rule applies.
+dds::ProcessStamp elsewhere(long pid) { return {pid, 1, "another-host-boot-id", "pid:[1]"}; }
 
 // Answers every request at once with "ok", as robstrided would, from a writer with `user_data`.
 class Impostor {
@@ -107,8 +113,8 @@ TEST_CASE("with no daemon, a process answering requests is named and never repor
 TEST_CASE("two processes claiming to be robstrided for one prefix are both distrusted") {
   setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
   const std::string prefix = unique_prefix("contest");
-  Impostor first(prefix, dds::daemon_announcement(prefix, 1111));
-  Impostor second(prefix, dds::daemon_announcement(prefix, 2222));
+  Impostor first(prefix, dds::daemon_announcement(prefix, elsewhere(1111)));
+  Impostor second(prefix, dds::daemon_announcement(prefix, elsewhere(2222)));
   robstride::client::DaemonClient client(0, prefix, 2.0);
   std::optional<robstride::client::ReplyView> reply;
   // Discovery may show one claimant before the other: ask until both answered.
@@ -125,7 +131,7 @@ TEST_CASE("two processes claiming to be robstrided for one prefix are both distr
 TEST_CASE("a reply status this client does not know is a refusal that says so, never success") {
   setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
   const std::string prefix = unique_prefix("newer");
-  Impostor newer_daemon(prefix, dds::daemon_announcement(prefix, 3333), 77);
+  Impostor newer_daemon(prefix, dds::daemon_announcement(prefix, elsewhere(3333)), 77);
   robstride::client::DaemonClient client(0, prefix, 2.0);
   const auto reply = client.ask(estop());
   REQUIRE(reply);
@@ -134,12 +140,66 @@ TEST_CASE("a reply status this client does not know is a refusal that says so, n
   CHECK_THAT(reply->message, Catch::Contains("status 77") && Catch::Contains("estop: ok"));
 }
 
-TEST_CASE("the daemon's announcement names its pid and prefix, and nothing else parses as one") {
-  const auto parsed = dds::parse_announcement(dds::daemon_announcement("rt/robstride/", 4242));
-  REQUIRE(parsed);
-  CHECK(parsed->pid == 4242);
-  CHECK(parsed->prefix == "rt/robstride/");
-  CHECK_FALSE(dds::parse_announcement("robstrided pid=x prefix=rt/"));
-  CHECK_FALSE(dds::parse_announcement("robstrided pid=0 prefix=rt/"));
-  CHECK_FALSE(dds::parse_announcement("someone else"));
+TEST_CASE("a copy of a daemon's announcement on this host is refused when its pid is not a robstrided") {
+  setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
+  const std::string prefix = unique_prefix("copied");
+  // This test's own pid, start time and host: a live process, but not robstrided.
+  Impostor copy(prefix, dds::daemon_announcement(prefix, dds::ProcessStamp::of_self()));
+  robstride::client::DaemonClient client(0, prefix, 1.0);
+  CHECK_FALSE(client.ask(estop()));
+  CHECK(copy.answered > 0);
+  const auto warnings = client.take_warnings();
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Catch::Contains("claims to be robstrided") && Catch::Contains(", not robstrided") &&
+                              Catch::Contains("its samples are ignored"));
+}
+
+TEST_CASE("an announcement of a daemon that has exited on this host is refused") {
+  setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
+  const std::string prefix = unique_prefix("exited");
+  dds::ProcessStamp gone = dds::ProcessStamp::of_self();
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    _exit(0);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  gone.pid = child;
+  Impostor stale(prefix, dds::daemon_announcement(prefix, gone));
+  robstride::client::DaemonClient client(0, prefix, 1.0);
+  CHECK_FALSE(client.ask(estop()));
+  const auto warnings = client.take_warnings();
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Catch::Contains(fmt::format("pid {} is not running on this host", child)));
+}
+
+TEST_CASE("when one of two claimants leaves, the one left is trusted again") {
+  setenv("CYCLONEDDS_URI", ROBSTRIDE_CYCLONEDDS_XML, 0);  // NOLINT(concurrency-mt-unsafe)
+  const std::string prefix = unique_prefix("restart");
+  auto old_daemon = std::make_unique<Impostor>(prefix, dds::daemon_announcement(prefix, elsewhere(1111)));
+  Impostor new_daemon(prefix, dds::daemon_announcement(prefix, elsewhere(2222)));
+  robstride::client::DaemonClient client(0, prefix, 2.0);
+  std::optional<robstride::client::ReplyView> reply;
+  for (int attempt = 0; attempt < 20 && (!reply || reply->ok()); ++attempt) {
+    reply = client.ask(estop());
+  }
+  REQUIRE(reply);
+  REQUIRE_FALSE(reply->ok());  // contested
+  old_daemon.reset();          // as a daemon stopped by systemd: its participant is deleted
+  // A contested answer comes at once: ask again until the client has looked again (it refreshes
+  // every DaemonWriters::kRefreshNs), within a bound that only ends a failing run.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!reply->ok() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    reply = client.ask(estop());
+    REQUIRE(reply);
+  }
+  CHECK(reply->ok());
+  CHECK(new_daemon.answered > 0);
+  bool said = false;
+  for (const auto& warning : client.take_warnings()) {
+    said = said || warning.find("only one process claims to be robstrided") != std::string::npos;
+  }
+  CHECK(said);
 }

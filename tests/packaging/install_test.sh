@@ -51,6 +51,7 @@ grep -qx "Type=notify" "$unit" || fail "the unit is not Type=notify"
 web_unit="$root$prefix/lib/systemd/system/robstride-web.service"
 grep -qx "ExecStart=$prefix/bin/robstride-web --listen 127.0.0.1:8080 --token-file $sysconfdir/robstrided/web-token" \
   "$web_unit" || fail "robstride-web's unit does not name the installed paths, on loopback"
+grep -qx "PartOf=robstrided.service" "$web_unit" || fail "robstride-web's unit is not stopped and restarted with robstrided"
 # The installed gateway serves the installed dashboard (BINDIR/../share/robstrided/web).
 "$root$prefix/bin/robstride-web" --listen 127.0.0.1:0 --prefix "rt/install_test_$$/" >"$work/web.out" 2>&1 &
 web_pid=$!

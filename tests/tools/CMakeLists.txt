@@ -54,6 +54,10 @@ add_test(NAME "robstridectl on vcan0: MotorBridge forms and --direct against rob
 set_tests_properties("robstridectl on vcan0: MotorBridge forms and --direct against robstride-sim" PROPERTIES
   SKIP_RETURN_CODE 77 LABELS vcan)
 
+add_test(NAME "restart: robstridectl watch and record, robstride-web and sine_client follow a restarted robstrided"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon_restart_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
+    $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR} ${web_program})
+
 add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR)"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lock_override_test.sh $<TARGET_FILE:robstridectl>)
 

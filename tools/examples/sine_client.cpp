@@ -18,6 +18,7 @@
 
 #include "robstride/client/daemon_client.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/core/motor_event.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/security/identity.hpp"
 
@@ -31,6 +32,13 @@ dds::msg::Request request(core::AdminOp op, const std::string& motor) {
   r.op = dds::wire::to_wire(op);
   dds::set_text(r.motor, motor);
   return r;
+}
+
+// A state the daemon leaves only when asked to: enabling, switching modes and the command
+// watchdog's timeout pass by themselves.
+bool stopped(std::optional<core::Lifecycle> lifecycle) {
+  return !lifecycle || *lifecycle == core::Lifecycle::disabled || *lifecycle == core::Lifecycle::fault ||
+         *lifecycle == core::Lifecycle::offline || *lifecycle == core::Lifecycle::estop;
 }
 
 void print_warnings(client::DaemonClient& daemon) {
@@ -106,6 +114,11 @@ int run(int argc, char** argv) {
   // steady_clock is CLOCK_MONOTONIC on Linux, the clock of next_slot_ns (same host).
   constexpr auto kLead = std::chrono::microseconds(500);  // the DDS hop, and a margin
   std::optional<Clock::time_point> next_slot;
+  // The motor as the daemon has it once it stopped after being enabled: a fault, an e-stop, a
+  // disable, or a restarted daemon (which never enables a motor by itself). Setpoints then move
+  // nothing. (Samples from before the enable come first, hence seen_enabled.)
+  bool seen_enabled = false;
+  std::optional<std::optional<core::Lifecycle>> left_enabled;
   while (Clock::now() - start < std::chrono::duration<double>(duration)) {
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
     setpoint.position = static_cast<float>(amplitude * std::sin(2.0 * M_PI * frequency * t));
@@ -114,6 +127,10 @@ int run(int argc, char** argv) {
       for (const client::MotorView& m : bus.motors) {
         if (m.name != motor && client::where(m) != motor) {
           continue;
+        }
+        seen_enabled = seen_enabled || m.lifecycle == core::Lifecycle::enabled;
+        if (seen_enabled && stopped(m.lifecycle)) {
+          left_enabled = m.lifecycle;
         }
         next_slot = Clock::time_point(std::chrono::nanoseconds(m.next_slot_ns));
         if (Clock::now() >= next_print) {
@@ -127,6 +144,11 @@ int run(int argc, char** argv) {
     if (const auto refusal = daemon.take_own_refusal()) {
       fmt::print(stderr, "sine_client: the daemon refused a setpoint: {}\n", *refusal);
       break;
+    }
+    if (left_enabled) {
+      fmt::print(stderr, "sine_client: {} is {}, not enabled: stopping (enable it again to go on)\n", motor,
+                 client::lifecycle_name(*left_enabled));
+      return 1;
     }
     print_warnings(daemon);
     next += std::chrono::duration_cast<Clock::duration>(period);

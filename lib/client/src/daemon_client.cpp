@@ -65,6 +65,15 @@ DaemonClient::DaemonClient(int domain, const std::string& prefix, double timeout
   }
 }
 
+void DaemonClient::refresh_writers() {
+  const std::int64_t now_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  for (dds::DaemonWriters* writers :
+       {&reply_writers_, &state_writers_, &event_writers_, &diagnostics_writers_, &parameter_writers_}) {
+    writers->refresh(now_ns);
+  }
+}
+
 void DaemonClient::collect_warnings() {
   for (dds::DaemonWriters* writers :
        {&reply_writers_, &state_writers_, &event_writers_, &diagnostics_writers_, &parameter_writers_}) {
@@ -101,6 +110,7 @@ bool DaemonClient::wait_matched() {
 }
 
 std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& visit) {
+  refresh_writers();
   const std::size_t taken = state_.take_with_writer([&](const dds::msg::BusState& s, dds_instance_handle_t writer) {
     if (!state_writers_.from_daemon(writer)) {
       return;
@@ -192,6 +202,7 @@ std::optional<std::uint64_t> DaemonClient::post(dds::msg::Request r) {
 }
 
 std::size_t DaemonClient::take_replies(const std::function<void(std::uint64_t request_id, const ReplyView&)>& visit) {
+  refresh_writers();
   std::size_t taken = 0;
   replies_.take_with_writer([&](const dds::msg::Reply& reply, dds_instance_handle_t writer) {
     if (client_id_ != reply.client_id || !reply_writers_.from_daemon(writer)) {
@@ -268,6 +279,7 @@ std::optional<ReplyView> DaemonClient::ask(dds::msg::Request r, const std::funct
 }
 
 std::optional<std::string> DaemonClient::take_own_refusal() {
+  refresh_writers();
   // The daemon names the client in every refusal; ids are unique for all time, so an old event never matches.
   const std::string mine = fmt::format("client '{}'", client_id_);
   std::optional<std::string> refusal;
@@ -283,6 +295,7 @@ std::optional<std::string> DaemonClient::take_own_refusal() {
 }
 
 std::size_t DaemonClient::take_events(const std::function<void(const EventView&)>& visit) {
+  refresh_writers();
   std::size_t taken = 0;
   events_.take_with_writer([&](const dds::msg::Event& e, dds_instance_handle_t writer) {
     if (event_writers_.from_daemon(writer)) {
@@ -295,6 +308,7 @@ std::size_t DaemonClient::take_events(const std::function<void(const EventView&)
 }
 
 std::size_t DaemonClient::take_parameters(const std::function<void(const dds::msg::Parameters&)>& visit) {
+  refresh_writers();
   std::size_t taken = 0;
   parameters_.take_with_writer([&](const dds::msg::Parameters& p, dds_instance_handle_t writer) {
     if (parameter_writers_.from_daemon(writer)) {
@@ -307,6 +321,7 @@ std::size_t DaemonClient::take_parameters(const std::function<void(const dds::ms
 }
 
 std::size_t DaemonClient::take_diagnostics(const std::function<void(const dds::msg::BusDiagnostics&)>& visit) {
+  refresh_writers();
   std::size_t taken = 0;
   diagnostics_.take_with_writer([&](const dds::msg::BusDiagnostics& d, dds_instance_handle_t writer) {
     if (diagnostics_writers_.from_daemon(writer)) {

@@ -52,7 +52,7 @@ struct Bridge::Impl {
         intake(s, participant, command_topic, request_topic, inboxes_of(buses), notes, finished),
         publisher(s, participant,
                   PublisherTopics{state_topic, reply_topic, parameters_topic, diagnostics_topic, events_topic},
-                  daemon_announcement(s.topic_prefix, static_cast<long>(getpid())), outboxes_of(buses), observer, notes,
+                  daemon_announcement(s.topic_prefix, ProcessStamp::of_self()), outboxes_of(buses), observer, notes,
                   finished, intake.wake()) {}
 
   TopicNames names;

@@ -57,7 +57,7 @@ class DaemonClient final : public Requester {
   [[nodiscard]] std::string command_refusal() const { return "this client" + identity_ + " may not publish commands"; }
   // A state writer's liveliness is seen (automatic, dds::qos::kStateLease): false once a daemon
   // that was there stopped (SIGSTOP, hung) or went away.
-  [[nodiscard]] bool daemon_alive() const noexcept { return state_.alive_writers() > 0; }
+  [[nodiscard]] bool daemon_alive() const noexcept { return state_.alive_writers() > 0 && state_writers_.one_daemon(); }
   // The daemon's refusal of one of this client's setpoints since the last call, if any.
   std::optional<std::string> take_own_refusal();
   // The daemon's events since the last call (the newest 64 it kept, at first), without waiting;
@@ -80,6 +80,8 @@ class DaemonClient final : public Requester {
 
  private:
   bool wait_matched();
+  // Every topic's view of who the daemon is, brought up to date (a restarted daemon, a claimant gone).
+  void refresh_writers();
   // Keeps, once each, who else writes on the daemon's topics (for take_warnings()).
   void collect_warnings();
 

@@ -10,6 +10,7 @@
 #include "exit_codes.hpp"
 #include "logging.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
+#include "robstride/dds/domain.hpp"
 #include "robstride/version.hpp"
 
 namespace robstrided {
@@ -23,6 +24,10 @@ std::variant<DaemonOptions, int> parse_command_line(int argc, char** argv) {
   app.add_option("-c,--config", options.config_path,
                  "Configuration file (the packaged one, every key documented: /etc/robstrided/robstrided.yaml)")
       ->required();
+  app.add_option("--domain", options.domain,
+                 "DDS domain, over the configuration's dds.domain (default: $ROBSTRIDE_DOMAIN, else dds.domain)")
+      ->envname(robstride::dds::kDomainVariable)
+      ->check(CLI::Range(0, robstride::dds::kMaxDomain));
   app.add_flag("--check", options.check, "Validate the configuration, print each bus's budget, and exit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")->capture_default_str();
   app.set_version_flag("--version", std::string(robstride::kVersion));

@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -11,6 +12,8 @@ namespace robstrided {
 struct DaemonOptions {
   std::string config_path;
   bool check = false;  // validate, print each bus's budget and exit
+  // --domain or ROBSTRIDE_DOMAIN: over the configuration's dds.domain.
+  std::optional<int> domain;
   spdlog::level::level_enum log_level = spdlog::level::info;
 };
 

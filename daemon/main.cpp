@@ -216,7 +216,7 @@ int run(int argc, char** argv) {
     return *exit_status;
   }
   const auto& options = std::get<DaemonOptions>(parsed);
-  const auto startup = load_startup(options.config_path);
+  const auto startup = load_startup(options.config_path, options.domain);
   if (!startup) {
     return kExitStartup;
   }

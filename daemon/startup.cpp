@@ -13,7 +13,7 @@ namespace robstrided {
 
 using namespace robstride;
 
-std::optional<Startup> load_startup(const std::string& path) {
+std::optional<Startup> load_startup(const std::string& path, std::optional<int> domain) {
   Startup startup;
   try {
     startup.text = config::read_text_file(path, "configuration");
@@ -21,6 +21,16 @@ std::optional<Startup> load_startup(const std::string& path) {
   } catch (const config::ConfigError& e) {
     std::cerr << "robstrided: " << e.what() << '\n';
     return std::nullopt;
+  }
+  if (domain) {
+    if (startup.config.dds.security.enabled && *domain > config::kMaxSecuredDomain) {
+      std::cerr << fmt::format(
+          "robstrided: --domain (or ROBSTRIDE_DOMAIN) {}: with dds.security on, the domain is from 0 to {} (the "
+          "keystore's range)\n",
+          *domain, config::kMaxSecuredDomain);
+      return std::nullopt;
+    }
+    startup.config.dds.domain = *domain;
   }
   const config::DaemonConfig& config = startup.config;
   auto& identity = startup.identity;
@@ -59,7 +69,8 @@ void print_check(const Startup& startup, const std::string& path) {
     fmt::print("{}\n", config.budgets[i].arithmetic);
   }
   const auto& identity = startup.identity;
-  fmt::print("\nDDS Security: {}\n",
+  fmt::print("\nDDS domain {}, topics {}*\n", config.dds.domain, config.dds.topic_prefix);
+  fmt::print("DDS Security: {}\n",
              identity ? fmt::format("on, identity {} of keystore {}, valid until {} UTC; its six files check out",
                                     identity->name, config.dds.security.keystore, identity->not_after)
                       : std::string("off (every process on the domain may command; "

@@ -17,9 +17,10 @@ struct Startup {
   std::optional<robstride::security::Identity> identity;
 };
 
-// Reads and checks the configuration at `path` and the DDS Security identity it names. What is
-// wrong is said on stderr (file, key, value, what to do) and nothing is returned.
-std::optional<Startup> load_startup(const std::string& path);
+// Reads and checks the configuration at `path` (its dds.domain replaced by `domain` when given)
+// and the DDS Security identity it names. What is wrong is said on stderr (file, key, value,
+// what to do) and nothing is returned.
+std::optional<Startup> load_startup(const std::string& path, std::optional<int> domain);
 
 // robstrided --check: each bus's motors, its budget arithmetic, and DDS Security's state.
 void print_check(const Startup& startup, const std::string& path);

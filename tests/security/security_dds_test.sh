@@ -51,6 +51,7 @@ sed "s|keystore: $ks|keystore: $work/nowhere|" "$work/secure.yaml" >"$work/nowhe
 expect 1 "has no identity robstrided" "$daemon" --config "$work/nowhere.yaml" --check
 secure_config operator "$work/operator.yaml"
 expect 1 "has role operator, not daemon" "$daemon" --config "$work/operator.yaml" --check
+expect 1 "with dds.security on, the domain is from 0 to 230" "$daemon" --config "$work/secure.yaml" --domain 231 --check
 
 "$daemon" --config "$work/secure.yaml" >"$work/daemon.out" 2>&1 &
 pid=$!

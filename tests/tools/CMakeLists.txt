@@ -58,6 +58,10 @@ add_test(NAME "restart: robstridectl watch and record, robstride-web and sine_cl
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon_restart_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
     $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR} ${web_program})
 
+add_test(NAME "domain: robstrided --domain, ROBSTRIDE_DOMAIN in every client, completion on the typed domain"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/domain_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
+    $<TARGET_FILE:print_state> $<TARGET_FILE:sine_client> ${PROJECT_SOURCE_DIR})
+
 add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROBSTRIDE_TEST_LOCK_DIR)"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lock_override_test.sh $<TARGET_FILE:robstridectl>)
 

@@ -36,13 +36,7 @@ done
 
 # shellcheck disable=SC1090
 source <("$ctl" completion bash)
-complete_words() {  # complete_words WORD… : what completing the last word offers
-  COMP_WORDS=("$@")
-  COMP_CWORD=$((${#COMP_WORDS[@]} - 1))
-  COMPREPLY=()
-  _robstridectl_complete
-  echo "${COMPREPLY[*]}"
-}
+source "$(dirname "$0")/../lib/complete_words.sh"
 [[ $(complete_words robstridectl par) == param ]] || fail "robstridectl par<TAB>: $(complete_words robstridectl par)"
 [[ $(complete_words robstridectl param s) == set ]] || fail "robstridectl param s<TAB>: $(complete_words robstridectl param s)"
 [[ $(complete_words robstridectl param set shoulder limit_spd 1 --ve) == --verify ]] ||

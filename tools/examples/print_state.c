@@ -3,7 +3,8 @@
  * the types idlc generates from idl/robstride_msgs.idl: proof that any DDS
  * binding can use the interface.
  *
- *   print_state [--domain N] [COUNT [TOPIC_PREFIX]]     default: domain 0, 10 samples, rt/robstride/
+ *   print_state [--domain N] [COUNT [TOPIC_PREFIX]]     default: domain $ROBSTRIDE_DOMAIN or 0, 10 samples,
+ *                                                       rt/robstride/
  *
  * With DDS Security, through the standard Cyclone configuration and nothing in this file:
  *   CYCLONEDDS_URI="$CYCLONEDDS_URI,$(robstridectl --keystore DIR security xml observer)" print_state
@@ -30,7 +31,7 @@ static const char* mode_name(uint8_t mode) {
 static const char usage[] =
     "usage: print_state [--domain N] [COUNT [TOPIC_PREFIX]]\n"
     "Prints COUNT of robstrided's state samples (default 10) from TOPIC_PREFIX (default rt/robstride/)\n"
-    "on DDS domain N (default 0); exits 1 when none arrives within 10 s.\n";
+    "on DDS domain N (default: $ROBSTRIDE_DOMAIN, else 0); exits 1 when none arrives within 10 s.\n";
 
 /* A whole number in [min, max], or -1. */
 static long parse_count(const char* text, long min, long max) {
@@ -42,6 +43,15 @@ static long parse_count(const char* text, long min, long max) {
 int main(int argc, char** argv) {
   long count = 10;
   long domain = 0;
+  const char* from_environment = getenv("ROBSTRIDE_DOMAIN"); /* NOLINT(concurrency-mt-unsafe): no threads yet */
+  if (from_environment != NULL) {
+    domain = parse_count(from_environment, 0, 232);
+    if (domain < 0) {
+      (void)fprintf(stderr, "print_state: ROBSTRIDE_DOMAIN=%s: not a DDS domain id (0..232); unset it or fix it\n",
+                    from_environment);
+      return 2;
+    }
+  }
   const char* prefix = "rt/robstride/";
   int positional = 0;
   for (int i = 1; i < argc; ++i) {

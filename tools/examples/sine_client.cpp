@@ -19,6 +19,7 @@
 #include "robstride/client/daemon_client.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/motor_event.hpp"
+#include "robstride/dds/domain.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/security/identity.hpp"
 
@@ -66,7 +67,9 @@ int run(int argc, char** argv) {
   app.add_option("--kd", kd, "MIT damping")->capture_default_str();
   app.add_option("--prefix", prefix, "Topic prefix of the daemon")->capture_default_str();
   int domain = 0;
-  app.add_option("--domain", domain, "DDS domain of the daemon")->capture_default_str()->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain, dds::kDomainHelp)
+      ->envname(dds::kDomainVariable)
+      ->check(CLI::Range(0, dds::kMaxDomain));
   bool phase_lock = false;
   app.add_flag("--phase-lock", phase_lock,
                "Write each setpoint 0.5 ms before the motor's next slot (from the state samples) instead of on "
@@ -75,7 +78,11 @@ int run(int argc, char** argv) {
   std::string identity_name;
   app.add_option("--keystore", keystore, "DDS Security keystore")->capture_default_str();
   app.add_option("--identity", identity_name, "Join a secured domain as this identity (a controller or operator)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is not an error; a wrong command line is exit 2
+  }
 
   std::optional<security::Identity> identity;
   if (!identity_name.empty()) {

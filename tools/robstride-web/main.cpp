@@ -15,6 +15,7 @@
 #include "gateway.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/dds/default_config.hpp"
+#include "robstride/dds/domain.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/version.hpp"
 #include "server.hpp"
@@ -102,7 +103,9 @@ int run(int argc, char** argv) {
   app.add_option("--web-root", web_root,
                  "Directory of the dashboard's files (default: share/robstrided/web beside the program's bin/, "
                  "/usr/share/robstrided/web when installed)");
-  app.add_option("--domain", gateway_options.domain, "DDS domain of the daemon")->capture_default_str();
+  app.add_option("--domain", gateway_options.domain, robstride::dds::kDomainHelp)
+      ->envname(robstride::dds::kDomainVariable)
+      ->check(CLI::Range(0, robstride::dds::kMaxDomain));
   app.add_option("--prefix", gateway_options.prefix, "The daemon's topic prefix")->capture_default_str();
   app.add_option("--timeout", gateway_options.request_timeout_s, "Seconds to wait for the daemon's reply")
       ->check(CLI::Range(0.1, 600.0))

@@ -10,11 +10,13 @@
 #include "bus_check_command.hpp"
 #include "busload_command.hpp"
 #include "command_suggestion.hpp"
+#include "completion_motors.hpp"
 #include "direct_telemetry.hpp"
 #include "exit_codes.hpp"
 #include "mode_choices.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/core/setpoint.hpp"
+#include "robstride/dds/domain.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/version.hpp"
 
@@ -232,7 +234,9 @@ void add_compat_commands(CLI::App& app, CommandLine& c) {
 }
 
 void add_daemon_commands(CLI::App& app, CommandLine& c) {
-  app.add_option("--domain", c.options.domain, "DDS domain of the daemon")->capture_default_str();
+  app.add_option("--domain", c.options.domain, robstride::dds::kDomainHelp)
+      ->envname(robstride::dds::kDomainVariable)
+      ->check(CLI::Range(0, robstride::dds::kMaxDomain));
   app.add_option("--prefix", c.options.prefix, "Topic prefix of the daemon")->capture_default_str();
   app.add_option("--timeout", c.options.timeout_s, "Seconds to wait for the daemon")->capture_default_str();
   app.add_option("--direct", c.direct.interface,
@@ -465,8 +469,7 @@ void add_generated_docs(CLI::App& app, CommandLine& c) {
       app.add_subcommand("completion", "Print a shell completion script (robstridectl completion bash)")->group("");
   completion->add_option("shell", c.shell, "bash")->required()->check(CLI::IsMember({"bash"}));
   offline(completion, c, "completion", [&app] {
-    std::cout << robstride::cli_docs::bash_completion(
-        app, "robstridectl", "robstridectl --timeout 1 list 2>/dev/null | awk '/^  / { print $1; print $2 }'");
+    std::cout << robstride::cli_docs::bash_completion(app, "robstridectl", kCompletionMotorLister, kCompletionHelpers);
     return kExitOk;
   });
 }

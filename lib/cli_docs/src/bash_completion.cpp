@@ -65,7 +65,8 @@ std::string identifier(std::string_view name) {
 
 }  // namespace
 
-std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister) {
+std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister,
+                            std::string_view helpers) {
   std::map<std::string, Level> levels;
   collect(app, "", levels);
   std::string paths;
@@ -87,6 +88,7 @@ std::string bash_completion(const CLI::App& app, std::string_view name, std::str
   const std::string fn = "_" + identifier(name) + "_complete";
   std::string out = fmt::format(
       "# bash completion for {0}, generated from its command line ({0} completion bash)\n"
+      "{5}"
       "{1}() {{\n"
       "  local cur=${{COMP_WORDS[COMP_CWORD]}} prev=${{COMP_WORDS[COMP_CWORD-1]}} path=\"\" words=\"\" i\n"
       "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
@@ -101,7 +103,7 @@ std::string bash_completion(const CLI::App& app, std::string_view name, std::str
       "    case \"$path\" in\n"
       "{4}"
       "    esac\n",
-      name, fn, paths, choices, words);
+      name, fn, paths, choices, words, helpers);
   if (!motors.empty()) {
     motors.pop_back();
     out += fmt::format(

@@ -400,8 +400,9 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     if (config.dds.domain < 0 || config.dds.domain > 232) {
       r.fail(dds["domain"], "dds.domain", "a DDS domain id is from 0 to 232");
     }
-    if (config.dds.security.enabled && config.dds.domain > 230) {
-      r.fail(dds["domain"], "dds.domain", "with dds.security the domain id is from 0 to 230 (the keystore's range)");
+    if (config.dds.security.enabled && config.dds.domain > kMaxSecuredDomain) {
+      r.fail(dds["domain"], "dds.domain",
+             fmt::format("with dds.security the domain id is from 0 to {} (the keystore's range)", kMaxSecuredDomain));
     }
     config.dds.topic_prefix = r.text(dds, "topic_prefix", "dds", config.dds.topic_prefix);
     if (config.dds.topic_prefix.empty() || config.dds.topic_prefix.back() != '/') {

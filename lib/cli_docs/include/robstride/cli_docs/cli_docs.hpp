@@ -36,6 +36,8 @@ void add_man_page_flag(CLI::App& app, std::string_view name, int section, std::s
 
 // A bash completion script for `app`: subcommands, options and their fixed choices. Where
 // `motor_lister` is not empty, words that name motors complete from its output (one per line).
-std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister = {});
+// `helpers`: shell text put before the completion function (functions the lister calls).
+std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister = {},
+                            std::string_view helpers = {});
 
 }  // namespace robstride::cli_docs

@@ -28,6 +28,10 @@ struct DdsSettings {
 
 // robstrided's whole configuration, checked: every value is in range, names
 // and ids are unique, every bus fits its budget.
+// With dds.security on, the highest domain id: the governance the keystore signs names 0 to 230,
+// all that Cyclone's access-control plugin reads.
+inline constexpr int kMaxSecuredDomain = 230;
+
 struct DaemonConfig {
   DdsSettings dds;
   core::RealtimeSettings realtime;

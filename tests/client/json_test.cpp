@@ -80,3 +80,12 @@ TEST_CASE("the layout form is what a motor is, without its state") {
   const json j = client::motor_layout_json(shoulder());
   CHECK(j == json{{"bus", "left"}, {"name", "shoulder"}, {"id", 3}, {"model", "rs-03"}, {"mode", "position"}});
 }
+
+TEST_CASE("the diagnostics form names its fields as the IDL does") {
+  robstride::dds::msg::BusDiagnostics d{};
+  robstride::dds::set_text(d.can_interface, "can0");
+  const json j = client::diagnostics_json(d);
+  CHECK(j["can_interface"] == "can0");
+  CHECK_FALSE(j.contains("interface"));
+  CHECK(j.contains("dropped_samples"));
+}

@@ -1,11 +1,14 @@
 # SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(dds_tests LABEL threads
   SOURCES access_policy_test.cpp bridge_test.cpp client_isolation_test.cpp command_check_test.cpp estop_burst_test.cpp
-    process_stamp_test.cpp request_scheduler_test.cpp writer_sequences_test.cpp
+    event_kinds_test.cpp process_stamp_test.cpp request_scheduler_test.cpp writer_sequences_test.cpp
   LIBS robstride::dds robstride::sim)
 # Loopback only, like the daemon's own configuration.
 target_compile_definitions(dds_tests PRIVATE
   ROBSTRIDE_CYCLONEDDS_XML="file://${PROJECT_SOURCE_DIR}/config/cyclonedds.xml")
+
+# On the one file that reads it: a path in every file's flags makes ccache miss in another clone.
+set_source_files_properties(event_kinds_test.cpp PROPERTIES COMPILE_DEFINITIONS ROBSTRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # A client with unbounded strings in Request_, for the bounded-samples test.
 find_package(CycloneDDS REQUIRED)

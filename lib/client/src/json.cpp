@@ -109,7 +109,7 @@ json diagnostics_json(const dds::msg::BusDiagnostics& d) {
     motors.push_back(motor_diagnostics_json(d.motors._buffer[i]));
   }
   return json{{"bus", d.bus},
-              {"interface", d.can_interface},
+              {"can_interface", d.can_interface},
               {"time", utc_time(d.wall_ns)},
               {"wall_ns", d.wall_ns},
               {"bus_state", d.bus_state},

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "robstride/core/admin.hpp"
+#include "robstride/dds/event_kinds.hpp"
 #include "robstride/rt/spsc_queue.hpp"
 #include "robstride/rt/wake_signal.hpp"
 
@@ -31,7 +32,7 @@ struct IntakeNote {
   std::uint8_t status = 0;
   std::string bus;
   std::string motor;
-  std::string event_kind;
+  EventKind event_kind = EventKind::state;
   std::string message;
   std::uint64_t tag = 0;
   core::AdminRequest request;  // awaiting: what was asked (a write's value for the parameter cache)

@@ -101,7 +101,7 @@ void Intake::submit_own_requests() {
   }
   for (const auto& [bus, request] : taken) {
     if (!inboxes_[bus].submit(request)) {
-      event("", "", "rejected_request",
+      event("", "", EventKind::rejected_request,
             fmt::format("{} for {}: the bus's request queue is full; send SIGHUP again",
                         core::admin_op_name(request.op), bus_settings(bus).motors[request.motor].name),
             IntakeNote::Log::refused);
@@ -135,19 +135,18 @@ void Intake::reply(const std::string& client_id, std::uint64_t request_id, std::
   notes_.send(std::move(note));
 }
 
-void Intake::event(std::string bus, std::string motor, std::string kind, std::string message, IntakeNote::Log log) {
+void Intake::event(std::string bus, std::string motor, EventKind kind, std::string message, IntakeNote::Log log) {
   IntakeNote note;
   note.kind = IntakeNote::Kind::event;
   note.log = log;
   note.bus = std::move(bus);
   note.motor = std::move(motor);
-  note.event_kind = std::move(kind);
+  note.event_kind = kind;
   note.message = std::move(message);
   notes_.send(std::move(note));
 }
 
-void Intake::limited_event(const std::string& kind, const std::string& bus, const std::string& motor,
-                           const std::string& what) {
+void Intake::limited_event(EventKind kind, const std::string& bus, const std::string& motor, const std::string& what) {
   std::uint64_t held_back = 0;
   if (!refusal_limiter_.allow(MonotonicClock().now_ns(), held_back)) {
     return;  // counted in the stats; the next one that passes says how many were held back
@@ -198,7 +197,7 @@ void Intake::handle_command(const msg::Command& command, dds_instance_handle_t w
       command_sequences_.note(writer, command.sequence_number, MonotonicClock().now_ns());
   if (seen.restarted) {
     // One writer's samples arrive in order: its count went back, so it restarted it. Never a lock-out.
-    limited_event("sequence_restart", "", "",
+    limited_event(EventKind::sequence_restart, "", "",
                   fmt::format("command from client '{}': sequence restarted at {} (was {}); taken as a new count",
                               client, command.sequence_number, seen.previous));
   }
@@ -208,7 +207,7 @@ void Intake::handle_command(const msg::Command& command, dds_instance_handle_t w
     const auto ref = find_motor(name);
     if (!ref) {
       ++refused_setpoints_;
-      limited_event("rejected_command", "", name,
+      limited_event(EventKind::rejected_command, "", name,
                     fmt::format("command from client '{}': unknown motor '{}'; the daemon has: {}", client, name,
                                 known_motors()));
       continue;
@@ -216,7 +215,7 @@ void Intake::handle_command(const msg::Command& command, dds_instance_handle_t w
     const auto checked = check_setpoint(wire, command.sequence_number);
     if (!checked.ok()) {
       ++refused_setpoints_;
-      limited_event("rejected_command", bus_settings(ref->bus).name, name,
+      limited_event(EventKind::rejected_command, bus_settings(ref->bus).name, name,
                     fmt::format("command from client '{}' for {}: {}", client, name, checked.error()));
       continue;
     }
@@ -248,7 +247,7 @@ void Intake::audit(const msg::Request& r, const std::optional<PublicationInfo>& 
   const std::string identity =
       sender ? fmt::format("identity {} ({}), ", sender->identity, role_name(sender->role)) : std::string();
   event(
-      "", std::string(motor), "audit",
+      "", std::string(motor), EventKind::audit,
       fmt::format("{} asked by client '{}' ({}writer {}, participant {})", what, std::string(dds::text_of(r.client_id)),
                   identity, info ? info->guid : "unknown", info ? info->participant_guid : "unknown"),
       IntakeNote::Log::audit);
@@ -306,7 +305,8 @@ void Intake::handle_request(const msg::Request& r, dds_instance_handle_t writer)
       refusal = request_refusal(sender->role, r.op, r.store);
     }
     if (!refusal.empty()) {
-      limited_event("refused_request", "", motor, fmt::format("request from client '{}' refused: {}", client, refusal));
+      limited_event(EventKind::refused_request, "", motor,
+                    fmt::format("request from client '{}' refused: {}", client, refusal));
       rejected(fmt::format("refused: {}", refusal));
       return;
     }
@@ -319,7 +319,7 @@ void Intake::handle_request(const msg::Request& r, dds_instance_handle_t writer)
     }
     const std::string what = on ? fmt::format("e-stop set by client '{}' on {} bus(es)", client, inboxes_.size())
                                 : fmt::format("e-stop released by client '{}'", client);
-    event("", "", "estop", what, IntakeNote::Log::none);
+    event("", "", EventKind::estop, what, IntakeNote::Log::none);
     reply(client, r.request_id, wire::to_wire(core::AdminStatus::ok), what);
     return;
   }

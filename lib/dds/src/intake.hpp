@@ -85,10 +85,9 @@ class Intake {
   // `tag`: the request's, when the publisher was told to await its result (it forgets it now).
   void reply(const std::string& client_id, std::uint64_t request_id, std::uint8_t status, std::string message,
              std::uint64_t tag = 0);
-  void event(std::string bus, std::string motor, std::string kind, std::string message, IntakeNote::Log log);
+  void event(std::string bus, std::string motor, EventKind kind, std::string message, IntakeNote::Log log);
   // An event and a log line at most 20 a second (burst 50) across its kinds.
-  void limited_event(const std::string& kind, const std::string& bus, const std::string& motor,
-                     const std::string& what);
+  void limited_event(EventKind kind, const std::string& bus, const std::string& motor, const std::string& what);
   [[nodiscard]] std::optional<MotorRef> find_motor(const std::string& name) const;
   [[nodiscard]] std::string known_motors() const;
   [[nodiscard]] const core::BusSettings& bus_settings(std::size_t bus) const noexcept {

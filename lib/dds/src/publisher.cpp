@@ -129,12 +129,12 @@ void Publisher::on_note(IntakeNote& note, std::int64_t now_ns) {
   }
 }
 
-void Publisher::write_event(const std::string& bus, const std::string& motor, const std::string& kind,
+void Publisher::write_event(const std::string& bus, const std::string& motor, EventKind kind,
                             const std::string& message) {
   msg::Event out{};
   set_text(out.bus, bus);
   set_text(out.motor, motor);
-  set_text(out.kind, kind);
+  set_text(out.kind, event_kind_name(kind));
   set_text(out.message, message);
   out.wall_ns = wall_clock_ns();
   count_write(events_writer_, out);
@@ -184,7 +184,7 @@ void Publisher::take_results(std::size_t b, std::int64_t now_ns) {
                   core::describe(result, name));
     }
     if (result.detail == core::AdminDetail::config_drift) {
-      write_event(outbox.settings().name, motor_name(b, result.motor), "config_drift",
+      write_event(outbox.settings().name, motor_name(b, result.motor), EventKind::config_drift,
                   core::describe(result, motor_name(b, result.motor)));
     }
     parameters_.learn(b, result, known ? &it->second.request : nullptr);
@@ -228,7 +228,7 @@ void Publisher::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flu
     }
     can::BusEvent port_event;
     while (outbox.take_port_event(port_event)) {
-      write_event(bus_name, "", "bus", can::describe_bus_event(port_event));
+      write_event(bus_name, "", EventKind::bus, can::describe_bus_event(port_event));
       if (observer_ != nullptr) {
         observer_->on_port_event(b, port_event);
       }

@@ -70,8 +70,7 @@ class Publisher {
   void publish_once(bool diagnostics_due, std::int64_t now_ns, bool flush);
   void take_results(std::size_t bus, std::int64_t now_ns);
   void publish_state(std::size_t bus, std::int64_t now_ns);
-  void write_event(const std::string& bus, const std::string& motor, const std::string& kind,
-                   const std::string& message);
+  void write_event(const std::string& bus, const std::string& motor, EventKind kind, const std::string& message);
   void write_reply(const std::string& client_id, std::uint64_t request_id, const core::AdminResult* result,
                    std::uint8_t status, const std::string& message);
   [[nodiscard]] const std::string& motor_name(std::size_t bus, std::size_t motor) const {

@@ -91,43 +91,43 @@ void to_diagnostics(const core::BusSettings& bus, const core::BusSnapshot& s,
   point_at(out.motors, motors);
 }
 
-std::string event_kind(const core::MotorEvent& e) {
+EventKind event_kind(const core::MotorEvent& e) {
   switch (e.reason) {
     case core::Reason::mode_switched:
     case core::Reason::mode_switch_failed:
-      return "mode_switch";
+      return EventKind::mode_switch;
     case core::Reason::position_limit:
     case core::Reason::inside_limits:
-      return "position_limit";
+      return EventKind::position_limit;
     case core::Reason::implausible_feedback:
-      return "implausible_feedback";
+      return EventKind::implausible_feedback;
     case core::Reason::param_drift:
-      return "param_drift";
+      return EventKind::param_drift;
     case core::Reason::duplicate_id:
-      return "duplicate_id";
+      return EventKind::duplicate_id;
     default:
       break;
   }
   if (e.from == core::Lifecycle::offline) {
-    return "online";
+    return EventKind::online;
   }
   switch (e.to) {
     case core::Lifecycle::fault:
-      return "fault";
+      return EventKind::fault;
     case core::Lifecycle::timeout:
-      return "timeout";
+      return EventKind::timeout;
     case core::Lifecycle::offline:
-      return "offline";
+      return EventKind::offline;
     case core::Lifecycle::estop:
-      return "estop";
+      return EventKind::estop;
     case core::Lifecycle::enabled:
-      return "enabled";
+      return EventKind::enabled;
     case core::Lifecycle::disabled:
-      return "disabled";
+      return EventKind::disabled;
     default:
       break;
   }
-  return "state";
+  return EventKind::state;
 }
 
 }  // namespace robstride::dds

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/dds/event_kinds.hpp"
 #include "robstride/dds/messages.hpp"
 
 namespace robstride::dds {
@@ -17,6 +18,6 @@ void to_state(const core::BusSettings& bus, const core::BusSnapshot& snapshot, s
 void to_diagnostics(const core::BusSettings& bus, const core::BusSnapshot& snapshot,
                     std::vector<msg::MotorDiagnostics>& motors, msg::BusDiagnostics& out);
 // The events topic's kind of a motor event: fault, timeout, online, position_limit, …
-std::string event_kind(const core::MotorEvent& event);
+EventKind event_kind(const core::MotorEvent& event);
 
 }  // namespace robstride::dds

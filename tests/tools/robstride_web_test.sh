@@ -78,7 +78,7 @@ case $mode in
     sine_pid=$!
     expected=$("${ctl[@]}" param get shoulder loc_kp --json) || fail "robstridectl param get exited $?"
     "$python" "$source_dir/tests/tools/web_browser_test.py" "$url" "$build_dir/web-dashboard.png" "$expected" \
-      "$work/token" ||
+      "$work/token" "$pid" ||
       fail "the dashboard in Chromium"
     ;;
   *)

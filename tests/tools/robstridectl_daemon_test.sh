@@ -31,6 +31,8 @@ for motor in shoulder elbow wrist gripper; do
   grep -q "\"name\":\"$motor\"" "$work/status.json" || fail "status --json has no $motor"
 done
 grep -q '"stale":true' "$work/status.json" && fail "a running daemon's state shows stale: $(cat "$work/status.json")"
+grep -q '"sample_age_ms":' "$work/status.json" || fail "status --json does not give each sample's age"
+expect "^bus sim_arm: state sample [0-9.]+ ms old" status
 expect "shoulder +sim_arm:1 +rs-[0-9]+ +mode mit" list
 
 # The acceptance pair: set with --verify, then get --json returns the value.

@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 """The dashboard in headless Chromium, driven over the DevTools protocol: it loads with no
 console errors, shows every motor of config/sim.yaml, its plots move, a parameter read through
-the page matches robstridectl's, the token unlocks writes once per browser session; a
-screenshot goes to SCREENSHOT.
+the page matches robstridectl's, the token unlocks writes once per browser session, and a
+stopped daemon (SIGSTOP) greys the page out, counts feedback ages up and holds writes until it
+runs again; a screenshot goes to SCREENSHOT.
 
-usage: web_browser_test.py URL SCREENSHOT ROBSTRIDECTL_PARAM_GET_JSON TOKEN_FILE
+usage: web_browser_test.py URL SCREENSHOT ROBSTRIDECTL_PARAM_GET_JSON TOKEN_FILE DAEMON_PID
 
 Waits are on conditions in the page, bounded only to end a failing run. The frame rate is
 measured and printed, not asserted: this machine's timing is not the user's.
@@ -14,6 +15,7 @@ import base64
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -23,6 +25,7 @@ import urllib.request
 import websockets
 
 URL, SCREENSHOT, EXPECTED, TOKEN_FILE = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), sys.argv[4]
+DAEMON_PID = int(sys.argv[5])
 WAIT = 60  # seconds: ends a failing run only
 MOTORS = ["shoulder", "elbow", "wrist", "gripper"]
 failures = []
@@ -174,6 +177,28 @@ async def run(debugger_url):
         with open(SCREENSHOT, "wb") as f:
             f.write(base64.b64decode(shot["data"]))
         print(f"dashboard: screenshot in {SCREENSHOT}")
+        # The daemon stops answering (SIGSTOP: hung, not gone): the page must not look live.
+        enable = "document.querySelector('article[data-motor=shoulder] button')"
+        os.kill(DAEMON_PID, signal.SIGSTOP)
+        try:
+            await page.until("robstrideDashboard.stale && !document.getElementById('stale-banner').hidden",
+                             "the page marked stale once the daemon stopped")
+            seen = await page.js("({banner: document.getElementById('stale-banner').textContent,"
+                                 " grey: document.body.classList.contains('stale'), enable: " + enable + ".disabled,"
+                                 " estop: document.getElementById('estop').disabled,"
+                                 " writes: document.getElementById('writes').textContent,"
+                                 " age: document.querySelector('article[data-motor=shoulder] .f-age').textContent})")
+            check(seen["banner"].startswith("No fresh state from robstrided since"), f"the stale banner: {seen}")
+            check(seen["grey"] and seen["enable"] and not seen["estop"] and seen["writes"] == "writes held: no fresh state",
+                  f"stale: cards grey, Enable held, E-STOP usable, the badge says so: {seen}")
+            first_age = seen["age"]
+            check(first_age.endswith("s (stale)"), f"the stale feedback age: {first_age!r}")
+            await page.until("document.querySelector('article[data-motor=shoulder] .f-age').textContent !== "
+                             f"{json.dumps(first_age)}", "the stale feedback age counting up")
+        finally:
+            os.kill(DAEMON_PID, signal.SIGCONT)
+        await page.until(f"!robstrideDashboard.stale && document.getElementById('stale-banner').hidden && !{enable}.disabled",
+                         "the page live again, writes back, once the daemon runs")
         check(not page.errors, f"console errors: {page.errors}")
         page.reader.cancel()
 

@@ -170,15 +170,6 @@ int run_list(DaemonClient& client, const DaemonOptions& options, std::ostream& o
   return kExitOk;
 }
 
-// A bus sample older than this when it arrives (wall clock, same host): the daemon is late or stalled.
-constexpr std::int64_t kStaleSampleNs = 1'000'000'000;
-
-std::int64_t sample_age_ns(const BusView& bus) {
-  const auto now =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  return now - bus.wall_ns;
-}
-
 int run_status(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
                std::ostream& out, std::ostream& err) {
   const auto buses = client.buses();
@@ -197,7 +188,9 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
                             std::find(motors.begin(), motors.end(), fmt::format("{}:{}", m.bus, m.id)) != motors.end();
         if (wanted) {
           json j = robstride::client::motor_json(m);
-          j["stale"] = sample_age_ns(bus) > kStaleSampleNs;
+          const std::int64_t age = robstride::client::sample_age_ns(bus.wall_ns);
+          j["sample_age_ms"] = static_cast<double>(age) / 1e6;
+          j["stale"] = age > robstride::client::kStaleStateNs;
           all.push_back(std::move(j));
         }
       }
@@ -206,7 +199,8 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
     return kExitOk;
   }
   for (const auto& bus : buses) {
-    if (const std::int64_t age = sample_age_ns(bus); age > kStaleSampleNs) {
+    if (const std::int64_t age = robstride::client::sample_age_ns(bus.wall_ns);
+        age > robstride::client::kStaleStateNs) {
       out << fmt::format(
           "STALE: the newest state of bus {} is {:.1f} s old (is robstrided stopped, hung or "
           "overloaded?)\n",
@@ -214,6 +208,10 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
     }
   }
   print_table(buses, motors, out);
+  for (const auto& bus : buses) {
+    out << fmt::format("bus {}: state sample {:.1f} ms old\n", bus.bus,
+                       static_cast<double>(robstride::client::sample_age_ns(bus.wall_ns)) / 1e6);
+  }
   return kExitOk;
 }
 

@@ -52,17 +52,29 @@ void print_event(const EventView& e, bool as_json, std::ostream& out) {
       << std::endl;
 }
 
-void print_diagnostics(const dds::msg::BusDiagnostics& d, bool as_json, std::ostream& out) {
+}  // namespace
+
+void print_diagnostics(const dds::msg::BusDiagnostics& d, std::int64_t age_ns, bool as_json, std::ostream& out) {
+  const bool stale = age_ns > robstride::client::kStaleDiagnosticsNs;
   if (as_json) {
-    out << diagnostics_json(d).dump() << std::endl;
+    json j = diagnostics_json(d);
+    j["age_ms"] = static_cast<double>(age_ns) / 1e6;
+    j["stale"] = stale;
+    out << j.dump() << std::endl;
     return;
   }
+  if (stale) {
+    out << fmt::format("STALE: this sample of bus {} is {:.1f} s old (is robstrided stopped, hung or overloaded?)\n",
+                       dds::text_of(d.bus), static_cast<double>(age_ns) * 1e-9);
+  }
   out << fmt::format(
-      "bus {} ({}) at {}: {}, load {:.1f} %, period error p99 {} us max {} us, overruns {}; frames sent {} received {} "
+      "bus {} ({}) at {} ({:.1f} s ago): {}, load {:.1f} %, period error p99 {} us max {} us, overruns {}; frames sent "
+      "{} received {} "
       "dropped {} failed {}; error frames {}, decode errors {}, untrusted {}, foreign {}; DDS samples dropped {}\n",
-      d.bus, d.can_interface, utc_time(d.wall_ns), d.bus_state, d.bus_load * 100.0, d.period_error_p99_ns / 1000,
-      d.period_error_max_ns / 1000, d.overruns, d.frames_sent, d.frames_received, d.frames_dropped, d.send_failed,
-      d.error_frames, d.decode_errors, d.untrusted_frames, d.foreign_frames, d.dropped_samples);
+      d.bus, d.can_interface, utc_time(d.wall_ns), static_cast<double>(age_ns) * 1e-9, d.bus_state, d.bus_load * 100.0,
+      d.period_error_p99_ns / 1000, d.period_error_max_ns / 1000, d.overruns, d.frames_sent, d.frames_received,
+      d.frames_dropped, d.send_failed, d.error_frames, d.decode_errors, d.untrusted_frames, d.foreign_frames,
+      d.dropped_samples);
   for (std::uint32_t i = 0; i < d.motors._length; ++i) {
     const auto& m = d.motors._buffer[i];
     out << fmt::format(
@@ -77,8 +89,6 @@ void print_diagnostics(const dds::msg::BusDiagnostics& d, bool as_json, std::ost
   }
   out << std::flush;
 }
-
-}  // namespace
 
 int run_events(DaemonClient& client, const DaemonOptions& options, const std::vector<std::string>& motors,
                const FollowOptions& follow, std::ostream& out, std::ostream& err) {
@@ -146,7 +156,7 @@ int run_diagnostics(DaemonClient& client, const DaemonOptions& options, const st
         return;
       }
       missing.erase(bus);
-      print_diagnostics(d, options.json, out);
+      print_diagnostics(d, robstride::client::sample_age_ns(d.wall_ns), options.json, out);
     });
     print_warnings(client, err);
     std::this_thread::sleep_for(kPoll);

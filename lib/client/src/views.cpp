@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+
 namespace robstride::client {
 
 std::string_view mode_name(std::optional<core::ControlMode> mode) noexcept {
@@ -14,5 +16,10 @@ std::string_view lifecycle_name(std::optional<core::Lifecycle> lifecycle) noexce
 }
 
 std::string where(const MotorView& motor) { return fmt::format("{}:{}", motor.bus, motor.id); }
+
+std::int64_t sample_age_ns(std::int64_t wall_ns) {
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() - wall_ns;
+}
 
 }  // namespace robstride::client

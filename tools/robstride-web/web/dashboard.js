@@ -8,7 +8,7 @@
   const $ = (id) => document.getElementById(id);
   // Counters the browser test reads; nothing here depends on them.
   const dash = (window.robstrideDashboard = {
-    states: 0, renders: 0, frames: 0, connected: false, writes: '?', authorized: false,
+    states: 0, renders: 0, frames: 0, connected: false, writes: '?', authorized: false, stale: false,
     motors: [], params: {}, lastReply: null,
     // The newest time on the position plot: it grows while the plots move.
     plotEnd: () => (charts['plot-position'] ? charts['plot-position'].data[0].at(-1) ?? null : null),
@@ -42,6 +42,13 @@
   const zoomed = {};
   let paramsMotor = null;
   const knownValues = new Map(); // motor -> Map(parameter name -> the daemon's known value)
+  // Stale: the gateway says the daemon is silent, the gateway is gone, or no fresh state came for
+  // STALE_AFTER_MS. The cards grey out, their feedback ages count on from the last fresh sample, a
+  // banner says since when, and writes wait for fresh state (the E-STOP stays: harmless, and
+  // wanted if the daemon comes back).
+  const STALE_AFTER_MS = 1500;
+  let lastFreshAt = null;  // Date.now() of the newest fresh state
+  let saysStale = false;   // the newest state message's own flag
 
   function log(text, refused) {
     const item = document.createElement('li');
@@ -91,6 +98,10 @@
       badge.textContent = 'read-only';
       badge.className = 'badge';
       unlock.hidden = true;
+    } else if (dash.authorized && dash.stale) {
+      badge.textContent = 'writes held: no fresh state';
+      badge.className = 'badge warn';
+      unlock.hidden = true;
     } else if (dash.authorized) {
       badge.textContent = 'writes unlocked';
       badge.className = 'badge good';
@@ -102,10 +113,30 @@
     }
     const allowed = dash.authorized;
     for (const button of document.querySelectorAll('button[data-writes]')) {
-      button.disabled = !allowed;
-      button.title = allowed ? '' : (dash.writes === 'read-only'
-        ? 'robstride-web runs read-only (no --token-file)' : 'unlock writes with the token first');
+      const waitsForState = dash.stale && button.id !== 'estop';
+      button.disabled = !allowed || waitsForState;
+      button.title = !allowed ? (dash.writes === 'read-only'
+        ? 'robstride-web runs read-only (no --token-file)' : 'unlock writes with the token first')
+        : (waitsForState ? 'no fresh state from robstrided: writes wait until it is back' : '');
     }
+  }
+
+  function checkStale() {
+    const now = Date.now();
+    const stale = lastFreshAt !== null && (!dash.connected || saysStale || now - lastFreshAt > STALE_AFTER_MS);
+    const banner = $('stale-banner');
+    if (stale) {
+      const since = new Date(lastFreshAt).toLocaleTimeString();
+      banner.textContent = `No fresh state from robstrided since ${since} (${((now - lastFreshAt) / 1000).toFixed(0)} s): ` +
+        'the cards show the last it sent; writes wait until it is back. Is it running (systemctl status robstrided)?';
+    }
+    if (stale !== dash.stale) {
+      dash.stale = stale;
+      banner.hidden = !stale;
+      document.body.classList.toggle('stale', stale);
+      showWrites();
+    }
+    if (stale) updateMotorCards();
   }
 
   function handle(message) {
@@ -156,6 +187,9 @@
   // ---- state and plots ----
   function onState(message) {
     dash.states += 1;
+    saysStale = message.stale;
+    if (!message.stale) lastFreshAt = Date.now();
+    checkStale();
     showConnection(message.stale ? 'daemon silent (stale state)' : 'connected', message.stale ? 'warn' : 'good');
     const listed = [];
     for (const bus of message.buses) {
@@ -324,7 +358,10 @@
       const faults = card.querySelector('.f-faults');
       faults.textContent = s.faults.length ? s.faults.join(', ') : (s.warnings.length ? `warn: ${s.warnings.join(', ')}` : 'none');
       faults.className = s.faults.length ? 'f-faults faults' : 'f-faults';
-      card.querySelector('.f-age').textContent = s.feedback_age_ms === null ? 'never' : `${s.feedback_age_ms.toFixed(1)} ms`;
+      // Stale: the age the daemon last gave, plus the time since it gave it.
+      const since = dash.stale && lastFreshAt !== null ? Date.now() - lastFreshAt : 0;
+      card.querySelector('.f-age').textContent = s.feedback_age_ms === null ? 'never'
+        : (since > 0 ? `${((s.feedback_age_ms + since) / 1000).toFixed(1)} s (stale)` : `${s.feedback_age_ms.toFixed(1)} ms`);
       card.querySelector('.f-position').textContent = `${s.position.toFixed(3)} rad`;
       card.querySelector('.f-velocity').textContent = `${s.velocity.toFixed(3)} rad/s`;
       card.querySelector('.f-torque').textContent = `${s.torque.toFixed(3)} N·m`;
@@ -470,5 +507,6 @@
   });
 
   connect();
+  setInterval(checkStale, 250);
   requestAnimationFrame(render);
 })();

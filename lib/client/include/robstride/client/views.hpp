@@ -59,4 +59,11 @@ std::string_view lifecycle_name(std::optional<core::Lifecycle> lifecycle) noexce
 // BUS:ID, the name every tool accepts beside the configured one.
 std::string where(const MotorView& motor);
 
+// How old a sample stamped `wall_ns` (the daemon's wall clock) is now, by this host's wall clock.
+std::int64_t sample_age_ns(std::int64_t wall_ns);
+// Older than these, a sample is shown as stale: the daemon publishes state at its motors' rate and
+// diagnostics every second (by default), so it is stopped, hung or starved.
+inline constexpr std::int64_t kStaleStateNs = 1'000'000'000;
+inline constexpr std::int64_t kStaleDiagnosticsNs = 3'000'000'000;
+
 }  // namespace robstride::client

@@ -16,7 +16,7 @@ if [[ $mode == browser ]] && ! command -v chromium >/dev/null; then
 fi
 work=$(mktemp -d)
 cleanup() {
-  for p in ${sine_pid:-} ${web_pid:-} ${pid:-}; do kill "$p" 2>/dev/null || true; done
+  for p in ${sine_pid:-} ${estop_web_pid:-} ${wide_web_pid:-} ${web_pid:-} ${pid:-}; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   rm -rf "$work"
 }
@@ -72,6 +72,104 @@ case $mode in
       status=$?
     [[ $status -eq 1 ]] && grep -q "writes need the token" "$work/noauth" ||
       fail "web_client.py enable without the token exited $status: $(cat "$work/noauth")"
+    # --estop-needs-token: a site that wants the e-stop behind the token gets it there.
+    "$web" --listen 127.0.0.1:0 --token-file "$work/token" --prefix "$prefix" --estop-needs-token \
+      >"$work/web-estop.out" 2>&1 &
+    estop_web_pid=$!
+    for _ in $(seq 1 400); do grep -q "serving http://127.0.0.1:[0-9]*/" "$work/web-estop.out" && break; sleep 0.05; done
+    estop_url=$(grep -o "http://127.0.0.1:[0-9]*/" "$work/web-estop.out" | head -n 1)
+    [[ -n $estop_url ]] || fail "robstride-web --estop-needs-token did not start: $(cat "$work/web-estop.out")"
+    status=0
+    "$python" "$source_dir/tools/examples/web_client.py" --url "${estop_url/http/ws}ws" estop >"$work/estop-noauth" 2>&1 ||
+      status=$?
+    [[ $status -eq 1 ]] && grep -q "writes need the token" "$work/estop-noauth" ||
+      fail "an e-stop without the token on --estop-needs-token exited $status: $(cat "$work/estop-noauth")"
+    # Token guessing by reconnecting: five wrong tokens are weighed, then the address waits, and even
+    # the right token is not tried until the wait is over.
+    "$python" - "${estop_url/http/ws}ws" "$work/token" <<'PY' || fail "wrong tokens by reconnecting were not held back"
+import asyncio
+import json
+import sys
+import time
+
+import websockets
+
+url, token = sys.argv[1], open(sys.argv[2], encoding="utf-8").read().strip()
+
+
+async def auth(secret):
+    async with websockets.connect(url) as ws:
+        await ws.send(json.dumps({"type": "auth", "token": secret}))
+        while True:
+            message = json.loads(await ws.recv())
+            if message["type"] == "auth":
+                return message
+
+
+async def main():
+    reasons = [(await auth(f"guess-{i:030d}")).get("reason", "") for i in range(7)]
+    if reasons[:6] != ["wrong token"] * 6 or not reasons[6].startswith("too many wrong tokens"):
+        sys.exit(f"FAILED: seven guesses, each on a new connection, were answered {reasons}")
+    held = await auth(token)
+    if held["ok"] or "was not tried" not in held.get("reason", ""):
+        sys.exit(f"FAILED: the right token right after the guesses: {held}")
+    deadline = time.monotonic() + 30
+    while not (answer := await auth(token))["ok"]:
+        if time.monotonic() > deadline:
+            sys.exit(f"FAILED: the right token never got through after the wait: {answer}")
+        await asyncio.sleep(0.2)
+
+
+asyncio.run(main())
+PY
+    grep -q "a wrong token from 127.0.0.1; its next is weighed in 1 s" "$work/web-estop.out" ||
+      fail "the gateway did not log the held-back wrong tokens: $(cat "$work/web-estop.out")"
+    kill "$estop_web_pid"
+    # Beyond loopback only this machine's names and --allow-origin pass Host, and a WebSocket's
+    # Origin must be the page it came by: a page of another site resolving here (DNS rebinding)
+    # gets 403.
+    "$web" --listen 0.0.0.0:0 --prefix "$prefix" --allow-origin robot.example >"$work/web-wide.out" 2>&1 &
+    wide_web_pid=$!
+    for _ in $(seq 1 400); do grep -q "serving http://0.0.0.0:[0-9]*/" "$work/web-wide.out" && break; sleep 0.05; done
+    wide_port=$(grep -o "http://0.0.0.0:[0-9]*/" "$work/web-wide.out" | head -n 1 | grep -o "[0-9]*/$" | tr -d /)
+    [[ -n $wide_port ]] || fail "robstride-web on 0.0.0.0 did not start: $(cat "$work/web-wide.out")"
+    "$python" - "$wide_port" "$(hostname)" <<'PY' || fail "the Host and Origin allow-list beyond loopback"
+import http.client
+import sys
+
+port, hostname = sys.argv[1], sys.argv[2]
+failed = False
+
+
+def status(host, origin=None, websocket=False):
+    connection = http.client.HTTPConnection("127.0.0.1", int(port), timeout=20)
+    headers = {"Host": host}
+    if websocket:
+        headers.update({"Upgrade": "websocket", "Connection": "Upgrade", "Sec-WebSocket-Version": "13",
+                        "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ=="})
+    if origin:
+        headers["Origin"] = origin
+    connection.request("GET", "/ws" if websocket else "/", headers=headers)
+    answer = connection.getresponse().status
+    connection.close()
+    return answer
+
+
+for host, origin, websocket, expected in (
+        (f"evil.example:{port}", None, False, 403),
+        (f"evil.example:{port}", f"http://evil.example:{port}", True, 403),
+        (f"127.0.0.1:{port}", "http://evil.example", True, 403),
+        (f"robot.example:{port}", None, False, 200),
+        (f"{hostname}:{port}", None, False, 200),
+        (f"127.0.0.1:{port}", None, False, 200),
+        (f"robot.example:{port}", f"http://robot.example:{port}", True, 101)):
+    got = status(host, origin, websocket)
+    if got != expected:
+        failed = True
+        print(f"FAILED: Host {host}, Origin {origin}, WebSocket {websocket}: {got}, not {expected}", file=sys.stderr)
+sys.exit(1 if failed else 0)
+PY
+    kill "$wide_web_pid"
     ;;
   browser)
     "$sine" --prefix "$prefix" --motor shoulder --amplitude 0.8 --frequency 0.5 --duration 600 >"$work/sine.out" 2>&1 &

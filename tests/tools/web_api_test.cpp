@@ -131,21 +131,22 @@ TEST_CASE("only plain paths under the web root are served") {
 
 TEST_CASE("the write token comes only from a file others cannot read, and compares whole") {
   {
-    const TempFile open_file("a-long-enough-token-1234\n", 0644);
+    const TempFile open_file("a-long-enough-token-0123456789abcd\n", 0644);
     CHECK_THROWS_WITH(web::WriteToken::from_file(open_file.path),
                       Catch::Contains("mode 644") && Catch::Contains("chmod 640"));
   }
   {
     const TempFile short_file("short\n", 0600);
-    CHECK_THROWS_WITH(web::WriteToken::from_file(short_file.path), Catch::Contains("fewer than 16"));
+    CHECK_THROWS_WITH(web::WriteToken::from_file(short_file.path),
+                      Catch::Contains("fewer than 32") && Catch::Contains("robstride-web --make-token"));
   }
-  const TempFile good("a-long-enough-token-1234\n", 0640);
+  const TempFile good("a-long-enough-token-0123456789abcd\n", 0640);
   const auto token = web::WriteToken::from_file(good.path);
-  CHECK(token.matches("a-long-enough-token-1234"));
-  CHECK_FALSE(token.matches("a-long-enough-token-123"));
-  CHECK_FALSE(token.matches("a-long-enough-token-12345"));
+  CHECK(token.matches("a-long-enough-token-0123456789abcd"));
+  CHECK_FALSE(token.matches("a-long-enough-token-0123456789abc"));
+  CHECK_FALSE(token.matches("a-long-enough-token-0123456789abcd5"));
   CHECK_FALSE(token.matches(""));
-  CHECK_FALSE(token.matches("b-long-enough-token-1234"));
+  CHECK_FALSE(token.matches("b-long-enough-token-0123456789abcd"));
 }
 
 TEST_CASE("a reply carries the daemon's status and sentence; without one, why not") {
@@ -164,4 +165,18 @@ TEST_CASE("a reply carries the daemon's status and sentence; without one, why no
   CHECK(none["ok"] == false);
   CHECK(none["status"] == "unreachable");
   CHECK(none["message"] == "no robstrided answered");
+}
+
+TEST_CASE("robstride-web --make-token writes a new 32-byte token, mode 640, never over an old one") {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("robstride-token-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "token").string();
+  web::WriteToken::make_file(path);
+  const auto mode = static_cast<unsigned>(std::filesystem::status(path).permissions()) & 0777U;
+  CHECK(mode == 0640);
+  CHECK(std::filesystem::file_size(path) == 2 * web::WriteToken::kMadeBytes + 1);
+  CHECK_NOTHROW(web::WriteToken::from_file(path));
+  CHECK_THROWS_WITH(web::WriteToken::make_file(path), Catch::Contains("remove the old token first"));
+  std::filesystem::remove_all(dir);
 }

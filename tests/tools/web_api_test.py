@@ -151,7 +151,7 @@ async def writes():
     ack = await client.until(lambda m: m["type"] == "subscribed", "subscribed")
     check(ack["parameters"], f"subscribed: {ack}")
     # Without the token nothing is sent, and the motor stays as it was.
-    for request_id, op, fields in ((10, "enable", {"motor": "shoulder"}), (11, "estop", {}),
+    for request_id, op, fields in ((10, "enable", {"motor": "shoulder"}), (11, "estop_release", {}),
                                    (12, "param_set", {"motor": "shoulder", "param": "loc_kp", "value": 1}),
                                    (13, "zero", {"motor": "shoulder", "confirm": True})):
         refused = await client.request(request_id, op, **fields)
@@ -216,6 +216,20 @@ async def writes():
     released = await client.request(33, "estop_release")
     check(released["ok"], f"estop_release: {released}")
     await client.motor_state("shoulder", lambda m: m["state"] == "disabled", "shoulder released")
+
+    # The e-stop needs no token, as at the daemon: a page that never unlocked stops every motor,
+    # and cannot release it.
+    stranger, welcome = await connect()
+    check(welcome["estop"] == "open", f"welcome: the e-stop is not open to every page: {welcome}")
+    stopped = await stranger.request(40, "estop")
+    check(stopped["ok"], f"estop without the token: {stopped}")
+    await client.motor_state("shoulder", lambda m: m["state"] == "estop", "shoulder in e-stop from a token-less page")
+    refused = await stranger.request(41, "estop_release")
+    check(not refused["ok"] and "writes need the token" in refused["message"], f"estop_release without the token: {refused}")
+    released = await client.request(42, "estop_release")
+    check(released["ok"], f"estop_release with the token: {released}")
+    await client.motor_state("shoulder", lambda m: m["state"] == "disabled", "shoulder released again")
+    await stranger.ws.close()
     await client.ws.close()
 
 

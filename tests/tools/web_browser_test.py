@@ -154,8 +154,10 @@ async def run(debugger_url):
 
         # Writes: locked until the token is given once; the page keeps it for the session.
         locked = await page.js("({badge: document.getElementById('writes').textContent,"
-                               " enable: document.querySelector('article[data-motor=shoulder] button').disabled})")
-        check(locked == {"badge": "writes locked", "enable": True}, f"before the token: {locked}")
+                               " enable: document.querySelector('article[data-motor=shoulder] button').disabled,"
+                               " estop: document.getElementById('estop').disabled})")
+        check(locked == {"badge": "writes locked", "enable": True, "estop": False},
+              f"before the token (E-STOP usable, Enable not): {locked}")
         with open(TOKEN_FILE, encoding="utf-8") as f:
             token = f.read().strip()
         await page.js("document.getElementById('unlock').click()")

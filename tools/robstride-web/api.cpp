@@ -225,7 +225,8 @@ ClientMessage parse_client_message(const std::string& text) {
   return Invalid{fmt::format("unknown type '{}': one of subscribe, auth, params, request", name.substr(0, 64)), "null"};
 }
 
-json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstride::client::BusView>& layout) {
+json welcome_json(bool writes_enabled, bool authorized, bool estop_open,
+                  const std::vector<robstride::client::BusView>& layout) {
   json buses = json::array();
   for (const auto& bus : layout) {
     json motors = json::array();
@@ -238,6 +239,7 @@ json welcome_json(bool writes_enabled, bool authorized, const std::vector<robstr
               {"api", kApiVersion},
               {"writes", writes_enabled ? "token" : "read-only"},
               {"authorized", authorized},
+              {"estop", estop_open ? "open" : "token"},
               {"ops", json::array({"param_get", "param_set", "enable", "disable", "clear_fault", "zero", "save",
                                    "estop", "estop_release"})},
               {"max_state_hz", kMaxStateHz},

@@ -54,7 +54,7 @@ using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, Operation, Inva
 ClientMessage parse_client_message(const std::string& text);
 
 // Server messages.
-nlohmann::json welcome_json(bool writes_enabled, bool authorized,
+nlohmann::json welcome_json(bool writes_enabled, bool authorized, bool estop_open,
                             const std::vector<robstride::client::BusView>& layout);
 nlohmann::json state_json(const std::vector<robstride::client::BusView>& buses, bool daemon_alive);
 nlohmann::json event_json(const robstride::client::EventView& event);

@@ -95,6 +95,20 @@ int run(int argc, char** argv) {
   std::size_t max_clients = 16;
   app.add_option("--listen", listen, "ADDR:PORT to serve on; beyond loopback only when you say so (port 0: any free)")
       ->capture_default_str();
+  bool estop_needs_token = false;
+  app.add_flag("--estop-needs-token", estop_needs_token,
+               "The e-stop needs the token too (by default any page may send it, as any DDS client may at the "
+               "daemon)");
+  std::vector<std::string> allowed_origins;
+  app.add_option("--allow-origin", allowed_origins,
+                 "Listening beyond loopback: a name (NAME[:PORT], http://NAME[:PORT], [IPv6]) a browser may reach the "
+                 "gateway by, beside this host's name, NAME.local and its addresses; anything else gets 403 (DNS "
+                 "rebinding)")
+      ->delimiter(',');
+  std::string make_token;
+  app.add_option("--make-token", make_token,
+                 "Write a new token (32 random bytes, mode 640) to this file and exit; then chgrp it to the "
+                 "operators' group and give it to --token-file");
   app.add_option("--token-file", token_file,
                  "File with the token that unlocks writes (mode 640 or stricter); without it the gateway is read-only")
       ->check(CLI::ExistingFile);
@@ -125,6 +139,20 @@ int run(int argc, char** argv) {
     return code == 0 ? 0 : kExitUsage;
   }
 
+  if (!make_token.empty()) {
+    try {
+      robstride_web::WriteToken::make_file(make_token);
+    } catch (const std::exception& e) {
+      std::cerr << "robstride-web: " << e.what() << '\n';
+      return 1;
+    }
+    std::cout << fmt::format(
+        "robstride-web: wrote a new token to {} (mode 640); chgrp it to the operators' group "
+        "and start robstride-web --token-file {}\n",
+        make_token, make_token);
+    return 0;
+  }
+
   robstride_web::ServerOptions server_options;
   try {
     server_options.listen = parse_listen(listen);
@@ -134,6 +162,16 @@ int run(int argc, char** argv) {
   }
   server_options.web_root = web_root;
   server_options.max_sessions = max_clients;
+  server_options.estop_needs_token = estop_needs_token;
+  for (std::string name : allowed_origins) {
+    if (name.starts_with("http://")) {
+      name.erase(0, 7);
+    }
+    while (name.ends_with('/')) {
+      name.pop_back();
+    }
+    server_options.allowed_hosts.push_back(name);
+  }
   if (!std::filesystem::is_regular_file(server_options.web_root / "index.html")) {
     std::cerr << fmt::format(
         "robstride-web: no dashboard in {} (index.html is missing): build it (cmake --build build) or pass "

@@ -2,13 +2,19 @@
 #include "server.hpp"
 
 #include <fmt/format.h>
+#include <ifaddrs.h>
+#include <netdb.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <cctype>
 #include <chrono>
 #include <deque>
 #include <fstream>
@@ -77,9 +83,23 @@ std::optional<std::filesystem::path> static_file(const std::filesystem::path& ro
 }
 
 // One WebSocket client of the API (docs/web.md).
+std::string lower_case(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+// The client's address, or "unknown" for a socket already closed.
+std::string peer_address(const tcp::socket& socket) {
+  beast::error_code ec;
+  const auto endpoint = socket.remote_endpoint(ec);
+  return ec ? std::string("unknown") : endpoint.address().to_string();
+}
+
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket socket, Server& server) : ws_(std::move(socket)), server_(server), state_timer_(server.io()) {}
+  WsSession(tcp::socket socket, Server& server)
+      : peer_(peer_address(socket)), ws_(std::move(socket)), server_(server), state_timer_(server.io()) {}
 
   void start(http::request<http::string_body> request) {
     // Pings every 15 s; a client that answers nothing for 30 s is gone, and its session with it.
@@ -90,8 +110,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.read_message_max(kMaxMessageBytes);
     ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
       if (!ec) {
-        self->send(shared_text(
-            welcome_json(self->server_.options().token.has_value(), false, self->server_.gateway().layout())));
+        self->send(
+            shared_text(welcome_json(self->server_.options().token.has_value(), false,
+                                     !self->server_.options().estop_needs_token, self->server_.gateway().layout())));
         self->read();
       }
     });
@@ -167,11 +188,25 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
                             {"reason", "this gateway is read-only: it was started without --token-file"}}));
       return;
     }
+    AuthThrottle& throttle = server_.auth_throttle();
+    const auto now = AuthThrottle::Clock::now();
+    if (const auto wait = throttle.wait_for(peer_, now)) {
+      send(shared_text(json{{"type", "auth"},
+                            {"ok", false},
+                            {"reason", fmt::format("too many wrong tokens (from {}, or from everyone this minute): "
+                                                   "the token was not tried; try again in {} s",
+                                                   peer_, wait->count())}}));
+      return;
+    }
     if (server_.options().token->matches(a.token)) {
+      throttle.succeeded(peer_);
       authorized_ = true;
       send(shared_text(json{{"type", "auth"}, {"ok", true}}));
       return;
     }
+    const auto wait = throttle.failed(peer_, now);
+    std::cerr << fmt::format("robstride-web: a wrong token from {}{}\n", peer_,
+                             wait.count() > 0 ? fmt::format("; its next is weighed in {} s", wait.count()) : "");
     send(shared_text(json{{"type", "auth"}, {"ok", false}, {"reason", "wrong token"}}));
     if (++failed_auths_ >= kMaxFailedAuths) {
       close(websocket::close_code::policy_error, "too many wrong tokens");
@@ -191,13 +226,14 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
   void on(Operation op) {
-    if (op.writes && !server_.options().token) {
+    const bool open_estop = op.op == "estop" && !server_.options().estop_needs_token;
+    if (op.writes && !open_estop && !server_.options().token) {
       send(shared_text(refusal_json(
           op, "refused",
           fmt::format("{}: this gateway is read-only (started without --token-file); nothing was sent", op.op))));
       return;
     }
-    if (op.writes && !authorized_) {
+    if (op.writes && !open_estop && !authorized_) {
       send(shared_text(refusal_json(
           op, "refused",
           fmt::format(R"({}: writes need the token: send {{"type":"auth","token":...}} first; nothing was sent)",
@@ -299,6 +335,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_close(*close_reason_, [self = shared_from_this()](beast::error_code) {});
   }
 
+  std::string peer_;  // the client's address, for the token throttle and the log
   websocket::stream<beast::tcp_stream> ws_;
   Server& server_;
   asio::steady_timer state_timer_;
@@ -377,7 +414,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       respond(request, http::status::not_found, "the WebSocket API is on /ws\n");
       return;
     }
-    // A browser names the page that opens a WebSocket: only this gateway's own page may.
+    // A browser names the page that opens a WebSocket: only this gateway's own page may (the Host
+    // it came by is one of this gateway's names, checked above).
     if (!origin.empty() && origin != "http://" + host) {
       respond(request, http::status::forbidden,
               fmt::format("a page from {} may not open this gateway's WebSocket\n", origin));
@@ -425,14 +463,66 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<http::request_parser<http::string_body>> parser_;
 };
 
+// This machine's names: its host name, NAME.local (mDNS) and every interface's address.
+std::vector<std::string> this_host_names() {
+  std::vector<std::string> names;
+  std::array<char, 256> hostname{};
+  if (::gethostname(hostname.data(), hostname.size() - 1) == 0 && hostname[0] != '\0') {
+    names.emplace_back(hostname.data());
+    names.push_back(std::string(hostname.data()) + ".local");
+  }
+  ifaddrs* interfaces = nullptr;
+  if (::getifaddrs(&interfaces) == 0) {
+    for (const ifaddrs* i = interfaces; i != nullptr; i = i->ifa_next) {
+      if (i->ifa_addr == nullptr || (i->ifa_addr->sa_family != AF_INET && i->ifa_addr->sa_family != AF_INET6)) {
+        continue;
+      }
+      std::array<char, NI_MAXHOST> text{};
+      const socklen_t size = i->ifa_addr->sa_family == AF_INET ? sizeof(sockaddr_in) : sizeof(sockaddr_in6);
+      if (::getnameinfo(i->ifa_addr, size, text.data(), text.size(), nullptr, 0, NI_NUMERICHOST) != 0) {
+        continue;
+      }
+      std::string address(text.data());
+      if (i->ifa_addr->sa_family == AF_INET6) {
+        if (address.find('%') != std::string::npos) {
+          continue;  // link-local with a zone: no browser sends it as a Host
+        }
+        address.insert(0, "[");
+        address += ']';
+      }
+      names.push_back(std::move(address));
+    }
+    ::freeifaddrs(interfaces);
+  }
+  return names;
+}
+
 }  // namespace
 
 Server::Server(asio::io_context& io, ServerOptions options)
     : io_(io), options_(std::move(options)), acceptor_(io, options_.listen) {
-  if (loopback_only()) {
-    const auto port = std::to_string(local_endpoint().port());
-    allowed_hosts_ = {"127.0.0.1:" + port, "localhost:" + port, "[::1]:" + port,
-                      local_endpoint().address().to_string() + ":" + port};
+  const auto port = std::to_string(local_endpoint().port());
+  // HOST, [V6] or either with :PORT; without, the listening port. Names compare without case, as
+  // DNS names do.
+  const auto with_port = [&port](const std::string& host) {
+    const bool has_port =
+        host.starts_with('[') ? host.find("]:") != std::string::npos : host.find(':') != std::string::npos;
+    return lower_case(has_port ? host : host + ":" + port);
+  };
+  allowed_hosts_ = {"127.0.0.1:" + port, "localhost:" + port, "[::1]:" + port};
+  if (!loopback_only()) {
+    // Beyond loopback, a page of any site whose name resolves here (DNS rebinding) would pass a
+    // check of Origin against Host: both must name this machine, as it is known.
+    for (const std::string& name : this_host_names()) {
+      allowed_hosts_.push_back(with_port(name));
+    }
+    for (const std::string& name : options_.allowed_hosts) {
+      allowed_hosts_.push_back(with_port(name));
+    }
+  }
+  const auto address = local_endpoint().address();
+  if (!address.is_unspecified()) {
+    allowed_hosts_.push_back(with_port(address.is_v6() ? "[" + address.to_string() + "]" : address.to_string()));
   }
 }
 
@@ -448,8 +538,7 @@ tcp::endpoint Server::local_endpoint() const { return acceptor_.local_endpoint()
 bool Server::loopback_only() const { return local_endpoint().address().is_loopback(); }
 
 bool Server::host_allowed(const std::string& host) const {
-  return allowed_hosts_.empty() ||
-         std::find(allowed_hosts_.begin(), allowed_hosts_.end(), host) != allowed_hosts_.end();
+  return std::find(allowed_hosts_.begin(), allowed_hosts_.end(), lower_case(host)) != allowed_hosts_.end();
 }
 
 bool Server::has_room() {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "auth_throttle.hpp"
 #include "gateway.hpp"
 #include "token.hpp"
 
@@ -19,6 +20,13 @@ struct ServerOptions {
   std::filesystem::path web_root;
   std::optional<WriteToken> token;  // none: read-only
   std::size_t max_sessions = 16;
+  // The e-stop, like at the daemon, needs no token (any page, even of a read-only gateway, can stop
+  // every motor); a site that wants it behind the token sets this.
+  bool estop_needs_token = false;
+  // Listening beyond loopback: the names a browser may reach the gateway by (Host, and the Origin
+  // of a WebSocket), beside this host's name, NAME.local and its interfaces' addresses. A NAME
+  // without a port gets the listening port.
+  std::vector<std::string> allowed_hosts;
 };
 
 class WsSession;
@@ -48,6 +56,7 @@ class Server final : public GatewaySink {
 
   // ---- the io_context thread ----
   [[nodiscard]] bool host_allowed(const std::string& host) const;
+  AuthThrottle& auth_throttle() noexcept { return auth_throttle_; }
   [[nodiscard]] const ServerOptions& options() const { return options_; }
   [[nodiscard]] Gateway& gateway() const { return *gateway_; }
   [[nodiscard]] boost::asio::io_context& io() const { return io_; }
@@ -70,7 +79,8 @@ class Server final : public GatewaySink {
   // HTTP connections not yet a WebSocket: each has 30 s to send its request.
   static constexpr std::size_t kMaxConnections = 64;
   std::size_t connections_ = 0;
-  std::vector<std::string> allowed_hosts_;  // empty: any (listening beyond loopback)
+  AuthThrottle auth_throttle_;              // touched on the io_context thread only, like the sessions
+  std::vector<std::string> allowed_hosts_;  // HOST:PORT a request's Host (and an Origin) must name
 };
 
 // The file under `root` that `target` (an HTTP request target) names, or nothing for a target

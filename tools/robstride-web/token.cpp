@@ -1,7 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "token.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <sys/random.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <system_error>
 
 #include <filesystem>
 #include <fstream>
@@ -38,11 +47,39 @@ WriteToken WriteToken::from_file(const std::string& path) {
   }
   if (secret.size() < kMinChars) {
     throw std::runtime_error(fmt::format(
-        "token file {} holds {} characters, fewer than {}; make one: head -c 24 /dev/urandom | base64 > {} && chmod "
-        "640 {}",
-        path, secret.size(), kMinChars, path, path));
+        "token file {} holds {} characters, fewer than {}; make one: robstride-web --make-token {} (then chgrp it "
+        "to the operators' group)",
+        path, secret.size(), kMinChars, path));
   }
   return WriteToken(std::move(secret));
+}
+
+void WriteToken::make_file(const std::string& path) {
+  std::array<unsigned char, kMadeBytes> bytes{};
+  std::size_t filled = 0;
+  while (filled < bytes.size()) {
+    const ssize_t got = getrandom(bytes.data() + filled, bytes.size() - filled, 0);
+    if (got < 0 && errno != EINTR) {
+      throw std::runtime_error(fmt::format("--make-token {}: no random bytes from the kernel: {}", path,
+                                           std::generic_category().message(errno)));
+    }
+    filled += got > 0 ? static_cast<std::size_t>(got) : 0;
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0640);
+  if (fd < 0) {
+    throw std::runtime_error(fmt::format("--make-token {}: {}{}", path, std::generic_category().message(errno),
+                                         errno == EEXIST ? " (remove the old token first to replace it)" : ""));
+  }
+  // The mode asked for, whatever the umask: 640, no more and no less.
+  const std::string text = fmt::format("{:02x}\n", fmt::join(bytes, ""));
+  const bool written =
+      ::fchmod(fd, 0640) == 0 && ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  const int saved = errno;
+  ::close(fd);
+  if (!written) {
+    std::filesystem::remove(path);
+    throw std::runtime_error(fmt::format("--make-token {}: {}", path, std::generic_category().message(saved)));
+  }
 }
 
 bool WriteToken::matches(std::string_view guess) const noexcept {

@@ -9,6 +9,7 @@
   // Counters the browser test reads; nothing here depends on them.
   const dash = (window.robstrideDashboard = {
     states: 0, renders: 0, frames: 0, connected: false, writes: '?', authorized: false, stale: false,
+    estop: 'open', // 'open': E-STOP needs no token (the gateway's default, as at the daemon)
     motors: [], params: {}, lastReply: null,
     // The newest time on the position plot: it grows while the plots move.
     plotEnd: () => (charts['plot-position'] ? charts['plot-position'].data[0].at(-1) ?? null : null),
@@ -113,9 +114,11 @@
     }
     const allowed = dash.authorized;
     for (const button of document.querySelectorAll('button[data-writes]')) {
-      const waitsForState = dash.stale && button.id !== 'estop';
-      button.disabled = !allowed || waitsForState;
-      button.title = !allowed ? (dash.writes === 'read-only'
+      const estop = button.id === 'estop';
+      const mayWrite = allowed || (estop && dash.estop === 'open');
+      const waitsForState = dash.stale && !estop;
+      button.disabled = !mayWrite || waitsForState;
+      button.title = !mayWrite ? (dash.writes === 'read-only'
         ? 'robstride-web runs read-only (no --token-file)' : 'unlock writes with the token first')
         : (waitsForState ? 'no fresh state from robstrided: writes wait until it is back' : '');
     }
@@ -143,6 +146,7 @@
     switch (message.type) {
       case 'welcome':
         dash.writes = message.writes;
+        dash.estop = message.estop;
         showWrites();
         break;
       case 'state':

@@ -60,8 +60,10 @@ class Client:
             raise AssertionError(f"no message in {WAIT} s: {what}")
 
     async def reply(self, request_id):
-        return await self.until(lambda m: m["type"] in ("reply", "error") and m.get("id") == request_id,
-                                f"the reply to request {request_id}")
+        # Among all seen: replies need not come in the order asked (a disable overtakes an enable
+        # sent before it), and waiting for one may read the other. Ids are unique per client.
+        return await self.seen_or_until(0, lambda m: m["type"] in ("reply", "error") and m.get("id") == request_id,
+                                        f"the reply to request {request_id}")
 
     async def request(self, request_id, op, **fields):
         await self.send({"type": "request", "id": request_id, "op": op, **fields})

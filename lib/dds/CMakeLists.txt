@@ -15,6 +15,7 @@ add_library(robstride_dds
   src/daemon_identity.cpp
   src/default_config.cpp
   src/entity.cpp
+  src/own_requests.cpp
   src/process_stamp.cpp
   src/request_scheduler.cpp
   src/security_files.cpp

@@ -460,3 +460,59 @@ TEST_CASE("an enable queued before an e-stop does not run after its release") {
   CHECK(result->detail == AdminDetail::superseded);
   CHECK_FALSE(rig.bus.motor(1)->enabled());
 }
+
+TEST_CASE("a reload's lower limits are in force at the next step, whatever runs or waits") {
+  // A reload must not wait behind an enable in progress, a scan or a full queue: the mode-entry writes
+  // of an enable that runs meanwhile carry the new limit, not the one the reload replaced.
+  const bool behind_scan = GENERATE(false, true);
+  auto hip = rig::motor("hip", 1, protocol::Model::rs00);
+  hip.mode = core::ControlMode::position;
+  rig::Rig rig({hip});
+  REQUIRE(rig.ready());
+  if (behind_scan) {
+    start_scan(rig, 600);
+  }
+  core::AdminRequest enable;
+  enable.op = AdminOp::enable;
+  enable.motor = 0;
+  enable.tag = 601;
+  REQUIRE(rig.inbox->submit(enable));
+  if (behind_scan) {
+    auto read = param_request(AdminOp::read_param, 0, kLocKp);
+    while (rig.inbox->submit(read)) {
+    }
+  }
+  static_cast<void>(rig.sniffed_requests());
+  core::AdminRequest reload;
+  reload.op = AdminOp::set_limits;
+  reload.motor = 0;
+  reload.tag = 602;
+  reload.limits = rig.loop->channel(0).settings().limits;
+  reload.limits.torque /= 3;
+  reload.command_timeout_ms = 20;
+  REQUIRE(rig.inbox->submit(reload));
+  rig.run(kMs);
+  CHECK(rig.loop->channel(0).settings().limits.torque == reload.limits.torque);
+  const auto final_of = [&rig](std::uint64_t tag) {
+    return std::find_if(rig.results.begin(), rig.results.end(), [tag](const core::AdminResult& r) {
+      return r.tag == tag && r.status != AdminStatus::progress;
+    });
+  };
+  REQUIRE(final_of(602) != rig.results.end());
+  CHECK(final_of(602)->status == AdminStatus::ok);
+  int torque_writes = 0;
+  for (std::uint64_t seq = 1; seq < 5000 && final_of(601) == rig.results.end(); ++seq) {
+    rig.setpoint(0, rig::position(0.1F, seq));
+    rig.run(kMs);
+    for (const auto& frame : rig.sniffed_requests()) {
+      const auto* write = std::get_if<protocol::ParamWrite>(&frame);
+      if (write != nullptr && write->index == protocol::param_index::limit_torque) {
+        ++torque_writes;
+        CHECK(protocol::unpack_param_value(protocol::ParamType::f32, write->value) <= Approx(reload.limits.torque));
+      }
+    }
+  }
+  REQUIRE(final_of(601) != rig.results.end());
+  CHECK(final_of(601)->status == AdminStatus::ok);
+  CHECK(torque_writes >= 1);  // the enable's mode entry wrote limit_torque
+}

@@ -82,6 +82,7 @@ std::int64_t AdminEngine::next_due_ns() const noexcept {
 
 void AdminEngine::step(std::int64_t now_ns) noexcept {
   now_ns_ = now_ns;
+  serve_live();
   serve_urgent(now_ns);
   if (kind_ == Kind::idle) {
     start_next(now_ns);
@@ -185,11 +186,6 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
     return;
   }
   MotorChannel& channel = channels_[request.motor];
-  if (request.op == AdminOp::set_limits) {
-    channel.update_limits(request.limits, request.command_timeout_ms, request.on_timeout, request.damp_kd);
-    finish(AdminStatus::ok, AdminDetail::none);
-    return;
-  }
   const MotorStatus& status = channel.status();
   switch (request.op) {
     case AdminOp::enable: {

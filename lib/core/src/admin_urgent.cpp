@@ -2,7 +2,7 @@
 // Disables and clear-faults, which must never wait behind other clients'
 // requests or a long operation (a scan, a save): taken at every step and acted
 // on at once, up to kUrgentCapacity at a time, each ending when the motor's
-// state shows it done.
+// state shows it done. A reload's new limits, which must not wait either.
 #include <algorithm>
 
 #include "robstride/core/admin_engine.hpp"
@@ -20,6 +20,25 @@ void AdminEngine::serve_urgent(std::int64_t now_ns) noexcept {
     if (!slot.active && queues_.next_urgent(request)) {
       start_urgent(request, now_ns, slot);
     }
+  }
+}
+
+void AdminEngine::serve_live() noexcept {
+  AdminRequest request;
+  while (queues_.next_live(request)) {
+    AdminResult result;
+    result.tag = request.tag;
+    result.op = request.op;
+    result.motor = request.motor;
+    if (request.motor < channels_.size()) {
+      channels_[request.motor].update_limits(request.limits, request.command_timeout_ms, request.on_timeout,
+                                             request.damp_kd);
+      result.status = AdminStatus::ok;
+    } else {
+      result.status = AdminStatus::rejected;
+      result.detail = AdminDetail::unknown_motor;
+    }
+    emit(result);
   }
 }
 

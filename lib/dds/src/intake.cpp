@@ -86,27 +86,20 @@ void Intake::run() {
 }
 
 void Intake::submit_own(std::size_t bus, const core::AdminRequest& request) {
-  {
-    const std::lock_guard lock(own_mutex_);
-    own_requests_.emplace_back(bus, request);
-  }
+  own_requests_.add(bus, request);
   wake_.trigger();
 }
 
 void Intake::submit_own_requests() {
-  std::vector<std::pair<std::size_t, core::AdminRequest>> taken;
-  {
-    const std::lock_guard lock(own_mutex_);
-    taken.swap(own_requests_);
-  }
-  for (const auto& [bus, request] : taken) {
-    if (!inboxes_[bus].submit(request)) {
-      event("", "", EventKind::rejected_request,
-            fmt::format("{} for {}: the bus's request queue is full; send SIGHUP again",
-                        core::admin_op_name(request.op), bus_settings(bus).motors[request.motor].name),
-            IntakeNote::Log::refused);
-    }
-  }
+  own_requests_.submit_waiting(
+      [this](std::size_t bus, const core::AdminRequest& request) { return inboxes_[bus].submit(request); },
+      [this](const OwnRequests::Waiting& w) {
+        event("", "", EventKind::rejected_request,
+              fmt::format("{} for {}: the bus's queue is full (its thread is starved or stuck); kept, and offered "
+                          "again every 100 ms until the bus takes it",
+                          core::admin_op_name(w.request.op), bus_settings(w.bus).motors[w.request.motor].name),
+              IntakeNote::Log::refused);
+      });
 }
 
 void Intake::take_finished() {

@@ -6,11 +6,9 @@
 
 #include <atomic>
 #include <cstdint>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <unordered_map>
-#include <utility>
 #include <vector>
 
 #include "hand_off.hpp"
@@ -19,6 +17,7 @@
 #include "robstride/dds/bridge.hpp"
 #include "robstride/dds/entity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/own_requests.hpp"
 #include "robstride/dds/request_scheduler.hpp"
 #include "robstride/dds/writer_sequences.hpp"
 #include "robstride/rt/rate_limiter.hpp"
@@ -112,8 +111,7 @@ class Intake {
   RequestScheduler scheduler_;
   std::uint64_t next_tag_ = 1;
 
-  std::mutex own_mutex_;  // submit_own comes from any thread
-  std::vector<std::pair<std::size_t, core::AdminRequest>> own_requests_;
+  OwnRequests own_requests_;
 
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> commands_{0}, setpoints_{0}, refused_setpoints_{0}, requests_{0}, refused_requests_{0};

@@ -84,7 +84,9 @@ class AdminEngine {
     std::int64_t deadline_ns = 0;
     bool active = false;
   };
-  // admin_urgent.cpp: takes new disables and clear-faults, and ends those whose state shows them done.
+  // admin_urgent.cpp: applies every reload's limits waiting; takes new disables and clear-faults,
+  // and ends those whose state shows them done.
+  void serve_live() noexcept;
   void serve_urgent(std::int64_t now_ns) noexcept;
   void start_urgent(const AdminRequest& request, std::int64_t now_ns, Urgent& slot) noexcept;
   void check_urgent(Urgent& slot, std::int64_t now_ns) noexcept;

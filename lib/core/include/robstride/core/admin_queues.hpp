@@ -19,11 +19,15 @@ class AdminQueues {
   static constexpr std::size_t kRequestCapacity = 32;
   // Disables and clear-faults: they never wait behind the queue or the operation in progress.
   static constexpr std::size_t kUrgentCapacity = 8;
+  // A reload's set_limits, one per motor: taken before anything else at every step, so lower limits
+  // never wait behind an operation in progress or a full queue. Room for two reloads of the largest bus.
+  static constexpr std::size_t kLiveCapacity = 64;
   static constexpr std::size_t kResultCapacity = 64;
 
   [[nodiscard]] static constexpr bool is_urgent(AdminOp op) noexcept {
     return op == AdminOp::disable || op == AdminOp::clear_fault;
   }
+  [[nodiscard]] static constexpr bool is_live(AdminOp op) noexcept { return op == AdminOp::set_limits; }
 
  private:
   friend class AdminSubmitter;
@@ -33,6 +37,7 @@ class AdminQueues {
   std::atomic<std::uint64_t> submitted_{0};  // orders handed out
   rt::FixedSpscQueue<AdminRequest, kRequestCapacity> requests_;
   rt::FixedSpscQueue<AdminRequest, kUrgentCapacity> urgent_;
+  rt::FixedSpscQueue<AdminRequest, kLiveCapacity> live_;
   rt::FixedSpscQueue<AdminResult, kResultCapacity> results_;
 };
 
@@ -43,10 +48,14 @@ class AdminSubmitter {
 
   // False when the queue is full. A disable or a clear-fault goes to its own queue and is acted on at
   // the next step, whatever else runs; an enable submitted before a disable of its motor (or an
-  // e-stop) is then superseded, never carried out after it. A request without an order takes the next.
+  // e-stop) is then superseded, never carried out after it. A reload's set_limits has a queue of its
+  // own too, applied at the next step. A request without an order takes the next.
   bool submit(AdminRequest request) noexcept {
     if (request.order == 0) {
       request.order = reserve_order();
+    }
+    if (AdminQueues::is_live(request.op)) {
+      return queues_->live_.try_push(request);
     }
     return AdminQueues::is_urgent(request.op) ? queues_->urgent_.try_push(request)
                                               : queues_->requests_.try_push(request);
@@ -74,6 +83,7 @@ class AdminBusSide {
   explicit AdminBusSide(AdminQueues& queues) noexcept : queues_(&queues) {}
   bool next_request(AdminRequest& out) noexcept { return queues_->requests_.try_pop(out); }
   bool next_urgent(AdminRequest& out) noexcept { return queues_->urgent_.try_pop(out); }
+  bool next_live(AdminRequest& out) noexcept { return queues_->live_.try_pop(out); }
   // False when the consumer let the queue fill: the result is lost, and the caller counts it.
   bool emit(const AdminResult& result) noexcept { return queues_->results_.try_push(result); }
   // The newest order handed out: every request submitted so far has one at most this.

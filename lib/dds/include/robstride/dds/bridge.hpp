@@ -81,7 +81,8 @@ class Bridge {
   void stop();
   [[nodiscard]] BridgeStats stats() const;
   // The daemon's own request (a reload's set_limits), from any thread: the intake thread,
-  // the buses' only request producer, hands it on. Its result goes to the observer.
+  // the buses' only request producer, hands it on, and keeps it while the bus's queue is full
+  // (a newer one for the same motor replaces it). Its result goes to the observer.
   void submit_own(std::size_t bus, const core::AdminRequest& request);
 
  private:

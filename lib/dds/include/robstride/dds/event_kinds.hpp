@@ -59,7 +59,7 @@ inline constexpr std::array kEventKinds{
     EventKindEntry{EventKind::bus, "bus", "the CAN bus: error passive, bus-off, restarted"},
     EventKindEntry{EventKind::rejected_command, "rejected_command", "a client's setpoint refused, with the reason"},
     EventKindEntry{EventKind::rejected_request, "rejected_request",
-                   "a request of the daemon's own (a reload's) found its bus's queue full"},
+                   "a request of the daemon's own (a reload's) found its bus's queue full; kept, offered again"},
     EventKindEntry{EventKind::refused_request, "refused_request", "a client's request refused, with the reason"},
     EventKindEntry{EventKind::sequence_restart, "sequence_restart", "a command writer's sequence went back"},
     EventKindEntry{EventKind::audit, "audit", "an operation that changes a motor, with who asked"},

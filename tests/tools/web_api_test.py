@@ -87,11 +87,34 @@ def token():
         return f.read().strip()
 
 
-async def connect(**kwargs):
+async def connect(local=None, **kwargs):
+    """A client of the API; from the loopback address `local` (127.0.0.N) when given."""
+    if local:
+        kwargs["local_addr"] = (local, 0)
     ws = await websockets.connect(WS, max_size=2**22, **kwargs)
     client = Client(ws)
     welcome = await client.until(lambda m: m["type"] == "welcome", "the welcome")
     return client, welcome
+
+
+def token_protocols(secret=None):
+    """The subprotocols that carry a token in the handshake (docs/web.md)."""
+    return ["robstride.v1", "robstride.token." + (token() if secret is None else secret).encode().hex()]
+
+
+def upgrade(local, protocols=None):
+    """A WebSocket upgrade from `local` by hand: (status, body), for the refusals' words."""
+    host, port = HOST.split(":")
+    connection = http.client.HTTPConnection(host, int(port), timeout=WAIT, source_address=(local, 0))
+    headers = {"Upgrade": "websocket", "Connection": "Upgrade", "Sec-WebSocket-Version": "13",
+               "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ=="}
+    if protocols:
+        headers["Sec-WebSocket-Protocol"] = ", ".join(protocols)
+    connection.request("GET", "/ws", headers=headers)
+    response = connection.getresponse()
+    body = response.read() if response.status != 101 else b""
+    connection.close()
+    return response.status, body.decode()
 
 
 async def streams_and_reads():
@@ -323,21 +346,41 @@ async def browser_guards():
     await own.ws.close()
 
 
-async def connection_limit():
-    # 64 connections that send nothing hold every place; the next is closed at once, and once they
-    # go the gateway serves again.
+def idle_connection(local):
     host, port = HOST.split(":")
-    idle = [socket.create_connection((host, int(port)), timeout=WAIT) for _ in range(64)]
-    extra = socket.create_connection((host, int(port)), timeout=WAIT)
+    return socket.create_connection((host, int(port)), timeout=WAIT, source_address=(local, 0))
+
+
+def closed_at_once(connection):
+    """True when the gateway closed `connection` without answering its request."""
     try:
-        extra.sendall(b"GET / HTTP/1.1\r\nHost: " + HOST.encode() + b"\r\n\r\n")
-        answer = extra.recv(64)
-    except ConnectionResetError:
-        answer = b""
-    check(answer == b"", f"a 65th idle connection was served: {answer!r}")
-    extra.close()
-    for s in idle:
-        s.close()
+        connection.sendall(b"GET / HTTP/1.1\r\nHost: " + HOST.encode() + b"\r\n\r\n")
+        return connection.recv(64) == b""
+    except (ConnectionResetError, BrokenPipeError):
+        return True
+    finally:
+        connection.close()
+
+
+async def connection_limit():
+    # Slowloris. One address holds at most 8 connections that have not sent their request; its 9th
+    # is closed at once, while another address is served.
+    idle = [idle_connection("127.0.0.2") for _ in range(8)]
+    check(closed_at_once(idle_connection("127.0.0.2")), "a 9th idle connection from one address was served")
+    check(http_get("/")[0] == 200, "another address was not served while one held its 8 idle connections")
+    # From many addresses, 64 in all; the 65th is closed at once.
+    idle += [idle_connection(f"127.0.0.{n}") for n in range(3, 10) for _ in range(8)]
+    check(closed_at_once(idle_connection("127.0.0.10")), "a 65th idle connection was served")
+    # Each must send its request within seconds: the gateway closes every one of them by itself.
+    for connection in idle:
+        try:
+            still_open = connection.recv(64) != b""
+        except ConnectionResetError:
+            still_open = False
+        except socket.timeout:
+            still_open = True
+        check(not still_open, f"the gateway did not close an idle connection within {WAIT} s")
+        connection.close()
     served = False
     for _ in range(200):
         try:
@@ -348,26 +391,54 @@ async def connection_limit():
             break
         await asyncio.sleep(0.05)
     check(served, "the gateway did not serve again after the idle connections closed")
+    # A client that sends its headers a line every half second is cut off, long before 30 s of it.
+    slow = idle_connection("127.0.0.11")
+    lines = 0
+    try:
+        slow.sendall(b"GET / HTTP/1.1\r\nHost: " + HOST.encode() + b"\r\n")
+        while lines < 60:
+            await asyncio.sleep(0.5)  # the attacker's pace, not a wait for the gateway
+            slow.sendall(b"X-Slow: 1\r\n")
+            lines += 1
+    except (ConnectionResetError, BrokenPipeError):
+        pass
+    slow.close()
+    check(lines < 60, "a client sending a header line every 0.5 s held its connection for 30 s")
 
 
 async def session_limit():
-    # --max-clients 6: the next one is refused with 503, and admitted once one leaves.
-    open_sessions = []
-    refused = None
-    for _ in range(12):
-        try:
-            client, _ = await connect()
-            open_sessions.append(client)
-        except websockets.exceptions.InvalidStatusCode as e:
-            refused = e.status_code
-            break
-    check(refused == 503 and len(open_sessions) <= 6, f"sessions: {len(open_sessions)} open, then {refused}")
-    for client in open_sessions:
+    # --max-clients 6: one place kept for clients that send the token in the handshake, and at most
+    # 2 without the token from one address. Each subscribes, so none is closed as idle meanwhile.
+    opened = []
+
+    async def viewer(local):
+        client, _ = await connect(local)
+        await client.send({"type": "subscribe", "state_hz": 0, "events": True})
+        await client.until(lambda m: m["type"] == "subscribed", "subscribed")
+        opened.append(client)
+
+    await viewer("127.0.0.21")
+    await viewer("127.0.0.21")
+    status, body = upgrade("127.0.0.21")
+    check(status == 503 and "from 127.0.0.21" in body, f"a 3rd client without the token from one address: {status} {body}")
+    await viewer("127.0.0.22")
+    await viewer("127.0.0.22")
+    await viewer("127.0.0.23")
+    status, body = upgrade("127.0.0.24")
+    check(status == 503 and "kept for clients that send the token" in body,
+          f"a 6th client without the token: {status} {body}")
+    # The attack of idle viewers that took every place: the operator, with the token, still gets in.
+    operator, welcome = await connect("127.0.0.24", subprotocols=token_protocols())
+    check(welcome["authorized"], f"the operator's welcome with the token in the handshake: {welcome}")
+    opened.append(operator)
+    status, body = upgrade("127.0.0.25", token_protocols())
+    check(status == 503 and "--max-clients" in body, f"a 7th client: {status} {body}")
+    for client in opened:
         await client.ws.close()
     admitted = False
     for _ in range(200):
         try:
-            client, _ = await connect()
+            client, _ = await connect("127.0.0.21")
             await client.ws.close()
             admitted = True
             break
@@ -376,8 +447,49 @@ async def session_limit():
     check(admitted, "no client admitted after the others left")
 
 
+async def handshake_token():
+    # The token as a subprotocol: authorized from the welcome on, and writes go through.
+    client, welcome = await connect("127.0.0.5", subprotocols=token_protocols())
+    check(client.ws.subprotocol == "robstride.v1", f"the subprotocol chosen: {client.ws.subprotocol}")
+    check(welcome["authorized"], f"welcome with the right token: {welcome}")
+    answer = await client.until(lambda m: m["type"] == "auth", "the handshake token's answer")
+    check(answer["ok"], f"auth with the right token in the handshake: {answer}")
+    reply = await client.request(500, "disable", motor="wrist")
+    check(reply["ok"], f"a write after the handshake token: {reply}")
+    await client.ws.close()
+    # A wrong one (or one that is not hex) is weighed like a wrong auth message: no writes.
+    for protocols in (token_protocols("x" * 40), ["robstride.v1", "robstride.token.not-hex"]):
+        client, welcome = await connect("127.0.0.5", subprotocols=protocols)
+        answer = await client.until(lambda m: m["type"] == "auth", "the wrong token's answer")
+        check(not welcome["authorized"] and not answer["ok"] and answer["reason"] == "wrong token",
+              f"a wrong token in the handshake: {welcome}, {answer}")
+        refused = await client.request(501, "disable", motor="wrist")
+        check(refused["status"] == "refused", f"a write after a wrong handshake token: {refused}")
+        await client.ws.close()
+
+
+async def idle_sessions_close():
+    # A client without the token that subscribes to nothing is closed after 10 s; one that
+    # subscribed stays.
+    idle, _ = await connect("127.0.0.31")
+    viewer, _ = await connect("127.0.0.31")
+    await viewer.send({"type": "subscribe", "state_hz": 1})
+    await viewer.until(lambda m: m["type"] == "subscribed", "subscribed")
+    try:
+        await asyncio.wait_for(idle.ws.wait_closed(), WAIT)
+    except asyncio.TimeoutError:
+        pass
+    check(idle.ws.close_code == 1008 and "within 10 s" in (idle.ws.close_reason or ""),
+          f"an idle client without the token: close {idle.ws.close_code} {idle.ws.close_reason!r}")
+    await viewer.send({"type": "params", "motor": "shoulder"})
+    table = await viewer.until(lambda m: m["type"] in ("params", "error"), "params after the idle one closed")
+    check(table["type"] == "params", f"the subscribed client after the idle one closed: {str(table)[:200]}")
+    await viewer.ws.close()
+
+
 async def main():
-    for test in (streams_and_reads, writes, bad_input, browser_guards, connection_limit, session_limit):
+    for test in (streams_and_reads, writes, bad_input, browser_guards, handshake_token, connection_limit,
+                 session_limit, idle_sessions_close):
         try:
             await test()
         except (AssertionError, websockets.exceptions.WebSocketException, OSError) as e:

@@ -29,11 +29,18 @@ async def receive(ws, wanted):
             return message
 
 
+def protocols(token_file):
+    """The API's subprotocol, and the token as one (hex): with it the gateway counts this client
+    among those with the token from the handshake on, and answers with an "auth" message."""
+    if token_file is None:
+        return ["robstride.v1"]
+    with open(token_file, encoding="utf-8") as f:
+        return ["robstride.v1", "robstride.token." + f.read().strip().encode("utf-8").hex()]
+
+
 async def authorize(ws, token_file):
     if token_file is None:
         return
-    with open(token_file, encoding="utf-8") as f:
-        await ws.send(json.dumps({"type": "auth", "token": f.read().strip()}))
     answer = await receive(ws, "auth")
     if not answer.get("ok"):
         raise SystemExit(f"web_client: the gateway refused the token: {answer.get('reason')}")
@@ -62,7 +69,7 @@ def state_lines(state):
 
 
 async def run(args):
-    async with websockets.connect(args.url, max_size=2**22) as ws:
+    async with websockets.connect(args.url, max_size=2**22, subprotocols=protocols(args.token_file)) as ws:
         welcome = await receive(ws, "welcome")
         await authorize(ws, args.token_file)
         if args.command in ("status", "watch"):

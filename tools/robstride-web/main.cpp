@@ -124,9 +124,16 @@ int run(int argc, char** argv) {
   app.add_option("--timeout", gateway_options.request_timeout_s, "Seconds to wait for the daemon's reply")
       ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
-  app.add_option("--max-clients", max_clients, "WebSocket clients served at once")
+  app.add_option("--max-clients", max_clients,
+                 "WebSocket clients served at once; a quarter of them only to clients that send the token when they "
+                 "connect")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  std::size_t max_clients_per_address = 0;
+  app.add_option("--max-clients-per-address", max_clients_per_address,
+                 "WebSocket clients without the token from one address (default: a quarter of --max-clients, at "
+                 "least 2); behind a reverse proxy every client has the proxy's address")
+      ->check(CLI::Range(1, 256));
   app.add_option("--keystore", keystore,
                  "DDS Security keystore (default: $ROS_SECURITY_KEYSTORE, else /etc/robstrided/keystore)");
   app.add_option("--identity", identity,
@@ -162,6 +169,7 @@ int run(int argc, char** argv) {
   }
   server_options.web_root = web_root;
   server_options.max_sessions = max_clients;
+  server_options.max_sessions_per_address = max_clients_per_address;
   server_options.estop_needs_token = estop_needs_token;
   for (std::string name : allowed_origins) {
     if (name.starts_with("http://")) {

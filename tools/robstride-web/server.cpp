@@ -38,6 +38,17 @@ constexpr std::uint64_t kMaxBodyBytes = std::uint64_t{8} * 1024;
 constexpr std::size_t kMaxQueuedMessages = 1024;  // events, replies, diagnostics a slow client has not taken
 constexpr int kMaxFailedAuths = 5;
 constexpr int kMaxOperationsInFlight = 8;
+// A connection's whole request, head and body, must arrive within this: a client that sends its
+// headers a byte at a time (slowloris) holds its place for seconds, not minutes.
+constexpr auto kRequestTimeout = std::chrono::seconds(5);
+// A session without the token that has subscribed to nothing by then is closed: idle sessions
+// cannot hold places.
+constexpr auto kIdleWithoutToken = std::chrono::seconds(10);
+constexpr auto kRefusalLogInterval = std::chrono::seconds(10);
+// The WebSocket subprotocols of the API (docs/web.md): the API's name, and the token, hex-encoded,
+// so that a client with the token is counted as one from the handshake on.
+constexpr std::string_view kApiProtocol = "robstride.v1";
+constexpr std::string_view kTokenProtocolPrefix = "robstride.token.";
 
 std::string_view content_type(const std::filesystem::path& file) {
   const std::string ext = file.extension().string();
@@ -60,6 +71,53 @@ std::string_view content_type(const std::filesystem::path& file) {
 }
 
 auto shared_text(const json& message) { return std::make_shared<const std::string>(message.dump()); }
+
+// Every subprotocol a WebSocket upgrade offers, over all its Sec-WebSocket-Protocol lines.
+std::vector<std::string> offered_protocols(const http::request<http::string_body>& request) {
+  std::vector<std::string> offered;
+  const auto [first, last] = request.equal_range(http::field::sec_websocket_protocol);
+  for (auto field = first; field != last; ++field) {
+    std::istringstream list{std::string(field->value())};
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      const auto begin = item.find_first_not_of(" \t");
+      const auto end = item.find_last_not_of(" \t");
+      if (begin != std::string::npos) {
+        offered.push_back(item.substr(begin, end - begin + 1));
+      }
+    }
+  }
+  return offered;
+}
+
+// The bytes `hex` spells (two digits a byte), or nothing when it is not hex.
+std::optional<std::string> from_hex(std::string_view hex) {
+  const auto digit = [](char c) -> int {
+    if (c >= '0' && c <= '9') {
+      return c - '0';
+    }
+    if (c >= 'a' && c <= 'f') {
+      return c - 'a' + 10;
+    }
+    if (c >= 'A' && c <= 'F') {
+      return c - 'A' + 10;
+    }
+    return -1;
+  };
+  if (hex.size() % 2 != 0) {
+    return std::nullopt;
+  }
+  std::string bytes;
+  for (std::size_t i = 0; i < hex.size(); i += 2) {
+    const int high = digit(hex[i]);
+    const int low = digit(hex[i + 1]);
+    if (high < 0 || low < 0) {
+      return std::nullopt;
+    }
+    bytes.push_back(static_cast<char>(high * 16 + low));
+  }
+  return bytes;
+}
 
 }  // namespace
 
@@ -98,23 +156,41 @@ std::string peer_address(const tcp::socket& socket) {
 
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket socket, Server& server)
-      : peer_(peer_address(socket)), ws_(std::move(socket)), server_(server), state_timer_(server.io()) {}
+  // A session Admission counted for `address`, with the token from the handshake or without.
+  WsSession(tcp::socket socket, Server& server, const std::string& address, bool authorized)
+      : ticket_(server.admission(), address, AdmissionTicket::Kind::session, authorized),
+        ws_(std::move(socket)),
+        server_(server),
+        state_timer_(server.io()),
+        idle_timer_(server.io()),
+        authorized_(authorized) {}
 
-  void start(http::request<http::string_body> request) {
+  // `handshake_auth`: the answer to a token sent in the handshake, sent after the welcome.
+  void start(http::request<http::string_body> request, bool speaks_api_protocol, std::optional<json> handshake_auth) {
     // Pings every 15 s; a client that answers nothing for 30 s is gone, and its session with it.
     auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
     timeouts.idle_timeout = std::chrono::seconds(30);
     timeouts.keep_alive_pings = true;
     ws_.set_option(timeouts);
     ws_.read_message_max(kMaxMessageBytes);
-    ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
-      if (!ec) {
-        self->send(
-            shared_text(welcome_json(self->server_.options().token.has_value(), false,
-                                     !self->server_.options().estop_needs_token, self->server_.gateway().layout())));
-        self->read();
+    if (speaks_api_protocol) {
+      // A browser that offered subprotocols fails the connection unless one is chosen.
+      ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& response) {
+        response.set(http::field::sec_websocket_protocol, beast::string_view(kApiProtocol.data(), kApiProtocol.size()));
+      }));
+    }
+    ws_.async_accept(request, [self = shared_from_this(), auth = std::move(handshake_auth)](beast::error_code ec) {
+      if (ec) {
+        return;
       }
+      self->send(
+          shared_text(welcome_json(self->server_.options().token.has_value(), self->authorized_,
+                                   !self->server_.options().estop_needs_token, self->server_.gateway().layout())));
+      if (auth) {
+        self->send(std::make_shared<const std::string>(*auth));
+      }
+      self->close_if_idle();
+      self->read();
     });
   }
 
@@ -135,11 +211,28 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
  private:
+  void close_if_idle() {
+    if (authorized_) {
+      return;
+    }
+    idle_timer_.expires_after(kIdleWithoutToken);
+    idle_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+      if (!ec && !self->authorized_ && !self->subscribed_) {
+        self->server_.log_refusal(
+            fmt::format("closed a WebSocket client from {}: in {} s it neither subscribed "
+                        "nor sent the token",
+                        self->ticket_.address(), kIdleWithoutToken.count()));
+        self->close(websocket::close_code::policy_error, "subscribe or send the token within 10 s of connecting");
+      }
+    });
+  }
+
   void read() {
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
       if (ec) {
         self->closed_ = true;
         self->state_timer_.cancel();
+        self->idle_timer_.cancel();
         return;
       }
       if (!self->ws_.got_text()) {
@@ -160,6 +253,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     const bool events_before = subscription_.events;
     const bool parameters_before = subscription_.parameters;
     subscription_ = s;
+    subscribed_ = subscribed_ || s.state_hz > 0 || s.events || s.diagnostics || s.parameters;
     send(shared_text(json{{"type", "subscribed"},
                           {"state_hz", s.state_hz},
                           {"events", s.events},
@@ -182,33 +276,14 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
   void on(const Auth& a) {
-    if (!server_.options().token) {
-      send(shared_text(json{{"type", "auth"},
-                            {"ok", false},
-                            {"reason", "this gateway is read-only: it was started without --token-file"}}));
-      return;
-    }
-    AuthThrottle& throttle = server_.auth_throttle();
-    const auto now = AuthThrottle::Clock::now();
-    if (const auto wait = throttle.wait_for(peer_, now)) {
-      send(shared_text(json{{"type", "auth"},
-                            {"ok", false},
-                            {"reason", fmt::format("too many wrong tokens (from {}, or from everyone this minute): "
-                                                   "the token was not tried; try again in {} s",
-                                                   peer_, wait->count())}}));
-      return;
-    }
-    if (server_.options().token->matches(a.token)) {
-      throttle.succeeded(peer_);
+    const Server::TokenCheck check = server_.check_token(ticket_.address(), a.token);
+    if (check.ok && !authorized_) {
       authorized_ = true;
-      send(shared_text(json{{"type", "auth"}, {"ok", true}}));
-      return;
+      ticket_.authenticate();
+      idle_timer_.cancel();
     }
-    const auto wait = throttle.failed(peer_, now);
-    std::cerr << fmt::format("robstride-web: a wrong token from {}{}\n", peer_,
-                             wait.count() > 0 ? fmt::format("; its next is weighed in {} s", wait.count()) : "");
-    send(shared_text(json{{"type", "auth"}, {"ok", false}, {"reason", "wrong token"}}));
-    if (++failed_auths_ >= kMaxFailedAuths) {
+    send(std::make_shared<const std::string>(check.answer));
+    if (check.counted && ++failed_auths_ >= kMaxFailedAuths) {
       close(websocket::close_code::policy_error, "too many wrong tokens");
     }
   }
@@ -324,6 +399,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     closed_ = true;
     close_reason_ = websocket::close_reason(code, reason);
     state_timer_.cancel();
+    idle_timer_.cancel();
     if (queue_.empty()) {
       close_now();
     } else {
@@ -335,10 +411,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_close(*close_reason_, [self = shared_from_this()](beast::error_code) {});
   }
 
-  std::string peer_;  // the client's address, for the token throttle and the log
+  AdmissionTicket ticket_;  // its place, and the client's address for the token throttle and the log
   websocket::stream<beast::tcp_stream> ws_;
   Server& server_;
   asio::steady_timer state_timer_;
+  asio::steady_timer idle_timer_;
   beast::flat_buffer buffer_;
   std::deque<std::shared_ptr<const std::string>> queue_;
   std::shared_ptr<const std::string> last_state_;
@@ -347,7 +424,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   int failed_auths_ = 0;
   int in_flight_ = 0;
   std::optional<websocket::close_reason> close_reason_;  // set once a close is decided
-  bool authorized_ = false;
+  bool authorized_;
+  bool subscribed_ = false;  // to anything, at least once
   bool closed_ = false;
 };
 
@@ -356,18 +434,17 @@ namespace {
 // One HTTP connection: static files, or the upgrade to /ws.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket socket, Server& server) : stream_(std::move(socket)), server_(server) {}
-  HttpSession(const HttpSession&) = delete;
-  HttpSession& operator=(const HttpSession&) = delete;
-  HttpSession(HttpSession&&) = delete;
-  HttpSession& operator=(HttpSession&&) = delete;
-  ~HttpSession() { server_.release_connection(); }
+  // A connection Admission counted for `address`.
+  HttpSession(tcp::socket socket, Server& server, const std::string& address)
+      : ticket_(server.admission(), address, AdmissionTicket::Kind::connection, false),
+        stream_(std::move(socket)),
+        server_(server) {}
 
   void read() {
     parser_.emplace();
     parser_->header_limit(kMaxHeaderBytes);
     parser_->body_limit(kMaxBodyBytes);
-    stream_.expires_after(std::chrono::seconds(30));
+    stream_.expires_after(kRequestTimeout);
     http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
       if (!ec) {
         self->handle(self->parser_->release());
@@ -421,16 +498,29 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
               fmt::format("a page from {} may not open this gateway's WebSocket\n", origin));
       return;
     }
-    if (!server_.has_room()) {
-      respond(
-          request, http::status::service_unavailable,
-          fmt::format("{} WebSocket clients are open, the most this gateway serves\n", server_.options().max_sessions));
+    const std::vector<std::string> offered = offered_protocols(request);
+    const bool speaks_api_protocol = std::find(offered.begin(), offered.end(), kApiProtocol) != offered.end();
+    const auto token_offer = std::find_if(offered.begin(), offered.end(),
+                                          [](const std::string& p) { return p.starts_with(kTokenProtocolPrefix); });
+    std::optional<std::string> handshake_auth;
+    bool authorized = false;
+    if (token_offer != offered.end()) {
+      const auto token = from_hex(std::string_view(*token_offer).substr(kTokenProtocolPrefix.size()));
+      const Server::TokenCheck check = server_.check_token(ticket_.address(), token.value_or(std::string()));
+      authorized = check.ok;
+      handshake_auth = check.answer;
+    }
+    const Admission::Refusal refusal = server_.admission()->open_session(ticket_.address(), authorized);
+    if (refusal != Admission::Refusal::none) {
+      const std::string why = server_.admission()->describe(refusal, ticket_.address());
+      server_.log_refusal("refused a WebSocket client: " + why);
+      respond(request, http::status::service_unavailable, why + "\n");
       return;
     }
     stream_.expires_never();
-    auto session = std::make_shared<WsSession>(stream_.release_socket(), server_);
+    auto session = std::make_shared<WsSession>(stream_.release_socket(), server_, ticket_.address(), authorized);
     server_.admit(session);
-    session->start(std::move(request));
+    session->start(std::move(request), speaks_api_protocol, std::move(handshake_auth));
   }
 
   void respond(const http::request<http::string_body>& request, http::status status, std::string body,
@@ -457,6 +547,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     });
   }
 
+  AdmissionTicket ticket_;
   beast::tcp_stream stream_;
   Server& server_;
   beast::flat_buffer buffer_;
@@ -500,7 +591,11 @@ std::vector<std::string> this_host_names() {
 }  // namespace
 
 Server::Server(asio::io_context& io, ServerOptions options)
-    : io_(io), options_(std::move(options)), acceptor_(io, options_.listen) {
+    : io_(io),
+      options_(std::move(options)),
+      acceptor_(io, options_.listen),
+      admission_(std::make_shared<Admission>(Admission::for_sessions(options_.max_sessions, options_.token.has_value(),
+                                                                     options_.max_sessions_per_address))) {
   const auto port = std::to_string(local_endpoint().port());
   // HOST, [V6] or either with :PORT; without, the listening port. Names compare without case, as
   // DNS names do.
@@ -541,19 +636,56 @@ bool Server::host_allowed(const std::string& host) const {
   return std::find(allowed_hosts_.begin(), allowed_hosts_.end(), lower_case(host)) != allowed_hosts_.end();
 }
 
-bool Server::has_room() {
-  std::erase_if(sessions_, [](const auto& s) { return s.expired(); });
-  if (sessions_.size() >= options_.max_sessions) {
-    std::cerr << fmt::format("robstride-web: refused a WebSocket client: {} are open (the most it serves)\n",
-                             sessions_.size());
-    return false;
+Server::TokenCheck Server::check_token(const std::string& address, std::string_view token) {
+  TokenCheck check;
+  if (!options_.token) {
+    check.answer = json{{"type", "auth"},
+                        {"ok", false},
+                        {"reason", "this gateway is read-only: it was started without --token-file"}}
+                       .dump();
+    return check;
   }
-  return true;
+  const auto now = AuthThrottle::Clock::now();
+  if (const auto wait = auth_throttle_.wait_for(address, now)) {
+    const std::string reason = fmt::format(
+        "too many wrong tokens (from {}, or from everyone this minute): the token was not tried; try again in {} s",
+        address, wait->count());
+    check.answer = json{{"type", "auth"}, {"ok", false}, {"reason", reason}}.dump();
+    return check;
+  }
+  if (options_.token->matches(token)) {
+    auth_throttle_.succeeded(address);
+    check.ok = true;
+    check.answer = json{{"type", "auth"}, {"ok", true}}.dump();
+    return check;
+  }
+  const auto wait = auth_throttle_.failed(address, now);
+  std::cerr << fmt::format("robstride-web: a wrong token from {}{}\n", address,
+                           wait.count() > 0 ? fmt::format("; its next is weighed in {} s", wait.count()) : "");
+  check.counted = true;
+  check.answer = json{{"type", "auth"}, {"ok", false}, {"reason", "wrong token"}}.dump();
+  return check;
 }
 
-void Server::admit(const std::shared_ptr<WsSession>& session) { sessions_.push_back(session); }
+void Server::log_refusal(const std::string& what) {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - refusal_logged_ < kRefusalLogInterval) {
+    ++refusals_unlogged_;
+    return;
+  }
+  std::cerr << fmt::format("robstride-web: {}{}\n", what,
+                           refusals_unlogged_ > 0
+                               ? fmt::format(" ({} more refused or closed in the {} s before, not logged)",
+                                             refusals_unlogged_, kRefusalLogInterval.count())
+                               : std::string());
+  refusal_logged_ = now;
+  refusals_unlogged_ = 0;
+}
 
-void Server::release_connection() { --connections_; }
+void Server::admit(const std::shared_ptr<WsSession>& session) {
+  std::erase_if(sessions_, [](const auto& s) { return s.expired(); });
+  sessions_.push_back(session);
+}
 
 void Server::accept() {
   acceptor_.async_accept(io_, [this](beast::error_code ec, tcp::socket socket) {
@@ -563,12 +695,14 @@ void Server::accept() {
       }
       return;
     }
-    if (connections_ >= kMaxConnections) {
+    const std::string address = peer_address(socket);
+    const Admission::Refusal refusal = admission_->open_connection(address);
+    if (refusal != Admission::Refusal::none) {
+      log_refusal("closed a new connection: " + admission_->describe(refusal, address));
       beast::error_code ignored;
       socket.close(ignored);  // idle connections held open cannot use up the process's descriptors
     } else {
-      ++connections_;
-      std::make_shared<HttpSession>(std::move(socket), *this)->read();
+      std::make_shared<HttpSession>(std::move(socket), *this, address)->read();
     }
     accept();
   });

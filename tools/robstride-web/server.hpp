@@ -3,12 +3,15 @@
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "admission.hpp"
 #include "auth_throttle.hpp"
 #include "gateway.hpp"
 #include "token.hpp"
@@ -20,6 +23,7 @@ struct ServerOptions {
   std::filesystem::path web_root;
   std::optional<WriteToken> token;  // none: read-only
   std::size_t max_sessions = 16;
+  std::size_t max_sessions_per_address = 0;  // without the token, from one address; 0: a quarter, at least 2
   // The e-stop, like at the daemon, needs no token (any page, even of a read-only gateway, can stop
   // every motor); a site that wants it behind the token sets this.
   bool estop_needs_token = false;
@@ -56,14 +60,20 @@ class Server final : public GatewaySink {
 
   // ---- the io_context thread ----
   [[nodiscard]] bool host_allowed(const std::string& host) const;
-  AuthThrottle& auth_throttle() noexcept { return auth_throttle_; }
+  // A token a client sent from `address`, weighed by the throttle: the `auth` answer to send it.
+  struct TokenCheck {
+    bool ok = false;
+    std::string answer;  // the `auth` message, as sent
+    bool counted = false;  // a wrong token that counts against the connection's five
+  };
+  TokenCheck check_token(const std::string& address, std::string_view token);
+  [[nodiscard]] const std::shared_ptr<Admission>& admission() const noexcept { return admission_; }
+  // A refused connection or session, in the log at most every 10 s with how many were refused since.
+  void log_refusal(const std::string& what);
   [[nodiscard]] const ServerOptions& options() const { return options_; }
   [[nodiscard]] Gateway& gateway() const { return *gateway_; }
   [[nodiscard]] boost::asio::io_context& io() const { return io_; }
-  // An HTTP connection ended (it closed, or became a WebSocket session).
-  void release_connection();
-  // False (and said on stderr) when max_sessions are open.
-  bool has_room();
+  // A session Admission counted, for the state, events and parameters it subscribes to.
   void admit(const std::shared_ptr<WsSession>& session);
 
  private:
@@ -76,11 +86,11 @@ class Server final : public GatewaySink {
   boost::asio::ip::tcp::acceptor acceptor_;
   Gateway* gateway_ = nullptr;
   std::vector<std::weak_ptr<WsSession>> sessions_;
-  // HTTP connections not yet a WebSocket: each has 30 s to send its request.
-  static constexpr std::size_t kMaxConnections = 64;
-  std::size_t connections_ = 0;
-  AuthThrottle auth_throttle_;              // touched on the io_context thread only, like the sessions
+  std::shared_ptr<Admission> admission_;    // touched on the io_context thread only, like the sessions
+  AuthThrottle auth_throttle_;              // the same
   std::vector<std::string> allowed_hosts_;  // HOST:PORT a request's Host (and an Origin) must name
+  std::chrono::steady_clock::time_point refusal_logged_{};
+  std::size_t refusals_unlogged_ = 0;
 };
 
 // The file under `root` that `target` (an HTTP request target) names, or nothing for a target

@@ -61,13 +61,20 @@
   }
 
   // ---- the connection ----
+  // The token goes in the handshake (hex, as a subprotocol): the gateway then counts this page among
+  // the clients with the token, whose places others cannot take. The answer comes as an 'auth'.
+  function protocols() {
+    const token = sessionStorage.getItem('robstride-web-token');
+    if (!token) return ['robstride.v1'];
+    const hex = Array.from(new TextEncoder().encode(token), (b) => b.toString(16).padStart(2, '0')).join('');
+    return ['robstride.v1', `robstride.token.${hex}`];
+  }
+
   function connect() {
-    ws = new WebSocket(`ws://${location.host}/ws`);
+    ws = new WebSocket(`ws://${location.host}/ws`, protocols());
     ws.onopen = () => {
       dash.connected = true;
       send({ type: 'subscribe', state_hz: Number($('state-hz').value), events: true, diagnostics: true, parameters: true });
-      const token = sessionStorage.getItem('robstride-web-token');
-      if (token) send({ type: 'auth', token });
       showConnection('connected', 'good');
     };
     ws.onmessage = (event) => handle(JSON.parse(event.data));

@@ -29,7 +29,9 @@ function(robstride_add_test_binary name)
   endif()
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:robstride_catch_main> $<TARGET_OBJECTS:robstride_catch_impl>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_LIBS} robstride_project_options)
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS ${ARG_LABEL})
+  # --warn NoTests: a name ctest cannot pass through whole (one with ';') matches nothing, which
+  # must fail rather than pass without running.
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${ARG_LABEL})
 endfunction()
 
 # Called last in a directory: its add_test() tests without a label start the project's

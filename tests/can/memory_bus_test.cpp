@@ -102,7 +102,7 @@ TEST_CASE("filters pass only matching frames") {
   CHECK(got[0].frame.id == 0x02000AFD);
 }
 
-TEST_CASE("taking the bus down fails sends and reports events; bringing it back restores traffic") {
+TEST_CASE("taking the bus down fails sends and reports events, bringing it back restores traffic") {
   ManualClock clock;
   MemoryBus bus("sim0", clock);
   auto a = bus.attach("a");

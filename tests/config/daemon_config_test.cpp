@@ -163,7 +163,7 @@ TEST_CASE("bad configurations are refused with file, line, column, key and what 
 }
 
 TEST_CASE(
-    "trigger and schedule: clock and spread by default; setpoint polls at min_rate_hz, derived from the watchdog") {
+    "trigger and schedule: clock and spread by default, setpoint polls at min_rate_hz, derived from the watchdog") {
   const auto plain = parse_daemon_config(one_motor(""), "c.yaml");
   CHECK(plain.buses[0].schedule == robstride::core::SchedulePlan::spread);
   CHECK(plain.buses[0].motors[0].trigger == robstride::core::Trigger::clock);

@@ -23,7 +23,7 @@ AdminRequest request(std::uint64_t tag) {
 
 }  // namespace
 
-TEST_CASE("admin queues: three threads, each on its side; every request ordered, every result delivered once") {
+TEST_CASE("admin queues: three threads, each on its side, every request ordered, every result delivered once") {
   AdminQueues queues;
   std::vector<std::uint64_t> orders_seen;
   std::vector<std::uint64_t> tags_seen;
@@ -93,7 +93,7 @@ TEST_CASE("admin queues: three threads, each on its side; every request ordered,
   }
 }
 
-TEST_CASE("admin queues: an order reserved before submit() is kept; full queues refuse, they do not grow") {
+TEST_CASE("admin queues: an order reserved before submit() is kept, full queues refuse, they do not grow") {
   AdminQueues queues;
   AdminSubmitter submit(queues);
   const std::uint64_t held = submit.reserve_order();

@@ -85,7 +85,7 @@ TEST_CASE("bad parameter requests are rejected before anything is sent, with the
   CHECK(rig.request(param_request(AdminOp::read_param, 7, kLocKp))->detail == AdminDetail::unknown_motor);
 }
 
-TEST_CASE("zero needs a disabled motor; then the position reads zero and zero_sta is 1") {
+TEST_CASE("zero needs a disabled motor, then the position reads zero and zero_sta is 1") {
   rig::Rig rig;
   REQUIRE(rig.ready());
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
@@ -139,7 +139,7 @@ TEST_CASE("scan finds every motor on the bus, configured or not, with its uid an
   CHECK(rig.status(0).missed_replies == 0);
 }
 
-TEST_CASE("set-id moves a motor to a free id; taken ids are refused") {
+TEST_CASE("set-id moves a motor to a free id, taken ids are refused") {
   rig::Rig rig;
   REQUIRE(rig.ready());
   core::AdminRequest r;

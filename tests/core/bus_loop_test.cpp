@@ -72,7 +72,7 @@ TEST_CASE("enable_on_start enables the motor once its configuration is verified"
   CHECK(rig.bus.motor(1)->enabled());
 }
 
-TEST_CASE("setpoints are limited on the way to the motor; a NaN setpoint is dropped") {
+TEST_CASE("setpoints are limited on the way to the motor, a NaN setpoint is dropped") {
   auto hip = rig::motor("hip", 1, protocol::Model::rs00);
   hip.limits.position_max = 0.4F;
   rig::Rig rig({hip});

@@ -64,7 +64,7 @@ TEST_CASE("apply_limits clamps exactly the fields the mode's table entry carries
   }
 }
 
-TEST_CASE("streamed modes name their firmware run_mode; mit, damp and hold are type-1 frames") {
+TEST_CASE("streamed modes name their firmware run_mode, and mit, damp and hold are type-1 frames") {
   CHECK(run_mode_of(ControlMode::position) == robstride::protocol::run_mode::csp);
   CHECK(run_mode_of(ControlMode::velocity) == robstride::protocol::run_mode::velocity);
   CHECK(run_mode_of(ControlMode::current) == robstride::protocol::run_mode::current);

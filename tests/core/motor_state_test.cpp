@@ -236,7 +236,7 @@ TEST_CASE("motor lifecycle: from each state, each input, the state it ends in") 
   }
 }
 
-TEST_CASE("motor lifecycle: silent under the e-stop, back under it; released while silent, back disabled") {
+TEST_CASE("motor lifecycle: silent under the e-stop, back under it, released while silent, back disabled") {
   Driver d;
   d.bring_to(From::enabled);
   d.channel.set_estop(true);

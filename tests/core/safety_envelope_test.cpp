@@ -93,7 +93,7 @@ TEST_CASE("observation 1: a canTimeout changed behind the daemon's back is found
   CHECK(events_with(rig, core::Reason::param_drift) == 1);
 }
 
-TEST_CASE("observation 2: limit_spd above limits.velocity is refused; one written behind the daemon is undone") {
+TEST_CASE("observation 2: limit_spd above limits.velocity is refused, one written behind the daemon is undone") {
   auto elbow = rig::motor("elbow", 2, protocol::Model::rs00);
   elbow.mode = core::ControlMode::position;
   elbow.limits.velocity = 6.0F;
@@ -126,7 +126,7 @@ TEST_CASE("observation 2: limit_spd above limits.velocity is refused; one writte
   CHECK(fastest_after > 5.0F);
 }
 
-TEST_CASE("observation 3: loc_ref over DDS is refused; admin frames never move a CSP motor outside its limits") {
+TEST_CASE("observation 3: loc_ref over DDS is refused, admin frames never move a CSP motor outside its limits") {
   auto elbow = rig::motor("elbow", 2, protocol::Model::rs00);
   elbow.mode = core::ControlMode::position;
   elbow.limits.position_min = -2.5F;
@@ -153,7 +153,7 @@ TEST_CASE("observation 3: loc_ref over DDS is refused; admin frames never move a
   CHECK(highest < 0.1F);
 }
 
-TEST_CASE("observation 4: feedback to another host id is not the motor's; an implausible jump is never a hold target") {
+TEST_CASE("observation 4: feedback to another host id is not the motor's, an implausible jump is never a hold target") {
   auto hip = rig::motor("hip", 1, protocol::Model::rs00);
   hip.limits.position_min = -1.0F;
   hip.limits.position_max = 1.0F;
@@ -196,7 +196,7 @@ TEST_CASE("observation 4: feedback to another host id is not the motor's; an imp
   CHECK(real < 0.5F);
 }
 
-TEST_CASE("observation 4: several implausible replies in a row are a fault; clear-fault starts a new track") {
+TEST_CASE("observation 4: several implausible replies in a row are a fault, clear-fault starts a new track") {
   rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)});
   REQUIRE(rig.ready());
   rig.run(10 * kMs);
@@ -271,7 +271,7 @@ TEST_CASE("observation 6: a bus loop refuses more motors than it can serve inste
   CHECK_THROWS_WITH(core::BusLoop(settings, *port, 0), Catch::Contains("33 motors; one bus loop serves at most 32"));
 }
 
-TEST_CASE("observation 9: a babbling node latches no fault; a second device answering as the same id is reported") {
+TEST_CASE("observation 9: a babbling node latches no fault, a second device answering as the same id is reported") {
   rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)});
   REQUIRE(rig.ready());
   std::mt19937 random(12);

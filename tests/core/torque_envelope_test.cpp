@@ -80,7 +80,7 @@ TEST_CASE("a clamped setpoint cannot carry a joint far past its limit, and the h
   CHECK(core::is_enabled_state(out.lifecycle));
 }
 
-TEST_CASE("a joint a load carries past its limit is pulled back with the hold gains; disable names the crossing") {
+TEST_CASE("a joint a load carries past its limit is pulled back with the hold gains, disable names the crossing") {
   const auto action = GENERATE(core::PositionLimitAction::hold, core::PositionLimitAction::disable);
   CAPTURE(std::string(core::position_limit_action_name(action)));
   const auto motor = knee(100, action);

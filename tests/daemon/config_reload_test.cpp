@@ -62,7 +62,7 @@ buses:
   CHECK(back.needs_restart.empty());
 }
 
-TEST_CASE("an unchanged file plans nothing; a new motor needs a restart") {
+TEST_CASE("an unchanged file plans nothing, a new motor needs a restart") {
   const auto running = config::parse_daemon_config(kStart, "start.yaml");
   const auto applied = live_of(running);
   const auto same = plan_reload(kStart, kStart, running, running, applied);

@@ -23,7 +23,7 @@ bool allowed(Role role, std::uint8_t op, bool store = false) { return request_re
 
 }  // namespace
 
-TEST_CASE("any role may stop everything and read; only an operator may release, zero, store, set an id or scan") {
+TEST_CASE("any role may stop everything and read, only an operator may release, zero, store, set an id or scan") {
   for (const Role role : {Role::observer, Role::controller, Role::operator_role}) {
     CHECK(allowed(role, wire::kOpEstop));
     CHECK(allowed(role, kGet));

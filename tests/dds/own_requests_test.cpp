@@ -59,7 +59,7 @@ TEST_CASE("a reload's limits refused by a full bus queue are offered again, not 
   CHECK(own.waiting() == 0);
 }
 
-TEST_CASE("a newer reload of a motor replaces the one still waiting; other motors keep theirs") {
+TEST_CASE("a newer reload of a motor replaces the one still waiting, other motors keep theirs") {
   OwnRequests own;
   Bus bus;
   bus.full = true;

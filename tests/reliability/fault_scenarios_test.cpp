@@ -56,7 +56,7 @@ bool saw(const std::vector<core::BusMotorEvent>& events, std::uint8_t motor, Lif
 
 }  // namespace
 
-TEST_CASE("a motor silent for 200 ms mid-motion goes offline and returns disabled; the others lose nothing") {
+TEST_CASE("a motor silent for 200 ms mid-motion goes offline and returns disabled, the others lose nothing") {
   Scenario s(reliability::three_motors());
   s.drive(200 * kMs);
   s.rig().bus.motor(2)->set_silent(true);
@@ -75,7 +75,7 @@ TEST_CASE("a motor silent for 200 ms mid-motion goes offline and returns disable
   CHECK(s.rig().status(2).lifecycle == Lifecycle::enabled);
 }
 
-TEST_CASE("a motor that faults mid-motion stops and reports it; cleared, it moves again; the others lose nothing") {
+TEST_CASE("a motor that faults mid-motion stops and reports it, cleared, it moves again, the others lose nothing") {
   Scenario s(reliability::three_motors());
   s.drive(200 * kMs);
   s.rig().bus.post([](sim::SimBus& b, std::int64_t t) { b.motor(1)->inject_fault(sim::InjectedFault::encoder, t); });

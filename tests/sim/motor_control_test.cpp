@@ -29,7 +29,7 @@ Trace run_and_trace(Harness& h, std::uint8_t id, int ms) {
 
 }  // namespace
 
-TEST_CASE("MIT: a PD step settles at the target; under load at target + load / kp") {
+TEST_CASE("MIT: a PD step settles at the target, under load at target + load / kp") {
   Harness h;
   h.add(Model::rs00, 1);
   h.run(1 * kMs);

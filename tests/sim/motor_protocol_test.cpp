@@ -39,7 +39,7 @@ TEST_CASE("a type-0 ping is answered with the uid, only by the motor addressed")
   CHECK(h.replies(5 * kMs).empty());
 }
 
-TEST_CASE("parameter reads answer defaults per model; unknown indices fail with status 1") {
+TEST_CASE("parameter reads answer defaults per model, unknown indices fail with status 1") {
   Harness h;
   add_pair(h);
   h.run(1 * kMs);
@@ -115,7 +115,7 @@ TEST_CASE("the version query is answered with the version reply, not telemetry")
   CHECK(v[0].version == rp::FirmwareVersion{{0, 3, 3, 41}});
 }
 
-TEST_CASE("save keeps values across a power cycle; unsaved values are lost") {
+TEST_CASE("save keeps values across a power cycle, unsaved values are lost") {
   Harness h;
   add_pair(h);
   h.run(1 * kMs);
@@ -146,7 +146,7 @@ TEST_CASE("save is answered by type 2, or by a device-id frame on firmware that 
   CHECK(std::holds_alternative<rp::DeviceIdReply>(r[0]));
 }
 
-TEST_CASE("set id answers from the new id; the old id goes quiet") {
+TEST_CASE("set id answers from the new id, the old id goes quiet") {
   Harness h;
   add_pair(h);
   h.run(1 * kMs);
@@ -160,7 +160,7 @@ TEST_CASE("set id answers from the new id; the old id goes quiet") {
   CHECK(h.replies_of<rp::DeviceIdReply>(2 * kMs).size() == 1);
 }
 
-TEST_CASE("run_mode writes are ignored while enabled, by default; accepted when stopped") {
+TEST_CASE("run_mode writes are ignored while enabled, by default, accepted when stopped") {
   Harness h;
   add_pair(h);
   h.run(1 * kMs);
@@ -186,7 +186,7 @@ TEST_CASE("a motor without the run_mode quirk takes the write while enabled") {
   CHECK(h.read(4, 0x7005) == 5);
 }
 
-TEST_CASE("zero makes the current angle 0, plus add_offset; it is ignored in PP mode") {
+TEST_CASE("zero makes the current angle 0, plus add_offset, it is ignored in PP mode") {
   Harness h;
   add_pair(h);
   h.run(1 * kMs);
@@ -271,7 +271,7 @@ TEST_CASE("active reports arrive every EPScan_time period as type 24") {
   CHECK(h.replies(100 * kMs).empty());
 }
 
-TEST_CASE("old firmware reports as type 2; single-shot firmware reports once") {
+TEST_CASE("old firmware reports as type 2, single-shot firmware reports once") {
   Harness h;
   rs::MotorConfig old_fw = rs::default_motor_config(Model::rs00, 3);
   old_fw.quirks.old_firmware_feedback = true;

@@ -20,7 +20,7 @@ TEST_CASE("the session count splits into a share kept for the token and a per-ad
   CHECK(Admission::for_sessions(16, true, 10).unauthenticated_per_address == 10);
 }
 
-TEST_CASE("one address's idle connections take at most its share; other addresses still connect") {
+TEST_CASE("one address's idle connections take at most its share, other addresses still connect") {
   Admission a(Admission::Limits{});
   for (int i = 0; i < 8; ++i) {
     REQUIRE(a.open_connection("10.0.0.66") == Refusal::none);
@@ -58,7 +58,7 @@ TEST_CASE("sessions without the token never take the share kept for the token") 
   CHECK_THAT(a.describe(Refusal::unauthenticated_full, "10.0.3.1"), Catch::Contains("4 more are kept"));
 }
 
-TEST_CASE("one address's sessions without the token stop at its cap; with the token they do not") {
+TEST_CASE("one address's sessions without the token stop at its cap, with the token they do not") {
   Admission a(Admission::for_sessions(16, true));
   for (int i = 0; i < 4; ++i) {
     REQUIRE(a.open_session("10.0.0.66", false) == Refusal::none);

@@ -149,7 +149,7 @@ TEST_CASE("the write token comes only from a file others cannot read, and compar
   CHECK_FALSE(token.matches("b-long-enough-token-0123456789abcd"));
 }
 
-TEST_CASE("a reply carries the daemon's status and sentence; without one, why not") {
+TEST_CASE("a reply carries the daemon's status and sentence, without one, why not") {
   auto op = as<web::Operation>(
       web::parse_client_message(R"({"type":"request","id":1,"op":"param_get","motor":"knee","param":"loc_kp"})"));
   robstride::client::ReplyView ok;

@@ -63,7 +63,7 @@ class Server final : public GatewaySink {
   // A token a client sent from `address`, weighed by the throttle: the `auth` answer to send it.
   struct TokenCheck {
     bool ok = false;
-    std::string answer;  // the `auth` message, as sent
+    std::string answer;    // the `auth` message, as sent
     bool counted = false;  // a wrong token that counts against the connection's five
   };
   TokenCheck check_token(const std::string& address, std::string_view token);

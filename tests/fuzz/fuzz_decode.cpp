@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Feeds arbitrary bytes to the frame decoders and the text parser. Beyond
+// Feeds arbitrary bytes to the frame decoders (both protocols) and the text parser. Beyond
 // "no crash, no UB" it checks one property: whatever decodes re-encodes to a
 // frame that decodes to the same kind of message.
 #include <cstddef>
@@ -9,6 +9,7 @@
 
 #include "robstride/can/frame_text.hpp"
 #include "robstride/protocol/codec.hpp"
+#include "robstride/protocol/mit.hpp"
 
 namespace rp = robstride::protocol;
 
@@ -29,6 +30,21 @@ void check_reencodes(const rp::DecodeResult& decoded, const rp::ModelSpec& spec,
   }
 }
 
+void check_mit_reencodes(const rp::mit::DecodeResult& decoded, const rp::Ranges& ranges, bool request) {
+  if (!decoded.ok()) {
+    return;
+  }
+  const auto frame = rp::mit::encode(decoded.value(), ranges);
+  if (!frame.ok() || frame.value().extended) {
+    __builtin_trap();
+  }
+  const auto again = request ? rp::mit::decode_request(frame.value(), ranges)
+                             : rp::mit::decode_reply(frame.value(), ranges, rp::kCommonHostIds);
+  if (!again.ok() || again.value().index() != decoded.value().index()) {
+    __builtin_trap();
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -43,6 +59,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const rp::ModelSpec spec = rp::model_spec(model);
     check_reencodes(rp::decode_request(frame, spec), spec, rp::Direction::to_motor);
     check_reencodes(rp::decode_reply(frame, spec), spec, rp::Direction::to_host);
+    check_mit_reencodes(rp::mit::decode_request(frame, spec.ranges), spec.ranges, true);
+    check_mit_reencodes(rp::mit::decode_reply(frame, spec.ranges, rp::kCommonHostIds), spec.ranges, false);
     const auto direction = rp::guess_direction(frame, rp::kCommonHostIds);
     static_cast<void>(rp::motor_id_of(frame, direction));
   }

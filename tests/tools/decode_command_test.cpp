@@ -118,7 +118,7 @@ TEST_CASE("decode: a bad line is reported with its number and decoding goes on")
   const Run run = decode("0300FD01#0000000000000000\nnot a frame\n\n123#00\n0400FD01#0000000000000000\n", options);
   CHECK(run.code == 1);
   CHECK(run.err.find("line 2: cannot decode 'not a frame'") != std::string::npos);
-  CHECK(run.err.find("line 4: cannot decode '123#00': standard 11-bit id") != std::string::npos);
+  CHECK(run.err.find("line 4: cannot decode '123#00': DLC 1: every MIT-protocol frame has 8") != std::string::npos);
   CHECK(run.err.find("line 3") == std::string::npos);
   CHECK(run.out.find("enable") != std::string::npos);
   CHECK(run.out.find("stop") != std::string::npos);
@@ -174,4 +174,45 @@ TEST_CASE("decode filters: candump's ID:MASK and ID~MASK, a motor, a type") {
     CHECK_THROWS_WITH(robstridectl::parse_id_filter("02000000"), Catch::Contains("ID:MASK or ID~MASK in hex"));
     CHECK_THROWS_WITH(robstridectl::parse_id_filter("zz:FF"), Catch::Contains("as candump does"));
   }
+}
+
+TEST_CASE("decode: 11-bit frames are the MIT protocol's, each way") {
+  DecodeOptions options = json_options();
+  apply_model_option(options, "5=rs-02");
+  const Run run = decode(
+      "005#FFFFFFFFFFFFFFFC\n005#FFFFFFFFFFFF00FD\n005#7FFF7FF0000007FF\n0FD#057FFF7FF7FF80FA\n"
+      "305#1E70000000000000\n305#1E7000000000F041\n105#0000A0400000A040\n",
+      options);
+  REQUIRE(run.code == 0);
+  REQUIRE(run.objects.size() == 7);
+  for (const auto& j : run.objects) {
+    CHECK(j["protocol"] == "mit");
+    CHECK(j["model"] == "rs-02");
+    CHECK(j["motor_id"] == 5);
+  }
+  CHECK(run.objects[0]["type"] == "enable");
+  CHECK(run.objects[0]["command"] == 1);
+  CHECK(run.objects[0]["can_id"] == "005");
+  CHECK(run.objects[0]["data"] == "FFFFFFFFFFFFFFFC");
+  CHECK(run.objects[1]["type"] == "set_protocol");  // …00 FD: the switch back, not a stop
+  CHECK(run.objects[1]["to_protocol"] == "private");
+  CHECK(run.objects[2]["type"] == "mit_command");
+  CHECK(run.objects[2]["kp"] == 0.0);
+  CHECK(run.objects[3]["type"] == "status");
+  CHECK(run.objects[3]["host_id"] == 0xFD);
+  CHECK(run.objects[3]["mode"] == "run");
+  CHECK(run.objects[3]["temperature"] == 25.0);
+  CHECK(run.objects[4]["type"] == "param_read");
+  CHECK(run.objects[4]["param"] == "loc_kp");
+  CHECK(run.objects[5]["type"] == "param_read_reply");
+  CHECK(run.objects[5]["value"] == 30.0);
+  CHECK(run.objects[6]["type"] == "position_command");
+  CHECK(run.objects[6]["position"] == 5.0);
+}
+
+TEST_CASE("decode: an 11-bit frame that is no MIT-protocol frame says why") {
+  const Run run = decode("705#FFFFFFFFFFFFFFFC\n005#FFFFFFFFFFFF07FC\n", json_options());
+  CHECK(run.code == 1);
+  CHECK(run.err.find("identifier kind 7") != std::string::npos);
+  CHECK(run.err.find("FF FF FF FF FF FF 07 FC is no MIT-protocol special command") != std::string::npos);
 }

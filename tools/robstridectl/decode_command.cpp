@@ -12,12 +12,14 @@
 #include "message_json.hpp"
 #include "robstride/can/frame_text.hpp"
 #include "robstride/protocol/codec.hpp"
+#include "robstride/protocol/mit.hpp"
 
 namespace robstridectl {
 
 namespace {
 
 namespace rp = robstride::protocol;
+namespace mit = robstride::protocol::mit;
 using Json = nlohmann::ordered_json;
 
 rp::Model parse_model(const std::string& name) {
@@ -53,6 +55,10 @@ class Decoder {
       emit(can_error_json(tf));
       return;
     }
+    if (!tf.frame.extended) {
+      mit_line(where, text, tf);
+      return;
+    }
     const rp::Direction direction = rp::guess_direction(tf.frame, host_ids_);
     const std::uint8_t motor = rp::motor_id_of(tf.frame, direction);
     if (!shown(tf.frame, motor)) {
@@ -74,6 +80,33 @@ class Decoder {
   [[nodiscard]] int exit_code() const { return failures_ == 0 ? 0 : 1; }
 
  private:
+  // An 11-bit frame: the MIT protocol's. Which way it went, for a passive observer: on kind 0, from
+  // a host id it is a status or fault reply, otherwise a command to that motor (a uid reply from the
+  // motor looks the same: the command reading is shown); a parameter read with a value is a reply.
+  void mit_line(const std::string& where, const std::string& text, const robstride::can::TextFrame& tf) {
+    const rp::CanFrame& frame = tf.frame;
+    const auto kind = static_cast<mit::IdKind>(frame.id >> 8);
+    const auto low = static_cast<std::uint8_t>(frame.id & 0xFF);
+    const bool from_host_id = std::find(host_ids_.begin(), host_ids_.end(), low) != host_ids_.end();
+    const bool carries_value = std::any_of(frame.data.begin() + 2, frame.data.end(), [](auto b) { return b != 0; });
+    const bool reply =
+        (kind == mit::IdKind::special && from_host_id) || (kind == mit::IdKind::param_read && carries_value);
+    const std::uint8_t motor = kind == mit::IdKind::special && from_host_id ? frame.data[0] : low;
+    if (!shown(frame, motor)) {
+      return;
+    }
+    const rp::Model model = model_for(motor);
+    const rp::Ranges ranges = rp::model_spec(model).ranges;
+    const auto decoded = reply ? mit::decode_reply(frame, ranges, host_ids_) : mit::decode_request(frame, ranges);
+    if (!decoded) {
+      fail(where, text, mit::describe(decoded.error()));
+      return;
+    }
+    Json j = mit_message_to_json(decoded.value(), model);
+    add_frame_fields(j, tf, model);
+    emit(j);
+  }
+
   [[nodiscard]] bool shown(const robstride::protocol::CanFrame& frame, std::uint8_t motor) const {
     const auto has = [](const std::vector<std::uint8_t>& list, std::uint8_t value) {
       return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
@@ -94,8 +127,9 @@ class Decoder {
 
   static void add_frame_fields(Json& j, const robstride::can::TextFrame& tf, rp::Model model) {
     j["model"] = rp::model_name(model);
-    j["can_id"] = fmt::format("{:08X}", tf.frame.id);
-    j["data"] = robstride::can::format_cansend(tf.frame).substr(9);
+    j["can_id"] = tf.frame.extended ? fmt::format("{:08X}", tf.frame.id) : fmt::format("{:03X}", tf.frame.id);
+    const std::string cansend = robstride::can::format_cansend(tf.frame);
+    j["data"] = cansend.substr(cansend.find('#') + 1);
     if (!tf.interface.empty()) {
       j["interface"] = tf.interface;
     }

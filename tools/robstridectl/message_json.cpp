@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <string_view>
 
 #include "robstride/protocol/faults.hpp"
@@ -14,6 +15,7 @@ namespace robstridectl {
 namespace {
 
 namespace rp = robstride::protocol;
+namespace mit = robstride::protocol::mit;
 using Json = nlohmann::ordered_json;
 
 // Shortest text that reads back as the same float, so JSON shows 0.08576336
@@ -162,6 +164,123 @@ struct ToJson {
   }
 };
 
+Json mit_header(const mit::Message& message, int motor_id, std::optional<int> host_id) {
+  Json j;
+  j["protocol"] = "mit";
+  j["command"] = mit::command_number(message);
+  j["type"] = mit::message_name(message);
+  j["motor_id"] = motor_id;
+  j["host_id"] = host_id ? Json(*host_id) : Json(nullptr);
+  return j;
+}
+
+// The MIT protocol's messages (reference §A12), with the fields the private ones use where they
+// mean the same.
+struct MitToJson {
+  rp::Model model;
+
+  Json operator()(const mit::Enable& m) const { return mit_header(m, m.motor_id, std::nullopt); }
+  Json operator()(const mit::Stop& m) const { return mit_header(m, m.motor_id, std::nullopt); }
+  Json operator()(const mit::Dynamic& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["position"] = tidy(m.position);
+    j["velocity"] = tidy(m.velocity);
+    j["kp"] = tidy(m.kp);
+    j["kd"] = tidy(m.kd);
+    j["torque"] = tidy(m.torque);
+    return j;
+  }
+  Json operator()(const mit::SetZero& m) const { return mit_header(m, m.motor_id, std::nullopt); }
+  Json operator()(const mit::ClearFault& m) const { return mit_header(m, m.motor_id, std::nullopt); }
+  Json operator()(const mit::ReadFault& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["selector"] = m.selector;
+    return j;
+  }
+  Json operator()(const mit::SetRunMode& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    static constexpr std::array<std::string_view, 3> kModes{"mit", "position", "velocity"};
+    j["run_mode"] = kModes.at(static_cast<std::size_t>(m.mode));
+    return j;
+  }
+  Json operator()(const mit::SetCanId& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["new_id"] = m.new_id;
+    return j;
+  }
+  Json operator()(const mit::SetProtocol& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["to_protocol"] = rp::protocol_name(m.protocol);
+    return j;
+  }
+  Json operator()(const mit::SetHostId& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["new_host_id"] = m.host_id;
+    return j;
+  }
+  Json operator()(const mit::PositionCommand& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["position"] = tidy(m.position);
+    j["speed"] = tidy(m.speed);
+    return j;
+  }
+  Json operator()(const mit::VelocityCommand& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["velocity"] = tidy(m.velocity);
+    j["current_limit"] = tidy(m.current_limit);
+    return j;
+  }
+  Json operator()(const mit::Save& m) const { return mit_header(m, m.motor_id, std::nullopt); }
+  Json operator()(const mit::SetActiveReport& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["enable"] = m.enable;
+    return j;
+  }
+  Json operator()(const mit::ParamRead& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    add_param(j, m.index);
+    return j;
+  }
+  Json operator()(const mit::ParamWrite& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    add_param(j, m.index);
+    add_param_value(j, m.index, m.value);
+    return j;
+  }
+  Json operator()(const mit::Status& m) const {
+    Json j = mit_header(m, m.motor_id, m.host_id);
+    j["mode"] = m.has_flags ? Json(rp::mode_name(m.mode)) : Json(nullptr);
+    j["fault"] = m.has_flags ? Json(m.fault) : Json(nullptr);
+    j["warning"] = m.has_flags ? Json(m.warning) : Json(nullptr);
+    j["position"] = tidy(m.position);
+    j["velocity"] = tidy(m.velocity);
+    j["torque"] = tidy(m.torque);
+    j["temperature"] = tidy(m.temperature);
+    return j;
+  }
+  Json operator()(const mit::UidReply& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    j["uid"] = hex_bytes(m.uid);
+    return j;
+  }
+  Json operator()(const mit::FaultStatus& m) const {
+    Json j = mit_header(m, m.motor_id, m.host_id);
+    Json names = Json::array();
+    rp::for_each_word_bit(
+        m.faults, false, model, [&names](std::string_view name) { names.push_back(name); },
+        [&names](unsigned bit) { names.push_back(fmt::format("fault_bit_{}", bit)); });
+    j["faults"] = names;
+    j["fault_word"] = m.faults;
+    return j;
+  }
+  Json operator()(const mit::ParamReply& m) const {
+    Json j = mit_header(m, m.motor_id, std::nullopt);
+    add_param(j, m.index);
+    add_param_value(j, m.index, m.value);
+    return j;
+  }
+};
+
 std::string_view unit_of(std::string_view key) {
   if (key == "position") {
     return "rad";
@@ -210,6 +329,8 @@ std::string text_value(std::string_view key, const Json& value) {
 }  // namespace
 
 Json message_to_json(const rp::Message& message, rp::Model model) { return std::visit(ToJson{model}, message); }
+
+Json mit_message_to_json(const mit::Message& message, rp::Model model) { return std::visit(MitToJson{model}, message); }
 
 std::string json_to_text_line(const Json& fields) {
   std::string out;

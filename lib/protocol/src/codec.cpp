@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bytes.hpp"
 #include "robstride/protocol/identifier.hpp"
 #include "robstride/protocol/scaling.hpp"
 
@@ -18,42 +19,6 @@ constexpr std::array<std::uint8_t, 8> kSavePayload{1, 2, 3, 4, 5, 6, 7, 8};
 constexpr std::array<std::uint8_t, 6> kCommandPrefix{1, 2, 3, 4, 5, 6};
 constexpr std::uint8_t kCommandFillByte = 0x08;
 constexpr std::uint8_t kVersionQueryMarker = 0xC4;
-
-bool all_finite(std::initializer_list<float> values) noexcept {
-  return std::all_of(values.begin(), values.end(), [](float v) { return std::isfinite(v); });
-}
-
-void put_be16(CanFrame& frame, std::size_t offset, std::uint16_t value) noexcept {
-  frame.data[offset] = static_cast<std::uint8_t>(value >> 8);
-  frame.data[offset + 1] = static_cast<std::uint8_t>(value & 0xFF);
-}
-
-std::uint16_t get_be16(const CanFrame& frame, std::size_t offset) noexcept {
-  return static_cast<std::uint16_t>((frame.data[offset] << 8) | frame.data[offset + 1]);
-}
-
-void put_le16(CanFrame& frame, std::size_t offset, std::uint16_t value) noexcept {
-  frame.data[offset] = static_cast<std::uint8_t>(value & 0xFF);
-  frame.data[offset + 1] = static_cast<std::uint8_t>(value >> 8);
-}
-
-std::uint16_t get_le16(const CanFrame& frame, std::size_t offset) noexcept {
-  return static_cast<std::uint16_t>(frame.data[offset] | (frame.data[offset + 1] << 8));
-}
-
-void put_le32(CanFrame& frame, std::size_t offset, std::uint32_t value) noexcept {
-  for (std::size_t i = 0; i < 4; ++i) {
-    frame.data[offset + i] = static_cast<std::uint8_t>(value >> (8 * i));
-  }
-}
-
-std::uint32_t get_le32(const CanFrame& frame, std::size_t offset) noexcept {
-  std::uint32_t value = 0;
-  for (std::size_t i = 0; i < 4; ++i) {
-    value |= static_cast<std::uint32_t>(frame.data[offset + i]) << (8 * i);
-  }
-  return value;
-}
 
 template <std::size_t N>
 bool starts_with(const CanFrame& frame, const std::array<std::uint8_t, N>& prefix) noexcept {

@@ -99,7 +99,7 @@ TEST_CASE("MIT protocol: the manual's position and velocity examples") {
         standard(0x105, {0x00, 0x00, 0xA0, 0x40, 0x00, 0x00, 0xA0, 0x40}));
 }
 
-TEST_CASE("MIT protocol: command 3 packs 16/12/12/12/12 bits; all zero is the Mini-Cheetah zero frame") {
+TEST_CASE("MIT protocol: command 3 packs 16/12/12/12/12 bits, all zero is the Mini-Cheetah zero frame") {
   CHECK(encoded(mit::Dynamic{5, 0, 0, 0, 0, 0}) == standard(0x005, {0x7F, 0xFF, 0x7F, 0xF0, 0x00, 0x00, 0x07, 0xFF}));
   // Bytes 0–5 not all FF: command 3, however close to a special command it looks.
   const auto full = request<mit::Dynamic>(standard(0x005, {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFE, 0xFF, 0xFC}));

@@ -14,6 +14,8 @@ wire_faults:              # per-frame probabilities, 0..1
 motors:
   - id: 1
     model: rs-03          # rs-00 … rs-06, el-05, cybergear
+    protocol: private     # private (29-bit) or mit (11-bit, reference §A12); a type-25 switch waits for a power cycle
+    mit_status_layout: flags  # MIT status bytes 6-7: flags (mode, fault, warning, 12-bit temperature) or temperature16
     bus_voltage: 48.0     # V; below 12 V the motor latches under-voltage
     quirks:               # firmware behaviours; these are the defaults
       ignore_run_mode_while_enabled: true

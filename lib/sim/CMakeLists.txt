@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 # that carries its frames with their real timing.
 add_library(robstride_sim
   src/motor.cpp
+  src/motor_mit.cpp
   src/motor_config.cpp
   src/parameter_store.cpp
   src/physics.cpp

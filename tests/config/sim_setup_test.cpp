@@ -54,6 +54,23 @@ motors:
   CHECK(setup.faults[1].duration_s == 0.5);
 }
 
+TEST_CASE("a simulated motor speaks the protocol its configuration names, in the status layout it names") {
+  const auto setup = parse_sim_setup(R"(
+motors:
+  - {id: 1, model: rs-02}
+  - {id: 2, model: rs-02, protocol: mit}
+  - {id: 3, model: rs-02, protocol: mit, mit_status_layout: temperature16}
+)",
+                                     "test.yaml");
+  REQUIRE(setup.motors.size() == 3);
+  CHECK(setup.motors[0].protocol == robstride::protocol::Protocol::private_can);
+  CHECK(setup.motors[1].protocol == robstride::protocol::Protocol::mit);
+  CHECK(setup.motors[1].mit_status_layout == robstride::protocol::mit::StatusLayout::flags_and_temperature12);
+  CHECK(setup.motors[2].mit_status_layout == robstride::protocol::mit::StatusLayout::temperature16);
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-00, protocol: canopen}\n", "m.yaml"),
+                    Catch::Contains("motors[0].protocol") && Catch::Contains("private") && Catch::Contains("mit"));
+}
+
 TEST_CASE("mistakes name file, line, column and key, and say what was expected") {
   CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - id: 1\n    modle: rs-00\n", "m.yaml"),
                     Catch::Contains("m.yaml:3:5: motors[0].modle: unknown key"));

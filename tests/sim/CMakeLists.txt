@@ -3,6 +3,7 @@ robstride_add_test_binary(sim_tests LABEL threads
   SOURCES
     motor_control_test.cpp
     motor_faults_test.cpp
+    motor_mit_test.cpp
     motor_protocol_test.cpp
     sim_bus_test.cpp
   LIBS robstride::sim)

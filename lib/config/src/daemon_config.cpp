@@ -307,7 +307,8 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
     if (sim == nullptr) {
       r.fail(sim_node, child_path(path, "sim"), "only motors on an 'interface: sim' bus take a 'sim' block");
     }
-    r.only_keys(sim_node, child_path(path, "sim"), {"bus_voltage", "quirks", "physics", "wire_faults", "faults"});
+    r.only_keys(sim_node, child_path(path, "sim"),
+                {"protocol", "mit_status_layout", "bus_voltage", "quirks", "physics", "wire_faults", "faults"});
   }
   if (sim != nullptr) {
     sim::MotorConfig motor = sim::default_motor_config(m.spec.model, m.id);

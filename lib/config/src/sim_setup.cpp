@@ -34,6 +34,16 @@ constexpr std::array<core::Named<FaultAction>, 8> kActionNames{{
     {FaultAction::host_stall, "host_stall"},
 }};
 
+constexpr std::array<core::Named<protocol::Protocol>, 2> kProtocolNames{{
+    {protocol::Protocol::private_can, "private"},
+    {protocol::Protocol::mit, "mit"},
+}};
+
+constexpr std::array<core::Named<protocol::mit::StatusLayout>, 2> kStatusLayoutNames{{
+    {protocol::mit::StatusLayout::flags_and_temperature12, "flags"},
+    {protocol::mit::StatusLayout::temperature16, "temperature16"},
+}};
+
 void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::Quirks& q) {
   r.only_keys(
       node, path,
@@ -160,6 +170,12 @@ sim::WireFaults read_wire_faults(const YamlReader& r, const YAML::Node& wire, co
 void read_motor_sim(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::MotorConfig& config,
                     SimSetup& setup) {
   config.bus_voltage = r.number(node, "bus_voltage", path, config.bus_voltage);
+  if (const YAML::Node p = node["protocol"]) {
+    config.protocol = r.choice(p, path + ".protocol", "protocol", kProtocolNames);
+  }
+  if (const YAML::Node layout = node["mit_status_layout"]) {
+    config.mit_status_layout = r.choice(layout, path + ".mit_status_layout", "MIT status layout", kStatusLayoutNames);
+  }
   if (const YAML::Node q = node["quirks"]) {
     read_quirks(r, q, path + ".quirks", config.quirks);
   }
@@ -213,7 +229,9 @@ SimSetup read_setup(const YamlReader& r, const YAML::Node& root) {
   for (std::size_t i = 0; i < motors.size(); ++i) {
     const YAML::Node m = motors[i];
     const std::string path = fmt::format("motors[{}]", i);
-    r.only_keys(m, path, {"id", "model", "bus_voltage", "quirks", "physics", "faults", "ranges", "wire_faults"});
+    r.only_keys(m, path,
+                {"id", "model", "protocol", "mit_status_layout", "bus_voltage", "quirks", "physics", "faults", "ranges",
+                 "wire_faults"});
     if (!m["id"] || !m["model"]) {
       r.fail(m, path, "every motor needs 'id' and 'model'");
     }

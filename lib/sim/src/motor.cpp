@@ -91,10 +91,12 @@ Motor::Motor(const MotorConfig& config, std::int64_t now_ns)
       id_(config.id),
       physics_(config.physics),
       params_(config.spec),
+      protocol_(config.protocol),
+      pending_protocol_(config.protocol),
       bus_voltage_(config.bus_voltage),
       last_rx_ns_(now_ns),
       physics_time_ns_(now_ns) {
-  if (config_.quirks.announce_at_boot) {
+  if (config_.quirks.announce_at_boot && protocol_ == rp::Protocol::private_can) {
     reply_device_id(now_ns);
   }
 }
@@ -103,9 +105,18 @@ double Motor::position() const noexcept {
   return physics_.state().position - zero_offset_ + params_.get(kAddOffset) - turn_offset_;
 }
 
+double Motor::feedback_angle() const noexcept { return wrap_feedback_angle(position()); }
+
 void Motor::receive(const rp::CanFrame& frame, std::int64_t now_ns) {
   advance(now_ns);
-  if (silent_ || !frame.extended || protocol_ != rp::Protocol::private_can) {
+  if (silent_) {
+    return;
+  }
+  if (protocol_ == rp::Protocol::mit) {
+    receive_mit(frame, now_ns);
+    return;
+  }
+  if (!frame.extended || protocol_ != rp::Protocol::private_can) {
     return;
   }
   if (rp::motor_id_of(frame, rp::Direction::to_motor) != id_) {
@@ -140,15 +151,7 @@ void Motor::handle(const rp::Message& message, std::int64_t now) {
     }
     void operator()(const rp::Enable& r) const {
       m.last_host_ = r.host_id;
-      if (m.fault_word_ == 0) {
-        m.mode_ = rp::MotorMode::run;
-        m.speed_integral_ = 0;
-        m.velocity_ramp_ = m.physics_.state().velocity;
-        m.profile_position_ = m.position();
-        m.profile_velocity_ = 0;
-        m.profile_target_ = m.position();
-        m.profile_active_ = false;
-      }
+      m.enable();
       m.reply_feedback(now, false);
     }
     void operator()(const rp::Stop& r) const {
@@ -158,15 +161,7 @@ void Motor::handle(const rp::Message& message, std::int64_t now) {
     }
     void operator()(const rp::ClearFault& r) const {
       m.last_host_ = r.host_id;
-      std::uint32_t still = 0;
-      if (m.physics_.state().temperature >= m.config_.thresholds.warning_temperature) {
-        still |= word::over_temperature;
-      }
-      if (m.bus_voltage_ < m.config_.thresholds.under_voltage) {
-        still |= word::under_voltage;
-      }
-      m.fault_word_ &= still;
-      m.stall_seconds_ = 0;
+      m.clear_fault();
       m.reply_feedback(now, false);
     }
     void operator()(const rp::VersionQuery& r) const {
@@ -285,6 +280,32 @@ void Motor::zero() noexcept {
   profile_target_ = position();
   profile_velocity_ = 0;
   profile_active_ = false;
+}
+
+void Motor::enable() noexcept {
+  if (fault_word_ != 0) {
+    return;
+  }
+  mode_ = rp::MotorMode::run;
+  speed_integral_ = 0;
+  velocity_ramp_ = physics_.state().velocity;
+  profile_position_ = position();
+  profile_velocity_ = 0;
+  profile_target_ = position();
+  profile_active_ = false;
+}
+
+// A fault that still holds (too hot, too low a voltage) stays latched.
+void Motor::clear_fault() noexcept {
+  std::uint32_t still = 0;
+  if (physics_.state().temperature >= config_.thresholds.warning_temperature) {
+    still |= word::over_temperature;
+  }
+  if (bus_voltage_ < config_.thresholds.under_voltage) {
+    still |= word::under_voltage;
+  }
+  fault_word_ &= still;
+  stall_seconds_ = 0;
 }
 
 void Motor::disable() noexcept {
@@ -408,7 +429,9 @@ void Motor::latch(std::uint32_t word_bits, std::int64_t now) noexcept {
   }
   fault_word_ |= word_bits;
   disable();
-  if (!silent_) {
+  if (!silent_ && protocol_ == rp::Protocol::mit) {
+    reply_status(now);  // the MIT protocol has no unsolicited fault frame: the status carries the flag
+  } else if (!silent_) {
     const std::uint32_t warnings = physics_.state().temperature > config_.thresholds.warning_temperature ? 1U : 0U;
     queue(rp::FaultReport{id_, last_host_, fault_word_, warnings}, now);
   }
@@ -477,12 +500,16 @@ std::int64_t Motor::report_period_ns() const noexcept {
 }
 
 void Motor::reply_feedback(std::int64_t now, bool active_report) noexcept {
+  if (protocol_ == rp::Protocol::mit) {
+    reply_status(now);  // its active reports, too
+    return;
+  }
   rp::Feedback fb;
   fb.motor_id = id_;
   fb.host_id = last_host_;
   fb.mode = mode_;
   fb.faults = feedback_fault_bits();
-  fb.position = static_cast<float>(wrap_feedback_angle(position()));
+  fb.position = static_cast<float>(feedback_angle());
   fb.velocity = static_cast<float>(physics_.state().velocity);
   fb.torque = static_cast<float>(enabled() ? physics_.state().torque : 0.0);
   fb.temperature = static_cast<float>(physics_.state().temperature);
@@ -498,7 +525,13 @@ void Motor::queue(const rp::Message& message, std::int64_t now) noexcept {
   }
   const auto frame = rp::encode(message, config_.spec.ranges);
   if (frame.ok()) {
-    outbox_[outbox_count_++] = Output{frame.value(), now + config_.quirks.reply_latency_ns};
+    queue_frame(frame.value(), now);
+  }
+}
+
+void Motor::queue_frame(const rp::CanFrame& frame, std::int64_t now) noexcept {
+  if (outbox_count_ < outbox_.size()) {
+    outbox_[outbox_count_++] = Output{frame, now + config_.quirks.reply_latency_ns};
   }
 }
 

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # robstride-sim on vcan0 with can-utils as the peer: two motors (1 rs-03,
 # 2 rs-00) answer a type-0 ping and a type-17 read of loc_kp, as candump sees
-# them, and the sim stops cleanly on SIGTERM. Exit 77 (skipped) without vcan0,
+# them; beside them motor 3 speaks the MIT protocol (11-bit frames) and answers
+# an enable with a status from host id 0xFD, and the sim stops cleanly on SIGTERM. Exit 77 (skipped) without vcan0,
 # unless ROBSTRIDE_REQUIRE_CAN=1.
 set -euo pipefail
 sim=$1
@@ -15,6 +16,7 @@ cat >"$work/motors.yaml" <<'YAML'
 motors:
   - {id: 1, model: rs-03}
   - {id: 2, model: rs-00}
+  - {id: 3, model: rs-02, protocol: mit}
 YAML
 
 candump -L vcan0 >"$work/dump" &
@@ -46,6 +48,16 @@ cansend vcan0 1100FD02#1E70000000000000
 # loc_kp of an RS-00 defaults to 40.0 = 0x42200000, little-endian in bytes 4..7.
 wait_for 'grep -q " 110002FD#1E70000000002042" "$work/dump"'
 
+# The MIT-protocol motor: enable (FF…FF FC on id 3), answered by a status from 0x0FD whose byte 0
+# is the motor's id and whose byte 6 says "run" (bits 7–6 = 2); it ignores the private ping.
+cansend vcan0 0000FD03#0000000000000000
+cansend vcan0 003#FFFFFFFFFFFFFFFC
+wait_for 'grep -Eq " 0FD#03[0-9A-F]{10}[89AB][0-9A-F]{3}$" "$work/dump"'
+if grep -q " 000003FE#" "$work/dump"; then
+  echo "FAILED: the MIT-protocol motor answered a private-protocol ping" >&2
+  exit 1
+fi
+
 kill -TERM "$sim_pid"
 status=0
 wait "$sim_pid" || status=$?
@@ -55,4 +67,5 @@ grep -q "stopped by signal 15" "$work/sim.out" || { echo "FAILED: no clean-stop 
 # The --log file holds the same traffic in candump -L form.
 grep -q " 110002FD#1E70000000002042" "$work/sim.log" || { echo "FAILED: reply missing from --log" >&2; exit 1; }
 grep -q " 1100FD02#1E70000000000000" "$work/sim.log" || { echo "FAILED: request missing from --log" >&2; exit 1; }
-echo "robstride-sim answered the ping from motor 1 and loc_kp = 40.0 from motor 2; clean stop on SIGTERM"
+echo "robstride-sim answered the ping from motor 1, loc_kp = 40.0 from motor 2 and an MIT enable from motor 3;" \
+  "clean stop on SIGTERM"

@@ -8,6 +8,7 @@
 #include "robstride/protocol/can_frame.hpp"
 #include "robstride/protocol/identifier.hpp"
 #include "robstride/protocol/messages.hpp"
+#include "robstride/protocol/mit.hpp"
 #include "robstride/sim/motor_config.hpp"
 #include "robstride/sim/parameter_store.hpp"
 #include "robstride/sim/physics.hpp"
@@ -60,6 +61,16 @@ class Motor {
   };
 
   void handle(const protocol::Message& message, std::int64_t now);
+  // motor_mit.cpp: the same firmware, spoken in the MIT protocol.
+  void receive_mit(const protocol::CanFrame& frame, std::int64_t now);
+  void handle_mit(const protocol::mit::Message& message, std::int64_t now);
+  void set_mit_run_mode(protocol::mit::RunMode mode) noexcept;
+  void reply_status(std::int64_t now) noexcept;
+  void queue_mit(const protocol::mit::Message& message, std::int64_t now) noexcept;
+  void queue_frame(const protocol::CanFrame& frame, std::int64_t now) noexcept;
+  void enable() noexcept;
+  void clear_fault() noexcept;
+  [[nodiscard]] double feedback_angle() const noexcept;  // position() wrapped into the replies' ±4π
   void step_control() noexcept;
   [[nodiscard]] double speed_loop(double velocity_target) noexcept;
   void check_faults(std::int64_t now) noexcept;
@@ -82,9 +93,10 @@ class Motor {
   Physics physics_;
   ParameterStore params_;
   protocol::MotorMode mode_ = protocol::MotorMode::reset;
-  protocol::Protocol protocol_ = protocol::Protocol::private_can;
-  protocol::Protocol pending_protocol_ = protocol::Protocol::private_can;
+  protocol::Protocol protocol_;
+  protocol::Protocol pending_protocol_;
   std::uint8_t last_host_ = protocol::kDefaultHostId;
+  std::uint8_t mit_host_ = protocol::kDefaultHostId;  // MIT protocol: where status replies go (command 9)
   double bus_voltage_;
 
   // Operation-control setpoint (type 1).

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "robstride/protocol/messages.hpp"
+#include "robstride/protocol/mit.hpp"
 #include "robstride/protocol/models.hpp"
 #include "robstride/sim/physics.hpp"
 
@@ -33,6 +34,10 @@ struct FaultThresholds {
 
 struct MotorConfig {
   std::uint8_t id = 0x7F;  // factory default
+  // The protocol it speaks at power-up (a switch takes effect at the next power cycle), and how
+  // its MIT-protocol status replies lay out bytes 6–7 (both layouts are documented).
+  protocol::Protocol protocol = protocol::Protocol::private_can;
+  protocol::mit::StatusLayout mit_status_layout = protocol::mit::StatusLayout::flags_and_temperature12;
   protocol::ModelSpec spec;
   protocol::Uid uid{};
   protocol::FirmwareVersion version;

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <utility>
 
-#include "robstride/can/socketcan_port.hpp"
+#include "robstride/can/open_port.hpp"
 #include "robstride/core/realtime.hpp"
 #include "robstride/core/reply_filters.hpp"
 
@@ -34,10 +34,11 @@ bool open_bus(const core::BusSettings& settings, const config::DaemonConfig& con
     return false;
   }
   bus.lock.emplace(std::move(lock).value());
-  can::SocketCanOptions options;
+  can::PortOptions options;
   options.filters = core::reply_filters(settings);
   options.bitrate = settings.bitrate;
-  auto port = can::SocketCanPort::open(settings.interface, options);
+  options.serial_baud = settings.serial_baud;
+  auto port = can::open_port(settings.interface, options);
   if (!port.ok()) {
     std::cerr << "robstrided: bus " << settings.name << ": " << port.error().message << '\n';
     return false;

@@ -10,6 +10,9 @@ add_library(robstride_can
   src/interfaces.cpp
   src/memory_bus.cpp
   src/names.cpp
+  src/open_port.cpp
+  src/serial_framing.cpp
+  src/serial_port.cpp
   src/socketcan_port.cpp)
 robstride_sdk_library(robstride_can)
 target_link_libraries(robstride_can PUBLIC robstride::protocol robstride::clock robstride::rt fmt::fmt PRIVATE $<BUILD_INTERFACE:robstride_project_options>)

@@ -6,6 +6,8 @@ robstride_add_test_binary(can_tests LABEL threads
     frame_bits_test.cpp
     frame_text_test.cpp
     memory_bus_test.cpp
+    serial_framing_test.cpp
+    serial_port_test.cpp
     socketcan_open_test.cpp
   LIBS robstride::can)
 

@@ -202,3 +202,29 @@ TEST_CASE("a sim bus gets simulated motors with the bus's ids, models and per-mo
   CHECK(setup.motors[0].quirks.save_replies_with_type0);
   CHECK(setup.bus.seed == 9);
 }
+
+TEST_CASE("a bus on RobStride's serial adapter: serial:PATH, its baud, and one bus per adapter") {
+  const auto bus = [](const std::string& interface, const std::string& extra = "") {
+    return "buses:\n  - name: arm\n    interface: " + interface + "\n" + extra +
+           "    motors:\n      - {name: hip, id: 1, model: rs-03}\n";
+  };
+  const auto config = parse_daemon_config(bus("serial:/dev/ttyUSB0", "    baud: 460800\n"), "c.yaml");
+  CHECK(config.buses[0].interface == "serial:/dev/ttyUSB0");
+  CHECK(config.buses[0].serial_baud == 460800);
+  CHECK(parse_daemon_config(bus("serial:/dev/serial/by-id/usb-1a86_USB_Serial-if00-port0"), "c.yaml")
+            .buses[0]
+            .serial_baud == 921600);
+  CHECK_THROWS_WITH(parse_daemon_config(bus("can0", "    baud: 921600\n"), "c.yaml"),
+                    Catch::Contains("buses[0].baud") && Catch::Contains("only a serial adapter"));
+  CHECK_THROWS_WITH(parse_daemon_config(bus("serial:/dev/ttyUSB0", "    baud: 9600\n"), "c.yaml"),
+                    Catch::Contains("9600 is not a baud") && Catch::Contains("921600"));
+  CHECK_THROWS_WITH(parse_daemon_config(bus("serial:ttyUSB0"), "c.yaml"),
+                    Catch::Contains("absolute path") && Catch::Contains("serial:/dev/ttyUSB0"));
+  const std::string two =
+      "buses:\n"
+      "  - name: a\n    interface: serial:/dev/ttyUSB0\n"
+      "    motors:\n      - {name: hip, id: 1, model: rs-03}\n"
+      "  - name: b\n    interface: serial:/dev/./ttyUSB0\n"
+      "    motors:\n      - {name: knee, id: 2, model: rs-03}\n";
+  CHECK_THROWS_WITH(parse_daemon_config(two, "c.yaml"), Catch::Contains("is used by two buses"));
+}

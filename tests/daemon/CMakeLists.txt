@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 add_test(NAME "robstrided: --check, refused configs, named threads, SIGTERM stops every motor"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_cli_test.sh $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})
+add_test(NAME "robstrided through RobStride's USB-CAN serial adapter (a pty from robstride-sim --serial-pty)"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_serial_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-sim>
+    $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})
 add_test(NAME "robstrided on vcan0 against robstride-sim"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstrided_vcan_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-sim>
     ${PROJECT_SOURCE_DIR})

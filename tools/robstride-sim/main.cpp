@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 
+#include "pty_adapter_port.hpp"
 #include "robstride/can/frame_text.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
@@ -69,6 +70,11 @@ int run(int argc, char** argv) {
   app.add_option("-c,--config", config_path,
                  "YAML file describing the motors (an example: /usr/share/robstrided/examples/sim-motors.yaml)");
   app.add_option("-i,--interface", interface, "SocketCAN interface to attach to");
+  std::string serial_pty;
+  app.add_option("--serial-pty", serial_pty,
+                 "Instead of a CAN interface, serve the motors through a pseudo-terminal linked at this path, speaking "
+                 "RobStride's USB-CAN adapter framing (robstrided: interface: serial:PATH)")
+      ->excludes("--interface");
   app.add_option("--log", log_path, "Write every frame on the bus to FILE in candump -L format");
   app.set_version_flag("--version", std::string(robstride::kVersion));
   static constexpr std::array<robstride::cli_docs::ManPageEntry, 1> kManPageFiles{
@@ -97,10 +103,22 @@ int run(int argc, char** argv) {
     std::cerr << "robstride-sim: " << e.what() << '\n';
     return 2;
   }
-  auto port = robstride::can::SocketCanPort::open(interface, {});
-  if (!port.ok()) {
-    std::cerr << "robstride-sim: " << port.error().message << '\n';
-    return 1;
+  std::unique_ptr<robstride::can::Port> port;
+  if (!serial_pty.empty()) {
+    try {
+      port = std::make_unique<robstride_sim::PtyAdapterPort>(serial_pty);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "robstride-sim: --serial-pty " << serial_pty << ": " << e.what() << '\n';
+      return 1;
+    }
+    interface = "serial:" + serial_pty;
+  } else {
+    auto socketcan = robstride::can::SocketCanPort::open(interface, {});
+    if (!socketcan.ok()) {
+      std::cerr << "robstride-sim: " << socketcan.error().message << '\n';
+      return 1;
+    }
+    port = std::move(socketcan).value();
   }
   std::unique_ptr<FrameLog> log;
   if (!log_path.empty()) {
@@ -122,7 +140,7 @@ int run(int argc, char** argv) {
   setup.bus.name = interface;
   robstride::sim::SimBus bus(setup.bus, clock);
   robstride::config::add_motors(bus, setup);
-  bus.attach(*port.value());
+  bus.attach(*port);
   if (log) {
     bus.set_frame_observer([&log](const robstride::protocol::CanFrame& f, std::int64_t t) { log->write(f, t); });
   }

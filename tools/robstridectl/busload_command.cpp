@@ -13,7 +13,7 @@
 #include "client_types.hpp"
 #include "exit_codes.hpp"
 #include "robstride/can/frame_bits.hpp"
-#include "robstride/can/socketcan_port.hpp"
+#include "robstride/can/open_port.hpp"
 
 namespace robstridectl {
 
@@ -25,7 +25,7 @@ constexpr auto kWindow = std::chrono::milliseconds(100);
 
 int run_busload(const BusloadOptions& o, std::ostream& out, std::ostream& err) {
   using Clock = std::chrono::steady_clock;
-  const auto port = robstride::can::SocketCanPort::open(o.interface, {});
+  const auto port = robstride::can::open_port(o.interface, {});
   if (!port.ok()) {
     err << "robstridectl busload: " << port.error().message << '\n';
     return kExitMotorError;

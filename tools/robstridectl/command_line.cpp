@@ -240,8 +240,9 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   app.add_option("--prefix", c.options.prefix, "Topic prefix of the daemon")->capture_default_str();
   app.add_option("--timeout", c.options.timeout_s, "Seconds to wait for the daemon")->capture_default_str();
   app.add_option("--direct", c.direct.interface,
-                 "Talk to the motors on this CAN interface yourself, without the daemon (refused while a daemon owns "
-                 "it); MOTOR is then a CAN id, e.g. robstridectl --direct can0 param get 1 mechPos");
+                 "Talk to the motors on this CAN interface (or serial:/dev/ttyUSB0, RobStride's USB-CAN adapter) "
+                 "yourself, without the daemon (refused while a daemon owns it); MOTOR is then a CAN id, e.g. "
+                 "robstridectl --direct can0 param get 1 mechPos");
   app.add_option("--model", c.direct.model, "--direct and param list: the motors' model, for scaling and ranges")
       ->capture_default_str();
   app.add_option("--host-id", c.direct.host_id, "--direct: the host id to send as")->capture_default_str();

@@ -10,7 +10,7 @@
 #include "decode_command.hpp"
 #include "direct_ops.hpp"
 #include "exit_codes.hpp"
-#include "robstride/can/socketcan_port.hpp"
+#include "robstride/can/open_port.hpp"
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/param_policy.hpp"
 #include "robstride/dds/wire.hpp"
@@ -68,7 +68,7 @@ robstride::Result<DirectBus, std::string> open_direct_bus(const std::string& int
   if (!lock.ok()) {
     return lock.error() + "; robstridectl without --direct goes through the daemon";
   }
-  auto port = can::SocketCanPort::open(interface, can::SocketCanOptions{});
+  auto port = can::open_port(interface, can::PortOptions{});
   if (!port.ok()) {
     return port.error().message;
   }

@@ -126,13 +126,14 @@ std::string BusLock::default_directory() {
 
 Result<BusLock, std::string> BusLock::acquire(std::string_view interface, std::string_view program,
                                               const std::string& directory) {
-  if (const auto problem = interface_name_problem(interface)) {
+  const std::string key = bus_lock_key(interface);
+  if (const auto problem = interface_name_problem(key)) {
     return fmt::format("no lock taken: {}", *problem);
   }
   if (::mkdir(directory.c_str(), 0750) == 0) {
     ::chmod(directory.c_str(), 0750);  // whatever the umask
   }
-  const std::string path = lock_path(interface, directory);
+  const std::string path = lock_path(key, directory);
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0640);
   if (fd < 0) {
     return fmt::format(
@@ -149,9 +150,10 @@ Result<BusLock, std::string> BusLock::acquire(std::string_view interface, std::s
     }
     const auto holder = holder_of(path);
     return fmt::format(
-        "CAN interface '{}' is owned by {} (PID {}, lock {}); stop it first "
+        "{} '{}' is owned by {} (PID {}, lock {}); stop it first "
         "(systemctl stop robstrided) or go through the running daemon",
-        interface, holder ? holder->program : std::string("another process"), holder ? holder->pid : 0, path);
+        serial_path(interface) ? "serial adapter" : "CAN interface", interface,
+        holder ? holder->program : std::string("another process"), holder ? holder->pid : 0, path);
   }
   const std::string content = fmt::format("{} {}\n", getpid(), program);
   if (ftruncate(fd, 0) != 0 || ::write(fd, content.data(), content.size()) != static_cast<ssize_t>(content.size())) {
@@ -163,10 +165,11 @@ Result<BusLock, std::string> BusLock::acquire(std::string_view interface, std::s
 }
 
 std::optional<LockOwner> BusLock::owner(std::string_view interface, const std::string& directory) {
-  if (interface_name_problem(interface)) {
+  const std::string key = bus_lock_key(interface);
+  if (interface_name_problem(key)) {
     return std::nullopt;
   }
-  const std::string path = lock_path(interface, directory);
+  const std::string path = lock_path(key, directory);
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     return std::nullopt;

@@ -64,4 +64,43 @@ std::optional<std::string> interface_name_problem(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<std::string_view> serial_path(std::string_view interface) noexcept {
+  constexpr std::string_view kPrefix = "serial:";
+  if (!interface.starts_with(kPrefix)) {
+    return std::nullopt;
+  }
+  return interface.substr(kPrefix.size());
+}
+
+std::optional<std::string> bus_interface_problem(std::string_view interface) {
+  const auto path = serial_path(interface);
+  if (!path) {
+    return interface_name_problem(interface);
+  }
+  constexpr std::size_t kMaxPath = 200;
+  const bool plain = std::none_of(path->begin(), path->end(), [](char c) {
+    return std::isspace(static_cast<unsigned char>(c)) != 0 || std::iscntrl(static_cast<unsigned char>(c)) != 0;
+  });
+  if (!path->starts_with('/') || path->size() > kMaxPath || !plain || path->find("/../") != std::string_view::npos) {
+    return fmt::format(
+        "'{}' is not a serial adapter: after 'serial:' give the tty's absolute path, without white space or '..' "
+        "(serial:/dev/ttyUSB0, or serial:/dev/serial/by-id/… to survive replugging into another port)",
+        interface);
+  }
+  return std::nullopt;
+}
+
+std::string bus_lock_key(std::string_view interface) {
+  const auto path = serial_path(interface);
+  if (!path) {
+    return std::string(interface);
+  }
+  std::error_code ignored;
+  const std::filesystem::path real = std::filesystem::weakly_canonical(std::string(*path), ignored);
+  std::string key = "serial-" + (real.empty() ? std::filesystem::path(std::string(*path)) : real).filename().string();
+  std::replace_if(
+      key.begin(), key.end(), [](char c) { return c == ':' || std::isspace(static_cast<unsigned char>(c)) != 0; }, '-');
+  return key.size() < IFNAMSIZ ? key : key.substr(0, IFNAMSIZ - 1);
+}
+
 }  // namespace robstride::can

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "robstride/can/interfaces.hpp"
+#include "robstride/can/serial_port.hpp"
 #include "robstride/core/param_policy.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/protocol/identifier.hpp"
@@ -322,17 +323,32 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
 }
 
 core::BusSettings read_bus(const YamlReader& r, const YAML::Node& node, const std::string& path, DaemonConfig& out) {
-  r.only_keys(node, path, {"name", "interface", "bitrate", "host_id", "max_load", "schedule", "sim", "motors"});
+  r.only_keys(node, path, {"name", "interface", "bitrate", "baud", "host_id", "max_load", "schedule", "sim", "motors"});
   core::BusSettings bus;
   bus.name = read_name(r, node, path);
   if (!node["interface"]) {
-    r.fail(node, path, "missing 'interface' (sim, or a SocketCAN interface such as can0)");
+    r.fail(node, path,
+           "missing 'interface' (sim, a SocketCAN interface such as can0, or serial:/dev/ttyUSB0 for RobStride's "
+           "USB-CAN adapter)");
   }
   bus.interface = r.text(node, "interface", path, "");
   if (bus.interface != "sim") {
-    if (const auto problem = can::interface_name_problem(bus.interface)) {
+    if (const auto problem = can::bus_interface_problem(bus.interface)) {
       r.fail(node["interface"], child_path(path, "interface"), *problem);
     }
+  }
+  if (node["baud"]) {
+    if (!can::serial_path(bus.interface)) {
+      r.fail(node["baud"], child_path(path, "baud"),
+             "only a serial adapter (interface: serial:PATH) has a baud; a CAN bus has a bitrate");
+    }
+    const double baud = r.number(node, "baud", path, bus.serial_baud);
+    if (!can::serial_baud_accepted(static_cast<std::uint32_t>(baud)) || baud != std::floor(baud)) {
+      r.fail(node["baud"], child_path(path, "baud"),
+             fmt::format("{} is not a baud the adapter runs at ({}); RobStride's adapter uses 921600", baud,
+                         can::serial_baud_list()));
+    }
+    bus.serial_baud = static_cast<std::uint32_t>(baud);
   }
   const double bitrate = r.number(node, "bitrate", path, bus.bitrate);
   if (bitrate != 1'000'000 && bitrate != 500'000 && bitrate != 250'000 && bitrate != 125'000) {
@@ -462,9 +478,10 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     if (!bus_names.insert(bus.name).second) {
       r.fail(buses[i]["name"], path + ".name", fmt::format("bus name '{}' is used twice", bus.name));
     }
-    if (bus.interface != "sim" && !interfaces.insert(bus.interface).second) {
-      r.fail(buses[i]["interface"], path + ".interface",
-             fmt::format("interface '{}' is used by two buses", bus.interface));
+    if (bus.interface != "sim" && !interfaces.insert(can::bus_lock_key(bus.interface)).second) {
+      r.fail(
+          buses[i]["interface"], path + ".interface",
+          fmt::format("interface '{}' is used by two buses (a serial adapter by either of its paths)", bus.interface));
     }
     for (std::size_t k = 0; k < bus.motors.size(); ++k) {
       if (!motor_names.insert(bus.motors[k].name).second) {

@@ -15,8 +15,8 @@ struct LockOwner {
   std::string program;
 };
 
-// Exclusive ownership of one CAN interface: an flock()ed file
-// /run/robstrided/<interface>.lock (directory 0750, file 0640: only root and the
+// Exclusive ownership of one CAN interface or serial adapter: an flock()ed file
+// /run/robstrided/<bus_lock_key>.lock (directory 0750, file 0640: only root and the
 // service user can take it) holding the owner's PID and name. The kernel drops
 // the lock when the owner exits, however it exits, so a stale file never
 // blocks anyone; who holds it is read from /proc/locks, not from the file.

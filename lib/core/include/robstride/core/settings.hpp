@@ -83,6 +83,7 @@ struct BusSettings {
   std::string name;
   std::string interface;  // "sim" or a SocketCAN interface
   std::uint32_t bitrate = 1'000'000;
+  std::uint32_t serial_baud = 921'600;  // interface serial:PATH: the USB-CAN adapter's tty speed
   std::uint8_t host_id = 0xFD;
   double max_load = 0.8;
   SchedulePlan schedule = SchedulePlan::spread;

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "pty_adapter_port.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "robstride/clock/clock.hpp"
+
+namespace robstride_sim {
+
+namespace can = robstride::can;
+
+namespace {
+
+// strerror() is not thread-safe; the simulator's bus thread runs beside this.
+std::string error_text(int error) {
+  std::array<char, 128> buffer{};
+  return ::strerror_r(error, buffer.data(), buffer.size());
+}
+
+}  // namespace
+
+PtyAdapterPort::PtyAdapterPort(std::string link) : link_(std::move(link)) {
+  master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) {
+    throw std::runtime_error(fmt::format("cannot make a pseudo-terminal: {}", error_text(errno)));
+  }
+  std::array<char, 128> slave_path{};
+  if (::ptsname_r(master_, slave_path.data(), slave_path.size()) != 0) {
+    throw std::runtime_error(fmt::format("cannot name the pseudo-terminal: {}", error_text(errno)));
+  }
+  slave_ = ::open(slave_path.data(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+  termios raw{};
+  if (slave_ < 0 || ::tcgetattr(slave_, &raw) != 0) {
+    throw std::runtime_error(fmt::format("cannot open {}: {}", slave_path.data(), error_text(errno)));
+  }
+  ::cfmakeraw(&raw);
+  ::tcsetattr(slave_, TCSANOW, &raw);
+  std::error_code ec;
+  if (std::filesystem::is_symlink(link_, ec)) {
+    std::filesystem::remove(link_, ec);
+  }
+  std::filesystem::create_symlink(slave_path.data(), link_, ec);
+  if (ec) {
+    throw std::runtime_error(fmt::format("cannot link {} to {}: {}", link_, slave_path.data(), ec.message()));
+  }
+}
+
+PtyAdapterPort::~PtyAdapterPort() {
+  std::error_code ec;
+  std::filesystem::remove(link_, ec);
+  for (const int fd : {slave_, master_}) {
+    if (fd >= 0) {
+      ::close(fd);
+    }
+  }
+}
+
+can::SendStatus PtyAdapterPort::send(const robstride::protocol::CanFrame& frame) noexcept {
+  const can::AtFrameBytes at = can::encode_at_frame(frame);
+  const ssize_t n = ::write(master_, at.bytes.data(), at.size);
+  if (n != static_cast<ssize_t>(at.size)) {
+    ++stats_.tx_queue_full;  // nobody reads the tty: the adapter drops, as a real one does
+    return can::SendStatus::queue_full;
+  }
+  ++stats_.frames_sent;
+  return can::SendStatus::sent;
+}
+
+std::size_t PtyAdapterPort::receive(std::span<can::ReceivedFrame> out) noexcept {
+  std::array<std::uint8_t, 512> chunk{};
+  std::size_t count = 0;
+  const std::int64_t now = robstride::MonotonicClock{}.now_ns();
+  while (count < out.size()) {
+    // At most as many bytes as the shortest frames that still fit: nothing decoded is dropped.
+    constexpr std::size_t kShortestFrame = 9;
+    const ssize_t n = ::read(master_, chunk.data(), std::min(chunk.size(), (out.size() - count) * kShortestFrame));
+    if (n <= 0) {
+      break;
+    }
+    decoder_.feed(std::span<const std::uint8_t>(chunk.data(), static_cast<std::size_t>(n)),
+                  [&](const robstride::protocol::CanFrame& frame) {
+                    if (count < out.size()) {
+                      out[count++] = can::ReceivedFrame{frame, 0, now};
+                    } else {
+                      ++stats_.rx_dropped;
+                    }
+                  });
+  }
+  stats_.frames_received += count;
+  return count;
+}
+
+}  // namespace robstride_sim

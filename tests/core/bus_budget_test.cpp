@@ -43,3 +43,24 @@ TEST_CASE("the load limit and the bitrate are the input's") {
   input.motors.push_back({"n", 500.0});
   CHECK_FALSE(compute_budget(input).fits);
 }
+
+TEST_CASE("through the serial adapter the link must fit too: 17 bytes of 10 bits each way per period") {
+  BudgetInput input;
+  input.bus = "arm";
+  input.serial_baud = 921'600;
+  for (int i = 0; i < 4; ++i) {
+    input.motors.push_back({"m" + std::to_string(i), 500.0});
+  }
+  const BusBudget fits = compute_budget(input);
+  CHECK(fits.serial_load == Approx(2000.0 * 170 / 921'600));
+  CHECK(fits.fits);
+  CHECK_THAT(fits.arithmetic, Catch::Contains("serial link at 921600 baud: 2000 frames/s each way") &&
+                                  Catch::Contains("36.9 % each way; limit 80 %"));
+  input.serial_baud = 115'200;  // the bus fits (64 %), the link does not
+  const BusBudget slow = compute_budget(input);
+  CHECK(slow.load == Approx(0.64));
+  CHECK_FALSE(slow.fits);
+  CHECK_THAT(slow.arithmetic, Catch::Contains("over; lower rate_hz or use a SocketCAN adapter"));
+  input.serial_baud = 0;
+  CHECK(compute_budget(input).serial_load == 0);
+}

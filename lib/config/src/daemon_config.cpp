@@ -490,6 +490,7 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
       }
     }
     core::BudgetInput budget{bus.name, bus.bitrate, bus.max_load, {}};
+    budget.serial_baud = can::serial_path(bus.interface) ? bus.serial_baud : 0;
     for (const auto& m : bus.motors) {
       budget.motors.push_back({m.name, m.rate_hz});
     }

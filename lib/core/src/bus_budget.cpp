@@ -4,8 +4,31 @@
 #include <fmt/format.h>
 
 #include "robstride/can/frame_bits.hpp"
+#include "robstride/can/serial_framing.hpp"
 
 namespace robstride::core {
+
+namespace {
+
+constexpr unsigned kSerialBitsPerByte = 10;  // 8N1: a start bit, eight data bits, a stop bit
+
+void add_serial_link(const BudgetInput& input, BusBudget& budget) {
+  constexpr double kFrameBits = static_cast<double>(can::kAtFrameMaxBytes * kSerialBitsPerByte);
+  double rate = 0;
+  for (const BudgetMotor& m : input.motors) {
+    rate += m.rate_hz;
+  }
+  const double each_way = rate * kFrameBits;
+  budget.serial_load = each_way / input.serial_baud;
+  budget.fits = budget.fits && budget.serial_load <= input.max_load;
+  budget.arithmetic += fmt::format(
+      "\n  serial link at {} baud: {:.0f} frames/s each way (commands out, replies back) x {:.0f} bits = {:.0f} "
+      "bit/s = {:.1f} % each way; limit {:.0f} %{}",
+      input.serial_baud, rate, kFrameBits, each_way, budget.serial_load * 100.0, input.max_load * 100.0,
+      budget.serial_load <= input.max_load ? "" : ": over; lower rate_hz or use a SocketCAN adapter");
+}
+
+}  // namespace
 
 BusBudget compute_budget(const BudgetInput& input) {
   constexpr unsigned kBits = can::kWorstCaseExtendedFrameBits;
@@ -30,6 +53,9 @@ BusBudget compute_budget(const BudgetInput& input) {
     budget.arithmetic +=
         fmt::format(": over by {:.0f} bit/s; lower rate_hz, move motors to another bus, or raise max_load",
                     budget.bits_per_second - input.max_load * input.bitrate);
+  }
+  if (input.serial_baud > 0) {
+    add_serial_link(input, budget);
   }
   return budget;
 }

@@ -20,17 +20,23 @@ struct BudgetInput {
   std::uint32_t bitrate = 1'000'000;
   double max_load = 0.8;  // fraction of the bitrate the schedule may use
   std::vector<BudgetMotor> motors;
+  // RobStride's USB-CAN adapter (serial:PATH): its tty's baud, whose link each frame also crosses; 0 for
+  // SocketCAN.
+  std::uint32_t serial_baud = 0;
 };
 
 struct BusBudget {
   double bits_per_second = 0;
-  double load = 0;  // fraction of the bitrate
+  double load = 0;         // fraction of the bitrate
+  double serial_load = 0;  // fraction of the serial link, each way (0 without one)
   bool fits = false;
   std::string arithmetic;  // the sum, line by line, for --check and for the refusal
 };
 
 // Worst case: every frame an extended 8-byte frame with maximal stuffing
-// (160 bits with intermission). What is left is room for admin frames.
+// (160 bits with intermission). What is left is room for admin frames. Through the serial adapter
+// each command crosses the link one way and its reply the other, 17 bytes of 10 bits (8N1) each:
+// both the bus and the link must fit.
 BusBudget compute_budget(const BudgetInput& input);
 
 }  // namespace robstride::core

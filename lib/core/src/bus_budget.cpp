@@ -13,7 +13,7 @@ namespace {
 constexpr unsigned kSerialBitsPerByte = 10;  // 8N1: a start bit, eight data bits, a stop bit
 
 void add_serial_link(const BudgetInput& input, BusBudget& budget) {
-  constexpr double kFrameBits = static_cast<double>(can::kAtFrameMaxBytes * kSerialBitsPerByte);
+  constexpr auto kFrameBits = static_cast<double>(can::kAtFrameMaxBytes * kSerialBitsPerByte);
   double rate = 0;
   for (const BudgetMotor& m : input.motors) {
     rate += m.rate_hz;

@@ -142,6 +142,32 @@ TEST_CASE("serial port: a frame sent reaches the adapter in the AT framing") {
   CHECK(std::vector<std::uint8_t>(expected.view().begin(), expected.view().end()) == bytes);
 }
 
+TEST_CASE("serial port: at most a few milliseconds of frames wait for the link, then queue_full") {
+  FakeAdapter adapter;
+  auto port = SerialPort::open(adapter.slave, {});
+  REQUIRE(port.ok());
+  int sent = 0;
+  SendStatus status = SendStatus::sent;
+  for (int i = 0; i < 10'000 && status == SendStatus::sent; ++i) {
+    status = port.value()->send(frame(0x0300FD01));
+    sent += status == SendStatus::sent ? 1 : 0;
+  }
+  CHECK(status == SendStatus::queue_full);
+  // 512 bytes the 921600-baud link has not carried yet: about 30 frames, not the pty's 20 KiB.
+  CHECK(sent >= 20);
+  CHECK(sent < 1000);  // a preempted test thread lets the link drain a little more, never 20 KiB
+  CHECK(port.value()->stats().tx_queue_full == 1);
+  adapter.read_bytes(static_cast<std::size_t>(sent) * 17);  // the adapter catches up
+  bool again = false;
+  for (int i = 0; i < 1000 && !again; ++i) {  // as the link drains, there is room again
+    again = port.value()->send(frame(0x0300FD01)) == SendStatus::sent;
+    if (!again) {
+      readable(adapter.master, 1);
+    }
+  }
+  CHECK(again);
+}
+
 TEST_CASE("serial port: filters apply in the port, a tty has none of its own") {
   FakeAdapter adapter;
   SerialOptions options;

@@ -23,6 +23,7 @@ constexpr std::array<std::uint32_t, 6> kBauds{115200, 230400, 460800, 921600, 10
 constexpr std::int64_t kFirstReopenNs = 100'000'000;
 constexpr std::int64_t kLastReopenNs = 2'000'000'000;
 constexpr std::size_t kReadChunk = 512;
+constexpr double kBitsPerByte = 10;  // 8N1
 
 std::int64_t monotonic_now() noexcept { return MonotonicClock{}.now_ns(); }
 
@@ -37,10 +38,7 @@ bool serial_baud_accepted(std::uint32_t baud) noexcept {
 std::string_view serial_baud_list() noexcept { return "115200, 230400, 460800, 921600, 1000000, 2000000"; }
 
 SerialPort::SerialPort(std::string path, const SerialOptions& options)
-    : path_(std::move(path)),
-      name_("serial:" + path_),
-      options_(options),
-      tx_(std::make_unique<std::array<std::uint8_t, kTxBytes>>()) {
+    : path_(std::move(path)), name_("serial:" + path_), options_(options) {
   filter_count_ = std::min(options.filters.size(), kMaxFilters);
   std::copy_n(options.filters.begin(), filter_count_, filters_.begin());
 }
@@ -193,12 +191,19 @@ SendStatus SerialPort::send(const protocol::CanFrame& frame) noexcept {
     return SendStatus::bus_down;
   }
   const AtFrameBytes at = encode_at_frame(frame);
-  if (tx_count_ + at.size > tx_->size()) {
+  int queued = 0;
+  const bool known = ::ioctl(tty_fd_, TIOCOUTQ, &queued) == 0;
+  const double drained = static_cast<double>(now - link_backlog_ns_) * 1e-9 * options_.baud / kBitsPerByte;
+  link_backlog_bytes_ = std::max(0.0, link_backlog_bytes_ - drained);
+  link_backlog_ns_ = now;
+  if (tx_count_ + at.size > tx_.size() || (known && queued > kMaxOutputQueueBytes) ||
+      link_backlog_bytes_ + static_cast<double>(at.size) > kMaxLinkBacklogBytes) {
     ++stats_.tx_queue_full;
     return SendStatus::queue_full;
   }
+  link_backlog_bytes_ += static_cast<double>(at.size);
   for (const std::uint8_t b : at.view()) {
-    (*tx_)[(tx_head_ + tx_count_++) % tx_->size()] = b;
+    tx_[(tx_head_ + tx_count_++) % tx_.size()] = b;
   }
   flush_tx(now);
   if (tty_fd_ < 0) {
@@ -210,8 +215,8 @@ SendStatus SerialPort::send(const protocol::CanFrame& frame) noexcept {
 
 void SerialPort::flush_tx(std::int64_t now) noexcept {
   while (tx_count_ > 0 && tty_fd_ >= 0) {
-    const std::size_t contiguous = std::min(tx_count_, tx_->size() - tx_head_);
-    const ssize_t n = ::write(tty_fd_, tx_->data() + tx_head_, contiguous);
+    const std::size_t contiguous = std::min(tx_count_, tx_.size() - tx_head_);
+    const ssize_t n = ::write(tty_fd_, tx_.data() + tx_head_, contiguous);
     if (n < 0) {
       if (errno == EINTR) {
         continue;
@@ -224,7 +229,7 @@ void SerialPort::flush_tx(std::int64_t now) noexcept {
       }
       break;
     }
-    tx_head_ = (tx_head_ + static_cast<std::size_t>(n)) % tx_->size();
+    tx_head_ = (tx_head_ + static_cast<std::size_t>(n)) % tx_.size();
     tx_count_ -= static_cast<std::size_t>(n);
   }
   const bool want_write = tx_count_ > 0 && tty_fd_ >= 0;

@@ -53,8 +53,14 @@ class SerialPort final : public Port {
 
  private:
   static constexpr std::size_t kMaxFilters = 256;
-  static constexpr std::size_t kPending = 256;                     // frames decoded but not yet taken
-  static constexpr std::size_t kTxBytes = std::size_t{64} * 1024;  // written to the tty when it has room
+  static constexpr std::size_t kPending = 256;  // frames decoded but not yet taken
+  // What may wait to go out: 512 bytes, about 5.5 ms of frames at 921600 baud, counted three ways: here,
+  // in the tty's output queue, and on the link as its baud drains it (a pty or a driver with a deep
+  // buffer takes far more than the wire carries). A frame that would wait longer is refused
+  // (queue_full), so no setpoint goes out stale.
+  static constexpr std::size_t kTxBytes = 512;
+  static constexpr int kMaxOutputQueueBytes = 512;
+  static constexpr double kMaxLinkBacklogBytes = 512;
 
   SerialPort(std::string path, const SerialOptions& options);
   // Opens and configures the tty without allocating: it also runs on the bus thread on a replug.
@@ -85,9 +91,11 @@ class SerialPort final : public Port {
   std::array<ReceivedFrame, kPending> pending_{};
   std::size_t pending_head_ = 0;
   std::size_t pending_count_ = 0;
-  std::unique_ptr<std::array<std::uint8_t, kTxBytes>> tx_;
+  std::array<std::uint8_t, kTxBytes> tx_{};
   std::size_t tx_head_ = 0;
   std::size_t tx_count_ = 0;
+  double link_backlog_bytes_ = 0;  // written and, at the baud, not yet on the wire
+  std::int64_t link_backlog_ns_ = 0;
   std::int64_t next_reopen_ns_ = 0;
   std::int64_t reopen_backoff_ns_ = 0;
 };

@@ -24,7 +24,9 @@ realtime:                    # opt-in; without the privileges the daemon warns a
 
 buses:                       # one real-time thread per bus
   - name: left_leg           # a-z, 0-9, _: names DDS fields; unique
-    interface: can0          # a SocketCAN interface, or "sim" for an in-process simulated bus
+    interface: can0          # a SocketCAN interface, "sim" for an in-process simulated bus, or
+                             # serial:/dev/serial/by-id/… for RobStride's USB-CAN adapter
+    # baud: 921600           # serial:PATH only: the adapter's tty speed
     bitrate: 1000000         # 1000000 (default), 500000, 250000 or 125000; must match the motors
     host_id: 0xFD            # the id this daemon uses as host (bits 15..8 of requests); default 0xFD
     max_load: 0.8            # refuse schedules above this fraction of the bitrate; the rest is for admin frames
@@ -39,6 +41,7 @@ buses:                       # one real-time thread per bus
       - name: hip_pitch      # unique across all buses; clients address motors by name
         id: 1                # CAN id 1..127 (factory default 127); unique on the bus
         model: rs-03         # rs-00 … rs-06, el-05, cybergear: sets the scaling ranges
+        # protocol: private  # the only one robstrided drives yet; a motor switched to mit is refused with the way back
         # ranges: {position: 12.57, velocity: 20, torque: 60, kp: 5000, kd: 100, current: 43}
         #                    # override the model's manual ranges (old firmware, other tables)
         rate_hz: 500         # command/feedback frames per second, 1..2000; default 100

@@ -228,3 +228,18 @@ TEST_CASE("a bus on RobStride's serial adapter: serial:PATH, its baud, and one b
       "    motors:\n      - {name: knee, id: 2, model: rs-03}\n";
   CHECK_THROWS_WITH(parse_daemon_config(two, "c.yaml"), Catch::Contains("is used by two buses"));
 }
+
+TEST_CASE("a motor in the MIT protocol is refused with the way back to the private one") {
+  const auto with_protocol = [](const std::string& interface, const std::string& protocol) {
+    return "buses:\n  - name: arm\n    interface: " + interface +
+           "\n    motors:\n      - {name: hip, id: 5, model: rs-02, protocol: " + protocol + "}\n";
+  };
+  CHECK(parse_daemon_config(with_protocol("can0", "private"), "c.yaml").buses[0].motors[0].id == 5);
+  CHECK_THROWS_WITH(parse_daemon_config(with_protocol("can0", "mit"), "c.yaml"),
+                    Catch::Contains("buses[0].motors[0].protocol") && Catch::Contains("private protocol only") &&
+                        Catch::Contains("cansend can0 005#FFFFFFFFFFFF00FD") && Catch::Contains("power-cycle"));
+  CHECK_THROWS_WITH(parse_daemon_config(with_protocol("serial:/dev/ttyUSB0", "mit"), "c.yaml"),
+                    Catch::Contains("FF FF FF FF FF FF 00 FD"));
+  CHECK_THROWS_WITH(parse_daemon_config(with_protocol("can0", "canopen"), "c.yaml"),
+                    Catch::Contains("unknown protocol 'canopen'"));
+}

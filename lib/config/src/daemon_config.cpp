@@ -184,6 +184,7 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
               {"name",
                "id",
                "model",
+               "protocol",
                "ranges",
                "rate_hz",
                "trigger",
@@ -212,6 +213,22 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   }
   m.id = read_motor_id(r, node["id"], child_path(path, "id"));
   m.spec = protocol::model_spec(read_model(r, node["model"], child_path(path, "model")));
+  if (const YAML::Node p = node["protocol"]) {
+    const auto name = r.value<std::string>(p, child_path(path, "protocol"), "private or mit");
+    if (name == "mit") {
+      const std::string how = can::serial_path(bus.interface) || bus.interface == "sim"
+                                  ? std::string("MIT command 8 with byte 6 = 0: FF FF FF FF FF FF 00 FD on its id")
+                                  : fmt::format("cansend {} {:03X}#FFFFFFFFFFFF00FD", bus.interface, m.id);
+      r.fail(p, child_path(path, "protocol"),
+             fmt::format("robstrided drives motors in the private protocol only, not yet in the MIT protocol; switch "
+                         "motor {} back to private ({}), then power-cycle it (robstridectl decode reads the MIT "
+                         "protocol's frames)",
+                         m.id, how));
+    }
+    if (name != "private") {
+      r.fail(p, child_path(path, "protocol"), fmt::format("unknown protocol '{}': private (the default) or mit", name));
+    }
+  }
   if (const YAML::Node ranges = node["ranges"]) {
     read_ranges(r, ranges, child_path(path, "ranges"), m.spec.model, m.spec.ranges);
   }

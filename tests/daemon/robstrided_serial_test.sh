@@ -7,22 +7,9 @@
 # plugged in again at the same path the daemon reopens it and configures them again. No CAN needed.
 set -euo pipefail
 daemon=$1 sim=$2 ctl=$3 source_dir=$4
-work=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() {
-  echo "FAILED: $*" >&2
-  for log in "$work/daemon.out" "$work/sim.out"; do
-    [[ -s $log ]] && { echo "--- last lines of $(basename "$log"):" >&2; tail -n 20 "$log" >&2; }
-  done
-  exit 1
-}
-# wait_for PATTERN FILE: until FILE matches PATTERN (30 s at most: the bound only ends a failing run).
-wait_for() {
-  for _ in $(seq 1 600); do grep -Eq -e "$1" "$2" && return; sleep 0.05; done
-  fail "never saw '$1' in $2"
-}
-export ROBSTRIDE_TEST_LOCK_DIR="$work/locks"
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+# The work directory, fail, wait_for and the test environment are the vcan tests'; nothing here
+# needs vcan0. start_sim is this script's own (the simulator on a pty).
+source "$(dirname "$0")/../lib/vcan_rig.sh"
 link="$work/ttyUSB-robstride"
 prefix="rt/serial_test_$$/"
 

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # shellcheck shell=bash
 # Sourced by the vcan test scripts after require_vcan: a work directory, the environment every one
-# of them needs, and robstride-sim, candump and robstrided started on vcan0 and waited for.
+# of them needs, and robstride-sim, candump and robstrided started on vcan0 and waited for. The
+# serial-adapter test sources it too, for all but the vcan0 helpers.
 # Whatever the script left running in the background is killed when it exits, however it exits.
 # Needs $source_dir, the source tree.
 work=$(mktemp -d)

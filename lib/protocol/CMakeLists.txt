@@ -7,6 +7,7 @@ add_library(robstride_protocol
   src/describe.cpp
   src/faults.cpp
   src/identifier.cpp
+  src/mit_bridge.cpp
   src/mit_codec.cpp
   src/mit_describe.cpp
   src/models.cpp

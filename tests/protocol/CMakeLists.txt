@@ -5,6 +5,7 @@ robstride_add_test_binary(protocol_tests LABEL unit
     golden_vectors_test.cpp
     identifier_test.cpp
     malformed_input_test.cpp
+    mit_bridge_test.cpp
     mit_codec_test.cpp
     models_test.cpp
     parameters_test.cpp

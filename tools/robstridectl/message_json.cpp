@@ -95,6 +95,12 @@ struct ToJson {
     add_param_value(j, m.index, m.value);
     return j;
   }
+  Json operator()(const rp::ParamWriteEcho& m) const {
+    Json j = header(m, m.motor_id, std::nullopt);
+    add_param(j, m.index);
+    add_param_value(j, m.index, m.value);
+    return j;
+  }
   Json operator()(const rp::Save& m) const { return header(m, m.motor_id, m.host_id); }
   Json operator()(const rp::SetBaud& m) const {
     Json j = header(m, m.motor_id, m.host_id);

@@ -186,6 +186,8 @@ struct Encoder {
     return frame;
   }
 
+  EncodeResult operator()(const ParamWriteEcho&) const noexcept { return CodecError{CodecErrorCode::not_private}; }
+
   static constexpr std::uint8_t feedback_fault_mask = 0x3F;
 };
 

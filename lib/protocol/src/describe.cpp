@@ -36,6 +36,8 @@ std::string describe(const CodecError& error) {
       return "a value to encode is NaN or infinite";
     case CodecErrorCode::bad_argument:
       return fmt::format("value {} is not one of the allowed codes", error.detail);
+    case CodecErrorCode::not_private:
+      return "a parameter write's echo is an MIT-protocol frame: the private protocol has none";
   }
   return "unknown codec error";
 }

@@ -343,6 +343,13 @@ DecodeResult decode_request(const CanFrame& frame, const Ranges& ranges) noexcep
   return Error{ErrorCode::unknown_id_kind, frame.id >> 8};
 }
 
+std::uint8_t reply_motor_id(const CanFrame& frame, std::span<const std::uint8_t> host_ids) noexcept {
+  const auto low = static_cast<std::uint8_t>(frame.id & 0xFF);
+  const bool from_host = static_cast<IdKind>(frame.id >> 8) == IdKind::special &&
+                         std::find(host_ids.begin(), host_ids.end(), low) != host_ids.end();
+  return from_host && frame.dlc > 0 ? frame.data[0] : low;
+}
+
 DecodeResult decode_reply(const CanFrame& frame, const Ranges& ranges, std::span<const std::uint8_t> host_ids,
                           StatusLayout layout) noexcept {
   if (const auto problem = frame_problem(frame)) {

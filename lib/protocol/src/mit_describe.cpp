@@ -30,6 +30,11 @@ std::string describe(const Error& error) {
       return fmt::format("mode state {} in a status reply is undefined (0 reset, 1 calibration, 2 run)", error.detail);
     case ErrorCode::bad_argument:
       return fmt::format("value {} is outside the command's choices", error.detail);
+    case ErrorCode::no_equivalent:
+      return fmt::format(
+          "private-protocol type {} (or this parameter write) has no MIT-protocol frame: "
+          "switch the motor to the private protocol for it",
+          error.detail);
     case ErrorCode::non_finite_input:
       return "a float field is NaN or infinite: it has no safe meaning for a motor";
   }

@@ -36,6 +36,7 @@ struct NameOf {
   Naming operator()(const VersionReply&) const noexcept { return {"version_reply", CommType::feedback}; }
   Naming operator()(const ParamReadReply&) const noexcept { return {"param_read_reply", CommType::param_read}; }
   Naming operator()(const FaultReport&) const noexcept { return {"fault_report", CommType::fault_report}; }
+  Naming operator()(const ParamWriteEcho&) const noexcept { return {"param_write_echo", CommType::param_write}; }
 };
 
 }  // namespace

@@ -236,6 +236,7 @@ void Motor::handle(const rp::Message& message, std::int64_t now) {
     void operator()(const rp::VersionReply&) const {}
     void operator()(const rp::ParamReadReply&) const {}
     void operator()(const rp::FaultReport&) const {}
+    void operator()(const rp::ParamWriteEcho&) const {}
   };
   std::visit(Visitor{*this, now}, message);
 }

@@ -24,6 +24,7 @@ enum class CodecErrorCode : std::uint8_t {
   bad_mode_state,    // detail: the undefined mode-state value in bits 23..22
   non_finite_input,  // encode: NaN or infinity in a float field
   bad_argument,      // encode: detail: the value outside its enumeration
+  not_private,       // encode: a message the private protocol has no frame for (ParamWriteEcho)
 };
 
 struct CodecError {

@@ -19,14 +19,17 @@ inline constexpr std::uint8_t encoder = 1U << 3;
 inline constexpr std::uint8_t stall = 1U << 4;
 inline constexpr std::uint8_t uncalibrated = 1U << 5;
 inline constexpr std::uint8_t all = 0x3F;
+// Not a type-2 bit: an MIT-protocol status reply says only that a fault is present; its fault word
+// (FaultStatus) says which.
+inline constexpr std::uint8_t mit_fault_flag = 1U << 6;
 }  // namespace feedback_fault
 
 // Calls `visit(name)` for each set bit of a type-2/24 fault field, in bit order.
 template <typename Visitor>
 void for_each_feedback_fault(std::uint8_t bits, Model model, Visitor&& visit) {
-  static constexpr std::string_view kNames[] = {"under_voltage", "over_current", "over_temperature",
-                                                "encoder",       "stall",        "uncalibrated"};
-  for (unsigned bit = 0; bit < 6; ++bit) {
+  static constexpr std::string_view kNames[] = {"under_voltage", "over_current", "over_temperature", "encoder",
+                                                "stall",         "uncalibrated", "fault_flag"};
+  for (unsigned bit = 0; bit < 7; ++bit) {
     if (((static_cast<unsigned>(bits) >> bit) & 1U) != 0U) {
       visit(bit == 4 && model == Model::cybergear ? std::string_view{"hall_encoder"} : kNames[bit]);
     }

@@ -179,8 +179,18 @@ struct FaultReport {
   friend bool operator==(const FaultReport&, const FaultReport&) = default;
 };
 
+// Not a private-protocol frame: a motor on the MIT protocol echoes a parameter write where the
+// private protocol answers with a status reply (mit_bridge.hpp). The codec neither decodes nor
+// encodes it.
+struct ParamWriteEcho {
+  std::uint8_t motor_id = 0;
+  std::uint16_t index = 0;
+  ParamBytes value{};
+  friend bool operator==(const ParamWriteEcho&, const ParamWriteEcho&) = default;
+};
+
 using Message = std::variant<GetDeviceId, MitCommand, Enable, Stop, ClearFault, VersionQuery, SetZero, SetCanId,
                              ParamRead, ParamWrite, Save, SetBaud, SetActiveReport, SetProtocol, DeviceIdReply,
-                             Feedback, VersionReply, ParamReadReply, FaultReport>;
+                             Feedback, VersionReply, ParamReadReply, FaultReport, ParamWriteEcho>;
 
 }  // namespace robstride::protocol

@@ -191,6 +191,7 @@ enum class ErrorCode : std::uint8_t {
   not_a_reply,       // detail: the identifier, which only hosts send to (position, velocity commands)
   bad_mode_state,    // detail: the undefined mode state (3) in byte 6 bits 7–6 of a status reply
   bad_argument,      // encode: detail: the value outside its enumeration
+  no_equivalent,     // bridge: detail: the private-protocol message's communication type, which has no MIT frame
   non_finite_input,  // NaN or infinity in a float field (encode), or in a position or velocity command's
 };
 
@@ -226,6 +227,10 @@ DecodeResult decode_request(const CanFrame& frame, const Ranges& ranges) noexcep
 // motor. Parameter ids (0x300/0x400 | motor) are replies.
 DecodeResult decode_reply(const CanFrame& frame, const Ranges& ranges, std::span<const std::uint8_t> host_ids,
                           StatusLayout layout = StatusLayout::flags_and_temperature12) noexcept;
+
+// The motor a motor→host frame is from, read before decoding it (decoding needs that motor's
+// ranges): byte 0 of a status or fault reply (from a host id in `host_ids`), else bits 7..0.
+std::uint8_t reply_motor_id(const CanFrame& frame, std::span<const std::uint8_t> host_ids) noexcept;
 
 // The identifier of a frame to `motor_id`.
 constexpr std::uint32_t request_id(IdKind kind, std::uint8_t motor_id) noexcept {

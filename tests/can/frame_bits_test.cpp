@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
 
 #include "robstride/can/frame_bits.hpp"
@@ -33,6 +34,28 @@ TEST_CASE("extended 8-byte frames lie between the unstuffed length and the worst
     CHECK(bits >= 131);
     CHECK(bits <= kWorstCaseExtendedFrameBits);
   }
+}
+
+TEST_CASE("standard 8-byte frames lie between the unstuffed length and their worst case") {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::uint32_t> id(0, 0x7FF);
+  std::uniform_int_distribution<int> byte(0, 255);
+  unsigned most = 0;
+  for (int i = 0; i < 5000; ++i) {
+    CanFrame f;
+    f.id = id(rng);
+    f.extended = false;
+    for (auto& b : f.data) {
+      b = static_cast<std::uint8_t>(byte(rng));
+    }
+    most = std::max(most, frame_bits(f));
+    CHECK(frame_bits(f) >= 111);
+  }
+  CHECK(most <= kWorstCaseStandardFrameBits);
+  CanFrame zeros;  // all-dominant: a stuff bit after every four bits past the first five
+  zeros.extended = false;
+  CHECK(frame_bits(zeros) <= kWorstCaseStandardFrameBits);
+  CHECK(frame_bits(zeros) > 125);
 }
 
 TEST_CASE("alternating bits need no stuffing") {

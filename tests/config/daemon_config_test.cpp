@@ -229,17 +229,34 @@ TEST_CASE("a bus on RobStride's serial adapter: serial:PATH, its baud, and one b
   CHECK_THROWS_WITH(parse_daemon_config(two, "c.yaml"), Catch::Contains("is used by two buses"));
 }
 
-TEST_CASE("a motor in the MIT protocol is refused with the way back to the private one") {
-  const auto with_protocol = [](const std::string& interface, const std::string& protocol) {
+TEST_CASE("a motor's protocol: private by default, mit without current mode, nothing else") {
+  const auto with = [](const std::string& interface, const std::string& extra) {
     return "buses:\n  - name: arm\n    interface: " + interface +
-           "\n    motors:\n      - {name: hip, id: 5, model: rs-02, protocol: " + protocol + "}\n";
+           "\n    motors:\n      - {name: hip, id: 5, model: rs-02" + extra + "}\n";
   };
-  CHECK(parse_daemon_config(with_protocol("can0", "private"), "c.yaml").buses[0].motors[0].id == 5);
-  CHECK_THROWS_WITH(parse_daemon_config(with_protocol("can0", "mit"), "c.yaml"),
-                    Catch::Contains("buses[0].motors[0].protocol") && Catch::Contains("private protocol only") &&
-                        Catch::Contains("cansend can0 005#FFFFFFFFFFFF00FD") && Catch::Contains("power-cycle"));
-  CHECK_THROWS_WITH(parse_daemon_config(with_protocol("serial:/dev/ttyUSB0", "mit"), "c.yaml"),
-                    Catch::Contains("FF FF FF FF FF FF 00 FD"));
-  CHECK_THROWS_WITH(parse_daemon_config(with_protocol("can0", "canopen"), "c.yaml"),
+  using robstride::protocol::Protocol;
+  CHECK(parse_daemon_config(with("can0", ""), "c.yaml").buses[0].motors[0].protocol == Protocol::private_can);
+  CHECK(parse_daemon_config(with("can0", ", protocol: private"), "c.yaml").buses[0].motors[0].protocol ==
+        Protocol::private_can);
+  for (const std::string mode : {"mit", "position", "velocity"}) {
+    const auto config = parse_daemon_config(with("serial:/dev/ttyUSB0", ", protocol: mit, mode: " + mode), "c.yaml");
+    CHECK(config.buses[0].motors[0].protocol == Protocol::mit);
+  }
+  CHECK_THROWS_WITH(parse_daemon_config(with("can0", ", protocol: mit, mode: current"), "c.yaml"),
+                    Catch::Contains("buses[0].motors[0].mode") && Catch::Contains("no current mode") &&
+                        Catch::Contains("set-protocol hip private"));
+  CHECK_THROWS_WITH(parse_daemon_config(with("can0", ", protocol: canopen"), "c.yaml"),
                     Catch::Contains("unknown protocol 'canopen'"));
+}
+
+TEST_CASE("a simulated motor speaks its configured protocol unless its sim block says otherwise") {
+  const auto with = [](const std::string& sim) {
+    return "buses:\n  - name: arm\n    interface: sim\n    motors:\n      - {name: hip, id: 5, model: rs-02, "
+           "protocol: mit" +
+           sim + "}\n";
+  };
+  using robstride::protocol::Protocol;
+  CHECK(parse_daemon_config(with(""), "c.yaml").sim_buses.at("arm").motors[0].protocol == Protocol::mit);
+  CHECK(parse_daemon_config(with(", sim: {protocol: private}"), "c.yaml").sim_buses.at("arm").motors[0].protocol ==
+        Protocol::private_can);
 }

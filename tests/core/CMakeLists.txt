@@ -17,6 +17,7 @@ robstride_add_test_binary(core_tests LABEL threads
     feedback_trust_test.cpp
     lateness_stats_test.cpp
     limits_test.cpp
+    mit_protocol_test.cpp
     mode_switch_test.cpp
     motor_state_test.cpp
     param_audit_test.cpp

@@ -20,6 +20,17 @@ TEST_CASE("eight motors at 1 kHz do not fit one 1 Mbit/s bus, and the refusal sh
                                Catch::Contains("over by 1760000 bit/s"));
 }
 
+TEST_CASE("an MIT-protocol motor's 11-bit frames cost less of the bus") {
+  BudgetInput input;
+  input.bus = "can0";
+  input.motors.push_back({"hip", 1000.0, false});
+  input.motors.push_back({"knee", 1000.0, true});
+  const BusBudget b = compute_budget(input);
+  CHECK(b.bits_per_second == 1000.0 * 2 * 160 + 1000.0 * 2 * 135);
+  CHECK_THAT(b.arithmetic, Catch::Contains("1000 Hz x 2 x 135 bits =    270000 bit/s") &&
+                               Catch::Contains("(135 for an MIT-protocol motor's 11-bit frames)"));
+}
+
 TEST_CASE("four motors at 500 Hz fit, with the room left for admin frames") {
   BudgetInput input;
   input.bus = "sim0";

@@ -33,6 +33,12 @@ inline core::MotorSettings motor(std::string name, std::uint8_t id, protocol::Mo
   return m;
 }
 
+inline core::MotorSettings mit_protocol_motor(std::string name, std::uint8_t id, protocol::Model model) {
+  core::MotorSettings m = motor(std::move(name), id, model);
+  m.protocol = protocol::Protocol::mit;
+  return m;
+}
+
 inline core::Setpoint mit(float position, float kp, float kd, std::uint64_t sequence) {
   core::Setpoint s;
   s.mode = core::ControlMode::mit;
@@ -69,6 +75,7 @@ struct Rig {
     for (const auto& m : settings.motors) {
       sim::MotorConfig config = sim::default_motor_config(m.spec.model, m.id);
       config.quirks.announce_at_boot = false;
+      config.protocol = m.protocol;
       if (tweak) {
         tweak(config);
       }

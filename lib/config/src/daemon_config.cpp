@@ -216,16 +216,8 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   if (const YAML::Node p = node["protocol"]) {
     const auto name = r.value<std::string>(p, child_path(path, "protocol"), "private or mit");
     if (name == "mit") {
-      const std::string how = can::serial_path(bus.interface) || bus.interface == "sim"
-                                  ? std::string("MIT command 8 with byte 6 = 0: FF FF FF FF FF FF 00 FD on its id")
-                                  : fmt::format("cansend {} {:03X}#FFFFFFFFFFFF00FD", bus.interface, m.id);
-      r.fail(p, child_path(path, "protocol"),
-             fmt::format("robstrided drives motors in the private protocol only, not yet in the MIT protocol; switch "
-                         "motor {} back to private ({}), then power-cycle it (robstridectl decode reads the MIT "
-                         "protocol's frames)",
-                         m.id, how));
-    }
-    if (name != "private") {
+      m.protocol = protocol::Protocol::mit;
+    } else if (name != "private") {
       r.fail(p, child_path(path, "protocol"), fmt::format("unknown protocol '{}': private (the default) or mit", name));
     }
   }
@@ -239,6 +231,12 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   }
   if (node["mode"]) {
     m.mode = r.choice(node["mode"], child_path(path, "mode"), "mode", core::kControlModes);
+  }
+  if (m.protocol == protocol::Protocol::mit && m.mode == core::ControlMode::current) {
+    r.fail(node["mode"], child_path(path, "mode"),
+           fmt::format("the MIT protocol has no current mode (its command 6 knows mit, position and velocity): use "
+                       "one of those, or protocol: private (robstridectl set-protocol {} private, then a power cycle)",
+                       m.name));
   }
   if (const YAML::Node limits = node["limits"]) {
     read_limits(r, limits, child_path(path, "limits"), m);
@@ -330,6 +328,7 @@ core::MotorSettings read_motor(const YamlReader& r, const YAML::Node& node, cons
   }
   if (sim != nullptr) {
     sim::MotorConfig motor = sim::default_motor_config(m.spec.model, m.id);
+    motor.protocol = m.protocol;  // a sim block's own protocol plays a motor configured wrongly
     motor.spec = m.spec;
     if (const YAML::Node sim_node = node["sim"]) {
       read_motor_sim(r, sim_node, child_path(path, "sim"), motor, *sim);
@@ -509,7 +508,7 @@ DaemonConfig read_config(const YamlReader& r, const YAML::Node& root) {
     core::BudgetInput budget{bus.name, bus.bitrate, bus.max_load, {}};
     budget.serial_baud = can::serial_path(bus.interface) ? bus.serial_baud : 0;
     for (const auto& m : bus.motors) {
-      budget.motors.push_back({m.name, m.rate_hz});
+      budget.motors.push_back({m.name, m.rate_hz, m.protocol == protocol::Protocol::mit});
     }
     config.budgets.push_back(core::compute_budget(budget));
     if (!config.budgets.back().fits) {

@@ -117,6 +117,11 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
       return "flash-wear guard: stores are limited per motor (store_min_interval_ms, stores_per_hour)";
     case AdminDetail::superseded:
       return "a later disable or e-stop of this motor came first; not carried out (ask again to enable)";
+    case AdminDetail::not_in_mit_protocol:
+      return "the motor speaks the MIT protocol, which has no frame for this (firmware version, set-id, current "
+             "mode): switch it to the private protocol for it (robstridectl set-protocol MOTOR private)";
+    case AdminDetail::zero_in_position_mode:
+      return "the MIT protocol ignores a zero in position mode: set mode mit or velocity first, then zero";
   }
   return "";
 }

@@ -210,6 +210,10 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
       return;
     }
     case AdminOp::set_mode:
+      if (channel.settings().protocol == protocol::Protocol::mit && request.mode == ControlMode::current) {
+        finish(AdminStatus::rejected, AdminDetail::not_in_mit_protocol);
+        return;
+      }
       channel.request_mode(request.mode);
       kind_ = Kind::condition;
       op_deadline_ns_ = now_ns + kEnableTimeoutNs;

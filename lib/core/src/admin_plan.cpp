@@ -35,7 +35,10 @@ class Planner {
   void write(std::uint16_t param, double value) noexcept {
     const rp::ParamInfo* info = rp::find_parameter(param);
     const auto bytes = rp::pack_param_value(info->type, value);
-    frame(rp::ParamWrite{host_, id_, param, bytes.value_or(rp::ParamBytes{})}, AdminExpect::status);
+    frame(rp::ParamWrite{host_, id_, param, bytes.value_or(rp::ParamBytes{})}, AdminExpect::written);
+    if (!plan_.refused) {
+      plan_.steps[plan_.count - 1].param = param;
+    }
   }
   void read(std::uint16_t param, AdminCheck check, double expected) noexcept {
     frame(rp::ParamRead{host_, id_, param}, AdminExpect::read);
@@ -68,6 +71,19 @@ class Planner {
   std::uint8_t host_;
   std::uint8_t id_;
 };
+
+// What the MIT protocol has no frame for (mit_bridge.hpp): refused before anything is sent.
+bool lacks_mit_frame(const AdminRequest& request) noexcept {
+  switch (request.op) {
+    case AdminOp::version:
+    case AdminOp::set_id:
+      return true;
+    case AdminOp::set_mode:
+      return request.mode == ControlMode::current;
+    default:
+      return false;
+  }
+}
 
 bool needs_disabled_motor(const AdminRequest& request) noexcept {
   switch (request.op) {
@@ -149,6 +165,11 @@ void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPla
     p.refuse(AdminStatus::rejected, AdminDetail::motor_enabled);
     return;
   }
+  const bool mit = target.motor->protocol == rp::Protocol::mit;
+  if (mit && lacks_mit_frame(request)) {
+    p.refuse(AdminStatus::rejected, AdminDetail::not_in_mit_protocol);
+    return;
+  }
   const bool may_be_running = target.state == KnownState::unknown;
   switch (request.op) {
     case AdminOp::read_param:
@@ -164,6 +185,9 @@ void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPla
     case AdminOp::zero:
       if (may_be_running) {
         p.stop();
+      }
+      if (mit) {
+        p.read(index::run_mode, AdminCheck::not_position_mode, rp::run_mode::csp);
       }
       p.status_frame(rp::SetZero{p.host(), p.id()});
       // MotorBridge's convention: after a zero the motor reports -pi..pi, not 0..2pi.
@@ -237,6 +261,10 @@ bool answers(const AdminStep& step, std::uint8_t from, const rp::Message& reply)
   switch (step.expect) {
     case AdminExpect::status:
       return status_reply;
+    case AdminExpect::written: {
+      const auto* echo = std::get_if<rp::ParamWriteEcho>(&reply);
+      return status_reply || (echo != nullptr && echo->index == step.param);
+    }
     case AdminExpect::save_ack:
       return status_reply || std::holds_alternative<rp::DeviceIdReply>(reply);
     case AdminExpect::device_id:
@@ -280,6 +308,11 @@ StepVerdict judge_read(const AdminStep& step, const rp::ParamReadReply& read, Ad
   }
   const double value = rp::unpack_param_value(rp::find_parameter(step.param)->type, read.value);
   switch (step.check) {
+    case AdminCheck::not_position_mode:
+      if (same_param_value(value, step.expected)) {
+        return fail(result, AdminStatus::rejected, AdminDetail::zero_in_position_mode);
+      }
+      break;
     case AdminCheck::drift:
       return StepVerdict{same_param_value(value, step.expected) ? StepOutcome::done : StepOutcome::drift, value};
     case AdminCheck::verify:
@@ -312,6 +345,7 @@ StepVerdict judge_read(const AdminStep& step, const rp::ParamReadReply& read, Ad
 StepVerdict judge_reply(const AdminStep& step, const rp::Message& reply, AdminResult& result) noexcept {
   switch (step.expect) {
     case AdminExpect::status:
+    case AdminExpect::written:
       return judge_status(step, reply, result);
     case AdminExpect::read:
       if (const auto* read = std::get_if<rp::ParamReadReply>(&reply)) {

@@ -31,16 +31,17 @@ void add_serial_link(const BudgetInput& input, BusBudget& budget) {
 }  // namespace
 
 BusBudget compute_budget(const BudgetInput& input) {
-  constexpr unsigned kBits = can::kWorstCaseExtendedFrameBits;
   BusBudget budget;
-  budget.arithmetic =
-      fmt::format("bus {} at {} bit/s: each motor period is {} frames (command + reply) of at most {} bits\n",
-                  input.bus, input.bitrate, kFramesPerPeriod, kBits);
+  budget.arithmetic = fmt::format(
+      "bus {} at {} bit/s: each motor period is {} frames (command + reply) of at most {} bits ({} for an "
+      "MIT-protocol motor's 11-bit frames)\n",
+      input.bus, input.bitrate, kFramesPerPeriod, can::kWorstCaseExtendedFrameBits, can::kWorstCaseStandardFrameBits);
   for (const BudgetMotor& m : input.motors) {
-    const double bits = m.rate_hz * kFramesPerPeriod * kBits;
+    const unsigned frame = m.standard_frames ? can::kWorstCaseStandardFrameBits : can::kWorstCaseExtendedFrameBits;
+    const double bits = m.rate_hz * kFramesPerPeriod * frame;
     budget.bits_per_second += bits;
     budget.arithmetic += fmt::format("  {:<16} {:>6.0f} Hz x {} x {} bits = {:>9.0f} bit/s\n", m.name, m.rate_hz,
-                                     kFramesPerPeriod, kBits, bits);
+                                     kFramesPerPeriod, frame, bits);
   }
   budget.load = budget.bits_per_second / input.bitrate;
   budget.fits = budget.load <= input.max_load;

@@ -61,10 +61,17 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
       setpoint_triggered_ |= std::uint64_t{1} << i;
     }
     periods.push_back(schedule_.period_ns(i));
+    if (settings.motors[i].protocol == protocol::Protocol::mit) {
+      any_mit_ = true;
+      bridges_[i].speed_limit = settings.motors[i].limits.velocity;
+      bridges_[i].current_limit = settings.motors[i].limits.current;
+    }
   }
   double control_bits_per_second = 0;
   for (const auto& m : settings.motors) {
-    control_bits_per_second += m.rate_hz * kFramesPerPeriod * can::kWorstCaseExtendedFrameBits;
+    const bool standard = m.protocol == protocol::Protocol::mit;
+    control_bits_per_second +=
+        m.rate_hz * kFramesPerPeriod * (standard ? can::kWorstCaseStandardFrameBits : can::kWorstCaseExtendedFrameBits);
   }
   const double load = control_bits_per_second / settings.bitrate;
   admin_ = std::make_unique<AdminEngine>(channels_, std::move(periods), AdminBusSide(*admin_queues_), port,
@@ -191,7 +198,7 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       ++stats_.frames_received;
       window_bits_ += can::frame_bits(frame);
       if (!frame.extended) {
-        ++stats_.foreign_frames;
+        stats_.foreign_frames += any_mit_ && receive_mit(frame, now_ns) ? 0U : 1U;
         continue;
       }
       if (!addressed_to_us(frame)) {
@@ -209,12 +216,46 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       }
       if (slot == 0) {
         ++stats_.foreign_frames;
-      } else if (!channels_[slot - 1U].on_reply(decoded.value(), now_ns)) {
-        continue;  // implausible: not an answer to anything either
+        admin_->on_reply(id, decoded.value(), now_ns);
+      } else {
+        deliver(slot - 1U, id, decoded.value(), now_ns);
       }
-      admin_->on_reply(id, decoded.value(), now_ns);
     }
   }
+}
+
+void BusLoop::deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply,
+                      std::int64_t now_ns) noexcept {
+  if (channels_[motor].on_reply(reply, now_ns)) {
+    admin_->on_reply(id, reply, now_ns);
+  }  // else implausible: not an answer to anything either
+}
+
+bool BusLoop::receive_mit(const protocol::CanFrame& frame, std::int64_t now_ns) noexcept {
+  const std::array<std::uint8_t, 1> hosts{settings_.host_id};
+  const std::uint8_t id = protocol::mit::reply_motor_id(frame, hosts);
+  const std::uint8_t slot = index_by_id_[id];
+  if (slot == 0 || channels_[slot - 1U].settings().protocol != protocol::Protocol::mit) {
+    return false;
+  }
+  const std::size_t motor = slot - 1U;
+  const auto decoded = protocol::mit::decode_reply(frame, channels_[motor].settings().spec.ranges, hosts);
+  if (!decoded.ok()) {
+    ++stats_.decode_errors;
+    return true;
+  }
+  const auto reply = protocol::mit::from_mit(decoded.value(), bridges_[motor]);
+  if (!reply) {
+    return false;
+  }
+  // On the MIT protocol a uid reply and another host's command to the motor share one identifier: only an
+  // operation that asked for a uid takes it, and it proves nothing about the motor's state.
+  if (std::holds_alternative<protocol::DeviceIdReply>(*reply)) {
+    admin_->on_reply(id, *reply, now_ns);
+  } else {
+    deliver(motor, id, *reply, now_ns);
+  }
+  return true;
 }
 
 void BusLoop::motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept {
@@ -276,7 +317,25 @@ void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) 
   if (moves_position_frame(guarded.frame)) {
     channel.forget_position();
   }
-  send_frame(guarded.frame, channel.settings().spec.ranges);
+  if (channel.settings().protocol == protocol::Protocol::mit) {
+    send_mit(motor, guarded.frame);
+  } else {
+    send_frame(guarded.frame, channel.settings().spec.ranges);
+  }
+}
+
+void BusLoop::send_mit(std::size_t motor, const protocol::Message& message) noexcept {
+  const auto bridged = protocol::mit::to_mit(message, bridges_[motor]);
+  if (!bridged.ok()) {
+    ++stats_.not_bridged;
+    return;
+  }
+  const auto frame = protocol::mit::encode(bridged.value(), channels_[motor].settings().spec.ranges);
+  if (!frame.ok()) {
+    ++stats_.send_failed;
+    return;
+  }
+  send_encoded(frame.value());
 }
 
 bool BusLoop::send_probe(const protocol::Message& message) noexcept { return send_frame(message, protocol::Ranges{}); }
@@ -287,10 +346,14 @@ bool BusLoop::send_frame(const protocol::Message& message, const protocol::Range
     ++stats_.send_failed;
     return false;
   }
-  switch (port_.send(frame.value())) {
+  return send_encoded(frame.value());
+}
+
+bool BusLoop::send_encoded(const protocol::CanFrame& frame) noexcept {
+  switch (port_.send(frame)) {
     case can::SendStatus::sent:
       ++stats_.frames_sent;
-      window_bits_ += can::frame_bits(frame.value());
+      window_bits_ += can::frame_bits(frame);
       return true;
     case can::SendStatus::queue_full:
       ++stats_.send_queue_full;

@@ -288,7 +288,9 @@ void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexce
   // motor unlimited. A non-finite setpoint is dropped and the last one stands.
   if (fresh != nullptr) {
     const LimitResult limited = apply_limits(*fresh, settings_.limits);
-    if (limited.outcome == LimitOutcome::rejected) {
+    // The MIT protocol has no current mode: such a setpoint could only fail a mode switch.
+    const bool no_such_mode = settings_.protocol == rp::Protocol::mit && fresh->mode == ControlMode::current;
+    if (limited.outcome == LimitOutcome::rejected || no_such_mode) {
       ++status_.rejected_setpoints;
     } else {
       status_.clamped_setpoints += limited.outcome == LimitOutcome::clamped ? 1U : 0U;
@@ -449,7 +451,8 @@ bool MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
   const auto* feedback = std::get_if<rp::Feedback>(&reply);
   const bool answer =
       (feedback != nullptr && !feedback->active_report) || std::holds_alternative<rp::ParamReadReply>(reply) ||
-      std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply);
+      std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply) ||
+      std::holds_alternative<rp::ParamWriteEcho>(reply);
   if (answer) {
     duplicate_watch_.on_answer();
   }
@@ -477,7 +480,8 @@ bool MotorChannel::on_reply(const rp::Message& reply, std::int64_t now_ns) noexc
     }
   } else if (const auto* read = std::get_if<rp::ParamReadReply>(&reply)) {
     on_param_read(*read, now_ns);
-  } else if (std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply)) {
+  } else if (std::holds_alternative<rp::DeviceIdReply>(reply) || std::holds_alternative<rp::VersionReply>(reply) ||
+             std::holds_alternative<rp::ParamWriteEcho>(reply)) {
     alive(now_ns);
   }
   return true;

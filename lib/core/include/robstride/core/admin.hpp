@@ -87,13 +87,15 @@ enum class AdminDetail : std::uint8_t {
   verify_mismatch,  // the read-back differs from what was written
   no_reply,
   mode_switch_failed,
-  fault_persists,    // the motor still reports a fault after the clear
-  config_drift,      // configure: the motor's value differed from the config (then written)
-  queue_full,        // the bus had too many requests waiting
-  beyond_limit,      // a limit parameter above the configured limit (expected holds the limit)
-  set_by_config,     // the configuration's `params` set this parameter on this motor
-  flash_wear_guard,  // busy: a store too soon after the last, or the hour's budget spent (retry_in_ms)
-  superseded,        // an enable asked before a disable or e-stop that came first: not carried out
+  fault_persists,         // the motor still reports a fault after the clear
+  config_drift,           // configure: the motor's value differed from the config (then written)
+  queue_full,             // the bus had too many requests waiting
+  beyond_limit,           // a limit parameter above the configured limit (expected holds the limit)
+  set_by_config,          // the configuration's `params` set this parameter on this motor
+  flash_wear_guard,       // busy: a store too soon after the last, or the hour's budget spent (retry_in_ms)
+  superseded,             // an enable asked before a disable or e-stop that came first: not carried out
+  not_in_mit_protocol,    // the motor speaks the MIT protocol, which has no frame for this
+  zero_in_position_mode,  // an MIT-protocol motor ignores a zero in position mode
 };
 
 std::string_view admin_detail_text(AdminDetail detail) noexcept;

@@ -20,6 +20,7 @@ namespace robstride::core {
 // What answers a step.
 enum class AdminExpect : std::uint8_t {
   status,     // a type-2 status reply (not an active report)
+  written,    // a parameter write's answer: a status reply, or on the MIT protocol the write's echo
   read,       // the type-17 reply for the step's parameter
   save_ack,   // the manual says type 2; motors in the field answer with a device-id frame: either
   device_id,  // a type-0 reply (set-id: from the new id)
@@ -30,15 +31,16 @@ enum class AdminExpect : std::uint8_t {
 // What is checked in the answer.
 enum class AdminCheck : std::uint8_t {
   none,
-  verify,          // the value read equals `expected`: else verify_mismatch
-  drift,           // a value other than `expected` is reported as config_drift, then overwritten
-  adopt_run_mode,  // verify, and the executor records the run mode the motor is now in
-  mode_switched,   // verify, but a mismatch is mode_switch_failed
-  no_fault,        // the status reply shows no fault: else motor_fault
-  fault_cleared,   // the status reply shows no fault: else fault_persists
-  record_uid,      // device_id: the executor keeps the uid (AdminResult::uid)
-  same_uid,        // device_id: the uid equals the one recorded: else uid_mismatch
-  moved_away,      // silence: an answer means the motor did not move (id_not_moved), not id_answered
+  verify,             // the value read equals `expected`: else verify_mismatch
+  drift,              // a value other than `expected` is reported as config_drift, then overwritten
+  adopt_run_mode,     // verify, and the executor records the run mode the motor is now in
+  mode_switched,      // verify, but a mismatch is mode_switch_failed
+  no_fault,           // the status reply shows no fault: else motor_fault
+  fault_cleared,      // the status reply shows no fault: else fault_persists
+  record_uid,         // device_id: the executor keeps the uid (AdminResult::uid)
+  same_uid,           // device_id: the uid equals the one recorded: else uid_mismatch
+  moved_away,         // silence: an answer means the motor did not move (id_not_moved), not id_answered
+  not_position_mode,  // read run_mode: csp fails the operation (zero_in_position_mode)
 };
 
 struct AdminStep {

@@ -13,6 +13,7 @@ inline constexpr unsigned kFramesPerPeriod = 2;
 struct BudgetMotor {
   std::string name;
   double rate_hz = 0;
+  bool standard_frames = false;  // the MIT protocol: 11-bit frames, shorter on the wire
 };
 
 struct BudgetInput {
@@ -33,10 +34,10 @@ struct BusBudget {
   std::string arithmetic;  // the sum, line by line, for --check and for the refusal
 };
 
-// Worst case: every frame an extended 8-byte frame with maximal stuffing
-// (160 bits with intermission). What is left is room for admin frames. Through the serial adapter
-// each command crosses the link one way and its reply the other, 17 bytes of 10 bits (8N1) each:
-// both the bus and the link must fit.
+// Worst case: every frame an 8-byte frame with maximal stuffing and intermission: 160 bits
+// extended (the private protocol), 135 standard (the MIT protocol). What is left is room for admin frames. Through the
+// serial adapter each command crosses the link one way and its reply the other, 17 bytes of 10 bits (8N1) each: both
+// the bus and the link must fit.
 BusBudget compute_budget(const BudgetInput& input);
 
 }  // namespace robstride::core

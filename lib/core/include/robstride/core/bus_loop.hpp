@@ -17,6 +17,7 @@
 #include "robstride/core/motor_channel.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/settings.hpp"
+#include "robstride/protocol/mit_bridge.hpp"
 #include "robstride/rt/spsc_queue.hpp"
 #include "robstride/rt/triple_buffer.hpp"
 #include "robstride/rt/wake_signal.hpp"
@@ -32,6 +33,7 @@ struct BusLoopStats {
   std::uint64_t foreign_frames = 0;    // frames from ids not configured on this bus
   std::uint64_t untrusted_frames = 0;  // replies addressed to another host id: not this daemon's
   std::uint64_t decode_errors = 0;
+  std::uint64_t not_bridged = 0;  // frames for MIT-protocol motors that protocol has no equivalent of: not sent
   std::uint64_t overruns = 0;     // schedule slots missed by a late thread
   std::uint64_t admin_slots = 0;  // slots lent to admin operations
   std::uint64_t scan_probes = 0;
@@ -131,6 +133,11 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   bool send_probe(const protocol::Message& message) noexcept override;
   void motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept override;
   bool send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
+  void send_mit(std::size_t motor, const protocol::Message& message) noexcept;
+  bool send_encoded(const protocol::CanFrame& frame) noexcept;
+  // An 11-bit frame: true when it was a reply from one of this bus's MIT-protocol motors.
+  bool receive_mit(const protocol::CanFrame& frame, std::int64_t now_ns) noexcept;
+  void deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply, std::int64_t now_ns) noexcept;
   [[nodiscard]] bool addressed_to_us(const protocol::CanFrame& frame) const noexcept;
   void drain_events(std::size_t motor) noexcept;
   [[nodiscard]] bool awaited_in_cycle() const noexcept;
@@ -159,6 +166,8 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   std::uint64_t cycle_members_ = 0;
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
+  std::array<protocol::mit::BridgeState, kMaxMotorsPerBus> bridges_{};
+  bool any_mit_ = false;
   std::array<std::atomic<std::uint8_t>, kMaxMotorsPerBus> current_ids_{};
   std::array<can::ReceivedFrame, 64> received_{};
   BusLoopStats stats_;

@@ -42,7 +42,7 @@ struct MotorStatus {
   std::uint64_t replies = 0;
   std::uint64_t timeouts = 0;
   std::uint64_t clamped_setpoints = 0;   // setpoints the limits changed
-  std::uint64_t rejected_setpoints = 0;  // setpoints with a non-finite field, dropped
+  std::uint64_t rejected_setpoints = 0;  // setpoints with a non-finite field or a mode the protocol lacks, dropped
   std::uint64_t mode_switches = 0;
   LimitSide limit_side = LimitSide::inside;  // where the trusted position stands against the limits
   bool limit_action = false;                 // on_position_limit is acting

@@ -16,6 +16,7 @@
 #include "robstride/core/named.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/setpoint.hpp"
+#include "robstride/protocol/messages.hpp"
 #include "robstride/protocol/models.hpp"
 
 namespace robstride::core {
@@ -58,6 +59,8 @@ struct MotorSettings {
   std::string name;
   std::uint8_t id = 0;
   protocol::ModelSpec spec;
+  // private_can or mit; the daemon speaks private messages and bridges them for mit (mit_bridge.hpp).
+  protocol::Protocol protocol = protocol::Protocol::private_can;
   double rate_hz = 100;  // with trigger setpoint: the most frames a second
   Trigger trigger = Trigger::clock;
   double min_rate_hz = 0;               // trigger setpoint: the clock's poll rate; 0 for clock (rate_hz)

@@ -81,7 +81,7 @@ void BusMonitor::on_event(std::size_t bus, const core::BusMotorEvent& e) {
                    e.event.to == core::Lifecycle::offline || e.event.to == core::Lifecycle::estop ||
                    e.event.reason == core::Reason::mode_switch_failed ||
                    e.event.reason == core::Reason::position_limit || e.event.reason == core::Reason::param_drift ||
-                   e.event.reason == core::Reason::duplicate_id;
+                   e.event.reason == core::Reason::duplicate_id || e.event.reason == core::Reason::wrong_protocol;
   std::string line = fmt::format("{}: {}, mode {}", motor_label(bus, e.motor), core::describe(e.event),
                                  core::control_mode_name(e.event.mode));
   if (stopping_.load(std::memory_order_relaxed) && e.event.reason == core::Reason::estop) {

@@ -131,7 +131,7 @@ TEST_CASE("scan finds every motor on the bus, configured or not, with its uid an
   CHECK(found->found[2].id == 9);
   CHECK(found->found[2].uid == stranger.uid);
   CHECK(found->found[2].host_id == 0xFD);
-  CHECK(found->probed == 3 + 17 * 2);  // the silent ids are tried with both host ids
+  CHECK(found->probed == 3 + 17 * 3);  // the silent ids are tried with both host ids, then in the MIT protocol
   const auto progress = std::count_if(rig.results.begin(), rig.results.end(), [](const core::AdminResult& x) {
     return x.op == AdminOp::scan && x.status == AdminStatus::progress;
   });

@@ -294,3 +294,83 @@ TEST_CASE("a silent MIT-protocol motor goes offline, is polled with stop, and co
   CHECK(rig.status(kKnee).lifecycle == Lifecycle::disabled);
   CHECK(rig.ready());
 }
+
+TEST_CASE("a scan finds motors in both protocols and says which each speaks") {
+  rig::Rig rig(mixed());
+  REQUIRE(rig.ready());
+  core::AdminRequest scan;
+  scan.op = AdminOp::scan;
+  scan.scan_first = 1;
+  scan.scan_last = 4;
+  const auto both = rig.request(scan);
+  REQUIRE(both);
+  CHECK(both->status == AdminStatus::ok);
+  REQUIRE(both->found_count == 2);
+  CHECK(both->found[0].id == 1);
+  CHECK(both->found[0].protocol == protocol::Protocol::private_can);
+  CHECK(both->found[1].id == kKneeId);
+  CHECK(both->found[1].protocol == protocol::Protocol::mit);
+  CHECK(both->to_probe == 8);
+
+  scan.scan_protocols = core::ScanProtocols::private_only;
+  const auto private_only = rig.request(scan);
+  REQUIRE(private_only->found_count == 1);
+  CHECK(private_only->found[0].id == 1);
+  CHECK(private_only->to_probe == 4);
+}
+
+TEST_CASE("set-protocol switches a disabled motor at its next power cycle, and says how to come back") {
+  rig::Rig rig(mixed());
+  REQUIRE(rig.ready());
+  core::AdminRequest to_mit;
+  to_mit.op = AdminOp::set_protocol;
+  to_mit.motor = 0;
+  to_mit.protocol = protocol::Protocol::mit;
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  CHECK(rig.request(to_mit)->detail == AdminDetail::motor_enabled);
+  REQUIRE(rig.simple(AdminOp::disable, 0)->status == AdminStatus::ok);
+  const auto r = rig.request(to_mit);
+  REQUIRE(r);
+  CHECK(r->status == AdminStatus::ok);
+  CHECK_THAT(core::describe(*r, "hip"), Catch::Contains("MIT protocol after its next power cycle") &&
+                                            Catch::Contains("robstridectl set-protocol hip private --confirm"));
+  CHECK(rig.bus.motor(1)->protocol_in_use() == protocol::Protocol::private_can);
+  CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
+
+  to_mit.protocol = protocol::Protocol::canopen;
+  CHECK(rig.request(to_mit)->detail == AdminDetail::invalid_value);
+}
+
+TEST_CASE("a motor that answers in the other protocol is named, not driven") {
+  rig::Rig rig(mixed());
+  REQUIRE(rig.ready());
+  core::AdminRequest to_mit;
+  to_mit.op = AdminOp::set_protocol;
+  to_mit.motor = 0;
+  to_mit.protocol = protocol::Protocol::mit;
+  REQUIRE(rig.request(to_mit)->status == AdminStatus::ok);
+  rig.bus.post([](sim::SimBus& b, std::int64_t t) { b.motor(1)->power_cycle(t); });
+  rig.events.clear();
+  rig.run(500 * kMs);
+  CHECK(rig.status(0).lifecycle == Lifecycle::offline);
+  CHECK(rig.status(0).answers_other_protocol);
+  const auto named = std::count_if(rig.events.begin(), rig.events.end(), [](const core::BusMotorEvent& e) {
+    return e.motor == 0 && e.event.reason == core::Reason::wrong_protocol;
+  });
+  CHECK(named == 1);  // once, not on every probe
+  const auto it = std::find_if(rig.events.begin(), rig.events.end(), [](const core::BusMotorEvent& e) {
+    return e.event.reason == core::Reason::wrong_protocol;
+  });
+  REQUIRE(it != rig.events.end());
+  CHECK_THAT(core::describe(it->event),
+             Catch::Contains("answers in the MIT protocol") && Catch::Contains("set protocol: mit"));
+  CHECK(rig.status(1).lifecycle == Lifecycle::disabled);  // the knee, an MIT motor all along, is not disturbed
+
+  // And the other way: a knee configured for MIT that came back on the private protocol.
+  auto motors = mixed();
+  rig::Rig wrong(motors, [](sim::MotorConfig& c) { c.protocol = protocol::Protocol::private_can; });
+  wrong.run(500 * kMs);
+  CHECK(wrong.status(kKnee).lifecycle == Lifecycle::offline);
+  CHECK(wrong.status(kKnee).answers_other_protocol);
+  CHECK(wrong.status(kKnee).replies == 0);  // its private answers never count as the MIT motor's
+}

@@ -48,6 +48,10 @@ add_test(NAME "robstridectl: every daemon command against robstrided on config/s
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
     ${PROJECT_SOURCE_DIR})
 
+add_test(NAME "robstridectl and robstrided on a bus mixing the private and the MIT protocol"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_mit_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
+    ${PROJECT_SOURCE_DIR})
+
 add_test(NAME "robstridectl on vcan0: MotorBridge forms and --direct against robstride-sim"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_vcan_test.sh $<TARGET_FILE:robstridectl>
     $<TARGET_FILE:robstride-sim> $<TARGET_FILE:robstrided> ${PROJECT_SOURCE_DIR})

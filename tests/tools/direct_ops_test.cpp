@@ -16,15 +16,20 @@ namespace rs = robstride::sim;
 namespace core = robstride::core;
 using robstridectl::DirectLink;
 using robstridectl::DirectOps;
+using robstridectl::DirectProtocol;
 using robstridectl::DirectTarget;
 
 std::unique_ptr<robstride::can::Port> connect_two_motors(rs::SimBus& bus) {
   bus.add_motor(rs::default_motor_config(rp::Model::rs00, 1));
   bus.add_motor(rs::default_motor_config(rp::Model::rs00, 2));
+  auto mit = rs::default_motor_config(rp::Model::rs00, 3);
+  mit.protocol = rp::Protocol::mit;
+  bus.add_motor(mit);
   return bus.connect("robstridectl");
 }
 
-// Two simulated motors running on their own thread, and robstridectl's end of the bus.
+// Three simulated motors running on their own thread (1 and 2 on the private protocol, 3 on the
+// MIT one), and robstridectl's end of the bus.
 struct Bench {
   Bench() { bus.start(); }
   Bench(const Bench&) = delete;
@@ -111,12 +116,65 @@ TEST_CASE("a scan finds every motor once, in id order, with the host id it answe
   DirectOps ops(bench.link, DirectTarget{1, 0xFD});
   const std::array<std::uint8_t, 2> hosts{0xAA, 0xFD};
   int progress = 0;
-  const auto r = ops.scan(1, 4, hosts, std::chrono::milliseconds(10), [&](const core::AdminResult&) { ++progress; });
+  const auto r = ops.scan(1, 4, hosts, core::ScanProtocols::private_only, std::chrono::milliseconds(10),
+                          [&](const core::AdminResult&) { ++progress; });
   CHECK(r.status == core::AdminStatus::ok);
   REQUIRE(r.found_count == 2);
   CHECK(r.found[0].id == 1);
   CHECK(r.found[1].id == 2);
   CHECK(progress == 4);
+}
+
+TEST_CASE("a scan in both protocols says which one each motor speaks") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  const std::array<std::uint8_t, 1> hosts{0xFD};
+  const auto r = ops.scan(1, 4, hosts, core::ScanProtocols::both, std::chrono::milliseconds(10), {});
+  REQUIRE(r.found_count == 3);
+  CHECK(r.found[0].protocol == rp::Protocol::private_can);
+  CHECK(r.found[1].protocol == rp::Protocol::private_can);
+  CHECK(r.found[2].id == 3);
+  CHECK(r.found[2].protocol == rp::Protocol::mit);
+  const auto mit_only = ops.scan(1, 4, hosts, core::ScanProtocols::mit_only, std::chrono::milliseconds(10), {});
+  REQUIRE(mit_only.found_count == 1);
+  CHECK(mit_only.found[0].id == 3);
+}
+
+TEST_CASE("set-protocol takes effect at the power cycle, and the motor is driven in its new protocol") {
+  Bench bench;
+  DirectOps ops(bench.link, DirectTarget{2, 0xFD});
+  core::AdminRequest to_mit;
+  to_mit.op = core::AdminOp::set_protocol;
+  to_mit.protocol = rp::Protocol::mit;
+  const auto r = ops.run(to_mit);
+  CHECK(r.status == core::AdminStatus::ok);
+  CHECK(r.stopped_first);
+  CHECK_THAT(core::describe(r, "2"), Catch::Contains("after its next power cycle") &&
+                                         Catch::Contains("set protocol: mit") &&
+                                         Catch::Contains("robstridectl set-protocol 2 private --confirm"));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(2)->protocol_in_use(); }) == rp::Protocol::private_can);
+  CHECK(ops.read_param(rp::param_index::loc_kp).status == core::AdminStatus::ok);  // still private until then
+  bench.on_sim([](rs::SimBus& b) {
+    b.motor(2)->power_cycle(0);
+    return 0;
+  });
+  CHECK(ops.read_param(rp::param_index::loc_kp).status == core::AdminStatus::timeout);
+
+  DirectLink mit_link{*bench.port, rp::model_spec(rp::Model::rs00), std::chrono::milliseconds(50),
+                      DirectProtocol{rp::Protocol::mit, 0xFD}};
+  DirectOps mit(mit_link, DirectTarget{2, 0xFD});
+  const auto written = mit.write_param(rp::param_index::loc_kp, 21.0, true, false);
+  CHECK(written.status == core::AdminStatus::ok);
+  CHECK(written.verified);
+  CHECK(mit.run(core::AdminRequest{.op = core::AdminOp::version}).detail == core::AdminDetail::not_in_mit_protocol);
+  core::AdminRequest back;
+  back.op = core::AdminOp::set_protocol;
+  back.protocol = rp::Protocol::private_can;
+  CHECK(mit.run(back).status == core::AdminStatus::ok);
+  CHECK(bench.on_sim([](rs::SimBus& b) {
+    b.motor(2)->power_cycle(0);
+    return b.motor(2)->protocol_in_use();
+  }) == rp::Protocol::private_can);
 }
 
 TEST_CASE("direct mode names motors by CAN id") {

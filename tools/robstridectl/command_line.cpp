@@ -249,6 +249,10 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   app.add_flag("--disable-owned-param-guard", c.direct.disable_owned_param_guard,
                "--direct: let param set write run_mode, canTimeout (0 turns the motor's own watchdog off) and the "
                "setpoint refs loc_ref, spd_ref, iq_ref, which the daemon otherwise owns");
+  app.add_option("--motor-protocol", c.direct.motor_protocol,
+                 "--direct: the protocol the motor speaks, private or mit (robstridectl scan says which)")
+      ->check(CLI::IsMember({"private", "mit"}))
+      ->capture_default_str();
   app.add_option("--reply-timeout-ms", c.direct.reply_timeout_ms, "--direct: how long to wait for each answer")
       ->capture_default_str()
       ->check(CLI::Range(1, 5000));
@@ -395,12 +399,26 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   set_id->add_flag("--confirm", c.confirm, "Needed: without it nothing is sent");
   requests(set_id, c, "set-id",
            [&c](Requester& r) { return run_set_id(r, c.motor, c.new_id, c.confirm, std::cout, std::cerr); });
+  auto* set_protocol =
+      app.add_subcommand("set-protocol",
+                         "Switch a motor between the private and the MIT protocol, from its next power cycle "
+                         "(robstridectl set-protocol knee mit --confirm)");
+  set_protocol->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
+  set_protocol->add_option("protocol", c.protocol, "private or mit")->required();
+  set_protocol->add_flag("--confirm", c.confirm, "Needed: without it nothing is sent");
+  requests(set_protocol, c, "set-protocol",
+           [&c](Requester& r) { return run_set_protocol(r, c.motor, c.protocol, c.confirm, std::cout, std::cerr); });
   auto* scan = app.add_subcommand("scan", "Find the motors on a bus (robstridectl scan left_leg --end-id 20)");
   scan->add_option("bus", c.scan.bus, "Bus name from the daemon's configuration (not with --direct)");
   scan->add_option("--start-id", c.scan.first, "First id")->capture_default_str();
   scan->add_option("--end-id", c.scan.last, "Last id")->capture_default_str();
   scan->add_option("--host-ids,--feedback-ids", c.scan.host_ids, "Host ids to try, e.g. 0xFD,0xFF,0xFE,0x00,0xAA")
       ->delimiter(',');
+  scan->add_option("--protocol", c.scan.protocol,
+                   "Probe in both protocols (default), private or mit; an MIT-protocol probe is an 11-bit frame "
+                   "that other vendors' motors on the bus may read as a command")
+      ->check(CLI::IsMember({"both", "private", "mit"}))
+      ->capture_default_str();
   scan->add_option("--vendor", c.compat_scan.vendor, "MotorBridge form: robstride");
   scan->add_option("--channel", c.compat_scan.channel,
                    "MotorBridge form: scan this CAN interface, through robstrided when it owns it, else directly "

@@ -45,6 +45,7 @@ struct CommandLine {
   bool store = false;
   bool force = false;
   int new_id = 0;
+  std::string protocol;  // set-protocol
   ParamSetOptions set;
   ScanOptions scan;
   MoveOptions move;

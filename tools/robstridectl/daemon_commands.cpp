@@ -425,6 +425,25 @@ int run_set_id(Requester& client, const std::string& motor, int new_id, bool con
   return report(client.ask(r), client, out, err);
 }
 
+int run_set_protocol(Requester& client, const std::string& motor, const std::string& protocol, bool confirm,
+                     std::ostream& out, std::ostream& err) {
+  if (protocol != "private" && protocol != "mit") {
+    err << fmt::format("robstridectl: protocol '{}': private or mit\n", protocol);
+    return kExitUsage;
+  }
+  if (!confirm) {
+    err << fmt::format(
+        "robstridectl: set-protocol makes {} speak the {} protocol after its next power cycle: until its "
+        "configuration says protocol: {}, the daemon cannot drive it; nothing was sent. Run: robstridectl "
+        "set-protocol {} {} --confirm\n",
+        motor, protocol == "mit" ? "MIT" : "private", protocol, motor, protocol);
+    return kExitUsage;
+  }
+  auto r = request_for(core::AdminOp::set_protocol, motor);
+  r.protocol = dds::wire::to_wire(protocol == "mit" ? rp::Protocol::mit : rp::Protocol::private_can);
+  return report(client.ask(r), client, out, err);
+}
+
 namespace {
 
 std::optional<ReplyView> ask_simple_request(Requester& client, core::AdminOp op, const std::string& motor) {
@@ -458,12 +477,21 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
     err << "robstridectl: at most 8 --host-ids\n";
     return kExitUsage;
   }
+  const std::optional<core::ScanProtocols> protocols = scan.protocol == "both"      ? core::ScanProtocols::both
+                                                       : scan.protocol == "private" ? core::ScanProtocols::private_only
+                                                       : scan.protocol == "mit"     ? core::ScanProtocols::mit_only
+                                                                                : std::optional<core::ScanProtocols>{};
+  if (!protocols) {
+    err << fmt::format("robstridectl: scan --protocol '{}': both, private or mit\n", scan.protocol);
+    return kExitUsage;
+  }
   std::string bus = scan.bus;
   dds::msg::Request r{};
   r.op = dds::wire::to_wire(core::AdminOp::scan);
   dds::set_text(r.bus, bus);
   r.scan_first = static_cast<std::uint8_t>(scan.first);
   r.scan_last = static_cast<std::uint8_t>(scan.last);
+  r.scan_protocols = dds::wire::to_wire(*protocols);
   r.host_ids = {static_cast<std::uint32_t>(hosts.size()), static_cast<std::uint32_t>(hosts.size()), hosts.data(),
                 false};
   const bool terminal = isatty(STDERR_FILENO) == 1;
@@ -492,7 +520,7 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
     const auto who = client.identify(fmt::format("{}:{}", bus, f.id));
     const bool configured = who && who->configured;
     Described d{f, configured ? who : std::nullopt, {}};
-    if (who) {
+    if (who && !f.mit) {  // the MIT protocol has no version query
       const auto version = ask_simple_request(client, core::AdminOp::version, configured ? who->where : who->name);
       if (version && version->ok()) {
         d.firmware = fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2],
@@ -505,8 +533,9 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
     json all = json::array();
     for (const auto& d : described) {
       all.push_back(json{{"id", d.found.id},
-                         {"host_id", d.found.host_id},
-                         {"uid", fmt::format("{:02X}", fmt::join(d.found.uid, ""))},
+                         {"protocol", d.found.mit ? "mit" : "private"},
+                         {"host_id", d.found.mit ? json(nullptr) : json(d.found.host_id)},
+                         {"uid", d.found.mit ? json(nullptr) : json(fmt::format("{:02X}", fmt::join(d.found.uid, "")))},
                          {"name", d.who ? json(d.who->name) : json(nullptr)},
                          {"model", d.who ? json(d.who->model) : json(nullptr)},
                          {"firmware", d.firmware.empty() ? json(nullptr) : json(d.firmware)}});
@@ -516,9 +545,15 @@ int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions&
   }
   out << reply->message << '\n';
   for (const auto& d : described) {
-    out << fmt::format("  id {:>3}  {:<12} {:<9} firmware {:<9} host id 0x{:02X}  uid {:02X}\n", d.found.id,
-                       d.who ? d.who->name : "(not configured)", d.who ? d.who->model : "?",
-                       d.firmware.empty() ? "?" : d.firmware, d.found.host_id, fmt::join(d.found.uid, ""));
+    const std::string name = d.who ? d.who->name : "(not configured)";
+    if (d.found.mit) {
+      out << fmt::format("  id {:>3}  {:<12} {:<9} MIT protocol (no firmware version or uid in it)\n", d.found.id, name,
+                         d.who ? d.who->model : "?");
+      continue;
+    }
+    out << fmt::format("  id {:>3}  {:<12} {:<9} firmware {:<9} host id 0x{:02X}  uid {:02X}\n", d.found.id, name,
+                       d.who ? d.who->model : "?", d.firmware.empty() ? "?" : d.firmware, d.found.host_id,
+                       fmt::join(d.found.uid, ""));
   }
   if (described.empty()) {
     err << fmt::format(

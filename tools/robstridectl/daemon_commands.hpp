@@ -34,6 +34,7 @@ struct ScanOptions {
   int first = 1;
   int last = 127;
   std::vector<std::string> host_ids;
+  std::string protocol = "both";  // both, private or mit
 };
 
 // Says on `err` which of `wanted` (names or BUS:ID) no bus of the daemon has; false if any.
@@ -57,6 +58,8 @@ int run_param_get(Requester& client, const DaemonOptions& options, const std::st
 int run_param_set(Requester& client, const ParamSetOptions& options, std::ostream& out, std::ostream& err);
 int run_zero(Requester& client, const std::string& motor, bool confirm, bool store, std::ostream& out,
              std::ostream& err);
+int run_set_protocol(Requester& client, const std::string& motor, const std::string& protocol, bool confirm,
+                     std::ostream& out, std::ostream& err);
 int run_set_id(Requester& client, const std::string& motor, int new_id, bool confirm, std::ostream& out,
                std::ostream& err);
 int run_scan(Requester& client, const DaemonOptions& options, const ScanOptions& scan, std::ostream& out,

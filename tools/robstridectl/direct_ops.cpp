@@ -5,6 +5,7 @@
 
 #include "robstride/core/admin_plan.hpp"
 #include "robstride/core/limits.hpp"
+#include "robstride/core/scan_run.hpp"
 
 namespace robstridectl {
 
@@ -37,6 +38,7 @@ DirectOps::DirectOps(DirectLink& link, DirectTarget target, bool unguarded)
     : link_(link), target_(target), unguarded_(unguarded) {
   motor_.id = target.id;
   motor_.spec = link.spec();
+  motor_.protocol = link.protocol();
   motor_.limits = core::limits_from_ranges(motor_.spec.ranges);
   envelope_.limits = motor_.limits;
   envelope_.any_can_timeout = unguarded;
@@ -56,6 +58,7 @@ AdminResult DirectOps::run(const AdminRequest& request) {
   r.op = request.op;
   r.param = request.param;
   r.new_id = request.new_id;
+  r.protocol = request.protocol;
   if (request.op == AdminOp::write_param) {
     r.value = request.value;
   }
@@ -140,27 +143,45 @@ AdminResult DirectOps::set_mode(core::ControlMode mode) {
 }
 
 AdminResult DirectOps::scan(std::uint8_t first, std::uint8_t last, std::span<const std::uint8_t> host_ids,
-                            std::chrono::milliseconds probe_timeout,
+                            core::ScanProtocols protocols, std::chrono::milliseconds probe_timeout,
                             const std::function<void(const AdminResult&)>& progress) {
   AdminResult r;
   r.op = AdminOp::scan;
-  r.to_probe = static_cast<std::uint16_t>(static_cast<std::size_t>(last - first + 1) * host_ids.size());
+  const bool private_probes = protocols != core::ScanProtocols::mit_only;
+  const bool mit_probes = protocols != core::ScanProtocols::private_only;
+  const std::size_t per_id = (private_probes ? host_ids.size() : 0) + (mit_probes ? 1 : 0);
+  r.to_probe = static_cast<std::uint16_t>(static_cast<std::size_t>(last - first + 1) * per_id);
   const core::ScanTally tally(first, last);
-  const auto late_answer = [&](std::uint8_t from, const rp::Message& m) {
-    if (const auto* found = std::get_if<rp::DeviceIdReply>(&m)) {
-      tally.record(r, core::ScanFound{from, host_ids.front(), found->uid});
+  const auto late_answer = [&](std::uint8_t from, const rp::Message& m, rp::Protocol spoken) {
+    if (const auto* found = std::get_if<rp::DeviceIdReply>(&m);
+        found != nullptr && spoken == rp::Protocol::private_can) {
+      tally.record(r, core::ScanFound{from, host_ids.front(), found->uid, spoken});
+    } else if (core::is_mit_scan_answer(m) && spoken == rp::Protocol::mit) {
+      tally.record(r, core::ScanFound{from, 0, {}, spoken});
     }
   };
   link_.set_listener(late_answer);
   for (int id = first; id <= last; ++id) {
-    for (const std::uint8_t host : host_ids) {
+    const auto motor = static_cast<std::uint8_t>(id);
+    bool found = false;
+    for (const std::uint8_t host : private_probes ? host_ids : std::span<const std::uint8_t>{}) {
       ++r.probed;
       const auto reply = link_.exchange(
-          rp::GetDeviceId{host, static_cast<std::uint8_t>(id)}, static_cast<std::uint8_t>(id),
-          [](const rp::Message& m) { return std::holds_alternative<rp::DeviceIdReply>(m); }, 1, probe_timeout);
+          rp::GetDeviceId{host, motor}, motor,
+          [](const rp::Message& m) { return std::holds_alternative<rp::DeviceIdReply>(m); }, 1, probe_timeout,
+          rp::Protocol::private_can);
       if (reply) {
-        tally.record(r, core::ScanFound{static_cast<std::uint8_t>(id), host, std::get<rp::DeviceIdReply>(*reply).uid});
+        tally.record(r, core::ScanFound{motor, host, std::get<rp::DeviceIdReply>(*reply).uid});
+        found = true;
         break;
+      }
+    }
+    if (mit_probes && !found) {
+      ++r.probed;
+      const auto host = host_ids.empty() ? target_.host_id : host_ids.front();
+      if (link_.exchange(core::mit_scan_probe(host, motor), motor, core::is_mit_scan_answer, 1, probe_timeout,
+                         rp::Protocol::mit)) {
+        tally.record(r, core::ScanFound{motor, 0, {}, rp::Protocol::mit});
       }
     }
     if (progress) {

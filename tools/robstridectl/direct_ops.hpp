@@ -39,9 +39,10 @@ class DirectOps {
   robstride::core::AdminResult stop();
   // The set-mode plan, up to 3 times: a motor that was still settling may ignore the write once.
   robstride::core::AdminResult set_mode(robstride::core::ControlMode mode);
-  // Type 0 to each id × host id; late answers count. `progress` after each id.
+  // Type 0 to each id × host id, then the MIT-protocol probe (as the daemon's scan); late answers
+  // count. `progress` after each id.
   robstride::core::AdminResult scan(std::uint8_t first, std::uint8_t last, std::span<const std::uint8_t> host_ids,
-                                    std::chrono::milliseconds probe_timeout,
+                                    robstride::core::ScanProtocols protocols, std::chrono::milliseconds probe_timeout,
                                     const std::function<void(const robstride::core::AdminResult&)>& progress);
 
   // A setpoint of the motor's mode (loc_ref, spd_ref, iq_ref): not a parameter write a

@@ -41,7 +41,8 @@ ReplyView view_of(const core::AdminResult& r, const std::string& label, const st
   v.probed = r.probed;
   v.to_probe = r.to_probe;
   for (std::size_t k = 0; k < r.found_count; ++k) {
-    v.found.push_back(ReplyView::Found{r.found[k].id, r.found[k].host_id, r.found[k].uid});
+    v.found.push_back(
+        ReplyView::Found{r.found[k].id, r.found[k].host_id, r.found[k].uid, r.found[k].protocol == rp::Protocol::mit});
   }
   return v;
 }
@@ -94,7 +95,15 @@ int with_direct_requester(const DirectOptions& options, std::ostream& err,
     err << "robstridectl: " << bus.error() << '\n';
     return kExitNoDaemon;
   }
-  DirectLink link(*bus.value().port, rp::model_spec(*model), std::chrono::milliseconds(options.reply_timeout_ms));
+  const auto protocol = options.motor_protocol == "mit"       ? std::optional(rp::Protocol::mit)
+                        : options.motor_protocol == "private" ? std::optional(rp::Protocol::private_can)
+                                                              : std::nullopt;
+  if (!protocol) {
+    err << fmt::format("robstridectl: --motor-protocol '{}' is neither private nor mit\n", options.motor_protocol);
+    return kExitUsage;
+  }
+  DirectLink link(*bus.value().port, rp::model_spec(*model), std::chrono::milliseconds(options.reply_timeout_ms),
+                  DirectProtocol{*protocol, host_id});
   DirectRequester requester(link, options.interface, host_id, options.disable_owned_param_guard);
   return body(requester);
 }
@@ -135,14 +144,18 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
     if (hosts.empty()) {
       hosts.push_back(host_id_);
     }
+    const auto protocols = dds::wire::scan_protocols(r.scan_protocols);
+    if (!protocols) {
+      return refused(fmt::format("scan: scan_protocols {} is not 0 (both), 1 or 2", r.scan_protocols));
+    }
     DirectOps ops(link_, DirectTarget{1, host_id_});
     const std::string& label = interface_;
-    const auto result =
-        ops.scan(r.scan_first, r.scan_last, hosts, std::chrono::milliseconds(10), [&](const core::AdminResult& step) {
-          if (progress) {
-            progress(view_of(step, label, interface_, link_));
-          }
-        });
+    const auto result = ops.scan(r.scan_first, r.scan_last, hosts, *protocols, std::chrono::milliseconds(10),
+                                 [&](const core::AdminResult& step) {
+                                   if (progress) {
+                                     progress(view_of(step, label, interface_, link_));
+                                   }
+                                 });
     return view_of(result, label, interface_, link_);
   }
   const std::string motor = std::string(dds::text_of(r.motor));
@@ -165,6 +178,11 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
     return refused(fmt::format("set-mode: mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", r.mode));
   }
   request.mode = mode.value_or(core::ControlMode::damp);
+  const auto protocol = dds::wire::motor_protocol(r.protocol);
+  if (op == core::AdminOp::set_protocol && !protocol) {
+    return refused(fmt::format("set-protocol: protocol {} is not 0 (private) or 2 (mit)", r.protocol));
+  }
+  request.protocol = protocol.value_or(rp::Protocol::private_can);
   const core::AdminResult result = op == core::AdminOp::set_mode ? ops.set_mode(request.mode) : ops.run(request);
   ReplyView view = view_of(result, label, interface_, link_);
   if (result.detail == core::AdminDetail::owned_by_daemon) {

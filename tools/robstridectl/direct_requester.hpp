@@ -28,6 +28,7 @@ struct DirectOptions {
   std::string model = "rs-00";
   std::string host_id = "0xFD";
   int reply_timeout_ms = 100;
+  std::string motor_protocol = "private";  // what the motor speaks: private or mit
   bool disable_owned_param_guard = false;  // param set may write run_mode, canTimeout and the setpoint refs
 };
 

@@ -227,6 +227,7 @@ std::size_t DaemonClient::take_replies(const std::function<void(std::uint64_t re
       f.id = reply.found._buffer[k].id;
       f.host_id = reply.found._buffer[k].host_id;
       std::copy(std::begin(reply.found._buffer[k].uid), std::end(reply.found._buffer[k].uid), f.uid.begin());
+      f.mit = reply.found._buffer[k].protocol == robstride_msgs_msg_dds__Request_Constants_PROTOCOL_MIT;
       v.found.push_back(f);
     }
     visit(reply.request_id, v);

@@ -33,6 +33,8 @@ std::string_view admin_op_name(AdminOp op) noexcept {
       return "version";
     case AdminOp::scan:
       return "scan";
+    case AdminOp::set_protocol:
+      return "set-protocol";
     case AdminOp::configure:
       return "configure";
     case AdminOp::set_limits:
@@ -241,6 +243,15 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       case AdminOp::scan:
         text += fmt::format(": {} motor(s) found in {} probes", r.found_count, r.probed);
         break;
+      case AdminOp::set_protocol: {
+        const bool to_mit = r.protocol == rp::Protocol::mit;
+        text += fmt::format(
+            ": the motor speaks the {} protocol after its next power cycle, and not before; then set protocol: {} for "
+            "{} in the configuration. The way back: robstridectl set-protocol {} {} --confirm, then another power "
+            "cycle",
+            to_mit ? "MIT" : "private", to_mit ? "mit" : "private", motor_name, motor_name, to_mit ? "private" : "mit");
+        break;
+      }
       default:
         break;
     }

@@ -166,6 +166,7 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
   result_.motor = request.motor;
   result_.param = request.param;
   result_.new_id = request.new_id;
+  result_.protocol = request.protocol;
   plan_.count = 0;
   cursor_ = 0;
   attempts_ = 0;
@@ -288,10 +289,15 @@ rp::Message AdminEngine::take_slot(std::int64_t now_ns) noexcept {
   return step.frame;
 }
 
-void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::int64_t now_ns) noexcept {
+void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::int64_t now_ns,
+                           rp::Protocol spoken) noexcept {
   now_ns_ = now_ns;
   if (kind_ == Kind::scan) {
-    scan_.on_reply(can_id, reply, now_ns, result_);
+    if (spoken == rp::Protocol::mit) {
+      scan_.on_mit_reply(can_id, reply, now_ns, result_);
+    } else {
+      scan_.on_reply(can_id, reply, now_ns, result_);
+    }
     return;
   }
   if (kind_ != Kind::frames || !waiting_) {

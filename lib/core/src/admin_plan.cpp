@@ -90,6 +90,7 @@ bool needs_disabled_motor(const AdminRequest& request) noexcept {
     case AdminOp::zero:
     case AdminOp::save:
     case AdminOp::set_id:
+    case AdminOp::set_protocol:
     case AdminOp::configure:
       return true;
     default:
@@ -224,6 +225,17 @@ void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPla
     }
     case AdminOp::version:
       p.frame(rp::VersionQuery{p.host(), p.id()}, AdminExpect::version);
+      return;
+    case AdminOp::set_protocol:
+      if (request.protocol != rp::Protocol::private_can && request.protocol != rp::Protocol::mit) {
+        p.refuse(AdminStatus::rejected, AdminDetail::invalid_value);  // CANopen: nothing here speaks it
+        return;
+      }
+      if (may_be_running) {
+        p.stop();
+      }
+      // Answered with the uid (type 0; MIT response 2), from the motor's id, in the protocol it speaks now.
+      p.frame(rp::SetProtocol{p.host(), p.id(), request.protocol}, AdminExpect::device_id);
       return;
     case AdminOp::configure:
       plan_configure(*target.motor, p);
@@ -382,7 +394,8 @@ bool ScanTally::record(AdminResult& result, const ScanFound& found) const noexce
     return false;
   }
   const auto end = result.found.begin() + result.found_count;
-  if (std::any_of(result.found.begin(), end, [&found](const ScanFound& f) { return f.id == found.id; })) {
+  if (std::any_of(result.found.begin(), end,
+                  [&found](const ScanFound& f) { return f.id == found.id && f.protocol == found.protocol; })) {
     return false;
   }
   result.found[result.found_count++] = found;

@@ -62,7 +62,6 @@ BusLoop::BusLoop(const BusSettings& settings, can::Port& port, std::int64_t star
     }
     periods.push_back(schedule_.period_ns(i));
     if (settings.motors[i].protocol == protocol::Protocol::mit) {
-      any_mit_ = true;
       bridges_[i].speed_limit = settings.motors[i].limits.velocity;
       bridges_[i].current_limit = settings.motors[i].limits.current;
     }
@@ -198,7 +197,7 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       ++stats_.frames_received;
       window_bits_ += can::frame_bits(frame);
       if (!frame.extended) {
-        stats_.foreign_frames += any_mit_ && receive_mit(frame, now_ns) ? 0U : 1U;
+        stats_.foreign_frames += receive_mit(frame, now_ns) ? 0U : 1U;
         continue;
       }
       if (!addressed_to_us(frame)) {
@@ -217,17 +216,21 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       if (slot == 0) {
         ++stats_.foreign_frames;
         admin_->on_reply(id, decoded.value(), now_ns);
+      } else if (channels_[slot - 1U].settings().protocol == protocol::Protocol::mit) {
+        // A motor configured for the MIT protocol answering in the private one: named, never driven.
+        channels_[slot - 1U].heard_in_other_protocol(protocol::Protocol::private_can, now_ns);
+        admin_->on_reply(id, decoded.value(), now_ns);
       } else {
-        deliver(slot - 1U, id, decoded.value(), now_ns);
+        deliver(slot - 1U, id, decoded.value(), now_ns, protocol::Protocol::private_can);
       }
     }
   }
 }
 
-void BusLoop::deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply,
-                      std::int64_t now_ns) noexcept {
+void BusLoop::deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply, std::int64_t now_ns,
+                      protocol::Protocol spoken) noexcept {
   if (channels_[motor].on_reply(reply, now_ns)) {
-    admin_->on_reply(id, reply, now_ns);
+    admin_->on_reply(id, reply, now_ns, spoken);
   }  // else implausible: not an answer to anything either
 }
 
@@ -235,8 +238,9 @@ bool BusLoop::receive_mit(const protocol::CanFrame& frame, std::int64_t now_ns) 
   const std::array<std::uint8_t, 1> hosts{settings_.host_id};
   const std::uint8_t id = protocol::mit::reply_motor_id(frame, hosts);
   const std::uint8_t slot = index_by_id_[id];
-  if (slot == 0 || channels_[slot - 1U].settings().protocol != protocol::Protocol::mit) {
-    return false;
+  const bool ours = slot != 0 && channels_[slot - 1U].settings().protocol == protocol::Protocol::mit;
+  if (!ours) {
+    return receive_mit_probe_answer(frame, id, now_ns);
   }
   const std::size_t motor = slot - 1U;
   const auto decoded = protocol::mit::decode_reply(frame, channels_[motor].settings().spec.ranges, hosts);
@@ -251,10 +255,30 @@ bool BusLoop::receive_mit(const protocol::CanFrame& frame, std::int64_t now_ns) 
   // On the MIT protocol a uid reply and another host's command to the motor share one identifier: only an
   // operation that asked for a uid takes it, and it proves nothing about the motor's state.
   if (std::holds_alternative<protocol::DeviceIdReply>(*reply)) {
-    admin_->on_reply(id, *reply, now_ns);
+    admin_->on_reply(id, *reply, now_ns, protocol::Protocol::mit);
   } else {
-    deliver(motor, id, *reply, now_ns);
+    deliver(motor, id, *reply, now_ns, protocol::Protocol::mit);
   }
+  return true;
+}
+
+bool BusLoop::receive_mit_probe_answer(const protocol::CanFrame& frame, std::uint8_t id, std::int64_t now_ns) noexcept {
+  const std::uint8_t slot = index_by_id_[id];
+  if (!admin_->scanning_mit() && slot == 0) {
+    return false;
+  }
+  const auto decoded = protocol::mit::decode_reply(frame, protocol::Ranges{}, {});
+  if (!decoded.ok()) {
+    return false;
+  }
+  const auto reply = protocol::mit::from_mit(decoded.value(), probe_bridge_);
+  if (!reply || !is_mit_scan_answer(*reply)) {
+    return false;
+  }
+  if (slot != 0 && channels_[slot - 1U].status().lifecycle == Lifecycle::offline) {
+    channels_[slot - 1U].heard_in_other_protocol(protocol::Protocol::mit, now_ns);  // it asked in the MIT protocol
+  }
+  admin_->on_reply(id, *reply, now_ns, protocol::Protocol::mit);
   return true;
 }
 
@@ -306,8 +330,27 @@ void BusLoop::send(std::size_t motor, std::int64_t now_ns) noexcept {
     if (admin_->awaits_silence_from(channel.status().can_id)) {
       channel.forgo_reply();  // a set-id's motor that moved no longer answers here
     }
-    send_guarded(motor, own);
+    if (!probe_other_protocol(motor, now_ns)) {
+      send_guarded(motor, own);
+    }
   }
+}
+
+bool BusLoop::probe_other_protocol(std::size_t motor, std::int64_t now_ns) noexcept {
+  const MotorChannel& channel = channels_[motor];
+  if (channel.status().lifecycle != Lifecycle::offline) {
+    next_other_probe_ns_[motor] = now_ns + kOtherProtocolProbeNs;
+    return false;
+  }
+  if (now_ns < next_other_probe_ns_[motor]) {
+    return false;
+  }
+  next_other_probe_ns_[motor] = now_ns + kOtherProtocolProbeNs;
+  const std::uint8_t id = channel.status().can_id;
+  if (channel.settings().protocol == protocol::Protocol::mit) {
+    return send_probe(protocol::GetDeviceId{settings_.host_id, id});
+  }
+  return send_mit_probe(mit_scan_probe(settings_.host_id, id));
 }
 
 void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) noexcept {
@@ -325,20 +368,29 @@ void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) 
 }
 
 void BusLoop::send_mit(std::size_t motor, const protocol::Message& message) noexcept {
-  const auto bridged = protocol::mit::to_mit(message, bridges_[motor]);
+  send_bridged(message, bridges_[motor], channels_[motor].settings().spec.ranges);
+}
+
+bool BusLoop::send_bridged(const protocol::Message& message, protocol::mit::BridgeState& bridge,
+                           const protocol::Ranges& ranges) noexcept {
+  const auto bridged = protocol::mit::to_mit(message, bridge);
   if (!bridged.ok()) {
     ++stats_.not_bridged;
-    return;
+    return false;
   }
-  const auto frame = protocol::mit::encode(bridged.value(), channels_[motor].settings().spec.ranges);
+  const auto frame = protocol::mit::encode(bridged.value(), ranges);
   if (!frame.ok()) {
     ++stats_.send_failed;
-    return;
+    return false;
   }
-  send_encoded(frame.value());
+  return send_encoded(frame.value());
 }
 
 bool BusLoop::send_probe(const protocol::Message& message) noexcept { return send_frame(message, protocol::Ranges{}); }
+
+bool BusLoop::send_mit_probe(const protocol::Message& message) noexcept {
+  return send_bridged(message, probe_bridge_, protocol::Ranges{});
+}
 
 bool BusLoop::send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept {
   const auto frame = protocol::encode(message, ranges);

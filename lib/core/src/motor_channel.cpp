@@ -351,7 +351,15 @@ void MotorChannel::take_setpoint(const Setpoint& limited, std::int64_t now_ns) n
   status_.applied_sequence = s.sequence;
 }
 
+void MotorChannel::heard_in_other_protocol(rp::Protocol spoken, std::int64_t now_ns) noexcept {
+  if (!status_.answers_other_protocol) {
+    status_.answers_other_protocol = true;
+    report(Reason::wrong_protocol, now_ns, static_cast<float>(spoken), static_cast<float>(settings_.protocol));
+  }
+}
+
 void MotorChannel::alive(std::int64_t now_ns) noexcept {
+  status_.answers_other_protocol = false;
   awaiting_reply_ = false;
   status_.missed_in_a_row = 0;
   ++status_.replies;

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "robstride/protocol/faults.hpp"
+#include "robstride/protocol/messages.hpp"
 #include "robstride/protocol/parameters.hpp"
 
 namespace robstride::core {
@@ -68,6 +69,8 @@ std::string_view reason_name(Reason reason) noexcept {
       return "a parameter the daemon guards read back changed; written again";
     case Reason::duplicate_id:
       return "more replies than requests: two devices answer as this id";
+    case Reason::wrong_protocol:
+      return "the motor answers in another protocol than its configuration says";
   }
   return "unknown";
 }
@@ -90,6 +93,12 @@ std::string describe(const MotorEvent& e) {
       text += fmt::format(" ({}; type-2 bits 0x{:02X}, fault word 0x{:08X})",
                           protocol::fault_names(e.fault_bits, e.fault_word, e.model), e.fault_bits, e.fault_word);
       break;
+    case Reason::wrong_protocol: {
+      const bool mit = e.value == static_cast<float>(protocol::Protocol::mit);
+      text += fmt::format(" (it answers in the {} protocol; set protocol: {} for it in the configuration)",
+                          mit ? "MIT" : "private", mit ? "mit" : "private");
+      break;
+    }
     case Reason::param_drift: {
       const protocol::ParamInfo* info = protocol::find_parameter(e.param);
       text += fmt::format(" ({} read {}, the daemon set {})",

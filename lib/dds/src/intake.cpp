@@ -42,6 +42,7 @@ bool audited(std::uint8_t op) noexcept {
     case core::AdminOp::enable:
     case core::AdminOp::set_mode:
     case core::AdminOp::set_id:
+    case core::AdminOp::set_protocol:
     case core::AdminOp::clear_fault:
       return true;
     default:
@@ -236,6 +237,8 @@ void Intake::audit(const msg::Request& r, const std::optional<PublicationInfo>& 
     what += " (store)";
   } else if (admin == core::AdminOp::set_id) {
     what += fmt::format(" to id {}", r.new_id);
+  } else if (admin == core::AdminOp::set_protocol) {
+    what += r.protocol == robstride_msgs_msg_dds__Request_Constants_PROTOCOL_MIT ? " to mit" : " to private";
   }
   const std::string identity =
       sender ? fmt::format("identity {} ({}), ", sender->identity, role_name(sender->role)) : std::string();
@@ -351,6 +354,11 @@ std::string Intake::build_request(const msg::Request& r, core::AdminOp op, core:
       request.host_ids[0] = bus_settings(bus).host_id;
       request.host_id_count = 1;
     }
+    const auto protocols = wire::scan_protocols(r.scan_protocols);
+    if (!protocols) {
+      return fmt::format("scan: scan_protocols {} is not 0 (both), 1 (private only) or 2 (MIT only)", r.scan_protocols);
+    }
+    request.scan_protocols = *protocols;
   } else {
     const std::string motor = std::string(dds::text_of(r.motor));
     const auto ref = find_motor(motor);
@@ -380,6 +388,13 @@ std::string Intake::build_request(const msg::Request& r, core::AdminOp op, core:
       return fmt::format("set-mode: mode {} is not 0..5 (mit, position, velocity, current, damp, hold)", r.mode);
     }
     request.mode = *mode;
+  }
+  if (op == core::AdminOp::set_protocol) {
+    const auto protocol = wire::motor_protocol(r.protocol);
+    if (!protocol) {
+      return fmt::format("set-protocol: protocol {} is not 0 (private) or 2 (mit)", r.protocol);
+    }
+    request.protocol = *protocol;
   }
   return {};
 }

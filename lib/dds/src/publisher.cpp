@@ -154,6 +154,7 @@ void Publisher::write_reply(const std::string& client_id, std::uint64_t request_
       found[k].id = r->found[k].id;
       found[k].host_id = r->found[k].host_id;
       std::copy(r->found[k].uid.begin(), r->found[k].uid.end(), std::begin(found[k].uid));
+      found[k].protocol = wire::to_wire(r->found[k].protocol);
     }
     out.param = r->param;
     out.value = r->value;

@@ -105,6 +105,8 @@ EventKind event_kind(const core::MotorEvent& e) {
       return EventKind::param_drift;
     case core::Reason::duplicate_id:
       return EventKind::duplicate_id;
+    case core::Reason::wrong_protocol:
+      return EventKind::wrong_protocol;
     default:
       break;
   }

@@ -2,3 +2,4 @@
 uint8 id
 uint8 host_id
 uint8[8] uid
+uint8 protocol

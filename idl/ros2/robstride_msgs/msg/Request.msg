@@ -10,8 +10,14 @@ uint8 OP_SET_MODE=7
 uint8 OP_SET_ID=8
 uint8 OP_VERSION=9
 uint8 OP_SCAN=10
+uint8 OP_SET_PROTOCOL=11
 uint8 OP_ESTOP=100
 uint8 OP_ESTOP_RELEASE=101
+uint8 PROTOCOL_PRIVATE=0
+uint8 PROTOCOL_MIT=2
+uint8 SCAN_BOTH=0
+uint8 SCAN_PRIVATE_ONLY=1
+uint8 SCAN_MIT_ONLY=2
 string<=127 client_id
 uint64 request_id
 uint8 op
@@ -24,6 +30,8 @@ bool verify
 bool store
 uint8 new_id
 uint8 mode
+uint8 protocol
+uint8 scan_protocols
 uint8 scan_first
 uint8 scan_last
 uint8[<=8] host_ids

@@ -24,6 +24,7 @@ struct ReplyView {
     int id = 0;
     int host_id = 0;
     std::array<std::uint8_t, 8> uid{};
+    bool mit = false;  // it answered in the MIT protocol (no uid, no host id)
   };
   std::vector<Found> found;
   int probed = 0;  // scan progress: probes sent of to_probe

@@ -23,12 +23,16 @@ enum class AdminOp : std::uint8_t {
   disable,
   clear_fault,
   set_mode,
-  set_id,      // type 7
-  version,     // type 4 with 0xC4
-  scan,        // type 0 to each id × host id
-  configure,   // start-up: canTimeout, params (drift reported), run_mode; by the daemon itself
-  set_limits,  // a reloaded configuration: limits, command timeout and timeout action, at once; by the daemon
+  set_id,        // type 7
+  version,       // type 4 with 0xC4
+  scan,          // type 0 to each id × host id, and an MIT-protocol parameter read to each id
+  configure,     // start-up: canTimeout, params (drift reported), run_mode; by the daemon itself
+  set_limits,    // a reloaded configuration: limits, command timeout and timeout action, at once; by the daemon
+  set_protocol,  // type 25 (MIT command 8): the protocol after the next power cycle
 };
+
+// Which protocols a scan probes in.
+enum class ScanProtocols : std::uint8_t { both, private_only, mit_only };
 
 std::string_view admin_op_name(AdminOp op) noexcept;
 
@@ -44,6 +48,8 @@ struct AdminRequest {
   bool store = false;
   std::uint8_t new_id = 0;
   ControlMode mode = ControlMode::mit;
+  protocol::Protocol protocol = protocol::Protocol::private_can;  // set_protocol: private_can or mit
+  ScanProtocols scan_protocols = ScanProtocols::both;
   std::uint8_t scan_first = 1;
   std::uint8_t scan_last = 127;
   std::array<std::uint8_t, 8> host_ids{0xFD};
@@ -102,8 +108,9 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept;
 
 struct ScanFound {
   std::uint8_t id = 0;
-  std::uint8_t host_id = 0;  // the host id it answered
-  protocol::Uid uid{};
+  std::uint8_t host_id = 0;  // the host id it answered (private protocol)
+  protocol::Uid uid{};       // private protocol; the MIT protocol has no harmless request for it
+  protocol::Protocol protocol = protocol::Protocol::private_can;
 };
 
 struct AdminResult {
@@ -125,6 +132,7 @@ struct AdminResult {
   double range_max = 0;
   protocol::FirmwareVersion version;
   std::uint8_t new_id = 0;
+  protocol::Protocol protocol = protocol::Protocol::private_can;  // set_protocol: the protocol asked for
   protocol::Uid uid{};            // set_id: the motor's uid, read from it before the change
   std::uint32_t retry_in_ms = 0;  // configure that timed out: when it is tried again; busy: when it may be
   std::uint16_t probed = 0;       // scan: probes sent so far

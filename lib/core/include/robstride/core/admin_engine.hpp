@@ -64,7 +64,10 @@ class AdminEngine {
   [[nodiscard]] bool slot_answered_by(std::uint8_t id) const noexcept;
   // A set-id waits to hear nothing from `id`: the motor's own polls there go unanswered too.
   [[nodiscard]] bool awaits_silence_from(std::uint8_t id) const noexcept;
-  void on_reply(std::uint8_t can_id, const protocol::Message& reply, std::int64_t now_ns) noexcept;
+  // `spoken`: the protocol the frame came in (an MIT-protocol reply arrives bridged, mit_bridge.hpp).
+  void on_reply(std::uint8_t can_id, const protocol::Message& reply, std::int64_t now_ns,
+                protocol::Protocol spoken = protocol::Protocol::private_can) noexcept;
+  [[nodiscard]] bool scanning_mit() const noexcept { return kind_ == Kind::scan && scan_.probes_mit(); }
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
   [[nodiscard]] std::uint64_t probes_sent() const noexcept { return scan_.probes_sent(); }
   [[nodiscard]] std::uint64_t results_dropped() const noexcept { return results_dropped_; }

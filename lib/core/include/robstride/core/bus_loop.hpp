@@ -72,6 +72,7 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
  public:
   static constexpr std::size_t kEventCapacity = 256;
   static constexpr std::int64_t kStatsWindowNs = 1'000'000'000;
+  static constexpr std::int64_t kOtherProtocolProbeNs = 200'000'000;
 
   BusLoop(const BusSettings& settings, can::Port& port, std::int64_t start_ns);
 
@@ -131,13 +132,22 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   // Every frame for a configured motor goes through its envelope (frame_guard.hpp) here.
   void send_guarded(std::size_t motor, const protocol::Message& message) noexcept;
   bool send_probe(const protocol::Message& message) noexcept override;
+  bool send_mit_probe(const protocol::Message& message) noexcept override;
+  // Every kOtherProtocolProbeNs an offline motor's slot asks in the other protocol instead (a motor
+  // switched, or configured with the wrong one, is named rather than left offline).
+  bool probe_other_protocol(std::size_t motor, std::int64_t now_ns) noexcept;
   void motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept override;
   bool send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
   void send_mit(std::size_t motor, const protocol::Message& message) noexcept;
+  bool send_bridged(const protocol::Message& message, protocol::mit::BridgeState& bridge,
+                    const protocol::Ranges& ranges) noexcept;
   bool send_encoded(const protocol::CanFrame& frame) noexcept;
   // An 11-bit frame: true when it was a reply from one of this bus's MIT-protocol motors.
   bool receive_mit(const protocol::CanFrame& frame, std::int64_t now_ns) noexcept;
-  void deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply, std::int64_t now_ns) noexcept;
+  // An answer to an MIT-protocol probe (a scan's, or probe_other_protocol's) from an id without an MIT channel.
+  bool receive_mit_probe_answer(const protocol::CanFrame& frame, std::uint8_t id, std::int64_t now_ns) noexcept;
+  void deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply, std::int64_t now_ns,
+               protocol::Protocol spoken) noexcept;
   [[nodiscard]] bool addressed_to_us(const protocol::CanFrame& frame) const noexcept;
   void drain_events(std::size_t motor) noexcept;
   [[nodiscard]] bool awaited_in_cycle() const noexcept;
@@ -167,7 +177,8 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
   std::array<protocol::mit::BridgeState, kMaxMotorsPerBus> bridges_{};
-  bool any_mit_ = false;
+  protocol::mit::BridgeState probe_bridge_;  // for answers to MIT probes of ids with no MIT-protocol channel
+  std::array<std::int64_t, kMaxMotorsPerBus> next_other_probe_ns_{};
   std::array<std::atomic<std::uint8_t>, kMaxMotorsPerBus> current_ids_{};
   std::array<can::ReceivedFrame, 64> received_{};
   BusLoopStats stats_;

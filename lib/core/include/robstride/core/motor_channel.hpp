@@ -53,6 +53,7 @@ struct MotorStatus {
   std::uint64_t param_drifts = 0;         // guarded parameters found changed and written again
   std::uint64_t duplicate_windows = 0;    // windows with more replies than requests
   std::uint64_t stores = 0;               // stores to flash sent since start (the flash-wear guard let through)
+  bool answers_other_protocol = false;    // silent in its configured protocol, it answered in the other one
 };
 
 // Why an enable request was not taken.
@@ -97,6 +98,9 @@ class MotorChannel {
   // What this motor's frames may ask for now: the bus loop guards every frame with it.
   [[nodiscard]] FrameEnvelope envelope() const noexcept;
   void count_guarded(GuardOutcome outcome) noexcept;
+  // The motor answered in `spoken`, not in its configured protocol: it cannot be driven, and is
+  // reported once (until it answers properly again).
+  void heard_in_other_protocol(protocol::Protocol spoken, std::int64_t now_ns) noexcept;
   // The position frame moved (set zero, zero_sta, add_offset): the next reply starts a new trusted track.
   void forget_position() noexcept { trust_.forget(); }
 

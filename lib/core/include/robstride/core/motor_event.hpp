@@ -42,6 +42,7 @@ enum class Reason : std::uint8_t {
   implausible_feedback,  // replies jumped further than the motor can move, several in a row: a fault
   param_drift,           // a limit parameter or canTimeout read back other than the daemon set it; written again
   duplicate_id,          // more replies than requests: two devices answer as this id
+  wrong_protocol,        // silent in its configured protocol, it answers in the other (value: the one it speaks)
 };
 
 std::string_view reason_name(Reason reason) noexcept;

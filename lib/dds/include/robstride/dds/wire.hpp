@@ -47,6 +47,8 @@ constexpr std::uint8_t to_wire(core::AdminOp op) noexcept {
       return robstride_msgs_msg_dds__Request_Constants_OP_VERSION;
     case core::AdminOp::scan:
       return robstride_msgs_msg_dds__Request_Constants_OP_SCAN;
+    case core::AdminOp::set_protocol:
+      return robstride_msgs_msg_dds__Request_Constants_OP_SET_PROTOCOL;
     case core::AdminOp::configure:
     case core::AdminOp::set_limits:
       break;
@@ -79,6 +81,8 @@ constexpr std::optional<core::AdminOp> admin_op(std::uint8_t op) noexcept {
       return core::AdminOp::version;
     case robstride_msgs_msg_dds__Request_Constants_OP_SCAN:
       return core::AdminOp::scan;
+    case robstride_msgs_msg_dds__Request_Constants_OP_SET_PROTOCOL:
+      return core::AdminOp::set_protocol;
     default:
       return std::nullopt;
   }
@@ -116,6 +120,48 @@ constexpr std::optional<core::ControlMode> control_mode(std::uint8_t mode) noexc
       return core::ControlMode::damp;
     case robstride_msgs_msg_dds__MotorState_Constants_MODE_HOLD:
       return core::ControlMode::hold;
+    default:
+      return std::nullopt;
+  }
+}
+
+constexpr std::uint8_t to_wire(protocol::Protocol protocol) noexcept {
+  return protocol == protocol::Protocol::mit ? robstride_msgs_msg_dds__Request_Constants_PROTOCOL_MIT
+                                             : robstride_msgs_msg_dds__Request_Constants_PROTOCOL_PRIVATE;
+}
+
+// The protocols a client may ask a motor to switch to (CANopen is not one: nothing here speaks it).
+constexpr std::optional<protocol::Protocol> motor_protocol(std::uint8_t protocol) noexcept {
+  switch (protocol) {
+    case robstride_msgs_msg_dds__Request_Constants_PROTOCOL_PRIVATE:
+      return protocol::Protocol::private_can;
+    case robstride_msgs_msg_dds__Request_Constants_PROTOCOL_MIT:
+      return protocol::Protocol::mit;
+    default:
+      return std::nullopt;
+  }
+}
+
+constexpr std::uint8_t to_wire(core::ScanProtocols protocols) noexcept {
+  switch (protocols) {
+    case core::ScanProtocols::both:
+      return robstride_msgs_msg_dds__Request_Constants_SCAN_BOTH;
+    case core::ScanProtocols::private_only:
+      return robstride_msgs_msg_dds__Request_Constants_SCAN_PRIVATE_ONLY;
+    case core::ScanProtocols::mit_only:
+      return robstride_msgs_msg_dds__Request_Constants_SCAN_MIT_ONLY;
+  }
+  return robstride_msgs_msg_dds__Request_Constants_SCAN_BOTH;
+}
+
+constexpr std::optional<core::ScanProtocols> scan_protocols(std::uint8_t protocols) noexcept {
+  switch (protocols) {
+    case robstride_msgs_msg_dds__Request_Constants_SCAN_BOTH:
+      return core::ScanProtocols::both;
+    case robstride_msgs_msg_dds__Request_Constants_SCAN_PRIVATE_ONLY:
+      return core::ScanProtocols::private_only;
+    case robstride_msgs_msg_dds__Request_Constants_SCAN_MIT_ONLY:
+      return core::ScanProtocols::mit_only;
     default:
       return std::nullopt;
   }
@@ -216,9 +262,10 @@ constexpr bool inverse(FromWire from_wire) {
   return true;
 }
 constexpr bool every_op_travels() {
-  for (const auto op : {core::AdminOp::read_param, core::AdminOp::write_param, core::AdminOp::zero, core::AdminOp::save,
-                        core::AdminOp::enable, core::AdminOp::disable, core::AdminOp::clear_fault,
-                        core::AdminOp::set_mode, core::AdminOp::set_id, core::AdminOp::version, core::AdminOp::scan}) {
+  for (const auto op :
+       {core::AdminOp::read_param, core::AdminOp::write_param, core::AdminOp::zero, core::AdminOp::save,
+        core::AdminOp::enable, core::AdminOp::disable, core::AdminOp::clear_fault, core::AdminOp::set_mode,
+        core::AdminOp::set_id, core::AdminOp::version, core::AdminOp::scan, core::AdminOp::set_protocol}) {
     if (admin_op(to_wire(op)) != op) {
       return false;
     }
@@ -231,6 +278,8 @@ static_assert(check::inverse(admin_op));
 static_assert(check::inverse(control_mode));
 static_assert(check::inverse(lifecycle));
 static_assert(check::inverse(admin_status));
+static_assert(check::inverse(motor_protocol));
+static_assert(check::inverse(scan_protocols));
 static_assert(check::every_op_travels());
 static_assert(!admin_op(kOpEstop) && !admin_op(kOpEstopRelease));
 

@@ -12,6 +12,7 @@
 
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/core/reply_filters.hpp"
 #include "robstride/protocol/codec.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
@@ -82,6 +83,7 @@ struct Rig {
       bus.add_motor(config);
     }
     port = bus.connect("daemon");
+    port->set_filters(core::reply_filters(settings));  // as the daemon opens its port
     sniffer = bus.connect("sniffer");
     restart_loop();
   }

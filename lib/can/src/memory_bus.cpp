@@ -152,7 +152,7 @@ class MemoryPort final : public Port {
   PortStats stats_;
   EventRing events_;
   rt::SpscQueue<BusEvent> injected_;
-  std::array<CanFilter, 64> filters_{};
+  std::array<CanFilter, 256> filters_{};
   std::size_t filter_count_ = 0;
 };
 

@@ -47,12 +47,12 @@ AdminEngine::AdminEngine(std::vector<MotorChannel>& channels, std::vector<std::i
       scan_(static_cast<std::int64_t>(2.0 * can::kWorstCaseExtendedFrameBits * 1e9 /
                                       (bitrate * std::max(spare_load, 0.05)))),
       host_id_(host_id) {
-  for (std::size_t i = 0; i < channels_.size() && i < reply_filters_.size(); ++i) {
+  for (std::size_t i = 0; i < channels_.size() && i < ids_.size(); ++i) {
     const MotorSettings& m = channels_[i].settings();
     ids_[i] = m.id;
-    reply_filters_[i] = reply_filter(ids_[i]);
     flash_[i] = FlashGuard(std::int64_t{m.store_min_interval_ms} * 1'000'000, m.stores_per_hour);
   }
+  reply_filters_.build(std::span<const std::uint8_t>(ids_.data(), std::min(channels_.size(), ids_.size())), host_id);
 }
 
 void AdminEngine::listen_to_every_id() noexcept { listening_to_every_id_ = port_.set_filters({}); }
@@ -413,8 +413,7 @@ void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
     follow_moved_motor();
   }
   if (listening_to_every_id_) {
-    port_.set_filters(
-        std::span<const can::CanFilter>(reply_filters_.data(), std::min(channels_.size(), reply_filters_.size())));
+    port_.set_filters(reply_filters_.view());
     listening_to_every_id_ = false;
   }
   emit(result_);
@@ -426,7 +425,7 @@ void AdminEngine::follow_moved_motor() noexcept {
   const std::size_t motor = op_.motor;
   const std::uint8_t from = ids_[motor];
   ids_[motor] = op_.new_id;
-  reply_filters_[motor] = reply_filter(op_.new_id);
+  reply_filters_.build(std::span<const std::uint8_t>(ids_.data(), std::min(channels_.size(), ids_.size())), host_id_);
   channels_[motor].move_to(op_.new_id);
   moves_.motor_moved(motor, from, op_.new_id);
 }

@@ -12,6 +12,7 @@
 #include "robstride/core/admin_queues.hpp"
 #include "robstride/core/flash_guard.hpp"
 #include "robstride/core/motor_channel.hpp"
+#include "robstride/core/reply_filters.hpp"
 #include "robstride/core/scan_run.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/setup_schedule.hpp"
@@ -127,7 +128,7 @@ class AdminEngine {
   AdminPlan plan_;
   ScanRun scan_;
   SetupSchedule setup_;
-  std::array<can::CanFilter, kMaxMotorsPerBus> reply_filters_{};
+  ReplyFilters reply_filters_;
   std::array<FlashGuard, kMaxMotorsPerBus> flash_{};
   std::array<std::uint64_t, kMaxMotorsPerBus> stopped_at_{};  // the order of each motor's last disable or e-stop
   std::size_t cursor_ = 0;

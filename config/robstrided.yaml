@@ -41,7 +41,7 @@ buses:                       # one real-time thread per bus
       - name: hip_pitch      # unique across all buses; clients address motors by name
         id: 1                # CAN id 1..127 (factory default 127); unique on the bus
         model: rs-03         # rs-00 … rs-06, el-05, cybergear: sets the scaling ranges
-        # protocol: private  # the only one robstrided drives yet; a motor switched to mit is refused with the way back
+        # protocol: private  # or mit: a motor switched to the MIT protocol (11-bit frames); no current mode there
         # ranges: {position: 12.57, velocity: 20, torque: 60, kp: 5000, kd: 100, current: 43}
         #                    # override the model's manual ranges (old firmware, other tables)
         rate_hz: 500         # command/feedback frames per second, 1..2000; default 100

@@ -193,6 +193,18 @@ head -n 1 "$work/rec.csv" | grep -q "^wall_time_s,bus,motor,id,state,mode,positi
 (cd "$work" && ctl record shoulder -o - --duration 0.3 >"$work/rec.stdout" 2>"$work/rec.stderr") || fail "record -o - exited $?"
 head -n 1 "$work/rec.stdout" | grep -q "^wall_time_s" && [[ ! -e "$work/-" ]] || fail "record -o - did not write standard output"
 grep -q "rows written to standard output" "$work/rec.stderr" || fail "record -o -: $(cat "$work/rec.stderr")"
+# Ctrl-C ends a recording with every row taken on disk: rows reach the file as they come, not at exit.
+# Not through ctl(): $! must be robstridectl itself, and the signal for it.
+"$ctl" --prefix "$prefix" --timeout 20 record shoulder -o "$work/long.csv" --duration 300 >"$work/long.out" 2>&1 &
+record_pid=$!
+for _ in $(seq 1 400); do [[ $(wc -l <"$work/long.csv" 2>/dev/null || echo 0) -gt 1 ]] && break; sleep 0.05; done
+[[ $(wc -l <"$work/long.csv") -gt 1 ]] || fail "a running record wrote no row to its file"
+kill -INT "$record_pid"
+status=0; wait "$record_pid" || status=$?
+[[ $status -eq 130 ]] && grep -q "rows written to $work/long.csv; interrupted (SIGINT)" "$work/long.out" ||
+  fail "record after SIGINT exited $status: $(cat "$work/long.out")"
+rows=$(grep -c ",shoulder," "$work/long.csv")
+grep -q "^$rows rows written" "$work/long.out" || fail "record said $(cat "$work/long.out"), the file holds $rows rows"
 status=0; ctl record nosuch -o "$work/none.csv" --duration 0.3 2>"$work/rec-unknown.err" || status=$?
 [[ $status -eq 1 ]] && grep -q "record: unknown motor 'nosuch'; the daemon has: shoulder" "$work/rec-unknown.err" ||
   fail "record of an unknown motor exited $status: $(cat "$work/rec-unknown.err")"

@@ -52,6 +52,9 @@ expect "param set knee: ok: loc_kp \(0x701E\) = 31, read back" param set knee lo
 status=0; ctl set-id knee 9 --confirm >"$work/setid.out" 2>&1 || status=$?
 [[ $status -ne 0 ]] && grep -q "MIT protocol, which has no frame for this" "$work/setid.out" ||
   fail "set-id of an MIT motor: $status $(cat "$work/setid.out")"
+ctl param dump knee -o "$work/knee.yaml" >"$work/dump.out" 2>&1 || fail "param dump of the MIT knee: $(cat "$work/dump.out")"
+grep -q "firmware: unknown (MIT protocol)" "$work/knee.yaml" && grep -q "loc_kp: 31" "$work/knee.yaml" ||
+  fail "param dump of the MIT knee: $(cat "$work/knee.yaml")"
 expect "enable knee: ok" enable knee
 expect "knee +2 +position +(enabled|timeout) " status
 expect "disable knee: ok" disable knee

@@ -65,24 +65,24 @@ int failed(const std::optional<ReplyView>& reply, Requester& client, std::ostrea
 
 namespace {
 
-std::atomic<int> move_signal{0};
+std::atomic<int> stop_signal{0};
 
-extern "C" void on_move_signal(int signal_number) { move_signal.store(signal_number); }
+extern "C" void on_stop_signal(int signal_number) { stop_signal.store(signal_number); }
 
-// SIGINT and SIGTERM end the move through its disable, not the process; restored afterwards.
-class MoveSignals {
+// SIGINT and SIGTERM end a move (through its disable) or a recording, not the process; restored afterwards.
+class StopSignals {
  public:
-  MoveSignals() {
-    move_signal.store(0);
+  StopSignals() {
+    stop_signal.store(0);
     struct sigaction action {};
-    action.sa_handler = on_move_signal;
+    action.sa_handler = on_stop_signal;
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, &old_int_);
     sigaction(SIGTERM, &action, &old_term_);
   }
-  MoveSignals(const MoveSignals&) = delete;
-  MoveSignals& operator=(const MoveSignals&) = delete;
-  ~MoveSignals() {
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  ~StopSignals() {
     sigaction(SIGINT, &old_int_, nullptr);
     sigaction(SIGTERM, &old_term_, nullptr);
   }
@@ -147,7 +147,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   s.velocity_limit = static_cast<float>(o.velocity_limit);
   s.current_limit = static_cast<float>(o.current_limit);
   s.acceleration = static_cast<float>(o.acceleration);
-  const MoveSignals signals;
+  const StopSignals signals;
   // The setpoint goes first, so the motor switches to its mode before it is enabled.
   client.send(s);
   const auto enabled = ask_simple(client, core::AdminOp::enable, motor);
@@ -164,7 +164,7 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   std::optional<std::uint64_t> clamped_at_start;
   bool clamp_said = false;
   while (Clock::now() - start < std::chrono::duration<double>(o.duration_s)) {
-    if (const int signal_number = move_signal.load(); signal_number != 0) {
+    if (const int signal_number = stop_signal.load(); signal_number != 0) {
       return end_move(client, motor, fmt::format("interrupted ({})", signal_number == SIGINT ? "SIGINT" : "SIGTERM"),
                       kExitInterrupted, err);
     }
@@ -243,7 +243,9 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
   csv << "wall_time_s,bus,motor,id,state,mode,position,velocity,torque,temperature,feedback_age_us\n";
   std::size_t rows = 0;
   const auto start = Clock::now();
-  while (Clock::now() - start < std::chrono::duration<double>(duration_s)) {
+  const StopSignals signals;  // Ctrl-C ends the recording, with every row taken so far on disk
+  while (Clock::now() - start < std::chrono::duration<double>(duration_s) && stop_signal.load() == 0) {
+    const std::size_t before = rows;
     client.take_state([&](const BusView& bus) {
       for (const auto& m : bus.motors) {
         const bool wanted = motors.empty() || std::find(motors.begin(), motors.end(), m.name) != motors.end();
@@ -256,8 +258,17 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
         }
       }
     });
+    if (rows != before) {
+      csv.flush();  // a recording killed or cut off keeps what it took: nothing waits in a buffer
+    }
     print_warnings(client, err);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (const int signal_number = stop_signal.load(); signal_number != 0) {
+    (to_stdout ? err : out) << fmt::format("{} rows written to {}; interrupted ({})\n", rows,
+                                           to_stdout ? "standard output" : file,
+                                           signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+    return kExitInterrupted;
   }
   if (rows == 0) {
     err << "robstridectl: no state recorded: " << client.unreachable_message() << '\n';
@@ -287,9 +298,15 @@ std::string text_of(const YAML::Node& root, const char* key) {
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err) {
   const auto version = ask_simple(client, core::AdminOp::version, motor);
-  if (!version || !version->ok()) {
+  // A motor on the MIT protocol has no version query: its dump says so and goes on.
+  const bool no_version = version && version->status == core::AdminStatus::rejected &&
+                          version->message.find("MIT protocol") != std::string::npos;
+  if (!no_version && (!version || !version->ok())) {
     return failed(version, client, err);
   }
+  const std::string firmware = no_version ? std::string("unknown (MIT protocol)")
+                                          : fmt::format("{}.{}.{}.{}", version->version[0], version->version[1],
+                                                        version->version[2], version->version[3]);
   const MotorIdentity who = client.identify(motor).value_or(MotorIdentity{motor, motor, 0, ""});
   YAML::Emitter yaml;
   yaml.SetFloatPrecision(7);  // what a 32-bit float holds, so 0.17 reads 0.17
@@ -297,8 +314,7 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
   // Where it came from, so that a load can tell a dump of another motor or model.
   yaml << YAML::BeginMap << YAML::Key << "motor" << YAML::Value << who.name << YAML::Key << "where" << YAML::Value
        << who.where << YAML::Key << "model" << YAML::Value << who.model << YAML::Key << "firmware" << YAML::Value
-       << fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2], version->version[3])
-       << YAML::Key << "date" << YAML::Value << utc_now() << YAML::Key << "robstridectl" << YAML::Value
+       << firmware << YAML::Key << "date" << YAML::Value << utc_now() << YAML::Key << "robstridectl" << YAML::Value
        << std::string(robstride::kVersion) << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
   std::size_t written = 0;
   for (const auto& p : rp::parameter_table()) {

@@ -85,7 +85,14 @@ else
   ((overruns == 0)) || fail "slots were missed (run as root with cyclictest to tell the machine's stalls apart): $stats"
 fi
 [[ $stats =~ dropped\ 0\ failed\ 0 ]] || fail "frames were lost: $stats"
-[[ $stats =~ frames\ sent\ ([0-9]+)\ received\ ([0-9]+) ]] || fail "no frame counts in: $stats"
-unanswered=$((BASH_REMATCH[1] - BASH_REMATCH[2]))
-((unanswered <= 5)) || fail "$unanswered frames got no reply: $stats"
+# Sent minus received is what was lost plus what was in flight when the line was written: a stall of
+# the simulator's thread right then leaves several replies in flight. A lost reply stays lost, so it
+# shows in every later line; the fewest unanswered of the last two lines is the loss bound.
+unanswered=
+while read -r line; do
+  [[ $line =~ frames\ sent\ ([0-9]+)\ received\ ([0-9]+) ]] || fail "no frame counts in: $line"
+  this=$((BASH_REMATCH[1] - BASH_REMATCH[2]))
+  [[ -z $unanswered || $this -lt $unanswered ]] && unanswered=$this
+done < <(grep "bus soak:" "$work/daemon.out" | tail -2)
+((unanswered <= 5)) || fail "$unanswered frames got no reply, in each of the last two statistics lines: $stats"
 echo "lost: nothing — $seconds s at 80 % bus load, RSS flat over the second half, every frame answered"

@@ -4,7 +4,8 @@
 // (no reply missed, no frame refused by a full transmit queue), on simulated
 // time so the machine's own noise does not enter. The theoretical limit comes
 // from the frames' own bit lengths: bitrate ÷ wire bits per motor-cycle (one
-// command and its reply). One JSON line per motor count.
+// command and its reply). One JSON line per motor count. --protocol mit runs the motors on the
+// MIT protocol, whose 11-bit frames are shorter.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -35,7 +36,7 @@ struct Outcome {
 
 // Runs `motors` MIT motors at `rate_hz` and says whether every cycle of the
 // measured window was answered.
-Outcome try_rate(int motors, double rate_hz, std::uint32_t bitrate) {
+Outcome try_rate(int motors, double rate_hz, std::uint32_t bitrate, protocol::Protocol spoken) {
   core::BusSettings bus_settings;
   bus_settings.name = "capacity";
   bus_settings.bitrate = bitrate;
@@ -53,9 +54,11 @@ Outcome try_rate(int motors, double rate_hz, std::uint32_t bitrate) {
     m.limits = core::limits_from_ranges(m.spec.ranges);
     m.command_timeout_ms = 60'000;
     m.enable_on_start = true;
+    m.protocol = spoken;
     bus_settings.motors.push_back(m);
     sim::MotorConfig config = sim::default_motor_config(m.spec.model, m.id);
     config.quirks.announce_at_boot = false;
+    config.protocol = spoken;
     bus.add_motor(config);
   }
   auto port = bus.connect("daemon");
@@ -126,22 +129,26 @@ int run(int argc, char** argv) {
   std::uint32_t bitrate = 1'000'000;
   app.add_option("--motors", motor_counts, "Motor counts to search")->delimiter(',');
   app.add_option("--bitrate", bitrate, "Bit rate of the simulated wire");
+  std::string protocol_name = "private";
+  app.add_option("--protocol", protocol_name, "The motors' protocol: private (29-bit frames) or mit (11-bit)")
+      ->check(CLI::IsMember({"private", "mit"}));
   CLI11_PARSE(app, argc, argv);
+  const protocol::Protocol spoken = protocol_name == "mit" ? protocol::Protocol::mit : protocol::Protocol::private_can;
   for (const int motors : motor_counts) {
     // The highest sustained rate, to 5 Hz, by bisection over 10..2000 Hz.
     double low = 10;
     double high = 2000;
-    Outcome at_low = try_rate(motors, low, bitrate);
+    Outcome at_low = try_rate(motors, low, bitrate, spoken);
     if (!at_low.sustained) {
       low = 0;
       high = 0;
-    } else if (Outcome at_high = try_rate(motors, high, bitrate); at_high.sustained) {
+    } else if (Outcome at_high = try_rate(motors, high, bitrate, spoken); at_high.sustained) {
       low = high;
       at_low = at_high;
     }
     while (high - low > 5) {
       const double mid = std::round((low + high) / 2);
-      const Outcome o = try_rate(motors, mid, bitrate);
+      const Outcome o = try_rate(motors, mid, bitrate, spoken);
       if (o.sustained) {
         low = mid;
         at_low = o;
@@ -151,6 +158,7 @@ int run(int argc, char** argv) {
     }
     const double theoretical = at_low.bits_per_cycle > 0 ? bitrate / at_low.bits_per_cycle : 0;
     const nlohmann::json line = {{"motors", motors},
+                                 {"protocol", protocol_name},
                                  {"max_rate_hz", low},
                                  {"sustained_cycles_per_s", motors * low},
                                  {"bits_per_cycle", at_low.bits_per_cycle},

@@ -9,6 +9,8 @@
 // both distributions; scripts/bench runs ddsperf ping/pong beside it.
 // --security sign|encrypt runs both participants secured, with a keystore made
 // for the run (docs/security.md), so the report can give what each costs.
+// --transport serial puts RobStride's USB-CAN adapter between the bus loop and the wire: the loop's
+// port is a SerialPort on a pty whose other end is the simulated adapter, in the AT framing.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -26,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "robstride/can/open_port.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/core/bus_thread.hpp"
@@ -36,6 +39,7 @@
 #include "robstride/protocol/codec.hpp"
 #include "robstride/security/keystore.hpp"
 #include "robstride/security/smime.hpp"
+#include "robstride/sim/pty_adapter_port.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -126,6 +130,11 @@ int run(int argc, char** argv) {
   std::string protection_name = "none";
   app.add_option("--security", protection_name, "DDS Security: none, sign or encrypt")
       ->check(CLI::IsMember({"none", "sign", "encrypt"}));
+  std::string transport = "socketcan";
+  app.add_option("--transport", transport,
+                 "Between the bus loop and the wire: socketcan (the simulated bus's own port) or serial (a "
+                 "SerialPort on a pty to the simulated USB-CAN adapter, 921600 baud)")
+      ->check(CLI::IsMember({"socketcan", "serial"}));
   CLI11_PARSE(app, argc, argv);
   std::optional<dds::SecurityFiles> identity;
   const std::filesystem::path keystore = std::filesystem::temp_directory_path() / fmt::format("latency-{}", ::getpid());
@@ -170,7 +179,20 @@ int run(int argc, char** argv) {
       }
     }
   });
-  auto port = bus.connect("robstrided");
+  std::unique_ptr<sim::PtyAdapterPort> adapter;
+  std::unique_ptr<can::Port> port;
+  const std::filesystem::path tty = std::filesystem::temp_directory_path() / fmt::format("latency-tty-{}", ::getpid());
+  if (transport == "serial") {
+    adapter = std::make_unique<sim::PtyAdapterPort>(tty.string());
+    bus.attach(*adapter);
+    auto opened = can::open_port("serial:" + tty.string(), can::PortOptions{});
+    if (!opened.ok()) {
+      throw std::runtime_error(opened.error().message);
+    }
+    port = std::move(opened).value();
+  } else {
+    port = bus.connect("robstrided");
+  }
   bus.start();
   core::BusLoop loop(settings, *port, clock.now_ns());
   core::BusThread thread(loop);
@@ -282,6 +304,7 @@ int run(int argc, char** argv) {
                            {"schedule", schedule_name},
                            {"motors", motors},
                            {"security", protection_name},
+                           {"transport", transport},
                            {"priority", priority},
                            {"realtime_problems", problems},
                            {"samples", samples},

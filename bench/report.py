@@ -15,6 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 FRAME_BITS_NOMINAL = 131
 FRAME_BITS_WORST = 160
 BITRATE = 1_000_000
+SERIAL_BAUD = 921_600
+SERIAL_FRAME_BITS = 17 * 10  # an AT frame (AT, 4 id bytes, DLC, 8 data bytes, CR LF) at 8N1
 # The simulated motor answers this long after a command's frame ends (sim::MotorConfig).
 SIM_REPLY_US = 250
 
@@ -235,7 +237,9 @@ def main(raw_dir, out_dir):
         "(loopback, config/cyclonedds.xml). For each setpoint: the time from the client's write until "
         "the MIT frame carrying it ends on the simulated wire (as the sim bus thread sees it, on the "
         "real clock), and until the client takes the first state sample that shows it applied and "
-        "holds the motor's reply to that frame.",
+        "holds the motor's reply to that frame. The serial-adapter rows put a SerialPort on a pty between "
+        "the bus loop and the simulated wire, the other end speaking RobStride's adapter framing: its floor "
+        "adds one AT frame at 921600 baud (170 bits, 184 µs) each way the frame goes.",
         "",
         f"The floors, from this run: setpoint → frame = half ddsperf's round trip ({(rtt['p50'] if rtt else 0) / 2:.0f} µs) "
         f"+ one frame ({frame_us:.0f} µs) + one wake-up (cyclictest p50, {wake_p50:.0f} µs) = **{floor_wire:.0f} µs**; "
@@ -264,6 +268,23 @@ def main(raw_dir, out_dir):
                     f"{ratio(d['p50_us'], floor)} / {ratio(d['p99_us'], floor)} |")
                 if rate == 1000 and schedule == "spread":
                     cdf.append((f"{rate} Hz {trigger}: {label}", sorted(d["samples_us"])))
+    # Through RobStride's USB-CAN adapter: each frame also crosses a 921600-baud serial link (17 bytes
+    # of 10 bits, 184 µs) and the pty, each way; the floor adds one crossing out and one back.
+    serial_us = SERIAL_FRAME_BITS * 1e6 / SERIAL_BAUD
+    for rate in (100, 500, 1000):
+        path = raw / f"latency_{rate}_serial.json"
+        if not path.exists():
+            continue
+        run = json.loads(path.read_text())
+        for key, label, floor in (("setpoint_to_wire", "setpoint → frame, serial adapter", floor_wire + serial_us),
+                                  ("setpoint_to_state", "setpoint → state, serial adapter", floor_state + 2 * serial_us)):
+            d = run[key]
+            if d is None:
+                continue
+            lines.append(
+                f"| {rate} Hz | clock / spread | {label} | {d['count']} (lost {run['lost']}) | "
+                f"{d['p50_us']:.0f} / {d['p90_us']:.0f} / {d['p99_us']:.0f} / {d['max_us']:.0f} | "
+                f"{ratio(d['p50_us'], floor)} / {ratio(d['p99_us'], floor)} |")
     if rtt:
         lines.append(f"| — | — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
                      f"{rtt['p99']:.0f} / {rtt['max']:.0f} | — |")
@@ -314,7 +335,8 @@ def main(raw_dir, out_dir):
                      f"{d['p99_us']:.0f} / {d['max_us']:.0f} | {ratio(d['p50_us'], clear['p50_us'])} / "
                      f"{ratio(d['p99_us'], clear['p99_us'])} |")
 
-    capacity = [json.loads(line) for line in (raw / "capacity.json").read_text().splitlines() if line.strip()]
+    capacity = [json.loads(line) for name in ("capacity.json", "capacity_mit.json") if (raw / name).exists()
+                for line in (raw / name).read_text().splitlines() if line.strip()]
     lines += [
         "",
         "## Bus capacity: the highest rate with every motor answered",
@@ -323,14 +345,17 @@ def main(raw_dir, out_dir):
         "1 Mbit/s simulated wire; bisection finds the highest rate (to 5 Hz, at most the daemon's "
         "2000 Hz) at which, over 1.5 s once every motor is configured and enabled, no reply was missed and no frame was "
         "refused. The floor is the wire itself: bitrate ÷ the measured wire bits of one motor-cycle "
-        "(command + reply, stuff bits included). The daemon's own budget admits at most 80 % of it.",
+        "(command + reply, stuff bits included). The daemon's own budget admits at most 80 % of it. "
+        "The private protocol's frames are 29-bit, the MIT protocol's 11-bit: fewer bits a cycle, more "
+        "cycles a second.",
         "",
-        "| motors | highest rate (Hz) | motor-cycles per s | wire bits per cycle | theoretical cycles per s | ratio |",
-        "|---|---|---|---|---|---|",
+        "| protocol | motors | highest rate (Hz) | motor-cycles per s | wire bits per cycle | theoretical cycles per s | ratio |",
+        "|---|---|---|---|---|---|---|",
     ]
     for c in capacity:
         capped = " (rate cap)" if c["rate_capped"] else ""
-        lines.append(f"| {c['motors']} | {c['max_rate_hz']:.0f}{capped} | {c['sustained_cycles_per_s']:.0f} | "
+        lines.append(f"| {c.get('protocol', 'private')} | {c['motors']} | {c['max_rate_hz']:.0f}{capped} | "
+                     f"{c['sustained_cycles_per_s']:.0f} | "
                      f"{c['bits_per_cycle']:.0f} | {c['theoretical_cycles_per_s']:.0f} | "
                      f"{ratio(c['sustained_cycles_per_s'], c['theoretical_cycles_per_s'])} |")
 

@@ -75,3 +75,16 @@ TEST_CASE("through the serial adapter the link must fit too: 17 bytes of 10 bits
   input.serial_baud = 0;
   CHECK(compute_budget(input).serial_load == 0);
 }
+
+TEST_CASE("through the serial adapter the budget states the USB latency and names a motor faster than it") {
+  BudgetInput input;
+  input.bus = "arm";
+  input.serial_baud = 921'600;
+  input.motors.push_back({"hip", 250.0});
+  input.motors.push_back({"knee", 1000.0});
+  const BusBudget b = compute_budget(input);
+  CHECK(b.fits);  // a delay, not a load
+  CHECK_THAT(b.arithmetic, Catch::Contains("up to 1.0 ms of USB each way, so a reply comes 2.4 ms after") &&
+                               Catch::Contains("knee: its period (1.00 ms) is shorter") &&
+                               Catch::Contains("rate_hz 422 or less") && !Catch::Contains("hip: its period"));
+}

@@ -11,13 +11,13 @@
 #include <iostream>
 #include <memory>
 
-#include "pty_adapter_port.hpp"
 #include "robstride/can/frame_text.hpp"
 #include "robstride/can/socketcan_port.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/config/sim_setup.hpp"
 #include "robstride/protocol/models.hpp"
+#include "robstride/sim/pty_adapter_port.hpp"
 #include "robstride/version.hpp"
 
 namespace {
@@ -106,7 +106,7 @@ int run(int argc, char** argv) {
   std::unique_ptr<robstride::can::Port> port;
   if (!serial_pty.empty()) {
     try {
-      port = std::make_unique<robstride_sim::PtyAdapterPort>(serial_pty);
+      port = std::make_unique<robstride::sim::PtyAdapterPort>(serial_pty);
     } catch (const std::runtime_error& e) {
       std::cerr << "robstride-sim: --serial-pty " << serial_pty << ": " << e.what() << '\n';
       return 1;

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "robstride/can/frame_bits.hpp"
 #include "robstride/can/serial_framing.hpp"
 
@@ -11,6 +13,8 @@ namespace robstride::core {
 namespace {
 
 constexpr unsigned kSerialBitsPerByte = 10;  // 8N1: a start bit, eight data bits, a stop bit
+// The USB-serial chip (CH340/CH341) hands data over once per full-speed USB frame: up to 1 ms each way.
+constexpr double kUsbLatencyS = 0.001;
 
 void add_serial_link(const BudgetInput& input, BusBudget& budget) {
   constexpr auto kFrameBits = static_cast<double>(can::kAtFrameMaxBytes * kSerialBitsPerByte);
@@ -26,6 +30,21 @@ void add_serial_link(const BudgetInput& input, BusBudget& budget) {
       "bit/s = {:.1f} % each way; limit {:.0f} %{}",
       input.serial_baud, rate, kFrameBits, each_way, budget.serial_load * 100.0, input.max_load * 100.0,
       budget.serial_load <= input.max_load ? "" : ": over; lower rate_hz or use a SocketCAN adapter");
+  // Not a load but a delay: a reply comes back at the earliest one USB latency and one link frame each way
+  // after its command. A motor whose period is shorter gets its replies after its next frame went out.
+  const double round_trip_s = 2 * (kUsbLatencyS + kFrameBits / input.serial_baud);
+  budget.arithmetic += fmt::format(
+      "\n  adapter latency: up to {:.1f} ms of USB each way, so a reply comes {:.1f} ms after its command at "
+      "the earliest",
+      kUsbLatencyS * 1e3, round_trip_s * 1e3);
+  for (const BudgetMotor& m : input.motors) {
+    if (1.0 / m.rate_hz < round_trip_s) {
+      budget.arithmetic += fmt::format(
+          "\n  {}: its period ({:.2f} ms) is shorter: its replies arrive after its next frame and count as missed; "
+          "rate_hz {:.0f} or less avoids it",
+          m.name, 1e3 / m.rate_hz, std::floor(1.0 / round_trip_s));
+    }
+  }
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include "robstride/can/port.hpp"
 #include "robstride/can/serial_framing.hpp"
 
-namespace robstride_sim {
+namespace robstride::sim {
 
 // The USB-CAN adapter's side of a pseudo-terminal: frames the simulated bus sends leave as AT
 // frames, AT frames written to the tty (the path at `link`, a symlink to the pty's slave) come in
@@ -42,4 +42,4 @@ class PtyAdapterPort final : public robstride::can::Port {
   robstride::can::PortStats stats_;
 };
 
-}  // namespace robstride_sim
+}  // namespace robstride::sim

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "pty_adapter_port.hpp"
+#include "robstride/sim/pty_adapter_port.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -15,9 +15,7 @@
 
 #include "robstride/clock/clock.hpp"
 
-namespace robstride_sim {
-
-namespace can = robstride::can;
+namespace robstride::sim {
 
 namespace {
 
@@ -100,4 +98,4 @@ std::size_t PtyAdapterPort::receive(std::span<can::ReceivedFrame> out) noexcept 
   return count;
 }
 
-}  // namespace robstride_sim
+}  // namespace robstride::sim

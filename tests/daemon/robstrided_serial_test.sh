@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# RobStride's USB-CAN serial adapter, without hardware: robstride-sim --serial-pty serves two motors
-# through a pseudo-terminal in the adapter's AT framing. robstridectl --direct serial:PATH reads a
-# parameter through it; robstrided with interface serial:PATH configures both motors, enables one and
-# reads its parameters; the adapter unplugged (the simulator gone) takes the motors offline, and
-# plugged in again at the same path the daemon reopens it and configures them again. No CAN needed.
+# RobStride's USB-CAN serial adapter, without hardware: robstride-sim --serial-pty serves three motors
+# (two on the private protocol's 29-bit frames, one on the MIT protocol's 11-bit ones) through a
+# pseudo-terminal in the adapter's AT framing. robstridectl --direct serial:PATH reads a parameter
+# through it; robstrided with interface serial:PATH configures all three, enables one and reads
+# parameters; the adapter unplugged (the simulator gone) takes the motors offline, and plugged in
+# again at the same path, now with line noise (garbage and false starts between frames, frames in
+# two writes), the daemon reopens it, configures them again and reads every value right. No CAN
+# needed.
 set -euo pipefail
 daemon=$1 sim=$2 ctl=$3 source_dir=$4
 # The work directory, fail, wait_for and the test environment are the vcan tests'; nothing here
@@ -17,9 +20,11 @@ cat >"$work/motors.yaml" <<'YAML'
 motors:
   - {id: 1, model: rs-03}
   - {id: 2, model: rs-00}
+  - {id: 3, model: rs-02, protocol: mit}
 YAML
+# start_sim [ARGS…]: the simulator on the pty, with ARGS.
 start_sim() {
-  "$sim" --config "$work/motors.yaml" --serial-pty "$link" >"$work/sim.out" 2>&1 &
+  "$sim" --config "$work/motors.yaml" --serial-pty "$link" "$@" >"$work/sim.out" 2>&1 &
   sim_pid=$!
   wait_for "motor\(s\) on serial:$link" "$work/sim.out"
 }
@@ -46,10 +51,12 @@ buses:
     motors:
       - {name: shoulder, id: 1, model: rs-03, rate_hz: 100}
       - {name: elbow, id: 2, model: rs-00, rate_hz: 100}
+      - {name: wrist, id: 3, model: rs-02, rate_hz: 100, protocol: mit}
 YAML
 "$daemon" --config "$work/daemon.yaml" >"$work/daemon.out" 2>&1 &
 daemon_pid=$!
-wait_for "running 1 bus\(es\), 2 motor\(s\)" "$work/daemon.out"
+wait_for "running 1 bus\(es\), 3 motor\(s\)" "$work/daemon.out"
+wait_for "configure wrist \(arm:3\): ok" "$work/daemon.out"
 ctl=("$ctl" --prefix "$prefix" --timeout 10)
 for _ in $(seq 1 200); do "${ctl[@]}" status 2>/dev/null | grep -q "elbow .*disabled" && break; sleep 0.05; done
 "${ctl[@]}" status | grep -q "shoulder .*disabled" || fail "shoulder is not configured: $("${ctl[@]}" status)"
@@ -71,15 +78,25 @@ wait "$sim_pid" || true
 wait_for "interface_gone" "$work/daemon.out"
 for _ in $(seq 1 400); do "${ctl[@]}" status 2>/dev/null | grep -q "shoulder .*offline" && break; sleep 0.05; done
 "${ctl[@]}" status | grep -q "shoulder .*offline" || fail "shoulder is not offline after the unplug: $("${ctl[@]}" status)"
-# Plugged in again at the same path: reopened, both motors configured again and disabled.
-start_sim
+# Plugged in again at the same path, with line noise before a third of the frames: reopened, every
+# motor configured again and disabled, and every value read through the noise right.
+start_sim --serial-noise 0.3
 wait_for "reopened" "$work/daemon.out"
-for _ in $(seq 1 400); do "${ctl[@]}" status 2>/dev/null | grep -q "shoulder .*disabled" && break; sleep 0.05; done
-"${ctl[@]}" status | grep -q "shoulder .*disabled" || fail "shoulder did not come back disabled: $("${ctl[@]}" status)"
+for motor in shoulder elbow wrist; do
+  for _ in $(seq 1 400); do "${ctl[@]}" status 2>/dev/null | grep -q "$motor .*disabled" && break; sleep 0.05; done
+  "${ctl[@]}" status | grep -q "$motor .*disabled" || fail "$motor did not come back disabled: $("${ctl[@]}" status)"
+done
+for _ in $(seq 1 5); do
+  out=$("${ctl[@]}" param get shoulder loc_kp) || fail "param get through the noise exited $?: $out"
+  [[ $out == *"= 60"* ]] || fail "param get shoulder loc_kp through the noise: $out"
+  out=$("${ctl[@]}" param get wrist loc_kp) || fail "param get of the MIT motor through the noise exited $?: $out"
+  [[ $out == *"= 40"* ]] || fail "param get wrist loc_kp through the noise: $out"
+done
 
 kill -TERM "$daemon_pid"
 status=0
 wait "$daemon_pid" || status=$?
 [[ $status -eq 0 ]] || fail "robstrided exited $status after SIGTERM"
-grep -q "stopped 2 of 2 motor(s)" "$work/daemon.out" || fail "the stops were not confirmed over the adapter"
-echo "serial adapter: --direct and robstrided through a pty in the AT framing; unplug offline, replug reopened"
+grep -q "stopped 3 of 3 motor(s)" "$work/daemon.out" || fail "the stops were not confirmed over the adapter"
+echo "serial adapter: --direct and robstrided through a pty in the AT framing, both identifier kinds; unplug" \
+  "offline, replug reopened, line noise read through"

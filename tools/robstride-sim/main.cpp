@@ -75,6 +75,12 @@ int run(int argc, char** argv) {
                  "Instead of a CAN interface, serve the motors through a pseudo-terminal linked at this path, speaking "
                  "RobStride's USB-CAN adapter framing (robstrided: interface: serial:PATH)")
       ->excludes("--interface");
+  double serial_noise = 0;
+  app.add_option("--serial-noise", serial_noise,
+                 "--serial-pty: with this probability a frame to the host has garbage bytes before it (now and then "
+                 "a false \"AT\") and comes in two writes: line noise and a replug's leftovers")
+      ->check(CLI::Range(0.0, 1.0))
+      ->needs("--serial-pty");
   app.add_option("--log", log_path, "Write every frame on the bus to FILE in candump -L format");
   app.set_version_flag("--version", std::string(robstride::kVersion));
   static constexpr std::array<robstride::cli_docs::ManPageEntry, 1> kManPageFiles{
@@ -106,7 +112,7 @@ int run(int argc, char** argv) {
   std::unique_ptr<robstride::can::Port> port;
   if (!serial_pty.empty()) {
     try {
-      port = std::make_unique<robstride::sim::PtyAdapterPort>(serial_pty);
+      port = std::make_unique<robstride::sim::PtyAdapterPort>(serial_pty, robstride::sim::LineNoise{serial_noise, 1});
     } catch (const std::runtime_error& e) {
       std::cerr << "robstride-sim: --serial-pty " << serial_pty << ": " << e.what() << '\n';
       return 1;

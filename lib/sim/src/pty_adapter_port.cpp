@@ -27,7 +27,8 @@ std::string error_text(int error) {
 
 }  // namespace
 
-PtyAdapterPort::PtyAdapterPort(std::string link) : link_(std::move(link)) {
+PtyAdapterPort::PtyAdapterPort(std::string link, LineNoise noise)
+    : link_(std::move(link)), noise_(noise), random_(noise.seed) {
   master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) {
     throw std::runtime_error(fmt::format("cannot make a pseudo-terminal: {}", error_text(errno)));
@@ -63,10 +64,36 @@ PtyAdapterPort::~PtyAdapterPort() {
   }
 }
 
+bool PtyAdapterPort::write_all(std::span<const std::uint8_t> bytes) const noexcept {
+  return ::write(master_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+}
+
+void PtyAdapterPort::write_noise() noexcept {
+  std::array<std::uint8_t, 12> junk{};
+  const auto length = std::uniform_int_distribution<std::size_t>(1, junk.size())(random_);
+  for (std::size_t k = 0; k < length; ++k) {
+    junk[k] = static_cast<std::uint8_t>(std::uniform_int_distribution<int>(0, 255)(random_));
+  }
+  if (length >= 2 && std::bernoulli_distribution(0.3)(random_)) {
+    junk[length - 2] = 'A';  // a false start: the decoder must not take the real frame after it for its tail
+    junk[length - 1] = 'T';
+  }
+  write_all(std::span<const std::uint8_t>(junk.data(), length));
+  ++noisy_frames_;
+}
+
 can::SendStatus PtyAdapterPort::send(const robstride::protocol::CanFrame& frame) noexcept {
   const can::AtFrameBytes at = can::encode_at_frame(frame);
-  const ssize_t n = ::write(master_, at.bytes.data(), at.size);
-  if (n != static_cast<ssize_t>(at.size)) {
+  const std::span<const std::uint8_t> bytes(at.bytes.data(), at.size);
+  bool written = false;
+  if (noise_.probability > 0 && std::bernoulli_distribution(noise_.probability)(random_)) {
+    write_noise();
+    const std::size_t cut = std::uniform_int_distribution<std::size_t>(1, at.size - 1)(random_);
+    written = write_all(bytes.first(cut)) && write_all(bytes.subspan(cut));
+  } else {
+    written = write_all(bytes);
+  }
+  if (!written) {
     ++stats_.tx_queue_full;  // nobody reads the tty: the adapter drops, as a real one does
     return can::SendStatus::queue_full;
   }

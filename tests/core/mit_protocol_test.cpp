@@ -66,6 +66,18 @@ std::vector<T> all_of(const std::vector<mit::Message>& frames) {
   return out;
 }
 
+// Enables the knee and streams `count` setpoints, `make(sequence)`, one every 10 ms; what the knee was
+// sent before the stream is forgotten.
+template <typename Make>
+void enable_and_stream(rig::Rig& rig, std::uint64_t count, Make make) {
+  REQUIRE(rig.simple(AdminOp::enable, kKnee)->status == AdminStatus::ok);
+  knee_frames(rig);
+  for (std::uint64_t seq = 1; seq <= count; ++seq) {
+    rig.setpoint(kKnee, make(seq));
+    rig.run(10 * kMs);
+  }
+}
+
 core::AdminRequest param_request(AdminOp op, std::uint16_t param, double value = 0) {
   core::AdminRequest r;
   r.op = op;
@@ -96,15 +108,12 @@ TEST_CASE("MIT mode on the MIT protocol: enable, setpoints move the motor, the e
   motors[kKnee].limits.torque = 2.0F;
   rig::Rig rig(motors);
   REQUIRE(rig.ready());
-  REQUIRE(rig.simple(AdminOp::enable, kKnee)->status == AdminStatus::ok);
-  CHECK(rig.bus.motor(kKneeId)->enabled());
-  knee_frames(rig);
-  for (std::uint64_t seq = 1; seq <= 100; ++seq) {
+  enable_and_stream(rig, 100, [](std::uint64_t seq) {
     auto s = rig::mit(1.0F, 40.0F, 2.0F, seq);
     s.torque = 50.0F;  // far past the 2 N·m limit
-    rig.setpoint(kKnee, s);
-    rig.run(10 * kMs);
-  }
+    return s;
+  });
+  CHECK(rig.bus.motor(kKneeId)->enabled());
   CHECK(rig.status(kKnee).applied_sequence == 100);
   CHECK(rig.status(kKnee).position == Approx(1.0).margin(0.05));
   const auto dynamic = all_of<mit::Dynamic>(knee_frames(rig));
@@ -122,12 +131,7 @@ TEST_CASE("position mode on the MIT protocol streams command 10 with the velocit
   rig::Rig rig(motors);
   REQUIRE(rig.ready());
   CHECK(rig.bus.motor(kKneeId)->parameters().get(index::run_mode) == protocol::run_mode::csp);
-  REQUIRE(rig.simple(AdminOp::enable, kKnee)->status == AdminStatus::ok);
-  knee_frames(rig);
-  for (std::uint64_t seq = 1; seq <= 150; ++seq) {
-    rig.setpoint(kKnee, rig::position(0.8F, seq));
-    rig.run(10 * kMs);
-  }
+  enable_and_stream(rig, 150, [](std::uint64_t seq) { return rig::position(0.8F, seq); });
   CHECK(rig.status(kKnee).lifecycle == Lifecycle::enabled);
   CHECK(rig.status(kKnee).position == Approx(0.8).margin(0.05));
   const auto commands = all_of<mit::PositionCommand>(knee_frames(rig));
@@ -142,11 +146,7 @@ TEST_CASE("position mode on the MIT protocol streams command 10 with the velocit
 TEST_CASE("velocity mode on the MIT protocol: command 11, and a timeout sends speed 0") {
   rig::Rig rig(mixed(core::ControlMode::velocity));
   REQUIRE(rig.ready());
-  REQUIRE(rig.simple(AdminOp::enable, kKnee)->status == AdminStatus::ok);
-  for (std::uint64_t seq = 1; seq <= 50; ++seq) {
-    rig.setpoint(kKnee, rig::velocity(2.0F, seq));
-    rig.run(10 * kMs);
-  }
+  enable_and_stream(rig, 50, [](std::uint64_t seq) { return rig::velocity(2.0F, seq); });
   CHECK(rig.status(kKnee).velocity == Approx(2.0).margin(0.3));
   const auto running = all_of<mit::VelocityCommand>(knee_frames(rig));
   REQUIRE_FALSE(running.empty());
@@ -162,12 +162,7 @@ TEST_CASE("velocity mode on the MIT protocol: command 11, and a timeout sends sp
 TEST_CASE("a mode switch on the MIT protocol goes through command 6 and is read back") {
   rig::Rig rig(mixed());
   REQUIRE(rig.ready());
-  REQUIRE(rig.simple(AdminOp::enable, kKnee)->status == AdminStatus::ok);
-  knee_frames(rig);
-  for (std::uint64_t seq = 1; seq <= 30; ++seq) {
-    rig.setpoint(kKnee, rig::velocity(1.0F, seq));
-    rig.run(10 * kMs);
-  }
+  enable_and_stream(rig, 30, [](std::uint64_t seq) { return rig::velocity(1.0F, seq); });
   CHECK(rig.status(kKnee).lifecycle == Lifecycle::enabled);
   CHECK(rig.status(kKnee).run_mode == protocol::run_mode::velocity);
   const auto switches = all_of<mit::SetRunMode>(knee_frames(rig));

@@ -5,20 +5,8 @@
 # timeouts only end a failing run.
 set -euo pipefail
 daemon=$1 ctl=$2 source_dir=$3
-work=$(mktemp -d)
-trap 'kill "${pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; cat "$work/daemon.out" >&2 || true; exit 1; }
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/ctl_test_$$/"
-# A generous --timeout: it only bounds a failing wait (DDS discovery on a loaded CI machine).
-ctl() { "$ctl" --prefix "$prefix" --timeout 20 "$@"; }
-# expect PATTERN ARGS…: runs robstridectl ARGS (exit 0) and greps its whole output (-E).
-expect() {
-  local pattern=$1 out
-  shift
-  out=$(ctl "$@") || fail "robstridectl $* exited $?"
-  grep -Eq "$pattern" <<<"$out" || fail "robstridectl $*: $out"
-}
+source "$source_dir/tests/lib/ctl_daemon.sh"
 
 sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
 "$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &

@@ -6,18 +6,8 @@
 # end a failing run.
 set -euo pipefail
 daemon=$1 ctl=$2 source_dir=$3
-work=$(mktemp -d)
-trap 'kill "${pid:-}" 2>/dev/null || true; rm -rf "$work"' EXIT
-fail() { echo "FAILED: $*" >&2; cat "$work/daemon.out" >&2 || true; exit 1; }
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
 prefix="rt/mit_test_$$/"
-ctl() { "$ctl" --prefix "$prefix" --timeout 20 "$@"; }
-expect() {
-  local pattern=$1 out
-  shift
-  out=$(ctl "$@") || fail "robstridectl $* exited $?: $out"
-  grep -Eq "$pattern" <<<"$out" || fail "robstridectl $*: $out"
-}
+source "$source_dir/tests/lib/ctl_daemon.sh"
 
 cat >"$work/mixed.yaml" <<YAML
 dds:

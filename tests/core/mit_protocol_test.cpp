@@ -78,6 +78,29 @@ void enable_and_stream(rig::Rig& rig, std::uint64_t count, Make make) {
   }
 }
 
+core::AdminRequest set_protocol_request(std::uint8_t motor, protocol::Protocol to) {
+  core::AdminRequest r;
+  r.op = AdminOp::set_protocol;
+  r.motor = motor;
+  r.protocol = to;
+  return r;
+}
+
+// An 11-bit frame from another node on the bus.
+protocol::CanFrame standard_frame(std::uint32_t id, std::array<std::uint8_t, 8> data) {
+  protocol::CanFrame f;
+  f.id = id;
+  f.extended = false;
+  f.data = data;
+  return f;
+}
+
+std::size_t wrong_protocol_events(const rig::Rig& rig, std::uint8_t motor) {
+  return static_cast<std::size_t>(std::count_if(rig.events.begin(), rig.events.end(), [motor](const auto& e) {
+    return e.motor == motor && e.event.reason == core::Reason::wrong_protocol;
+  }));
+}
+
 core::AdminRequest param_request(AdminOp op, std::uint16_t param, double value = 0) {
   core::AdminRequest r;
   r.op = op;
@@ -317,10 +340,7 @@ TEST_CASE("a scan finds motors in both protocols and says which each speaks") {
 TEST_CASE("set-protocol switches a disabled motor at its next power cycle, and says how to come back") {
   rig::Rig rig(mixed());
   REQUIRE(rig.ready());
-  core::AdminRequest to_mit;
-  to_mit.op = AdminOp::set_protocol;
-  to_mit.motor = 0;
-  to_mit.protocol = protocol::Protocol::mit;
+  auto to_mit = set_protocol_request(0, protocol::Protocol::mit);
   REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
   CHECK(rig.request(to_mit)->detail == AdminDetail::motor_enabled);
   REQUIRE(rig.simple(AdminOp::disable, 0)->status == AdminStatus::ok);
@@ -339,20 +359,13 @@ TEST_CASE("set-protocol switches a disabled motor at its next power cycle, and s
 TEST_CASE("a motor that answers in the other protocol is named, not driven") {
   rig::Rig rig(mixed());
   REQUIRE(rig.ready());
-  core::AdminRequest to_mit;
-  to_mit.op = AdminOp::set_protocol;
-  to_mit.motor = 0;
-  to_mit.protocol = protocol::Protocol::mit;
-  REQUIRE(rig.request(to_mit)->status == AdminStatus::ok);
+  REQUIRE(rig.request(set_protocol_request(0, protocol::Protocol::mit))->status == AdminStatus::ok);
   rig.bus.post([](sim::SimBus& b, std::int64_t t) { b.motor(1)->power_cycle(t); });
   rig.events.clear();
   rig.run(500 * kMs);
   CHECK(rig.status(0).lifecycle == Lifecycle::offline);
   CHECK(rig.status(0).answers_other_protocol);
-  const auto named = std::count_if(rig.events.begin(), rig.events.end(), [](const core::BusMotorEvent& e) {
-    return e.motor == 0 && e.event.reason == core::Reason::wrong_protocol;
-  });
-  CHECK(named == 1);  // once, not on every probe
+  CHECK(wrong_protocol_events(rig, 0) == 1);  // once, not on every probe
   const auto it = std::find_if(rig.events.begin(), rig.events.end(), [](const core::BusMotorEvent& e) {
     return e.event.reason == core::Reason::wrong_protocol;
   });
@@ -368,4 +381,49 @@ TEST_CASE("a motor that answers in the other protocol is named, not driven") {
   CHECK(wrong.status(kKnee).lifecycle == Lifecycle::offline);
   CHECK(wrong.status(kKnee).answers_other_protocol);
   CHECK(wrong.status(kKnee).replies == 0);  // its private answers never count as the MIT motor's
+}
+
+TEST_CASE("an 11-bit look-alike of a private motor's answer is taken neither as its read-back nor as its voice") {
+  rig::Rig rig(mixed());
+  REQUIRE(rig.ready());
+  // The hip stops answering reads; another node answers for it, in the MIT protocol, with run_mode 2.
+  rig.bus.post([](sim::SimBus& b, std::int64_t) { b.motor(1)->set_deaf_to_parameters(true); });
+  const auto forged = standard_frame(0x301, {0x05, 0x70, 0, 0, 2, 0, 0, 0});
+  rig.events.clear();
+  auto hip_read = param_request(AdminOp::read_param, protocol::param_index::run_mode);
+  hip_read.motor = 0;
+  rig.on_step = [&rig, &forged] { rig.sniffer->send(forged); };
+  const auto hip = rig.request(hip_read);
+  rig.on_step = {};
+  REQUIRE(hip);
+  CHECK(hip->status == AdminStatus::timeout);
+  CHECK(hip->value != 2.0);
+  CHECK_FALSE(rig.status(0).answers_other_protocol);  // it answers its polls: the look-alike is not its voice
+  CHECK(wrong_protocol_events(rig, 0) == 0);
+}
+
+TEST_CASE("with another 11-bit node on the bus the daemon sends no MIT probe unasked") {
+  rig::Rig rig(mixed());
+  REQUIRE(rig.ready());
+  // Another controller commanding an 11-bit motor (Damiao's position mode, 0x100 | id) at the hip's id:
+  // that motor might read 0x300 | id as a command too. Other ids do not pass the port's filters.
+  REQUIRE(rig.sniffer->send(standard_frame(0x101, {1, 2, 3, 4, 5, 6, 7, 8})) == can::SendStatus::sent);
+  rig.run(kMs);
+  REQUIRE(rig.request(set_protocol_request(0, protocol::Protocol::mit))->status == AdminStatus::ok);
+  rig.bus.post([](sim::SimBus& b, std::int64_t t) { b.motor(1)->power_cycle(t); });
+  knee_frames(rig);
+  std::size_t probes = 0;
+  rig.on_step = [&rig, &probes] {
+    std::array<can::ReceivedFrame, 64> got{};
+    for (std::size_t n = rig.sniffer->receive(got); n > 0; n = rig.sniffer->receive(got)) {
+      probes += static_cast<std::size_t>(
+          std::count_if(got.begin(), got.begin() + static_cast<std::ptrdiff_t>(n),
+                        [](const can::ReceivedFrame& f) { return !f.frame.extended && f.frame.id == 0x301; }));
+    }
+  };
+  rig.run(1000 * kMs);
+  rig.on_step = {};
+  CHECK(rig.status(0).lifecycle == Lifecycle::offline);
+  CHECK(probes == 0);
+  CHECK_FALSE(rig.status(0).answers_other_protocol);
 }

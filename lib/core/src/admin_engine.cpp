@@ -211,7 +211,7 @@ void AdminEngine::start(const AdminRequest& request, std::int64_t now_ns, bool m
       return;
     }
     case AdminOp::set_mode:
-      if (channel.settings().protocol == protocol::Protocol::mit && request.mode == ControlMode::current) {
+      if (channel.settings().protocol == protocol::Protocol::mit && lacks_mit_frame(request)) {
         finish(AdminStatus::rejected, AdminDetail::not_in_mit_protocol);
         return;
       }
@@ -302,6 +302,9 @@ void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::i
   }
   if (kind_ != Kind::frames || !waiting_) {
     return;
+  }
+  if (op_.motor >= channels_.size() || spoken != channels_[op_.motor].settings().protocol) {
+    return;  // a motor answers in its own protocol: a look-alike in the other is another node's
   }
   const AdminStep& step = plan_.steps[cursor_];
   if (!answers(step, can_id, reply)) {

@@ -72,19 +72,6 @@ class Planner {
   std::uint8_t id_;
 };
 
-// What the MIT protocol has no frame for (mit_bridge.hpp): refused before anything is sent.
-bool lacks_mit_frame(const AdminRequest& request) noexcept {
-  switch (request.op) {
-    case AdminOp::version:
-    case AdminOp::set_id:
-      return true;
-    case AdminOp::set_mode:
-      return request.mode == ControlMode::current;
-    default:
-      return false;
-  }
-}
-
 bool needs_disabled_motor(const AdminRequest& request) noexcept {
   switch (request.op) {
     case AdminOp::zero:
@@ -155,6 +142,18 @@ void plan_configure(const MotorSettings& motor, Planner& p) noexcept {
 }
 
 }  // namespace
+
+bool lacks_mit_frame(const AdminRequest& request) noexcept {
+  switch (request.op) {
+    case AdminOp::version:
+    case AdminOp::set_id:
+      return true;
+    case AdminOp::set_mode:
+      return request.mode == ControlMode::current;
+    default:
+      return false;
+  }
+}
 
 void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPlan& plan) noexcept {
   plan.count = 0;

@@ -197,7 +197,10 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
       ++stats_.frames_received;
       window_bits_ += can::frame_bits(frame);
       if (!frame.extended) {
-        stats_.foreign_frames += receive_mit(frame, now_ns) ? 0U : 1U;
+        if (!receive_mit(frame, now_ns)) {
+          ++stats_.foreign_frames;
+          other_standard_node_ = true;
+        }
         continue;
       }
       if (!addressed_to_us(frame)) {
@@ -275,8 +278,8 @@ bool BusLoop::receive_mit_probe_answer(const protocol::CanFrame& frame, std::uin
   if (!reply || !is_mit_scan_answer(*reply)) {
     return false;
   }
-  if (slot != 0 && channels_[slot - 1U].status().lifecycle == Lifecycle::offline) {
-    channels_[slot - 1U].heard_in_other_protocol(protocol::Protocol::mit, now_ns);  // it asked in the MIT protocol
+  if (slot != 0) {
+    channels_[slot - 1U].heard_in_other_protocol(protocol::Protocol::mit, now_ns);
   }
   admin_->on_reply(id, *reply, now_ns, protocol::Protocol::mit);
   return true;
@@ -350,7 +353,9 @@ bool BusLoop::probe_other_protocol(std::size_t motor, std::int64_t now_ns) noexc
   if (channel.settings().protocol == protocol::Protocol::mit) {
     return send_probe(protocol::GetDeviceId{settings_.host_id, id});
   }
-  return send_mit_probe(mit_scan_probe(settings_.host_id, id));
+  // Another node speaks 11-bit frames here (Damiao, Mini-Cheetah firmware): it may read the MIT probe
+  // (0x300 | id) as a command, so the daemon never sends it unasked. An operator's scan still may.
+  return !other_standard_node_ && send_mit_probe(mit_scan_probe(settings_.host_id, id));
 }
 
 void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) noexcept {

@@ -352,7 +352,8 @@ void MotorChannel::take_setpoint(const Setpoint& limited, std::int64_t now_ns) n
 }
 
 void MotorChannel::heard_in_other_protocol(rp::Protocol spoken, std::int64_t now_ns) noexcept {
-  if (!status_.answers_other_protocol) {
+  // Only a motor silent in its own protocol: a frame in the other one while it answers is another node's.
+  if (status_.lifecycle == Lifecycle::offline && !status_.answers_other_protocol) {
     status_.answers_other_protocol = true;
     report(Reason::wrong_protocol, now_ns, static_cast<float>(spoken), static_cast<float>(settings_.protocol));
   }

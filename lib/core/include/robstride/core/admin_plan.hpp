@@ -85,6 +85,10 @@ struct AdminPlan {
 // lifecycle sends. Scans are not planned: see ScanTally.
 void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPlan& plan) noexcept;
 
+// What the MIT protocol has no frame for (mit_bridge.hpp): the version query, set-id, current mode.
+// Refused for an MIT-protocol motor before anything is sent.
+[[nodiscard]] bool lacks_mit_frame(const AdminRequest& request) noexcept;
+
 // The reply predicate: `reply`, from CAN id `from`, is the answer `step` waits for.
 [[nodiscard]] bool answers(const AdminStep& step, std::uint8_t from, const protocol::Message& reply) noexcept;
 

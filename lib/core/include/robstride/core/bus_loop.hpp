@@ -134,7 +134,8 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   bool send_probe(const protocol::Message& message) noexcept override;
   bool send_mit_probe(const protocol::Message& message) noexcept override;
   // Every kOtherProtocolProbeNs an offline motor's slot asks in the other protocol instead (a motor
-  // switched, or configured with the wrong one, is named rather than left offline).
+  // switched, or configured with the wrong one, is named rather than left offline); the MIT probe only
+  // while no other node has sent an 11-bit frame on the bus.
   bool probe_other_protocol(std::size_t motor, std::int64_t now_ns) noexcept;
   void motor_moved(std::size_t motor, std::uint8_t from, std::uint8_t to) noexcept override;
   bool send_frame(const protocol::Message& message, const protocol::Ranges& ranges) noexcept;
@@ -179,6 +180,9 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   std::array<protocol::mit::BridgeState, kMaxMotorsPerBus> bridges_{};
   protocol::mit::BridgeState probe_bridge_;  // for answers to MIT probes of ids with no MIT-protocol channel
   std::array<std::int64_t, kMaxMotorsPerBus> next_other_probe_ns_{};
+  // An 11-bit frame came that none of this bus's motors sent (the port's filters pass those at a
+  // configured motor's id, where another node would also hear the MIT probe).
+  bool other_standard_node_ = false;
   std::array<std::atomic<std::uint8_t>, kMaxMotorsPerBus> current_ids_{};
   std::array<can::ReceivedFrame, 64> received_{};
   BusLoopStats stats_;

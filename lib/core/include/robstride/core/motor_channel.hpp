@@ -98,8 +98,8 @@ class MotorChannel {
   // What this motor's frames may ask for now: the bus loop guards every frame with it.
   [[nodiscard]] FrameEnvelope envelope() const noexcept;
   void count_guarded(GuardOutcome outcome) noexcept;
-  // The motor answered in `spoken`, not in its configured protocol: it cannot be driven, and is
-  // reported once (until it answers properly again).
+  // An offline motor answered in `spoken`, not in its configured protocol: it cannot be driven, and
+  // is reported once (until it answers properly again). Ignored while the motor answers.
   void heard_in_other_protocol(protocol::Protocol spoken, std::int64_t now_ns) noexcept;
   // The position frame moved (set zero, zero_sta, add_offset): the next reply starts a new trusted track.
   void forget_position() noexcept { trust_.forget(); }

@@ -18,17 +18,20 @@ constexpr std::uint8_t kClearFault = robstride_msgs_msg_dds__Request_Constants_O
 constexpr std::uint8_t kSetMode = robstride_msgs_msg_dds__Request_Constants_OP_SET_MODE;
 constexpr std::uint8_t kSetId = robstride_msgs_msg_dds__Request_Constants_OP_SET_ID;
 constexpr std::uint8_t kScan = robstride_msgs_msg_dds__Request_Constants_OP_SCAN;
+constexpr std::uint8_t kSetProtocol = robstride_msgs_msg_dds__Request_Constants_OP_SET_PROTOCOL;
 
 bool allowed(Role role, std::uint8_t op, bool store = false) { return request_refusal(role, op, store).empty(); }
 
 }  // namespace
 
-TEST_CASE("any role may stop everything and read, only an operator may release, zero, store, set an id or scan") {
+TEST_CASE(
+    "any role may stop everything and read, only an operator may release, zero, store, set an id or protocol, or "
+    "scan") {
   for (const Role role : {Role::observer, Role::controller, Role::operator_role}) {
     CHECK(allowed(role, wire::kOpEstop));
     CHECK(allowed(role, kGet));
   }
-  for (const std::uint8_t op : {wire::kOpEstopRelease, kSet, kZero, kSave, kSetId, kScan}) {
+  for (const std::uint8_t op : {wire::kOpEstopRelease, kSet, kZero, kSave, kSetId, kSetProtocol, kScan}) {
     CHECK(allowed(Role::operator_role, op, true));
     CHECK_FALSE(allowed(Role::controller, op));
     CHECK_FALSE(allowed(Role::observer, op));

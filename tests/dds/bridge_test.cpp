@@ -319,6 +319,23 @@ class ThreadRecordingObserver : public dds::BusObserver {
 
 }  // namespace
 
+TEST_CASE("a current-mode setpoint for an MIT-protocol motor is refused with the reason, and nothing moves") {
+  auto knee = ddsrig::motor("knee", 2, protocol::Model::rs03);
+  knee.protocol = protocol::Protocol::mit;
+  ddsrig::Daemon daemon({ddsrig::motor("hip", 1, protocol::Model::rs00), knee});
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "knee"));
+  auto current = ddsrig::setpoint("knee", ControlMode::current);
+  current.current = 3.0F;
+  client.send({current}, 1);
+  CHECK(eventually([&] {
+    return client.saw_event("rejected_command", "current mode: knee speaks the MIT protocol, which has none");
+  }));
+  CHECK(daemon.on_sim([](sim::SimBus& b) { return b.motor(2)->parameters().get(protocol::param_index::run_mode); }) !=
+        protocol::run_mode::current);
+}
+
 TEST_CASE("the observer hears refusals, audits, events, results and snapshots all on one thread") {
   ThreadRecordingObserver observer;
   {

@@ -76,6 +76,7 @@ struct Daemon {
     for (const auto& m : settings.motors) {
       sim::MotorConfig c = sim::default_motor_config(m.spec.model, m.id);
       c.quirks.announce_at_boot = false;
+      c.protocol = m.protocol;
       bus.add_motor(c);
     }
     port = bus.connect("robstrided");

@@ -109,7 +109,7 @@ std::string request_refusal(Role role, std::uint8_t op, bool store) {
   if (role == Role::controller) {
     return fmt::format(
         "role controller may not send {}: only an operator identity may (release, zero, store, "
-        "set-id, parameter writes, scan); ask one (robstridectl --identity OPERATOR ...)",
+        "set-id, set-protocol, parameter writes, scan); ask one (robstridectl --identity OPERATOR ...)",
         what);
   }
   return fmt::format(

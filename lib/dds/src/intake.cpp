@@ -213,6 +213,16 @@ void Intake::handle_command(const msg::Command& command, dds_instance_handle_t w
                     fmt::format("command from client '{}' for {}: {}", client, name, checked.error()));
       continue;
     }
+    // The bus thread drops it too (counted); here the client is told why.
+    if (bus_settings(ref->bus).motors[ref->motor].protocol == protocol::Protocol::mit &&
+        checked.value().mode == core::ControlMode::current) {
+      ++refused_setpoints_;
+      limited_event(EventKind::rejected_command, bus_settings(ref->bus).name, name,
+                    fmt::format("command from client '{}' for {}: current mode: {} speaks the MIT protocol, which "
+                                "has none; send mit, position or velocity setpoints",
+                                client, name, name));
+      continue;
+    }
     inboxes_[ref->bus].post(ref->motor, checked.value());
     ++setpoints_;
   }

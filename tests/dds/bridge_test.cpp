@@ -444,3 +444,18 @@ TEST_CASE("an enable and a disable written back to back end with the motor disab
     CHECK_FALSE(daemon.on_sim([](sim::SimBus& b) { return b.motor(2)->enabled(); }));
   }
 }
+
+TEST_CASE("a start-up configuration that fails is a setup_failed event with why, and the motor stays unconfigured") {
+  auto hip = ddsrig::motor("hip", 1, protocol::Model::rs00);
+  hip.params = {{"mechPos", 1.0}};  // read-only: the write cannot verify
+  ddsrig::Daemon daemon({hip});
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  CHECK(eventually([&] {
+    return client.saw_event("setup_failed", "configure hip: motor error: mechPos (0x7019) read back") &&
+           client.saw_event("setup_failed", "not tried again until a clear-fault, an enable or a reload");
+  }));
+  const auto view = client.latest("hip");
+  REQUIRE(view);
+  CHECK_FALSE(view->configured);
+}

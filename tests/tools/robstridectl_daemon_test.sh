@@ -20,6 +20,8 @@ for motor in shoulder elbow wrist gripper; do
 done
 grep -q '"stale":true' "$work/status.json" && fail "a running daemon's state shows stale: $(cat "$work/status.json")"
 grep -q '"sample_age_ms":' "$work/status.json" || fail "status --json does not give each sample's age"
+python3 -c 'import json, sys; sys.exit(0 if all(isinstance(m["faults"], list) and isinstance(m["warnings"], list) for m in json.load(open(sys.argv[1]))) else 1)' "$work/status.json" ||
+  fail "status --json gives faults or warnings not as an array: $(cat "$work/status.json")"
 expect "^bus sim_arm: state sample [0-9.]+ ms old" status
 expect "shoulder +sim_arm:1 +rs-[0-9]+ +mode mit" list
 
@@ -120,6 +122,7 @@ grep -q "bus sim_arm (sim): load" "$work/watch.out" || fail "watch shows no bus 
 watch_pid=$!
 for _ in $(seq 1 400); do grep -q '"stale":false' "$work/watch.json" && break; sleep 0.05; done
 grep -q '"stale":false' "$work/watch.json" || fail "watch --json never showed fresh state: $(tail -3 "$work/watch.json")"
+grep -q '"faults":\[' "$work/watch.json" || fail "watch --json gives faults not as an array: $(tail -1 "$work/watch.json")"
 kill -STOP "$pid"
 for _ in $(seq 1 400); do grep -q '"stale":true' "$work/watch.json" && break; sleep 0.05; done
 stale_line=$(grep -n '"stale":true' "$work/watch.json" | head -n 1 | cut -d: -f1)

@@ -18,6 +18,7 @@ add_library(robstridectl_commands STATIC
   direct_requester.cpp
   direct_telemetry.cpp
   message_json.cpp
+  motor_table.cpp
   security_commands.cpp
   telemetry_commands.cpp)
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

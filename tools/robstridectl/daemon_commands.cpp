@@ -17,6 +17,7 @@
 #include "decode_command.hpp"
 #include "exit_codes.hpp"
 #include "mode_choices.hpp"
+#include "motor_table.hpp"
 #include "robstride/client/json.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/core/motor_event.hpp"
@@ -51,52 +52,6 @@ int report(const std::optional<ReplyView>& reply, Requester& client, std::ostrea
   }
   out << reply->message << '\n';
   return kExitOk;
-}
-
-std::string faults_text(const MotorView& m) {
-  if (m.fault_bits == 0 && m.fault_word == 0) {
-    return "-";
-  }
-  return rp::fault_names_any_model(static_cast<std::uint8_t>(m.fault_bits), m.fault_word);
-}
-
-std::string age_text(std::int64_t ns) { return ns < 0 ? "never" : fmt::format("{} ms", ns / 1'000'000); }
-
-// Colour on a terminal only (and not with NO_COLOR set): red for states that need a person.
-bool colour_wanted() {
-  return isatty(STDOUT_FILENO) == 1 &&
-         std::getenv("NO_COLOR") == nullptr;  // NOLINT(concurrency-mt-unsafe): robstridectl sets no variables
-}
-
-std::string state_cell(std::optional<core::Lifecycle> state, bool colour) {
-  std::string cell = fmt::format("{:<9}", lifecycle_name(state));
-  // Red: the motor needs a person (a fault, gone from the bus, the e-stop). Yellow: the daemon
-  // acted on its own (the command watchdog). Green: enabled.
-  const bool alarm =
-      state == core::Lifecycle::fault || state == core::Lifecycle::offline || state == core::Lifecycle::estop;
-  const bool acted = state == core::Lifecycle::timeout;
-  if (!colour || (!alarm && !acted && state != core::Lifecycle::enabled)) {
-    return cell;
-  }
-  return fmt::format("{}{}\x1b[0m", alarm ? "\x1b[31m" : acted ? "\x1b[33m" : "\x1b[32m", cell);
-}
-
-void print_table(const std::vector<BusView>& buses, const std::vector<std::string>& only, std::ostream& out) {
-  const bool colour = colour_wanted();
-  out << fmt::format("{:<10} {:<12} {:>3} {:<9} {:<9} {:>9} {:>9} {:>8} {:>6} {:<22} {:>8}\n", "bus", "motor", "id",
-                     "mode", "state", "pos rad", "vel rad/s", "torque", "temp", "faults", "feedback");
-  for (const auto& bus : buses) {
-    for (const auto& m : bus.motors) {
-      const bool wanted = only.empty() || std::find(only.begin(), only.end(), m.name) != only.end() ||
-                          std::find(only.begin(), only.end(), fmt::format("{}:{}", m.bus, m.id)) != only.end();
-      if (!wanted) {
-        continue;
-      }
-      out << fmt::format("{:<10} {:<12} {:>3} {:<9} {} {:>9.3f} {:>9.3f} {:>8.3f} {:>6.1f} {:<22} {:>8}\n", m.bus,
-                         m.name, m.id, mode_name(m.mode), state_cell(m.lifecycle, colour), m.position, m.velocity,
-                         m.torque, m.temperature, faults_text(m), age_text(m.feedback_age_ns));
-    }
-  }
 }
 
 // Motor names asked for that no bus has: said, with the known ones.
@@ -207,7 +162,9 @@ int run_status(DaemonClient& client, const DaemonOptions& options, const std::ve
           bus.bus, static_cast<double>(age) * 1e-9);
     }
   }
-  print_table(buses, motors, out);
+  SetupFailures failures;
+  client.take_events([&failures](const EventView& e) { failures.take(e); });
+  print_motor_table(buses, motors, failures, colour_wanted(), out);
   for (const auto& bus : buses) {
     out << fmt::format("bus {}: state sample {:.1f} ms old\n", bus.bus,
                        static_cast<double>(robstride::client::sample_age_ns(bus.wall_ns)) / 1e6);
@@ -240,6 +197,8 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
   if (!check_known(buses, motors, err)) {
     return kExitMotorError;  // like every command the daemon answers "unknown motor"
   }
+  SetupFailures failures;
+  const bool colour = colour_wanted();
   while (duration_s <= 0 || Clock::now() - start < std::chrono::duration<double>(duration_s)) {
     client.take_state([&](const BusView& view) {
       latest[view.bus] = view;
@@ -276,7 +235,8 @@ int run_watch(DaemonClient& client, const DaemonOptions& options, const std::vec
             "overloaded?)\n",
             fmt::join(stale, ", "), alive ? "" : ", and its liveliness is lost");
       }
-      print_table(buses, motors, out);
+      client.take_events([&failures](const EventView& e) { failures.take(e); });
+      print_motor_table(buses, motors, failures, colour, out);
       for (const auto& bus : buses) {
         if (const auto d = client.diagnostics(bus.bus)) {
           out << fmt::format(

@@ -96,7 +96,8 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
     case AdminDetail::estop_active:
       return "the e-stop is active; release it first";
     case AdminDetail::not_configured:
-      return "the motor's start-up configuration has not been applied (see the daemon's log), or failed";
+      return "the motor's start-up configuration has not been applied, or failed (robstridectl status and its "
+             "setup_failed event say why)";
     case AdminDetail::read_failed:
       return "the motor answered that it cannot read this parameter";
     case AdminDetail::verify_mismatch:
@@ -261,6 +262,8 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
   }
   if (r.retry_in_ms > 0) {
     text += fmt::format("; trying again in {} ms", r.retry_in_ms);
+  } else if (r.op == AdminOp::configure && r.status != AdminStatus::ok && r.status != AdminStatus::progress) {
+    text += "; not tried again until a clear-fault, an enable or a reload of the configuration (fix the cause first)";
   }
   return text;
 }

@@ -184,6 +184,11 @@ void Publisher::take_results(std::size_t b, std::int64_t now_ns) {
       write_reply(it->second.client_id, it->second.request_id, &result, wire::to_wire(result.status),
                   core::describe(result, name));
     }
+    if (result.op == core::AdminOp::configure && result.status != core::AdminStatus::ok &&
+        result.status != core::AdminStatus::progress) {
+      write_event(outbox.settings().name, motor_name(b, result.motor), EventKind::setup_failed,
+                  core::describe(result, motor_name(b, result.motor)));
+    }
     if (result.detail == core::AdminDetail::config_drift) {
       write_event(outbox.settings().name, motor_name(b, result.motor), EventKind::config_drift,
                   core::describe(result, motor_name(b, result.motor)));

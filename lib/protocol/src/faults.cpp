@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "robstride/protocol/faults.hpp"
 
+#include <algorithm>
+
 namespace robstride::protocol {
 
 std::string_view fault_word_bit_name(unsigned bit, Model model) noexcept {
@@ -39,7 +41,24 @@ std::string_view warning_word_bit_name(unsigned bit) noexcept { return bit == 0 
 
 namespace {
 
+bool listed(std::string_view out, std::string_view name) {
+  std::size_t start = 0;
+  while (start <= out.size()) {
+    const std::size_t end = std::min(out.find(", ", start), out.size());
+    if (out.substr(start, end - start) == name) {
+      return true;
+    }
+    start = end + 2;
+  }
+  return false;
+}
+
+// The type-2 bits and the fault word often report the same fault (over-temperature in both): one
+// name per fault, where it first appears.
 void append(std::string& out, std::string_view name) {
+  if (listed(out, name)) {
+    return;
+  }
   if (!out.empty()) {
     out += ", ";
   }

@@ -101,6 +101,30 @@ TEST_CASE("zero needs a disabled motor, then the position reads zero and zero_st
   CHECK(rig.bus.motor(1)->parameters().get(0x7029) == 1);
 }
 
+TEST_CASE("a zero's own position jump is expected: replies in flight across it trip no implausible-feedback fault") {
+  for (const std::int64_t latency_us : {250, 1500, 3000, 4500}) {
+    CAPTURE(latency_us);
+    rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00, 1000)},
+                 [latency_us](sim::MotorConfig& c) { c.quirks.reply_latency_ns = latency_us * 1000; });
+    REQUIRE(rig.ready());
+    REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+    for (std::uint64_t seq = 1; seq <= 300; ++seq) {
+      rig.setpoint(0, rig::mit(1.5F, 20.0F, 1.0F, seq));
+      rig.run(1 * kMs);
+    }
+    REQUIRE(rig.simple(AdminOp::disable, 0)->status == AdminStatus::ok);
+    REQUIRE(rig.status(0).position > 1.0F);
+    const std::uint64_t implausible_before = rig.status(0).implausible_replies;
+    const auto zeroed = rig.simple(AdminOp::zero, 0);
+    REQUIRE(zeroed);
+    CHECK(zeroed->status == AdminStatus::ok);
+    rig.run(200 * kMs);
+    CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
+    CHECK(rig.status(0).position == Approx(0.0).margin(0.05));
+    CHECK(rig.status(0).implausible_replies == implausible_before);
+  }
+}
+
 TEST_CASE("version returns the firmware version") {
   rig::Rig rig;
   REQUIRE(rig.ready());

@@ -92,3 +92,39 @@ TEST_CASE("feedback trust: forget() starts a new track and a new count") {
   CHECK(trust.judge(9.0F, 3.0F, 10 * kMs) == Verdict::dropped);
   CHECK(trust.judge(9.0F, 3.0F, 12 * kMs) == Verdict::fault);
 }
+
+TEST_CASE(
+    "feedback trust: after the daemon's own zero, replies in flight stay on the old track, the jump starts the new") {
+  FeedbackTrust trust = rs03();
+  REQUIRE(trust.judge(2.0F, 2.0F, 0) == Verdict::trusted);
+  trust.expect_jump();
+  CHECK(trust.judge(2.0F, 2.0F, 2 * kMs) == Verdict::trusted);  // sent before the zero, answered after
+  CHECK(trust.judge(2.0F, 2.0F, 4 * kMs) == Verdict::trusted);
+  CHECK(trust.judge(0.0F, 2.0F, 6 * kMs) == Verdict::trusted);  // the zero's own: the new track
+  // Expected once: the next jump is judged as any other.
+  CHECK(trust.judge(2.0F, 0.0F, 8 * kMs) == Verdict::dropped);
+  CHECK(trust.judge(2.0F, 0.0F, 10 * kMs) == Verdict::dropped);
+  CHECK(trust.judge(2.0F, 0.0F, 12 * kMs) == Verdict::fault);
+}
+
+TEST_CASE("feedback trust: an expected jump that never comes is not expected forever") {
+  FeedbackTrust trust = rs03();
+  REQUIRE(trust.judge(2.0F, 2.0F, 0) == Verdict::trusted);
+  trust.expect_jump();
+  std::int64_t t = 0;
+  for (std::uint32_t i = 0; i < FeedbackTrust::kJumpWindowReplies; ++i) {
+    t += 2 * kMs;
+    REQUIRE(trust.judge(2.0F, 2.0F, t) == Verdict::trusted);
+  }
+  CHECK(trust.judge(7.0F, 2.0F, t + 2 * kMs) == Verdict::dropped);
+}
+
+TEST_CASE("feedback trust: a forged reply in a zero's window starts a track the real replies then fault") {
+  FeedbackTrust trust = rs03();
+  REQUIRE(trust.judge(2.0F, 2.0F, 0) == Verdict::trusted);
+  trust.expect_jump();
+  REQUIRE(trust.judge(9.0F, 2.0F, 1 * kMs) == Verdict::trusted);  // the forger's, taken as the zero's
+  CHECK(trust.judge(0.0F, 9.0F, 2 * kMs) == Verdict::dropped);
+  CHECK(trust.judge(0.0F, 9.0F, 4 * kMs) == Verdict::dropped);
+  CHECK(trust.judge(0.0F, 9.0F, 6 * kMs) == Verdict::fault);
+}

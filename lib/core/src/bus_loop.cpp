@@ -363,7 +363,7 @@ void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) 
   const GuardedFrame guarded = guard_frame(message, channel.envelope());
   channel.count_guarded(guarded.outcome);
   if (moves_position_frame(guarded.frame)) {
-    channel.forget_position();
+    channel.expect_position_jump();
   }
   if (channel.settings().protocol == protocol::Protocol::mit) {
     send_mit(motor, guarded.frame);

@@ -20,7 +20,18 @@ bool FeedbackTrust::reachable(float position, float last, std::int64_t now_ns) c
 }
 
 FeedbackTrust::Verdict FeedbackTrust::judge(float position, float last, std::int64_t now_ns) noexcept {
+  const bool expected_jump = jump_window_ > 0;
+  if (expected_jump) {
+    --jump_window_;
+  }
   if (!reachable(position, last, now_ns)) {
+    if (expected_jump && std::isfinite(position)) {
+      jump_window_ = 0;
+      in_a_row_ = 0;
+      trusted_ = true;
+      trusted_ns_ = now_ns;
+      return Verdict::trusted;
+    }
     if (++in_a_row_ < kFaultAfter) {
       return Verdict::dropped;
     }

@@ -12,6 +12,9 @@ class FeedbackTrust {
  public:
   static constexpr std::uint32_t kFaultAfter = 3;
   static constexpr float kSlackRad = 0.05F;  // encoder quantisation and timestamp jitter
+  // Replies after a frame move that may still be on the old track: those in flight when it was sent,
+  // at the slowest reply latency and fastest rate the daemon runs.
+  static constexpr std::uint32_t kJumpWindowReplies = 32;
 
   enum class Verdict : std::uint8_t { trusted, dropped, fault };
 
@@ -27,6 +30,11 @@ class FeedbackTrust {
     trusted_ = false;
     in_a_row_ = 0;
   }
+  // The daemon itself moved the position frame (a zero, zero_sta, add_offset). Replies still in
+  // flight report the old frame and stay on the track; the first one off it starts the new track,
+  // once, within the next kJumpWindowReplies replies. A forged reply in that window can only start
+  // a track the motor's next real replies then contradict: a fault, not a move.
+  void expect_jump() noexcept { jump_window_ = kJumpWindowReplies; }
   [[nodiscard]] bool trusted() const noexcept { return trusted_; }
 
  private:
@@ -38,6 +46,7 @@ class FeedbackTrust {
   bool trusted_ = false;
   std::int64_t trusted_ns_ = 0;
   std::uint32_t in_a_row_ = 0;
+  std::uint32_t jump_window_ = 0;
 };
 
 }  // namespace robstride::core

@@ -101,8 +101,8 @@ class MotorChannel {
   // An offline motor answered in `spoken`, not in its configured protocol: it cannot be driven, and
   // is reported once (until it answers properly again). Ignored while the motor answers.
   void heard_in_other_protocol(protocol::Protocol spoken, std::int64_t now_ns) noexcept;
-  // The position frame moved (set zero, zero_sta, add_offset): the next reply starts a new trusted track.
-  void forget_position() noexcept { trust_.forget(); }
+  // The daemon moved the position frame (set zero, zero_sta, add_offset): the jump it causes is expected.
+  void expect_position_jump() noexcept { trust_.expect_jump(); }
 
   EnableRefusal request_enable() noexcept;
   void request_disable() noexcept;

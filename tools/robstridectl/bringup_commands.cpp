@@ -11,6 +11,8 @@
 #include <chrono>
 #include <ctime>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <thread>
@@ -55,6 +57,8 @@ std::optional<ReplyView> ask_simple(Requester& client, core::AdminOp op, const s
   dds::set_text(r.motor, motor);
   return client.ask(r);
 }
+
+constexpr int kDumpAttempts = 3;
 
 int failed(const std::optional<ReplyView>& reply, Requester& client, std::ostream& err) {
   err << "robstridectl: " << (reply ? reply->message : client.unreachable_message()) << '\n';
@@ -297,16 +301,44 @@ std::string text_of(const YAML::Node& root, const char* key) {
 
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err) {
-  const auto version = ask_simple(client, core::AdminOp::version, motor);
-  // A motor on the MIT protocol has no version query: its dump says so and goes on.
-  const bool no_version = version && version->status == core::AdminStatus::rejected &&
-                          version->message.find("MIT protocol") != std::string::npos;
-  if (!no_version && (!version || !version->ok())) {
+  // A slow or busy bus loses single answers: each read is asked up to kDumpAttempts times before
+  // the dump leaves it out, so one lost answer does not cost the whole dump.
+  const auto ask_again = [&client, &err, &motor](const char* what,
+                                                 const std::function<std::optional<ReplyView>()>& ask) {
+    std::optional<ReplyView> reply;
+    for (int attempt = 1; attempt <= kDumpAttempts; ++attempt) {
+      reply = ask();
+      if (reply && reply->status != core::AdminStatus::timeout) {
+        break;
+      }
+      if (attempt < kDumpAttempts) {
+        err << fmt::format("robstridectl: {} of {}: {}; asking again ({} of {})\n", what, motor,
+                           reply ? reply->message : client.unreachable_message(), attempt + 1, kDumpAttempts);
+      }
+    }
+    return reply;
+  };
+  const auto version = ask_again("version", [&] { return ask_simple(client, core::AdminOp::version, motor); });
+  if (!version) {
     return failed(version, client, err);
   }
-  const std::string firmware = no_version ? std::string("unknown (MIT protocol)")
-                                          : fmt::format("{}.{}.{}.{}", version->version[0], version->version[1],
-                                                        version->version[2], version->version[3]);
+  // A motor on the MIT protocol has no version query: its dump says so and goes on.
+  const bool no_version =
+      version->status == core::AdminStatus::rejected && version->message.find("MIT protocol") != std::string::npos;
+  if (!no_version && !version->ok() && version->status != core::AdminStatus::timeout) {
+    return failed(version, client, err);
+  }
+  std::map<std::string, std::string> left_out;  // parameter: why
+  std::string firmware;
+  if (no_version) {
+    firmware = "unknown (MIT protocol)";
+  } else if (version->ok()) {
+    firmware =
+        fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2], version->version[3]);
+  } else {
+    firmware = fmt::format("unknown (no answer in {} attempts)", kDumpAttempts);
+    left_out["firmware"] = version->message;
+  }
   const MotorIdentity who = client.identify(motor).value_or(MotorIdentity{motor, motor, 0, ""});
   YAML::Emitter yaml;
   yaml.SetFloatPrecision(7);  // what a 32-bit float holds, so 0.17 reads 0.17
@@ -321,30 +353,56 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
     if (!in_backup(p)) {
       continue;
     }
-    const auto reply = ask_param(client, core::AdminOp::read_param, motor, p.index, 0, false);
+    const std::string name(p.name);
+    const auto reply =
+        ask_again(name.c_str(), [&] { return ask_param(client, core::AdminOp::read_param, motor, p.index, 0, false); });
     if (!reply) {
-      return failed(reply, client, err);
+      return failed(reply, client, err);  // the daemon itself went away: nothing more will answer
+    }
+    if (reply->status == core::AdminStatus::timeout) {
+      left_out[name] = reply->message;
+      continue;
     }
     if (!reply->ok()) {
       err << fmt::format("robstridectl: {} skipped: {}\n", p.name, reply->message);  // e.g. a CyberGear-only one
       continue;
     }
     // Every parameter is at most a 32-bit float on the wire: print it at that precision.
-    yaml << YAML::Key << std::string(p.name) << YAML::Value << static_cast<float>(reply->value);
+    yaml << YAML::Key << name << YAML::Value << static_cast<float>(reply->value);
     ++written;
   }
-  yaml << YAML::EndMap << YAML::EndMap;
+  yaml << YAML::EndMap;
+  if (!left_out.empty()) {
+    // In the file too, so that whoever loads it later knows it is not the whole motor.
+    yaml << YAML::Key << "not_read" << YAML::Value << YAML::BeginMap;
+    for (const auto& [name, why] : left_out) {
+      yaml << YAML::Key << name << YAML::Value << why;
+    }
+    yaml << YAML::EndMap;
+  }
+  yaml << YAML::EndMap;
   if (file.empty()) {
     out << yaml.c_str() << '\n';
+  } else {
+    std::ofstream f(file);
+    if (!(f << yaml.c_str() << '\n')) {
+      err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
+      return kExitUsage;
+    }
+    out << fmt::format("{} parameters of {} ({}, {}) written to {}\n", written, who.name, who.where, who.model, file);
+  }
+  if (left_out.empty()) {
     return kExitOk;
   }
-  std::ofstream f(file);
-  if (!(f << yaml.c_str() << '\n')) {
-    err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
-    return kExitUsage;
+  std::vector<std::string> names;
+  for (const auto& entry : left_out) {
+    names.push_back(entry.first);
   }
-  out << fmt::format("{} parameters of {} ({}, {}) written to {}\n", written, who.name, who.where, who.model, file);
-  return kExitOk;
+  err << fmt::format(
+      "robstridectl: param dump {}: incomplete: no answer for {} in {} attempts each; the dump lists them under "
+      "not_read. Check the bus (robstridectl diagnostics) and dump again\n",
+      motor, fmt::join(names, ", "), kDumpAttempts);
+  return kExitMotorError;
 }
 
 int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, bool force,

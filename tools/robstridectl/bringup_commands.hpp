@@ -24,7 +24,9 @@ int run_move(DaemonClient& client, const MoveOptions& options, std::ostream& out
 int run_record(DaemonClient& client, const std::vector<std::string>& motors, const std::string& file, double duration_s,
                std::ostream& out, std::ostream& err);
 // Every writable parameter of MOTOR (that the daemon does not own) to YAML: a backup, with the
-// motor's name, BUS:ID, model and firmware and the date.
+// motor's name, BUS:ID, model and firmware and the date. Each read that times out is asked again,
+// up to three times; what still gets no answer is left out, listed under not_read, and the exit
+// code is then 1.
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err);
 // Writes (and reads back) every parameter of a dump file; --store saves to flash at the end. A dump

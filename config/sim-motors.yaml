@@ -29,6 +29,9 @@ motors:
       reply_latency_us: 250
     physics:              # defaults scale with the model
       load_torque: 0.0    # N·m, a constant external load such as gravity
+      # coulomb_friction: 0.05    # N·m; also inertia, viscous_damping, winding_resistance,
+      #                           # thermal_resistance, thermal_capacity, ambient_temperature
+      # hard_stops: [-1.5, 1.5]   # rad: the joint's travel ends there (default: a free rotor)
     wire_faults: {drop: 0.0}   # faults on the frames this motor sends (keys as above)
     faults: []            # e.g. - {at: 5.0, inject: over_temperature}
                           #      - {at: 8.0, action: silent, duration: 2.0}

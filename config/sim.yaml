@@ -34,4 +34,5 @@ buses:
         mode: current
         limits: {current: 5}
         sim:
-          physics: {load_torque: 0.2}
+          # A gripper's jaw: its load pushes it to the end of its travel, where it rests.
+          physics: {load_torque: 0.2, coulomb_friction: 0.1, hard_stops: [-0.2, 1.2]}

@@ -25,7 +25,7 @@ motors:
   - id: 3
     model: RS06
     quirks: {save_replies_with_type0: true, reply_latency_us: 400}
-    physics: {load_torque: -1.5}
+    physics: {load_torque: -1.5, coulomb_friction: 0.2, hard_stops: [-1, 2.5]}
     ranges: {velocity: 20}
     wire_faults: {duplicate: 0.5}
     faults:
@@ -42,6 +42,9 @@ motors:
   CHECK(m.quirks.save_replies_with_type0);
   CHECK(m.quirks.reply_latency_ns == 400'000);
   CHECK(m.physics.load_torque == -1.5);
+  CHECK(m.physics.coulomb_friction == 0.2);
+  CHECK(m.physics.hard_stop_min == -1.0);
+  CHECK(m.physics.hard_stop_max == 2.5);
   CHECK(m.spec.ranges.velocity_max == 20.0F);
   CHECK(m.spec.ranges.torque_max == 36.0F);
   REQUIRE(setup.motor_wire.size() == 1);
@@ -90,6 +93,12 @@ TEST_CASE("mistakes name file, line, column and key, and say what was expected")
   CHECK_THROWS_WITH(parse_sim_setup("motors: [\n", "m.yaml"), Catch::Contains("not valid YAML"));
   CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: one, model: rs-00}\n", "m.yaml"),
                     Catch::Contains("expected a motor id"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-00, physics: {hard_stops: [1, 2]}}\n", "m.yaml"),
+                    Catch::Contains("motors[0].physics.hard_stops") && Catch::Contains("MIN below 0"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-00, physics: {hard_stops: 1}}\n", "m.yaml"),
+                    Catch::Contains("expected [MIN, MAX] in rad"));
+  CHECK_THROWS_WITH(parse_sim_setup("motors:\n  - {id: 1, model: rs-00, physics: {coulomb_friction: -1}}\n", "m.yaml"),
+                    Catch::Contains("must not be negative"));
 }
 
 TEST_CASE("scheduled faults from the configuration fire at their times") {

@@ -77,7 +77,7 @@ grep -q "stopped 4 of 4 motor(s)" "$work/run" || { cat "$work/run"; fail "not ev
 
 # A configured motor that never answers (silent in the sim) is offline at the stop: reported as
 # such, and the stop still exits 0 (its own canTimeout stops it); the others are confirmed.
-sed 's/^          physics: {load_torque: 0.2}$/&\n          faults: [{at: 0.0, action: silent}]/' "$source_dir/config/sim.yaml" >"$work/silent.yaml"
+sed 's/^          physics: {load_torque: 0.2, .*}$/&\n          faults: [{at: 0.0, action: silent}]/' "$source_dir/config/sim.yaml" >"$work/silent.yaml"
 grep -q "action: silent" "$work/silent.yaml" || fail "config/sim.yaml changed: the gripper's sim block was not found"
 "$daemon" --config "$work/silent.yaml" >"$work/silent.run" 2>&1 &
 pid=$!

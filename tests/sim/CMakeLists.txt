@@ -2,6 +2,7 @@
 robstride_add_test_binary(sim_tests LABEL threads
   SOURCES
     motor_control_test.cpp
+    physics_test.cpp
     motor_faults_test.cpp
     motor_mit_test.cpp
     motor_protocol_test.cpp

@@ -68,7 +68,7 @@ void read_quirks(const YamlReader& r, const YAML::Node& node, const std::string&
 void read_physics(const YamlReader& r, const YAML::Node& node, const std::string& path, sim::PhysicsParams& p) {
   r.only_keys(node, path,
               {"inertia", "viscous_damping", "coulomb_friction", "winding_resistance", "thermal_resistance",
-               "thermal_capacity", "ambient_temperature", "load_torque"});
+               "thermal_capacity", "ambient_temperature", "load_torque", "hard_stops"});
   p.inertia = r.number(node, "inertia", path, p.inertia);
   p.viscous_damping = r.number(node, "viscous_damping", path, p.viscous_damping);
   p.coulomb_friction = r.number(node, "coulomb_friction", path, p.coulomb_friction);
@@ -79,6 +79,22 @@ void read_physics(const YamlReader& r, const YAML::Node& node, const std::string
   p.load_torque = r.number(node, "load_torque", path, p.load_torque);
   if (p.inertia <= 0 || p.thermal_capacity <= 0 || p.thermal_resistance <= 0) {
     r.fail(node, path, "inertia, thermal_capacity and thermal_resistance must be positive");
+  }
+  if (p.coulomb_friction < 0 || p.viscous_damping < 0) {
+    r.fail(node, path, "coulomb_friction and viscous_damping must not be negative");
+  }
+  if (const YAML::Node stops = node["hard_stops"]) {
+    const std::string stops_path = path + ".hard_stops";
+    if (!stops.IsSequence() || stops.size() != 2) {
+      r.fail(stops, stops_path, "expected [MIN, MAX] in rad, the joint's travel");
+    }
+    p.hard_stop_min = r.value<double>(stops[0], stops_path, "a number of radians");
+    p.hard_stop_max = r.value<double>(stops[1], stops_path, "a number of radians");
+    if (!(p.hard_stop_min < 0 && p.hard_stop_max > 0)) {
+      r.fail(stops, stops_path,
+             fmt::format("[{}, {}] must hold the joint's start at 0: MIN below 0, MAX above it", p.hard_stop_min,
+                         p.hard_stop_max));
+    }
   }
 }
 

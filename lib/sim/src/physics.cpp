@@ -35,14 +35,23 @@ void Physics::step(double torque_demand) noexcept {
   }
   const double acceleration = (driving + friction) / p.inertia;
   const double new_velocity = state_.velocity + acceleration * kDt;
-  // Kinetic friction stops the rotor; it does not push it back through zero.
-  if (friction != 0 && state_.velocity != 0 && (new_velocity * state_.velocity < 0) &&
-      std::fabs(driving) <= p.coulomb_friction) {
+  const bool held = std::fabs(state_.velocity) <= kStiction && std::fabs(driving) <= p.coulomb_friction;
+  // Kinetic friction stops the rotor; it does not push it back through zero. Static friction holds
+  // it: no creep at a speed below stiction.
+  if (held || (friction != 0 && state_.velocity != 0 && (new_velocity * state_.velocity < 0) &&
+               std::fabs(driving) <= p.coulomb_friction)) {
     state_.velocity = 0;
   } else {
     state_.velocity = new_velocity;
   }
   state_.position += state_.velocity * kDt;  // semi-implicit Euler
+  if (state_.position <= p.hard_stop_min) {
+    state_.position = p.hard_stop_min;
+    state_.velocity = std::max(state_.velocity, 0.0);
+  } else if (state_.position >= p.hard_stop_max) {
+    state_.position = p.hard_stop_max;
+    state_.velocity = std::min(state_.velocity, 0.0);
+  }
   state_.torque = torque;
   state_.current = torque / p.torque_constant;
   const double heating = state_.current * state_.current * p.winding_resistance;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 namespace robstride::sim {
 
@@ -17,6 +18,10 @@ struct PhysicsParams {
   double thermal_capacity = 60.0;     // J/K
   double ambient_temperature = 25.0;  // °C
   double load_torque = 0.0;           // N·m, a constant external load (gravity on a joint)
+  // rad, mechanical: the joint's travel ends at hard stops (a free rotor has none). A stop takes the
+  // rotor's speed and holds it against whatever pushes it further.
+  double hard_stop_min = -std::numeric_limits<double>::infinity();
+  double hard_stop_max = std::numeric_limits<double>::infinity();
 };
 
 struct PhysicsState {

@@ -43,4 +43,16 @@ source "$(dirname "$0")/../lib/complete_words.sh"
   fail "param set … --ve<TAB>: $(complete_words robstridectl param set shoulder limit_spd 1 --ve)"
 [[ $(complete_words robstridectl --dom) == --domain ]] || fail "robstridectl --dom<TAB>"
 [[ $(complete_words robstridectl ma) != *man* ]] || fail "the hidden man command completes"
+# Values: modes, models, parameter names, and nothing but a file after -o.
+[[ $(complete_words robstridectl set-mode shoulder p) == position ]] ||
+  fail "set-mode shoulder p<TAB>: $(complete_words robstridectl set-mode shoulder p)"
+[[ $(complete_words robstridectl move shoulder --mode d) == damp ]] || fail "move --mode d<TAB>"
+[[ $(complete_words robstridectl --model el) == el-05 ]] || fail "--model el<TAB>: $(complete_words robstridectl --model el)"
+[[ $(complete_words robstridectl decode --model cy) == cybergear ]] || fail "decode --model cy<TAB>"
+[[ $(complete_words robstridectl param set shoulder limit_s) == limit_spd ]] ||
+  fail "param set shoulder limit_s<TAB>: $(complete_words robstridectl param set shoulder limit_s)"
+[[ $(complete_words robstridectl param set shoulder --type f32 loc_k) == loc_kp ]] ||
+  fail "an option's value is no positional: $(complete_words robstridectl param set shoulder --type f32 loc_k)"
+[[ $(complete_words robstridectl param dump shoulder -o s) != *status* ]] || fail "-o s<TAB> offers commands"
+[[ $(complete_words robstridectl --direct s) != *status* ]] || fail "--direct s<TAB> offers commands"
 echo "cli docs: man pages of ${#pages[@]} programs with EXAMPLES and FILES of installed paths, and bash completion of commands and options"

@@ -52,6 +52,14 @@ offered=$(complete_words robstridectl --domain "$domain" --prefix "$prefix" enab
 [[ $offered == *shoulder* ]] || fail "enable s<TAB> on the typed domain and prefix offers: '$offered'"
 [[ $(complete_words robstridectl --domain 0 --prefix "$prefix" enable s) != *shoulder* ]] ||
   fail "completion on domain 0 offered the motors of domain $domain"
+# Each place on the line offers its own: the motor first, then the parameter; a motor is a CAN id
+# with --direct, so no daemon names are offered there.
+offered=$(complete_words robstridectl --domain "$domain" --prefix "$prefix" param get s)
+[[ $offered == *shoulder* ]] || fail "param get s<TAB> offers: '$offered'"
+offered=$(complete_words robstridectl --domain "$domain" --prefix "$prefix" param get shoulder s)
+[[ $offered == *spd_kp* && $offered != *shoulder* ]] || fail "param get shoulder s<TAB> offers: '$offered'"
+offered=$(complete_words robstridectl --domain "$domain" --prefix "$prefix" --direct vcan0 enable s)
+[[ $offered != *shoulder* ]] || fail "--direct vcan0 enable s<TAB> offers the daemon's motors: '$offered'"
 kill -TERM "$pid"
 wait "$pid" || fail "the daemon exited $? after SIGTERM"
 offered=$(complete_words robstridectl --domain "$domain" --prefix "$prefix" enable s)

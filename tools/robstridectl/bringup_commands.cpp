@@ -395,6 +395,7 @@ int run_param_dump(Requester& client, const std::string& motor, const std::strin
     return kExitOk;
   }
   std::vector<std::string> names;
+  names.reserve(left_out.size());
   for (const auto& entry : left_out) {
     names.push_back(entry.first);
   }

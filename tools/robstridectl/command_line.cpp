@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <iostream>
 #include <stdexcept>
@@ -17,6 +18,8 @@
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/dds/domain.hpp"
+#include "robstride/protocol/models.hpp"
+#include "robstride/protocol/parameters.hpp"
 #include "robstride/security/identity.hpp"
 #include "robstride/version.hpp"
 
@@ -488,7 +491,21 @@ void add_generated_docs(CLI::App& app, CommandLine& c) {
       app.add_subcommand("completion", "Print a shell completion script (robstridectl completion bash)")->group("");
   completion->add_option("shell", c.shell, "bash")->required()->check(CLI::IsMember({"bash"}));
   offline(completion, c, "completion", [&app] {
-    std::cout << robstride::cli_docs::bash_completion(app, "robstridectl", kCompletionMotorLister, kCompletionHelpers);
+    std::string models(robstride::protocol::model_name_list());
+    models.erase(std::remove(models.begin(), models.end(), ','), models.end());
+    std::string params;
+    for (const auto& p : robstride::protocol::parameter_table()) {
+      params += fmt::format("{}{}", params.empty() ? "" : " ", p.name);
+    }
+    robstride::cli_docs::CompletionSources sources;
+    sources.motor_lister = kCompletionMotorLister;
+    sources.helpers = kCompletionHelpers;
+    sources.values = {{"--model", models},
+                      {"--direct", std::string(kCompletionInterfaceLister)},
+                      {"--channel", std::string(kCompletionInterfaceLister)},
+                      {"param", params}};
+    sources.no_motor_names_with = {"--direct"};
+    std::cout << robstride::cli_docs::bash_completion(app, "robstridectl", sources);
     return kExitOk;
   });
 }

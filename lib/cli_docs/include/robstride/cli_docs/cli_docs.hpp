@@ -2,9 +2,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace robstride::cli_docs {
 
@@ -34,10 +36,22 @@ std::string man_page(const CLI::App& app, std::string_view name, int section, st
 void add_man_page_flag(CLI::App& app, std::string_view name, int section, std::string_view version,
                        const ManPageText& text);
 
-// A bash completion script for `app`: subcommands, options and their fixed choices. Where
-// `motor_lister` is not empty, words that name motors complete from its output (one per line).
-// `helpers`: shell text put before the completion function (functions the lister calls).
-std::string bash_completion(const CLI::App& app, std::string_view name, std::string_view motor_lister = {},
-                            std::string_view helpers = {});
+// Where the completion finds values beyond an option's fixed choices.
+struct CompletionSources {
+  // Words that name motors (positionals "motor" and "motors") complete from this shell command's
+  // output, one per line; nothing when empty.
+  std::string_view motor_lister;
+  // Shell text put before the completion function (the functions the listers call).
+  std::string_view helpers;
+  // An option ("--direct") or positional ("param") → shell words to offer; may hold $(command).
+  std::map<std::string, std::string> values;
+  // While one of these options is on the line, motors are not named by the daemon's motor names
+  // (--direct: a motor is a CAN id), so the motor lister is not asked.
+  std::vector<std::string> no_motor_names_with;
+};
+
+// A bash completion script for `app`: subcommands, options, their fixed choices and values, and
+// each positional's choices by its place on the line.
+std::string bash_completion(const CLI::App& app, std::string_view name, const CompletionSources& sources = {});
 
 }  // namespace robstride::cli_docs

@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Everything but main(), so the tests drive the same code the daemon runs.
-add_library(robstrided_service STATIC buses.cpp bus_monitor.cpp command_line.cpp config_reload.cpp fleet_status.cpp
+add_library(robstrided_service STATIC buses.cpp bus_monitor.cpp flap_watch.cpp command_line.cpp config_reload.cpp fleet_status.cpp
   logging.cpp service_notifier.cpp service_supervisor.cpp startup.cpp)
 target_include_directories(robstrided_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstrided_service

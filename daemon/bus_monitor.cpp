@@ -19,7 +19,51 @@ BusMonitor::BusMonitor(std::vector<const core::BusSettings*> buses, spdlog::logg
       stats_period_ns_(stats_period_ns),
       next_stats_ns_(buses_.size(), 0),
       fleet_(fleet),
-      offline_(buses_.size()) {}
+      offline_(buses_.size()),
+      overruns_(buses_.size()) {
+  flaps_.reserve(buses_.size());
+  for (std::size_t bus = 0; bus < buses_.size(); ++bus) {
+    flaps_.emplace_back(core::kMaxMotorsPerBus);  // the settings' motors may be filled in later
+  }
+}
+
+std::uint64_t BusMonitor::recent_overruns(std::size_t bus) const {
+  const Overruns& o = overruns_.at(bus);
+  return o.now - o.earlier;
+}
+
+std::string BusMonitor::offline_cause(std::size_t bus, std::uint64_t overruns) const {
+  const core::BusSettings& settings = *buses_.at(bus);
+  if (overruns > 0) {
+    return fmt::format(
+        "the bus thread overran {} schedule periods meanwhile: the host is too busy to run this bus on time, which "
+        "makes motors look offline; that is the likely cause, not the adapter or the wiring (give robstrided its "
+        "CPU: realtime.priority and realtime.cpus in the configuration, a quieter host)",
+        overruns);
+  }
+  if (settings.interface == "sim") {
+    return "on this simulated bus that means the host was too busy to run the simulator (the statistics line's "
+           "period error shows how late the bus thread ran)";
+  }
+  return fmt::format(
+      "look at what they share: the CAN adapter, the bus wiring and termination, the motors' common power "
+      "(robstridectl bus-check {})",
+      settings.interface);
+}
+
+void BusMonitor::flush_flaps(std::size_t bus, std::int64_t now_ns) {
+  for (const FlapWatch::Summary& f : flaps_.at(bus).ended(now_ns, overruns_.at(bus).now)) {
+    const std::string cause =
+        f.overruns > 0 || buses_[bus]->interface == "sim"
+            ? offline_cause(bus, f.overruns)
+            : fmt::format(
+                  "a motor that comes and goes: its connector, the bus wiring and termination, its power "
+                  "(robstridectl bus-check {})",
+                  buses_[bus]->interface);
+    log_.warn("{}: {} offline/online changes within {} s ({} of those lines held back); {}", motor_label(bus, f.motor),
+              f.changes, f.window_ns / 1'000'000'000, f.held_back, cause);
+  }
+}
 
 std::string BusMonitor::motor_label(std::size_t bus, std::size_t motor) const {
   const auto& m = buses_.at(bus)->motors.at(motor);
@@ -60,14 +104,7 @@ void BusMonitor::track_offline(std::size_t bus, const core::BusMotorEvent& e) {
     return;
   }
   streak.said = true;
-  const std::string cause =
-      settings.interface == "sim"
-          ? "on this simulated bus that means the host was too busy to run the simulator (the statistics line's "
-            "period error shows how late the bus thread ran)"
-          : fmt::format(
-                "look at what they share: the CAN adapter, the bus wiring and termination, the motors' "
-                "common power (robstridectl bus-check {})",
-                settings.interface);
+  const std::string cause = offline_cause(bus, recent_overruns(bus));
   log_.log(spdlog::level::warn,
            fmt::format("bus {} ({}): all {} motors went offline within {} ms of each other: one cause, not {} "
                        "motors; {}",
@@ -77,6 +114,11 @@ void BusMonitor::track_offline(std::size_t bus, const core::BusMotorEvent& e) {
 
 void BusMonitor::on_event(std::size_t bus, const core::BusMotorEvent& e) {
   track_offline(bus, e);
+  flush_flaps(bus, e.event.time_ns);
+  const bool comes_or_goes = e.event.to == core::Lifecycle::offline || e.event.from == core::Lifecycle::offline;
+  if (comes_or_goes && !flaps_.at(bus).on_change(e.motor, e.event.time_ns, overruns_.at(bus).now)) {
+    return;  // held back: said once, summed up, when its window ends
+  }
   const bool bad = e.event.to == core::Lifecycle::fault || e.event.to == core::Lifecycle::timeout ||
                    e.event.to == core::Lifecycle::offline || e.event.to == core::Lifecycle::estop ||
                    e.event.reason == core::Reason::mode_switch_failed ||
@@ -125,6 +167,14 @@ void BusMonitor::on_refused(const std::string& what) { log_limited(spdlog::level
 void BusMonitor::on_audit(const std::string& what) { log_.info("audit: {}", what); }
 
 void BusMonitor::on_snapshot(std::size_t bus, const core::BusSnapshot& s) {
+  Overruns& o = overruns_.at(bus);
+  o.now = s.stats.overruns;
+  if (s.time_ns - o.rolled_ns >= kOverrunsWindowNs) {
+    o.earlier = o.at_roll;
+    o.at_roll = o.now;
+    o.rolled_ns = s.time_ns;
+  }
+  flush_flaps(bus, s.time_ns);
   const BusCounts counts = count_motors(s);
   if (fleet_ != nullptr) {
     fleet_->update(bus, counts);

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "flap_watch.hpp"
 #include "fleet_status.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/dds/bridge.hpp"
@@ -20,8 +21,9 @@ namespace robstrided {
 // The daemon's log of what the buses report, as the DDS bridge hands it on:
 // state changes, admin results, port events, refused client input, and a
 // statistics line per bus every `stats_period_ns`. Rate-limited: at most 20
-// lines a second, with the number held back said on the next line. The bridge calls it from
-// its publisher thread only.
+// lines a second, with the number held back said on the next line; a motor that keeps going
+// offline and coming back is a few lines and one summary per window (FlapWatch), naming the
+// bus thread's overruns when there were some. The bridge calls it from its publisher thread only.
 class BusMonitor : public robstride::dds::BusObserver {
  public:
   // `fleet`, when given, gets each bus's motor counts from every snapshot.
@@ -43,9 +45,24 @@ class BusMonitor : public robstride::dds::BusObserver {
   [[nodiscard]] std::string motor_label(std::size_t bus, std::size_t motor) const;
   // Says once when every motor of a bus went offline within kTogetherNs: what they share failed.
   void track_offline(std::size_t bus, const robstride::core::BusMotorEvent& event);
+  // One line per flapping motor whose window has ended by `now_ns` (FlapWatch).
+  void flush_flaps(std::size_t bus, std::int64_t now_ns);
+  // What to look at when motors of `bus` go offline: host overruns when there were some lately,
+  // else what the motors share.
+  [[nodiscard]] std::string offline_cause(std::size_t bus, std::uint64_t overruns) const;
+  // The bus thread's overruns over the last one to two seconds.
+  [[nodiscard]] std::uint64_t recent_overruns(std::size_t bus) const;
 
   // Every motor of a bus offline within this of the first: one cause, not one per motor.
   static constexpr std::int64_t kTogetherNs = 500'000'000;
+  // Overruns this recent are taken as a cause of motors going offline now.
+  static constexpr std::int64_t kOverrunsWindowNs = 1'000'000'000;
+  struct Overruns {
+    std::uint64_t now = 0;      // the newest snapshot's count
+    std::uint64_t at_roll = 0;  // the count at `rolled_ns`, at most a second ago
+    std::uint64_t earlier = 0;  // the count at the roll before: one to two seconds ago
+    std::int64_t rolled_ns = 0;
+  };
   struct OfflineStreak {
     std::uint64_t motors = 0;  // bit per motor now offline
     std::int64_t first_ns = 0;
@@ -59,6 +76,8 @@ class BusMonitor : public robstride::dds::BusObserver {
   FleetStatus* fleet_;
   std::vector<OfflineStreak> offline_;
   std::map<std::pair<std::size_t, std::size_t>, std::uint8_t> moved_ids_;  // (bus, motor): where a set-id moved it
+  std::vector<FlapWatch> flaps_;
+  std::vector<Overruns> overruns_;
   robstride::rt::RateLimiter limiter_{20.0, 50.0};
   std::atomic<bool> stopping_{false};
 };

@@ -38,6 +38,27 @@ struct Monitored {
     event(motor, core::Lifecycle::disabled, core::Lifecycle::offline, time_ns);
   }
 
+  void online(std::size_t motor, std::int64_t time_ns) {
+    event(motor, core::Lifecycle::offline, core::Lifecycle::disabled, time_ns);
+  }
+
+  void snapshot(std::uint64_t overruns, std::int64_t time_ns) {
+    core::BusSnapshot s;
+    s.count = settings.motors.size();
+    s.time_ns = time_ns;
+    s.stats.overruns = overruns;
+    monitor.on_snapshot(0, s);
+  }
+
+  [[nodiscard]] int lines_with(const std::string& text) const {
+    const std::string all = out.str();
+    int n = 0;
+    for (std::size_t at = all.find(text); at != std::string::npos; at = all.find(text, at + 1)) {
+      ++n;
+    }
+    return n;
+  }
+
   [[nodiscard]] int together_lines() const {
     const std::string text = out.str();
     int n = 0;
@@ -102,4 +123,53 @@ TEST_CASE("a bus of one motor says nothing more than that motor's own event") {
   Monitored m("can0", 1);
   m.offline(0, 5'000'000);
   CHECK(m.together_lines() == 0);
+}
+
+TEST_CASE("a motor flapping 200 times in 2 s is a few lines and one summary, naming host overruns") {
+  Monitored m("can0");
+  m.snapshot(0, 1'000'000);
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 100; ++i) {
+    m.offline(0, t);
+    m.online(0, t + 10'000'000);
+    t += 20'000'000;
+    m.snapshot(3 * static_cast<std::uint64_t>(i), t);  // the bus thread overruns all along
+  }
+  CHECK(m.lines_with("m0 (arm:1): ") == static_cast<int>(robstrided::FlapWatch::kLoggedPerWindow));
+  CHECK(m.lines_with("offline/online changes") == 0);  // its window has not ended yet
+  m.snapshot(400, 1'000'000'000 + robstrided::FlapWatch::kWindowNs);
+  CHECK(m.lines_with("m0 (arm:1): 200 offline/online changes within 10 s (196 of those lines held back)") == 1);
+  CHECK_THAT(m.out.str(), Catch::Contains("overran 400 schedule periods meanwhile: the host is too busy"));
+  m.snapshot(500, 1'000'000'000 + 2 * robstrided::FlapWatch::kWindowNs);
+  CHECK(m.lines_with("offline/online changes") == 1);  // said once
+
+  SECTION("a later outage of the same motor is logged again as it comes") {
+    m.offline(0, 1'000'000'000 + 3 * robstrided::FlapWatch::kWindowNs);
+    CHECK(m.lines_with("m0 (arm:1): ") == static_cast<int>(robstrided::FlapWatch::kLoggedPerWindow) + 2);
+  }
+}
+
+TEST_CASE("a motor flapping without host overruns points at its connector and the wiring") {
+  Monitored m("can0");
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 10; ++i) {
+    m.offline(1, t);
+    m.online(1, t + 10'000'000);
+    t += 20'000'000;
+  }
+  m.snapshot(0, 1'000'000'000 + robstrided::FlapWatch::kWindowNs);
+  CHECK(m.lines_with("m1 (arm:2): 20 offline/online changes") == 1);
+  CHECK_THAT(m.out.str(), Catch::Contains("its connector, the bus wiring and termination"));
+  CHECK_THAT(m.out.str(), !Catch::Contains("overran"));
+}
+
+TEST_CASE("all motors offline together while the bus thread overruns names the host, not the wiring") {
+  Monitored m("can0");
+  m.snapshot(0, 0);
+  m.snapshot(345, 1'500'000'000);
+  for (std::size_t i = 0; i < 3; ++i) {
+    m.offline(i, 1'600'000'000);
+  }
+  CHECK(m.together_lines() == 1);
+  CHECK_THAT(m.out.str(), Catch::Contains("overran 345 schedule periods meanwhile"));
 }

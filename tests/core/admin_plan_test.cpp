@@ -116,7 +116,7 @@ TEST_CASE("set-id refuses an id in use, and waits for the answer from the new id
   CHECK(f.run(r, KnownState::disabled).refusal.detail == AdminDetail::invalid_id);
   r.new_id = 9;
   const auto& plan = f.run(r, KnownState::disabled);
-  REQUIRE(plan.count == 4);
+  REQUIRE(plan.count == 5);
   CHECK(plan.needs_every_id);
   // The motor's uid, from its own id: the answer from the new id must carry it.
   CHECK(std::holds_alternative<rp::GetDeviceId>(plan.steps[0].frame));
@@ -137,6 +137,10 @@ TEST_CASE("set-id refuses an id in use, and waits for the answer from the new id
   CHECK(plan.steps[3].expect == AdminExpect::silence);
   CHECK(plan.steps[3].reply_from == 5);
   CHECK(plan.steps[3].check == core::AdminCheck::moved_away);
+  // When the set-id's own answer never came: the new id asked again, answered with the same uid.
+  CHECK(std::holds_alternative<rp::GetDeviceId>(plan.steps[4].frame));
+  CHECK(plan.steps[4].reply_from == 9);
+  CHECK(plan.steps[4].check == core::AdminCheck::found_late);
   core::AdminResult result;
   result.uid = rp::Uid{1, 2, 3, 4, 5, 6, 7, 8};
   CHECK(core::judge_reply(plan.steps[2], rp::DeviceIdReply{9, result.uid}, result).outcome == core::StepOutcome::done);

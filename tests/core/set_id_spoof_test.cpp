@@ -3,6 +3,8 @@
 // set-id from the new id itself, while the real motor ignored the frame.
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 #include <optional>
 #include <string>
 
@@ -126,6 +128,53 @@ TEST_CASE("set-id after which neither id answers: a timeout that says where to l
   REQUIRE(result);
   CHECK(result->status == AdminStatus::timeout);
   CHECK(result->detail == AdminDetail::id_lost);
-  CHECK_THAT(core::describe(*result, "hip"), Catch::Contains("scan"));
+  CHECK_THAT(core::describe(*result, "hip"),
+             Catch::Contains("robstridectl scan BUS --start-id 9 --end-id 9") && Catch::Contains("asked again"));
   CHECK(rig.status(0).can_id == 1);
+}
+
+TEST_CASE("set-id whose answer is lost on a busy bus: the daemon finds the motor at its new id and follows it") {
+  rig::Rig rig({rig::motor("hip", 1, protocol::Model::rs00)});
+  REQUIRE(rig.ready());
+  const auto uid = rig.bus.motor(1)->config().uid;
+  core::AdminRequest r = rig::Rig::set_id_request(0, 9);
+  r.tag = ++rig.last_tag;
+  REQUIRE(rig.inbox->submit(r));
+  std::optional<core::AdminResult> result;
+  std::int64_t lossy_until = 0;
+  bool offline_seen = false;
+  for (int i = 0; i < 100'000 && !result; ++i) {
+    rig.run(50'000);
+    for (const auto& m : rig.sniffed_requests()) {
+      // From the probe of the new id on (just before the set-id) every frame the motor sends is lost
+      // for 80 ms: it moves, but its answer never comes.
+      const auto* probe = std::get_if<protocol::GetDeviceId>(&m);
+      if (probe != nullptr && probe->motor_id == 9 && lossy_until == 0) {
+        sim::WireFaults lost;
+        lost.drop = 1.0;
+        REQUIRE(rig.bus.set_motor_wire_faults(1, lost));
+        lossy_until = rig.now + 80 * kMs;
+      }
+    }
+    if (lossy_until != 0 && rig.now >= lossy_until) {
+      REQUIRE(rig.bus.set_motor_wire_faults(9, sim::WireFaults{}));
+      lossy_until = std::numeric_limits<std::int64_t>::max();
+    }
+    offline_seen = offline_seen || rig.status(0).lifecycle == Lifecycle::offline;
+    for (const auto& got : rig.results) {
+      if (got.tag == r.tag && got.status != AdminStatus::progress) {
+        result = got;
+      }
+    }
+  }
+  REQUIRE(result);
+  CHECK(result->status == AdminStatus::ok);
+  CHECK(result->detail == AdminDetail::id_found_late);
+  CHECK_THAT(core::describe(*result, "hip"), Catch::Contains("now answers as id 9") && Catch::Contains("was lost"));
+  CHECK(result->uid == uid);
+  CHECK(rig.status(0).can_id == 9);
+  CHECK(rig.loop->current_id(0) == 9);
+  CHECK_FALSE(offline_seen);
+  rig.run(100 * kMs);
+  CHECK(rig.status(0).lifecycle == Lifecycle::disabled);
 }

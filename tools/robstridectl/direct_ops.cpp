@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "robstride/core/admin_engine.hpp"
 #include "robstride/core/admin_plan.hpp"
 #include "robstride/core/limits.hpp"
 #include "robstride/core/scan_run.hpp"
@@ -79,23 +80,39 @@ AdminResult DirectOps::run(const AdminRequest& request) {
     r.range_max = plan->refusal.range_max;
     return r;
   }
+  bool new_id_unanswered = false;  // the set-id's own answer never came: its old id and a later probe say more
   for (std::size_t k = 0; k < plan->count; ++k) {
     const core::AdminStep& step = plan->steps[k];
+    if (step.check == core::AdminCheck::found_late && !new_id_unanswered) {
+      continue;  // the set-id was answered
+    }
     // A set-id that took answers from the new id only: a second send would go to nobody.
     const int attempts = step.expect == core::AdminExpect::device_id ? 1 : 3;
     const auto reply = exchange(
         step.frame, step.reply_from, [&step](const rp::Message& m) { return core::answers(step, step.reply_from, m); },
-        attempts);
+        step.check == core::AdminCheck::found_late ? core::AdminEngine::kFoundLateAttempts : attempts);
     if (!reply && step.expect == core::AdminExpect::silence) {
       continue;  // nothing answered at the probed id: it is free
     }
+    if (!reply && step.check == core::AdminCheck::same_uid) {
+      new_id_unanswered = true;
+      continue;
+    }
+    if (reply && new_id_unanswered && step.check == core::AdminCheck::moved_away) {
+      r.status = AdminStatus::motor_error;
+      r.detail = AdminDetail::id_ignored;
+      return r;
+    }
     if (!reply) {
       r.status = AdminStatus::timeout;
-      r.detail = AdminDetail::no_reply;
+      r.detail = step.check == core::AdminCheck::found_late ? AdminDetail::id_lost : AdminDetail::no_reply;
       return r;
     }
     if (core::judge_reply(step, *reply, r).outcome == core::StepOutcome::failed) {
       return r;
+    }
+    if (step.check == core::AdminCheck::found_late) {
+      r.detail = AdminDetail::id_found_late;
     }
     r.stored = r.stored || step.expect == core::AdminExpect::save_ack;  // its acknowledgement came
     r.stopped_first = r.stopped_first || (request.op != AdminOp::disable && request.op != AdminOp::set_mode &&

@@ -86,6 +86,8 @@ std::string_view admin_detail_text(AdminDetail detail) noexcept {
     case AdminDetail::id_lost:
       return "no answer from the new id, and none from the old one: the motor may have moved without answering, or "
              "lost power; robstridectl scan finds it";
+    case AdminDetail::id_found_late:
+      return "its answer to the set-id was lost; the motor answered at the new id afterwards, with its own uid";
     case AdminDetail::motor_offline:
       return "the motor is offline: it stopped answering (check its power and wiring; when every motor of the bus is "
              "offline, the bus, its adapter or the host)";
@@ -152,6 +154,7 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
   std::string text = fmt::format("{} {}: {}", admin_op_name(r.op), motor_name, admin_status_name(r.status));
   switch (r.detail) {
     case AdminDetail::none:
+    case AdminDetail::id_found_late:  // said with the outcome, below
       break;
     case AdminDetail::verify_mismatch:
       text +=
@@ -204,8 +207,9 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
       break;
     case AdminDetail::id_lost:
       text += fmt::format(
-          ": no answer from id {}, and none from its old id either: the motor may have moved without answering, "
-          "or lost power; robstridectl scan finds it (the daemon keeps the old id until then)",
+          ": no answer from id {0}, also asked again later, and none from its old id either: the motor may have "
+          "moved without answering, or lost power. Look for it with robstridectl scan BUS --start-id {0} --end-id {0} "
+          "(or the whole bus) and candump on the interface; the daemon keeps the old id until then",
           r.new_id);
       break;
     case AdminDetail::set_by_config:
@@ -240,6 +244,9 @@ std::string describe(const AdminResult& r, std::string_view motor_name) {
             ": the motor now answers as id {0}; a running daemon follows it there, but give it id {0} in the "
             "configuration before the daemon restarts",
             r.new_id);
+        if (r.detail == AdminDetail::id_found_late) {
+          text += fmt::format(" ({})", admin_detail_text(r.detail));
+        }
         break;
       case AdminOp::scan:
         text += fmt::format(": {} motor(s) found in {} probes", r.found_count, r.probed);

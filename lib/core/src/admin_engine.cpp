@@ -93,11 +93,13 @@ void AdminEngine::step(std::int64_t now_ns) noexcept {
         finish(AdminStatus::timeout, AdminDetail::motor_offline);
       } else if (waiting_ && now_ns >= deadline_ns_) {
         waiting_ = false;  // send the step again in the motor's next free slot
-        if (++attempts_ < kAttempts) {
+        const AdminStep& step = plan_.steps[cursor_];
+        if (++attempts_ < (step.check == AdminCheck::found_late ? kFoundLateAttempts : kAttempts)) {
           break;
         }
-        const AdminStep& step = plan_.steps[cursor_];
-        if (step.expect == AdminExpect::silence) {
+        if (step.check == AdminCheck::found_late) {
+          finish(AdminStatus::timeout, AdminDetail::id_lost);  // never followed: nothing showed it moved
+        } else if (step.expect == AdminExpect::silence) {
           advance();  // nothing answered, which is what this step waits for
         } else if (step.check == AdminCheck::same_uid) {
           // No answer from the new id: whether the old one still answers says what became of the motor.
@@ -285,7 +287,17 @@ bool AdminEngine::awaits_silence_from(std::uint8_t id) const noexcept {
 rp::Message AdminEngine::take_slot(std::int64_t now_ns) noexcept {
   const AdminStep& step = plan_.steps[cursor_];
   waiting_ = true;
-  deadline_ns_ = now_ns + (step.expect == AdminExpect::save_ack ? kSaveAckTimeoutNs : reply_timeout_ns(op_.motor));
+  std::int64_t timeout_ns = reply_timeout_ns(op_.motor);
+  if (step.expect == AdminExpect::save_ack) {
+    timeout_ns = kSaveAckTimeoutNs;
+  } else if (step.check == AdminCheck::found_late) {
+    timeout_ns = std::max(timeout_ns, kFoundLateTimeoutNs);
+  } else if (step.check == AdminCheck::same_uid) {
+    // From the set-id on the motor may answer at the new id only: its old id's silence is expected
+    // until the set-id ends, and must not make it offline (which would end the set-id unfollowed).
+    channels_[op_.motor].expect_silence(true);
+  }
+  deadline_ns_ = now_ns + timeout_ns;
   return step.frame;
 }
 
@@ -336,6 +348,10 @@ void AdminEngine::on_reply(std::uint8_t can_id, const rp::Message& reply, std::i
       if (step.check == AdminCheck::adopt_run_mode) {
         channels_[op_.motor].set_run_mode(static_cast<std::int32_t>(verdict.value));
       }
+      if (step.check == AdminCheck::found_late) {
+        new_id_unanswered_ = false;
+        result_.detail = AdminDetail::id_found_late;
+      }
       break;
   }
   advance();
@@ -345,12 +361,11 @@ void AdminEngine::advance() noexcept {
   ++cursor_;
   attempts_ = 0;
   waiting_ = false;
+  if (cursor_ < plan_.count && plan_.steps[cursor_].check == AdminCheck::found_late && !new_id_unanswered_) {
+    ++cursor_;  // the set-id was answered: nothing to look for
+  }
   if (cursor_ >= plan_.count) {
-    if (new_id_unanswered_) {
-      finish(AdminStatus::timeout, AdminDetail::id_lost);  // never followed: nothing showed it moved
-    } else {
-      finish(AdminStatus::ok, AdminDetail::none);
-    }
+    finish(AdminStatus::ok, result_.detail == AdminDetail::id_found_late ? result_.detail : AdminDetail::none);
   }
 }
 
@@ -409,6 +424,9 @@ void AdminEngine::scan_step(std::int64_t now_ns) noexcept {
 void AdminEngine::finish(AdminStatus status, AdminDetail detail) noexcept {
   result_.status = status;
   result_.detail = detail;
+  if (op_.op == AdminOp::set_id && op_.motor < channels_.size()) {
+    channels_[op_.motor].expect_silence(false);
+  }
   if (op_.op == AdminOp::configure && op_.motor < channels_.size()) {
     setup_finished(status);
   }

@@ -219,6 +219,9 @@ void plan_admin(const AdminRequest& request, const AdminTarget& target, AdminPla
       p.frame(rp::SetCanId{p.host(), p.id(), request.new_id, rp::Uid{}}, AdminExpect::device_id, request.new_id,
               AdminCheck::same_uid);
       p.frame(rp::GetDeviceId{p.host(), p.id()}, AdminExpect::silence, p.id(), AdminCheck::moved_away);
+      // Only when the set-id's own answer never came (lost on a busy bus): ask the new id again, for longer.
+      p.frame(rp::GetDeviceId{p.host(), request.new_id}, AdminExpect::device_id, request.new_id,
+              AdminCheck::found_late);
       plan.needs_every_id = true;
       return;
     }
@@ -345,6 +348,7 @@ StepVerdict judge_read(const AdminStep& step, const rp::ParamReadReply& read, Ad
     case AdminCheck::record_uid:
     case AdminCheck::same_uid:
     case AdminCheck::moved_away:
+    case AdminCheck::found_late:
       result.value = value;
       break;
   }
@@ -377,7 +381,8 @@ StepVerdict judge_reply(const AdminStep& step, const rp::Message& reply, AdminRe
       if (const auto* device = std::get_if<rp::DeviceIdReply>(&reply)) {
         if (step.check == AdminCheck::record_uid) {
           result.uid = device->uid;
-        } else if (step.check == AdminCheck::same_uid && device->uid != result.uid) {
+        } else if ((step.check == AdminCheck::same_uid || step.check == AdminCheck::found_late) &&
+                   device->uid != result.uid) {
           return fail(result, AdminStatus::motor_error, AdminDetail::uid_mismatch);
         }
       }

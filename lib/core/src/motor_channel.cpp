@@ -271,7 +271,7 @@ rp::Message MotorChannel::command(std::int64_t now_ns, const Setpoint* fresh) no
 }
 
 void MotorChannel::begin_slot(std::int64_t now_ns, const Setpoint* fresh) noexcept {
-  if (awaiting_reply_) {
+  if (awaiting_reply_ && !silence_expected_) {
     ++status_.missed_replies;
     const bool silent_long = now_ns - status_.feedback_ns >= kOfflineSilenceNs;
     if (++status_.missed_in_a_row >= kOfflineAfterMissed && silent_long && status_.lifecycle != Lifecycle::offline) {

@@ -84,6 +84,7 @@ enum class AdminDetail : std::uint8_t {
   id_not_moved,     // set_id: the motor still answers at its old id: it did not take the new one
   id_ignored,       // set_id: no answer from the new id, and the motor still answers at its old one
   id_lost,          // set_id: no answer from the new id, and none from the old one: scan for it
+  id_found_late,    // set_id, ok: its answer was lost, but the motor answered at the new id afterwards
   motor_offline,
   motor_enabled,  // zero, save, set_id need a disabled motor
   motor_fault,

@@ -48,6 +48,10 @@ class AdminEngine {
  public:
   static constexpr int kAttempts = 3;
   static constexpr std::int64_t kSaveAckTimeoutNs = 500'000'000;
+  // A set-id whose answer never came: the new id is asked this many times more, each waiting at
+  // least kFoundLateTimeoutNs, before the motor counts as lost.
+  static constexpr int kFoundLateAttempts = 5;
+  static constexpr std::int64_t kFoundLateTimeoutNs = 100'000'000;
   static constexpr std::int64_t kEnableTimeoutNs = 1'000'000'000;
   static constexpr std::int64_t kDisableTimeoutNs = 500'000'000;
 

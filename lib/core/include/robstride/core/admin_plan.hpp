@@ -40,6 +40,7 @@ enum class AdminCheck : std::uint8_t {
   record_uid,         // device_id: the executor keeps the uid (AdminResult::uid)
   same_uid,           // device_id: the uid equals the one recorded: else uid_mismatch
   moved_away,         // silence: an answer means the motor did not move (id_not_moved), not id_answered
+  found_late,         // device_id, asked only when the set-id went unanswered: same_uid, and the motor moved
   not_position_mode,  // read run_mode: csp fails the operation (zero_in_position_mode)
 };
 

@@ -103,6 +103,9 @@ class MotorChannel {
   void heard_in_other_protocol(protocol::Protocol spoken, std::int64_t now_ns) noexcept;
   // The daemon moved the position frame (set zero, zero_sta, add_offset): the jump it causes is expected.
   void expect_position_jump() noexcept { trust_.expect_jump(); }
+  // A set-id is moving the motor: its old id's unanswered slots do not make it offline meanwhile.
+  // Bounded: the set-id ends within its attempts and turns it off again.
+  void expect_silence(bool expected) noexcept { silence_expected_ = expected; }
 
   EnableRefusal request_enable() noexcept;
   void request_disable() noexcept;
@@ -198,6 +201,7 @@ class MotorChannel {
   std::int64_t setpoint_ns_ = 0;
   float hold_position_ = 0;  // where a hold setpoint or the timeout holds
   bool awaiting_reply_ = false;
+  bool silence_expected_ = false;
   // Streaming writes of limits go out only when they change.
   float written_limit_ = -1;
   float written_acceleration_ = -1;

@@ -5,9 +5,9 @@
 
 namespace robstridectl {
 
-// Motor names for the bash completion (and --direct's interfaces): asked of the daemon on the domain and prefix typed so far
-// (and the identity, for a secured one), half a second at most, and kept per domain and prefix
-// in ~/.cache/robstridectl; the cache answers at once for 10 s, and whenever no daemon does.
+// Motor names for the bash completion (and --direct's interfaces): asked of the daemon on the domain and prefix typed
+// so far (and the identity, for a secured one), half a second at most, and kept per domain and prefix in
+// ~/.cache/robstridectl; the cache answers at once for 10 s, and whenever no daemon does.
 inline constexpr std::string_view kCompletionMotorLister = "_robstridectl_motors";
 inline constexpr std::string_view kCompletionInterfaceLister = "$(_robstridectl_interfaces 2>/dev/null)";
 inline constexpr std::string_view kCompletionHelpers = R"(_robstridectl_motors() {

@@ -74,8 +74,9 @@ TEST_CASE("a request becomes the daemon's request, checked field by field") {
 TEST_CASE("bad input is answered with what is wrong, and never reaches the daemon") {
   CHECK_THAT(reason_of("{"), Catch::StartsWith("not a JSON object"));
   CHECK_THAT(reason_of(R"({"type":"request","op":"zero","motor":"m"})"), Catch::Contains("\"confirm\": true"));
-  CHECK_THAT(reason_of(R"({"type":"request","op":"set_id","motor":"m"})"),
-             Catch::Contains("'op' must be one of: param_get, param_set, enable, disable, clear_fault, zero, save"));
+  CHECK_THAT(
+      reason_of(R"({"type":"request","op":"set_id","motor":"m"})"),
+      Catch::Contains("'op' must be one of: param_get, param_set, enable, disable, clear_fault, set_mode, zero, save"));
   CHECK_THAT(reason_of(R"({"type":"request","op":"param_get","motor":"m","param":70000})"),
              Catch::Contains("'param' must name a parameter") && Catch::Contains("70000"));
   CHECK_THAT(reason_of(R"({"type":"request","op":"param_set","motor":"m","param":"loc_kp","value":1,"store":1})"),

@@ -487,8 +487,68 @@ async def idle_sessions_close():
     await viewer.ws.close()
 
 
+async def jogs():
+    """The gateway's jog streams: the token, one page per motor, and every stop ends them."""
+    client, _ = await connect()
+    await client.send({"type": "subscribe", "state_hz": 20})
+    jog = {"type": "jog", "motor": "wrist", "mode": "velocity", "velocity": 0.0}
+    start = dict(jog, start=True)
+
+    def jog_of(active, reason=""):
+        return lambda m: m["type"] == "jog" and m["motor"] == "wrist" and m["active"] == active and \
+            reason in m.get("reason", "")
+
+    await client.send(start)
+    refused = await client.until(jog_of(False), "a jog without the token refused")
+    check("writes need the token" in refused["reason"], f"jog without the token: {refused}")
+    await client.send({"type": "auth", "token": token()})
+    await client.until(lambda m: m["type"] == "auth" and m["ok"], "the token's answer")
+    other, _ = await connect()
+    await other.send({"type": "auth", "token": token()})
+    await other.until(lambda m: m["type"] == "auth" and m["ok"], "the second page's token")
+
+    async def keep(until_event):
+        while not until_event.is_set():
+            await client.send(jog)
+            await asyncio.sleep(0.05)
+
+    for stop, reason in (("estop", "the e-stop"), ("disable", "disabled")):
+        mark = len(client.seen)
+        await client.send(start)
+        done = asyncio.Event()
+        keeper = asyncio.create_task(keep(done))
+        await client.seen_or_until(mark, jog_of(True), f"the jog streaming before the {stop}")
+        if stop == "estop":
+            await other.send(dict(start, velocity=5.0))
+            taken = await other.until(jog_of(False), "a second page's jog of the same motor")
+            check("being jogged from another page" in taken["reason"], f"the second page's jog: {taken}")
+            await other.send({"type": "request", "id": 70, "op": "estop"})
+        else:
+            await other.send({"type": "request", "id": 71, "op": "disable", "motor": "sim_arm:3"})
+        ended = await client.seen_or_until(mark, jog_of(False, reason), f"the jog ended by the {stop}")
+        check(reason in ended["reason"], f"the jog ended by the {stop}: {ended}")
+        done.set()
+        await keeper
+        if stop == "estop":
+            released = await client.request(72, "estop_release")
+            check(released["ok"], f"estop_release after the jog: {released}")
+
+    mark = len(client.seen)
+    await client.send(start)  # and then nothing more
+    quiet = await client.seen_or_until(mark, jog_of(False, "no keep-alive"), "the jog ended once the page went quiet")
+    check("no keep-alive from the page within 200 ms" in quiet["reason"], f"a quiet page's jog: {quiet}")
+
+    bad = await client.request(73, "set_mode", motor="wrist", mode="damp")
+    check(bad["type"] == "error" and "mit, position, velocity or current" in bad["reason"], f"set_mode damp: {bad}")
+    moded = await client.request(74, "set_mode", motor="wrist", mode="velocity")
+    check(moded["ok"], f"set_mode wrist velocity: {moded}")
+    await client.motor_state("wrist", lambda m: m["state"] == "disabled", "the wrist disabled after the jogs")
+    await other.ws.close()
+    await client.ws.close()
+
+
 async def main():
-    for test in (streams_and_reads, writes, bad_input, browser_guards, handshake_token, connection_limit,
+    for test in (streams_and_reads, writes, jogs, bad_input, browser_guards, handshake_token, connection_limit,
                  session_limit, idle_sessions_close):
         try:
             await test()

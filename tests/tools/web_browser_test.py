@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The dashboard in headless Chromium, driven over the DevTools protocol: it loads with no
 console errors, shows every motor of config/sim.yaml, its plots move, a parameter read through
-the page matches robstridectl's, the token unlocks writes once per browser session, and a
+the page matches robstridectl's, the token unlocks writes once per browser session, a jog from
+the page moves the elbow, clamped at its limit, and stops when the page goes, and a
 stopped daemon (SIGSTOP) greys the page out, counts feedback ages up and holds writes until it
 runs again; a screenshot goes to SCREENSHOT.
 
@@ -179,6 +180,37 @@ async def run(debugger_url):
         with open(SCREENSHOT, "wb") as f:
             f.write(base64.b64decode(shot["data"]))
         print(f"dashboard: screenshot in {SCREENSHOT}")
+        # Jog: the elbow (position mode) streams from the gateway, moves, is clamped at its configured
+        # limit (2.5 rad), and stops being driven when the page goes away.
+        elbow = "document.querySelector('article[data-motor=elbow]')"
+        await page.js(f"{elbow}.querySelector('details.control').open = true")
+        await page.until(f"{elbow}.querySelector('.c-mode').value === 'position' && "
+                         f"{elbow}.querySelector('.c-target').value !== ''", "the elbow's control panel")
+        await page.js(f"[...{elbow}.querySelectorAll('button')].find((b) => b.textContent === 'Stream').click()")
+        await page.until("robstrideDashboard.jogging.elbow === true", "the gateway streaming the elbow's jog")
+        await page.js(f"[...{elbow}.querySelectorAll('button')].find((b) => b.textContent === 'Enable').click()")
+        await page.js("document.getElementById('confirm-ok').click()")
+        await page.until(f"{elbow}.querySelector('.f-state').textContent === 'enabled'", "the elbow enabled")
+        set_target = ("(v) => { const t = " + elbow + ".querySelector('.c-target'); t.value = String(v);"
+                      " t.dispatchEvent(new Event('change')); }")
+        await page.js(f"({set_target})(1.0)")
+        await page.until(f"parseFloat({elbow}.querySelector('.f-position').textContent) > 0.9",
+                         "the jogged elbow moving to 1 rad")
+        await page.js(f"({set_target})(3.0)")
+        await page.until(f"{elbow}.querySelector('.c-status').textContent.includes('clamped to the configured limits')",
+                         "the jog shown clamped beyond the elbow's limit")
+        await page.until(f"parseFloat({elbow}.querySelector('.f-position').textContent) > 2.3",
+                         "the elbow at its limit")
+        held = await page.js(f"parseFloat({elbow}.querySelector('.f-position').textContent)")
+        check(held <= 2.55, f"the elbow went to {held} rad, beyond its 2.5 rad limit")
+        check(await page.js(f"{elbow}.querySelector('.f-state').textContent") == "enabled",
+              "the elbow stayed enabled while the page streamed")
+        await page.call("Page.reload")  # the page goes: nothing may keep driving the elbow
+        await page.until("document.readyState === 'complete' && !!window.robstrideDashboard && "
+                         "window.robstrideDashboard.motors.length === 4", "the page after the jog")
+        await page.until(f"{elbow}.querySelector('.f-state').textContent === 'timeout'",
+                         "the elbow's command watchdog acting once the page went (no stream left)")
+
         # The daemon stops answering (SIGSTOP: hung, not gone): the page must not look live.
         enable = "document.querySelector('article[data-motor=shoulder] button')"
         os.kill(DAEMON_PID, signal.SIGSTOP)

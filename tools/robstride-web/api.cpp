@@ -9,6 +9,7 @@
 
 #include "robstride/client/json.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/core/setpoint.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/faults.hpp"
 #include "robstride/protocol/models.hpp"
@@ -37,6 +38,7 @@ constexpr std::array kOps{
     OpSpec{"enable", core::AdminOp::enable, true, false, true},
     OpSpec{"disable", core::AdminOp::disable, true, false, true},
     OpSpec{"clear_fault", core::AdminOp::clear_fault, true, false, true},
+    OpSpec{"set_mode", core::AdminOp::set_mode, true, false, true},
     OpSpec{"zero", core::AdminOp::zero, true, false, true},
     OpSpec{"save", core::AdminOp::save, true, false, true},
     OpSpec{"estop", std::nullopt, false, false, true},
@@ -178,6 +180,16 @@ ClientMessage parse_request(const json& message) {
     r.verify = verify;
     r.store = store;
   }
+  if (spec->name == "set_mode") {
+    const auto mode_field = message.find("mode");
+    const auto mode = mode_field != message.end() && mode_field->is_string()
+                          ? core::control_mode_named(mode_field->get_ref<const std::string&>())
+                          : std::nullopt;
+    if (!mode || *mode == core::ControlMode::damp || *mode == core::ControlMode::hold) {
+      return Invalid{"set_mode: 'mode' must be mit, position, velocity or current", id};
+    }
+    r.mode = dds::wire::to_wire(*mode);
+  }
   if (spec->name == "zero") {
     bool confirm = false;
     bool store = false;
@@ -203,7 +215,7 @@ ClientMessage parse_client_message(const std::string& text) {
   }
   const auto type = message.find("type");
   if (type == message.end() || !type->is_string()) {
-    return Invalid{"no 'type': one of subscribe, auth, params, request", "null"};
+    return Invalid{"no 'type': one of subscribe, auth, params, request, jog, jog_stop", "null"};
   }
   const auto& name = type->get_ref<const std::string&>();
   if (name == "subscribe") {
@@ -222,7 +234,23 @@ ClientMessage parse_client_message(const std::string& text) {
   if (name == "request") {
     return parse_request(message);
   }
-  return Invalid{fmt::format("unknown type '{}': one of subscribe, auth, params, request", name.substr(0, 64)), "null"};
+  if (name == "jog") {
+    Jog jog;
+    if (auto bad = parse_jog(message, jog)) {
+      return Invalid{*bad, "null"};
+    }
+    return jog;
+  }
+  if (name == "jog_stop") {
+    JogStop stop;
+    if (auto bad = text_field(message, "motor", 63, stop.motor)) {
+      return Invalid{fmt::format("jog_stop: {}", *bad), "null"};
+    }
+    return stop;
+  }
+  return Invalid{
+      fmt::format("unknown type '{}': one of subscribe, auth, params, request, jog, jog_stop", name.substr(0, 64)),
+      "null"};
 }
 
 json welcome_json(bool writes_enabled, bool authorized, bool estop_open,
@@ -240,8 +268,8 @@ json welcome_json(bool writes_enabled, bool authorized, bool estop_open,
               {"writes", writes_enabled ? "token" : "read-only"},
               {"authorized", authorized},
               {"estop", estop_open ? "open" : "token"},
-              {"ops", json::array({"param_get", "param_set", "enable", "disable", "clear_fault", "zero", "save",
-                                   "estop", "estop_release"})},
+              {"ops", json::array({"param_get", "param_set", "enable", "disable", "clear_fault", "set_mode", "zero",
+                                   "save", "estop", "estop_release"})},
               {"max_state_hz", kMaxStateHz},
               {"buses", std::move(buses)}};
 }

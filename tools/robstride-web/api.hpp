@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "jog.hpp"
 #include "robstride/client/daemon_client.hpp"
 #include "robstride/dds/messages.hpp"
 
@@ -37,7 +38,7 @@ struct ParamsQuery {
 // An operation on the daemon: what robstridectl can ask, as one request.
 struct Operation {
   std::string id = "null";  // the client's own tag as JSON text, echoed in the reply
-  std::string op;           // param_get, param_set, enable, disable, zero, save, estop, estop_release, clear_fault
+  std::string op;  // param_get, param_set, enable, disable, set_mode, zero, save, estop, estop_release, clear_fault
   robstride::dds::msg::Request request{};
   bool writes = true;  // everything but param_get changes the motor or the daemon
 };
@@ -48,7 +49,7 @@ struct Invalid {
   std::string id = "null";  // the request's id as JSON text, when it was readable
 };
 
-using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, Operation, Invalid>;
+using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, Operation, Jog, JogStop, Invalid>;
 
 // Parses one text frame. Never throws: anything unusable is an Invalid that says why.
 ClientMessage parse_client_message(const std::string& text);

@@ -60,18 +60,34 @@ void Gateway::carry_out() {
   const double reply_wait_s = request_timeout_s_ + 2.0;
   const auto reply_wait =
       std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(reply_wait_s));
+  std::vector<robstride::dds::msg::MotorSetpoint> jog_setpoints;
   while (!stopping_.load()) {
     std::deque<Job> fresh;
+    jog_setpoints.clear();
     {
       std::unique_lock lock(jobs_mutex_);
-      // While replies are awaited, look for them every 2 ms; otherwise sleep until a job comes.
+      // While replies are awaited, look for them every 2 ms, and while jog streams run, send them
+      // every kJogPeriod; otherwise sleep until a job comes.
       const auto ready = [this] { return stopping_.load() || !jobs_.empty(); };
-      if (open.empty()) {
-        jobs_ready_.wait(lock, ready);
+      if (open.empty() && jogs_.size() == 0) {
+        jobs_ready_.wait(lock, [&] { return ready() || jogs_.size() > 0; });  // a jog's start wakes it too
       } else {
-        jobs_ready_.wait_for(lock, std::chrono::milliseconds(2), ready);
+        auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+        until = jogs_.size() == 0 ? until : std::min(until, next_jog_);
+        jobs_ready_.wait_until(lock, until, ready);
       }
       fresh.swap(jobs_);
+      const auto now = std::chrono::steady_clock::now();
+      if (jogs_.size() > 0 && now >= next_jog_) {
+        jog_setpoints = jogs_.due(now, layout());
+        next_jog_ = std::max(next_jog_ + kJogPeriod, now);  // a starved thread skips, never bursts
+      }
+    }
+    for (const auto& setpoint : jog_setpoints) {
+      if (!requester_.send(setpoint)) {
+        const std::lock_guard lock(jobs_mutex_);
+        jogs_.stop_all("DDS refused a setpoint: stopped streaming");
+      }
     }
     for (Job& job : fresh) {
       Open sent{0, std::move(job), std::chrono::steady_clock::now() + reply_wait};
@@ -195,6 +211,13 @@ std::optional<std::string> Gateway::model_of(const std::string& motor) const {
 bool Gateway::submit(Operation op, Done done) {
   {
     const std::lock_guard lock(jobs_mutex_);
+    if (op.request.op == robstride::dds::wire::kOpEstop) {
+      jogs_.stop_all("the e-stop: stopped streaming");
+    } else if (op.request.op == robstride::dds::wire::to_wire(robstride::core::AdminOp::disable)) {
+      if (const auto name = motor_named(op.request.motor)) {
+        jogs_.stop(*name, "disabled: stopped streaming");
+      }
+    }
     if (open_count_ >= kQueueCapacity) {
       return false;
     }
@@ -204,5 +227,42 @@ bool Gateway::submit(Operation op, Done done) {
   jobs_ready_.notify_one();
   return true;
 }
+
+JogStreams::Outcome Gateway::jog(std::uint64_t session, const Jog& jog, JogStreams::Notify notify) {
+  JogStreams::Outcome outcome{};
+  {
+    const std::lock_guard lock(jobs_mutex_);
+    if (jogs_.size() == 0) {
+      next_jog_ = std::chrono::steady_clock::now();
+    }
+    outcome = jogs_.hold(session, jog, std::chrono::steady_clock::now(), std::move(notify));
+  }
+  jobs_ready_.notify_one();
+  return outcome;
+}
+
+void Gateway::stop_jog(const std::string& motor, const std::string& why) {
+  const std::lock_guard lock(jobs_mutex_);
+  jogs_.stop(motor, why);
+}
+
+void Gateway::stop_jogs_of(std::uint64_t session, const std::string& why) {
+  const std::lock_guard lock(jobs_mutex_);
+  jogs_.stop_session(session, why);
+}
+
+std::optional<std::string> Gateway::motor_named(const std::string& motor) const {
+  const std::lock_guard lock(mutex_);
+  for (const auto& bus : buses_) {
+    for (const auto& m : bus.motors) {
+      if (m.name == motor || fmt::format("{}:{}", bus.bus, m.id) == motor) {
+        return m.name;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+bool Gateway::can_command() const noexcept { return requester_.can_command(); }
 
 }  // namespace robstride_web

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "api.hpp"
+#include "jog.hpp"
 #include "robstride/client/daemon_client.hpp"
 #include "robstride/security/identity.hpp"
 
@@ -69,8 +70,21 @@ class Gateway {
   [[nodiscard]] std::optional<std::string> model_of(const std::string& motor) const;
 
   // Queues `op`; `done` gets the daemon's reply (or why there was none) on a gateway thread.
-  // False, without calling `done`, when the queue is full.
+  // False, without calling `done`, when the queue is full. A disable ends the motor's jog stream
+  // and an e-stop every one, before the operation is queued: no stream outlives a stop.
   bool submit(Operation op, Done done);
+
+  // Starts or updates `session`'s jog stream (its motor already checked against the state), which
+  // the request thread sends every kJogPeriod until a stop (JogStreams). `notify` is called on a
+  // gateway thread.
+  JogStreams::Outcome jog(std::uint64_t session, const Jog& jog, JogStreams::Notify notify);
+  void stop_jog(const std::string& motor, const std::string& why);
+  void stop_jogs_of(std::uint64_t session, const std::string& why);
+  // The name of `motor` (a name or BUS:ID) in the daemon's state, if it lists it.
+  [[nodiscard]] std::optional<std::string> motor_named(const std::string& motor) const;
+  // Whether this gateway's identity may publish setpoints (an observer may not), and why not.
+  [[nodiscard]] bool can_command() const noexcept;
+  static constexpr std::chrono::milliseconds kJogPeriod{10};
 
  private:
   struct Job {
@@ -100,6 +114,8 @@ class Gateway {
   std::condition_variable jobs_ready_;
   std::deque<Job> jobs_;
   std::size_t open_count_ = 0;  // under jobs_mutex_: operations sent, reply not yet in
+  JogStreams jogs_;             // under jobs_mutex_
+  std::chrono::steady_clock::time_point next_jog_{};
   std::atomic<bool> stopping_{false};
   std::thread follower_;
   std::thread requests_;

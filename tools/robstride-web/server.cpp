@@ -233,6 +233,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         self->closed_ = true;
         self->state_timer_.cancel();
         self->idle_timer_.cancel();
+        self->end_jogs();
         return;
       }
       if (!self->ws_.got_text()) {
@@ -343,6 +344,61 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void on(const Invalid& bad) { send(shared_text(error_json(bad.reason, bad.id))); }
 
+  // Jogging writes: the token, as for any operation (the e-stop's openness does not extend to it).
+  void on(Jog jog) {
+    const auto refuse = [this, &jog](const std::string& why) { send(shared_text(jog_json(jog.motor, false, why))); };
+    if (!server_.options().token) {
+      refuse("jog: this gateway is read-only (started without --token-file); nothing was sent");
+      return;
+    }
+    if (!authorized_) {
+      refuse("jog: writes need the token; nothing was sent");
+      return;
+    }
+    if (!server_.gateway().can_command()) {
+      refuse("jog: this gateway's DDS identity may not publish setpoints (an observer); nothing was sent");
+      return;
+    }
+    const auto name = server_.gateway().motor_named(jog.motor);
+    if (!name) {
+      refuse(fmt::format("jog: the daemon's state names no motor '{}' (a name or BUS:ID from the state)", jog.motor));
+      return;
+    }
+    jog.motor = *name;
+    robstride::dds::set_text(jog.setpoint.motor, *name);
+    auto notify = [weak = weak_from_this(), &io = server_.io()](const json& message) {
+      asio::post(io, [weak, text = shared_text(message)] {
+        if (auto self = weak.lock()) {
+          self->send(text);
+        }
+      });
+    };
+    switch (server_.gateway().jog(id_, jog, std::move(notify))) {
+      case JogStreams::Outcome::taken:
+        refuse(fmt::format("jog: {} is being jogged from another page; nothing was sent", jog.motor));
+        break;
+      case JogStreams::Outcome::full:
+        refuse(fmt::format("jog: {} jog streams run already, the most this gateway holds", JogStreams::kMaxStreams));
+        break;
+      case JogStreams::Outcome::not_streaming:
+        refuse(
+            fmt::format("jog: no stream of {} runs (a stop ended it): send \"start\": true to begin again", jog.motor));
+        break;
+      case JogStreams::Outcome::started:
+      case JogStreams::Outcome::updated:
+        break;
+    }
+  }
+
+  void on(const JogStop& stop) {
+    if (const auto name = server_.gateway().motor_named(stop.motor)) {
+      server_.gateway().stop_jog(*name, "the page asked: stopped streaming");
+    }
+  }
+
+  // The connection is gone or going: nothing it started keeps streaming.
+  void end_jogs() { server_.gateway().stop_jogs_of(id_, "the page's connection closed: stopped streaming"); }
+
   // State at the client's rate: the newest, and only when nothing else is still being sent to
   // it, so a slow client gets fewer states rather than a growing queue.
   void tick(std::uint64_t generation) {
@@ -380,6 +436,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (ec) {
         self->closed_ = true;
         self->queue_.clear();
+        self->end_jogs();
         return;
       }
       self->queue_.pop_front();
@@ -400,6 +457,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     close_reason_ = websocket::close_reason(code, reason);
     state_timer_.cancel();
     idle_timer_.cancel();
+    end_jogs();
     if (queue_.empty()) {
       close_now();
     } else {
@@ -411,7 +469,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_close(*close_reason_, [self = shared_from_this()](beast::error_code) {});
   }
 
-  AdmissionTicket ticket_;  // its place, and the client's address for the token throttle and the log
+  static inline std::atomic<std::uint64_t> next_id_{1};
+  std::uint64_t id_ = next_id_++;  // whose jog streams are whose
+  AdmissionTicket ticket_;         // its place, and the client's address for the token throttle and the log
   websocket::stream<beast::tcp_stream> ws_;
   Server& server_;
   asio::steady_timer state_timer_;

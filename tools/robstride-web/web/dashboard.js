@@ -11,6 +11,7 @@
     states: 0, renders: 0, frames: 0, connected: false, writes: '?', authorized: false, stale: false,
     estop: 'open', // 'open': E-STOP needs no token (the gateway's default, as at the daemon)
     motors: [], params: {}, lastReply: null,
+    jogging: {}, jogReason: {}, // motor -> whether the gateway streams its jog; why it stopped
     // The newest time on the position plot: it grows while the plots move.
     plotEnd: () => (charts['plot-position'] ? charts['plot-position'].data[0].at(-1) ?? null : null),
   });
@@ -179,6 +180,9 @@
         if (done) done(message);
         break;
       }
+      case 'jog':
+        onJog(message);
+        break;
       case 'auth':
         dash.authorized = message.ok;
         if (!message.ok) {
@@ -354,6 +358,7 @@
           () => operate('save', m.name)), true),
         button('Parameters', () => send({ type: 'params', motor: m.name }), false),
       );
+      card.append(controlPanel(m));
       container.append(card);
     }
     showWrites();
@@ -377,8 +382,134 @@
       card.querySelector('.f-velocity').textContent = `${s.velocity.toFixed(3)} rad/s`;
       card.querySelector('.f-torque').textContent = `${s.torque.toFixed(3)} N·m`;
       card.querySelector('.f-temperature').textContent = `${s.temperature.toFixed(1)} °C`;
+      updateControl(card, s);
     }
   }
+
+  // ---- jog: the gateway streams the panel's setpoint while the page keeps it alive ----
+  // The page sends its target every KEEP_ALIVE_MS; the gateway stops streaming 200 ms after the
+  // last one, when the connection drops, on a disable or an e-stop, and when the motor stops
+  // being enabled. The daemon clamps every setpoint to the configured limits; the panel says so.
+  const KEEP_ALIVE_MS = 100;
+  const JOG = {
+    mit: { unit: 'rad', step: 0.1, span: 3.2, field: 'position' },
+    position: { unit: 'rad', step: 0.1, span: 3.2, field: 'position' },
+    velocity: { unit: 'rad/s', step: 0.5, span: 10, field: 'velocity' },
+    current: { unit: 'A', step: 0.2, span: 5, field: 'current' },
+  };
+  const jogs = new Map(); // motor -> {timer, clampedAtStart}
+
+  function controlPanel(m) {
+    const panel = document.createElement('details');
+    panel.className = 'control';
+    panel.innerHTML = `<summary>Control</summary>
+      <div class="row"><label>mode <select class="c-mode">
+        <option>mit</option><option>position</option><option>velocity</option><option>current</option></select></label></div>
+      <div class="row"><button type="button" class="c-minus">−</button>
+        <input class="c-slider" type="range"><input class="c-target" type="number" step="any">
+        <span class="c-unit"></span><button type="button" class="c-plus">+</button></div>
+      <div class="row c-gains"><label>kp <input class="c-kp" type="number" step="any" min="0" value="20"></label>
+        <label>kd <input class="c-kd" type="number" step="any" min="0" value="1"></label></div>
+      <div class="row c-buttons"></div>
+      <div class="c-status">not streaming</div>`;
+    const q = (selector) => panel.querySelector(selector);
+    const setTarget = (value) => {
+      const spec = JOG[q('.c-mode').value];
+      const v = Math.max(-spec.span, Math.min(spec.span, value));
+      q('.c-target').value = String(Number(v.toFixed(4)));
+      q('.c-slider').value = String(v);
+      if (jogs.has(m.name)) sendJog(m.name, panel);
+    };
+    const shape = () => {
+      const spec = JOG[q('.c-mode').value];
+      Object.assign(q('.c-slider'), { min: -spec.span, max: spec.span, step: spec.step / 10 });
+      q('.c-unit').textContent = spec.unit;
+      q('.c-gains').hidden = q('.c-mode').value !== 'mit';
+    };
+    q('.c-mode').addEventListener('change', () => { shape(); setTarget(startingTarget(m.name, q('.c-mode').value)); });
+    q('.c-slider').addEventListener('input', () => setTarget(Number(q('.c-slider').value)));
+    q('.c-target').addEventListener('change', () => {
+      if (Number.isFinite(Number(q('.c-target').value))) setTarget(Number(q('.c-target').value));
+    });
+    q('.c-minus').addEventListener('click', () => setTarget(Number(q('.c-target').value) - JOG[q('.c-mode').value].step));
+    q('.c-plus').addEventListener('click', () => setTarget(Number(q('.c-target').value) + JOG[q('.c-mode').value].step));
+    q('.c-buttons').append(
+      button('Set mode', () => operate('set_mode', m.name, { mode: q('.c-mode').value }), true),
+      button('Stream', () => startJog(m.name, panel), true),
+      button('Stop', () => stopJog(m.name, panel), false),
+    );
+    panel.addEventListener('toggle', () => {
+      if (!panel.open) return;
+      const s = latest.get(m.name);
+      if (s && JOG[s.mode] && !jogs.has(m.name)) q('.c-mode').value = s.mode;
+      shape();
+      if (!jogs.has(m.name)) setTarget(startingTarget(m.name, q('.c-mode').value));
+    });
+    shape();
+    return panel;
+  }
+
+  // Where a stream starts: where the motor is (position modes), at rest otherwise.
+  function startingTarget(motor, mode) {
+    const s = latest.get(motor);
+    return s && JOG[mode].field === 'position' ? s.position : 0;
+  }
+
+  function jogMessage(motor, panel) {
+    const q = (selector) => panel.querySelector(selector);
+    const mode = q('.c-mode').value;
+    const message = { type: 'jog', motor, mode, [JOG[mode].field]: Number(q('.c-target').value) || 0 };
+    if (mode === 'mit') Object.assign(message, { kp: Number(q('.c-kp').value) || 0, kd: Number(q('.c-kd').value) || 0 });
+    return message;
+  }
+
+  function sendJog(motor, panel, start = false) { send({ ...jogMessage(motor, panel), ...(start ? { start } : {}) }); }
+
+  function startJog(motor, panel) {
+    if (jogs.has(motor)) return;
+    const s = latest.get(motor);
+    jogs.set(motor, { timer: setInterval(() => sendJog(motor, panel), KEEP_ALIVE_MS), clampedAtStart: s ? s.clamped_setpoints : 0 });
+    sendJog(motor, panel, true);
+  }
+
+  function stopJog(motor, panel) {
+    const jog = jogs.get(motor);
+    if (jog) clearInterval(jog.timer);
+    jogs.delete(motor);
+    send({ type: 'jog_stop', motor });
+    if (panel) panel.querySelector('.c-status').textContent = 'not streaming';
+  }
+
+  function onJog(message) {
+    dash.jogging[message.motor] = message.active;
+    if (!message.active) {
+      dash.jogReason[message.motor] = message.reason || '';
+      const jog = jogs.get(message.motor);
+      if (jog) clearInterval(jog.timer);
+      jogs.delete(message.motor);
+      log(`jog ${message.motor}: ${message.reason || 'stopped'}`, true);
+    }
+    const card = document.querySelector(`article.motor[data-motor="${CSS.escape(message.motor)}"]`);
+    if (card) {
+      card.querySelector('.c-status').textContent = message.active
+        ? 'streaming from the gateway' : `not streaming: ${message.reason || 'stopped'}`;
+    }
+  }
+
+  function updateControl(card, s) {
+    const jog = jogs.get(card.dataset.motor);
+    if (!jog || !dash.jogging[card.dataset.motor]) return;
+    const clamped = s.clamped_setpoints - jog.clampedAtStart;
+    card.querySelector('.c-status').textContent = clamped > 0
+      ? `streaming; clamped to the configured limits (${clamped} setpoints)` : 'streaming from the gateway';
+    card.querySelector('.c-status').classList.toggle('clamped', clamped > 0);
+  }
+
+  // A page going away stops its streams at once rather than 200 ms later.
+  window.addEventListener('pagehide', () => { for (const motor of [...jogs.keys()]) stopJog(motor, null); });
+  document.addEventListener('visibilitychange', () => {
+    if (document.hidden) for (const motor of [...jogs.keys()]) stopJog(motor, null);
+  });
 
   // ---- operations ----
   function request(op, motor, extra) {

@@ -119,6 +119,28 @@ TEST_CASE("the parameter table is the motor model's own, with its ranges") {
   CHECK_FALSE(web::params_json("m", "rs-99"));
 }
 
+TEST_CASE("the parameter table names enum values and says who owns the daemon's parameters") {
+  const auto table = web::params_json("shoulder", "rs-03");
+  REQUIRE(table);
+  const auto param = [&](const char* name) {
+    for (const auto& p : (*table)["params"]) {
+      if (p["name"] == name) {
+        return p;
+      }
+    }
+    FAIL("no " << name);
+    return nlohmann::json();
+  };
+  CHECK(param("run_mode")["value_names"]["5"] == "CSP position");
+  CHECK(param("zero_sta")["value_names"]["1"] == "-π..π");
+  CHECK(param("damper")["value_names"]["1"] == "on");
+  CHECK(param("loc_kp")["value_names"].empty());
+  CHECK_THAT(param("run_mode")["owner"].get<std::string>(), Catch::Contains("set-mode"));
+  CHECK_THAT(param("canTimeout")["owner"].get<std::string>(), Catch::Contains("motor_can_timeout_ms"));
+  CHECK(param("loc_kp")["owner"].is_null());
+  CHECK_FALSE(param("loc_kp")["description"].get<std::string>().empty());
+}
+
 TEST_CASE("only plain paths under the web root are served") {
   const std::filesystem::path root = "/srv/web";
   CHECK(web::static_file(root, "/") == root / "index.html");

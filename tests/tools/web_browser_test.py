@@ -2,7 +2,9 @@
 """The dashboard in headless Chromium, driven over the DevTools protocol: it loads with no
 console errors, shows every motor of config/sim.yaml, its plots move, a parameter read through
 the page matches robstridectl's, the token unlocks writes once per browser session, a jog from
-the page moves the elbow, clamped at its limit, and stops when the page goes, and a
+the page moves the elbow, clamped at its limit, and stops when the page goes, the parameter table
+comes into view with the daemon's own parameters read-only and enums named, the audit filter
+hides GUIDs behind a click, at 390 px nothing overflows and the plots follow the window, and a
 stopped daemon (SIGSTOP) greys the page out, counts feedback ages up and holds writes until it
 runs again; a screenshot goes to SCREENSHOT.
 
@@ -152,6 +154,21 @@ async def run(debugger_url):
         check(cell == f"{EXPECTED['value']:g}", f"the table shows loc_kp as {cell!r}")
         ranges = await page.js("document.querySelector('tr[data-param=limit_spd]').children[4].textContent")
         check(".." in ranges, f"limit_spd's range in the table: {ranges!r}")
+        # The table comes into view; the daemon's own parameters offer no write and say why; enums
+        # are named; each parameter has its description.
+        await page.until("(() => { const r = document.getElementById('params').getBoundingClientRect();"
+                         " return r.top >= 0 && r.top < window.innerHeight; })()", "the parameter table in view")
+        owned = await page.js("(() => { const r = document.querySelector('tr[data-param=run_mode]');"
+                              " return {buttons: [...r.querySelectorAll('button')].map((b) => b.textContent),"
+                              " cell: r.children[6].textContent, why: r.children[6].title}; })()")
+        check(owned["buttons"] == ["Get"] and owned["cell"] == "read-only here" and "set-mode" in owned["why"],
+              f"run_mode, owned by the daemon, in the table: {owned}")
+        await page.js("document.querySelector('tr[data-param=run_mode] .buttons button').click()")
+        named = await page.until("(() => { const t = document.querySelector('tr[data-param=run_mode] td.value')"
+                                 ".textContent; return t.includes('(') ? t : null; })()", "run_mode read, by name")
+        check(named == "0 (operation control (MIT))", f"the shoulder's run_mode shown as {named!r}")
+        described = await page.js("document.querySelector('tr[data-param=loc_kp] td.description').textContent")
+        check(len(described) > 5, f"loc_kp's description: {described!r}")
 
         # Writes: locked until the token is given once; the page keeps it for the session.
         locked = await page.js("({badge: document.getElementById('writes').textContent,"
@@ -210,6 +227,28 @@ async def run(debugger_url):
                          "window.robstrideDashboard.motors.length === 4", "the page after the jog")
         await page.until(f"{elbow}.querySelector('.f-state').textContent === 'timeout'",
                          "the elbow's command watchdog acting once the page went (no stream left)")
+
+        # The event log: the audit filter shows only audit lines, their GUIDs behind a click.
+        await page.js("(() => { const f = document.getElementById('log-filter'); f.value = 'audit';"
+                      " f.dispatchEvent(new Event('change')); })()")
+        audit = await page.until("(() => { const shown = [...document.querySelectorAll('#log li')]"
+                                 ".filter((li) => !li.hidden); return shown.length ? shown.map((li) =>"
+                                 " ({category: li.dataset.category, text: li.querySelector('span').textContent,"
+                                 " ids: !!li.querySelector('details.ids')})) : null; })()", "audit lines in the log")
+        check(all(a["category"] == "audit" and a["ids"] and "participant" not in a["text"] and "  " not in a["text"]
+                  for a in audit), f"the audit filter's lines: {audit[:3]}")
+        check(any("enable elbow" in a["text"] for a in audit), f"the elbow's enable in the audit lines: {audit[:3]}")
+        await page.js("(() => { const f = document.getElementById('log-filter'); f.value = 'all';"
+                      " f.dispatchEvent(new Event('change')); })()")
+
+        # A phone: at 390 px nothing overflows sideways, and the plots follow the window both ways.
+        plot_width = "document.querySelector('#plot-position .uplot').getBoundingClientRect().width"
+        await page.call("Emulation.setDeviceMetricsOverride", width=390, height=844, deviceScaleFactor=2, mobile=True)
+        await page.until(f"{plot_width} <= 390", "the plots narrowed to the phone's width")
+        overflow = await page.js("document.documentElement.scrollWidth")
+        check(overflow <= 390, f"at 390 px the page is {overflow} px wide")
+        await page.call("Emulation.clearDeviceMetricsOverride")
+        await page.until(f"{plot_width} > 500", "the plots widened again with the window")
 
         # The daemon stops answering (SIGSTOP: hung, not gone): the page must not look live.
         enable = "document.querySelector('article[data-motor=shoulder] button')"

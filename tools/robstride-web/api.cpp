@@ -9,6 +9,7 @@
 
 #include "robstride/client/json.hpp"
 #include "robstride/core/admin.hpp"
+#include "robstride/core/param_policy.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/faults.hpp"
@@ -324,15 +325,23 @@ std::optional<json> params_json(const std::string& motor, const std::string& mod
       range = json{{"min", std::isfinite(r->min) ? json(r->min) : json(nullptr)},
                    {"max", std::isfinite(r->max) ? json(r->max) : json(nullptr)}};
     }
-    params.push_back(json{{"index", p.index},
-                          {"name", p.name},
-                          {"type", rp::param_type_name(p.type)},
-                          {"unit", p.unit},
-                          {"access", rp::param_access_name(p.access)},
-                          {"range", std::move(range)},
-                          {"allowed", json(std::vector<double>(p.allowed.begin(), p.allowed.end()))},
-                          {"class", rp::param_class_name(p.param_class)},
-                          {"description", p.description}});
+    json value_names = json::object();
+    for (const auto& v : rp::param_value_names(p.index)) {
+      value_names[fmt::format("{}", v.value)] = v.name;
+    }
+    params.push_back(
+        json{{"index", p.index},
+             {"name", p.name},
+             {"type", rp::param_type_name(p.type)},
+             {"unit", p.unit},
+             {"access", rp::param_access_name(p.access)},
+             {"range", std::move(range)},
+             {"allowed", json(std::vector<double>(p.allowed.begin(), p.allowed.end()))},
+             {"class", rp::param_class_name(p.param_class)},
+             {"description", p.description},
+             {"value_names", std::move(value_names)},
+             {"owner", p.param_class == rp::ParamClass::daemon_owned ? json(std::string(core::owner_of(p.index)))
+                                                                     : json(nullptr)}});
   }
   return json{{"type", "params"}, {"motor", motor}, {"model", model_name}, {"params", std::move(params)}};
 }

@@ -320,4 +320,22 @@ Result<ParamBytes, ParamValueError> pack_param_write(const ParamInfo& info, cons
   return pack_param_value(info.type, value);
 }
 
+std::span<const ParamValueName> param_value_names(std::uint16_t index) noexcept {
+  static constexpr std::array<ParamValueName, 5> kRunModes{
+      {{0, "operation control (MIT)"}, {1, "PP position"}, {2, "velocity"}, {3, "current"}, {5, "CSP position"}}};
+  static constexpr std::array<ParamValueName, 2> kZeroWindows{{{0, "0..2π"}, {1, "-π..π"}}};
+  static constexpr std::array<ParamValueName, 2> kSwitches{{{0, "off"}, {1, "on"}}};
+  const ParamInfo* info = find_parameter(index);
+  if (index == param_index::run_mode) {
+    return kRunModes;
+  }
+  if (index == param_index::zero_sta) {
+    return kZeroWindows;
+  }
+  if (info != nullptr && info->unit == "switch") {
+    return kSwitches;
+  }
+  return {};
+}
+
 }  // namespace robstride::protocol

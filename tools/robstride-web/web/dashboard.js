@@ -52,14 +52,42 @@
   let lastFreshAt = null;  // Date.now() of the newest fresh state
   let saysStale = false;   // the newest state message's own flag
 
-  function log(text, refused) {
+  // The log's lines by what an operator looks for: faults and stops, refusals, the audit trail.
+  const FAULT_KINDS = new Set(['fault', 'timeout', 'offline', 'estop', 'position_limit', 'implausible_feedback',
+    'duplicate_id', 'wrong_protocol', 'setup_failed', 'bus']);
+  const REFUSAL_KINDS = new Set(['rejected_command', 'rejected_request', 'refused_request']);
+  const categoryOf = (kind, refused) => (kind === 'audit' ? 'audit'
+    : FAULT_KINDS.has(kind) ? 'faults' : (refused || REFUSAL_KINDS.has(kind) ? 'refusals' : 'other'));
+
+  function log(text, refused, kind = '') {
     const item = document.createElement('li');
-    item.textContent = `${new Date().toLocaleTimeString()}  ${text}`;
-    if (refused) item.className = 'refused';
+    item.dataset.category = categoryOf(kind, refused);
+    const time = document.createElement('time');
+    time.textContent = new Date().toLocaleTimeString();
+    item.append(time, ' ');
+    // The audit trail's writer and participant GUIDs are for a later search, not for reading: behind a click.
+    const ids = / \((?:identity [^)]*, )?writer [0-9a-f:.x-]+, participant [^)]*\)$/i.exec(text);
+    const shown = document.createElement('span');
+    shown.textContent = ids ? text.slice(0, ids.index) : text;
+    item.append(shown);
+    if (ids) {
+      const more = document.createElement('details');
+      more.className = 'ids';
+      more.innerHTML = '<summary>who</summary>';
+      more.append(ids[0].trim().replace(/^\(|\)$/g, ''));
+      item.append(' ', more);
+    }
+    if (refused) item.classList.add('refused');
+    item.hidden = !shownCategory(item.dataset.category);
     const list = $('log');
     list.prepend(item);
     while (list.children.length > 200) list.lastChild.remove();
   }
+
+  const shownCategory = (category) => {
+    const filter = $('log-filter').value;
+    return filter === 'all' || filter === category;
+  };
 
   // ---- the connection ----
   // The token goes in the handshake (hex, as a subprotocol): the gateway then counts this page among
@@ -161,8 +189,8 @@
         onState(message);
         break;
       case 'event':
-        log(`${message.bus} ${message.motor || ''} ${message.kind}: ${message.message}`,
-          message.kind.startsWith('rejected'));
+        log(`${[message.bus, message.motor, message.kind].filter(Boolean).join(' ')}: ${message.message}`,
+          message.kind.startsWith('rejected') || message.kind.startsWith('refused'), message.kind);
         break;
       case 'diagnostics':
         onDiagnostics(message);
@@ -268,7 +296,7 @@
   function chartOptions(title, unit, names, element) {
     return {
       title: `${title} (${unit})`,
-      width: Math.max(element.clientWidth - 10, 300),
+      width: plotWidth(element),
       height: 200,
       scales: { x: { time: true } },
       series: [{}, ...names.map((name, i) => ({ label: name, stroke: COLOURS[i % COLOURS.length], width: 1.5 }))],
@@ -277,6 +305,8 @@
       hooks: { setSelect: [(u) => { if (u.select.width > 0) zoomed[title] = true; }] },
     };
   }
+
+  const plotWidth = (element) => Math.max(element.clientWidth - 10, 200);
 
   function makeChart(id, title, unit, names) {
     const element = $(id);
@@ -287,6 +317,17 @@
     charts[id] = chart;
     return chart;
   }
+
+  // Plots follow their box: a phone's width, a rotated screen, a resized window.
+  const resizer = new ResizeObserver((entries) => {
+    for (const entry of entries) {
+      const chart = charts[entry.target.id];
+      if (chart && Math.abs(chart.width - plotWidth(entry.target)) > 1) {
+        chart.setSize({ width: plotWidth(entry.target), height: chart.height });
+      }
+    }
+  });
+  for (const element of document.querySelectorAll('.plot')) resizer.observe(element);
 
   function buildCharts() {
     for (const q of QUANTITIES) makeChart(`plot-${q.key}`, q.title, q.unit, motors.map((m) => m.name));
@@ -553,33 +594,39 @@
     for (const p of message.params) {
       const row = document.createElement('tr');
       row.dataset.param = p.name;
+      row.names = p.value_names || {};
       const hex = `0x${p.index.toString(16).toUpperCase().padStart(4, '0')}`;
-      row.innerHTML = '<td></td><td></td><td></td><td></td><td></td><td class="value"></td><td></td><td class="buttons"></td>';
+      row.innerHTML = '<td></td><td></td><td></td><td></td><td></td><td class="value"></td><td></td>' +
+        '<td class="buttons"></td><td class="description"></td>';
       row.children[0].textContent = hex;
       row.children[1].textContent = p.name;
-      row.children[3].textContent = p.access;
-      row.children[1].title = p.description;
       row.children[2].textContent = p.unit;
+      row.children[3].textContent = p.owner ? 'daemon' : p.access;
       row.children[4].textContent = formatRange(p);
+      row.children[8].textContent = p.description;
       const valueCell = row.children[5];
       const buttons = row.querySelector('.buttons');
       row.fetch = async () => {
         const reply = await request('param_get', message.motor, { param: p.name });
-        valueCell.textContent = reply.ok ? formatValue(reply.value) : reply.status;
+        valueCell.textContent = reply.ok ? formatNamed(reply.value, row.names) : reply.status;
         if (reply.ok) dash.params[`${message.motor}/${p.name}`] = reply.value;
         if (!reply.ok) log(reply.message, true);
       };
       buttons.append(button('Get', row.fetch, false));
-      if (p.access === 'rw') {
-        const input = document.createElement('input');
-        input.type = 'number';
-        input.step = 'any';
-        row.children[6].append(input);
+      if (p.owner) {
+        // The daemon sets it (run_mode, the refs, canTimeout): a write here would be refused, so none is offered.
+        row.classList.add('owned');
+        row.children[6].textContent = 'read-only here';
+        row.children[6].title = p.owner;
+        row.children[3].title = p.owner;
+      } else if (p.access === 'rw') {
+        row.children[6].append(valueInput(p));
+        const input = row.children[6].firstChild;
         const set = (store) => async () => {
           const value = Number(input.value);
           if (input.value === '' || !Number.isFinite(value)) { log(`${p.name}: type a number first`, true); return; }
           const reply = await operate('param_set', message.motor, { param: p.name, value, verify: true, store });
-          if (reply.ok) valueCell.textContent = formatValue(reply.value);
+          if (reply.ok) valueCell.textContent = formatNamed(reply.value, row.names);
         };
         buttons.append(button('Set', set(false), true),
           button('Store…', () => confirmThen(`Write ${p.name} = ${input.value} on ${message.motor} and store it to flash?`,
@@ -589,7 +636,28 @@
     }
     fillKnownValues();
     showWrites();
+    $('params').scrollIntoView({ block: 'start' });
   }
+
+  // A number, or for an enum or switch a choice of its named values.
+  function valueInput(p) {
+    const named = Object.entries(p.value_names || {});
+    if (named.length) {
+      const select = document.createElement('select');
+      select.innerHTML = '<option value="">…</option>';
+      for (const [value, name] of named) select.append(new Option(`${value}: ${name}`, value));
+      return select;
+    }
+    const input = document.createElement('input');
+    input.type = 'number';
+    input.step = 'any';
+    return input;
+  }
+
+  const formatNamed = (value, names) => {
+    const text = formatValue(value);
+    return names && names[text] ? `${text} (${names[text]})` : text;
+  };
 
   const formatValue = (value) => String(Number(value.toPrecision(7)));
 
@@ -605,7 +673,9 @@
     const known = paramsMotor ? knownValues.get(paramsMotor) : null;
     if (!known) return;
     for (const row of $('params-body').children) {
-      if (known.has(row.dataset.param)) row.querySelector('td.value').textContent = formatValue(known.get(row.dataset.param));
+      if (known.has(row.dataset.param)) {
+        row.querySelector('td.value').textContent = formatNamed(known.get(row.dataset.param), row.names);
+      }
     }
   }
 
@@ -633,6 +703,9 @@
     send({ type: 'subscribe', state_hz: Number(e.target.value), events: true, diagnostics: true, parameters: true });
   });
   $('params-close').addEventListener('click', () => { $('params').hidden = true; paramsMotor = null; });
+  $('log-filter').addEventListener('change', () => {
+    for (const item of $('log').children) item.hidden = !shownCategory(item.dataset.category);
+  });
   $('params-get-all').addEventListener('click', getAllParams);
   $('unlock').addEventListener('click', () => {
     const dialog = $('token-dialog');

@@ -72,6 +72,13 @@ const ParamInfo* find_parameter(std::uint16_t index) noexcept;
 // ("cur_filter_gain", "mechpos", "vbus").
 const ParamInfo* find_parameter(std::string_view name) noexcept;
 
+// What the values of an enum or switch parameter mean ("5": "CSP position"); empty for numbers.
+struct ParamValueName {
+  double value;
+  std::string_view name;
+};
+std::span<const ParamValueName> param_value_names(std::uint16_t index) noexcept;
+
 std::string_view param_type_name(ParamType type) noexcept;  // "u8", "u16", "u32", "i16", "f32"
 std::optional<ParamType> param_type_named(std::string_view name) noexcept;
 std::string_view param_access_name(ParamAccess access) noexcept;  // "r", "rw"

@@ -3,7 +3,8 @@
 console errors, shows every motor of config/sim.yaml, its plots move, a parameter read through
 the page matches robstridectl's, the token unlocks writes once per browser session, a jog from
 the page moves the elbow, clamped at its limit, and stops when the page goes, the parameter table
-comes into view with the daemon's own parameters read-only and enums named, the audit filter
+comes into view with the daemon's own parameters read-only and enums named, a plot shows the
+channel chosen (its CSV too), an axis per motor, bus load on 0..100 %, an outage as a gap, the audit filter
 hides GUIDs behind a click, at 390 px nothing overflows and the plots follow the window, and a
 stopped daemon (SIGSTOP) greys the page out, counts feedback ages up and holds writes until it
 runs again; a screenshot goes to SCREENSHOT.
@@ -228,6 +229,25 @@ async def run(debugger_url):
         await page.until(f"{elbow}.querySelector('.f-state').textContent === 'timeout'",
                          "the elbow's command watchdog acting once the page went (no stream left)")
 
+        # Plots: any channel in any plot, an axis per motor, bus load on 0..100 %, the CSV of the window.
+        await page.js("(() => { const s = document.querySelector('#plot-1').parentElement.querySelector('.p-channel');"
+                      " s.value = 'feedback_age_ms'; s.dispatchEvent(new Event('change')); })()")
+        title = await page.until("robstrideDashboard.plotTitle('plot-1') === 'feedback age (ms)' && "
+                                 "robstrideDashboard.plotTitle('plot-1')", "the first plot showing feedback age")
+        csv = await page.until("(() => { const c = robstrideDashboard.csv(0); return c.split('\\n').length > 4 ? c : null; })()",
+                               "feedback ages in the first plot's CSV")
+        lines = csv.strip().split("\n")
+        check(lines[0] == "time,shoulder,elbow,wrist,gripper", f"the CSV's header: {lines[0]!r} ({title})")
+        ages = [float(v) for v in lines[-1].split(",")[1:] if v]
+        check(ages and all(0 <= a < 1000 for a in ages), f"the CSV's last row of feedback ages: {lines[-1]!r}")
+        await page.js("(() => { const b = document.querySelector('#plot-2').parentElement.querySelector('.p-axes');"
+                      " b.checked = true; b.dispatchEvent(new Event('change')); })()")
+        axes = await page.until("robstrideDashboard.plotAxes('plot-2') === 5 && 5", "an axis per motor on the second plot")
+        check(axes == 5, f"axes of the second plot with one per motor: {axes}")
+        load_range = await page.until("(() => { const r = robstrideDashboard.plotRange('plot-bus-load');"
+                                      " return r && r[1] !== null ? r : null; })()", "the bus load plot's range")
+        check(load_range == [0, 100], f"bus load's range: {load_range}")
+
         # The event log: the audit filter shows only audit lines, their GUIDs behind a click.
         await page.js("(() => { const f = document.getElementById('log-filter'); f.value = 'audit';"
                       " f.dispatchEvent(new Event('change')); })()")
@@ -242,7 +262,7 @@ async def run(debugger_url):
                       " f.dispatchEvent(new Event('change')); })()")
 
         # A phone: at 390 px nothing overflows sideways, and the plots follow the window both ways.
-        plot_width = "document.querySelector('#plot-position .uplot').getBoundingClientRect().width"
+        plot_width = "document.querySelector('#plot-1 .uplot').getBoundingClientRect().width"
         await page.call("Emulation.setDeviceMetricsOverride", width=390, height=844, deviceScaleFactor=2, mobile=True)
         await page.until(f"{plot_width} <= 390", "the plots narrowed to the phone's width")
         overflow = await page.js("document.documentElement.scrollWidth")
@@ -272,6 +292,7 @@ async def run(debugger_url):
             os.kill(DAEMON_PID, signal.SIGCONT)
         await page.until(f"!robstrideDashboard.stale && document.getElementById('stale-banner').hidden && !{enable}.disabled",
                          "the page live again, writes back, once the daemon runs")
+        check(await page.js("robstrideDashboard.plotHasGap('plot-3')"), "the outage is not drawn as a gap in the plots")
         check(not page.errors, f"console errors: {page.errors}")
         page.reader.cancel()
 

@@ -31,7 +31,7 @@ add_custom_command(OUTPUT ${uplot_dist}/uPlot.iife.min.js ${uplot_dist}/uPlot.mi
   COMMAND ${NPM_EXECUTABLE} ci --prefix ${web_deps} --ignore-scripts --no-audit --no-fund --loglevel=error
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
   COMMENT "npm ci: the dashboard's JavaScript dependencies (package-lock.json)")
-set(web_sources index.html dashboard.js dashboard.css)
+set(web_sources index.html dashboard.js dashboard.css plots.js)
 set(web_outputs ${web_out}/vendor/uPlot.iife.min.js ${web_out}/vendor/uPlot.min.css)
 foreach(file ${web_sources})
   list(APPEND web_outputs ${web_out}/${file})

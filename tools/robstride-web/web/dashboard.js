@@ -13,15 +13,19 @@
     motors: [], params: {}, lastReply: null,
     jogging: {}, jogReason: {}, // motor -> whether the gateway streams its jog; why it stopped
     // The newest time on the position plot: it grows while the plots move.
-    plotEnd: () => (charts['plot-position'] ? charts['plot-position'].data[0].at(-1) ?? null : null),
+    plotEnd: () => (charts['plot-1'] ? charts['plot-1'].data[0].at(-1) ?? null : null),
+    // The CSV of what motor plot `slot` (0..3) shows now, as its CSV button downloads it.
+    csv: (slot) => robstridePlots.csvOf(charts[`plot-${slot + 1}`]),
+    plotTitle: (id) => (charts[id] ? charts[id].root.querySelector('.u-title').textContent : null),
+    plotAxes: (id) => (charts[id] ? charts[id].axes.length : 0),
+    plotRange: (id) => (charts[id] ? [charts[id].scales.y.min, charts[id].scales.y.max] : null),
+    plotHasGap: (id) => (charts[id] ? charts[id].data.slice(1).some((series) => series.includes(null)) : false),
   });
 
-  const QUANTITIES = [
-    { key: 'position', title: 'position', unit: 'rad' },
-    { key: 'velocity', title: 'velocity', unit: 'rad/s' },
-    { key: 'torque', title: 'torque', unit: 'N·m' },
-    { key: 'temperature', title: 'temperature', unit: '°C' },
-  ];
+  const { CHANNELS } = robstridePlots;
+  // The four motor plots: each shows one channel of every motor, on one axis or one per motor.
+  const slots = ['position', 'velocity', 'torque', 'temperature'].map((channel) => ({ channel, ownAxes: false }));
+  const GAP_AFTER_S = 1.0; // no sample for this long: drawn as a gap, not a line across it
   const COLOURS = ['#1565c0', '#c62828', '#2e7d32', '#6a1b9a', '#ef6c00', '#00838f', '#5d4037', '#ad1457'];
 
   let ws = null;
@@ -170,6 +174,10 @@
         'the cards show the last it sent; writes wait until it is back. Is it running (systemctl status robstrided)?';
     }
     if (stale !== dash.stale) {
+      if (stale && times.length && values[CHANNELS[0].key]) {
+        pushGap(Date.now() / 1000);
+        dirty = true;
+      }
       dash.stale = stale;
       banner.hidden = !stale;
       document.body.classList.toggle('stale', stale);
@@ -249,11 +257,27 @@
     }
     for (const m of listed) latest.set(m.name, m.state);
     if (paused) return;
-    times.push(Date.now() / 1000);
-    for (const q of QUANTITIES) {
-      listed.forEach((m, i) => values[q.key][i].push(m.state[q.key]));
+    const now = Date.now() / 1000;
+    if (times.length && now - times[times.length - 1] > GAP_AFTER_S) pushGap(times[times.length - 1] + 0.001);
+    times.push(now);
+    for (const c of CHANNELS) {
+      listed.forEach((m, i) => values[c.key][i].push(message.stale || m.state.state === 'offline' ? null : channelValue(c.key, m)));
     }
     dirty = true;
+  }
+
+  // One row of nulls: uPlot draws a gap there instead of joining the samples on either side.
+  function pushGap(time) {
+    times.push(time);
+    for (const c of CHANNELS) for (const series of values[c.key]) series.push(null);
+  }
+
+  function channelValue(key, m) {
+    const jog = jogs.get(m.name);
+    const target = jog && dash.jogging[m.name] ? jog.target : null;
+    if (key === 'jog_target') return target;
+    if (key === 'tracking_error') return target === null || !['mit', 'position'].includes(jog.mode) ? null : m.state.position - target;
+    return m.state[key] ?? null;
   }
 
   function onDiagnostics(d) {
@@ -280,7 +304,7 @@
   function resetSeries() {
     times = [];
     values = {};
-    for (const q of QUANTITIES) values[q.key] = motors.map(() => []);
+    for (const c of CHANNELS) values[c.key] = motors.map(() => []);
   }
 
   function trim(timeArray, arrays) {
@@ -293,27 +317,36 @@
     }
   }
 
-  function chartOptions(title, unit, names, element) {
+  // `ownAxes`: each series on its own scale, its axis in its colour (a ±12 rad sawtooth no longer
+  // flattens a ±0.5 rad sine); `range`: a fixed y range (bus load on 0..100 %).
+  function chartOptions(title, unit, names, element, { ownAxes = false, range = null } = {}) {
+    const scaleOf = (i) => (ownAxes ? `m${i}` : 'y');
+    const valueAxis = (scale, i) => ({
+      scale, size: 60, values: robstridePlots.valueTicks,
+      ...(ownAxes ? { stroke: COLOURS[i % COLOURS.length], side: i % 2 ? 1 : 3, grid: { show: i === 0 } } : {}),
+    });
+    const scales = { x: { time: true } };
+    if (range) scales.y = { range: () => range };
     return {
       title: `${title} (${unit})`,
       width: plotWidth(element),
       height: 200,
-      scales: { x: { time: true } },
-      series: [{}, ...names.map((name, i) => ({ label: name, stroke: COLOURS[i % COLOURS.length], width: 1.5 }))],
-      axes: [{}, { size: 60 }],
+      scales,
+      series: [{}, ...names.map((name, i) => ({ label: name, stroke: COLOURS[i % COLOURS.length], width: 1.5, scale: scaleOf(i) }))],
+      axes: [{ values: robstridePlots.timeTicks }, ...(ownAxes ? names.map((_, i) => valueAxis(scaleOf(i), i)) : [valueAxis('y', 0)])],
       cursor: { drag: { x: true, y: false } },
-      hooks: { setSelect: [(u) => { if (u.select.width > 0) zoomed[title] = true; }] },
+      hooks: { setSelect: [(u) => { if (u.select.width > 0) zoomed[element.id] = true; }] },
     };
   }
 
   const plotWidth = (element) => Math.max(element.clientWidth - 10, 200);
 
-  function makeChart(id, title, unit, names) {
+  function makeChart(id, title, unit, names, options) {
     const element = $(id);
     if (charts[id]) charts[id].destroy();
     element.textContent = '';
-    const chart = new uPlot(chartOptions(title, unit, names, element), [[], ...names.map(() => [])], element);
-    chart.over.addEventListener('dblclick', () => { zoomed[title] = false; });
+    const chart = new uPlot(chartOptions(title, unit, names, element, options), [[], ...names.map(() => [])], element);
+    chart.over.addEventListener('dblclick', () => { zoomed[id] = false; });
     charts[id] = chart;
     return chart;
   }
@@ -329,33 +362,72 @@
   });
   for (const element of document.querySelectorAll('.plot')) resizer.observe(element);
 
+  const channelOf = (key) => CHANNELS.find((c) => c.key === key);
+
+  function buildChart(index) {
+    const c = channelOf(slots[index].channel);
+    makeChart(`plot-${index + 1}`, c.title, c.unit, motors.map((m) => m.name), { ownAxes: slots[index].ownAxes });
+    dirty = true;
+  }
+
   function buildCharts() {
-    for (const q of QUANTITIES) makeChart(`plot-${q.key}`, q.title, q.unit, motors.map((m) => m.name));
+    slots.forEach((_, i) => buildChart(i));
   }
 
   function buildBusCharts() {
-    makeChart('plot-bus-load', 'bus load', '%', buses);
+    makeChart('plot-bus-load', 'bus load', '%', buses, { range: [0, 100] });
     makeChart('plot-period-error', 'period error p99', 'µs', buses);
   }
 
+  // Each plot's own controls: its channel, one axis per motor, and the CSV of its visible window.
+  function plotToolbar(box, chartId, onChannel, onAxes) {
+    const bar = document.createElement('div');
+    bar.className = 'plot-tools';
+    if (onChannel) {
+      const select = document.createElement('select');
+      select.className = 'p-channel';
+      for (const c of CHANNELS) select.append(new Option(c.title, c.key));
+      select.value = slots[Number(chartId.slice(5)) - 1].channel;
+      select.addEventListener('change', () => onChannel(select.value));
+      const axes = document.createElement('label');
+      axes.innerHTML = '<input type="checkbox" class="p-axes"> an axis per motor';
+      axes.querySelector('input').addEventListener('change', (e) => onAxes(e.target.checked));
+      bar.append(select, axes);
+    }
+    bar.append(button('CSV', () => {
+      const chart = charts[chartId];
+      if (!chart) return;
+      const stamp = new Date().toISOString().replace(/[:.]/g, '-');
+      const title = chart.root.querySelector('.u-title').textContent;
+      robstridePlots.download(`robstrided-${title.replace(/[^a-z0-9]+/gi, '-')}-${stamp}.csv`,
+        robstridePlots.csvOf(chart));
+    }, false));
+    box.prepend(bar);
+  }
+
+  slots.forEach((slot, i) => plotToolbar($(`plot-${i + 1}`).parentElement, `plot-${i + 1}`,
+    (channel) => { slot.channel = channel; buildChart(i); },
+    (own) => { slot.ownAxes = own; buildChart(i); }));
+  plotToolbar($('plot-bus-load').parentElement, 'plot-bus-load');
+  plotToolbar($('plot-period-error').parentElement, 'plot-period-error');
+
   function render() {
     dash.frames += 1;
-    if (!paused && dirty) {
-      const all = QUANTITIES.flatMap((q) => values[q.key]);
-      trim(times, all);
-      for (const q of QUANTITIES) {
-        const chart = charts[`plot-${q.key}`];
-        if (chart) chart.setData([times, ...values[q.key]], !zoomed[q.title]);
-      }
+    if (!paused && dirty && values[CHANNELS[0].key]) {
+      trim(times, CHANNELS.flatMap((c) => values[c.key]));
+      slots.forEach((slot, i) => {
+        const chart = charts[`plot-${i + 1}`];
+        if (chart) chart.setData([times, ...values[slot.channel]], !zoomed[`plot-${i + 1}`]);
+      });
       updateMotorCards();
       dash.renders += 1;
       dirty = false;
     }
     if (!paused && busDirty) {
       trim(busTimes, [...busLoad, ...busError]);
-      if (charts['plot-bus-load']) charts['plot-bus-load'].setData([busTimes, ...busLoad], !zoomed['bus load']);
+      if (charts['plot-bus-load']) charts['plot-bus-load'].setData([busTimes, ...busLoad], !zoomed['plot-bus-load']);
       if (charts['plot-period-error']) {
-        charts['plot-period-error'].setData([busTimes, ...busError], !zoomed['period error p99']);
+        charts['plot-period-error'].setData([busTimes, ...busError], !zoomed['plot-period-error']);
       }
       busDirty = false;
     }
@@ -504,12 +576,20 @@
     return message;
   }
 
-  function sendJog(motor, panel, start = false) { send({ ...jogMessage(motor, panel), ...(start ? { start } : {}) }); }
+  function sendJog(motor, panel, start = false) {
+    const message = jogMessage(motor, panel);
+    const jog = jogs.get(motor);
+    if (jog) Object.assign(jog, { target: message[JOG[message.mode].field], mode: message.mode });
+    send({ ...message, ...(start ? { start } : {}) });
+  }
 
   function startJog(motor, panel) {
     if (jogs.has(motor)) return;
     const s = latest.get(motor);
-    jogs.set(motor, { timer: setInterval(() => sendJog(motor, panel), KEEP_ALIVE_MS), clampedAtStart: s ? s.clamped_setpoints : 0 });
+    jogs.set(motor, {
+      timer: setInterval(() => sendJog(motor, panel), KEEP_ALIVE_MS), clampedAtStart: s ? s.clamped_setpoints : 0,
+      target: null, mode: null,
+    });
     sendJog(motor, panel, true);
   }
 

@@ -455,7 +455,6 @@ TEST_CASE("a start-up configuration that fails is a setup_failed event with why,
     return client.saw_event("setup_failed", "configure hip: motor error: mechPos (0x7019) read back") &&
            client.saw_event("setup_failed", "not tried again until a clear-fault, an enable or a reload");
   }));
-  const auto view = client.latest("hip");
-  REQUIRE(view);
-  CHECK_FALSE(view->configured);
+  REQUIRE(eventually([&] { return client.latest("hip").has_value(); }));
+  CHECK_FALSE(client.latest("hip")->configured);
 }

@@ -119,3 +119,40 @@ TEST_CASE("a silent motor answers nothing until it speaks again") {
   h.send(rp::GetDeviceId{kHost, 1});
   CHECK(h.replies_of<rp::DeviceIdReply>(2 * kMs).size() == 1);
 }
+
+TEST_CASE("iq_test = 1 makes the next boot a calibration: mode calibration, no enable, and it fails under a load") {
+  for (const double load : {0.0, 0.5}) {
+    CAPTURE(load);
+    Harness h;
+    h.add(Model::rs00, 1);
+    h.run(1 * kMs);
+    h.bus().motor(1)->set_load_torque(load);
+    h.send(rp::ParamWrite{kHost, 1, rp::param_index::iq_test, rp::pack_param_value(rp::ParamType::u8, 1).value()});
+    h.send(rp::Save{kHost, 1});
+    h.run(2 * kMs);
+    h.bus().motor(1)->power_cycle(h.bus().now_ns());
+    h.run(1 * kMs);
+    CHECK(h.feedback(1).mode == rp::MotorMode::calibration);
+    h.send(rp::Enable{kHost, 1});
+    CHECK(h.replies_of<rp::Feedback>(2 * kMs).at(0).mode == rp::MotorMode::calibration);  // refused meanwhile
+    h.run(rs::Motor::kBootCalibrationNs);
+    const auto after = h.feedback(1);
+    CHECK(after.mode == rp::MotorMode::reset);
+    if (load == 0.0) {
+      CHECK(after.faults == 0);
+      h.send(rp::Enable{kHost, 1});
+      CHECK(h.replies_of<rp::Feedback>(2 * kMs).at(0).mode == rp::MotorMode::run);
+    } else {
+      CHECK(after.faults == fb::uncalibrated);  // the encoder calibration needs a free rotor
+    }
+  }
+}
+
+TEST_CASE("a boot without iq_test runs no calibration") {
+  Harness h;
+  h.add(Model::rs00, 1);
+  h.run(1 * kMs);
+  h.bus().motor(1)->power_cycle(h.bus().now_ns());
+  h.run(1 * kMs);
+  CHECK(h.feedback(1).mode == rp::MotorMode::reset);
+}

@@ -35,6 +35,12 @@ prefix="rt/web_test_$$/"
 state_rate=0
 [[ $mode == browser ]] && state_rate=1000
 sed "s|topic_prefix: .*|topic_prefix: $prefix\n  state_rate_hz: $state_rate|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
+# The browser test jogs the elbow from the page: on a loaded machine the gateway's stream may be
+# starved for longer than the default 100 ms watchdog, which would then (rightly) stop the elbow.
+if [[ $mode == browser ]]; then
+  sed -i 's|^        limits: {position: \[-2.5, 2.5\], velocity: 6}$|&\n        command_timeout_ms: 1000|' "$work/sim.yaml"
+  grep -q "command_timeout_ms: 1000" "$work/sim.yaml" || fail "config/sim.yaml changed: the elbow's limits line was not found"
+fi
 "$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
 pid=$!
 for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done

@@ -215,6 +215,23 @@ printf 'params: {run_mode: 2}\n' >"$work/bad.yaml"
 status=0; ctl param load gripper "$work/bad.yaml" 2>"$work/bad.err" || status=$?
 [[ $status -eq 2 ]] && grep -q "nothing was written" "$work/bad.err" || fail "param load of a daemon-owned parameter exited $status"
 
+# calibrate: the plan without --confirm (nothing sent), iq_test stored with it, refused on a running
+# motor, the check, cogging compensation.
+status=0; ctl calibrate gripper >"$work/plan.out" || status=$?
+[[ $status -eq 2 ]] && grep -q "Nothing was sent: add --confirm" "$work/plan.out" && grep -q "unloaded" "$work/plan.out" ||
+  fail "calibrate without --confirm exited $status: $(cat "$work/plan.out")"
+expect "iq_test \(0x702D\) = 0" param get gripper iq_test
+expect "param set gripper: ok: iq_test \(0x702D\) = 1, read back, stored to flash" calibrate gripper --confirm
+expect "iq_test \(0x702D\) = 1" param get gripper iq_test
+expect "the encoder reads calibrated .*iq_test is still 1" calibrate gripper --check
+expect "enable elbow: ok" enable elbow
+status=0; ctl calibrate elbow --confirm 2>"$work/running.err" || status=$?
+[[ $status -eq 1 ]] && grep -q "refused, nothing was sent: its state is .*: disable it first" "$work/running.err" ||
+  fail "calibrate of an enabled motor exited $status: $(cat "$work/running.err")"
+expect "iq_test \(0x702D\) = 0" param get elbow iq_test
+expect "disable elbow: ok" disable elbow
+expect "alveolous_open \(0x702C\) = 1, read back, stored" calibrate gripper --cogging on --confirm
+
 # Errors: an unknown motor lists the known ones, exit 1 whichever command found it; no daemon: exit 3.
 for command in enable status watch; do
   status=0; ctl "$command" nosuch 2>"$work/unknown.err" || status=$?

@@ -7,6 +7,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(robstridectl_commands STATIC
   bringup_commands.cpp
   bus_check_command.cpp
+  calibrate_command.cpp
   busload_command.cpp
   command_line.cpp
   command_suggestion.cpp

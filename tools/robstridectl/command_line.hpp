@@ -8,6 +8,7 @@
 
 #include "bringup_commands.hpp"
 #include "busload_command.hpp"
+#include "calibrate_command.hpp"
 #include "compat_commands.hpp"
 #include "daemon_commands.hpp"
 #include "decode_command.hpp"
@@ -49,6 +50,7 @@ struct CommandLine {
   ParamSetOptions set;
   ScanOptions scan;
   MoveOptions move;
+  CalibrateOptions calibrate;
   std::string file;
   bool param_list_json = false;
   DirectOptions direct;

@@ -99,6 +99,10 @@ Motor::Motor(const MotorConfig& config, std::int64_t now_ns)
   if (config_.quirks.announce_at_boot && protocol_ == rp::Protocol::private_can) {
     reply_device_id(now_ns);
   }
+  if (params_.get(rp::param_index::iq_test) == 1.0) {
+    mode_ = rp::MotorMode::calibration;
+    calibrated_at_ns_ = now_ns + kBootCalibrationNs;
+  }
 }
 
 double Motor::position() const noexcept {
@@ -284,7 +288,7 @@ void Motor::zero() noexcept {
 }
 
 void Motor::enable() noexcept {
-  if (fault_word_ != 0) {
+  if (fault_word_ != 0 || mode_ == rp::MotorMode::calibration) {
     return;
   }
   mode_ = rp::MotorMode::run;
@@ -320,6 +324,12 @@ void Motor::advance(std::int64_t now_ns) noexcept {
     physics_time_ns_ += Physics::kStepNs;
     step_control();
     check_faults(physics_time_ns_);
+    if (mode_ == rp::MotorMode::calibration && physics_time_ns_ >= calibrated_at_ns_) {
+      mode_ = rp::MotorMode::reset;
+      if (std::fabs(physics_.params().load_torque) > kCalibrationMaxLoad) {
+        latch(word::uncalibrated, physics_time_ns_);
+      }
+    }
     const auto timeout_ticks = static_cast<std::int64_t>(params_.get(kCanTimeout));
     if (enabled() && timeout_ticks > 0 && physics_time_ns_ - last_rx_ns_ > timeout_ticks * kCanTimeoutTickNs) {
       disable();
@@ -461,6 +471,10 @@ void Motor::power_cycle(std::int64_t now_ns) noexcept {
   turn_offset_ = reported - windowed;
   if (config_.quirks.announce_at_boot && protocol_ == rp::Protocol::private_can) {
     reply_device_id(now_ns);
+  }
+  if (params_.get(rp::param_index::iq_test) == 1.0) {
+    mode_ = rp::MotorMode::calibration;
+    calibrated_at_ns_ = now_ns + kBootCalibrationNs;
   }
 }
 

@@ -38,7 +38,11 @@ class Motor {
   void set_silent(bool silent) noexcept { silent_ = silent; }
   // Parameter reads and writes are lost; polls and commands are still answered.
   void set_deaf_to_parameters(bool deaf) noexcept { deaf_to_parameters_ = deaf; }
+  // With iq_test = 1 in flash the boot runs the long encoder calibration: kBootCalibrationNs in
+  // calibration mode (enable refused), and it fails (uncalibrated) with a load on the rotor.
   void power_cycle(std::int64_t now_ns) noexcept;
+  static constexpr std::int64_t kBootCalibrationNs = 1'000'000'000;
+  static constexpr double kCalibrationMaxLoad = 0.05;  // N·m: more and the calibration fails
   void inject_fault(InjectedFault fault, std::int64_t now_ns) noexcept;
   void set_temperature(double celsius) noexcept { physics_.set_temperature(celsius); }
   void set_bus_voltage(double volts) noexcept { bus_voltage_ = volts; }
@@ -122,6 +126,7 @@ class Motor {
   bool report_on_ = false;
   bool report_single_sent_ = false;
   std::int64_t next_report_ns_ = 0;
+  std::int64_t calibrated_at_ns_ = 0;  // in calibration mode until then
   std::int64_t last_rx_ns_ = 0;
   std::int64_t physics_time_ns_ = 0;
 

@@ -196,16 +196,21 @@ std::vector<std::shared_ptr<const std::string>> Gateway::recent_events() const {
   return {recent_events_.begin(), recent_events_.end()};
 }
 
-std::optional<std::string> Gateway::model_of(const std::string& motor) const {
-  const std::lock_guard lock(mutex_);
+const robstride::client::MotorView* Gateway::find_motor(const std::string& motor) const {
   for (const auto& bus : buses_) {
     for (const auto& m : bus.motors) {
       if (m.name == motor || fmt::format("{}:{}", bus.bus, m.id) == motor) {
-        return m.model;
+        return &m;
       }
     }
   }
-  return std::nullopt;
+  return nullptr;
+}
+
+std::optional<std::string> Gateway::model_of(const std::string& motor) const {
+  const std::lock_guard lock(mutex_);
+  const auto* m = find_motor(motor);
+  return m != nullptr ? std::optional<std::string>(m->model) : std::nullopt;
 }
 
 bool Gateway::submit(Operation op, Done done) {
@@ -253,14 +258,8 @@ void Gateway::stop_jogs_of(std::uint64_t session, const std::string& why) {
 
 std::optional<std::string> Gateway::motor_named(const std::string& motor) const {
   const std::lock_guard lock(mutex_);
-  for (const auto& bus : buses_) {
-    for (const auto& m : bus.motors) {
-      if (m.name == motor || fmt::format("{}:{}", bus.bus, m.id) == motor) {
-        return m.name;
-      }
-    }
-  }
-  return std::nullopt;
+  const auto* m = find_motor(motor);
+  return m != nullptr ? std::optional<std::string>(m->name) : std::nullopt;
 }
 
 bool Gateway::can_command() const noexcept { return requester_.can_command(); }

@@ -99,6 +99,8 @@ class Gateway {
 
   void follow();
   void carry_out();
+  // Under mutex_: the motor of the state that `motor` (a name or BUS:ID) names, or null.
+  [[nodiscard]] const robstride::client::MotorView* find_motor(const std::string& motor) const;
   void finish(Open& open, const nlohmann::json& reply);
 
   GatewaySink& sink_;

@@ -5,6 +5,7 @@
 
 #include <ostream>
 
+#include "daemon_commands.hpp"
 #include "exit_codes.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/faults.hpp"
@@ -68,17 +69,7 @@ std::optional<std::string> not_ready(const std::optional<MotorView>& state) {
 
 int write_switch(Requester& client, const std::string& motor, std::uint16_t index, double value, std::ostream& out,
                  std::ostream& err) {
-  const auto reply = ask_param(client, core::AdminOp::write_param, motor, index, value);
-  if (!reply) {
-    err << "robstridectl: " << client.unreachable_message() << '\n';
-    return kExitNoDaemon;
-  }
-  if (!reply->ok()) {
-    err << "robstridectl: " << reply->message << '\n';
-    return kExitMotorError;
-  }
-  out << reply->message << '\n';
-  return kExitOk;
+  return report(ask_param(client, core::AdminOp::write_param, motor, index, value), client, out, err);
 }
 
 int check(Requester& client, const std::optional<MotorView>& state, const std::string& motor, std::ostream& out,

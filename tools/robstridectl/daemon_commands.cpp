@@ -40,20 +40,6 @@ dds::msg::Request request_for(core::AdminOp op, const std::string& motor) {
   return r;
 }
 
-// Prints the reply's sentence; the exit code for it.
-int report(const std::optional<ReplyView>& reply, Requester& client, std::ostream& out, std::ostream& err) {
-  if (!reply) {
-    err << "robstridectl: " << client.unreachable_message() << '\n';
-    return kExitNoDaemon;
-  }
-  if (!reply->ok()) {
-    err << "robstridectl: " << reply->message << '\n';
-    return kExitMotorError;
-  }
-  out << reply->message << '\n';
-  return kExitOk;
-}
-
 // Motor names asked for that no bus has: said, with the known ones.
 
 // A parameter by name or 0xINDEX, from the table.
@@ -570,6 +556,19 @@ int run_param_list(bool json_output, const std::string& model_name, std::ostream
     out << fmt::format("0x{:04X}  {:<15} {:<4} {:<10} {:<3} {:<22} {}\n", p.index, p.name, rp::param_type_name(p.type),
                        p.unit, rp::param_access_name(p.access), range, p.description);
   }
+  return kExitOk;
+}
+
+int report(const std::optional<ReplyView>& reply, Requester& client, std::ostream& out, std::ostream& err) {
+  if (!reply) {
+    err << "robstridectl: " << client.unreachable_message() << '\n';
+    return kExitNoDaemon;
+  }
+  if (!reply->ok()) {
+    err << "robstridectl: " << reply->message << '\n';
+    return kExitMotorError;
+  }
+  out << reply->message << '\n';
   return kExitOk;
 }
 

@@ -37,6 +37,9 @@ struct ScanOptions {
   std::string protocol = "both";  // both, private or mit
 };
 
+// Prints the reply's sentence (on `err` when it is a no, or no reply came); the exit code for it.
+int report(const std::optional<ReplyView>& reply, Requester& client, std::ostream& out, std::ostream& err);
+
 // Says on `err` which of `wanted` (names or BUS:ID) no bus of the daemon has; false if any.
 bool check_known(const std::vector<BusView>& buses, const std::vector<std::string>& wanted, std::ostream& err);
 

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(robstridectl_tests LABEL threads
   SOURCES command_line_test.cpp decode_command_test.cpp direct_ops_test.cpp motor_table_test.cpp
-    param_dump_test.cpp telemetry_test.cpp
+    telemetry_test.cpp
   LIBS robstridectl_commands robstride::sim)
 
 # The issue's acceptance commands, run through the real binary.

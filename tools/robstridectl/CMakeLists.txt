@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(yaml-cpp REQUIRED)
 
 # Everything but main(), so the tests drive the same code the tool runs.
 add_library(robstridectl_commands STATIC
@@ -27,7 +26,7 @@ target_link_libraries(robstridectl_commands
   PUBLIC robstride::client robstride::protocol robstride::can robstride::core robstride::dds robstride::security
     nlohmann_json::nlohmann_json
     CLI11::CLI11
-  PRIVATE fmt::fmt yaml-cpp robstride::version robstride::cli_docs robstride_project_options)
+  PRIVATE robstride::param_backup fmt::fmt robstride::version robstride::cli_docs robstride_project_options)
 
 add_executable(robstridectl main.cpp)
 target_link_libraries(robstridectl PRIVATE robstridectl_commands robstride::version CLI11::CLI11 fmt::fmt robstride_project_options)

@@ -3,53 +3,31 @@
 
 #include <fmt/format.h>
 
-#include <yaml-cpp/yaml.h>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 
 #include <chrono>
-#include <ctime>
 #include <fstream>
-#include <functional>
-#include <map>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <thread>
 
 #include "exit_codes.hpp"
 #include "mode_choices.hpp"
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
-#include "robstride/protocol/parameters.hpp"
-#include "robstride/version.hpp"
+#include "robstride/param_backup/param_backup.hpp"
 
 namespace robstridectl {
 
 namespace dds = robstride::dds;
 namespace core = robstride::core;
-namespace rp = robstride::protocol;
+namespace param_backup = robstride::param_backup;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-// A backup carries the motor's tuning and its zero frame. The daemon sets the
-// rest itself (daemon-owned parameters from the configuration and the
-// setpoints, limit parameters from the limits, on every enable).
-bool in_backup(const rp::ParamInfo& info) {
-  return info.param_class == rp::ParamClass::tuning || info.param_class == rp::ParamClass::zero_frame;
-}
-
-std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const std::string& motor, std::uint16_t index,
-                                   double value, bool verify) {
-  dds::msg::Request r{};
-  r.op = dds::wire::to_wire(op);
-  dds::set_text(r.motor, motor);
-  r.param = index;
-  r.value = value;
-  r.verify = verify;
-  return client.ask(r);
-}
 
 std::optional<ReplyView> ask_simple(Requester& client, core::AdminOp op, const std::string& motor) {
   dds::msg::Request r{};
@@ -57,8 +35,6 @@ std::optional<ReplyView> ask_simple(Requester& client, core::AdminOp op, const s
   dds::set_text(r.motor, motor);
   return client.ask(r);
 }
-
-constexpr int kDumpAttempts = 3;
 
 int failed(const std::optional<ReplyView>& reply, Requester& client, std::ostream& err) {
   err << "robstridectl: " << (reply ? reply->message : client.unreachable_message()) << '\n';
@@ -284,198 +260,74 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
 
 namespace {
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday,
-                     utc.tm_hour, utc.tm_min, utc.tm_sec);
+int exit_code(const param_backup::Failure& failure) {
+  switch (failure.kind) {
+    case param_backup::Failure::Kind::bad_file:
+      return kExitUsage;
+    case param_backup::Failure::Kind::unreachable:
+      return kExitNoDaemon;
+    case param_backup::Failure::Kind::motor:
+      break;
+  }
+  return kExitMotorError;
 }
 
-std::string text_of(const YAML::Node& root, const char* key) {
-  const YAML::Node node = root[key];
-  return node && node.IsScalar() ? node.as<std::string>() : std::string();
+int print_failure(const param_backup::Failure& failure, std::ostream& err) {
+  err << "robstridectl: " << failure.message << '\n';
+  return exit_code(failure);
+}
+
+param_backup::Notes notes_to(std::ostream& err) {
+  return [&err](const std::string& note) { err << "robstridectl: " << note << '\n'; };
 }
 
 }  // namespace
 
 int run_param_dump(Requester& client, const std::string& motor, const std::string& file, std::ostream& out,
                    std::ostream& err) {
-  // A slow or busy bus loses single answers: each read is asked up to kDumpAttempts times before
-  // the dump leaves it out, so one lost answer does not cost the whole dump.
-  const auto ask_again = [&client, &err, &motor](const char* what,
-                                                 const std::function<std::optional<ReplyView>()>& ask) {
-    std::optional<ReplyView> reply;
-    for (int attempt = 1; attempt <= kDumpAttempts; ++attempt) {
-      reply = ask();
-      if (reply && reply->status != core::AdminStatus::timeout) {
-        break;
-      }
-      if (attempt < kDumpAttempts) {
-        err << fmt::format("robstridectl: {} of {}: {}; asking again ({} of {})\n", what, motor,
-                           reply ? reply->message : client.unreachable_message(), attempt + 1, kDumpAttempts);
-      }
-    }
-    return reply;
-  };
-  const auto version = ask_again("version", [&] { return ask_simple(client, core::AdminOp::version, motor); });
-  if (!version) {
-    return failed(version, client, err);
+  auto result = param_backup::dump(client, motor, notes_to(err));
+  if (const auto* failure = std::get_if<param_backup::Failure>(&result)) {
+    return print_failure(*failure, err);
   }
-  // A motor on the MIT protocol has no version query: its dump says so and goes on.
-  const bool no_version =
-      version->status == core::AdminStatus::rejected && version->message.find("MIT protocol") != std::string::npos;
-  if (!no_version && !version->ok() && version->status != core::AdminStatus::timeout) {
-    return failed(version, client, err);
-  }
-  std::map<std::string, std::string> left_out;  // parameter: why
-  std::string firmware;
-  if (no_version) {
-    firmware = "unknown (MIT protocol)";
-  } else if (version->ok()) {
-    firmware =
-        fmt::format("{}.{}.{}.{}", version->version[0], version->version[1], version->version[2], version->version[3]);
-  } else {
-    firmware = fmt::format("unknown (no answer in {} attempts)", kDumpAttempts);
-    left_out["firmware"] = version->message;
-  }
-  const MotorIdentity who = client.identify(motor).value_or(MotorIdentity{motor, motor, 0, ""});
-  YAML::Emitter yaml;
-  yaml.SetFloatPrecision(7);  // what a 32-bit float holds, so 0.17 reads 0.17
-  yaml << YAML::Comment(fmt::format("robstridectl param dump {}: restore with robstridectl param load", motor));
-  // Where it came from, so that a load can tell a dump of another motor or model.
-  yaml << YAML::BeginMap << YAML::Key << "motor" << YAML::Value << who.name << YAML::Key << "where" << YAML::Value
-       << who.where << YAML::Key << "model" << YAML::Value << who.model << YAML::Key << "firmware" << YAML::Value
-       << firmware << YAML::Key << "date" << YAML::Value << utc_now() << YAML::Key << "robstridectl" << YAML::Value
-       << std::string(robstride::kVersion) << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
-  std::size_t written = 0;
-  for (const auto& p : rp::parameter_table()) {
-    if (!in_backup(p)) {
-      continue;
-    }
-    const std::string name(p.name);
-    const auto reply =
-        ask_again(name.c_str(), [&] { return ask_param(client, core::AdminOp::read_param, motor, p.index, 0, false); });
-    if (!reply) {
-      return failed(reply, client, err);  // the daemon itself went away: nothing more will answer
-    }
-    if (reply->status == core::AdminStatus::timeout) {
-      left_out[name] = reply->message;
-      continue;
-    }
-    if (!reply->ok()) {
-      err << fmt::format("robstridectl: {} skipped: {}\n", p.name, reply->message);  // e.g. a CyberGear-only one
-      continue;
-    }
-    // Every parameter is at most a 32-bit float on the wire: print it at that precision.
-    yaml << YAML::Key << name << YAML::Value << static_cast<float>(reply->value);
-    ++written;
-  }
-  yaml << YAML::EndMap;
-  if (!left_out.empty()) {
-    // In the file too, so that whoever loads it later knows it is not the whole motor.
-    yaml << YAML::Key << "not_read" << YAML::Value << YAML::BeginMap;
-    for (const auto& [name, why] : left_out) {
-      yaml << YAML::Key << name << YAML::Value << why;
-    }
-    yaml << YAML::EndMap;
-  }
-  yaml << YAML::EndMap;
+  const auto& dump = std::get<param_backup::Dump>(result);
   if (file.empty()) {
-    out << yaml.c_str() << '\n';
+    out << dump.text;
   } else {
     std::ofstream f(file);
-    if (!(f << yaml.c_str() << '\n')) {
+    if (!(f << dump.text)) {
       err << fmt::format("robstridectl: cannot write {}; check the directory and permissions\n", file);
       return kExitUsage;
     }
-    out << fmt::format("{} parameters of {} ({}, {}) written to {}\n", written, who.name, who.where, who.model, file);
+    out << fmt::format("{} parameters of {} ({}, {}) written to {}\n", dump.written, dump.motor.name, dump.motor.where,
+                       dump.motor.model, file);
   }
-  if (left_out.empty()) {
+  if (dump.not_read.empty()) {
     return kExitOk;
   }
-  std::vector<std::string> names;
-  names.reserve(left_out.size());
-  for (const auto& entry : left_out) {
-    names.push_back(entry.first);
-  }
-  err << fmt::format(
-      "robstridectl: param dump {}: incomplete: no answer for {} in {} attempts each; the dump lists them under "
-      "not_read. Check the bus (robstridectl diagnostics) and dump again\n",
-      motor, fmt::join(names, ", "), kDumpAttempts);
+  err << "robstridectl: " << param_backup::incomplete_message(motor, dump) << '\n';
   return kExitMotorError;
 }
 
 int run_param_load(Requester& client, const std::string& motor, const std::string& file, bool store, bool force,
                    std::ostream& out, std::ostream& err) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    err << fmt::format("robstridectl: {}: {}\n", file, e.what());
+  std::ifstream in(file);
+  std::stringstream text;
+  if (!in || !(text << in.rdbuf())) {
+    err << fmt::format("robstridectl: cannot read {}; check the path and permissions\n", file);
     return kExitUsage;
   }
-  const YAML::Node params = root["params"];
-  if (!params || !params.IsMap()) {
-    err << fmt::format("robstridectl: {}: expected a 'params' mapping (as param dump writes)\n", file);
-    return kExitUsage;
+  auto planned = param_backup::plan_load(client, motor, text.str(), file, force, "--force", notes_to(err));
+  if (const auto* failure = std::get_if<param_backup::Failure>(&planned)) {
+    return print_failure(*failure, err);
   }
-  // A dump of another model carries gains and offsets tuned for other hardware.
-  const std::string dumped_model = text_of(root, "model");
-  const std::string dumped_motor = text_of(root, "motor");
-  const std::string dumped_where = text_of(root, "where");
-  const auto target = client.identify(motor);
-  if (!target) {
-    return failed(ask_simple(client, core::AdminOp::version, motor), client, err);  // says unknown or unreachable
+  const auto& plan = std::get<param_backup::LoadPlan>(planned);
+  const auto loaded = param_backup::load(client, plan, store, {});
+  if (loaded.failed) {
+    return print_failure(*loaded.failed, err);
   }
-  if (dumped_model.empty()) {
-    err << fmt::format("robstridectl: note: {} records no model (an older dump); loading it as {} ({})\n", file,
-                       target->model, target->where);
-  } else if (!target->model.empty() && dumped_model != target->model) {
-    if (!force) {
-      err << fmt::format(
-          "robstridectl: {} is a dump of an {} ({} at {}); {} is an {}: gains and offsets do not carry over between "
-          "models; nothing was written (--force loads it anyway)\n",
-          file, dumped_model, dumped_motor, dumped_where, target->name, target->model);
-      return kExitUsage;
-    }
-    err << fmt::format("robstridectl: warning: loading a dump of an {} into {}, an {} (--force)\n", dumped_model,
-                       target->name, target->model);
-  }
-  if (!dumped_motor.empty() && dumped_motor != target->name) {
-    err << fmt::format("robstridectl: note: {} was dumped from {} ({}); loading it into {} ({})\n", file, dumped_motor,
-                       dumped_where, target->name, target->where);
-  }
-  // Check the whole file before writing anything.
-  std::vector<std::pair<const rp::ParamInfo*, double>> writes;
-  for (const auto& entry : params) {
-    const auto name = entry.first.as<std::string>();
-    const rp::ParamInfo* info = rp::find_parameter(std::string_view(name));
-    if (info == nullptr || !in_backup(*info)) {
-      err << fmt::format("robstridectl: {}: '{}' is not a parameter a backup can restore; nothing was written\n", file,
-                         name);
-      return kExitUsage;
-    }
-    try {
-      writes.emplace_back(info, entry.second.as<double>());
-    } catch (const YAML::Exception&) {
-      err << fmt::format("robstridectl: {}: {} must be a number; nothing was written\n", file, name);
-      return kExitUsage;
-    }
-  }
-  for (const auto& [info, value] : writes) {
-    const auto reply = ask_param(client, core::AdminOp::write_param, motor, info->index, value, true);
-    if (!reply || !reply->ok()) {
-      return failed(reply, client, err);
-    }
-  }
-  out << fmt::format("{} parameters of {} written and read back from {}\n", writes.size(), motor, file);
+  out << fmt::format("{} parameters of {} written and read back from {}\n", loaded.written, motor, file);
   if (store) {
-    const auto saved = ask_simple(client, core::AdminOp::save, motor);
-    if (!saved || !saved->ok()) {
-      return failed(saved, client, err);
-    }
-    out << saved->message << '\n';
+    out << loaded.stored << '\n';
   }
   return kExitOk;
 }

@@ -200,6 +200,16 @@ TEST_CASE("a load stops before its next write when told, and says how far it got
   CHECK(loaded.failed->message.find("stopped after 2 of 3 parameters: the e-stop") != std::string::npos);
 }
 
+TEST_CASE("a load into an enabled motor, which refuses zero-frame writes, writes nothing") {
+  FakeMotor bus;
+  bus.refused = {index_of("zero_sta"), index_of("add_offset")};
+  const auto plan = plan_of(bus, std::string(kDump) + "  add_offset: 0.25\n");
+  const auto loaded = backup::load(bus, plan, false, {});
+  REQUIRE(loaded.failed);
+  CHECK(loaded.written == 0);
+  CHECK(bus.written.empty());
+}
+
 TEST_CASE("a refused write ends the load and says what was written before it") {
   FakeMotor bus;
   bus.refused.push_back(index_of("spd_kp"));

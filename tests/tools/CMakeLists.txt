@@ -72,8 +72,8 @@ add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROB
 
 # robstride-web is built only where Boost and npm are (ROBSTRIDE_WEB).
 if(TARGET robstride-web)
-  robstride_add_test_binary(robstride_web_tests LABEL unit
-    SOURCES admission_test.cpp auth_throttle_test.cpp web_api_test.cpp web_jog_test.cpp
+  robstride_add_test_binary(robstride_web_tests LABEL threads
+    SOURCES admission_test.cpp auth_throttle_test.cpp web_api_test.cpp web_backups_test.cpp web_jog_test.cpp
     LIBS robstride_web_gateway)
   add_test(NAME "robstride-web: the JSON API and the Python example against robstrided on config/sim.yaml"
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_test.sh api $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-web>

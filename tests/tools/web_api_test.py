@@ -547,8 +547,60 @@ async def jogs():
     await client.ws.close()
 
 
+async def backups():
+    """The dashboard's parameter dump and load: robstridectl's files, checked whole before a write."""
+    client, welcome = await connect()
+    check({"param_dump", "param_load"} <= set(welcome["ops"]), f"the welcome's ops: {welcome['ops']}")
+    dumped = await client.request(60, "param_dump", motor="shoulder")
+    check(dumped["ok"] and dumped["status"] == "ok" and dumped["written"] > 10, f"param_dump without the token: "
+          f"{ {k: v for k, v in dumped.items() if k != 'file'} }")
+    text = dumped.get("file", "")
+    model = next(m["model"] for bus in welcome["buses"] for m in bus["motors"] if m["name"] == "shoulder")
+    check(f"model: {model}" in text and "\nparams:\n" in text and "motor: shoulder" in text, f"the dump: {text!r}")
+    loc_kp = ctl_json("param", "get", "shoulder", "loc_kp")["value"]
+    check(f"  loc_kp: {loc_kp:g}\n" in text, f"the dump's loc_kp against robstridectl's {loc_kp:g}: {text!r}")
+    refused = await client.request(61, "param_load", motor="shoulder", file=text)
+    check(not refused["ok"] and "writes need the token" in refused["message"], f"param_load without the token: {refused}")
+
+    await client.send({"type": "auth", "token": token()})
+    await client.until(lambda m: m["type"] == "auth" and m["ok"], "the token's answer")
+    changed = text.replace(f"  loc_kp: {loc_kp:g}\n", "  loc_kp: 42\n")
+    loaded = await client.request(62, "param_load", motor="shoulder", file=changed)
+    check(loaded["ok"] and loaded["written"] == dumped["written"] and "written and read back" in loaded["message"],
+          f"param_load of the shoulder's own dump: {loaded}")
+    check(abs(ctl_json("param", "get", "shoulder", "loc_kp")["value"] - 42) < 1e-6, "robstridectl does not read 42")
+
+    # Refused whole: nothing of these files is written.
+    gripper_kp = ctl_json("param", "get", "gripper", "loc_kp")["value"]
+    other = await client.request(63, "param_load", motor="gripper", file=changed)
+    check(not other["ok"] and other["status"] == "refused" and "do not carry over between models" in other["message"]
+          and '"force": true' in other["message"], f"the shoulder's dump into the gripper: {other}")
+    owned = await client.request(64, "param_load", motor="shoulder", file=changed + "  run_mode: 1\n")
+    check(not owned["ok"] and "'run_mode' is not a parameter a backup can restore" in owned["message"],
+          f"a dump with a daemon-owned parameter: {owned}")
+    check(ctl_json("param", "get", "gripper", "loc_kp")["value"] == gripper_kp, "the refused load wrote the gripper")
+    too_big = await client.request(65, "param_load", motor="shoulder", file="x" * (12 * 1024 + 1))
+    check(too_big["type"] == "error" and "longer than 12288" in too_big["reason"], f"a 12 KiB file: {too_big}")
+
+    # A disable of the motor stops its load before the next write (the disable comes right behind
+    # it). Only a load that finished before the disable was even read may end whole: its reply then
+    # comes first.
+    await client.send({"type": "request", "id": 66, "op": "param_load", "motor": "shoulder", "file": text})
+    await client.send({"type": "request", "id": 67, "op": "disable", "motor": "shoulder"})
+    stopped = await client.reply(66)
+    disabled = await client.reply(67)
+    order = [m.get("id") for m in client.seen if m["type"] == "reply" and m.get("id") in (66, 67)]
+    check((not stopped["ok"] and "shoulder was disabled" in stopped["message"] and stopped["written"] < dumped["written"])
+          or (stopped["ok"] and order == [66, 67]), f"a load with a disable behind it: {stopped}, then {disabled}")
+    restored = await client.request(68, "param_load", motor="shoulder", file=text)
+    check(restored["ok"], f"the shoulder's dump loaded back: {restored}")
+    busy = [await client.request(69, "param_dump", motor="wrist")]
+    check(busy[0]["ok"], f"a dump after the load: {busy[0]}")
+    await client.ws.close()
+
+
 async def main():
-    for test in (streams_and_reads, writes, jogs, bad_input, browser_guards, handshake_token, connection_limit,
+    for test in (streams_and_reads, writes, backups, jogs, bad_input, browser_guards, handshake_token, connection_limit,
                  session_limit, idle_sessions_close):
         try:
             await test()

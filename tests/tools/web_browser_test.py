@@ -18,6 +18,7 @@ import asyncio
 import base64
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -170,6 +171,17 @@ async def run(debugger_url):
         check(named == "0 (operation control (MIT))", f"the shoulder's run_mode shown as {named!r}")
         described = await page.js("document.querySelector('tr[data-param=loc_kp] td.description').textContent")
         check(len(described) > 5, f"loc_kp's description: {described!r}")
+        # Dump to file: the gateway reads every backup parameter into robstridectl's file; reading
+        # needs no token, loading does.
+        await page.js("document.getElementById('params-dump').click()")
+        dump = await page.until("robstrideDashboard.lastDump", "the shoulder's parameter dump")
+        check("motor: shoulder\n" in dump and f"  loc_kp: {EXPECTED['value']:g}\n" in dump,
+              f"the page's dump against robstridectl's loc_kp {EXPECTED['value']:g}: {dump!r}")
+        said = await page.until("(() => { const p = document.getElementById('params-backup');"
+                                " return !p.hidden && p.textContent.includes('parameters of shoulder') ?"
+                                " p.textContent : null; })()", "the dump's line above the table")
+        check(await page.js("document.getElementById('params-load').disabled"),
+              f"Load file… usable before the token ({said})")
 
         # Writes: locked until the token is given once; the page keeps it for the session.
         locked = await page.js("({badge: document.getElementById('writes').textContent,"
@@ -193,6 +205,25 @@ async def run(debugger_url):
                          "window.robstrideDashboard.plotEnd() !== null", "the motors after the reload")
         start = await page.js("window.robstrideDashboard.plotEnd()")
         await page.until(f"window.robstrideDashboard.plotEnd() > {start} + 6", "six seconds of plots")
+
+        # Load file: the wrist's dump with loc_kp changed goes into the (disabled) wrist, and the
+        # table shows it; the dump as it was goes back.
+        await page.js("[...document.querySelectorAll('article[data-motor=wrist] button')]"
+                      ".find((b) => b.textContent === 'Parameters').click()")
+        await page.until("document.getElementById('params-motor').textContent === 'wrist' && "
+                         "!!document.querySelector('tr[data-param=loc_kp]')", "the wrist's parameter table")
+        await page.js("document.getElementById('params-dump').click()")
+        wrist = await page.until("(robstrideDashboard.lastDump || '').includes('motor: wrist') && "
+                                 "robstrideDashboard.lastDump", "the wrist's parameter dump")
+        wrist_kp = re.search(r"\n  loc_kp: (\S+)\n", wrist)
+        check(wrist_kp is not None, f"the wrist's dump has loc_kp: {wrist!r}")
+        changed = wrist.replace(wrist_kp.group(0), "\n  loc_kp: 44\n") if wrist_kp else wrist
+        loaded = await page.js(f"robstrideDashboard.loadParams({json.dumps(changed)}, 'changed.yaml')")
+        check(loaded["ok"] and "written and read back" in loaded["message"], f"the page's load: {loaded}")
+        await page.until("document.querySelector('tr[data-param=loc_kp] td.value').textContent === '44'",
+                         "the loaded loc_kp in the table")
+        restored = await page.js(f"robstrideDashboard.loadParams({json.dumps(wrist)}, 'dump.yaml')")
+        check(restored["ok"], f"the page's load of the dump as it was: {restored}")
 
         shot = await page.call("Page.captureScreenshot", format="png")
         with open(SCREENSHOT, "wb") as f:

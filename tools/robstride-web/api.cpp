@@ -27,10 +27,11 @@ namespace {
 
 struct OpSpec {
   std::string_view name;
-  std::optional<core::AdminOp> admin;  // nothing: the e-stop pair
+  std::optional<core::AdminOp> admin;  // nothing: the e-stop pair, or a backup
   bool needs_motor;
   bool needs_param;
   bool writes;
+  bool backup = false;  // carried out by the gateway as many requests (Backups), never sent as one
 };
 
 constexpr std::array kOps{
@@ -44,6 +45,8 @@ constexpr std::array kOps{
     OpSpec{"save", core::AdminOp::save, true, false, true},
     OpSpec{"estop", std::nullopt, false, false, true},
     OpSpec{"estop_release", std::nullopt, false, false, true},
+    OpSpec{"param_dump", std::nullopt, true, false, false, true},
+    OpSpec{"param_load", std::nullopt, true, false, true, true},
 };
 
 std::string op_list() {
@@ -139,9 +142,13 @@ ClientMessage parse_request(const json& message) {
   op.id = id;
   op.op = std::string(spec->name);
   op.writes = spec->writes;
+  op.backup = spec->backup;
   dds::msg::Request& r = op.request;
-  r.op = spec->admin ? dds::wire::to_wire(*spec->admin)
-                     : (spec->name == "estop" ? dds::wire::kOpEstop : dds::wire::kOpEstopRelease);
+  // A backup's request stays a parameter read of no parameter, which the daemon refuses, should it
+  // ever be sent as one: never an e-stop release.
+  r.op = spec->admin    ? dds::wire::to_wire(*spec->admin)
+         : spec->backup ? dds::wire::to_wire(core::AdminOp::read_param)
+                        : (spec->name == "estop" ? dds::wire::kOpEstop : dds::wire::kOpEstopRelease);
   if (spec->needs_motor) {
     std::string motor;
     if (auto bad = text_field(message, "motor", sizeof(r.motor) - 1, motor)) {
@@ -179,6 +186,18 @@ ClientMessage parse_request(const json& message) {
       }
     }
     r.verify = verify;
+    r.store = store;
+  }
+  if (spec->name == "param_load") {
+    if (auto bad = text_field(message, "file", kMaxBackupFileChars, op.file)) {
+      return Invalid{fmt::format("param_load: {} (the text of a param dump file)", *bad), id};
+    }
+    bool store = false;
+    for (auto [key, flag] : {std::pair{"store", &store}, std::pair{"force", &op.force}}) {
+      if (auto bad = read_flag(message, key, *flag)) {
+        return Invalid{fmt::format("param_load: {}", *bad), id};
+      }
+    }
     r.store = store;
   }
   if (spec->name == "set_mode") {
@@ -256,6 +275,10 @@ ClientMessage parse_client_message(const std::string& text) {
 
 json welcome_json(bool writes_enabled, bool authorized, bool estop_open,
                   const std::vector<robstride::client::BusView>& layout) {
+  json ops = json::array();
+  for (const OpSpec& spec : kOps) {
+    ops.push_back(spec.name);
+  }
   json buses = json::array();
   for (const auto& bus : layout) {
     json motors = json::array();
@@ -269,8 +292,7 @@ json welcome_json(bool writes_enabled, bool authorized, bool estop_open,
               {"writes", writes_enabled ? "token" : "read-only"},
               {"authorized", authorized},
               {"estop", estop_open ? "open" : "token"},
-              {"ops", json::array({"param_get", "param_set", "enable", "disable", "clear_fault", "set_mode", "zero",
-                                   "save", "estop", "estop_release"})},
+              {"ops", std::move(ops)},
               {"max_state_hz", kMaxStateHz},
               {"buses", std::move(buses)}};
 }
@@ -369,9 +391,13 @@ json reply_json(const Operation& op, const std::optional<robstride::client::Repl
   return out;
 }
 
-json refusal_json(const Operation& op, const std::string& status, const std::string& message) {
+json outcome_json(const Operation& op, bool ok, const std::string& status, const std::string& message) {
   return json{{"type", "reply"}, {"id", json::parse(op.id)}, {"op", op.op},       {"motor", op.request.motor},
-              {"ok", false},     {"status", status},         {"message", message}};
+              {"ok", ok},        {"status", status},         {"message", message}};
+}
+
+json refusal_json(const Operation& op, const std::string& status, const std::string& message) {
+  return outcome_json(op, false, status, message);
 }
 
 json error_json(const std::string& reason, const std::string& id) {

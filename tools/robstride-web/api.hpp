@@ -19,6 +19,8 @@ namespace robstride_web {
 inline constexpr int kApiVersion = 1;
 inline constexpr int kMaxStateHz = 200;
 inline constexpr std::size_t kMaxRequestIdChars = 64;
+// A dump of every parameter a backup holds is about 1 KB; the message limit is 16 KiB.
+inline constexpr std::size_t kMaxBackupFileChars = std::size_t{12} * 1024;
 
 struct Subscribe {
   int state_hz = 0;  // 0: no state
@@ -38,9 +40,14 @@ struct ParamsQuery {
 // An operation on the daemon: what robstridectl can ask, as one request.
 struct Operation {
   std::string id = "null";  // the client's own tag as JSON text, echoed in the reply
-  std::string op;  // param_get, param_set, enable, disable, set_mode, zero, save, estop, estop_release, clear_fault
+  // param_get, param_set, enable, disable, set_mode, zero, save, estop, estop_release, clear_fault;
+  // param_dump and param_load, which the gateway carries out as many requests (Backups)
+  std::string op;
   robstride::dds::msg::Request request{};
-  bool writes = true;  // everything but param_get changes the motor or the daemon
+  bool writes = true;   // everything but param_get and param_dump changes the motor or the daemon
+  std::string file;     // param_load: the dump's text
+  bool force = false;   // param_load: a dump of another model too
+  bool backup = false;  // param_dump or param_load
 };
 
 // Bad input: the reason goes back to the client, with the id when one was readable.
@@ -66,6 +73,8 @@ std::optional<nlohmann::json> params_json(const std::string& motor, const std::s
 // The daemon's reply to `op`, or, without one, that the daemon could not be reached.
 nlohmann::json reply_json(const Operation& op, const std::optional<robstride::client::ReplyView>& reply,
                           const std::string& unreachable);
+// A reply the gateway made itself: a backup's outcome (Backups).
+nlohmann::json outcome_json(const Operation& op, bool ok, const std::string& status, const std::string& message);
 // A reply that never reached the daemon: refused by the gateway (no token, queue full).
 nlohmann::json refusal_json(const Operation& op, const std::string& status, const std::string& message);
 nlohmann::json error_json(const std::string& reason, const std::string& id);

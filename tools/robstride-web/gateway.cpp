@@ -35,6 +35,8 @@ Gateway::Gateway(const GatewayOptions& options, GatewaySink& sink)
       request_timeout_s_(options.request_timeout_s),
       telemetry_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
       requester_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
+      backup_client_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
+      backups_(backup_client_),
       follower_([this] { follow(); }),
       requests_([this] { carry_out(); }) {}
 
@@ -214,13 +216,20 @@ std::optional<std::string> Gateway::model_of(const std::string& motor) const {
 }
 
 bool Gateway::submit(Operation op, Done done) {
+  if (op.backup) {
+    const std::string motor = motor_named(op.request.motor).value_or(op.request.motor);
+    backups_.start(std::move(op), motor, std::move(done));
+    return true;
+  }
   {
     const std::lock_guard lock(jobs_mutex_);
     if (op.request.op == robstride::dds::wire::kOpEstop) {
       jogs_.stop_all("the e-stop: stopped streaming");
+      backups_.stop("", "the e-stop");
     } else if (op.request.op == robstride::dds::wire::to_wire(robstride::core::AdminOp::disable)) {
       if (const auto name = motor_named(op.request.motor)) {
         jogs_.stop(*name, "disabled: stopped streaming");
+        backups_.stop(*name, *name + " was disabled");
       }
     }
     if (open_count_ >= kQueueCapacity) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "api.hpp"
+#include "backups.hpp"
 #include "jog.hpp"
 #include "robstride/client/daemon_client.hpp"
 #include "robstride/security/identity.hpp"
@@ -71,7 +72,8 @@ class Gateway {
 
   // Queues `op`; `done` gets the daemon's reply (or why there was none) on a gateway thread.
   // False, without calling `done`, when the queue is full. A disable ends the motor's jog stream
-  // and an e-stop every one, before the operation is queued: no stream outlives a stop.
+  // and stops its parameter load, an e-stop every one, before the operation is queued: no stream
+  // or load outlives a stop. A backup (param_dump, param_load) goes to Backups instead.
   bool submit(Operation op, Done done);
 
   // Starts or updates `session`'s jog stream (its motor already checked against the state), which
@@ -118,6 +120,8 @@ class Gateway {
   std::size_t open_count_ = 0;  // under jobs_mutex_: operations sent, reply not yet in
   JogStreams jogs_;             // under jobs_mutex_
   std::chrono::steady_clock::time_point next_jog_{};
+  robstride::client::DaemonClient backup_client_;  // Backups' thread alone uses it
+  Backups backups_;
   std::atomic<bool> stopping_{false};
   std::thread follower_;
   std::thread requests_;

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <set>
 
 #include "requests.hpp"
@@ -98,6 +99,10 @@ std::variant<LoadPlan, Failure> plan_load(client::Requester& requester, const st
     }
     plan.writes.emplace_back(info, value);
   }
+  // The zero frame first: the daemon refuses it on an enabled motor, and then nothing else has
+  // been written either.
+  std::stable_partition(plan.writes.begin(), plan.writes.end(),
+                        [](const auto& write) { return write.first->param_class == rp::ParamClass::zero_frame; });
   return plan;
 }
 

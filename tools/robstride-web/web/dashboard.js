@@ -11,6 +11,9 @@
     states: 0, renders: 0, frames: 0, connected: false, writes: '?', authorized: false, stale: false,
     estop: 'open', // 'open': E-STOP needs no token (the gateway's default, as at the daemon)
     motors: [], params: {}, lastReply: null,
+    lastDump: null, // the newest parameter dump's file text, as Dump to file saved it
+    // Loads a dump's text into the table's motor, as Load file does with a file's.
+    loadParams: (text, name) => loadParams(text, name),
     jogging: {}, jogReason: {}, // motor -> whether the gateway streams its jog; why it stopped
     // The newest time on the position plot: it grows while the plots move.
     plotEnd: () => (charts['plot-1'] ? charts['plot-1'].data[0].at(-1) ?? null : null),
@@ -669,6 +672,7 @@
     $('params').hidden = false;
     $('params-motor').textContent = message.motor;
     $('params-model').textContent = message.model;
+    $('params-backup').hidden = true;
     const body = $('params-body');
     body.textContent = '';
     for (const p of message.params) {
@@ -767,6 +771,51 @@
       await row.fetch();
     }
   }
+
+  // ---- parameter backups: the files of robstridectl param dump, made and read by the gateway ----
+  function showBackup(text, refused) {
+    const line = $('params-backup');
+    line.hidden = false;
+    line.textContent = text;
+    line.classList.toggle('refused', refused);
+  }
+
+  async function dumpParams() {
+    const motor = paramsMotor;
+    showBackup(`Reading every parameter of ${motor}…`, false);
+    const reply = await request('param_dump', motor);
+    log(reply.message, !reply.ok);
+    showBackup([reply.message, ...(reply.notes || [])].join('; '), !reply.ok);
+    if (reply.file === undefined) return;
+    dash.lastDump = reply.file;
+    const stamp = new Date().toISOString().replace(/[-:]/g, '').replace(/\..*/, 'Z');
+    robstridePlots.download(`${motor}-params-${stamp}.yaml`, reply.file, 'text/yaml');
+  }
+
+  // The gateway checks the whole file before the first write; a dump of another model is refused
+  // unless asked again with force, after a second confirmation.
+  async function loadParams(text, name, force = false) {
+    const motor = paramsMotor;
+    showBackup(`Writing ${name} into ${motor}…`, false);
+    const reply = await operate('param_load', motor, { file: text, force });
+    showBackup([reply.message, ...(reply.notes || [])].join('; '), !reply.ok);
+    if (!reply.ok && !force && reply.status === 'refused' && reply.message.includes('"force": true')) {
+      confirmThen(`${reply.message.replace(/ \(.*loads it anyway\)$/, '')}. Load it anyway?`,
+        () => loadParams(text, name, true));
+    }
+    return reply;
+  }
+
+  $('params-dump').addEventListener('click', dumpParams);
+  $('params-load').dataset.writes = '1';
+  $('params-load').addEventListener('click', () => { $('params-file').value = ''; $('params-file').click(); });
+  $('params-file').addEventListener('change', async (e) => {
+    const file = e.target.files[0];
+    if (!file) return;
+    const text = await file.text();
+    confirmThen(`Write the parameters of ${file.name} into ${paramsMotor}? Each is read back; Save… on its card `
+      + 'stores them to flash.', () => loadParams(text, file.name));
+  });
 
   // ---- header controls ----
   $('estop').dataset.writes = '1';

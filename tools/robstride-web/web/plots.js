@@ -48,8 +48,8 @@ window.robstridePlots = (() => {
     return `${rows.join('\n')}\n`;
   }
 
-  function download(name, text) {
-    const url = URL.createObjectURL(new Blob([text], { type: 'text/csv' }));
+  function download(name, text, type = 'text/csv') {
+    const url = URL.createObjectURL(new Blob([text], { type }));
     const link = document.createElement('a');
     link.href = url;
     link.download = name;

@@ -72,8 +72,9 @@ struct Loaded {
 // Why a load must stop before its next write (an e-stop, a disable), or nothing to go on.
 using StopCheck = std::function<std::optional<std::string>()>;
 
-// Writes and reads back each parameter of `plan`, then saves to flash when `store`. `stop` is asked
-// before every write.
+// Writes and reads back each parameter of `plan` (the zero frame first, which the daemon refuses on
+// an enabled motor, so that such a load writes nothing), then saves to flash when `store`. `stop`
+// is asked before every write.
 Loaded load(client::Requester& requester, const LoadPlan& plan, bool store, const StopCheck& stop);
 
 }  // namespace robstride::param_backup

@@ -3,6 +3,8 @@
 // states, never wall-clock timings.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <limits>
 
 #include "sim_rig.hpp"
@@ -91,6 +93,41 @@ TEST_CASE("setpoints are limited on the way to the motor, a NaN setpoint is drop
   CHECK(rig.status(0).rejected_setpoints == 1);
   CHECK(rig.status(0).applied_sequence == 100);
   CHECK(rig.status(0).position == Approx(0.4).margin(0.02));
+}
+
+TEST_CASE("the state says what the command frames asked for, after the limits, and nothing once stopped") {
+  auto hip = rig::motor("hip", 1, protocol::Model::rs00);
+  hip.limits.position_min = -1.0F;
+  hip.limits.position_max = 0.4F;
+  hip.limits.velocity = 3.0F;
+  rig::Rig rig({hip});
+  REQUIRE(rig.ready());
+  CHECK(std::isnan(rig.status(0).sent_position));
+  REQUIRE(rig.simple(AdminOp::enable, 0)->status == AdminStatus::ok);
+  rig.setpoint(0, rig::mit(1.0F, 20.0F, 1.0F, 1));
+  rig.run(10 * kMs);
+  CHECK(rig.status(0).sent_position == Approx(0.4));  // the clamped target, not the asked one
+  CHECK(rig.status(0).sent_velocity == Approx(0.0));
+  CHECK(std::isnan(rig.status(0).sent_current));
+  core::Setpoint spin = rig::mit(0.0F, 0.0F, 1.0F, 2);
+  spin.velocity = 9.0F;
+  rig.setpoint(0, spin);
+  rig.run(10 * kMs);
+  CHECK(std::isnan(rig.status(0).sent_position));  // kp 0: the position acts on nothing
+  CHECK(rig.status(0).sent_velocity == Approx(3.0));
+  for (std::uint64_t seq = 3; seq <= 20 && rig.status(0).mode != core::ControlMode::position; ++seq) {
+    rig.setpoint(0, rig::position(-2.0F, seq));  // beyond the configured minimum of -1
+    rig.run(10 * kMs);
+  }
+  rig.setpoint(0, rig::position(-2.0F, 21));
+  rig.run(20 * kMs);
+  CHECK(rig.status(0).mode == core::ControlMode::position);
+  CHECK(rig.status(0).sent_position == Approx(hip.limits.position_min));  // loc_ref, clamped
+  CHECK(std::isnan(rig.status(0).sent_velocity));
+  REQUIRE(rig.simple(AdminOp::disable, 0)->status == AdminStatus::ok);
+  rig.run(10 * kMs);
+  CHECK(std::isnan(rig.status(0).sent_position));
+  CHECK(std::isnan(rig.status(0).sent_velocity));
 }
 
 TEST_CASE("no fresh setpoint within the timeout: the motor damps, and a new setpoint resumes it") {

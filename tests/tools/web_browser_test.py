@@ -271,6 +271,15 @@ async def run(debugger_url):
         check(lines[0] == "time,shoulder,elbow,wrist,gripper", f"the CSV's header: {lines[0]!r} ({title})")
         ages = [float(v) for v in lines[-1].split(",")[1:] if v]
         check(ages and all(0 <= a < 1000 for a in ages), f"the CSV's last row of feedback ages: {lines[-1]!r}")
+        # What the daemon sends the shoulder (sine_client's setpoints, after the limits) and the
+        # shoulder's error against it: from the state, whoever sends them.
+        await page.js("(() => { const s = document.querySelector('#plot-1').parentElement.querySelector('.p-channel');"
+                      " s.value = 'position_error'; s.dispatchEvent(new Event('change')); })()")
+        errors = await page.until("(() => { const rows = robstrideDashboard.csv(0).trim().split('\\n').slice(1)"
+                                  ".map((r) => r.split(',')[1]).filter((v) => v !== ''); return rows.length > 4 ?"
+                                  " rows.map(Number) : null; })()", "the shoulder's position error plotted")
+        check(all(abs(e) < 0.8 for e in errors) and any(e != 0 for e in errors),
+              f"the shoulder's position error against what the daemon sent: {errors[-5:]}")
         await page.js("(() => { const b = document.querySelector('#plot-2').parentElement.querySelector('.p-axes');"
                       " b.checked = true; b.dispatchEvent(new Event('change')); })()")
         axes = await page.until("robstrideDashboard.plotAxes('plot-2') === 5 && 5", "an axis per motor on the second plot")

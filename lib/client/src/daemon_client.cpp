@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <thread>
 #include <utility>
@@ -17,6 +18,9 @@ namespace robstride::client {
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// The daemon says "nothing sent" with NaN.
+std::optional<double> sent(float value) { return std::isnan(value) ? std::nullopt : std::optional<double>(value); }
 
 std::chrono::duration<double> seconds(double s) { return std::chrono::duration<double>(s); }
 
@@ -121,10 +125,28 @@ std::size_t DaemonClient::take_state(const std::function<void(const BusView&)>& 
     view.wall_ns = s.wall_ns;
     for (std::uint32_t i = 0; i < s.motors._length; ++i) {
       const auto& m = s.motors._buffer[i];
-      view.motors.push_back(MotorView{
-          s.bus, m.name, m.id, dds::wire::control_mode(m.mode), dds::wire::lifecycle(m.lifecycle), m.run_mode,
-          m.configured, m.fault_bits, m.fault_word, m.warning_word, m.position, m.velocity, m.torque, m.temperature,
-          m.feedback_age_ns, m.applied_sequence, m.model, m.clamped_setpoints, m.next_slot_ns});
+      view.motors.push_back(MotorView{s.bus,
+                                      m.name,
+                                      m.id,
+                                      dds::wire::control_mode(m.mode),
+                                      dds::wire::lifecycle(m.lifecycle),
+                                      m.run_mode,
+                                      m.configured,
+                                      m.fault_bits,
+                                      m.fault_word,
+                                      m.warning_word,
+                                      m.position,
+                                      m.velocity,
+                                      m.torque,
+                                      m.temperature,
+                                      m.feedback_age_ns,
+                                      m.applied_sequence,
+                                      m.model,
+                                      m.clamped_setpoints,
+                                      m.next_slot_ns,
+                                      sent(m.sent_position),
+                                      sent(m.sent_velocity),
+                                      sent(m.sent_current)});
     }
     visit(view);
   });

@@ -82,7 +82,10 @@ json motor_json(const MotorView& m) {
       {"temperature", m.temperature},
       {"feedback_age_ms", m.feedback_age_ns < 0 ? json(nullptr) : json(static_cast<double>(m.feedback_age_ns) / 1e6)},
       {"applied_sequence", m.applied_sequence},
-      {"clamped_setpoints", m.clamped_setpoints}};
+      {"clamped_setpoints", m.clamped_setpoints},
+      {"sent_position", m.sent_position ? json(*m.sent_position) : json(nullptr)},
+      {"sent_velocity", m.sent_velocity ? json(*m.sent_velocity) : json(nullptr)},
+      {"sent_current", m.sent_current ? json(*m.sent_current) : json(nullptr)}};
 }
 
 json motor_layout_json(const MotorView& m) {

@@ -362,6 +362,7 @@ void BusLoop::send_guarded(std::size_t motor, const protocol::Message& message) 
   MotorChannel& channel = channels_[motor];
   const GuardedFrame guarded = guard_frame(message, channel.envelope());
   channel.count_guarded(guarded.outcome);
+  channel.note_sent(guarded.frame);
   if (moves_position_frame(guarded.frame)) {
     channel.expect_position_jump();
   }

@@ -99,6 +99,29 @@ void MotorChannel::count_guarded(GuardOutcome outcome) noexcept {
   status_.guard_blocked += outcome == GuardOutcome::blocked ? 1U : 0U;
 }
 
+void MotorChannel::note_sent(const protocol::Message& frame) noexcept {
+  const auto sent = [this](float position, float velocity, float current) {
+    status_.sent_position = position;
+    status_.sent_velocity = velocity;
+    status_.sent_current = current;
+  };
+  constexpr float none = MotorStatus::kNothingSent;
+  if (const auto* mit = std::get_if<rp::MitCommand>(&frame)) {
+    sent(mit->kp > 0 ? mit->position : none, mit->velocity, none);  // with kp 0 the position acts on nothing
+  } else if (const auto* write = std::get_if<rp::ParamWrite>(&frame)) {
+    const auto value = static_cast<float>(rp::unpack_param_value(rp::ParamType::f32, write->value));
+    if (write->index == rp::param_index::loc_ref) {
+      sent(value, none, none);
+    } else if (write->index == rp::param_index::spd_ref) {
+      sent(none, value, none);
+    } else if (write->index == rp::param_index::iq_ref) {
+      sent(none, none, value);
+    }
+  } else if (std::holds_alternative<rp::Stop>(frame) || std::holds_alternative<rp::Enable>(frame)) {
+    sent(none, none, none);
+  }
+}
+
 double MotorChannel::can_timeout_ticks() const noexcept {
   return std::round(rp::can_timeout_ticks(settings_.motor_can_timeout_ms));
 }

@@ -35,6 +35,9 @@ void to_state(const core::BusSettings& bus, const core::BusSnapshot& s, std::uin
     state.next_slot_ns = s.next_slot_ns[i];
     set_text(state.model, protocol::model_name(bus.motors[i].spec.model));
     state.clamped_setpoints = m.clamped_setpoints;
+    state.sent_position = m.sent_position;
+    state.sent_velocity = m.sent_velocity;
+    state.sent_current = m.sent_current;
     newest_feedback = std::max(newest_feedback, m.feedback_ns);
   }
   out = msg::BusState{};

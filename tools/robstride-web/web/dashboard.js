@@ -275,11 +275,13 @@
     for (const c of CHANNELS) for (const series of values[c.key]) series.push(null);
   }
 
+  // The daemon's state says what it sent each motor, whoever asked for it (null: nothing).
+  const ERRORS = { position_error: ['position', 'sent_position'], velocity_error: ['velocity', 'sent_velocity'] };
   function channelValue(key, m) {
-    const jog = jogs.get(m.name);
-    const target = jog && dash.jogging[m.name] ? jog.target : null;
-    if (key === 'jog_target') return target;
-    if (key === 'tracking_error') return target === null || !['mit', 'position'].includes(jog.mode) ? null : m.state.position - target;
+    if (ERRORS[key]) {
+      const [measured, sent] = ERRORS[key];
+      return m.state[sent] === null || m.state[sent] === undefined ? null : m.state[measured] - m.state[sent];
+    }
     return m.state[key] ?? null;
   }
 

@@ -3,7 +3,7 @@
 'use strict';
 
 window.robstridePlots = (() => {
-  // The channels a motor plot may show, from each state sample (`key`) or from this page's jog.
+  // The channels a motor plot may show, from each state sample (`key`) or computed from two of them.
   const CHANNELS = [
     { key: 'position', title: 'position', unit: 'rad' },
     { key: 'velocity', title: 'velocity', unit: 'rad/s' },
@@ -11,8 +11,11 @@ window.robstridePlots = (() => {
     { key: 'temperature', title: 'temperature', unit: '°C' },
     { key: 'feedback_age_ms', title: 'feedback age', unit: 'ms' },
     { key: 'clamped_setpoints', title: 'clamped setpoints', unit: 'count' },
-    { key: 'jog_target', title: 'jog target (this page)', unit: 'rad, rad/s or A' },
-    { key: 'tracking_error', title: 'tracking error (position − jog target)', unit: 'rad' },
+    { key: 'sent_position', title: 'position sent', unit: 'rad' },
+    { key: 'sent_velocity', title: 'velocity sent', unit: 'rad/s' },
+    { key: 'sent_current', title: 'current sent', unit: 'A' },
+    { key: 'position_error', title: 'position error (position − sent)', unit: 'rad' },
+    { key: 'velocity_error', title: 'velocity error (velocity − sent)', unit: 'rad/s' },
   ];
 
   // As many decimals as the tick step needs, and never "-0".

@@ -33,3 +33,6 @@ uint64 applied_sequence
 int64 next_slot_ns
 string<=15 model
 uint64 clamped_setpoints
+float32 sent_position
+float32 sent_velocity
+float32 sent_current

@@ -33,6 +33,9 @@ struct MotorView {
   // When the daemon next sends this motor a command (CLOCK_MONOTONIC, so only on the daemon's
   // host): a client may time its setpoints to arrive just before it.
   std::int64_t next_slot_ns = 0;
+  // What the newest command frame the daemon sent this motor asked for, after its limits; nothing
+  // where it asked for nothing (a stopped motor: all three).
+  std::optional<double> sent_position, sent_velocity, sent_current;
 };
 
 struct BusView {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string_view>
 
 #include "robstride/core/duplicate_id_watch.hpp"
@@ -54,6 +55,12 @@ struct MotorStatus {
   std::uint64_t duplicate_windows = 0;    // windows with more replies than requests
   std::uint64_t stores = 0;               // stores to flash sent since start (the flash-wear guard let through)
   bool answers_other_protocol = false;    // silent in its configured protocol, it answered in the other one
+  // What the newest command frame that went out asked for, after every limit and the frame guard
+  // (a hold too): NaN where it asked for nothing, and for all three after a stop.
+  float sent_position = kNothingSent;  // rad: MIT with kp > 0, or loc_ref
+  float sent_velocity = kNothingSent;  // rad/s: MIT, or spd_ref
+  float sent_current = kNothingSent;   // A: iq_ref
+  static constexpr float kNothingSent = std::numeric_limits<float>::quiet_NaN();
 };
 
 // Why an enable request was not taken.
@@ -98,6 +105,8 @@ class MotorChannel {
   // What this motor's frames may ask for now: the bus loop guards every frame with it.
   [[nodiscard]] FrameEnvelope envelope() const noexcept;
   void count_guarded(GuardOutcome outcome) noexcept;
+  // The frame the bus loop sent this motor, as guarded: its target goes into the status.
+  void note_sent(const protocol::Message& frame) noexcept;
   // An offline motor answered in `spoken`, not in its configured protocol: it cannot be driven, and
   // is reported once (until it answers properly again). Ignored while the motor answers.
   void heard_in_other_protocol(protocol::Protocol spoken, std::int64_t now_ns) noexcept;

@@ -49,6 +49,12 @@ add_test(NAME "robstridectl: every daemon command against robstrided on config/s
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_daemon_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
     ${PROJECT_SOURCE_DIR})
 
+add_test(NAME "robstridectl record --format mcap: read back by @mcap/core and a ROS 2 CDR decoder, equal to the CSV"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_mcap_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
+    ${PROJECT_SOURCE_DIR} ${ROBSTRIDE_NODE_MODULES})
+set_tests_properties("robstridectl record --format mcap: read back by @mcap/core and a ROS 2 CDR decoder, equal to the CSV"
+  PROPERTIES SKIP_RETURN_CODE 77)
+
 add_test(NAME "robstridectl and robstrided on a bus mixing the private and the MIT protocol"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstridectl_mit_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstridectl>
     ${PROJECT_SOURCE_DIR})

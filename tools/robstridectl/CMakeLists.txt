@@ -19,14 +19,16 @@ add_library(robstridectl_commands STATIC
   direct_telemetry.cpp
   message_json.cpp
   motor_table.cpp
+  record_mcap.cpp
   security_commands.cpp
+  stop_signals.cpp
   telemetry_commands.cpp)
 target_include_directories(robstridectl_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstridectl_commands
   PUBLIC robstride::client robstride::protocol robstride::can robstride::core robstride::dds robstride::security
     nlohmann_json::nlohmann_json
     CLI11::CLI11
-  PRIVATE robstride::param_backup fmt::fmt robstride::version robstride::cli_docs robstride_project_options)
+  PRIVATE robstride::param_backup robstride::recording fmt::fmt robstride::version robstride::cli_docs robstride_project_options)
 
 add_executable(robstridectl main.cpp)
 target_link_libraries(robstridectl PRIVATE robstridectl_commands robstride::version CLI11::CLI11 fmt::fmt robstride_project_options)

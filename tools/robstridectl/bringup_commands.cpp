@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <cmath>
 #include <csignal>
 
@@ -19,6 +18,7 @@
 #include "robstride/core/admin.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/param_backup/param_backup.hpp"
+#include "stop_signals.hpp"
 
 namespace robstridectl {
 
@@ -44,33 +44,6 @@ int failed(const std::optional<ReplyView>& reply, Requester& client, std::ostrea
 }  // namespace
 
 namespace {
-
-std::atomic<int> stop_signal{0};
-
-extern "C" void on_stop_signal(int signal_number) { stop_signal.store(signal_number); }
-
-// SIGINT and SIGTERM end a move (through its disable) or a recording, not the process; restored afterwards.
-class StopSignals {
- public:
-  StopSignals() {
-    stop_signal.store(0);
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // Every way out of a move that enabled the motor goes through here.
 int end_move(DaemonClient& client, const std::string& motor, const std::string& why, int code, std::ostream& err) {
@@ -144,9 +117,9 @@ int run_move(DaemonClient& client, const MoveOptions& o, std::ostream& out, std:
   std::optional<std::uint64_t> clamped_at_start;
   bool clamp_said = false;
   while (Clock::now() - start < std::chrono::duration<double>(o.duration_s)) {
-    if (const int signal_number = stop_signal.load(); signal_number != 0) {
-      return end_move(client, motor, fmt::format("interrupted ({})", signal_number == SIGINT ? "SIGINT" : "SIGTERM"),
-                      kExitInterrupted, err);
+    if (const int signal_number = stop_signal_received(); signal_number != 0) {
+      return end_move(client, motor, fmt::format("interrupted ({})", stop_signal_name(signal_number)), kExitInterrupted,
+                      err);
     }
     if (const auto refusal = client.take_own_refusal()) {
       return end_move(client, motor, "the daemon refused a setpoint: " + *refusal, kExitMotorError, err);
@@ -224,7 +197,7 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
   std::size_t rows = 0;
   const auto start = Clock::now();
   const StopSignals signals;  // Ctrl-C ends the recording, with every row taken so far on disk
-  while (Clock::now() - start < std::chrono::duration<double>(duration_s) && stop_signal.load() == 0) {
+  while (Clock::now() - start < std::chrono::duration<double>(duration_s) && stop_signal_received() == 0) {
     const std::size_t before = rows;
     client.take_state([&](const BusView& bus) {
       for (const auto& m : bus.motors) {
@@ -244,10 +217,9 @@ int run_record(DaemonClient& client, const std::vector<std::string>& motors, con
     print_warnings(client, err);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  if (const int signal_number = stop_signal.load(); signal_number != 0) {
+  if (const int signal_number = stop_signal_received(); signal_number != 0) {
     (to_stdout ? err : out) << fmt::format("{} rows written to {}; interrupted ({})\n", rows,
-                                           to_stdout ? "standard output" : file,
-                                           signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+                                           to_stdout ? "standard output" : file, stop_signal_name(signal_number));
     return kExitInterrupted;
   }
   if (rows == 0) {

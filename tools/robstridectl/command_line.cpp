@@ -15,6 +15,7 @@
 #include "direct_telemetry.hpp"
 #include "exit_codes.hpp"
 #include "mode_choices.hpp"
+#include "record_mcap.hpp"
 #include "robstride/cli_docs/cli_docs.hpp"
 #include "robstride/core/setpoint.hpp"
 #include "robstride/dds/domain.hpp"
@@ -381,14 +382,40 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   move->add_option("--rate", c.move.rate_hz, "setpoints/s")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   needs_daemon(move, c, "move", [&c](DaemonClient& d) { return run_move(d, c.move, std::cout, std::cerr); });
   auto* record =
-      app.add_subcommand("record", "State samples to CSV (robstridectl record shoulder -o run.csv --duration 10)");
-  record->add_option("motors", c.motors, "Motor names, or a comma list (default: all)")->delimiter(',');
-  record->add_option("-o,--output", c.file, "CSV file, or - for standard output")->required();
+      app.add_subcommand("record",
+                         "State samples to CSV, or the daemon's topics to MCAP (robstridectl record "
+                         "shoulder -o run.csv --duration 10; record -o run.mcap --format mcap --duration 60)");
+  record->add_option("motors", c.motors, "Motor names, or a comma list (default: all; csv only)")->delimiter(',');
+  record->add_option("-o,--output", c.file, "CSV file, or - for standard output; MCAP file")->required();
   record->add_option("--duration", c.duration, "s")->required()->check(CLI::Range(0.01, 86400.0));
+  record->add_option("--format", c.record_format, "csv (state samples) or mcap (ROS 2 CDR, for Foxglove and ros2 bag)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"csv", "mcap"}));
+  record->add_option("--topics", c.topics, "mcap: a comma list of state, events, diagnostics (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"state", "events", "diagnostics"}));
+  record->add_option("--max-mib", c.max_mib, "mcap: end the recording before the file passes this size (MiB)")
+      ->check(CLI::Range(0.0625, 1.0e6));
   needs_daemon(
       record, c, "record",
-      [&c](DaemonClient& d) { return run_record(d, c.motors, c.file, c.duration, std::cout, std::cerr); },
-      [&c](DirectRequester& r) { return run_direct_record(r, c.motors, c.file, c.duration, std::cout, std::cerr); });
+      [&c](DaemonClient& d) {
+        if (c.record_format == "csv") {
+          return run_record(d, c.motors, c.file, c.duration, std::cout, std::cerr);
+        }
+        if (!c.motors.empty()) {
+          std::cerr << "robstridectl: record --format mcap keeps whole topics (every motor's state): give no motor "
+                       "names\n";
+          return kExitUsage;
+        }
+        return run_record_mcap(d, McapRecordOptions{c.file, c.duration, c.topics, c.max_mib}, std::cout, std::cerr);
+      },
+      [&c](DirectRequester& r) {
+        if (c.record_format == "mcap") {
+          std::cerr << "robstridectl: record --format mcap records the daemon's topics; with --direct use csv\n";
+          return kExitUsage;
+        }
+        return run_direct_record(r, c.motors, c.file, c.duration, std::cout, std::cerr);
+      });
 
   auto* zero = app.add_subcommand("zero", "Make the current position zero (robstridectl zero shoulder --confirm)");
   zero->add_option("motor", c.motor, "Motor name or BUS:ID")->required();

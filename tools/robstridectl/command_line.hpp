@@ -41,6 +41,9 @@ struct CommandLine {
   std::string param;
   std::string mode;
   double duration = 0;
+  std::string record_format = "csv";  // record: csv or mcap
+  std::vector<std::string> topics;    // record --format mcap
+  double max_mib = 0;                 // record --format mcap: the file's size limit
   bool release = false;
   bool confirm = false;
   bool store = false;

@@ -330,6 +330,33 @@ std::size_t DaemonClient::take_events(const std::function<void(const EventView&)
   return taken;
 }
 
+std::size_t DaemonClient::take_serialized(
+    Recorded topic, const std::function<void(std::span<const std::byte> cdr, std::int64_t written_ns)>& visit) {
+  refresh_writers();
+  std::size_t taken = 0;
+  const auto from = [&](auto& reader, dds::DaemonWriters& writers) {
+    reader.take_serialized([&](std::span<const std::byte> cdr, dds_instance_handle_t writer, dds_time_t written) {
+      if (writers.from_daemon(writer)) {
+        visit(cdr, written);
+        ++taken;
+      }
+    });
+  };
+  switch (topic) {
+    case Recorded::state:
+      from(state_, state_writers_);
+      break;
+    case Recorded::events:
+      from(events_, event_writers_);
+      break;
+    case Recorded::diagnostics:
+      from(diagnostics_, diagnostics_writers_);
+      break;
+  }
+  collect_warnings();
+  return taken;
+}
+
 std::size_t DaemonClient::take_parameters(const std::function<void(const dds::msg::Parameters&)>& visit) {
   refresh_writers();
   std::size_t taken = 0;

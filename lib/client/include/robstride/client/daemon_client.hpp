@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -65,6 +66,12 @@ class DaemonClient final : public Requester {
   std::size_t take_events(const std::function<void(const EventView&)>& visit);
   // The daemon's diagnostics samples since the last call, without waiting.
   std::size_t take_diagnostics(const std::function<void(const dds::msg::BusDiagnostics&)>& visit);
+  // The topics a recording keeps, and their samples from the daemon since the last call as they
+  // came over the wire (CDR, encapsulation header first), with the time the daemon wrote each (ns
+  // since the Unix epoch). A client that takes them so takes them from take_state() and the like.
+  enum class Recorded : std::uint8_t { state, events, diagnostics };
+  std::size_t take_serialized(
+      Recorded topic, const std::function<void(std::span<const std::byte> cdr, std::int64_t written_ns)>& visit);
   // The daemon's known parameter values (one sample with every motor's), when it published anew.
   std::size_t take_parameters(const std::function<void(const dds::msg::Parameters&)>& visit);
 

@@ -6,10 +6,12 @@
 // handles deleted with their owner; failures throw DdsError naming the call.
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -158,6 +160,32 @@ class Reader : public Entity {
         }
       }
       dds_return_loan(handle(), samples, n);
+    }
+  }
+
+  // Calls visit(cdr, writer, source_timestamp_ns) for each valid sample taken, with the sample as
+  // it came over the wire: its CDR, encapsulation header first (what a recording keeps, so a
+  // reader decodes it with the type's ROS 2 definition). Returns how many.
+  template <typename Visitor>
+  std::size_t take_serialized(Visitor&& visit) {
+    std::size_t total = 0;
+    std::vector<std::byte> bytes;
+    while (true) {
+      ddsi_serdata* samples[kBatch] = {};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n = dds_takecdr(handle(), samples, kBatch, infos, DDS_ANY_STATE);
+      if (n <= 0) {
+        return total;
+      }
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) {
+          bytes.resize(ddsi_serdata_size(samples[i]));
+          ddsi_serdata_to_ser(samples[i], 0, bytes.size(), bytes.data());
+          visit(std::span<const std::byte>(bytes), infos[i].publication_handle, infos[i].source_timestamp);
+          ++total;
+        }
+        ddsi_serdata_unref(samples[i]);
+      }
     }
   }
 

@@ -48,6 +48,7 @@ class Writer {
   [[nodiscard]] std::uint64_t bytes_written() const noexcept { return offset_; }
   [[nodiscard]] std::uint64_t bytes_pending() const noexcept { return chunk_.size(); }
   [[nodiscard]] std::uint64_t messages() const noexcept { return message_count_; }
+  [[nodiscard]] std::size_t chunks() const noexcept { return chunk_indexes_.size(); }
   [[nodiscard]] bool good() const { return out_.good(); }
 
  private:

@@ -50,7 +50,9 @@ grep -o "state at [0-9]* Hz" "$work/daemon.out" || fail "the daemon does not say
 # The token file: the service user and its group only.
 head -c 24 /dev/urandom | base64 >"$work/token"
 chmod 640 "$work/token"
+mkdir "$work/recordings"
 "$web" --listen 127.0.0.1:0 --token-file "$work/token" --prefix "$prefix" --max-clients 6 --timeout 10 \
+  --recordings "$work/recordings" --recording-max-seconds 600 \
   >"$work/web.out" 2>&1 &
 web_pid=$!
 for _ in $(seq 1 400); do grep -q "serving http://127.0.0.1:[0-9]*/" "$work/web.out" && break; sleep 0.05; done

@@ -91,6 +91,36 @@ TEST_CASE("bad input is answered with what is wrong, and never reaches the daemo
   CHECK(bad_id.id == "9");  // the client can tell which request it was
 }
 
+TEST_CASE("the gateway's own operations never reach the daemon as an e-stop release, and check their fields") {
+  for (const char* text :
+       {R"({"type":"request","op":"param_dump","motor":"hip"})",
+        R"({"type":"request","op":"param_load","motor":"hip","file":"params: {}","store":true,"force":true})",
+        R"({"type":"request","op":"record_start","seconds":30,"topics":["state","events"]})",
+        R"({"type":"request","op":"record_stop"})"}) {
+    const auto op = as<web::Operation>(web::parse_client_message(text));
+    CHECK(op.where != web::Operation::Where::daemon);
+    CHECK(op.request.op == wire::to_wire(core::AdminOp::read_param));  // a read of no parameter, refused there
+    CHECK(op.request.param == 0);
+  }
+  const auto load = as<web::Operation>(web::parse_client_message(
+      R"({"type":"request","op":"param_load","motor":"hip","file":"params: {}","store":true,"force":true})"));
+  CHECK(load.file == "params: {}");
+  CHECK(load.request.store);
+  CHECK(load.force);
+  CHECK_FALSE(
+      as<web::Operation>(web::parse_client_message(R"({"type":"request","op":"param_dump","motor":"hip"})")).writes);
+  const auto record = as<web::Operation>(
+      web::parse_client_message(R"({"type":"request","op":"record_start","seconds":30,"topics":["state","events"]})"));
+  CHECK(record.seconds == Approx(30));
+  CHECK(record.topics == std::vector<std::string>{"state", "events"});
+  CHECK(record.writes);
+  CHECK_THAT(reason_of(R"({"type":"request","op":"record_start"})"), Catch::Contains("'seconds' must be a number"));
+  CHECK_THAT(reason_of(R"({"type":"request","op":"record_start","seconds":5,"topics":["commands"]})"),
+             Catch::Contains("'topics' must be a list of state, events, diagnostics"));
+  CHECK_THAT(reason_of(R"({"type":"request","op":"param_load","motor":"hip"})"), Catch::Contains("'file'"));
+  CHECK(std::holds_alternative<web::RecordingsQuery>(web::parse_client_message(R"({"type":"recordings"})")));
+}
+
 TEST_CASE("a subscription asks for a state rate and the event and diagnostics streams") {
   const auto s =
       as<web::Subscribe>(web::parse_client_message(R"({"type":"subscribe","state_hz":200,"diagnostics":true})"));

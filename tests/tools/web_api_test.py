@@ -599,8 +599,65 @@ async def backups():
     await client.ws.close()
 
 
+async def recordings():
+    """The dashboard's recorder: MCAP files in --recordings DIR, one at a time, offered once finished."""
+    client, welcome = await connect()
+    check({"record_start", "record_stop"} <= set(welcome["ops"]), f"the welcome's ops: {welcome['ops']}")
+
+    async def status():
+        await client.send({"type": "recordings"})
+        return await client.until(lambda m: m["type"] == "recordings", "the recordings message")
+    first = await status()
+    check(first["enabled"] and first["files"] == [] and first["recording"] is None and first["max_seconds"] == 600,
+          f"recordings before any: {first}")
+    refused = await client.request(70, "record_start", seconds=1)
+    check(not refused["ok"] and "writes need the token" in refused["message"], f"record_start without the token: {refused}")
+    await client.send({"type": "auth", "token": token()})
+    await client.until(lambda m: m["type"] == "auth" and m["ok"], "the token's answer")
+    too_long = await client.request(71, "record_start", seconds=601)
+    check(not too_long["ok"] and "at most 600" in too_long["message"], f"a recording beyond the limit: {too_long}")
+    bad_topic = await client.request(72, "record_start", seconds=1, topics=["commands"])
+    check(bad_topic["type"] == "error" and "'topics' must be a list of state, events, diagnostics" in bad_topic["reason"],
+          f"an unknown topic: {bad_topic}")
+
+    started = await client.request(73, "record_start", seconds=2)
+    check(started["ok"] and started["message"].startswith("recording 2 s to robstride-"), f"record_start: {started}")
+    name = started["message"].rsplit(" ", 1)[-1]
+    again = await client.request(74, "record_start", seconds=2)
+    check(not again["ok"] and "is being recorded" in again["message"], f"a second recording at once: {again}")
+    status_code, _, _ = http_get(f"/recordings/{name}")
+    check(status_code == 404, f"the recording being written was offered ({status_code})")
+    done = None
+    for _ in range(400):
+        done = await status()
+        if done["recording"] is None and done["files"]:
+            break
+        await asyncio.sleep(0.05)
+    check(done["files"] and done["files"][0]["name"] == name and done["files"][0]["bytes"] > 1000
+          and "ended because its time was up" in done["last"], f"after the recording: {done}")
+    status_code, _, body = http_get(f"/recordings/{name}")
+    check(status_code == 200 and body[:8] == b"\x89MCAP0\r\n" and body[-8:] == b"\x89MCAP0\r\n"
+          and len(body) == done["files"][0]["bytes"], f"the download: {status_code}, {len(body)} bytes")
+
+    # Stopped from the page: ended at once, the file whole.
+    started = await client.request(75, "record_start", seconds=300)
+    check(started["ok"], f"a long recording: {started}")
+    stopped = await client.request(76, "record_stop")
+    check(stopped["ok"] and "ending robstride-" in stopped["message"], f"record_stop: {stopped}")
+    for _ in range(400):
+        done = await status()
+        if done["recording"] is None:
+            break
+        await asyncio.sleep(0.05)
+    check("stopped from the page" in done["last"] and len(done["files"]) == 2, f"after record_stop: {done}")
+    for path in ("/recordings/../token", "/recordings/other.mcap", "/recordings/robstride-x.mcap"):
+        status_code, _, _ = http_get(path)
+        check(status_code == 404, f"{path} answered {status_code}")
+    await client.ws.close()
+
+
 async def main():
-    for test in (streams_and_reads, writes, backups, jogs, bad_input, browser_guards, handshake_token, connection_limit,
+    for test in (streams_and_reads, writes, backups, recordings, jogs, bad_input, browser_guards, handshake_token, connection_limit,
                  session_limit, idle_sessions_close):
         try:
             await test()

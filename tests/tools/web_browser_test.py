@@ -206,6 +206,17 @@ async def run(debugger_url):
         start = await page.js("window.robstrideDashboard.plotEnd()")
         await page.until(f"window.robstrideDashboard.plotEnd() > {start} + 6", "six seconds of plots")
 
+        # Record: the gateway writes a second of MCAP, then the list offers it for download.
+        await page.until("!document.getElementById('recordings').hidden", "the recordings section")
+        await page.js("document.getElementById('rec-seconds').value = '1';"
+                      " document.getElementById('rec-start').click()")
+        link = await page.until("(() => { const a = document.querySelector('#rec-files a');"
+                                " return a ? a.getAttribute('href') : null; })()", "a finished recording listed")
+        check(re.fullmatch(r"recordings/robstride-\d{8}T\d{6}Z\.mcap", link) is not None, f"the download link: {link}")
+        with urllib.request.urlopen(URL + link) as response:
+            head = response.read(8)
+        check(head == b"\x89MCAP0\r\n", f"the download starts with {head!r}")
+
         # Load file: the wrist's dump with loc_kp changed goes into the (disabled) wrist, and the
         # table shows it; the dump as it was goes back.
         await page.js("[...document.querySelectorAll('article[data-motor=wrist] button')]"

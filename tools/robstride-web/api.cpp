@@ -15,12 +15,14 @@
 #include "robstride/protocol/faults.hpp"
 #include "robstride/protocol/models.hpp"
 #include "robstride/protocol/parameters.hpp"
+#include "robstride/recording/mcap_recorder.hpp"
 
 namespace robstride_web {
 
 namespace core = robstride::core;
 namespace dds = robstride::dds;
 namespace rp = robstride::protocol;
+namespace recording = robstride::recording;
 using nlohmann::json;
 
 namespace {
@@ -31,7 +33,7 @@ struct OpSpec {
   bool needs_motor;
   bool needs_param;
   bool writes;
-  bool backup = false;  // carried out by the gateway as many requests (Backups), never sent as one
+  Operation::Where where = Operation::Where::daemon;  // the others are never sent to the daemon as one request
 };
 
 constexpr std::array kOps{
@@ -45,8 +47,10 @@ constexpr std::array kOps{
     OpSpec{"save", core::AdminOp::save, true, false, true},
     OpSpec{"estop", std::nullopt, false, false, true},
     OpSpec{"estop_release", std::nullopt, false, false, true},
-    OpSpec{"param_dump", std::nullopt, true, false, false, true},
-    OpSpec{"param_load", std::nullopt, true, false, true, true},
+    OpSpec{"param_dump", std::nullopt, true, false, false, Operation::Where::backups},
+    OpSpec{"param_load", std::nullopt, true, false, true, Operation::Where::backups},
+    OpSpec{"record_start", std::nullopt, false, false, true, Operation::Where::recorder},
+    OpSpec{"record_stop", std::nullopt, false, false, true, Operation::Where::recorder},
 };
 
 std::string op_list() {
@@ -142,13 +146,14 @@ ClientMessage parse_request(const json& message) {
   op.id = id;
   op.op = std::string(spec->name);
   op.writes = spec->writes;
-  op.backup = spec->backup;
+  op.where = spec->where;
   dds::msg::Request& r = op.request;
-  // A backup's request stays a parameter read of no parameter, which the daemon refuses, should it
-  // ever be sent as one: never an e-stop release.
-  r.op = spec->admin    ? dds::wire::to_wire(*spec->admin)
-         : spec->backup ? dds::wire::to_wire(core::AdminOp::read_param)
-                        : (spec->name == "estop" ? dds::wire::kOpEstop : dds::wire::kOpEstopRelease);
+  // The gateway's own operations keep a request that is a read of no parameter, which the daemon
+  // refuses, should one ever be sent: never an e-stop release.
+  r.op = spec->admin ? dds::wire::to_wire(*spec->admin)
+         : spec->where != Operation::Where::daemon
+             ? dds::wire::to_wire(core::AdminOp::read_param)
+             : (spec->name == "estop" ? dds::wire::kOpEstop : dds::wire::kOpEstopRelease);
   if (spec->needs_motor) {
     std::string motor;
     if (auto bad = text_field(message, "motor", sizeof(r.motor) - 1, motor)) {
@@ -200,6 +205,26 @@ ClientMessage parse_request(const json& message) {
     }
     r.store = store;
   }
+  if (spec->name == "record_start") {
+    const auto seconds = message.find("seconds");
+    if (seconds == message.end() || !seconds->is_number() || !(seconds->get<double>() > 0)) {
+      return Invalid{"record_start: 'seconds' must be a number above 0 (how long to record)", id};
+    }
+    op.seconds = seconds->get<double>();
+    if (const auto topics = message.find("topics"); topics != message.end()) {
+      if (!topics->is_array() || topics->size() > 3) {
+        return Invalid{fmt::format("record_start: 'topics' must be a list of {}", recording::topic_choices()), id};
+      }
+      for (const auto& topic : *topics) {
+        if (!topic.is_string() || !recording::topic_named(topic.get_ref<const std::string&>())) {
+          return Invalid{fmt::format("record_start: 'topics' must be a list of {}: got {}", recording::topic_choices(),
+                                     topic.dump()),
+                         id};
+        }
+        op.topics.push_back(topic.get<std::string>());
+      }
+    }
+  }
   if (spec->name == "set_mode") {
     const auto mode_field = message.find("mode");
     const auto mode = mode_field != message.end() && mode_field->is_string()
@@ -235,7 +260,7 @@ ClientMessage parse_client_message(const std::string& text) {
   }
   const auto type = message.find("type");
   if (type == message.end() || !type->is_string()) {
-    return Invalid{"no 'type': one of subscribe, auth, params, request, jog, jog_stop", "null"};
+    return Invalid{"no 'type': one of subscribe, auth, params, recordings, request, jog, jog_stop", "null"};
   }
   const auto& name = type->get_ref<const std::string&>();
   if (name == "subscribe") {
@@ -254,6 +279,9 @@ ClientMessage parse_client_message(const std::string& text) {
   if (name == "request") {
     return parse_request(message);
   }
+  if (name == "recordings") {
+    return RecordingsQuery{};
+  }
   if (name == "jog") {
     Jog jog;
     if (auto bad = parse_jog(message, jog)) {
@@ -268,9 +296,9 @@ ClientMessage parse_client_message(const std::string& text) {
     }
     return stop;
   }
-  return Invalid{
-      fmt::format("unknown type '{}': one of subscribe, auth, params, request, jog, jog_stop", name.substr(0, 64)),
-      "null"};
+  return Invalid{fmt::format("unknown type '{}': one of subscribe, auth, params, recordings, request, jog, jog_stop",
+                             name.substr(0, 64)),
+                 "null"};
 }
 
 json welcome_json(bool writes_enabled, bool authorized, bool estop_open,

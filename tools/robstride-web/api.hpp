@@ -37,17 +37,25 @@ struct ParamsQuery {
   std::string motor;
 };
 
+// The recorder's state and its files (`recordings`).
+struct RecordingsQuery {};
+
 // An operation on the daemon: what robstridectl can ask, as one request.
 struct Operation {
   std::string id = "null";  // the client's own tag as JSON text, echoed in the reply
   // param_get, param_set, enable, disable, set_mode, zero, save, estop, estop_release, clear_fault;
-  // param_dump and param_load, which the gateway carries out as many requests (Backups)
+  // param_dump, param_load; record_start, record_stop
   std::string op;
   robstride::dds::msg::Request request{};
-  bool writes = true;   // everything but param_get and param_dump changes the motor or the daemon
-  std::string file;     // param_load: the dump's text
-  bool force = false;   // param_load: a dump of another model too
-  bool backup = false;  // param_dump or param_load
+  bool writes = true;  // everything but param_get and param_dump changes the motor or the daemon
+  std::string file;    // param_load: the dump's text
+  bool force = false;  // param_load: a dump of another model too
+  // Who carries it out: the daemon (one request), Backups (param_dump, param_load: many requests),
+  // or the gateway's recorder (record_start, record_stop: none).
+  enum class Where : std::uint8_t { daemon, backups, recorder };
+  Where where = Where::daemon;
+  double seconds = 0;               // record_start
+  std::vector<std::string> topics;  // record_start: state, events, diagnostics (empty: all)
 };
 
 // Bad input: the reason goes back to the client, with the id when one was readable.
@@ -56,7 +64,7 @@ struct Invalid {
   std::string id = "null";  // the request's id as JSON text, when it was readable
 };
 
-using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, Operation, Jog, JogStop, Invalid>;
+using ClientMessage = std::variant<Subscribe, Auth, ParamsQuery, RecordingsQuery, Operation, Jog, JogStop, Invalid>;
 
 // Parses one text frame. Never throws: anything unusable is an Invalid that says why.
 ClientMessage parse_client_message(const std::string& text);

@@ -37,6 +37,12 @@ Gateway::Gateway(const GatewayOptions& options, GatewaySink& sink)
       requester_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
       backup_client_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
       backups_(backup_client_),
+      recordings_(options.recordings,
+                  [options] {
+                    return std::make_unique<robstride::client::DaemonClient>(options.domain, options.prefix,
+                                                                             options.request_timeout_s,
+                                                                             identity_of(options), "robstride-web");
+                  }),
       follower_([this] { follow(); }),
       requests_([this] { carry_out(); }) {}
 
@@ -216,9 +222,22 @@ std::optional<std::string> Gateway::model_of(const std::string& motor) const {
 }
 
 bool Gateway::submit(Operation op, Done done) {
-  if (op.backup) {
+  if (op.where == Operation::Where::backups) {
     const std::string motor = motor_named(op.request.motor).value_or(op.request.motor);
     backups_.start(std::move(op), motor, std::move(done));
+    return true;
+  }
+  if (op.where == Operation::Where::recorder) {
+    if (op.op == "record_stop") {
+      done(outcome_json(op, true, "ok", recordings_.stop()));
+      return true;
+    }
+    std::vector<robstride::recording::Recorded> topics;
+    for (const auto& name : op.topics) {
+      topics.push_back(*robstride::recording::topic_named(name));  // checked when parsed
+    }
+    const auto started = recordings_.start(op.seconds, topics);
+    done(outcome_json(op, started.ok, started.ok ? "ok" : "refused", started.message));
     return true;
   }
   {

@@ -15,6 +15,7 @@
 #include "api.hpp"
 #include "backups.hpp"
 #include "jog.hpp"
+#include "recordings.hpp"
 #include "robstride/client/daemon_client.hpp"
 #include "robstride/security/identity.hpp"
 
@@ -25,6 +26,7 @@ struct GatewayOptions {
   std::string prefix = "rt/robstride/";
   double request_timeout_s = 5.0;
   std::optional<robstride::security::Identity> identity;  // DDS Security: the gateway's own identity and role
+  RecordingsOptions recordings;                           // the dashboard's recorder; no directory: none
 };
 
 // What the gateway hands to the web side. Called from the gateway's threads: implementations
@@ -73,7 +75,8 @@ class Gateway {
   // Queues `op`; `done` gets the daemon's reply (or why there was none) on a gateway thread.
   // False, without calling `done`, when the queue is full. A disable ends the motor's jog stream
   // and stops its parameter load, an e-stop every one, before the operation is queued: no stream
-  // or load outlives a stop. A backup (param_dump, param_load) goes to Backups instead.
+  // or load outlives a stop. A backup (param_dump, param_load) goes to Backups instead, and the
+  // recorder's operations (record_start, record_stop) are answered at once.
   bool submit(Operation op, Done done);
 
   // Starts or updates `session`'s jog stream (its motor already checked against the state), which
@@ -86,6 +89,7 @@ class Gateway {
   [[nodiscard]] std::optional<std::string> motor_named(const std::string& motor) const;
   // Whether this gateway's identity may publish setpoints (an observer may not), and why not.
   [[nodiscard]] bool can_command() const noexcept;
+  [[nodiscard]] const Recordings& recordings() const noexcept { return recordings_; }
   static constexpr std::chrono::milliseconds kJogPeriod{10};
 
  private:
@@ -122,6 +126,7 @@ class Gateway {
   std::chrono::steady_clock::time_point next_jog_{};
   robstride::client::DaemonClient backup_client_;  // Backups' thread alone uses it
   Backups backups_;
+  Recordings recordings_;
   std::atomic<bool> stopping_{false};
   std::thread follower_;
   std::thread requests_;

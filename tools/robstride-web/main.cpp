@@ -121,6 +121,16 @@ int run(int argc, char** argv) {
       ->envname(robstride::dds::kDomainVariable)
       ->check(CLI::Range(0, robstride::dds::kMaxDomain));
   app.add_option("--prefix", gateway_options.prefix, "The daemon's topic prefix")->capture_default_str();
+  double recordings_max_mib = 1024;
+  app.add_option("--recordings", gateway_options.recordings.directory,
+                 "Directory the dashboard's Record button writes MCAP recordings into (default: no recorder)");
+  app.add_option("--recordings-max-mib", recordings_max_mib,
+                 "The recordings directory's limit: a recording ends before the files together pass it")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1.0e7));
+  app.add_option("--recording-max-seconds", gateway_options.recordings.max_seconds, "The longest one recording may run")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 86400.0));
   app.add_option("--timeout", gateway_options.request_timeout_s, "Seconds to wait for the daemon's reply")
       ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
@@ -189,6 +199,12 @@ int run(int argc, char** argv) {
   }
   if (!token_file.empty()) {
     server_options.token = robstride_web::WriteToken::from_file(token_file);
+  }
+  gateway_options.recordings.max_directory_bytes = static_cast<std::uint64_t>(recordings_max_mib * 1024.0 * 1024.0);
+  if (const auto& dir = gateway_options.recordings.directory; !dir.empty() && !std::filesystem::is_directory(dir)) {
+    std::cerr << fmt::format(
+        "robstride-web: --recordings {}: not a directory; create it, writable by robstride-web's user\n", dir.string());
+    return kExitUsage;
   }
   if (!identity.empty()) {
     gateway_options.identity = robstride::security::load_identity(

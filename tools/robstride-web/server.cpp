@@ -289,6 +289,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     }
   }
 
+  void on(const RecordingsQuery&) { send(shared_text(server_.gateway().recordings().status())); }
+
   void on(const ParamsQuery& q) {
     const auto model = server_.gateway().model_of(q.motor);
     const auto table = model ? params_json(q.motor, *model) : std::nullopt;
@@ -531,6 +533,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       respond(request, http::status::method_not_allowed, "only GET: the API is the WebSocket on /ws\n");
       return;
     }
+    constexpr std::string_view kRecordings = "/recordings/";
+    if (target.starts_with(kRecordings)) {
+      send_recording(request, target.substr(kRecordings.size()));
+      return;
+    }
     const auto file = static_file(server_.options().web_root, target);
     std::ifstream in;
     if (file) {
@@ -581,6 +588,44 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     auto session = std::make_shared<WsSession>(stream_.release_socket(), server_, ticket_.address(), authorized);
     server_.admit(session);
     session->start(std::move(request), speaks_api_protocol, std::move(handshake_auth));
+  }
+
+  // A finished recording, streamed from disk as a download (never the one being written).
+  void send_recording(const http::request<http::string_body>& request, const std::string& name) {
+    const auto path = server_.gateway().recordings().finished(name);
+    beast::error_code ec;
+    http::file_body::value_type file;
+    if (path) {
+      file.open(path->c_str(), beast::file_mode::scan, ec);
+    }
+    if (!path || ec) {
+      respond(request, http::status::not_found,
+              "no such finished recording: the dashboard's Recordings list names them (one being written is not "
+              "offered until it ends)\n");
+      return;
+    }
+    auto response = std::make_shared<http::response<http::file_body>>(http::status::ok, request.version());
+    response->set(http::field::server, "robstride-web");
+    response->set(http::field::content_type, "application/octet-stream");
+    response->set(http::field::content_disposition, "attachment; filename=\"" + name + "\"");
+    response->set(http::field::cache_control, "no-store");
+    response->set("X-Content-Type-Options", "nosniff");
+    response->keep_alive(request.keep_alive());
+    if (request.method() == http::verb::head) {
+      response->content_length(file.size());
+    } else {
+      response->body() = std::move(file);
+      response->prepare_payload();
+    }
+    http::async_write(stream_, *response,
+                      [self = shared_from_this(), response](beast::error_code write_ec, std::size_t) {
+                        if (!write_ec && response->keep_alive()) {
+                          self->read();
+                        } else {
+                          beast::error_code ignored;
+                          self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                        }
+                      });
   }
 
   void respond(const http::request<http::string_body>& request, http::status status, std::string body,

@@ -12,6 +12,7 @@
     estop: 'open', // 'open': E-STOP needs no token (the gateway's default, as at the daemon)
     motors: [], params: {}, lastReply: null,
     lastDump: null, // the newest parameter dump's file text, as Dump to file saved it
+    recordings: null, // the newest `recordings` message
     // Loads a dump's text into the table's motor, as Load file does with a file's.
     loadParams: (text, name) => loadParams(text, name),
     jogging: {}, jogReason: {}, // motor -> whether the gateway streams its jog; why it stopped
@@ -111,6 +112,7 @@
     ws.onopen = () => {
       dash.connected = true;
       send({ type: 'subscribe', state_hz: Number($('state-hz').value), events: true, diagnostics: true, parameters: true });
+      send({ type: 'recordings' });
       showConnection('connected', 'good');
     };
     ws.onmessage = (event) => handle(JSON.parse(event.data));
@@ -208,6 +210,9 @@
         break;
       case 'params':
         showParams(message);
+        break;
+      case 'recordings':
+        showRecordings(message);
         break;
       case 'parameters':
         onKnownParameters(message);
@@ -818,6 +823,44 @@
     confirmThen(`Write the parameters of ${file.name} into ${paramsMotor}? Each is read back; Save… on its card `
       + 'stores them to flash.', () => loadParams(text, file.name));
   });
+
+  // ---- recordings: MCAP files the gateway writes (docs/web.md, "Recordings") ----
+  const formatBytes = (n) => (n >= 1048576 ? `${(n / 1048576).toFixed(1)} MiB` : `${(n / 1024).toFixed(1)} KiB`);
+  function showRecordings(message) {
+    dash.recordings = message;
+    $('recordings').hidden = !message.enabled;
+    if (!message.enabled) return;
+    $('rec-room').textContent = `${formatBytes(message.used_bytes)} of ${formatBytes(message.max_bytes)} used`;
+    $('rec-seconds').max = String(message.max_seconds);
+    $('rec-now').textContent = message.recording
+      ? `recording ${message.recording.name} (${formatBytes(message.recording.bytes)})` : '';
+    $('rec-last').textContent = message.last ? `last: ${message.last}` : '';
+    const list = $('rec-files');
+    list.replaceChildren(...message.files.map((f) => {
+      const item = document.createElement('li');
+      if (f.recording) {
+        item.textContent = `${f.name} (being written)`;
+      } else {
+        const link = document.createElement('a');
+        link.href = `recordings/${encodeURIComponent(f.name)}`;
+        link.download = f.name;
+        link.textContent = f.name;
+        item.append(link, ` ${formatBytes(f.bytes)}`);
+      }
+      return item;
+    }));
+  }
+  $('rec-start').dataset.writes = '1';
+  $('rec-stop').dataset.writes = '1';
+  $('rec-start').addEventListener('click', async () => {
+    await operate('record_start', null, { seconds: Number($('rec-seconds').value) });
+    send({ type: 'recordings' });
+  });
+  $('rec-stop').addEventListener('click', async () => {
+    await operate('record_stop', null);
+    send({ type: 'recordings' });
+  });
+  setInterval(() => { if (dash.connected) send({ type: 'recordings' }); }, 2000);
 
   // ---- header controls ----
   $('estop').dataset.writes = '1';

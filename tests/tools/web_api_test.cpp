@@ -107,8 +107,7 @@ TEST_CASE("the gateway's own operations never reach the daemon as an e-stop rele
   CHECK(load.file == "params: {}");
   CHECK(load.request.store);
   CHECK(load.force);
-  CHECK_FALSE(
-      as<web::Operation>(web::parse_client_message(R"({"type":"request","op":"param_dump","motor":"hip"})")).writes);
+  CHECK(as<web::Operation>(web::parse_client_message(R"({"type":"request","op":"param_dump","motor":"hip"})")).writes);
   const auto record = as<web::Operation>(
       web::parse_client_message(R"({"type":"request","op":"record_start","seconds":30,"topics":["state","events"]})"));
   CHECK(record.seconds == Approx(30));

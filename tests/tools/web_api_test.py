@@ -551,19 +551,22 @@ async def backups():
     """The dashboard's parameter dump and load: robstridectl's files, checked whole before a write."""
     client, welcome = await connect()
     check({"param_dump", "param_load"} <= set(welcome["ops"]), f"the welcome's ops: {welcome['ops']}")
-    dumped = await client.request(60, "param_dump", motor="shoulder")
-    check(dumped["ok"] and dumped["status"] == "ok" and dumped["written"] > 10, f"param_dump without the token: "
-          f"{ {k: v for k, v in dumped.items() if k != 'file'} }")
+    # Both need the token: a dump holds the gateway's one backup slot, which a page without it must
+    # not be able to keep busy.
+    for request_id, op, fields in ((60, "param_dump", {}), (61, "param_load", {"file": "params: {}"})):
+        refused = await client.request(request_id, op, motor="shoulder", **fields)
+        check(not refused["ok"] and "writes need the token" in refused["message"], f"{op} without the token: {refused}")
+
+    await client.send({"type": "auth", "token": token()})
+    await client.until(lambda m: m["type"] == "auth" and m["ok"], "the token's answer")
+    dumped = await client.request(59, "param_dump", motor="shoulder")
+    check(dumped["ok"] and dumped["status"] == "ok" and dumped["written"] > 10,
+          f"param_dump: { {k: v for k, v in dumped.items() if k != 'file'} }")
     text = dumped.get("file", "")
     model = next(m["model"] for bus in welcome["buses"] for m in bus["motors"] if m["name"] == "shoulder")
     check(f"model: {model}" in text and "\nparams:\n" in text and "motor: shoulder" in text, f"the dump: {text!r}")
     loc_kp = ctl_json("param", "get", "shoulder", "loc_kp")["value"]
     check(f"  loc_kp: {loc_kp:g}\n" in text, f"the dump's loc_kp against robstridectl's {loc_kp:g}: {text!r}")
-    refused = await client.request(61, "param_load", motor="shoulder", file=text)
-    check(not refused["ok"] and "writes need the token" in refused["message"], f"param_load without the token: {refused}")
-
-    await client.send({"type": "auth", "token": token()})
-    await client.until(lambda m: m["type"] == "auth" and m["ok"], "the token's answer")
     changed = text.replace(f"  loc_kp: {loc_kp:g}\n", "  loc_kp: 42\n")
     loaded = await client.request(62, "param_load", motor="shoulder", file=changed)
     check(loaded["ok"] and loaded["written"] == dumped["written"] and "written and read back" in loaded["message"],

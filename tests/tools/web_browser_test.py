@@ -171,17 +171,9 @@ async def run(debugger_url):
         check(named == "0 (operation control (MIT))", f"the shoulder's run_mode shown as {named!r}")
         described = await page.js("document.querySelector('tr[data-param=loc_kp] td.description').textContent")
         check(len(described) > 5, f"loc_kp's description: {described!r}")
-        # Dump to file: the gateway reads every backup parameter into robstridectl's file; reading
-        # needs no token, loading does.
-        await page.js("document.getElementById('params-dump').click()")
-        dump = await page.until("robstrideDashboard.lastDump", "the shoulder's parameter dump")
-        check("motor: shoulder\n" in dump and f"  loc_kp: {EXPECTED['value']:g}\n" in dump,
-              f"the page's dump against robstridectl's loc_kp {EXPECTED['value']:g}: {dump!r}")
-        said = await page.until("(() => { const p = document.getElementById('params-backup');"
-                                " return !p.hidden && p.textContent.includes('parameters of shoulder') ?"
-                                " p.textContent : null; })()", "the dump's line above the table")
-        check(await page.js("document.getElementById('params-load').disabled"),
-              f"Load file… usable before the token ({said})")
+        # Dump to file and Load file need the token (a dump holds the gateway's one backup slot).
+        backup_buttons = await page.js("['params-dump', 'params-load'].map((id) => document.getElementById(id).disabled)")
+        check(backup_buttons == [True, True], f"Dump to file and Load file… usable before the token: {backup_buttons}")
 
         # Writes: locked until the token is given once; the page keeps it for the session.
         locked = await page.js("({badge: document.getElementById('writes').textContent,"
@@ -226,6 +218,10 @@ async def run(debugger_url):
         await page.js("document.getElementById('params-dump').click()")
         wrist = await page.until("(robstrideDashboard.lastDump || '').includes('motor: wrist') && "
                                  "robstrideDashboard.lastDump", "the wrist's parameter dump")
+        said = await page.until("(() => { const p = document.getElementById('params-backup');"
+                                " return !p.hidden && p.textContent.includes('parameters of wrist') ?"
+                                " p.textContent : null; })()", "the dump's line above the table")
+        check("read" in said, f"the dump's line: {said!r}")
         wrist_kp = re.search(r"\n  loc_kp: (\S+)\n", wrist)
         check(wrist_kp is not None, f"the wrist's dump has loc_kp: {wrist!r}")
         changed = wrist.replace(wrist_kp.group(0), "\n  loc_kp: 44\n") if wrist_kp else wrist

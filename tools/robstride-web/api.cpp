@@ -47,7 +47,7 @@ constexpr std::array kOps{
     OpSpec{"save", core::AdminOp::save, true, false, true},
     OpSpec{"estop", std::nullopt, false, false, true},
     OpSpec{"estop_release", std::nullopt, false, false, true},
-    OpSpec{"param_dump", std::nullopt, true, false, false, Operation::Where::backups},
+    OpSpec{"param_dump", std::nullopt, true, false, true, Operation::Where::backups},
     OpSpec{"param_load", std::nullopt, true, false, true, Operation::Where::backups},
     OpSpec{"record_start", std::nullopt, false, false, true, Operation::Where::recorder},
     OpSpec{"record_stop", std::nullopt, false, false, true, Operation::Where::recorder},

@@ -47,7 +47,9 @@ struct Operation {
   // param_dump, param_load; record_start, record_stop
   std::string op;
   robstride::dds::msg::Request request{};
-  bool writes = true;  // everything but param_get and param_dump changes the motor or the daemon
+  // Needs the token: everything but param_get, which changes the motor or the daemon, and
+  // param_dump, which holds the gateway's one backup slot (a page without it must not keep it busy)
+  bool writes = true;
   std::string file;    // param_load: the dump's text
   bool force = false;  // param_load: a dump of another model too
   // Who carries it out: the daemon (one request), Backups (param_dump, param_load: many requests),

@@ -813,6 +813,7 @@
     return reply;
   }
 
+  $('params-dump').dataset.writes = '1';
   $('params-dump').addEventListener('click', dumpParams);
   $('params-load').dataset.writes = '1';
   $('params-load').addEventListener('click', () => { $('params-file').value = ''; $('params-file').click(); });

@@ -51,6 +51,7 @@ grep -o "state at [0-9]* Hz" "$work/daemon.out" || fail "the daemon does not say
 head -c 24 /dev/urandom | base64 >"$work/token"
 chmod 640 "$work/token"
 mkdir "$work/recordings"
+export ROBSTRIDE_TEST_RECORDINGS="$work/recordings"  # the API test fills it past what is listed
 "$web" --listen 127.0.0.1:0 --token-file "$work/token" --prefix "$prefix" --max-clients 6 --timeout 10 \
   --recordings "$work/recordings" --recording-max-seconds 600 \
   >"$work/web.out" 2>&1 &

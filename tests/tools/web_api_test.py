@@ -9,6 +9,7 @@ Waits are on messages, bounded only to end a failing run.
 import asyncio
 import http.client
 import json
+import os
 import socket
 import statistics
 import subprocess
@@ -656,6 +657,17 @@ async def recordings():
     for path in ("/recordings/../token", "/recordings/other.mcap", "/recordings/robstride-x.mcap"):
         status_code, _, _ = http_get(path)
         check(status_code == 404, f"{path} answered {status_code}")
+    # However many files the directory holds, the message lists the newest 100.
+    directory = os.environ["ROBSTRIDE_TEST_RECORDINGS"]
+    old = [os.path.join(directory, f"robstride-20000101T{n // 60:02}{n % 60:02}00Z.mcap") for n in range(120)]
+    for path in old:
+        with open(path, "wb") as f:
+            f.write(b"x")
+    listed = await status()
+    check(len(listed["files"]) == 100 and listed["unlisted"] == 22 and listed["files"][0]["name"] == done["files"][0]["name"],
+          f"122 recordings: {len(listed['files'])} listed, {listed['unlisted']} unlisted, newest {listed['files'][0]}")
+    for path in old:
+        os.remove(path)
     await client.ws.close()
 
 

@@ -194,13 +194,16 @@ json Recordings::status() const {
     const std::string name = entry.path().filename().string();
     const std::uint64_t size = entry.file_size(ec);
     used += size;
-    files.push_back(json{{"name", name}, {"bytes", size}, {"recording", name == running_}});
+    if (files.size() < kListed) {
+      files.push_back(json{{"name", name}, {"bytes", size}, {"recording", name == running_}});
+    }
   }
   return json{{"type", "recordings"},
               {"enabled", enabled()},
               {"recording", running_.empty() ? json(nullptr) : json{{"name", running_}, {"bytes", running_bytes_}}},
               {"last", last_result_},
               {"files", std::move(files)},
+              {"unlisted", entries.size() - std::min(entries.size(), kListed)},
               {"used_bytes", used},
               {"max_bytes", options_.max_directory_bytes},
               {"max_seconds", options_.max_seconds}};

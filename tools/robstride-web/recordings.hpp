@@ -51,8 +51,9 @@ class Recordings {
   Started start(double seconds, const std::vector<robstride::recording::Recorded>& topics);
   // Ends the running recording, if any; says which.
   std::string stop();
-  // The recording now, the files in the directory (newest first) and the room left: the
-  // `recordings` message.
+  // The recording now, the newest kListed files in the directory (newest first) and the room
+  // left: the `recordings` message.
+  static constexpr std::size_t kListed = 100;
   [[nodiscard]] nlohmann::json status() const;
   // The path of the finished recording `name`, if it is one of this directory's (never the one
   // being written, nor anything but a plain name of this recorder's pattern).

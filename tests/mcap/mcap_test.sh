@@ -5,13 +5,8 @@
 # Without node or the npm packages it skips (exit 77) unless ROBSTRIDE_REQUIRE_NODE=1.
 set -euo pipefail
 writer=$1 node_modules=$2 here=$3
-skip() {
-  [[ ${ROBSTRIDE_REQUIRE_NODE:-0} == 1 ]] && { echo "FAILED: $*" >&2; exit 1; }
-  echo "SKIPPED: $*"
-  exit 77
-}
-command -v node >/dev/null || skip "node is not installed (apt-get install npm)"
-[[ -d $node_modules/@mcap/core ]] || skip "no $node_modules/@mcap/core: npm was not found when the build was configured"
+source "$here/../node/need_node.sh"
+need_node "$node_modules"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$writer" "$work/sample.mcap"

@@ -8,13 +8,8 @@
 set -euo pipefail
 daemon=$1 ctl=$2 source_dir=$3 node_modules=$4
 here=$source_dir/tests/tools
-skip() {
-  [[ ${ROBSTRIDE_REQUIRE_NODE:-0} == 1 ]] && { echo "FAILED: $*" >&2; exit 1; }
-  echo "SKIPPED: $*"
-  exit 77
-}
-command -v node >/dev/null || skip "node is not installed (apt-get install npm)"
-[[ -d $node_modules/@mcap/core ]] || skip "no $node_modules/@mcap/core: npm was not found when the build was configured"
+source "$source_dir/tests/node/need_node.sh"
+need_node "$node_modules"
 work=$(mktemp -d)
 cleanup() {
   for p in ${record_pid:-} ${csv_pid:-} ${pid:-}; do kill "$p" 2>/dev/null || true; done

@@ -50,8 +50,10 @@ grep -qx "ExecStart=$prefix/bin/robstrided --config $sysconfdir/robstrided/robst
   fail "the unit's ExecStart does not name the installed paths"
 grep -qx "Type=notify" "$unit" || fail "the unit is not Type=notify"
 web_unit="$root$prefix/lib/systemd/system/robstride-web.service"
-grep -qx "ExecStart=$prefix/bin/robstride-web --listen 127.0.0.1:8080 --token-file $sysconfdir/robstrided/web-token" \
+grep -qx "ExecStart=$prefix/bin/robstride-web --listen 127.0.0.1:8080 --token-file $sysconfdir/robstrided/web-token \\\\" \
   "$web_unit" || fail "robstride-web's unit does not name the installed paths, on loopback"
+grep -qx "  --recordings /var/lib/robstride-web/recordings" "$web_unit" && grep -qx "StateDirectory=robstride-web robstride-web/recordings" "$web_unit" ||
+  fail "robstride-web's unit does not record into its state directory"
 grep -qx "PartOf=robstrided.service" "$web_unit" || fail "robstride-web's unit is not stopped and restarted with robstrided"
 # The installed gateway serves the installed dashboard (BINDIR/../share/robstrided/web).
 "$root$prefix/bin/robstride-web" --listen 127.0.0.1:0 --prefix "rt/install_test_$$/" >"$work/web.out" 2>&1 &

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -70,6 +71,25 @@ class GatedMotor : public robstride::client::Requester {
   int written_ = 0;
 };
 
+// Each backup gets its own requester; here each is the same gated motor.
+class Forwarding : public robstride::client::Requester {
+ public:
+  explicit Forwarding(GatedMotor& motor) : motor_(motor) {}
+  std::optional<ReplyView> ask(dds::msg::Request request,
+                               const std::function<void(const ReplyView&)>& progress) override {
+    return motor_.ask(request, progress);
+  }
+  [[nodiscard]] std::string unreachable_message() const override { return motor_.unreachable_message(); }
+  std::optional<MotorIdentity> identify(const std::string& motor) override { return motor_.identify(motor); }
+
+ private:
+  GatedMotor& motor_;
+};
+
+Backups::MakeRequester requesters_of(GatedMotor& motor) {
+  return [&motor] { return std::make_unique<Forwarding>(motor); };
+}
+
 Operation load_of(const std::string& motor) {
   const auto message = json{{"type", "request"},
                             {"id", 7},
@@ -107,7 +127,7 @@ class Reply {
 
 TEST_CASE("web backups: a stop of the motor ends its load before the next write, and says how far it got") {
   GatedMotor motor;
-  Backups backups(motor);
+  Backups backups(requesters_of(motor));
   Reply reply;
   backups.start(load_of("hip"), "hip", reply.done());
   motor.wait_for_write(1);
@@ -127,7 +147,7 @@ TEST_CASE("web backups: a stop of the motor ends its load before the next write,
 
 TEST_CASE("web backups: one runs at a time, and another is told at once that it is busy") {
   GatedMotor motor;
-  Backups backups(motor);
+  Backups backups(requesters_of(motor));
   Reply first;
   backups.start(load_of("hip"), "hip", first.done());
   motor.wait_for_write(1);

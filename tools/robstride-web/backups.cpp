@@ -21,7 +21,8 @@ json failure_json(const Operation& op, const backup::Failure& failure) {
 
 }  // namespace
 
-Backups::Backups(robstride::client::Requester& requester) : requester_(requester), thread_([this] { work(); }) {}
+Backups::Backups(MakeRequester make_requester)
+    : make_requester_(std::move(make_requester)), thread_([this] { work(); }) {}
 
 Backups::~Backups() {
   {
@@ -71,7 +72,7 @@ void Backups::work() {
     }
     const Operation op = job_->op;
     lock.unlock();
-    json reply = carry_out(op);
+    json reply = carry_out(*make_requester_(), op);
     lock.lock();
     const Done done = std::move(job_->done);
     job_.reset();
@@ -81,12 +82,12 @@ void Backups::work() {
   }
 }
 
-json Backups::carry_out(const Operation& op) {
+json Backups::carry_out(robstride::client::Requester& requester, const Operation& op) {
   const std::string motor = op.request.motor;
   json notes = json::array();
   const backup::Notes note = [&notes](const std::string& text) { notes.push_back(text); };
   if (op.op == "param_dump") {
-    auto result = backup::dump(requester_, motor, note);
+    auto result = backup::dump(requester, motor, note);
     if (const auto* failure = std::get_if<backup::Failure>(&result)) {
       return failure_json(op, *failure);
     }
@@ -102,14 +103,14 @@ json Backups::carry_out(const Operation& op) {
     out["notes"] = std::move(notes);
     return out;
   }
-  auto planned = backup::plan_load(requester_, motor, op.file, "the file", op.force, "\"force\": true", note);
+  auto planned = backup::plan_load(requester, motor, op.file, "the file", op.force, "\"force\": true", note);
   if (const auto* failure = std::get_if<backup::Failure>(&planned)) {
     json out = failure_json(op, *failure);
     out["notes"] = std::move(notes);
     return out;
   }
   const auto& plan = std::get<backup::LoadPlan>(planned);
-  const auto loaded = backup::load(requester_, plan, op.request.store, [this] { return stop_reason(); });
+  const auto loaded = backup::load(requester, plan, op.request.store, [this] { return stop_reason(); });
   json out = loaded.failed ? failure_json(op, *loaded.failed)
                            : outcome_json(op, true, "ok",
                                           fmt::format("{} parameters of {} written and read back{}", loaded.written,

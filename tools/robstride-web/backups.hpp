@@ -5,6 +5,7 @@
 
 #include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -24,8 +25,10 @@ class Backups {
  public:
   using Done = std::function<void(nlohmann::json reply)>;
 
-  // `requester` is used by this object's thread alone, from construction to destruction.
-  explicit Backups(robstride::client::Requester& requester);
+  // Makes the requester of one backup, on this object's thread, which alone uses it; it goes with
+  // the backup, so an idle gateway keeps no DDS reader of the daemon's busy topics for it.
+  using MakeRequester = std::function<std::unique_ptr<robstride::client::Requester>()>;
+  explicit Backups(MakeRequester make_requester);
   Backups(const Backups&) = delete;
   Backups& operator=(const Backups&) = delete;
   Backups(Backups&&) = delete;
@@ -45,10 +48,10 @@ class Backups {
     Done done;
   };
   void work();
-  [[nodiscard]] nlohmann::json carry_out(const Operation& op);
+  [[nodiscard]] nlohmann::json carry_out(robstride::client::Requester& requester, const Operation& op);
   [[nodiscard]] std::optional<std::string> stop_reason();
 
-  robstride::client::Requester& requester_;
+  MakeRequester make_requester_;
   std::mutex mutex_;
   std::condition_variable ready_;
   std::optional<Job> job_;           // under mutex_: waiting to start, or running

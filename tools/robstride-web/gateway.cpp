@@ -28,6 +28,12 @@ const robstride::security::Identity* identity_of(const GatewayOptions& options) 
   return options.identity ? &*options.identity : nullptr;
 }
 
+// A client of the daemon for one backup or recording, made on its thread and gone with it.
+std::unique_ptr<robstride::client::DaemonClient> client_of(const GatewayOptions& options) {
+  return std::make_unique<robstride::client::DaemonClient>(options.domain, options.prefix, options.request_timeout_s,
+                                                           identity_of(options), "robstride-web");
+}
+
 }  // namespace
 
 Gateway::Gateway(const GatewayOptions& options, GatewaySink& sink)
@@ -35,14 +41,8 @@ Gateway::Gateway(const GatewayOptions& options, GatewaySink& sink)
       request_timeout_s_(options.request_timeout_s),
       telemetry_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
       requester_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
-      backup_client_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
-      backups_(backup_client_),
-      recordings_(options.recordings,
-                  [options] {
-                    return std::make_unique<robstride::client::DaemonClient>(options.domain, options.prefix,
-                                                                             options.request_timeout_s,
-                                                                             identity_of(options), "robstride-web");
-                  }),
+      backups_([options]() -> std::unique_ptr<robstride::client::Requester> { return client_of(options); }),
+      recordings_(options.recordings, [options] { return client_of(options); }),
       follower_([this] { follow(); }),
       requests_([this] { carry_out(); }) {}
 

@@ -124,7 +124,6 @@ class Gateway {
   std::size_t open_count_ = 0;  // under jobs_mutex_: operations sent, reply not yet in
   JogStreams jogs_;             // under jobs_mutex_
   std::chrono::steady_clock::time_point next_jog_{};
-  robstride::client::DaemonClient backup_client_;  // Backups' thread alone uses it
   Backups backups_;
   Recordings recordings_;
   std::atomic<bool> stopping_{false};

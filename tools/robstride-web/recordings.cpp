@@ -129,9 +129,9 @@ void Recordings::run(const Job& job) {
     last_result_ = std::move(result);
   };
   const std::string name = job.path.filename().string();
-  if (!client_) {
-    client_ = make_client_();
-  }
+  // A client of its own for each recording, gone with it: between recordings the gateway keeps no
+  // reader of the daemon's busy topics for the recorder.
+  const auto client = make_client_();
   std::ofstream file(job.path, std::ios::binary | std::ios::trunc);
   if (!file) {
     finish(fmt::format("{}: cannot write it in {}; check the directory and its permissions", name,
@@ -142,7 +142,7 @@ void Recordings::run(const Job& job) {
   if (topics.empty()) {
     topics = {recording::Recorded::state, recording::Recorded::events, recording::Recorded::diagnostics};
   }
-  recording::McapRecorder recorder(file, client_->prefix(), topics, job.max_bytes);
+  recording::McapRecorder recorder(file, client->prefix(), topics, job.max_bytes);
   std::string why = "its time was up";
   while (true) {
     {
@@ -156,7 +156,7 @@ void Recordings::run(const Job& job) {
     if (Clock::now() >= job.until) {
       break;
     }
-    if (!recorder.record(*client_)) {
+    if (!recorder.record(*client)) {
       why = "the recordings directory's size limit was reached";
       break;
     }

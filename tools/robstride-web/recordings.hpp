@@ -34,7 +34,7 @@ class Recordings {
  public:
   using MakeClient = std::function<std::unique_ptr<robstride::client::DaemonClient>()>;
 
-  // `make_client` is called on this object's thread at the first recording.
+  // `make_client` is called on this object's thread for each recording.
   Recordings(RecordingsOptions options, MakeClient make_client);
   Recordings(const Recordings&) = delete;
   Recordings& operator=(const Recordings&) = delete;
@@ -73,7 +73,6 @@ class Recordings {
 
   RecordingsOptions options_;
   MakeClient make_client_;
-  std::unique_ptr<robstride::client::DaemonClient> client_;  // this object's thread alone uses it
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<Job> job_;           // under mutex_: waiting to start, or running

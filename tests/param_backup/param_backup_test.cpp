@@ -167,6 +167,10 @@ TEST_CASE("a load that cannot write every value writes none") {
   SECTION("a value the parameter's type cannot hold") {
     CHECK(refusal_of(bus, "model: rs-03\nparams:\n  loc_kp: .nan\n").find("loc_kp = nan") != std::string::npos);
   }
+  SECTION("a key that is no name") {
+    CHECK(refusal_of(bus, "params:\n  ? [a, b]\n  : 1\n").find("each key must be a parameter's name") !=
+          std::string::npos);
+  }
   SECTION("not a dump") {
     CHECK(refusal_of(bus, "- just\n- a list\n").find("expected a 'params' mapping") != std::string::npos);
     CHECK(refusal_of(bus, "params: [unclosed\n").find("hip.yaml: ") == 0);

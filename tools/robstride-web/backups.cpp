@@ -72,7 +72,12 @@ void Backups::work() {
     }
     const Operation op = job_->op;
     lock.unlock();
-    json reply = carry_out(*make_requester_(), op);
+    json reply;
+    try {
+      reply = carry_out(*make_requester_(), op);
+    } catch (const std::exception& e) {  // no DDS client could be made: the gateway goes on
+      reply = outcome_json(op, false, "failed", fmt::format("{}: {}; nothing was written", op.op, e.what()));
+    }
     lock.lock();
     const Done done = std::move(job_->done);
     job_.reset();

@@ -26,6 +26,19 @@ std::string utc_stamp() {
 
 constexpr double kMiB = 1024.0 * 1024.0;
 
+// The recordings in `directory`, never throwing: a directory that cannot be read lists nothing.
+std::vector<std::filesystem::directory_entry> recordings_in(const std::filesystem::path& directory) {
+  std::vector<std::filesystem::directory_entry> found;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator(directory, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    if (it->is_regular_file(ec) && is_recording_name(it->path().filename().string())) {
+      found.push_back(*it);
+    }
+  }
+  return found;
+}
+
 }  // namespace
 
 bool is_recording_name(const std::string& name) {
@@ -55,10 +68,9 @@ Recordings::~Recordings() {
 std::uint64_t Recordings::directory_bytes() const {
   std::uint64_t total = 0;
   std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(options_.directory, ec)) {
-    if (entry.is_regular_file(ec) && is_recording_name(entry.path().filename().string())) {
-      total += entry.file_size(ec);
-    }
+  for (const auto& entry : recordings_in(options_.directory)) {
+    const auto size = entry.file_size(ec);
+    total += ec ? 0 : size;
   }
   return total;
 }
@@ -85,7 +97,8 @@ Recordings::Started Recordings::start(double seconds, const std::vector<recordin
     return {false, fmt::format("record_start: {} is being recorded; stop it first", running_)};
   }
   std::string name = fmt::format("robstride-{}.mcap", utc_stamp());
-  for (int n = 1; std::filesystem::exists(options_.directory / name) && n < 1000; ++n) {
+  std::error_code ec;
+  for (int n = 1; std::filesystem::exists(options_.directory / name, ec) && n < 1000; ++n) {
     name = fmt::format("robstride-{}-{}.mcap", utc_stamp(), n);
   }
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -116,7 +129,12 @@ void Recordings::work() {
     }
     const Job job = *job_;
     lock.unlock();
-    run(job);
+    try {
+      run(job);
+    } catch (const std::exception& e) {  // no DDS client could be made: the gateway goes on
+      const std::lock_guard failed(mutex_);
+      last_result_ = fmt::format("{}: not recorded: {}", job.path.filename().string(), e.what());
+    }
     lock.lock();
     job_.reset();
     running_.clear();
@@ -178,14 +196,7 @@ void Recordings::run(const Job& job) {
 json Recordings::status() const {
   json files = json::array();
   std::error_code ec;
-  std::vector<std::filesystem::directory_entry> entries;
-  if (enabled()) {
-    for (const auto& entry : std::filesystem::directory_iterator(options_.directory, ec)) {
-      if (entry.is_regular_file(ec) && is_recording_name(entry.path().filename().string())) {
-        entries.push_back(entry);
-      }
-    }
-  }
+  auto entries = enabled() ? recordings_in(options_.directory) : std::vector<std::filesystem::directory_entry>{};
   std::sort(entries.begin(), entries.end(),
             [](const auto& a, const auto& b) { return a.path().filename() > b.path().filename(); });
   const std::lock_guard lock(mutex_);
@@ -193,7 +204,7 @@ json Recordings::status() const {
   for (const auto& entry : entries) {
     const std::string name = entry.path().filename().string();
     const std::uint64_t size = entry.file_size(ec);
-    used += size;
+    used += ec ? 0 : size;
     if (files.size() < kListed) {
       files.push_back(json{{"name", name}, {"bytes", size}, {"recording", name == running_}});
     }

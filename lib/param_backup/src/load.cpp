@@ -75,6 +75,10 @@ std::variant<LoadPlan, Failure> plan_load(client::Requester& requester, const st
   const auto model = rp::model_named(target->model);
   std::set<std::uint16_t> seen;
   for (const auto& entry : params) {
+    if (!entry.first.IsScalar()) {
+      return bad_file(
+          fmt::format("{}: under 'params' each key must be a parameter's name; nothing was written", source));
+    }
     const auto name = entry.first.as<std::string>();
     const rp::ParamInfo* info = rp::find_parameter(std::string_view(name));
     if (info == nullptr || !in_backup(*info)) {

@@ -24,6 +24,18 @@ wait_state() {
   done
   fail "elbow never reached '$1': $(ctl status elbow 2>&1); the move said: $(tail -n 5 "$work/move.out")"
 }
+# wait_position_above P: until elbow's measured position is above P, with the same bounds.
+wait_position_above() {
+  local give_up=$((SECONDS + 150)) position
+  while ((SECONDS < give_up)); do
+    kill -0 "$daemon_pid" 2>/dev/null || fail "robstrided exited while elbow was to pass $1 rad"
+    position=$("$ctl" --prefix "$prefix" --timeout 5 status elbow --json 2>/dev/null |
+      sed -nE 's/.*"position":([-0-9.e]+).*/\1/p')
+    [[ -n $position ]] && awk -v p="$position" -v above="$1" 'BEGIN { exit !(p > above) }' && return
+    sleep 0.05
+  done
+  fail "elbow never passed $1 rad: $(ctl status elbow 2>&1); the move said: $(tail -n 5 "$work/move.out")"
+}
 
 cat >"$work/motors.yaml" <<'YAML'
 motors:
@@ -60,7 +72,9 @@ grep -q "motor_can_timeout_ms" "$work/owned.out" || fail "the refusal does not n
   >"$work/move.out" 2>&1 &
 move_pid=$!
 wait_state "elbow .* enabled"
-wait_for "past its position limit|position limit" "$work/daemon.out"
+# The approach brake may stop the joint short of +1 or let its momentum carry it past (and the
+# daemon say so); either way it comes to stand within the 0.1 rad approach band or beyond.
+wait_position_above 0.85
 
 # Another node claims, as motor 1 to host 0xAA, that the joint is at +11 rad.
 cansend vcan0 7FE#01

@@ -3,10 +3,27 @@
 # Sourced by the vcan test scripts after require_vcan: a work directory, the environment every one
 # of them needs, and robstride-sim, candump and robstrided started on vcan0 and waited for. The
 # serial-adapter test sources it too, for all but the vcan0 helpers.
-# Whatever the script left running in the background is killed when it exits, however it exits.
-# Needs $source_dir, the source tree.
+# Whatever the script left running in the background is stopped when it exits, however it exits,
+# and waited for: a daemon still stopping its motors would otherwise send frames into the next
+# test's bus. Needs $source_dir, the source tree.
 work=$(mktemp -d)
-trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
+stop_background() {
+  local pids pid alive
+  pids=$(jobs -p)
+  [[ -n $pids ]] || return 0
+  # shellcheck disable=SC2086  # one PID per word
+  kill $pids 2>/dev/null || true
+  # A daemon waits half a second for its motors to confirm the stop; one still there after 30 s hangs.
+  for _ in $(seq 1 600); do
+    alive=0
+    for pid in $pids; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    ((alive)) || return 0
+    sleep 0.05
+  done
+  # shellcheck disable=SC2086
+  kill -KILL $pids 2>/dev/null || true
+}
+trap 'stop_background; rm -rf "$work"' EXIT
 # The daemon's and the simulator's last words come with every failure: inside the VM they are
 # the only witness.
 fail() {

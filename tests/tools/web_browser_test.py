@@ -149,9 +149,20 @@ async def run(debugger_url):
         await page.js("[...document.querySelectorAll('article[data-motor=shoulder] button')]"
                       ".find((b) => b.textContent === 'Parameters').click()")
         await page.until("!!document.querySelector('tr[data-param=loc_kp]')", "the parameter table")
-        await page.js("document.querySelector('tr[data-param=loc_kp] .buttons button').click()")
-        value = await page.until("robstrideDashboard.params['shoulder/loc_kp'] ?? null", "loc_kp read through the page")
-        check(abs(value - EXPECTED["value"]) < 1e-6, f"the page read loc_kp = {value}, robstridectl {EXPECTED['value']}")
+        # A starved host can make the simulated bus look offline for a moment, and the daemon then
+        # refuses the read (the page shows its status): the read is asked again, a few times.
+        value = None
+        for _ in range(5):
+            await page.js("(() => { const row = document.querySelector('tr[data-param=loc_kp]');"
+                          " row.querySelector('td.value').textContent = ''; row.querySelector('.buttons button').click(); })()")
+            value = await page.until("robstrideDashboard.params['shoulder/loc_kp'] ?? "
+                                     "(document.querySelector('tr[data-param=loc_kp] td.value').textContent || null)",
+                                     "loc_kp read through the page")
+            if not isinstance(value, str):
+                break
+            print(f"the daemon refused the page's read of loc_kp ({value}); asked again")
+        check(not isinstance(value, str) and abs(value - EXPECTED["value"]) < 1e-6,
+              f"the page read loc_kp = {value!r}, robstridectl {EXPECTED['value']}")
         cell = await page.js("document.querySelector('tr[data-param=loc_kp] td.value').textContent")
         check(cell == f"{EXPECTED['value']:g}", f"the table shows loc_kp as {cell!r}")
         ranges = await page.js("document.querySelector('tr[data-param=limit_spd]').children[4].textContent")

@@ -20,6 +20,7 @@ endfunction()
 ros2_definition(BUS_STATE_DEFINITION BusState MotorState)
 ros2_definition(EVENT_DEFINITION Event)
 ros2_definition(BUS_DIAGNOSTICS_DEFINITION BusDiagnostics MotorDiagnostics)
+ros2_definition(PARAMETERS_DEFINITION Parameters MotorParameters ParameterValue)
 configure_file(src/ros2_schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/ros2_schemas.cpp @ONLY)
 
 add_library(robstride_recording

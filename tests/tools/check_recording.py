@@ -21,9 +21,11 @@ def check(condition, what):
 check(got["profile"] == "ros2", f"profile: {got['profile']!r}")
 check({(s["name"], s["encoding"]) for s in got["schemas"]} == {
     ("robstride_msgs/msg/BusState", "ros2msg"), ("robstride_msgs/msg/Event", "ros2msg"),
-    ("robstride_msgs/msg/BusDiagnostics", "ros2msg")}, f"schemas: {got['schemas']}")
+    ("robstride_msgs/msg/BusDiagnostics", "ros2msg"), ("robstride_msgs/msg/Parameters", "ros2msg")},
+      f"schemas: {got['schemas']}")
 topics = {c["topic"] for c in got["channels"]}
-check(topics == {topic_root + t for t in ("state", "events", "diagnostics")}, f"channels: {got['channels']}")
+check(topics == {topic_root + t for t in ("state", "events", "diagnostics", "parameters")},
+      f"channels: {got['channels']}")
 check(all(c["encoding"] == "cdr" and "reliability:" in c["qos"] for c in got["channels"]),
       f"channel encodings and offered_qos_profiles: {got['channels']}")
 check(got["statistics"]["channelMessageCounts"] == got["read"], f"statistics {got['statistics']} but read {got['read']}")

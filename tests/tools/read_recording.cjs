@@ -34,6 +34,7 @@ async function main() {
     trailing: 0,
     states: [],
     events: [],
+    parameters: [],
   };
   for (const [id, channel] of reader.channelsById) {
     const schema = reader.schemasById.get(channel.schemaId);
@@ -47,6 +48,7 @@ async function main() {
     if (decoder.lastReadHadTrailingBytes()) out.trailing += 1;
     if (channel.topic.endsWith('/state')) out.states.push(plain(sample));
     if (channel.topic.endsWith('/events')) out.events.push(plain(sample));
+    if (channel.topic.endsWith('/parameters')) out.parameters.push(plain(sample));
   }
   process.stdout.write(`${JSON.stringify(out)}\n`);
 }

@@ -39,7 +39,7 @@ csv_pid=$!
   fail "record --format mcap exited $?: $(cat "$work/mcap.out")"
 wait "$csv_pid" || fail "record (csv) beside it exited $?: $(cat "$work/csv.out")"
 csv_pid=
-grep -Eq "^[0-9]+ state, [0-9]+ events, [0-9]+ diagnostics written to $work/run.mcap \([0-9.]+ KiB\)$" \
+grep -Eq "^[0-9]+ state, [0-9]+ events, [0-9]+ diagnostics, [0-9]+ parameters written to $work/run.mcap \([0-9.]+ KiB\)$" \
   "$work/mcap.out" || fail "record --format mcap said: $(cat "$work/mcap.out")"
 read_recording "$work/run.mcap" >"$work/run.json" || fail "the independent reader refused the recording"
 /usr/bin/python3 "$here/check_recording.py" "$work/run.json" "$prefix" "$work/run.csv" || fail "the recording's content"

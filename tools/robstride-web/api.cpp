@@ -212,7 +212,7 @@ ClientMessage parse_request(const json& message) {
     }
     op.seconds = seconds->get<double>();
     if (const auto topics = message.find("topics"); topics != message.end()) {
-      if (!topics->is_array() || topics->size() > 3) {
+      if (!topics->is_array() || topics->size() > recording::all_topics().size()) {
         return Invalid{fmt::format("record_start: 'topics' must be a list of {}", recording::topic_choices()), id};
       }
       for (const auto& topic : *topics) {

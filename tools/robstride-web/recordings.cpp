@@ -158,7 +158,7 @@ void Recordings::run(const Job& job) {
   }
   std::vector<recording::Recorded> topics = job.topics;
   if (topics.empty()) {
-    topics = {recording::Recorded::state, recording::Recorded::events, recording::Recorded::diagnostics};
+    topics = recording::all_topics();
   }
   recording::McapRecorder recorder(file, client->prefix(), topics, job.max_bytes);
   std::string why = "its time was up";

@@ -391,9 +391,10 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   record->add_option("--format", c.record_format, "csv (state samples) or mcap (ROS 2 CDR, for Foxglove and ros2 bag)")
       ->capture_default_str()
       ->check(CLI::IsMember({"csv", "mcap"}));
-  record->add_option("--topics", c.topics, "mcap: a comma list of state, events, diagnostics (default: all)")
+  record
+      ->add_option("--topics", c.topics, "mcap: a comma list of state, events, diagnostics, parameters (default: all)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"state", "events", "diagnostics"}));
+      ->check(CLI::IsMember({"state", "events", "diagnostics", "parameters"}));
   record->add_option("--max-mib", c.max_mib, "mcap: end the recording before the file passes this size (MiB)")
       ->check(CLI::Range(0.0625, 1.0e6));
   needs_daemon(

@@ -41,7 +41,7 @@ int run_record_mcap(DaemonClient& client, const McapRecordOptions& o, std::ostre
     topics.push_back(*topic);
   }
   if (topics.empty()) {
-    topics = {recording::Recorded::state, recording::Recorded::events, recording::Recorded::diagnostics};
+    topics = recording::all_topics();
   }
   if (o.file == "-") {
     err << "robstridectl: record --format mcap needs a file (-o FILE): MCAP is binary and ends with an index\n";

@@ -352,6 +352,9 @@ std::size_t DaemonClient::take_serialized(
     case Recorded::diagnostics:
       from(diagnostics_, diagnostics_writers_);
       break;
+    case Recorded::parameters:
+      from(parameters_, parameter_writers_);
+      break;
   }
   collect_warnings();
   return taken;

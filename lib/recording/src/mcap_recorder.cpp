@@ -13,21 +13,24 @@ namespace robstride::recording {
 
 namespace {
 
-constexpr std::array<std::pair<Recorded, std::string_view>, 3> kTopics{{
+constexpr std::array<std::pair<Recorded, std::string_view>, 4> kTopics{{
     {Recorded::state, "state"},
     {Recorded::events, "events"},
     {Recorded::diagnostics, "diagnostics"},
+    {Recorded::parameters, "parameters"},
 }};
 
 // What ros2 bag records of a topic's QoS (ros2 bag play offers it again): the daemon's state and
-// diagnostics are best effort and volatile, its events reliable and transient local.
+// diagnostics are best effort and volatile, its events (the newest 64) and parameters (the newest
+// sample) reliable and transient local.
 std::string offered_qos(Recorded topic) {
-  const bool events = topic == Recorded::events;
+  const bool kept = topic == Recorded::events || topic == Recorded::parameters;
+  const int depth = topic == Recorded::events ? 64 : 1;
   return fmt::format(
       "- history: 1\n  depth: {}\n  reliability: {}\n  durability: {}\n  deadline:\n    sec: 0\n    nsec: 0\n"
       "  lifespan:\n    sec: 0\n    nsec: 0\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 0\n    nsec: 0\n"
       "  avoid_ros_namespace_conventions: false\n",
-      events ? 64 : 1, events ? 1 : 2, events ? 1 : 2);
+      depth, kept ? 1 : 2, kept ? 1 : 2);
 }
 
 // Room kept for the summary and footer under a size limit: a few records per topic, one chunk
@@ -48,6 +51,15 @@ std::string_view topic_name(Recorded topic) noexcept {
     }
   }
   return "?";
+}
+
+std::vector<Recorded> all_topics() {
+  std::vector<Recorded> topics;
+  topics.reserve(kTopics.size());
+  for (const auto& entry : kTopics) {
+    topics.push_back(entry.first);
+  }
+  return topics;
 }
 
 std::optional<Recorded> topic_named(std::string_view name) noexcept {

@@ -69,7 +69,7 @@ class DaemonClient final : public Requester {
   // The topics a recording keeps, and their samples from the daemon since the last call as they
   // came over the wire (CDR, encapsulation header first), with the time the daemon wrote each (ns
   // since the Unix epoch). A client that takes them so takes them from take_state() and the like.
-  enum class Recorded : std::uint8_t { state, events, diagnostics };
+  enum class Recorded : std::uint8_t { state, events, diagnostics, parameters };
   std::size_t take_serialized(
       Recorded topic, const std::function<void(std::span<const std::byte> cdr, std::int64_t written_ns)>& visit);
   // The daemon's known parameter values (one sample with every motor's), when it published anew.

@@ -16,10 +16,12 @@ namespace robstride::recording {
 
 using Recorded = client::DaemonClient::Recorded;
 
-// "state", "events", "diagnostics": the names --topics takes.
+// "state", "events", "diagnostics", "parameters": the names --topics takes.
 std::string_view topic_name(Recorded topic) noexcept;
+// Every topic a recording can keep, in that order: what one keeps unless told otherwise.
+std::vector<Recorded> all_topics();
 std::optional<Recorded> topic_named(std::string_view name) noexcept;
-// "state, events, diagnostics"
+// "state, events, diagnostics, parameters"
 std::string topic_choices();
 // The ROS 2 name of `topic` under the daemon's DDS topic prefix: rt/robstride/ gives
 // /robstride/state, as ros2 topic list shows it.

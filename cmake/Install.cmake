@@ -46,6 +46,8 @@ if(TARGET robstride-web)
   install(FILES tools/examples/web_client.py DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
   # The dashboard robstride-web serves (from BINDIR/../share/robstrided/web), npm's files included.
   install(DIRECTORY ${PROJECT_BINARY_DIR}/share/robstrided/web DESTINATION ${share})
+  # For Foxglove (Import layout): on robstride-web's live connection and on recordings alike.
+  install(FILES tools/robstride-web/foxglove-layout.json DESTINATION ${share})
 endif()
 install(FILES packaging/deb/lintian-overrides DESTINATION ${CMAKE_INSTALL_DATADIR}/lintian/overrides RENAME robstrided)
 install(FILES README.md docs/bring-up.md docs/safety.md docs/dds-interface.md docs/security.md docs/web.md

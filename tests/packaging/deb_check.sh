@@ -34,7 +34,8 @@ for path in ./usr/bin/robstrided ./usr/bin/robstridectl ./usr/bin/robstride-sim 
   ./usr/share/man/man1/robstridectl.1.gz ./usr/share/man/man8/robstrided.8.gz \
   ./usr/share/bash-completion/completions/robstridectl ./usr/bin/robstride-web \
   ./usr/lib/systemd/system/robstride-web.service ./usr/share/robstrided/web/index.html \
-  ./usr/share/robstrided/web/vendor/uPlot.iife.min.js ./usr/share/man/man1/robstride-web.1.gz; do
+  ./usr/share/robstrided/web/vendor/uPlot.iife.min.js ./usr/share/man/man1/robstride-web.1.gz \
+  ./usr/share/robstrided/foxglove-layout.json; do
   grep -qx -- "$path" <<<"$contents" || fail "the .deb lacks $path"
 done
 recommends=$(dpkg-deb --field "$deb" Recommends)

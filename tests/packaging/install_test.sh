@@ -18,6 +18,7 @@ expected=(
   "$prefix/share/robstrided/web/dashboard.css" "$prefix/share/robstrided/web/plots.js"
   "$prefix/share/robstrided/web/vendor/uPlot.iife.min.js"
   "$prefix/share/robstrided/web/vendor/uPlot.min.css" "$prefix/share/robstrided/web/vendor/uPlot.LICENSE"
+  "$prefix/share/robstrided/foxglove-layout.json"
   "$prefix/share/doc/robstrided/examples/web_client.py" "$prefix/share/doc/robstrided/web.md"
   "$prefix/share/doc/robstrided/bring-up.md" "$prefix/share/doc/robstrided/safety.md"
   "$prefix/share/lintian/overrides/robstrided"
@@ -38,7 +39,7 @@ expected=(
 for f in "${expected[@]}"; do [[ -f "$root$f" ]] || fail "not installed: $f"; done
 for f in robstrided robstridectl robstride-sim robstride-web; do [[ -x "$root$prefix/bin/$f" ]] || fail "$f is not executable"; done
 installed=$(cd "$root" && find . -type f | wc -l)
-[[ $installed -eq 54 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 54"; }
+[[ $installed -eq 55 ]] || { (cd "$root" && find . -type f | sort); fail "$installed files installed, expected 55"; }
 # Only programs are executable: the example client is read and run with python3.
 executables=$(cd "$root" && find . -type f -perm -u+x | LC_ALL=C sort | tr '\n' ' ')
 programs=$(printf ".$prefix/bin/%s " robstride-sim robstride-web robstridectl robstrided)

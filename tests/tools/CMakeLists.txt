@@ -79,7 +79,8 @@ add_test(NAME "robstridectl: only a build-tree binary may move the bus lock (ROB
 # robstride-web is built only where Boost and npm are (ROBSTRIDE_WEB).
 if(TARGET robstride-web)
   robstride_add_test_binary(robstride_web_tests LABEL threads
-    SOURCES admission_test.cpp auth_throttle_test.cpp web_api_test.cpp web_backups_test.cpp web_jog_test.cpp
+    SOURCES admission_test.cpp auth_throttle_test.cpp web_api_test.cpp web_backups_test.cpp web_foxglove_test.cpp
+      web_jog_test.cpp
     LIBS robstride_web_gateway)
   add_test(NAME "robstride-web: the JSON API and the Python example against robstrided on config/sim.yaml"
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_test.sh api $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-web>
@@ -90,6 +91,16 @@ if(TARGET robstride-web)
       ${PROJECT_BINARY_DIR})
   set_tests_properties("robstride-web: the dashboard in headless Chromium (screenshot in build/web-dashboard.png)"
     PROPERTIES SKIP_RETURN_CODE 77 LABELS browser)
+  add_test(NAME "robstride-web: the Foxglove protocol to @foxglove/ws-protocol's client, equal to robstridectl status"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web_foxglove_test.sh $<TARGET_FILE:robstrided> $<TARGET_FILE:robstride-web>
+      $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR} ${ROBSTRIDE_NODE_MODULES})
+  set_tests_properties("robstride-web: the Foxglove protocol to @foxglove/ws-protocol's client, equal to robstridectl status"
+    PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME "robstride-web: the shipped Foxglove layout uses only advertised channels and .msg fields"
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/foxglove_layout_test.py
+      ${PROJECT_SOURCE_DIR}/tools/robstride-web/foxglove-layout.json ${PROJECT_SOURCE_DIR}/idl/ros2/robstride_msgs/msg)
+  set_tests_properties("robstride-web: the shipped Foxglove layout uses only advertised channels and .msg fields"
+    PROPERTIES LABELS docs)
   add_test(NAME "robstride-web: on a DDS-Security domain the gateway writes with its own identity's role"
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robstride_web_secure_test.sh $<TARGET_FILE:robstrided>
       $<TARGET_FILE:robstride-web> $<TARGET_FILE:robstridectl> ${PROJECT_SOURCE_DIR})

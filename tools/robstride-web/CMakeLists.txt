@@ -7,12 +7,12 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 # Everything but main(), so the tests drive the same code the gateway runs.
-add_library(robstride_web_gateway STATIC admission.cpp api.cpp auth_throttle.cpp backups.cpp gateway.cpp jog.cpp
-  recordings.cpp server.cpp token.cpp)
+add_library(robstride_web_gateway STATIC admission.cpp api.cpp auth_throttle.cpp backups.cpp foxglove.cpp
+  foxglove_relay.cpp foxglove_session.cpp gateway.cpp jog.cpp recordings.cpp server.cpp token.cpp ws_peer.cpp)
 target_include_directories(robstride_web_gateway PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robstride_web_gateway
   PUBLIC robstride::client robstride::recording Boost::headers nlohmann_json::nlohmann_json
-  PRIVATE robstride::param_backup fmt::fmt robstride_project_options)
+  PRIVATE robstride::param_backup robstride::version fmt::fmt robstride_project_options)
 
 add_executable(robstride-web main.cpp)
 target_link_libraries(robstride-web PRIVATE robstride_web_gateway robstride::version robstride::cli_docs

@@ -38,8 +38,10 @@ std::unique_ptr<robstride::client::DaemonClient> client_of(const GatewayOptions&
 
 Gateway::Gateway(const GatewayOptions& options, GatewaySink& sink)
     : sink_(sink),
+      prefix_(options.prefix),
       request_timeout_s_(options.request_timeout_s),
       telemetry_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
+      relay_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
       requester_(options.domain, options.prefix, options.request_timeout_s, identity_of(options), "robstride-web"),
       backups_([options]() -> std::unique_ptr<robstride::client::Requester> { return client_of(options); }),
       recordings_(options.recordings, [options] { return client_of(options); }),
@@ -180,6 +182,12 @@ void Gateway::follow() {
       sink_.on_parameters(std::move(text));
     });
     log_warnings(telemetry_);
+    for (const auto topic : robstride::recording::all_topics()) {
+      relay_.take_serialized(topic, [&](std::span<const std::byte> cdr, std::int64_t written_ns) {
+        sink_.on_sample(topic, cdr, written_ns);
+      });
+    }
+    relay_.take_warnings();  // the same writers telemetry_ has told of already
     std::this_thread::sleep_for(kFollowPeriod);
   }
 }

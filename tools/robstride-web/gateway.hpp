@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,6 +37,10 @@ class GatewaySink {
   virtual void on_event(std::shared_ptr<const std::string> event) = 0;
   virtual void on_diagnostics(std::shared_ptr<const std::string> diagnostics) = 0;
   virtual void on_parameters(std::shared_ptr<const std::string> parameters) = 0;
+  // Each sample of the daemon's topics as it came over DDS, for relays that pass samples on as
+  // they are (the Foxglove protocol).
+  virtual void on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
+                         std::int64_t written_ns) = 0;
 
  protected:
   GatewaySink() = default;
@@ -45,7 +50,8 @@ class GatewaySink {
 };
 
 // robstride-web's side of the daemon's DDS topics: one thread follows state, events and
-// diagnostics (keeping only the newest state, so memory stays flat whatever the rate); another
+// diagnostics (keeping only the newest state, so memory stays flat whatever the rate), and hands
+// every sample on as it came (on_sample); another
 // sends operations the moment they come, in the order they came, and matches the replies as
 // they arrive. So a disable sent after an enable is never overtaken by it, and a stop never
 // waits behind a slow parameter store. The queue and the operations open are bounded.
@@ -90,6 +96,8 @@ class Gateway {
   // Whether this gateway's identity may publish setpoints (an observer may not), and why not.
   [[nodiscard]] bool can_command() const noexcept;
   [[nodiscard]] const Recordings& recordings() const noexcept { return recordings_; }
+  // The daemon's DDS topic prefix (rt/robstride/).
+  [[nodiscard]] const std::string& prefix() const noexcept { return prefix_; }
   static constexpr std::chrono::milliseconds kJogPeriod{10};
 
  private:
@@ -110,8 +118,11 @@ class Gateway {
   void finish(Open& open, const nlohmann::json& reply);
 
   GatewaySink& sink_;
+  std::string prefix_;
   double request_timeout_s_;
   robstride::client::DaemonClient telemetry_;
+  // The same topics again as CDR, for on_sample(): a reader takes a sample either way, not both.
+  robstride::client::DaemonClient relay_;
   robstride::client::DaemonClient requester_;
   mutable std::mutex mutex_;
   std::shared_ptr<const std::string> state_;

@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <boost/asio/signal_set.hpp>
+#include <cctype>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -105,6 +107,25 @@ int run(int argc, char** argv) {
                  "gateway by, beside this host's name, NAME.local and its addresses; anything else gets 403 (DNS "
                  "rebinding)")
       ->delimiter(',');
+  std::vector<std::string> foxglove_origins;
+  app.add_option("--foxglove-origin", foxglove_origins,
+                 "A web page (https://HOST[:PORT]) beside the gateway's own that may open the Foxglove protocol, "
+                 "which only reads: https://app.foxglove.dev for Foxglove in a browser (the desktop app needs none)")
+      ->delimiter(',')
+      ->transform(CLI::Validator(
+          [](std::string& origin) {
+            while (origin.ends_with('/')) {
+              origin.pop_back();
+            }
+            std::transform(origin.begin(), origin.end(), origin.begin(),
+                           [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+            const auto rest = origin.find("://");
+            const bool web = origin.starts_with("http://") || origin.starts_with("https://");
+            return web && origin.find('/', rest + 3) == std::string::npos && origin.size() > rest + 3
+                       ? std::string()
+                       : "'" + origin + "' is not an origin: scheme and host, as https://app.foxglove.dev";
+          },
+          "ORIGIN"));
   std::string make_token;
   app.add_option("--make-token", make_token,
                  "Write a new token (32 random bytes, mode 640) to this file and exit; then chgrp it to the "
@@ -181,6 +202,7 @@ int run(int argc, char** argv) {
   server_options.max_sessions = max_clients;
   server_options.max_sessions_per_address = max_clients_per_address;
   server_options.estop_needs_token = estop_needs_token;
+  server_options.foxglove_origins = foxglove_origins;
   for (std::string name : allowed_origins) {
     if (name.starts_with("http://")) {
       name.erase(0, 7);

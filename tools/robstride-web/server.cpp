@@ -21,6 +21,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "foxglove.hpp"
+#include "foxglove_session.hpp"
+#include "ws_peer.hpp"
+
 namespace robstride_web {
 
 namespace asio = boost::asio;
@@ -32,10 +36,8 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxMessageBytes = std::size_t{16} * 1024;
 constexpr std::uint32_t kMaxHeaderBytes = 8U * 1024U;
 constexpr std::uint64_t kMaxBodyBytes = std::uint64_t{8} * 1024;
-constexpr std::size_t kMaxQueuedMessages = 1024;  // events, replies, diagnostics a slow client has not taken
 constexpr int kMaxFailedAuths = 5;
 constexpr int kMaxOperationsInFlight = 8;
 // A connection's whole request, head and body, must arrive within this: a client that sends its
@@ -154,45 +156,16 @@ std::string peer_address(const tcp::socket& socket) {
   return ec ? std::string("unknown") : endpoint.address().to_string();
 }
 
-class WsSession : public std::enable_shared_from_this<WsSession> {
+class WsSession final : public WsPeer {
  public:
-  // A session Admission counted for `address`, with the token from the handshake or without.
-  WsSession(tcp::socket socket, Server& server, const std::string& address, bool authorized)
-      : ticket_(server.admission(), address, AdmissionTicket::Kind::session, authorized),
-        ws_(std::move(socket)),
-        server_(server),
-        state_timer_(server.io()),
-        idle_timer_(server.io()),
-        authorized_(authorized) {}
-
+  // A session Admission counted for `address`, with the token from the handshake or without;
   // `handshake_auth`: the answer to a token sent in the handshake, sent after the welcome.
-  void start(http::request<http::string_body> request, bool speaks_api_protocol, std::optional<json> handshake_auth) {
-    // Pings every 15 s; a client that answers nothing for 30 s is gone, and its session with it.
-    auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
-    timeouts.idle_timeout = std::chrono::seconds(30);
-    timeouts.keep_alive_pings = true;
-    ws_.set_option(timeouts);
-    ws_.read_message_max(kMaxMessageBytes);
-    if (speaks_api_protocol) {
-      // A browser that offered subprotocols fails the connection unless one is chosen.
-      ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& response) {
-        response.set(http::field::sec_websocket_protocol, beast::string_view(kApiProtocol.data(), kApiProtocol.size()));
-      }));
-    }
-    ws_.async_accept(request, [self = shared_from_this(), auth = std::move(handshake_auth)](beast::error_code ec) {
-      if (ec) {
-        return;
-      }
-      self->send(
-          shared_text(welcome_json(self->server_.options().token.has_value(), self->authorized_,
-                                   !self->server_.options().estop_needs_token, self->server_.gateway().layout())));
-      if (auth) {
-        self->send(std::make_shared<const std::string>(*auth));
-      }
-      self->close_if_idle();
-      self->read();
-    });
-  }
+  WsSession(tcp::socket socket, Server& server, const std::string& address, bool authorized,
+            std::optional<std::string> handshake_auth)
+      : WsPeer(std::move(socket), server, address, authorized),
+        state_timer_(server.io()),
+        handshake_auth_(std::move(handshake_auth)),
+        authorized_(authorized) {}
 
   void deliver_event(const std::shared_ptr<const std::string>& event) {
     if (subscription_.events) {
@@ -211,43 +184,33 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
  private:
-  void close_if_idle() {
-    if (authorized_) {
+  void on_open() override {
+    send(shared_text(welcome_json(server_.options().token.has_value(), authorized_,
+                                  !server_.options().estop_needs_token, server_.gateway().layout())));
+    if (handshake_auth_) {
+      send(std::make_shared<const std::string>(*handshake_auth_));
+    }
+    if (!authorized_) {
+      close_unless(
+          kIdleWithoutToken, [this] { return authorized_ || subscribed_; },
+          fmt::format("closed a WebSocket client from {}: in {} s it neither subscribed nor sent the token",
+                      ticket_.address(), kIdleWithoutToken.count()),
+          "subscribe or send the token within 10 s of connecting");
+    }
+  }
+
+  void on_message(const std::string& message, bool text) override {
+    if (!text) {
+      send(shared_text(error_json("binary frames are not part of the API: send JSON text", "null")));
       return;
     }
-    idle_timer_.expires_after(kIdleWithoutToken);
-    idle_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
-      if (!ec && !self->authorized_ && !self->subscribed_) {
-        self->server_.log_refusal(
-            fmt::format("closed a WebSocket client from {}: in {} s it neither subscribed "
-                        "nor sent the token",
-                        self->ticket_.address(), kIdleWithoutToken.count()));
-        self->close(websocket::close_code::policy_error, "subscribe or send the token within 10 s of connecting");
-      }
-    });
+    std::visit([this](auto&& m) { on(std::forward<decltype(m)>(m)); }, parse_client_message(message));
   }
 
-  void read() {
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) {
-        self->closed_ = true;
-        self->state_timer_.cancel();
-        self->idle_timer_.cancel();
-        self->end_jogs();
-        return;
-      }
-      if (!self->ws_.got_text()) {
-        self->send(shared_text(error_json("binary frames are not part of the API: send JSON text", "null")));
-      } else {
-        self->handle(beast::buffers_to_string(self->buffer_.data()));
-      }
-      self->buffer_.consume(self->buffer_.size());
-      self->read();
-    });
-  }
-
-  void handle(const std::string& text) {
-    std::visit([this](auto&& message) { on(std::forward<decltype(message)>(message)); }, parse_client_message(text));
+  // Nothing it started keeps streaming.
+  void on_gone() override {
+    state_timer_.cancel();
+    server_.gateway().stop_jogs_of(id_, "the page's connection closed: stopped streaming");
   }
 
   void on(Subscribe s) {
@@ -281,7 +244,6 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (check.ok && !authorized_) {
       authorized_ = true;
       ticket_.authenticate();
-      idle_timer_.cancel();
     }
     send(std::make_shared<const std::string>(check.answer));
     if (check.counted && ++failed_auths_ >= kMaxFailedAuths) {
@@ -326,7 +288,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       return;
     }
     Operation copy = op;
-    auto done = [weak = weak_from_this(), &io = server_.io()](json reply) {
+    auto done = [weak = weak_self<WsSession>(), &io = server_.io()](json reply) {
       asio::post(io, [weak, text = shared_text(reply)] {
         if (auto self = weak.lock()) {
           --self->in_flight_;
@@ -368,7 +330,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     }
     jog.motor = *name;
     robstride::dds::set_text(jog.setpoint.motor, *name);
-    auto notify = [weak = weak_from_this(), &io = server_.io()](const json& message) {
+    auto notify = [weak = weak_self<WsSession>(), &io = server_.io()](const json& message) {
       asio::post(io, [weak, text = shared_text(message)] {
         if (auto self = weak.lock()) {
           self->send(text);
@@ -398,19 +360,16 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     }
   }
 
-  // The connection is gone or going: nothing it started keeps streaming.
-  void end_jogs() { server_.gateway().stop_jogs_of(id_, "the page's connection closed: stopped streaming"); }
-
   // State at the client's rate: the newest, and only when nothing else is still being sent to
   // it, so a slow client gets fewer states rather than a growing queue.
   void tick(std::uint64_t generation) {
     state_timer_.expires_after(std::chrono::microseconds(1'000'000 / subscription_.state_hz));
-    state_timer_.async_wait([self = shared_from_this(), generation](beast::error_code ec) {
-      if (ec || self->closed_ || generation != self->subscription_generation_ || self->subscription_.state_hz == 0) {
+    state_timer_.async_wait([self = self<WsSession>(), generation](beast::error_code ec) {
+      if (ec || self->closed() || generation != self->subscription_generation_ || self->subscription_.state_hz == 0) {
         return;
       }
       const auto state = self->server_.gateway().latest_state();
-      if (state && state != self->last_state_ && self->queue_.empty()) {
+      if (state && state != self->last_state_ && self->queue_empty()) {
         self->last_state_ = state;
         self->send(state);
       }
@@ -418,77 +377,17 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     });
   }
 
-  void send(std::shared_ptr<const std::string> text) {
-    if (closed_) {
-      return;
-    }
-    if (queue_.size() >= kMaxQueuedMessages) {
-      close(websocket::close_code::policy_error, "the client does not read its messages");
-      return;
-    }
-    queue_.push_back(std::move(text));
-    if (queue_.size() == 1) {
-      write();
-    }
-  }
-
-  void write() {
-    ws_.text(true);
-    ws_.async_write(asio::buffer(*queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec) {
-        self->closed_ = true;
-        self->queue_.clear();
-        self->end_jogs();
-        return;
-      }
-      self->queue_.pop_front();
-      if (!self->queue_.empty()) {
-        self->write();
-      } else if (self->close_reason_) {
-        self->close_now();
-      }
-    });
-  }
-
-  // Nothing more is sent; the message being written (its buffer is in use) goes first, then the close.
-  void close(websocket::close_code code, const char* reason) {
-    if (close_reason_) {
-      return;
-    }
-    closed_ = true;
-    close_reason_ = websocket::close_reason(code, reason);
-    state_timer_.cancel();
-    idle_timer_.cancel();
-    end_jogs();
-    if (queue_.empty()) {
-      close_now();
-    } else {
-      queue_.erase(queue_.begin() + 1, queue_.end());
-    }
-  }
-
-  void close_now() {
-    ws_.async_close(*close_reason_, [self = shared_from_this()](beast::error_code) {});
-  }
-
   static inline std::atomic<std::uint64_t> next_id_{1};
   std::uint64_t id_ = next_id_++;  // whose jog streams are whose
-  AdmissionTicket ticket_;         // its place, and the client's address for the token throttle and the log
-  websocket::stream<beast::tcp_stream> ws_;
-  Server& server_;
   asio::steady_timer state_timer_;
-  asio::steady_timer idle_timer_;
-  beast::flat_buffer buffer_;
-  std::deque<std::shared_ptr<const std::string>> queue_;
+  std::optional<std::string> handshake_auth_;
   std::shared_ptr<const std::string> last_state_;
   Subscribe subscription_;
   std::uint64_t subscription_generation_ = 0;
   int failed_auths_ = 0;
   int in_flight_ = 0;
-  std::optional<websocket::close_reason> close_reason_;  // set once a close is decided
   bool authorized_;
   bool subscribed_ = false;  // to anything, at least once
-  bool closed_ = false;
 };
 
 namespace {
@@ -558,20 +457,31 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       respond(request, http::status::not_found, "the WebSocket API is on /ws\n");
       return;
     }
+    const std::vector<std::string> offered = offered_protocols(request);
+    const auto offers = [&offered](std::string_view p) {
+      return std::find(offered.begin(), offered.end(), p) != offered.end();
+    };
+    // The client chooses by the subprotocol it asks for; the API is the default.
+    const bool speaks_api_protocol = offers(kApiProtocol);
+    const bool foxglove = !speaks_api_protocol && offers(foxglove::kSubprotocol);
     // A browser names the page that opens a WebSocket: only this gateway's own page may (the Host
-    // it came by is one of this gateway's names, checked above).
-    if (!origin.empty() && origin != "http://" + host) {
+    // it came by is one of this gateway's names, checked above), and for the Foxglove protocol,
+    // which only reads, the pages --foxglove-origin names too.
+    const auto& extra = server_.options().foxglove_origins;
+    const bool listed = foxglove && std::find(extra.begin(), extra.end(), lower_case(origin)) != extra.end();
+    if (!origin.empty() && origin != "http://" + host && !listed) {
       respond(request, http::status::forbidden,
-              fmt::format("a page from {} may not open this gateway's WebSocket\n", origin));
+              foxglove ? fmt::format("a page from {} may not open this gateway's WebSocket: to let Foxglove there read "
+                                     "the daemon's topics, start robstride-web with --foxglove-origin {}\n",
+                                     origin, origin)
+                       : fmt::format("a page from {} may not open this gateway's WebSocket\n", origin));
       return;
     }
-    const std::vector<std::string> offered = offered_protocols(request);
-    const bool speaks_api_protocol = std::find(offered.begin(), offered.end(), kApiProtocol) != offered.end();
     const auto token_offer = std::find_if(offered.begin(), offered.end(),
                                           [](const std::string& p) { return p.starts_with(kTokenProtocolPrefix); });
     std::optional<std::string> handshake_auth;
     bool authorized = false;
-    if (token_offer != offered.end()) {
+    if (token_offer != offered.end() && !foxglove) {
       const auto token = from_hex(std::string_view(*token_offer).substr(kTokenProtocolPrefix.size()));
       const Server::TokenCheck check = server_.check_token(ticket_.address(), token.value_or(std::string()));
       authorized = check.ok;
@@ -585,9 +495,17 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return;
     }
     stream_.expires_never();
-    auto session = std::make_shared<WsSession>(stream_.release_socket(), server_, ticket_.address(), authorized);
+    if (foxglove) {
+      auto session =
+          std::make_shared<FoxgloveSession>(stream_.release_socket(), server_, ticket_.address(), server_.foxglove());
+      server_.foxglove().add(session);
+      session->accept(request, foxglove::kSubprotocol);
+      return;
+    }
+    auto session = std::make_shared<WsSession>(stream_.release_socket(), server_, ticket_.address(), authorized,
+                                               std::move(handshake_auth));
     server_.admit(session);
-    session->start(std::move(request), speaks_api_protocol, std::move(handshake_auth));
+    session->accept(request, speaks_api_protocol ? kApiProtocol : std::string_view());
   }
 
   // A finished recording, streamed from disk as a download (never the one being written).
@@ -699,6 +617,9 @@ Server::Server(asio::io_context& io, ServerOptions options)
     : io_(io),
       options_(std::move(options)),
       acceptor_(io, options_.listen),
+      session_id_(std::to_string(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+              .count())),
       admission_(std::make_shared<Admission>(Admission::for_sessions(options_.max_sessions, options_.token.has_value(),
                                                                      options_.max_sessions_per_address))) {
   const auto port = std::to_string(local_endpoint().port());
@@ -830,6 +751,19 @@ void Server::on_diagnostics(std::shared_ptr<const std::string> diagnostics) {
   asio::post(io_, [this, diagnostics = std::move(diagnostics)] {
     each_session([&](WsSession& s) { s.deliver_diagnostics(diagnostics); });
   });
+}
+
+void Server::on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
+                       std::int64_t written_ns) {
+  auto sample = std::make_shared<DaemonSample>();
+  sample->topic = topic;
+  sample->cdr.assign(cdr.begin(), cdr.end());
+  sample->written_ns = written_ns;
+  if (topic != robstride::client::DaemonClient::Recorded::parameters) {
+    sample->bus = foxglove::leading_string(cdr).value_or(std::string());
+  }
+  asio::post(io_,
+             [this, sample = std::shared_ptr<const DaemonSample>(std::move(sample))] { foxglove_.deliver(sample); });
 }
 
 void Server::on_parameters(std::shared_ptr<const std::string> parameters) {

@@ -13,6 +13,7 @@
 
 #include "admission.hpp"
 #include "auth_throttle.hpp"
+#include "foxglove_relay.hpp"
 #include "gateway.hpp"
 #include "token.hpp"
 
@@ -31,15 +32,21 @@ struct ServerOptions {
   // of a WebSocket), beside this host's name, NAME.local and its interfaces' addresses. A NAME
   // without a port gets the listening port.
   std::vector<std::string> allowed_hosts;
+  // The pages (ORIGIN: scheme://host[:port]) beside the gateway's own that may open a Foxglove
+  // WebSocket, which only reads: https://app.foxglove.dev for Foxglove in a browser. A client
+  // that sends no Origin (the Foxglove desktop app, scripts) needs none.
+  std::vector<std::string> foxglove_origins;
 };
 
 class WsSession;
 
 // HTTP (the dashboard's static files, nothing else) and the WebSocket API on /ws, on one
-// io_context thread: sessions are touched only there. Every browser-facing check lives here:
-// the Host header (a page on another site cannot reach a loopback gateway by DNS rebinding),
-// the Origin of a WebSocket (another site's page cannot open one), message size, sessions,
-// and each session's send queue (state is dropped for a slow client, never queued).
+// io_context thread: sessions are touched only there. On /ws a client asking for the Foxglove
+// subprotocol (foxglove.websocket.v1) gets the Foxglove protocol instead (FoxgloveSession).
+// Every browser-facing check lives here: the Host header (a page on another site cannot reach a
+// loopback gateway by DNS rebinding), the Origin of a WebSocket (another site's page cannot open
+// one), message size, sessions, and each session's send queue (state is dropped for a slow
+// client, never queued).
 class Server final : public GatewaySink {
  public:
   Server(boost::asio::io_context& io, ServerOptions options);
@@ -57,6 +64,8 @@ class Server final : public GatewaySink {
   void on_event(std::shared_ptr<const std::string> event) override;
   void on_diagnostics(std::shared_ptr<const std::string> diagnostics) override;
   void on_parameters(std::shared_ptr<const std::string> parameters) override;
+  void on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
+                 std::int64_t written_ns) override;
 
   // ---- the io_context thread ----
   [[nodiscard]] bool host_allowed(const std::string& host) const;
@@ -75,6 +84,9 @@ class Server final : public GatewaySink {
   [[nodiscard]] boost::asio::io_context& io() const { return io_; }
   // A session Admission counted, for the state, events and parameters it subscribes to.
   void admit(const std::shared_ptr<WsSession>& session);
+  [[nodiscard]] FoxgloveRelay& foxglove() noexcept { return foxglove_; }
+  // This run of the gateway, for Foxglove clients that reconnect: when it started, in ns.
+  [[nodiscard]] const std::string& session_id() const noexcept { return session_id_; }
 
  private:
   void accept();
@@ -86,6 +98,8 @@ class Server final : public GatewaySink {
   boost::asio::ip::tcp::acceptor acceptor_;
   Gateway* gateway_ = nullptr;
   std::vector<std::weak_ptr<WsSession>> sessions_;
+  FoxgloveRelay foxglove_;  // touched on the io_context thread only, like the sessions
+  std::string session_id_;
   std::shared_ptr<Admission> admission_;    // touched on the io_context thread only, like the sessions
   AuthThrottle auth_throttle_;              // the same
   std::vector<std::string> allowed_hosts_;  // HOST:PORT a request's Host (and an Origin) must name

@@ -6,6 +6,7 @@
 
 #include "foxglove.hpp"
 #include "foxglove_relay.hpp"
+#include "server.hpp"
 
 namespace {
 
@@ -158,4 +159,27 @@ TEST_CASE(
   const auto parameters = relay.history(fox::Topic::parameters);
   REQUIRE(parameters.size() == 1);
   CHECK(parameters[0]->written_ns == 6);
+}
+
+TEST_CASE("foxglove relay: states handed to a stalled io thread stop at a bound, events do not, and it catches up") {
+  boost::asio::io_context io;  // not run until polled: the stalled thread
+  robstride_web::ServerOptions options;
+  options.listen = {boost::asio::ip::make_address("127.0.0.1"), 0};
+  robstride_web::Server server(io, options);
+  const auto arm = bytes({0x00, 0x01, 0x00, 0x00, 4, 0, 0, 0, 'a', 'r', 'm', 0});
+  for (int i = 0; i < 1000; ++i) {
+    server.on_sample(fox::Topic::state, arm, i);
+  }
+  for (int i = 0; i < 10; ++i) {
+    server.on_sample(fox::Topic::events, arm, i);
+  }
+  CHECK(io.poll() == robstride_web::Server::kMaxSamplesPosted + 10);
+  CHECK(server.foxglove().history(fox::Topic::events).size() == 10);
+  const auto states = server.foxglove().history(fox::Topic::state);
+  REQUIRE(states.size() == 1);
+  CHECK(states[0]->bus == "arm");
+  io.restart();
+  server.on_sample(fox::Topic::state, arm, 5000);
+  CHECK(io.poll() == 1);
+  CHECK(server.foxglove().history(fox::Topic::state)[0]->written_ns == 5000);
 }

@@ -755,6 +755,12 @@ void Server::on_diagnostics(std::shared_ptr<const std::string> diagnostics) {
 
 void Server::on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
                        std::int64_t written_ns) {
+  // A starved io_context thread must not make the posts pile up: states (the one topic at the
+  // daemon's full rate, and the one where only the newest matters) wait for it to catch up.
+  if (topic == robstride::client::DaemonClient::Recorded::state &&
+      samples_posted_.load(std::memory_order_relaxed) >= kMaxSamplesPosted) {
+    return;
+  }
   auto sample = std::make_shared<DaemonSample>();
   sample->topic = topic;
   sample->cdr.assign(cdr.begin(), cdr.end());
@@ -762,8 +768,11 @@ void Server::on_sample(robstride::client::DaemonClient::Recorded topic, std::spa
   if (topic != robstride::client::DaemonClient::Recorded::parameters) {
     sample->bus = foxglove::leading_string(cdr).value_or(std::string());
   }
-  asio::post(io_,
-             [this, sample = std::shared_ptr<const DaemonSample>(std::move(sample))] { foxglove_.deliver(sample); });
+  samples_posted_.fetch_add(1, std::memory_order_relaxed);
+  asio::post(io_, [this, sample = std::shared_ptr<const DaemonSample>(std::move(sample))] {
+    samples_posted_.fetch_sub(1, std::memory_order_relaxed);
+    foxglove_.deliver(sample);
+  });
 }
 
 void Server::on_parameters(std::shared_ptr<const std::string> parameters) {

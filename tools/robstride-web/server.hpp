@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <chrono>
@@ -49,6 +50,10 @@ class WsSession;
 // client, never queued).
 class Server final : public GatewaySink {
  public:
+  // Daemon samples handed to the io_context thread and not yet taken there: past this, states
+  // are dropped until it catches up.
+  static constexpr std::size_t kMaxSamplesPosted = 256;
+
   Server(boost::asio::io_context& io, ServerOptions options);
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
@@ -98,7 +103,8 @@ class Server final : public GatewaySink {
   boost::asio::ip::tcp::acceptor acceptor_;
   Gateway* gateway_ = nullptr;
   std::vector<std::weak_ptr<WsSession>> sessions_;
-  FoxgloveRelay foxglove_;  // touched on the io_context thread only, like the sessions
+  FoxgloveRelay foxglove_;                      // touched on the io_context thread only, like the sessions
+  std::atomic<std::size_t> samples_posted_{0};  // on_sample()'s, not yet run on the io_context thread
   std::string session_id_;
   std::shared_ptr<Admission> admission_;    // touched on the io_context thread only, like the sessions
   AuthThrottle auth_throttle_;              // the same

@@ -24,13 +24,9 @@ fail() {
   echo "--- robstrided:" >&2; tail -n 20 "$work/daemon.out" >&2 || true
   exit 1
 }
-export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
+source "$source_dir/tests/lib/sim_daemon.sh"
 prefix="rt/foxglove_test_$$/"
-sed "s|topic_prefix: .*|topic_prefix: $prefix|" "$source_dir/config/sim.yaml" >"$work/sim.yaml"
-"$daemon" --config "$work/sim.yaml" >"$work/daemon.out" 2>&1 &
-pid=$!
-for _ in $(seq 1 400); do [[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] && break; sleep 0.05; done
-[[ $(grep -c "configure .*: ok" "$work/daemon.out") -eq 4 ]] || fail "the daemon did not configure its 4 motors"
+start_sim_daemon "$daemon" "$prefix"
 ctl=("$ctl" --prefix "$prefix" --timeout 20)
 # The parameters channel has a sample once the daemon knows a value; the events channel's kept
 # events (sent to a new subscriber first) hold the gripper's enable and disable.

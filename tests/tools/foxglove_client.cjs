@@ -3,17 +3,20 @@
 // the ws package, the ROS 2 CDR decoder of @foxglove/rosmsg2-serialization driven by the schemas
 // the server advertises) against robstride-web: the channels advertised, subscriptions to each,
 // samples decoded, an unsubscribe that holds, the refusals (client publishing, an unknown channel,
-// an id in use, a message past the size limit), the Origin rule and the per-address client limit.
+// an id in use, a message past the size limit), the Origin rule, the per-address client limit, and
+// the warning while the daemon is stopped (SIGSTOP), taken away when it goes on (SIGCONT).
 // Prints one JSON object: what it saw, for the shell test to compare with robstridectl.
-// Usage: node foxglove_client.cjs WS_URL TOPIC_ROOT CLIENTS_PER_ADDRESS (NODE_PATH: tests' node_modules).
+// Usage: node foxglove_client.cjs WS_URL TOPIC_ROOT CLIENTS_PER_ADDRESS DAEMON_PID
+// (NODE_PATH: the tests' node_modules).
 'use strict';
 const { FoxgloveClient } = require('@foxglove/ws-protocol');
 const { parse } = require('@foxglove/rosmsg');
 const { MessageReader } = require('@foxglove/rosmsg2-serialization');
 const WebSocket = require('ws');
 
-const [url, topicRoot, perAddressText] = process.argv.slice(2);
+const [url, topicRoot, perAddressText, daemonPidText] = process.argv.slice(2);
 const perAddress = Number(perAddressText);
+const daemonPid = Number(daemonPidText);
 const WAIT_MS = 60000;  // only a failing run waits this long
 const failures = [];
 const check = (ok, what) => { if (!ok) failures.push(what); };
@@ -49,17 +52,18 @@ function refusedStatus(options) {
 function open(options = {}) {
   const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL], options);
   const client = new FoxgloveClient({ ws });
-  const seen = { serverInfo: null, channels: [], statuses: [], messages: [], closed: null };
+  const seen = { serverInfo: null, channels: [], statuses: [], removed: [], messages: [], closed: null };
   client.on('serverInfo', (info) => { seen.serverInfo = info; });
   client.on('advertise', (channels) => { seen.channels.push(...channels); });
   client.on('status', (status) => { seen.statuses.push(status); });
+  client.on('removeStatus', (event) => { seen.removed.push(...event.statusIds); });
   client.on('message', (m) => { seen.messages.push(m); });
   client.on('close', (event) => { seen.closed = { code: event.code, reason: event.reason }; });
   client.on('error', () => {});
   return { ws, client, seen };
 }
 
-const events = ['serverInfo', 'advertise', 'status', 'message', 'close'];
+const events = ['serverInfo', 'advertise', 'status', 'removeStatus', 'message', 'close'];
 
 // A session that the server accepts: opened again while it refuses for want of places (503),
 // which sessions just closed free once the server has ended them.
@@ -168,6 +172,18 @@ async function main() {
   big.ws.send(JSON.stringify({ op: 'subscribe', subscriptions: [], pad: 'x'.repeat(20000) }));
   await until(big.client, events, () => big.seen.closed, 'the oversized message closing its session');
   out.oversized_close = big.seen.closed.code;
+  // The daemon stopped: a warning with the id "robstrided" (its state writer's 1 s lease lapses);
+  // going on, the warning is removed. The daemon always goes on, whatever happens here.
+  const warned = () => s.seen.statuses.find((st) => st.id === 'robstrided');
+  check(!warned(), `a daemon warning while it ran: ${JSON.stringify(warned())}`);
+  process.kill(daemonPid, 'SIGSTOP');
+  try {
+    await on('the warning of a stopped daemon', () => warned());
+  } finally {
+    process.kill(daemonPid, 'SIGCONT');
+  }
+  out.daemon_warning = warned();
+  await on('the warning removed once the daemon goes on', () => s.seen.removed.includes('robstrided'));
   s.ws.close();
   out.failures = failures;
   process.stdout.write(`${JSON.stringify(out)}\n`);

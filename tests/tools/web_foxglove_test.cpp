@@ -105,6 +105,8 @@ TEST_CASE("foxglove: the server info offers no capability, and each channel carr
 
   const json status = json::parse(fox::status(fox::Level::warning, "careful"));
   CHECK(status == json{{"op", "status"}, {"level", 1}, {"message", "careful"}});
+  CHECK(json::parse(fox::status(fox::Level::warning, "gone", "robstrided"))["id"] == "robstrided");
+  CHECK(json::parse(fox::remove_status("robstrided")) == json{{"op", "removeStatus"}, {"statusIds", {"robstrided"}}});
 }
 
 TEST_CASE("foxglove: a Message Data is opcode 1, the subscription and the time little-endian, then the CDR") {

@@ -13,6 +13,7 @@ need_node "$node_modules"
 [[ -d $node_modules/@foxglove/ws-protocol ]] || need_node /nonexistent
 work=$(mktemp -d)
 cleanup() {
+  [[ -z ${pid:-} ]] || kill -CONT "$pid" 2>/dev/null || true  # the client stops the daemon for a moment
   for p in ${web_pid:-} ${pid:-}; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   rm -rf "$work"
@@ -42,7 +43,7 @@ for _ in $(seq 1 400); do grep -q "serving http://127.0.0.1:[0-9]*/" "$work/web.
 url=$(grep -o "http://127.0.0.1:[0-9]*/" "$work/web.out" | head -n 1)
 [[ -n $url ]] || fail "robstride-web did not say where it serves"
 
-NODE_PATH=$node_modules node "$here/foxglove_client.cjs" "${url/http/ws}ws" "/${prefix#rt/}" "$per_address" \
+NODE_PATH=$node_modules node "$here/foxglove_client.cjs" "${url/http/ws}ws" "/${prefix#rt/}" "$per_address" "$pid" \
   >"$work/seen.json" || fail "the Foxglove client failed"
 "${ctl[@]}" status --json >"$work/status.json" || fail "robstridectl status --json"
 /usr/bin/python3 - "$work/seen.json" "$work/status.json" "/${prefix#rt/}" <<'PY' || fail "what the Foxglove client saw"
@@ -74,6 +75,8 @@ check(seen["diagnostics"]["bus"] == "sim_arm" and seen["diagnostics"]["can_inter
 values = [(p["motor"], v["name"], v["value"]) for p in seen["parameters"]["motors"] for v in p["values"]]
 check(any(motor == "shoulder" and param == "loc_kp" for motor, param, _ in values), f"parameters: {values}")
 check("enabled" in seen["events"] and "disabled" in seen["events"], f"event kinds: {seen['events']}")
+check(seen["daemon_warning"]["level"] == 1 and "not publishing" in seen["daemon_warning"]["message"],
+      f"the stopped daemon's warning: {seen['daemon_warning']}")
 check(seen["foreign_origin_status"] == 403, f"a page of another site got {seen['foreign_origin_status']}, not 403")
 check(seen["oversized_close"] == 1009, f"a message past 16 KiB closed with {seen['oversized_close']}, not 1009")
 check(seen["over_limit_status"] == 503, f"client {len(motors)} past the per-address limit got {seen['over_limit_status']}")

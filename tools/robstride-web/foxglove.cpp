@@ -139,9 +139,15 @@ std::string advertise(std::string_view prefix) {
   return json{{"op", "advertise"}, {"channels", channels}}.dump();
 }
 
-std::string status(Level level, std::string_view message) {
-  return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}}.dump();
+std::string status(Level level, std::string_view message, std::string_view id) {
+  json out{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}};
+  if (!id.empty()) {
+    out["id"] = id;
+  }
+  return out.dump();
 }
+
+std::string remove_status(std::string_view id) { return json{{"op", "removeStatus"}, {"statusIds", {id}}}.dump(); }
 
 std::string message_data(std::uint32_t subscription_id, std::int64_t timestamp_ns, std::span<const std::byte> cdr) {
   std::string out;

@@ -51,7 +51,9 @@ enum class Level : std::uint8_t { info = 0, warning = 1, error = 2 };
 // Server messages: text (JSON) ones, and the binary Message Data of one sample.
 std::string server_info(std::string_view name, std::string_view prefix, std::string_view session_id);
 std::string advertise(std::string_view prefix);
-std::string status(Level level, std::string_view message);
+// With an `id`, a later remove_status(id) takes it away again.
+std::string status(Level level, std::string_view message, std::string_view id = {});
+std::string remove_status(std::string_view id);
 std::string message_data(std::uint32_t subscription_id, std::int64_t timestamp_ns, std::span<const std::byte> cdr);
 
 // The first member of a CDR sample when it is a string (the bus of a BusState, BusDiagnostics or

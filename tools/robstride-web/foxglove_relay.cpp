@@ -48,6 +48,15 @@ void FoxgloveRelay::deliver(const Sample& sample) {
   }
 }
 
+void FoxgloveRelay::daemon_alive(bool alive) {
+  daemon_alive_ = alive;
+  for (const auto& weak : sessions_) {
+    if (auto session = weak.lock()) {
+      session->daemon_alive(alive);
+    }
+  }
+}
+
 std::vector<FoxgloveRelay::Sample> FoxgloveRelay::history(foxglove::Topic topic) const {
   std::vector<Sample> kept;
   const auto values = [&kept](const std::map<std::string, Sample>& by_bus) {

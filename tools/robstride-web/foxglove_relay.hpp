@@ -29,6 +29,9 @@ class FoxgloveRelay {
   void deliver(const Sample& sample);
   // What a new subscriber of `topic` gets first, oldest first.
   [[nodiscard]] std::vector<Sample> history(foxglove::Topic topic) const;
+  // Whether the daemon publishes state (its writer's liveliness), told to every session.
+  void daemon_alive(bool alive);
+  [[nodiscard]] bool daemon_alive() const noexcept { return daemon_alive_; }
 
  private:
   std::vector<std::weak_ptr<FoxgloveSession>> sessions_;
@@ -36,6 +39,7 @@ class FoxgloveRelay {
   std::map<std::string, Sample> diagnostics_;
   std::deque<Sample> events_;
   Sample parameters_;
+  bool daemon_alive_ = false;
 };
 
 }  // namespace robstride_web

@@ -15,6 +15,7 @@ namespace robstride_web {
 namespace {
 
 constexpr auto kStateInterval = std::chrono::microseconds(1'000'000 / kMaxStateHz);
+constexpr std::string_view kDaemonStatusId = "robstrided";
 
 std::shared_ptr<const std::string> text(std::string message) {
   return std::make_shared<const std::string>(std::move(message));
@@ -30,6 +31,9 @@ void FoxgloveSession::on_open() {
   const std::string& prefix = server_.gateway().prefix();
   send(text(foxglove::server_info(fmt::format("robstride-web {}", robstride::kVersion), prefix, server_.session_id())));
   send(text(foxglove::advertise(prefix)));
+  if (!relay_.daemon_alive()) {
+    daemon_alive(false);
+  }
   close_unless(
       kIdleLimit, [this] { return subscribed_; },
       fmt::format("closed a Foxglove client from {}: in {} s it subscribed to no channel", ticket_.address(),
@@ -109,6 +113,22 @@ void FoxgloveSession::deliver(const FoxgloveRelay::Sample& sample) {
   } else {
     send_sample(it->second, *sample);
   }
+}
+
+void FoxgloveSession::daemon_alive(bool alive) {
+  if (closed() || alive != warned_) {
+    return;
+  }
+  if (!alive) {
+    send(text(foxglove::status(foxglove::Level::warning,
+                               "robstrided is not publishing state (not started, stopped, hung or gone): the panels "
+                               "show its last samples; check systemctl status robstrided",
+                               kDaemonStatusId)));
+  } else {
+    send(text(foxglove::remove_status(kDaemonStatusId)));
+    send(text(foxglove::status(foxglove::Level::info, "robstrided is publishing state again")));
+  }
+  warned_ = !alive;
 }
 
 void FoxgloveSession::send_sample(std::uint32_t subscription, const DaemonSample& sample) {

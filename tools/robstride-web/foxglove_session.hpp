@@ -27,6 +27,8 @@ class FoxgloveSession final : public WsPeer {
                   FoxgloveRelay& relay);
 
   void deliver(const FoxgloveRelay::Sample& sample);
+  // A warning status (id "robstrided") while the daemon does not publish, removed when it does again.
+  void daemon_alive(bool alive);
 
  private:
   void on_open() override;
@@ -47,6 +49,7 @@ class FoxgloveSession final : public WsPeer {
   std::map<std::string, FoxgloveRelay::Sample> held_states_;
   std::map<std::string, std::chrono::steady_clock::time_point> state_sent_;
   bool subscribed_ = false;  // to anything, at least once
+  bool warned_ = false;      // the daemon's warning is shown
 };
 
 }  // namespace robstride_web

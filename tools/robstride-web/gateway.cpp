@@ -158,6 +158,9 @@ void Gateway::follow() {
       const std::lock_guard lock(mutex_);
       state_ = std::make_shared<const std::string>(state_json(buses_, alive).dump());
     }
+    if (alive != was_alive) {
+      sink_.on_daemon_alive(alive);
+    }
     was_alive = alive;
     telemetry_.take_events([&](const robstride::client::EventView& e) {
       auto text = std::make_shared<const std::string>(event_json(e).dump());

@@ -41,6 +41,8 @@ class GatewaySink {
   // they are (the Foxglove protocol).
   virtual void on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
                          std::int64_t written_ns) = 0;
+  // The daemon's state writer came alive, or its liveliness was lost (stopped, hung, gone).
+  virtual void on_daemon_alive(bool alive) = 0;
 
  protected:
   GatewaySink() = default;

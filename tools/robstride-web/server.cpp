@@ -775,6 +775,10 @@ void Server::on_sample(robstride::client::DaemonClient::Recorded topic, std::spa
   });
 }
 
+void Server::on_daemon_alive(bool alive) {
+  asio::post(io_, [this, alive] { foxglove_.daemon_alive(alive); });
+}
+
 void Server::on_parameters(std::shared_ptr<const std::string> parameters) {
   asio::post(io_, [this, parameters = std::move(parameters)] {
     each_session([&](WsSession& s) { s.deliver_parameters(parameters); });

@@ -71,6 +71,7 @@ class Server final : public GatewaySink {
   void on_parameters(std::shared_ptr<const std::string> parameters) override;
   void on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
                  std::int64_t written_ns) override;
+  void on_daemon_alive(bool alive) override;
 
   // ---- the io_context thread ----
   [[nodiscard]] bool host_allowed(const std::string& host) const;

@@ -25,7 +25,11 @@ std::shared_ptr<const std::string> text(std::string message) {
 
 FoxgloveSession::FoxgloveSession(boost::asio::ip::tcp::socket socket, Server& server, const std::string& address,
                                  FoxgloveRelay& relay)
-    : WsPeer(std::move(socket), server, address, false), relay_(relay) {}
+    : WsPeer(std::move(socket), server, address, false), relay_(relay) {
+  server_.foxglove_opened();
+}
+
+FoxgloveSession::~FoxgloveSession() { server_.foxglove_closed(); }
 
 void FoxgloveSession::on_open() {
   const std::string& prefix = server_.gateway().prefix();

@@ -25,6 +25,11 @@ class FoxgloveSession final : public WsPeer {
 
   FoxgloveSession(boost::asio::ip::tcp::socket socket, Server& server, const std::string& address,
                   FoxgloveRelay& relay);
+  FoxgloveSession(const FoxgloveSession&) = delete;
+  FoxgloveSession& operator=(const FoxgloveSession&) = delete;
+  FoxgloveSession(FoxgloveSession&&) = delete;
+  FoxgloveSession& operator=(FoxgloveSession&&) = delete;
+  ~FoxgloveSession() override;
 
   void deliver(const FoxgloveRelay::Sample& sample);
   // A warning status (id "robstrided") while the daemon does not publish, removed when it does again.

@@ -186,6 +186,9 @@ void Gateway::follow() {
     });
     log_warnings(telemetry_);
     for (const auto topic : robstride::recording::all_topics()) {
+      if (!sink_.wants_samples()) {
+        break;
+      }
       relay_.take_serialized(topic, [&](std::span<const std::byte> cdr, std::int64_t written_ns) {
         sink_.on_sample(topic, cdr, written_ns);
       });

@@ -43,6 +43,9 @@ class GatewaySink {
                          std::int64_t written_ns) = 0;
   // The daemon's state writer came alive, or its liveliness was lost (stopped, hung, gone).
   virtual void on_daemon_alive(bool alive) = 0;
+  // Whether anyone takes on_sample()'s samples now: while nobody does, they stay in the DDS
+  // reader's history (the newest of each, as its QoS keeps them) and cost no copy.
+  [[nodiscard]] virtual bool wants_samples() const = 0;
 
  protected:
   GatewaySink() = default;

@@ -253,16 +253,26 @@ async def run(debugger_url):
         await page.js(f"{elbow}.querySelector('details.control').open = true")
         await page.until(f"{elbow}.querySelector('.c-mode').value === 'position' && "
                          f"{elbow}.querySelector('.c-target').value !== ''", "the elbow's control panel")
-        await page.js(f"[...{elbow}.querySelectorAll('button')].find((b) => b.textContent === 'Stream').click()")
-        await page.until("robstrideDashboard.jogging.elbow === true", "the gateway streaming the elbow's jog")
-        await page.js(f"[...{elbow}.querySelectorAll('button')].find((b) => b.textContent === 'Enable').click()")
-        await page.js("document.getElementById('confirm-ok').click()")
-        await page.until(f"{elbow}.querySelector('.f-state').textContent === 'enabled'", "the elbow enabled")
         set_target = ("(v) => { const t = " + elbow + ".querySelector('.c-target'); t.value = String(v);"
                       " t.dispatchEvent(new Event('change')); }")
-        await page.js(f"({set_target})(1.0)")
-        await page.until(f"parseFloat({elbow}.querySelector('.f-position').textContent) > 0.9",
-                         "the jogged elbow moving to 1 rad")
+        # A starved page can go quiet past the gateway's 200 ms keep-alive, and the gateway then
+        # (rightly) ends the stream: the page says so, and the jog is streamed again, a few times.
+        outcome = None
+        for _ in range(3):
+            await page.js(f"[...{elbow}.querySelectorAll('button')].find((b) => b.textContent === 'Stream').click()")
+            await page.until("robstrideDashboard.jogging.elbow === true", "the gateway streaming the elbow's jog")
+            if await page.js(f"{elbow}.querySelector('.f-state').textContent") != "enabled":
+                await page.js(f"[...{elbow}.querySelectorAll('button')].find((b) => b.textContent === 'Enable').click()")
+                await page.js("document.getElementById('confirm-ok').click()")
+            await page.js(f"({set_target})(1.0)")
+            outcome = await page.until(f"parseFloat({elbow}.querySelector('.f-position').textContent) > 0.9 ? 'moved' : "
+                                       "(robstrideDashboard.jogging.elbow === false ? 'ended' : null)",
+                                       "the jogged elbow moving to 1 rad")
+            if outcome == "moved":
+                break
+            status = await page.js(f"{elbow}.querySelector('.c-status').textContent")
+            print(f"the gateway ended the elbow's jog stream ({status}); streamed again")
+        check(outcome == "moved", "every jog stream of the elbow ended before it moved to 1 rad")
         await page.js(f"({set_target})(3.0)")
         await page.until(f"{elbow}.querySelector('.c-status').textContent.includes('clamped to the configured limits')",
                          "the jog shown clamped beyond the elbow's limit")

@@ -25,11 +25,11 @@ std::shared_ptr<const std::string> text(std::string message) {
 
 FoxgloveSession::FoxgloveSession(boost::asio::ip::tcp::socket socket, Server& server, const std::string& address,
                                  FoxgloveRelay& relay)
-    : WsPeer(std::move(socket), server, address, false), relay_(relay) {
-  server_.foxglove_opened();
+    : WsPeer(std::move(socket), server, address, false), relay_(relay), open_count_(server.foxglove_clients()) {
+  open_count_->fetch_add(1);
 }
 
-FoxgloveSession::~FoxgloveSession() { server_.foxglove_closed(); }
+FoxgloveSession::~FoxgloveSession() { open_count_->fetch_sub(1); }
 
 void FoxgloveSession::on_open() {
   const std::string& prefix = server_.gateway().prefix();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -49,6 +50,7 @@ class FoxgloveSession final : public WsPeer {
   void send_states();
 
   FoxgloveRelay& relay_;
+  std::shared_ptr<std::atomic<std::size_t>> open_count_;    // the server's, which it may outlive
   std::map<std::uint32_t, foxglove::Topic> subscriptions_;  // by subscription id
   std::map<foxglove::Topic, std::uint32_t> subscribed_to_;  // a channel's subscription id
   std::map<std::string, FoxgloveRelay::Sample> held_states_;

@@ -72,10 +72,12 @@ class Server final : public GatewaySink {
   void on_sample(robstride::client::DaemonClient::Recorded topic, std::span<const std::byte> cdr,
                  std::int64_t written_ns) override;
   void on_daemon_alive(bool alive) override;
-  [[nodiscard]] bool wants_samples() const override { return foxglove_clients_.load() > 0; }
-  // A Foxglove session's life: while one is open, the daemon's samples are relayed.
-  void foxglove_opened() noexcept { foxglove_clients_.fetch_add(1); }
-  void foxglove_closed() noexcept { foxglove_clients_.fetch_sub(1); }
+  [[nodiscard]] bool wants_samples() const override { return foxglove_clients_->load() > 0; }
+  // The open Foxglove sessions, counted by each while it lives: shared, because a session can
+  // outlive the server (a handler destroyed with the io_context).
+  [[nodiscard]] const std::shared_ptr<std::atomic<std::size_t>>& foxglove_clients() const noexcept {
+    return foxglove_clients_;
+  }
 
   // ---- the io_context thread ----
   [[nodiscard]] bool host_allowed(const std::string& host) const;
@@ -109,7 +111,7 @@ class Server final : public GatewaySink {
   Gateway* gateway_ = nullptr;
   std::vector<std::weak_ptr<WsSession>> sessions_;
   FoxgloveRelay foxglove_;  // touched on the io_context thread only, like the sessions
-  std::atomic<std::size_t> foxglove_clients_{0};
+  std::shared_ptr<std::atomic<std::size_t>> foxglove_clients_ = std::make_shared<std::atomic<std::size_t>>(0);
   std::atomic<std::size_t> samples_posted_{0};  // on_sample()'s, not yet run on the io_context thread
   std::string session_id_;
   std::shared_ptr<Admission> admission_;    // touched on the io_context thread only, like the sessions

@@ -54,3 +54,14 @@ TEST_CASE("physics: a drive pulls a joint off its stop, and the other stop holds
   }
   CHECK(joint.state().position > -0.5);
 }
+
+TEST_CASE("physics: without a load, friction brings a disabled joint to rest") {
+  PhysicsParams params;
+  Physics joint(params);
+  for (int i = 0; i < 1'000; ++i) {
+    joint.step(2.0);
+  }
+  REQUIRE(joint.state().velocity > 1.0);
+  coast(joint, 5.0);
+  CHECK(joint.state().velocity == 0.0);
+}

@@ -35,9 +35,11 @@ void Physics::step(double torque_demand) noexcept {
   }
   const double acceleration = (driving + friction) / p.inertia;
   const double new_velocity = state_.velocity + acceleration * kDt;
-  // Kinetic friction stops the rotor; it does not push it back through zero.
-  if (friction != 0 && state_.velocity != 0 && (new_velocity * state_.velocity < 0) &&
-      std::fabs(driving) <= p.coulomb_friction) {
+  const bool held = std::fabs(state_.velocity) <= kStiction && std::fabs(driving) <= p.coulomb_friction;
+  // Kinetic friction stops the rotor; it does not push it back through zero. Static friction holds
+  // it: no creep at a speed below stiction.
+  if (held || (friction != 0 && state_.velocity != 0 && (new_velocity * state_.velocity < 0) &&
+               std::fabs(driving) <= p.coulomb_friction)) {
     state_.velocity = 0;
   } else {
     state_.velocity = new_velocity;

@@ -135,6 +135,8 @@ TEST_CASE("iq_test = 1 makes the next boot a calibration: mode calibration, no e
     CHECK(h.feedback(1).mode == rp::MotorMode::calibration);
     h.send(rp::Enable{kHost, 1});
     CHECK(h.replies_of<rp::Feedback>(2 * kMs).at(0).mode == rp::MotorMode::calibration);  // refused meanwhile
+    h.send(rp::Stop{kHost, 1});
+    CHECK(h.replies_of<rp::Feedback>(2 * kMs).at(0).mode == rp::MotorMode::calibration);  // a stop does not end it
     h.run(rs::Motor::kBootCalibrationNs);
     const auto after = h.feedback(1);
     CHECK(after.mode == rp::MotorMode::reset);

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 #include <future>
+#include <sstream>
 
+#include "calibrate_command.hpp"
 #include "direct_link.hpp"
 #include "direct_ops.hpp"
 #include "direct_requester.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/dds/wire.hpp"
+#include "robstride/protocol/codec.hpp"
 #include "robstride/sim/sim_bus.hpp"
 
 namespace {
@@ -51,6 +54,45 @@ struct Bench {
   rs::SimBus bus{rs::SimBusConfig{}, clock};
   std::unique_ptr<robstride::can::Port> port{connect_two_motors(bus)};
   DirectLink link{*port, rp::model_spec(rp::Model::rs00), std::chrono::milliseconds(50)};
+};
+
+// robstridectl's end of the bus, losing the first device-id answer that follows a set-id: the
+// motor moves, but its answer never reaches the tool.
+class SetIdAnswerLosingPort final : public robstride::can::Port {
+ public:
+  explicit SetIdAnswerLosingPort(robstride::can::Port& inner) : inner_(inner) {}
+  robstride::can::SendStatus send(const rp::CanFrame& frame) noexcept override {
+    const auto request = rp::decode_request(frame, rp::model_spec(rp::Model::rs00));
+    set_id_sent = set_id_sent || (request && std::holds_alternative<rp::SetCanId>(*request));
+    return inner_.send(frame);
+  }
+  std::size_t receive(std::span<robstride::can::ReceivedFrame> out) noexcept override {
+    const std::size_t n = inner_.receive(out);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto reply = rp::decode_reply(out[i].frame, rp::model_spec(rp::Model::rs00));
+      if (set_id_sent && answers_lost == 0 && reply && std::holds_alternative<rp::DeviceIdReply>(*reply)) {
+        ++answers_lost;
+        continue;
+      }
+      out[kept++] = out[i];
+    }
+    return kept;
+  }
+  std::size_t take_events(std::span<robstride::can::BusEvent> out) noexcept override { return inner_.take_events(out); }
+  bool set_filters(std::span<const robstride::can::CanFilter> filters) noexcept override {
+    return inner_.set_filters(filters);
+  }
+  [[nodiscard]] int wait_fd() const noexcept override { return inner_.wait_fd(); }
+  [[nodiscard]] robstride::can::BusState state() const noexcept override { return inner_.state(); }
+  [[nodiscard]] robstride::can::PortStats stats() const noexcept override { return inner_.stats(); }
+  [[nodiscard]] std::string_view name() const noexcept override { return inner_.name(); }
+
+  bool set_id_sent = false;
+  int answers_lost = 0;
+
+ private:
+  robstride::can::Port& inner_;
 };
 
 }  // namespace
@@ -247,4 +289,74 @@ TEST_CASE("a direct set-id refuses an id another motor answers at, and follows t
   CHECK(ops.run(move).status == core::AdminStatus::ok);
   CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(9) != nullptr && b.motor(1) == nullptr; }));
   CHECK(ops.read_param(rp::param_index::run_mode).status == core::AdminStatus::ok);  // addressed at 9 now
+}
+
+TEST_CASE("a direct set-id whose answer is lost finds the motor at its new id and says so") {
+  Bench bench;
+  SetIdAnswerLosingPort losing(*bench.port);
+  DirectLink link{losing, rp::model_spec(rp::Model::rs00), std::chrono::milliseconds(50)};
+  DirectOps ops(link, DirectTarget{1, 0xFD});
+  const auto uid = bench.on_sim([](rs::SimBus& b) { return b.motor(1)->config().uid; });
+  core::AdminRequest move;
+  move.op = core::AdminOp::set_id;
+  move.new_id = 9;
+  const auto r = ops.run(move);
+  REQUIRE(losing.answers_lost == 1);
+  CHECK(r.status == core::AdminStatus::ok);
+  CHECK(r.detail == core::AdminDetail::id_found_late);
+  CHECK(r.uid == uid);
+  CHECK_THAT(core::describe(r, "1"), Catch::Contains("now answers as id 9") && Catch::Contains("was lost"));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(9) != nullptr && b.motor(1) == nullptr; }));
+}
+
+TEST_CASE(
+    "calibrate --direct stops the motor first, writes iq_test, and its check tells a failed boot from a good one") {
+  Bench bench;
+  robstridectl::DirectRequester bus(bench.link, "sim", 0xFD, false);
+  robstridectl::CalibrateOptions options;
+  options.motor = "1";
+  std::ostringstream out;
+  std::ostringstream err;
+  const auto calibrate = [&] {
+    out.str("");
+    err.str("");
+    return robstridectl::run_direct_calibrate(bus, options, out, err);
+  };
+  CHECK(calibrate() == robstridectl::kExitUsage);  // the plan only
+  CHECK_THAT(out.str(), Catch::Contains("--direct") && Catch::Contains("stop it first"));
+  CHECK(bench.link.frames_sent() == 0);
+
+  DirectOps ops(bench.link, DirectTarget{1, 0xFD});
+  REQUIRE(ops.enable().status == core::AdminStatus::ok);
+  options.confirm = true;
+  REQUIRE(calibrate() == robstridectl::kExitOk);
+  CHECK_THAT(out.str(), Catch::Contains("stopped it first") && Catch::Contains("power-cycle"));
+  CHECK_FALSE(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->enabled(); }));
+  CHECK(bench.on_sim([](rs::SimBus& b) { return b.motor(1)->parameters().flash_value(rp::param_index::iq_test); }) ==
+        1);
+
+  // The boot with a load on the rotor: the check says it is still calibrating, then that it failed.
+  options.confirm = false;
+  options.check = true;
+  bench.on_sim([](rs::SimBus& b) {
+    b.motor(1)->set_load_torque(0.5);
+    b.motor(1)->power_cycle(b.now_ns());
+    return true;
+  });
+  CHECK(calibrate() == robstridectl::kExitMotorError);
+  CHECK_THAT(err.str(), Catch::Contains("boot calibration is still running"));
+  while (calibrate() == robstridectl::kExitMotorError && err.str().find("still running") != std::string::npos) {
+  }
+  CHECK_THAT(err.str(), Catch::Contains("NOT calibrated"));
+
+  // Unloaded, the next boot calibrates, and the check says so and that iq_test is still set.
+  bench.on_sim([](rs::SimBus& b) {
+    b.motor(1)->set_load_torque(0);
+    b.motor(1)->power_cycle(b.now_ns());
+    return true;
+  });
+  while (calibrate() == robstridectl::kExitMotorError && err.str().find("still running") != std::string::npos) {
+  }
+  CHECK(err.str().empty());
+  CHECK_THAT(out.str(), Catch::Contains("reads calibrated") && Catch::Contains("iq_test is still 1"));
 }

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "daemon_commands.hpp"
+#include "direct_ops.hpp"
 #include "exit_codes.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/faults.hpp"
@@ -31,7 +32,7 @@ std::optional<ReplyView> ask_param(Requester& client, core::AdminOp op, const st
   return client.ask(r);
 }
 
-void print_plan(const std::string& motor, std::ostream& out) {
+void print_plan(const std::string& motor, bool direct, std::ostream& out) {
   out << fmt::format(
       "calibrate {0}: the encoder calibration of RobStride's manual, in three steps.\n"
       "  1. robstridectl calibrate {0} --confirm: checks that {0} is disabled, then writes iq_test = 1\n"
@@ -46,6 +47,12 @@ void print_plan(const std::string& motor, std::ostream& out) {
       "alveolous_open = 1 (read back, stored).\n"
       "Conditions: {0} disabled and unloaded, its power under your hand. Nothing was sent: add --confirm.\n",
       motor);
+  if (direct) {
+    out << fmt::format(
+        "With --direct no daemon's state says whether {0} is disabled: --confirm and --check stop it first (a "
+        "type-4 stop, no torque) and read its faults from the stop's status reply.\n",
+        motor);
+  }
 }
 
 // Disabled (or faulted, which a calibration may be for): else what stands in the way.
@@ -129,7 +136,7 @@ int run_calibrate(Requester& client, const std::optional<MotorView>& state, cons
     return kExitUsage;
   }
   if (!options.confirm) {
-    print_plan(motor, out);
+    print_plan(motor, options.direct, out);
     return kExitUsage;
   }
   if (const auto why = not_ready(state)) {
@@ -147,6 +154,41 @@ int run_calibrate(Requester& client, const std::optional<MotorView>& state, cons
         motor);
   }
   return written;
+}
+
+int run_direct_calibrate(DirectRequester& bus, CalibrateOptions options, std::ostream& out, std::ostream& err) {
+  options.direct = true;
+  const auto id = DirectRequester::parse_motor_id(options.motor);
+  if (!id) {
+    err << fmt::format("robstridectl: calibrate: direct mode names a motor by its CAN id (1..127) or {}:ID, not '{}'\n",
+                       bus.interface(), options.motor);
+    return kExitUsage;
+  }
+  if (!options.confirm && !options.check) {
+    return run_calibrate(bus, std::nullopt, options, out, err);
+  }
+  DirectOps ops(bus.link(), DirectTarget{*id, bus.host_id()});
+  const auto stopped = ops.stop();
+  const auto& feedback = ops.last_feedback();
+  if (stopped.status != core::AdminStatus::ok || !feedback) {
+    err << fmt::format("robstridectl: calibrate {}: {}; nothing else was sent\n", options.motor,
+                       core::describe(stopped, fmt::format("{}:{}", bus.interface(), *id)));
+    return kExitMotorError;
+  }
+  if (feedback->mode == rp::MotorMode::calibration) {
+    err << fmt::format(
+        "robstridectl: calibrate {}: the motor reports mode 'calibration': its boot calibration is still running. "
+        "Wait until it reports another mode, then run the command again\n",
+        options.motor);
+    return kExitMotorError;
+  }
+  MotorView state;
+  state.name = options.motor;
+  state.lifecycle = feedback->faults != 0 ? core::Lifecycle::fault : core::Lifecycle::disabled;
+  state.fault_bits = feedback->faults;
+  state.position = feedback->position;
+  out << fmt::format("calibrate {}: stopped it first (--direct: no daemon state to check)\n", options.motor);
+  return run_calibrate(bus, state, options, out, err);
 }
 
 }  // namespace robstridectl

@@ -433,17 +433,20 @@ void add_daemon_commands(CLI::App& app, CommandLine& c) {
   calibrate->add_flag("--check", c.calibrate.check, "After the boot: read back what the calibration left");
   calibrate->add_option("--cogging", c.calibrate.cogging, "on or off: cogging compensation (alveolous_open)")
       ->check(CLI::IsMember({"on", "off"}));
-  needs_daemon(calibrate, c, "calibrate", [&c](DaemonClient& d) {
-    std::optional<MotorView> state;
-    for (const auto& bus : d.buses()) {
-      for (const auto& m : bus.motors) {
-        if (m.name == c.calibrate.motor || robstride::client::where(m) == c.calibrate.motor) {
-          state = m;
+  needs_daemon(
+      calibrate, c, "calibrate",
+      [&c](DaemonClient& d) {
+        std::optional<MotorView> state;
+        for (const auto& bus : d.buses()) {
+          for (const auto& m : bus.motors) {
+            if (m.name == c.calibrate.motor || robstride::client::where(m) == c.calibrate.motor) {
+              state = m;
+            }
+          }
         }
-      }
-    }
-    return run_calibrate(d, state, c.calibrate, std::cout, std::cerr);
-  });
+        return run_calibrate(d, state, c.calibrate, std::cout, std::cerr);
+      },
+      [&c](DirectRequester& r) { return run_direct_calibrate(r, c.calibrate, std::cout, std::cerr); });
   auto* set_id = app.add_subcommand("set-id", "Change a motor's CAN id (robstridectl set-id shoulder 5 --confirm)");
   set_id->add_option("motor", c.motor, "Motor name or BUS:ID")->required();
   set_id->add_option("new_id", c.new_id, "1..127")->required();

@@ -314,7 +314,9 @@ void Motor::clear_fault() noexcept {
 }
 
 void Motor::disable() noexcept {
-  mode_ = rp::MotorMode::reset;
+  if (mode_ != rp::MotorMode::calibration) {  // a stop does not end the boot calibration, it refuses enable
+    mode_ = rp::MotorMode::reset;
+  }
   speed_integral_ = 0;
   profile_active_ = false;
 }

@@ -4,6 +4,9 @@
 
 #include <poll.h>
 
+#include <atomic>
+#include <thread>
+
 #include "robstride/can/frame_bits.hpp"
 #include "sim_harness.hpp"
 
@@ -230,4 +233,31 @@ TEST_CASE("in real time, a thread runs the bus against the monotonic clock") {
   }
   bus.stop();
   CHECK(answered);
+}
+
+TEST_CASE("in real time, a frame sent after a quiet spell takes its whole frame time from its send") {
+  robstride::MonotonicClock clock;
+  rs::SimBus bus(rs::SimBusConfig{}, clock);
+  std::atomic<std::int64_t> ended_ns{0};
+  bus.set_frame_observer([&ended_ns](const rp::CanFrame&, std::int64_t end_ns) { ended_ns.store(end_ns); });
+  auto port = bus.connect("host");
+  bus.start();
+  const rp::CanFrame probe = encoded(rp::GetDeviceId{kHost, 9});  // nobody at 9: nothing answers
+  const std::int64_t frame_ns = robstride::can::frame_duration_ns(probe, 1'000'000);
+  for (int i = 0; i < 10; ++i) {
+    // A quiet spell: the bus thread's last step is well behind the send below.
+    const std::int64_t quiet_until = clock.now_ns() + 2 * kMs;
+    while (bus.now_ns() < quiet_until) {
+      std::this_thread::yield();
+    }
+    ended_ns.store(0);
+    const std::int64_t sent_ns = clock.now_ns();
+    REQUIRE(port->send(probe) == robstride::can::SendStatus::sent);
+    while (ended_ns.load() == 0) {
+      std::this_thread::yield();
+    }
+    CAPTURE(i, sent_ns, ended_ns.load(), frame_ns);
+    CHECK(ended_ns.load() >= sent_ns + frame_ns);
+  }
+  bus.stop();
 }

@@ -2,6 +2,7 @@
 #include "robstride/sim/sim_bus.hpp"
 
 #include <poll.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -274,6 +275,10 @@ std::int64_t SimBus::next_event_ns() const {
 
 void SimBus::run_until(std::int64_t t_ns) {
   pull_external();
+  process_until(t_ns);
+}
+
+void SimBus::process_until(std::int64_t t_ns) {
   run_commands();
   collect_motor_output();
   start_transmission_if_idle();
@@ -333,6 +338,8 @@ void SimBus::stop() {
 }
 
 void SimBus::thread_main(const std::atomic<bool>& running) {
+  // Without it every wait may end 50 µs late, and the simulated motors would answer late by as much.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   std::vector<pollfd> fds;
   for (const Node& node : nodes_) {
     if (node.port != nullptr) {
@@ -340,7 +347,14 @@ void SimBus::thread_main(const std::atomic<bool>& running) {
     }
   }
   while (running.load(std::memory_order_acquire)) {
-    run_until(clock_.now_ns());
+    // The bus time catches up with the clock, and only then is what the ports sent taken, with the
+    // clock read again after it: every frame taken was sent before that time, and starts on the wire
+    // then. Taken at the bus's last step instead, a frame after a quiet spell would have ended before
+    // it was sent.
+    process_until(clock_.now_ns());
+    pull_external();
+    now_.store(std::max(clock_.now_ns(), now_ns()), std::memory_order_release);
+    process_until(now_ns());
     const std::int64_t wait_ns = std::clamp<std::int64_t>(next_event_ns() - clock_.now_ns(), 0, kHousekeepingNs);
     timespec timeout{0, static_cast<long>(wait_ns)};
     ppoll(fds.data(), fds.size(), &timeout, nullptr);

@@ -121,6 +121,8 @@ class SimBus {
   };
 
   void pull_external();
+  // run_until's events after what external nodes sent was taken.
+  void process_until(std::int64_t t_ns);
   void collect_motor_output();
   void start_transmission_if_idle();
   void finish_transmission();

@@ -68,6 +68,24 @@ TEST_CASE("a state sample says when its newest reply came and when each motor's 
   CHECK(hip->next_slot_ns <= hip->sample_ns + period);
 }
 
+TEST_CASE("diagnostics give the state's age at publication, from its newest reply to the write") {
+  ddsrig::Daemon daemon;
+  ddsrig::Client client(daemon.prefix);
+  REQUIRE(client.connected());
+  REQUIRE(configured(client, "hip"));
+  dds::msg::BusDiagnostics seen{};
+  REQUIRE(eventually([&] {
+    client.diagnostics.take([&](const dds::msg::BusDiagnostics& d) {
+      if (d.state_age_p50_ns > 0) {
+        seen = d;
+      }
+    });
+    return seen.state_age_p50_ns > 0;
+  }));
+  CHECK(seen.state_age_p50_ns <= seen.state_age_p99_ns);
+  CHECK(seen.state_age_p99_ns <= seen.state_age_max_ns);
+}
+
 TEST_CASE("a full bus of 32 motors serves its last motor, and setpoints naming a 33rd are refused, not a crash") {
   std::vector<core::MotorSettings> motors;
   for (std::uint8_t id = 1; id <= core::kMaxMotorsPerBus; ++id) {

@@ -68,13 +68,14 @@ void print_diagnostics(const dds::msg::BusDiagnostics& d, std::int64_t age_ns, b
                        dds::text_of(d.bus), static_cast<double>(age_ns) * 1e-9);
   }
   out << fmt::format(
-      "bus {} ({}) at {} ({:.1f} s ago): {}, load {:.1f} %, period error p99 {} us max {} us, overruns {}; frames sent "
+      "bus {} ({}) at {} ({:.1f} s ago): {}, load {:.1f} %, period error p99 {} us max {} us, overruns {}; state age "
+      "at publication p50 {} us p99 {} us; frames sent "
       "{} received {} "
       "dropped {} failed {}; error frames {}, decode errors {}, untrusted {}, foreign {}; DDS samples dropped {}\n",
       d.bus, d.can_interface, utc_time(d.wall_ns), static_cast<double>(age_ns) * 1e-9, d.bus_state, d.bus_load * 100.0,
-      d.period_error_p99_ns / 1000, d.period_error_max_ns / 1000, d.overruns, d.frames_sent, d.frames_received,
-      d.frames_dropped, d.send_failed, d.error_frames, d.decode_errors, d.untrusted_frames, d.foreign_frames,
-      d.dropped_samples);
+      d.period_error_p99_ns / 1000, d.period_error_max_ns / 1000, d.overruns, d.state_age_p50_ns / 1000,
+      d.state_age_p99_ns / 1000, d.frames_sent, d.frames_received, d.frames_dropped, d.send_failed, d.error_frames,
+      d.decode_errors, d.untrusted_frames, d.foreign_frames, d.dropped_samples);
   for (std::uint32_t i = 0; i < d.motors._length; ++i) {
     const auto& m = d.motors._buffer[i];
     out << fmt::format(

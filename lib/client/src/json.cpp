@@ -122,6 +122,7 @@ json diagnostics_json(const dds::msg::BusDiagnostics& d) {
                 {"avg", d.period_error_avg_ns},
                 {"p99", d.period_error_p99_ns},
                 {"max", d.period_error_max_ns}}},
+              {"state_age_ns", {{"p50", d.state_age_p50_ns}, {"p99", d.state_age_p99_ns}, {"max", d.state_age_max_ns}}},
               {"overruns", d.overruns},
               {"frames_sent", d.frames_sent},
               {"frames_received", d.frames_received},

@@ -49,7 +49,8 @@ Publisher::Publisher(const BridgeSettings& settings, Participant& participant, c
       last_state_ns_(outboxes_.size(), 0),
       cycle_pending_(outboxes_.size(), false),
       state_credit_ns_(outboxes_.size(), 2 * state_cap_ns_),
-      credit_time_ns_(outboxes_.size(), 0) {
+      credit_time_ns_(outboxes_.size(), 0),
+      state_age_(outboxes_.size()) {
   for (const core::BusOutbox& outbox : outboxes_) {
     fds_.push_back(pollfd{outbox.cycle_signal().fd(), POLLIN, 0});
   }
@@ -212,6 +213,9 @@ void Publisher::publish_state(std::size_t b, std::int64_t now_ns) {
   msg::BusState out{};
   to_state(outboxes_[b].settings(), snapshot, ++state_sequence_[b], state_motors_, out);
   count_write(state_writer_, out);
+  if (out.newest_feedback_ns > 0) {
+    state_age_[b].add(MonotonicClock().now_ns() - out.newest_feedback_ns);
+  }
   ++state_samples_;
   last_state_ns_[b] = now_ns;
   state_credit_ns_[b] = std::max<std::int64_t>(0, state_credit_ns_[b] - state_cap_ns_);
@@ -251,6 +255,11 @@ void Publisher::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flu
     if (diagnostics_due) {
       msg::BusDiagnostics out{};
       to_diagnostics(outbox.settings(), outbox.snapshot(), diagnostics_motors_, out);
+      const core::LatenessSummary age = state_age_[b].summary();
+      out.state_age_p50_ns = age.p50_ns;
+      out.state_age_p99_ns = age.p99_ns;
+      out.state_age_max_ns = age.max_ns;
+      state_age_[b].reset();
       count_write(diagnostics_writer_, out);
     }
   }

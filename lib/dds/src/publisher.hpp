@@ -16,6 +16,7 @@
 #include "hand_off.hpp"
 #include "parameter_cache.hpp"
 #include "robstride/core/bus_loop.hpp"
+#include "robstride/core/lateness_stats.hpp"
 #include "robstride/dds/bridge.hpp"
 #include "robstride/dds/entity.hpp"
 #include "robstride/dds/messages.hpp"
@@ -107,6 +108,8 @@ class Publisher {
   std::vector<bool> cycle_pending_;  // a completed cycle not yet published
   std::vector<std::int64_t> state_credit_ns_;
   std::vector<std::int64_t> credit_time_ns_;
+  // Each bus's state age at its write, over the current diagnostics window.
+  std::vector<core::LatenessStats> state_age_;
   std::vector<pollfd> fds_;  // each bus's cycle signal, the intake's notes, the stop signal
   std::vector<msg::MotorState> state_motors_;
   std::vector<msg::MotorDiagnostics> diagnostics_motors_;

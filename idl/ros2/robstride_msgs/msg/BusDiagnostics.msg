@@ -7,6 +7,9 @@ int64 period_error_min_ns
 int64 period_error_avg_ns
 int64 period_error_p99_ns
 int64 period_error_max_ns
+int64 state_age_p50_ns
+int64 state_age_p99_ns
+int64 state_age_max_ns
 uint64 overruns
 uint64 frames_sent
 uint64 frames_received

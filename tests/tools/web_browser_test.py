@@ -150,13 +150,17 @@ async def run(debugger_url):
                       ".find((b) => b.textContent === 'Parameters').click()")
         await page.until("!!document.querySelector('tr[data-param=loc_kp]')", "the parameter table")
         # A starved host can make the simulated bus look offline for a moment, and the daemon then
-        # refuses the read (the page shows its status): the read is asked again, a few times.
+        # refuses the read (the page shows its status): the read is asked again, a few times. Each
+        # attempt forgets the value an earlier read (the table's own, on opening) left, and waits for
+        # this read's value or a refusal's text, not for a number an earlier read still shows.
         value = None
         for _ in range(5):
             await page.js("(() => { const row = document.querySelector('tr[data-param=loc_kp]');"
+                          " delete robstrideDashboard.params['shoulder/loc_kp'];"
                           " row.querySelector('td.value').textContent = ''; row.querySelector('.buttons button').click(); })()")
             value = await page.until("robstrideDashboard.params['shoulder/loc_kp'] ?? "
-                                     "(document.querySelector('tr[data-param=loc_kp] td.value').textContent || null)",
+                                     "((t) => (t && Number.isNaN(Number(t)) ? t : null))("
+                                     "document.querySelector('tr[data-param=loc_kp] td.value').textContent)",
                                      "loc_kp read through the page")
             if not isinstance(value, str):
                 break

@@ -22,12 +22,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 #include <vector>
 
+#include "robstride/can/frame_bits.hpp"
 #include "robstride/can/open_port.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/bus_loop.hpp"
@@ -53,10 +55,19 @@ constexpr float kMarkStep = 0.01F;
 
 float mark_position(int mark) { return static_cast<float>(mark) * kMarkStep - 1.0F; }
 
-// When the frame for each mark ended on the wire, written by the sim bus thread.
+// When the frame for each mark ended on the wire, written by the sim bus thread; and the shortest
+// command and reply frames of the timed motor the wire carried (with their stuff bits), for the floors.
 struct WireStamps {
   std::array<std::atomic<std::int64_t>, kMarks> end_ns{};
+  std::atomic<std::int64_t> command_frame_ns{std::numeric_limits<std::int64_t>::max()};
+  std::atomic<std::int64_t> reply_frame_ns{std::numeric_limits<std::int64_t>::max()};
 };
+
+void keep_shortest(std::atomic<std::int64_t>& shortest, std::int64_t ns) {
+  if (ns < shortest.load(std::memory_order_relaxed)) {
+    shortest.store(ns, std::memory_order_relaxed);  // only the sim bus thread writes it
+  }
+}
 
 std::vector<double> percentiles_us(std::vector<std::int64_t> ns) {
   std::sort(ns.begin(), ns.end());
@@ -80,6 +91,32 @@ nlohmann::json distribution(const std::vector<std::int64_t>& ns) {
   }
   return {{"count", ns.size()}, {"p50_us", p[0]}, {"p90_us", p[1]},
           {"p99_us", p[2]},     {"max_us", p[3]}, {"samples_us", samples_us}};
+}
+
+// The daemon's diagnostics windows: the median of their p50s and p99s, and the largest max.
+nlohmann::json published_windows(std::vector<std::int64_t> p50, std::vector<std::int64_t> p99, std::int64_t max) {
+  if (p50.empty()) {
+    return nullptr;
+  }
+  const auto median_us = [](std::vector<std::int64_t>& v) {
+    std::sort(v.begin(), v.end());
+    return static_cast<double>(v[v.size() / 2]) / 1000.0;
+  };
+  return {{"windows", p50.size()},
+          {"p50_us", median_us(p50)},
+          {"p99_us", median_us(p99)},
+          {"max_us", static_cast<double>(max) / 1000.0}};
+}
+
+// What the simulated wire and motor charged the timed motor in this run: the floors' parts.
+nlohmann::json wire_charges(const WireStamps& stamps, const sim::MotorConfig& motor) {
+  const auto us = [](std::int64_t ns) {
+    return ns == std::numeric_limits<std::int64_t>::max() ? nlohmann::json(nullptr)
+                                                          : nlohmann::json(static_cast<double>(ns) / 1000.0);
+  };
+  return {{"command_frame_us", us(stamps.command_frame_ns.load())},
+          {"reply_frame_us", us(stamps.reply_frame_ns.load())},
+          {"reply_latency_us", us(motor.quirks.reply_latency_ns)}};
 }
 
 // One process holds one DDS Security permission set (Cyclone's access-control plugin), so the
@@ -163,19 +200,28 @@ int run(int argc, char** argv) {
   }
   const core::MotorSettings& m = settings.motors.front();
   WireStamps stamps;
-  // Stamped with the real clock when the sim bus thread sees the frame end: its
-  // own bus time can trail the real one when that thread is late.
-  bus.set_frame_observer([&stamps, &clock, spec = m.spec](const protocol::CanFrame& frame, std::int64_t) {
+  // Stamped with the bus's time of the frame's end: it started when the sim bus thread took it (after
+  // it was sent) and held the wire for its bit time, however late that thread then woke to end it.
+  const std::uint32_t bitrate = sim::SimBusConfig{}.bitrate;
+  bus.set_frame_observer([&stamps, spec = m.spec, bitrate](const protocol::CanFrame& frame, std::int64_t end_ns) {
+    const auto reply = protocol::decode_reply(frame, spec);
+    if (reply.ok()) {
+      if (const auto* f = std::get_if<protocol::Feedback>(&reply.value()); f != nullptr && f->motor_id == 1) {
+        keep_shortest(stamps.reply_frame_ns, can::frame_duration_ns(frame, bitrate));
+      }
+      return;
+    }
     const auto decoded = protocol::decode_request(frame, spec);
     if (!decoded.ok()) {
       return;
     }
     if (const auto* mit = std::get_if<protocol::MitCommand>(&decoded.value()); mit != nullptr && mit->motor_id == 1) {
+      keep_shortest(stamps.command_frame_ns, can::frame_duration_ns(frame, bitrate));
       const int mark = static_cast<int>(std::lround((mit->position + 1.0F) / kMarkStep));
       if (mark >= 0 && mark < kMarks) {
         auto& slot = stamps.end_ns[static_cast<std::size_t>(mark)];
         std::int64_t expected = 0;
-        slot.compare_exchange_strong(expected, clock.now_ns());  // the first frame carrying it
+        slot.compare_exchange_strong(expected, end_ns);  // the first frame carrying it
       }
     }
   });
@@ -205,6 +251,7 @@ int run(int argc, char** argv) {
   // cap at the motor rate would hold the timed motor's state back up to half a period.
   bridge_settings.state_rate_hz = std::min(2000.0, rate_hz * motors);
   bridge_settings.security = identity;
+  bridge_settings.diagnostics_rate_hz = 10;  // windows of the state's age at publication
   dds::Bridge bridge(bridge_settings, {&loop}, nullptr);
   bridge.start();
 
@@ -214,6 +261,15 @@ int run(int argc, char** argv) {
   dds::Topic state_topic(participant, robstride_msgs_msg_dds__BusState__desc, names.state, dds::Qos());
   dds::Writer<dds::msg::Command> commands(participant, command_topic, dds::Qos::with(dds::qos::command_writer));
   dds::Reader<dds::msg::BusState> state(participant, state_topic, dds::Qos::with(dds::qos::state));
+  dds::Topic diagnostics_topic(participant, robstride_msgs_msg_dds__BusDiagnostics__desc, names.diagnostics,
+                               dds::Qos());
+  dds::Reader<dds::msg::BusDiagnostics> diagnostics(participant, diagnostics_topic,
+                                                    dds::Qos::with(dds::qos::diagnostics));
+  // The client waits for state as a client would, on a waitset: a polling sleep would add its own
+  // wake-up (and timer slack) to every figure.
+  dds::WaitSet state_arrived(participant);
+  const dds::ReadCondition state_readable(state);
+  state_arrived.attach(state_readable);
   while (commands.matched_readers() == 0 || state.matched_writers() == 0 ||
          loop.channel(0).status().lifecycle != core::Lifecycle::enabled) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -243,6 +299,19 @@ int run(int argc, char** argv) {
   std::vector<std::int64_t> to_wire;
   std::vector<std::int64_t> to_state;
   std::vector<std::int64_t> state_age;  // newest reply in the sample -> the client has the sample
+  // The daemon's own state age at publication (its diagnostics), one p50/p99/max per window.
+  std::vector<std::int64_t> published_p50;
+  std::vector<std::int64_t> published_p99;
+  std::int64_t published_max = 0;
+  const auto take_diagnostics = [&] {
+    diagnostics.take([&](const dds::msg::BusDiagnostics& d) {
+      if (d.state_age_p50_ns > 0) {
+        published_p50.push_back(d.state_age_p50_ns);
+        published_p99.push_back(d.state_age_p99_ns);
+        published_max = std::max(published_max, d.state_age_max_ns);
+      }
+    });
+  };
   std::uint64_t lost = 0;
   for (int i = 1; i <= samples; ++i) {
     const int mark = i % kMarks;
@@ -278,9 +347,10 @@ int run(int argc, char** argv) {
         }
       });
       if (seen == 0) {
-        std::this_thread::sleep_for(std::chrono::microseconds(20));
+        state_arrived.wait(std::max<std::int64_t>(0, give_up - clock.now_ns()));
       }
     }
+    take_diagnostics();
     const std::int64_t on_wire = frame_end.load();
     if (seen == 0 || on_wire == 0) {  // the command topic is best-effort: a sample can go missing
       ++lost;
@@ -311,7 +381,9 @@ int run(int argc, char** argv) {
                            {"lost", lost},
                            {"setpoint_to_wire", distribution(to_wire)},
                            {"setpoint_to_state", distribution(to_state)},
-                           {"state_age_at_client", distribution(state_age)}};
+                           {"state_age_at_client", distribution(state_age)},
+                           {"state_age_at_publication", published_windows(published_p50, published_p99, published_max)},
+                           {"wire", wire_charges(stamps, sim::default_motor_config(m.spec.model, m.id))}};
   fmt::print("{}\n", out.dump());
   return 0;  // a lost setpoint (best-effort commands) is a measurement, reported as such
 }

@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """Turns scripts/bench's raw measurements into bench/results/REPORT.md and PNG plots."""
 import json
-import re
 import pathlib
+import re
+import statistics
 import sys
 
 import matplotlib
@@ -84,6 +85,26 @@ def ratio(a, b):
     return f"{a / b:.2f}" if b > 0 else "n/a"
 
 
+def repeats(raw, stem, suffix):
+    """The repeats of one measurement (stem_r1.json, stem_r2.json …), or the single stem.json of a --quick
+    or older run."""
+    found = sorted(raw.glob(f"{stem}_r*{suffix}"), key=lambda p: int(p.name[len(stem) + 2:-len(suffix)]))
+    return found or ([raw / f"{stem}{suffix}"] if (raw / f"{stem}{suffix}").exists() else [])
+
+
+def median_cell(values):
+    """The median of the repeats' ratios, with their spread when there are several: '1.05 (0.98–1.20)'."""
+    values = [v for v in values if v is not None]
+    if not values:
+        return "n/a"
+    middle = statistics.median(values)
+    return f"{middle:.2f}" if len(values) == 1 else f"{middle:.2f} ({min(values):.2f}–{max(values):.2f})"
+
+
+def per(a, b):
+    return a / b if b > 0 else None
+
+
 def main(raw_dir, out_dir):
     raw = pathlib.Path(raw_dir)
     out = pathlib.Path(out_dir)
@@ -95,6 +116,11 @@ def main(raw_dir, out_dir):
         f"{machine['date']} (commit {machine['commit']}). Each run lasted {machine['seconds']} s; both the "
         f"daemon's bus threads and cyclictest ran at SCHED_FIFO priority {machine['priority']} "
         "(0: the normal scheduler). Every figure stands next to its floor, measured in the same run.",
+        "",
+        f"Each loop-timing, cost and latency row ran {machine.get('repeats', '1')} time(s), its repeats "
+        "interleaved with the other rows' (cyclictest again before each repeat of the loop rows). A figure is "
+        "the median of its repeats; a ratio is the median of the repeats' own ratios, with their spread "
+        "(lowest–highest) in brackets, and a target is met or missed on that median.",
         "",
     ]
     if "PREEMPT_RT" not in machine["kernel"]:
@@ -116,22 +142,27 @@ def main(raw_dir, out_dir):
         "budget needs (it refuses more on one bus), one bus thread each; with several buses the worst "
         "bus is reported.",
         "",
-        "| rate | motors | buses | robstrided p50 / p99 / max (µs) | cyclictest p50 / p99 / max (µs) | ratio p50 / p99 / max | slots | overruns |",
+        "| rate | motors | buses | robstrided p50 / p99 / max (µs) | cyclictest p50 / p99 / max (µs) | ratio p50 / p99 / max: median (spread) | slots | overruns, each repeat |",
         "|---|---|---|---|---|---|---|---|",
     ]
     timing_plot = []
     timing_rows = []
     for rate in (500, 1000):
-        floor = cyclictest(raw / f"cyclictest_{rate}.txt")
+        floors = [cyclictest(p) for p in repeats(raw, f"cyclictest_{rate}", ".txt")]
         for motors in (1, 4, 8):
-            run = json.loads((raw / f"loop_{rate}_{motors}.json").read_text())
+            runs = [json.loads(p.read_text()) for p in repeats(raw, f"loop_{rate}_{motors}", ".json")]
+            pairs = list(zip(runs, floors))
+            med = {k: statistics.median(r[k] for r in runs) for k in ("p50_us", "p99_us", "max_us")}
+            fmed = {k: statistics.median(f[k] for f in floors) for k in ("p50", "p99", "max")}
+            ratios = {k: [per(r[f"{k}_us"], f[k]) for r, f in pairs] for k in ("p50", "p99", "max")}
             lines.append(
-                f"| {rate} Hz | {motors} | {run['buses']} | {run['p50_us']:.0f} / {run['p99_us']:.0f} / {run['max_us']:.0f} | "
-                f"{floor['p50']:.0f} / {floor['p99']:.0f} / {floor['max']:.0f} | "
-                f"{ratio(run['p50_us'], floor['p50'])} / {ratio(run['p99_us'], floor['p99'])} / "
-                f"{ratio(run['max_us'], floor['max'])} | {run['slots']} | {run['overruns']} |")
-            timing_plot.append((f"{rate} Hz × {motors}", run, floor))
-            timing_rows.append((f"{rate} Hz × {motors}", run, floor))
+                f"| {rate} Hz | {motors} | {runs[0]['buses']} | {med['p50_us']:.0f} / {med['p99_us']:.0f} / "
+                f"{med['max_us']:.0f} | {fmed['p50']:.0f} / {fmed['p99']:.0f} / {fmed['max']:.0f} | "
+                f"{median_cell(ratios['p50'])} / {median_cell(ratios['p99'])} / {median_cell(ratios['max'])} | "
+                f"{runs[0]['slots']} | {', '.join(str(r['overruns']) for r in runs)} |")
+            timing_plot.append((f"{rate} Hz × {motors}", med["p99_us"], fmed["p99"]))
+            timing_rows.append((f"{rate} Hz × {motors}", statistics.median(v for v in ratios["p50"] if v),
+                                statistics.median(v for v in ratios["p99"] if v)))
 
     wake_cpu_us = cyclictest_cpu_per_wakeup_us(raw)
     lines += [
@@ -144,18 +175,21 @@ def main(raw_dir, out_dir):
         "that wakes once per motor-cycle costs about one wake-up per motor (spread); grouped wakes once "
         "per tick for every motor due in it.",
         "",
-        "| motors | schedule | CPU µs per motor-cycle | ÷ one wake-up | period error p50 / p99 (µs) | overruns |",
+        "| motors | schedule | CPU µs per motor-cycle | ÷ one wake-up: median (spread) | period error p50 / p99 (µs) | overruns, each repeat |",
         "|---|---|---|---|---|---|",
     ]
     cost = {}
     for schedule in ("spread", "grouped"):
         for motors in (1, 4, 8):
-            run = json.loads((raw / f"cost_{schedule}_{motors}.json").read_text())
-            cost[(schedule, motors)] = run
+            runs = [json.loads(p.read_text()) for p in repeats(raw, f"cost_{schedule}_{motors}", ".json")]
+            ratios = [per(r["cpu_us_per_motor_cycle"], wake_cpu_us) for r in runs]
+            cost[(schedule, motors)] = statistics.median(v for v in ratios if v is not None)
+            cpu = statistics.median(r["cpu_us_per_motor_cycle"] for r in runs)
             lines.append(
-                f"| {motors} | {schedule} | {run['cpu_us_per_motor_cycle']:.2f} | "
-                f"{ratio(run['cpu_us_per_motor_cycle'], wake_cpu_us)} | {run['p50_us']:.0f} / {run['p99_us']:.0f} | "
-                f"{run['overruns']} |")
+                f"| {motors} | {schedule} | {cpu:.2f} | {median_cell(ratios)} | "
+                f"{statistics.median(r['p50_us'] for r in runs):.0f} / "
+                f"{statistics.median(r['p99_us'] for r in runs):.0f} | "
+                f"{', '.join(str(r['overruns']) for r in runs)} |")
 
     lines += [
         "",
@@ -214,7 +248,7 @@ def main(raw_dir, out_dir):
     ]
     load_points = []
     for motors in (1, 4, 8):
-        run = json.loads((raw / f"loop_1000_{motors}.json").read_text())
+        run = json.loads(repeats(raw, f"loop_1000_{motors}", ".json")[0].read_text())
         frames = (run["frames_sent"] + run["frames_received"]) / run["seconds"] / run["buses"]
         load = frames * FRAME_BITS_NOMINAL / BITRATE
         budget = motors / run["buses"] * 1000 * 2 * FRAME_BITS_WORST / BITRATE
@@ -222,12 +256,31 @@ def main(raw_dir, out_dir):
         lines.append(f"| {motors} | {run['buses']} | {frames:.0f} | {load * 100:.1f} % | {budget * 100:.1f} % |")
 
     rtt = ddsperf_rtt(raw / "ddsperf_ping.txt")
-    wake_p50 = cyclictest(raw / "cyclictest_1000.txt")["p50"]
-    frame_us = FRAME_BITS_NOMINAL * 1e6 / BITRATE
-    # The floor of each path: DDS (one way, or the round trip), the frames on the wire, the
-    # simulated motor's reply latency, and one wake-up of the bus thread.
-    floor_wire = (rtt["p50"] / 2 if rtt else 0) + frame_us + wake_p50
-    floor_state = (rtt["p50"] if rtt else 0) + 2 * frame_us + SIM_REPLY_US + wake_p50
+    wake_p50 = statistics.median(cyclictest(p)["p50"] for p in repeats(raw, "cyclictest_1000", ".txt"))
+    one_way = rtt["p50"] / 2 if rtt else 0
+    serial_us = SERIAL_FRAME_BITS * 1e6 / SERIAL_BAUD
+
+    def wire_parts(run):
+        """The command frame, reply frame and reply latency (µs) the run's wire and motor charged; an
+        older run without them: the nominal frame and the simulator's default latency."""
+        wire = run.get("wire") or {}
+        nominal = FRAME_BITS_NOMINAL * 1e6 / BITRATE
+        return (wire.get("command_frame_us") or nominal, wire.get("reply_frame_us") or nominal,
+                wire.get("reply_latency_us") or SIM_REPLY_US)
+
+    def floors(run, serial=False):
+        """The floors of one run's two paths, from what its wire and motor charged: DDS one way (or the
+        round trip), the timed motor's command frame (and its reply frame and reply latency), one wake-up
+        of the bus thread, and through the adapter one AT frame each way the frame goes."""
+        command, reply, reply_latency = wire_parts(run)
+        adapter = serial_us if serial else 0
+        return {"setpoint_to_wire": one_way + command + wake_p50 + adapter,
+                "setpoint_to_state": 2 * one_way + command + reply + reply_latency + wake_p50 + 2 * adapter}
+
+    below_floor = []
+    example = json.loads(repeats(raw, "latency_1000_setpoint_spread", ".json")[0].read_text())
+    example_command, example_reply, example_latency = wire_parts(example)
+    example_floors = floors(example)
     lines += [
         "",
         "## Latency: client setpoint → CAN frame, and → state",
@@ -239,76 +292,95 @@ def main(raw_dir, out_dir):
         "real clock), and until the client takes the first state sample that shows it applied and "
         "holds the motor's reply to that frame. The serial-adapter rows put a SerialPort on a pty between "
         "the bus loop and the simulated wire, the other end speaking RobStride's adapter framing: its floor "
-        "adds one AT frame at 921600 baud (170 bits, 184 µs) each way the frame goes.",
+        f"adds one AT frame at 921600 baud (170 bits, {serial_us:.0f} µs) each way the frame goes.",
         "",
-        f"The floors, from this run: setpoint → frame = half ddsperf's round trip ({(rtt['p50'] if rtt else 0) / 2:.0f} µs) "
-        f"+ one frame ({frame_us:.0f} µs) + one wake-up (cyclictest p50, {wake_p50:.0f} µs) = **{floor_wire:.0f} µs**; "
-        f"setpoint → state = the round trip ({rtt['p50'] if rtt else 0:.0f} µs) + two frames + the simulated motor's "
-        f"reply latency ({SIM_REPLY_US} µs) + one wake-up = **{floor_state:.0f} µs**. With `trigger: clock` a "
-        "setpoint also waits for its motor's slot, half a period on average, which no transport removes; "
-        "`trigger: setpoint` sends it when it arrives.",
+        "Each row's floor is what that run's simulated wire and motor charged (the latency bench reports "
+        "the timed motor's shortest command and reply frames, stuff bits included, and the motor's reply "
+        "latency), plus DDS and one wake-up. For the 1000 Hz setpoint-triggered run: setpoint → frame = "
+        f"half ddsperf's round trip ({one_way:.0f} µs) + the command frame "
+        f"({example_command:.0f} µs) + one wake-up (cyclictest p50, {wake_p50:.0f} µs) "
+        f"= **{example_floors['setpoint_to_wire']:.0f} µs**; setpoint → state = the round trip + the command "
+        f"and reply frames ({example_reply:.0f} µs) + the motor's reply latency "
+        f"({example_latency:.0f} µs) + one wake-up = "
+        f"**{example_floors['setpoint_to_state']:.0f} µs**. No figure may be below its floor: `bench/report.py` "
+        "fails when one is. With `trigger: clock` a setpoint also waits for its motor's slot, half a period "
+        "on average, which no transport removes; `trigger: setpoint` sends it when it arrives.",
         "",
-        "| motor rate | trigger / schedule | path | samples | p50 / p90 / p99 / max (µs) | ÷ floor p50 / p99 |",
-        "|---|---|---|---|---|---|",
+        "| motor rate | trigger / schedule | path | samples | p50 / p90 / p99 / max (µs), median | floor (µs) | "
+        "÷ floor p50: median (spread) | ÷ floor p99 |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     cdf = []
     latency = {}
+
+    def latency_rows(rate, label_of, runs, serial, where):
+        ratios = {}
+        for key, label in (("setpoint_to_wire", "setpoint → frame"), ("setpoint_to_state", "setpoint → state")):
+            measured = [(r[key], floors(r, serial)[key]) for r in runs if r[key] is not None]
+            if not measured:
+                continue
+            for k, (d, floor) in enumerate(measured, start=1):
+                if d["p50_us"] < floor:
+                    below_floor.append(f"{where} {label}, repeat {k}: p50 {d['p50_us']:.0f} µs is below its "
+                                       f"floor of {floor:.0f} µs")
+            med = {q: statistics.median(d[q] for d, _ in measured) for q in ("p50_us", "p90_us", "p99_us", "max_us")}
+            floor = statistics.median(f for _, f in measured)
+            ratios[key] = [per(d["p50_us"], f) for d, f in measured]
+            lines.append(
+                f"| {rate} Hz | {label_of} | {label}{', serial adapter' if serial else ''} | "
+                f"{sum(d['count'] for d, _ in measured)} (lost {sum(r['lost'] for r in runs)}) | "
+                f"{med['p50_us']:.0f} / {med['p90_us']:.0f} / {med['p99_us']:.0f} / {med['max_us']:.0f} | "
+                f"{floor:.0f} | {median_cell(ratios[key])} | "
+                f"{median_cell([per(d['p99_us'], f) for d, f in measured])} |")
+        return ratios
+
     for rate in (100, 500, 1000):
         for trigger, schedule in (("clock", "spread"), ("clock", "grouped"), ("setpoint", "spread")):
-            run = json.loads((raw / f"latency_{rate}_{trigger}_{schedule}.json").read_text())
-            latency[(rate, trigger, schedule)] = run
-            for key, label, floor in (("setpoint_to_wire", "setpoint → frame", floor_wire),
-                                      ("setpoint_to_state", "setpoint → state", floor_state)):
-                d = run[key]
-                if d is None:
-                    continue
-                lines.append(
-                    f"| {rate} Hz | {trigger} / {schedule} | {label} | {d['count']} (lost {run['lost']}) | "
-                    f"{d['p50_us']:.0f} / {d['p90_us']:.0f} / {d['p99_us']:.0f} / {d['max_us']:.0f} | "
-                    f"{ratio(d['p50_us'], floor)} / {ratio(d['p99_us'], floor)} |")
-                if rate == 1000 and schedule == "spread":
-                    cdf.append((f"{rate} Hz {trigger}: {label}", sorted(d["samples_us"])))
-    # Through RobStride's USB-CAN adapter: each frame also crosses a 921600-baud serial link (17 bytes
-    # of 10 bits, 184 µs) and the pty, each way; the floor adds one crossing out and one back.
-    serial_us = SERIAL_FRAME_BITS * 1e6 / SERIAL_BAUD
+            runs = [json.loads(p.read_text()) for p in repeats(raw, f"latency_{rate}_{trigger}_{schedule}", ".json")]
+            ratios = latency_rows(rate, f"{trigger} / {schedule}", runs, False, f"{rate} Hz {trigger}/{schedule}")
+            ages = [r["state_age_at_client"] for r in runs if r.get("state_age_at_client")]
+            published = [r["state_age_at_publication"] for r in runs if r.get("state_age_at_publication")]
+            latency[(rate, trigger, schedule)] = {"ratios": ratios, "ages": ages, "published": published}
+            for key, label in (("setpoint_to_wire", "setpoint → frame"), ("setpoint_to_state", "setpoint → state")):
+                if rate == 1000 and schedule == "spread" and runs[0][key]:
+                    cdf.append((f"{rate} Hz {trigger}: {label}", sorted(runs[0][key]["samples_us"])))
     for rate in (100, 500, 1000):
-        path = raw / f"latency_{rate}_serial.json"
-        if not path.exists():
-            continue
-        run = json.loads(path.read_text())
-        for key, label, floor in (("setpoint_to_wire", "setpoint → frame, serial adapter", floor_wire + serial_us),
-                                  ("setpoint_to_state", "setpoint → state, serial adapter", floor_state + 2 * serial_us)):
-            d = run[key]
-            if d is None:
-                continue
-            lines.append(
-                f"| {rate} Hz | clock / spread | {label} | {d['count']} (lost {run['lost']}) | "
-                f"{d['p50_us']:.0f} / {d['p90_us']:.0f} / {d['p99_us']:.0f} / {d['max_us']:.0f} | "
-                f"{ratio(d['p50_us'], floor)} / {ratio(d['p99_us'], floor)} |")
+        runs = [json.loads(p.read_text()) for p in repeats(raw, f"latency_{rate}_serial", ".json")]
+        if runs:
+            latency_rows(rate, "clock / spread", runs, True, f"{rate} Hz serial adapter")
     if rtt:
         lines.append(f"| — | — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
-                     f"{rtt['p99']:.0f} / {rtt['max']:.0f} | — |")
+                     f"{rtt['p99']:.0f} / {rtt['max']:.0f} | — | — | — |")
 
     lines += [
         "",
         "### State age",
         "",
         "From the newest reply in a state sample to the client holding that sample (the sample's "
-        "`newest_feedback_ns` against the client's clock, one host): the age at publication plus DDS's "
-        "one-way delivery, so an upper bound of the former. The bench sets `state_rate_hz` to motors × "
+        "`newest_feedback_ns` against the client's clock, one host; the client waits on a waitset): the age "
+        "at publication plus DDS's one-way delivery. The age at publication alone is the daemon's own "
+        "figure (`BusDiagnostics_.state_age_*`: from the newest reply to the write of the sample), the "
+        "median over its 100 ms windows. The bench sets `state_rate_hz` to motors × "
         "rate, one sample per completed cycle: on a spread bus each motor's reply completes a cycle of "
         "its own, and the default cap (the fastest motor's rate) holds every other one back up to half "
         "a period; grouped, one cycle per tick fits the default.",
         "",
-        "| motor rate | trigger / schedule | samples | p50 / p99 / max (µs) | ÷ half the ddsperf round trip p50 |",
-        "|---|---|---|---|---|",
+        "| motor rate | trigger / schedule | samples | at the client p50 / p99 / max (µs), median | ÷ half the ddsperf "
+        "round trip p50 | at publication p50 / p99 / max (µs), the daemon's diagnostics |",
+        "|---|---|---|---|---|---|",
     ]
-    for (rate, trigger, schedule), run in latency.items():
-        d = run.get("state_age_at_client")
-        if d is None:
+    for (rate, trigger, schedule), found in latency.items():
+        ages = found["ages"]
+        if not ages:
             continue
-        lines.append(f"| {rate} Hz | {trigger} / {schedule} | {d['count']} | {d['p50_us']:.0f} / {d['p99_us']:.0f} / "
-                     f"{d['max_us']:.0f} | {ratio(d['p50_us'], rtt['p50'] / 2) if rtt else 'n/a'} |")
+        med = {q: statistics.median(d[q] for d in ages) for q in ("p50_us", "p99_us", "max_us")}
+        published = found["published"]
+        at_publication = "—" if not published else (
+            f"{statistics.median(d['p50_us'] for d in published):.0f} / "
+            f"{statistics.median(d['p99_us'] for d in published):.0f} / {max(d['max_us'] for d in published):.0f}")
+        lines.append(f"| {rate} Hz | {trigger} / {schedule} | {sum(d['count'] for d in ages)} | {med['p50_us']:.0f} / "
+                     f"{med['p99_us']:.0f} / {med['max_us']:.0f} | "
+                     f"{median_cell([per(d['p50_us'], one_way) for d in ages])} | {at_publication} |")
 
     lines += [
         "",
@@ -322,18 +394,17 @@ def main(raw_dir, out_dir):
         "| protection | samples | setpoint → state p50 / p90 / p99 / max (µs) | ÷ unsecured p50 / p99 |",
         "|---|---|---|---|",
     ]
-    clear = json.loads((raw / "latency_1000_none.json").read_text())["setpoint_to_state"]
+    clear = [json.loads(p.read_text())["setpoint_to_state"] for p in repeats(raw, "latency_1000_none", ".json")]
     for protection in ("none", "sign", "encrypt"):
-        path = raw / f"latency_1000_{protection}.json"
-        if not path.exists():
+        runs = [json.loads(p.read_text()) for p in repeats(raw, f"latency_1000_{protection}", ".json")]
+        pairs = [(r["setpoint_to_state"], c) for r, c in zip(runs, clear) if r["setpoint_to_state"] and c]
+        if not pairs:
             continue
-        run = json.loads(path.read_text())
-        d = run["setpoint_to_state"]
-        if d is None or clear is None:
-            continue
-        lines.append(f"| {protection} | {d['count']} (lost {run['lost']}) | {d['p50_us']:.0f} / {d['p90_us']:.0f} / "
-                     f"{d['p99_us']:.0f} / {d['max_us']:.0f} | {ratio(d['p50_us'], clear['p50_us'])} / "
-                     f"{ratio(d['p99_us'], clear['p99_us'])} |")
+        med = {q: statistics.median(d[q] for d, _ in pairs) for q in ("p50_us", "p90_us", "p99_us", "max_us")}
+        lines.append(f"| {protection} | {sum(d['count'] for d, _ in pairs)} (lost {sum(r['lost'] for r in runs)}) | "
+                     f"{med['p50_us']:.0f} / {med['p90_us']:.0f} / {med['p99_us']:.0f} / {med['max_us']:.0f} | "
+                     f"{median_cell([per(d['p50_us'], c['p50_us']) for d, c in pairs])} / "
+                     f"{median_cell([per(d['p99_us'], c['p99_us']) for d, c in pairs])} |")
 
     capacity = [json.loads(line) for name in ("capacity.json", "capacity_mit.json") if (raw / name).exists()
                 for line in (raw / name).read_text().splitlines() if line.strip()]
@@ -359,7 +430,7 @@ def main(raw_dir, out_dir):
                      f"{c['bits_per_cycle']:.0f} | {c['theoretical_cycles_per_s']:.0f} | "
                      f"{ratio(c['sustained_cycles_per_s'], c['theoretical_cycles_per_s'])} |")
 
-    lines[intro_end:intro_end] = targets(timing_rows, latency, floor_wire, floor_state, cost, wake_cpu_us, memory)
+    lines[intro_end:intro_end] = targets(timing_rows, latency, cost, memory, below_floor)
     lines += ["", "## Plots", "", "![period error](period_error.png)", "",
               "![cyclictest histogram](cyclictest_histogram.png)", "", "![bus load](bus_load.png)", "",
               "![latency CDF](latency_cdf.png)", ""]
@@ -368,8 +439,8 @@ def main(raw_dir, out_dir):
     labels = [t[0] for t in timing_plot]
     x = range(len(labels))
     fig, ax = plt.subplots(figsize=(9, 4))
-    ax.bar([i - 0.2 for i in x], [t[1]["p99_us"] for t in timing_plot], width=0.4, label="robstrided p99")
-    ax.bar([i + 0.2 for i in x], [t[2]["p99"] for t in timing_plot], width=0.4, label="cyclictest p99")
+    ax.bar([i - 0.2 for i in x], [t[1] for t in timing_plot], width=0.4, label="robstrided p99 (median)")
+    ax.bar([i + 0.2 for i in x], [t[2] for t in timing_plot], width=0.4, label="cyclictest p99 (median)")
     ax.set_xticks(list(x), labels)
     ax.set_ylabel("µs late")
     ax.set_title("Period error p99: robstrided bus loop vs cyclictest")
@@ -379,7 +450,7 @@ def main(raw_dir, out_dir):
 
     fig, ax = plt.subplots(figsize=(9, 4))
     for rate in (500, 1000):
-        hist = cyclictest(raw / f"cyclictest_{rate}.txt")["histogram"]
+        hist = cyclictest(repeats(raw, f"cyclictest_{rate}", ".txt")[0])["histogram"]
         keys = [k for k in sorted(hist) if hist[k] > 0]
         ax.semilogy(keys, [hist[k] for k in keys], label=f"cyclictest {rate} Hz")
     ax.set_xlabel("wake-up lateness (µs)")
@@ -401,35 +472,41 @@ def main(raw_dir, out_dir):
     fig.savefig(out / "bus_load.png", dpi=100)
 
     plot_cdf(cdf, rtt, out / "latency_cdf.png")
+    if below_floor:
+        for problem in below_floor:
+            print(f"bench/report.py: {problem}: the measurement or the floor is wrong", file=sys.stderr)
+        sys.exit(1)
 
 
-def targets(timing_rows, latency, floor_wire, floor_state, cost, wake_cpu_us, memory):
-    """The summary at the top: each of the control path's targets, what this run measured, met or not."""
+def targets(timing_rows, latency, cost, memory, below_floor):
+    """The summary at the top: each of the control path's targets, the median of its repeats, met or not."""
 
     def verdict(ok):
         return "met" if ok else "**missed**"
 
     rows = []
-    worst_p99 = max(timing_rows, key=lambda t: t[1]["p99_us"] / max(t[2]["p99"], 1))
-    p99_ratio = worst_p99[1]["p99_us"] / max(worst_p99[2]["p99"], 1)
-    rows.append(("period error p99 ≤ 1.3 × cyclictest's p99", f"worst {p99_ratio:.2f} ({worst_p99[0]})",
-                 verdict(p99_ratio <= 1.3)))
-    worst_p50 = max(timing_rows, key=lambda t: t[1]["p50_us"] / max(t[2]["p50"], 1))
-    p50_ratio = worst_p50[1]["p50_us"] / max(worst_p50[2]["p50"], 1)
-    rows.append(("period error p50 no worse than cyclictest's", f"worst {p50_ratio:.2f} ({worst_p50[0]})",
-                 verdict(p50_ratio <= 1.0)))
-    triggered = [(rate, run) for (rate, trigger, _), run in latency.items() if trigger == "setpoint"]
-    for key, floor, label in (("setpoint_to_wire", floor_wire, "frame"), ("setpoint_to_state", floor_state, "state")):
-        ratios = [(run[key]["p50_us"] / floor, rate) for rate, run in triggered if run[key]]
+    worst_p99 = max(timing_rows, key=lambda t: t[2])
+    rows.append(("period error p99 ≤ 1.3 × cyclictest's p99, every row", f"worst {worst_p99[2]:.2f} ({worst_p99[0]})",
+                 verdict(worst_p99[2] <= 1.3)))
+    worst_p50 = max(timing_rows, key=lambda t: t[1])
+    rows.append(("period error p50 ≤ 1.0 × cyclictest's p50, every row", f"worst {worst_p50[1]:.2f} ({worst_p50[0]})",
+                 verdict(worst_p50[1] <= 1.0)))
+    for key, label in (("setpoint_to_wire", "frame"), ("setpoint_to_state", "state")):
+        ratios = [(statistics.median(v for v in found["ratios"][key] if v), rate)
+                  for (rate, trigger, _), found in latency.items() if trigger == "setpoint" and found["ratios"].get(key)]
         if ratios:
             worst = max(ratios)
-            rows.append((f"setpoint trigger: setpoint → {label} p50 ≤ 1.5 × its floor at every rate",
-                         f"worst {worst[0]:.2f} at {worst[1]} Hz (floor {floor:.0f} µs)", verdict(worst[0] <= 1.5)))
-    ages = [run["state_age_at_client"]["p50_us"] for run in latency.values() if run.get("state_age_at_client")]
+            rows.append((f"setpoint trigger: setpoint → {label} p50 ≤ 1.2 × its floor at every rate",
+                         f"worst {worst[0]:.2f} at {worst[1]} Hz", verdict(worst[0] <= 1.2)))
+    rows.append(("no latency figure below its floor", f"{len(below_floor)} below" if below_floor else "none below",
+                 verdict(not below_floor)))
+    ages = [(statistics.median(d["p50_us"] for d in found["ages"]), f"{rate} Hz {trigger}/{schedule}")
+            for (rate, trigger, schedule), found in latency.items() if found["ages"]]
     if ages:
-        rows.append(("state age p50 ≤ 100 µs", f"worst {max(ages):.0f} µs (at the client: an upper bound)",
-                     verdict(max(ages) <= 100)))
-    grouped = cost[("grouped", 8)]["cpu_us_per_motor_cycle"] / wake_cpu_us
+        worst_age = max(ages)
+        rows.append(("state age p50 ≤ 100 µs", f"worst {worst_age[0]:.0f} µs ({worst_age[1]}; at the client: an upper "
+                     "bound)", verdict(worst_age[0] <= 100)))
+    grouped = cost[("grouped", 8)]
     rows.append(("grouped CPU per motor-cycle ≤ 0.3 × one wake-up at 8 motors", f"{grouped:.2f}",
                  verdict(grouped <= 0.3)))
     rss = memory[(4, 8)] / 1024

@@ -59,3 +59,27 @@ TEST_CASE("a silent motor does not hold the cycle: it completes at that motor's 
   CHECK(r.status(1).missed_replies > 0);
   CHECK(r.status(0).missed_replies == 0);
 }
+
+TEST_CASE("on a spread bus whose round trip outlasts its slot spacing, each reply completes a cycle at once") {
+  // Two motors at 1 kHz, spread 500 µs apart; a command, the motor's 250 µs and its reply take
+  // about 530 µs, so the other motor's slot always comes before the reply.
+  rig::Rig r({rig::motor("hip", 1, protocol::Model::rs00, 1000), rig::motor("knee", 2, protocol::Model::rs03, 1000)});
+  REQUIRE(r.ready());
+  cycle_completed(*r.outbox);
+  int completions = 0;
+  std::int64_t oldest_newest_reply = 0;  // the largest age, at a completion, of the newest reply
+  for (int i = 0; i < 4000; ++i) {       // 200 ms in 50 µs steps: 400 slots
+    r.run(50'000);
+    if (!cycle_completed(*r.outbox)) {
+      continue;
+    }
+    ++completions;
+    const core::BusSnapshot& s = r.snapshot();
+    const std::int64_t newest = std::max(s.motors[0].feedback_ns, s.motors[1].feedback_ns);
+    oldest_newest_reply = std::max(oldest_newest_reply, r.now - newest);
+  }
+  CHECK(completions >= 390);
+  CHECK(oldest_newest_reply <= 100'000);  // two 50 µs steps: the reply's own and the next
+  CHECK(r.status(0).missed_replies == 0);
+  CHECK(r.status(1).missed_replies == 0);
+}

@@ -135,10 +135,7 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   receive(now_ns);
   take_port_events();
   admin_->step(now_ns);
-  bool cycle_done = cycle_members_ != 0 && !awaited_in_cycle();
-  if (cycle_done) {
-    cycle_members_ = 0;
-  }
+  bool cycle_done = close_cycles([this](std::uint64_t members) { return !awaited(members); });
   std::uint64_t due = 0;
   schedule_.take_due(now_ns, [this, now_ns, &due](std::size_t motor, std::int64_t lateness) {
     count_lateness(lateness);
@@ -146,11 +143,18 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
     due |= std::uint64_t{1} << motor;
   });
   const std::int64_t next_triggered = send_triggered(now_ns, due);
-  if ((cycle_members_ & due) != 0) {
-    cycle_done = true;  // a member's own next slot came first: its missing reply counts as missed
-    cycle_members_ = due;
-  } else {
-    cycle_members_ |= due;  // slots close together make one cycle, published once
+  // A member's own next slot came first: its missing reply counts as missed.
+  cycle_done = close_cycles([due](std::uint64_t members) { return (members & due) != 0; }) || cycle_done;
+  if (due != 0) {
+    // The slots of one step make one cycle, published once. A later slot opens a cycle of its
+    // own even while an earlier one still waits: merged, the earlier cycle would wait for the
+    // later slot's reply, and a spread bus whose round trip outlasts its slot spacing would
+    // publish each reply only at the next slot.
+    if (open_cycle_count_ < open_cycles_.size()) {
+      open_cycles_[open_cycle_count_++] = due;
+    } else {
+      open_cycles_.back() |= due;  // cannot happen (cycles are disjoint); bounded all the same
+    }
   }
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     drain_events(i);
@@ -181,9 +185,9 @@ std::int64_t BusLoop::send_triggered(std::int64_t now_ns, std::uint64_t& sent) n
   return next;
 }
 
-bool BusLoop::awaited_in_cycle() const noexcept {
+bool BusLoop::awaited(std::uint64_t members) const noexcept {
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if ((cycle_members_ & (std::uint64_t{1} << i)) != 0 && channels_[i].awaiting_reply()) {
+    if ((members & (std::uint64_t{1} << i)) != 0 && channels_[i].awaiting_reply()) {
       return true;
     }
   }

@@ -151,7 +151,22 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
                protocol::Protocol spoken) noexcept;
   [[nodiscard]] bool addressed_to_us(const protocol::CanFrame& frame) const noexcept;
   void drain_events(std::size_t motor) noexcept;
-  [[nodiscard]] bool awaited_in_cycle() const noexcept;
+  // Whether any of `members` still awaits its reply.
+  [[nodiscard]] bool awaited(std::uint64_t members) const noexcept;
+  // Closes every open cycle `done` says is complete; whether one was.
+  template <typename Done>
+  bool close_cycles(Done done) noexcept {
+    bool closed = false;
+    for (std::size_t c = 0; c < open_cycle_count_;) {
+      if (done(open_cycles_[c])) {
+        open_cycles_[c] = open_cycles_[--open_cycle_count_];
+        closed = true;
+      } else {
+        ++c;
+      }
+    }
+    return closed;
+  }
   void publish(std::int64_t now_ns) noexcept;
 
   BusSettings settings_;
@@ -173,8 +188,11 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   bool inbox_taken_ = false;
   bool outbox_taken_ = false;
   std::uint64_t setpoint_triggered_ = 0;  // bit per motor with trigger setpoint
-  // The motors whose slot frames went out in the open cycle (bit per motor); 0: no cycle open.
-  std::uint64_t cycle_members_ = 0;
+  // The open cycles: each the motors whose slot frames went out in one step (bit per motor). A
+  // motor is in one at most (its next slot closes the one it is in), so there are never more
+  // than motors.
+  std::array<std::uint64_t, kMaxMotorsPerBus> open_cycles_{};
+  std::size_t open_cycle_count_ = 0;
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
   std::array<protocol::mit::BridgeState, kMaxMotorsPerBus> bridges_{};

@@ -47,8 +47,9 @@ TEST_CASE("state goes out when a cycle completes, at most state_rate_hz (a cap, 
   REQUIRE(eventually([&] { return daemon.bridge->stats().state_samples >= before + 50; }));
   const std::uint64_t after = daemon.bridge->stats().state_samples;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // A late publisher only publishes less; the bucket lets two through at once.
-  CHECK(static_cast<double>(after - before) <= 100.0 * seconds + 2.0);
+  // A late publisher only publishes less; the bucket lets two through at once, and its credit
+  // accrues 5 % faster than time (so that a delay once is caught up).
+  CHECK(static_cast<double>(after - before) <= 105.0 * seconds + 2.0);
 }
 
 TEST_CASE("a state sample says when its newest reply came and when each motor's next frame is due") {

@@ -79,7 +79,8 @@ void Publisher::run() {
 void Publisher::wait(std::int64_t next_diagnostics_ns) {
   std::int64_t deadline = next_diagnostics_ns;
   for (std::size_t b = 0; b < outboxes_.size(); ++b) {
-    const std::int64_t credit_due = credit_time_ns_[b] + std::max<std::int64_t>(0, state_cap_ns_ - state_credit_ns_[b]);
+    const std::int64_t short_ns = std::max<std::int64_t>(0, state_cap_ns_ - state_credit_ns_[b]);
+    const std::int64_t credit_due = credit_time_ns_[b] + short_ns * kCatchUp / (kCatchUp + 1);
     deadline = std::min(deadline, cycle_pending_[b] ? credit_due : last_state_ns_[b] + state_quiet_ns_);
   }
   for (pollfd& fd : fds_) {
@@ -244,12 +245,17 @@ void Publisher::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flu
       }
     }
     take_results(b, now_ns);
-    state_credit_ns_[b] = std::min(2 * state_cap_ns_, state_credit_ns_[b] + (now_ns - credit_time_ns_[b]));
+    const std::int64_t elapsed_ns = now_ns - credit_time_ns_[b];
+    state_credit_ns_[b] = std::min(2 * state_cap_ns_, state_credit_ns_[b] + elapsed_ns + elapsed_ns / kCatchUp);
     credit_time_ns_[b] = now_ns;
     const bool state_due = flush || (cycle_pending_[b] && state_credit_ns_[b] >= state_cap_ns_) ||
                            now_ns >= last_state_ns_[b] + state_quiet_ns_;
     // Only a fresh snapshot is published: a stalled bus thread must look stalled to every client.
-    if ((state_due || diagnostics_due) && outbox.take_snapshot()) {
+    // Diagnostics read the newest snapshot taken (at most the quiet interval old) and take one of
+    // their own only before the first: a state sample taken for them would spend the credit of the
+    // next completed cycle, which then waited for credit, up to a period, on a bus whose cycles
+    // come at the cap.
+    if ((state_due || (diagnostics_due && last_state_ns_[b] == 0)) && outbox.take_snapshot()) {
       publish_state(b, now_ns);
     }
     if (diagnostics_due) {

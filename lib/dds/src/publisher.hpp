@@ -100,7 +100,11 @@ class Publisher {
   const std::int64_t diagnostics_period_ns_;
   // state_rate_hz as a cap: a token bucket per bus, in ns of credit, one sample costing
   // state_cap_ns_ (1 / state_rate_hz), holding two so that a cycle a little early is not
-  // pushed to a grid of the publisher's own.
+  // pushed to a grid of the publisher's own. Credit accrues 1/kCatchUp faster than time: cycles
+  // that come at the cap (a grouped bus at its motors' rate) would otherwise refill it no faster
+  // than they spend it, and a delay once (a host stall, a burst after it) would hold every
+  // later cycle back by as much, for good.
+  static constexpr std::int64_t kCatchUp = 20;
   const std::int64_t state_cap_ns_;
   const std::int64_t state_quiet_ns_;  // half the state deadline: published then even without a cycle
   std::vector<std::uint64_t> state_sequence_;

@@ -20,6 +20,12 @@ SERIAL_BAUD = 921_600
 SERIAL_FRAME_BITS = 17 * 10  # an AT frame (AT, 4 id bytes, DLC, 8 data bytes, CR LF) at 8N1
 # The simulated motor answers this long after a command's frame ends (sim::MotorConfig).
 SIM_REPLY_US = 250
+# The threads a setpoint wakes on its way, in the latency bench's one process. To the frame: the bus
+# thread (the setpoint's wake signal) and the simulated bus's (the frame in its port). To the state,
+# also: the simulated bus's at the reply's end, the bus thread's (the reply in its port) and the DDS
+# publisher's (the completed cycle). DDS's own wake-ups are in ddsperf's round trip.
+WAKES_TO_FRAME = 2
+WAKES_TO_STATE = 5
 
 
 def cyclictest(path):
@@ -256,7 +262,8 @@ def main(raw_dir, out_dir):
         lines.append(f"| {motors} | {run['buses']} | {frames:.0f} | {load * 100:.1f} % | {budget * 100:.1f} % |")
 
     rtt = ddsperf_rtt(raw / "ddsperf_ping.txt")
-    wake_p50 = statistics.median(cyclictest(p)["p50"] for p in repeats(raw, "cyclictest_1000", ".txt"))
+    # The least one wake-up of a thread costs on this machine: cyclictest's min at 1 kHz.
+    wake_min = min(cyclictest(p)["min"] for p in repeats(raw, "cyclictest_1000", ".txt"))
     one_way = rtt["p50"] / 2 if rtt else 0
     serial_us = SERIAL_FRAME_BITS * 1e6 / SERIAL_BAUD
 
@@ -270,12 +277,14 @@ def main(raw_dir, out_dir):
 
     def floors(run, serial=False):
         """The floors of one run's two paths, from what its wire and motor charged: DDS one way (or the
-        round trip), the timed motor's command frame (and its reply frame and reply latency), one wake-up
-        of the bus thread, and through the adapter one AT frame each way the frame goes."""
+        round trip), the timed motor's command frame (and its reply frame and reply latency), the threads
+        the path wakes (WAKES_TO_FRAME, WAKES_TO_STATE) at the least a wake-up costs here, and through the
+        adapter one AT frame each way the frame goes."""
         command, reply, reply_latency = wire_parts(run)
         adapter = serial_us if serial else 0
-        return {"setpoint_to_wire": one_way + command + wake_p50 + adapter,
-                "setpoint_to_state": 2 * one_way + command + reply + reply_latency + wake_p50 + 2 * adapter}
+        return {"setpoint_to_wire": one_way + command + WAKES_TO_FRAME * wake_min + adapter,
+                "setpoint_to_state": 2 * one_way + command + reply + reply_latency + WAKES_TO_STATE * wake_min
+                + 2 * adapter}
 
     below_floor = []
     example = json.loads(repeats(raw, "latency_1000_setpoint_spread", ".json")[0].read_text())
@@ -296,14 +305,17 @@ def main(raw_dir, out_dir):
         "",
         "Each row's floor is what that run's simulated wire and motor charged (the latency bench reports "
         "the timed motor's shortest command and reply frames, stuff bits included, and the motor's reply "
-        "latency), plus DDS and one wake-up. For the 1000 Hz setpoint-triggered run: setpoint → frame = "
-        f"half ddsperf's round trip ({one_way:.0f} µs) + the command frame "
-        f"({example_command:.0f} µs) + one wake-up (cyclictest p50, {wake_p50:.0f} µs) "
+        "latency), plus DDS and the threads the path wakes, each at the least a wake-up costs on this "
+        f"machine (cyclictest's min at 1 kHz, {wake_min:.0f} µs). To the frame a setpoint wakes "
+        f"{WAKES_TO_FRAME} threads: the bus thread, and the simulated bus's, which starts the frame when it "
+        f"takes it (a CAN controller would start it at once). To the state it wakes {WAKES_TO_STATE}: also "
+        "the simulated bus's at the reply's end, the bus thread's for the reply and the DDS publisher's. "
+        "For the 1000 Hz setpoint-triggered run: setpoint → frame = half ddsperf's round trip "
+        f"({one_way:.0f} µs) + the command frame ({example_command:.0f} µs) + {WAKES_TO_FRAME} wake-ups "
         f"= **{example_floors['setpoint_to_wire']:.0f} µs**; setpoint → state = the round trip + the command "
-        f"and reply frames ({example_reply:.0f} µs) + the motor's reply latency "
-        f"({example_latency:.0f} µs) + one wake-up = "
-        f"**{example_floors['setpoint_to_state']:.0f} µs**. No figure may be below its floor: `bench/report.py` "
-        "fails when one is. With `trigger: clock` a setpoint also waits for its motor's slot, half a period "
+        f"and reply frames ({example_reply:.0f} µs) + the motor's reply latency ({example_latency:.0f} µs) "
+        f"+ {WAKES_TO_STATE} wake-ups = **{example_floors['setpoint_to_state']:.0f} µs**. No figure may be "
+        "below its floor: `bench/report.py` fails when one is. With `trigger: clock` a setpoint also waits for its motor's slot, half a period "
         "on average, which no transport removes; `trigger: setpoint` sends it when it arrives.",
         "",
         "| motor rate | trigger / schedule | path | samples | p50 / p90 / p99 / max (µs), median | floor (µs) | "

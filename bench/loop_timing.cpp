@@ -140,6 +140,7 @@ int run(int argc, char** argv) {
   std::uint64_t sent = 0;
   std::uint64_t received = 0;
   std::uint64_t queue_full = 0;
+  std::uint64_t steps = 0;
   for (auto& bus : all) {
     if (!bus->thread) {
       bus->sim.stop();
@@ -158,6 +159,7 @@ int run(int argc, char** argv) {
     sent += stats.frames_sent;
     received += stats.frames_received;
     queue_full += stats.send_queue_full;
+    steps += stats.steps;
   }
   const auto cycles = static_cast<double>(slots);
   // Percentiles are each bus's own; over several buses the worst bus is reported.
@@ -177,6 +179,7 @@ int run(int argc, char** argv) {
                      {"frames_sent", sent},
                      {"frames_received", received},
                      {"send_queue_full", queue_full},
+                     {"steps", steps},
                      {"cpu_us_per_motor_cycle", cycles > 0 ? static_cast<double>(cpu_ns) / 1000.0 / cycles : 0.0},
                      {"max_rss_kb", max_rss_kb()},
                      {"baseline_rss_kb", baseline_rss_kb},

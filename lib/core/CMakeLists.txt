@@ -23,6 +23,7 @@ add_library(robstride_core
   src/param_audit.cpp
   src/param_policy.cpp
   src/position_watch.cpp
+  src/reply_gather.cpp
   src/realtime.cpp
   src/scan_run.cpp
   src/schedule.cpp

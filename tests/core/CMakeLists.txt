@@ -25,6 +25,7 @@ robstride_add_test_binary(core_tests LABEL threads
     safety_envelope_test.cpp
     set_id_spoof_test.cpp
     realtime_test.cpp
+    reply_gather_test.cpp
     schedule_test.cpp
     trigger_test.cpp
   LIBS robstride::core robstride::sim)

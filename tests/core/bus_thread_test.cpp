@@ -85,26 +85,31 @@ TEST_CASE("the bus thread takes each reply when it arrives, not at the motor's n
   CHECK(steps >= frames + frames / 2);
 }
 
-TEST_CASE("a request and an e-stop raise the bus thread's wake signal, and its next step lowers it") {
+TEST_CASE("an e-stop and a request raise the bus thread's wake signal, and its wait lowers it") {
   const auto raised = [](const core::BusLoop& loop) {
     pollfd fd{loop.wake_signal().fd(), POLLIN, 0};
     return ::poll(&fd, 1, 0) == 1;
   };
   LiveBus live(10.0);
-  live.thread->request_shutdown();
-  live.thread->join();  // the loop is this thread's now
-  core::BusLoop& loop = *live.loop;
-  loop.step(live.clock.now_ns());
-  CHECK_FALSE(raised(loop));
-  loop.request_estop(true);
-  CHECK(raised(loop));
-  loop.step(live.clock.now_ns());
-  CHECK_FALSE(raised(loop));
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].configured; });
+  live.loop->request_estop(true);
+  // The wait that saw the raise lowered it before the step that applied the e-stop: a signal left
+  // raised would keep every later wait from sleeping.
+  live.wait_for([](const core::BusSnapshot& s) { return s.motors[0].lifecycle == core::Lifecycle::estop; });
+  CHECK_FALSE(raised(*live.loop));
   core::AdminRequest read;
   read.op = core::AdminOp::read_param;
   read.param = 0x7019;
-  CHECK(live.inbox->submit(read));
-  CHECK(raised(loop));
+  read.tag = 7;
+  REQUIRE(live.inbox->submit(read));
+  core::AdminResult result;
+  for (int i = 0; i < 60'000 && !(live.outbox->take_result(result) && result.tag == 7 &&
+                                  result.status != core::AdminStatus::progress);
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  REQUIRE(result.tag == 7);
+  CHECK_FALSE(raised(*live.loop));
 }
 
 namespace {

@@ -83,3 +83,53 @@ TEST_CASE("on a spread bus whose round trip outlasts its slot spacing, each repl
   CHECK(r.status(0).missed_replies == 0);
   CHECK(r.status(1).missed_replies == 0);
 }
+
+namespace {
+
+// Whether `fd` is readable now.
+bool readable(int fd) {
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, 0) == 1;
+}
+
+}  // namespace
+
+TEST_CASE("grouped: a tick's replies are taken in one step once their round trip is learned") {
+  std::vector<core::MotorSettings> motors;
+  for (std::uint8_t id = 1; id <= 8; ++id) {
+    motors.push_back(rig::motor("m" + std::to_string(id), id, protocol::Model::rs00, 250));
+  }
+  rig::Rig r(motors);
+  r.settings.schedule = core::SchedulePlan::grouped;
+  r.restart_loop();
+  REQUIRE(r.ready());
+  cycle_completed(*r.outbox);
+  // Steps as the bus thread waits: until the step's deadline, woken by the wake signal, and by
+  // the port unless the loop holds its replies to be taken together until then.
+  constexpr std::int64_t kTickNs = 4'000'000;
+  constexpr int kTicks = 250;
+  std::int64_t wake_at = r.now;
+  bool watch_port = true;
+  int steps = 0;
+  int completions = 0;
+  const std::int64_t end = r.now + kTicks * kTickNs;
+  while (r.now < end) {
+    r.now += 10'000;
+    r.bus.run_until(r.now);
+    if (r.now < wake_at && !(watch_port && readable(r.port->wait_fd())) && !readable(r.loop->wake_signal().fd())) {
+      continue;
+    }
+    const std::int64_t next = r.step();
+    ++steps;
+    completions += cycle_completed(*r.outbox) ? 1 : 0;
+    const std::int64_t gather = r.loop->gather_until_ns();
+    watch_port = gather <= r.now;
+    wake_at = watch_port ? next : std::min(next, gather);
+  }
+  CHECK(completions >= kTicks - 1);
+  // Woken for each of 8 replies, about 9 steps a tick; gathered, the tick's slot and its replies'.
+  CHECK(steps <= kTicks * 5 / 2);
+  for (std::size_t m = 0; m < r.loop->motor_count(); ++m) {
+    CHECK(r.status(m).missed_replies == 0);
+  }
+}

@@ -3,6 +3,8 @@
 // sniffer on the same bus: the test fixture of the control core.
 #pragma once
 
+#include <poll.h>
+
 #include <algorithm>
 #include <functional>
 #include <memory>
@@ -101,13 +103,23 @@ struct Rig {
     return outbox->snapshot();
   }
 
+  // A step at `now`, after lowering the wake signal when raised, as the bus thread's wait does;
+  // the step's next deadline.
+  std::int64_t step() {
+    pollfd raised{loop->wake_signal().fd(), POLLIN, 0};
+    if (::poll(&raised, 1, 0) == 1) {
+      loop->wake_signal().lower();
+    }
+    return loop->step(now);
+  }
+
   // Runs both sides in 50 µs steps for `ns` of simulated time.
   void run(std::int64_t ns) {
     const std::int64_t end = now + ns;
     while (now < end) {
       now += 50'000;
       bus.run_until(now);
-      loop->step(now);
+      step();
       collect();
       if (on_step) {
         on_step();

@@ -52,12 +52,12 @@ TEST_CASE("trigger setpoint: a fresh setpoint goes out in the step that finds it
   for (std::uint64_t seq = 1; seq <= 20; ++seq) {
     r.run(3 * kMs);  // further apart than 1 / rate_hz: each may go at once
     static_cast<void>(r.sniffed_requests());
-    r.loop->step(r.now);
+    r.step();
     CHECK_FALSE(woken(*r.loop));
     r.setpoint(0, rig::mit(0.2F, 5.0F, 0.5F, seq));
     CHECK(woken(*r.loop));  // the inbox wakes the bus thread for a triggered motor
     r.now += kStepNs;
-    r.loop->step(r.now);
+    r.step();
     r.bus.run_until(r.now + 1 * kMs);  // the frame's time on the wire; the loop does not step meanwhile
     const auto sent = r.sniffed_requests();
     r.now += 1 * kMs;
@@ -111,7 +111,7 @@ TEST_CASE("a clock motor's setpoint waits for its slot and does not wake the bus
   REQUIRE(r.ready());
   REQUIRE(r.simple(AdminOp::enable, 0)->status == core::AdminStatus::ok);
   r.run(100 * kMs);
-  r.loop->step(r.now);
+  r.step();
   r.setpoint(0, rig::mit(0.1F, 5.0F, 0.5F, 1));
   CHECK_FALSE(woken(*r.loop));
 }
@@ -192,7 +192,7 @@ TEST_CASE("trigger setpoint: a flood of setpoints wakes the bus thread once per 
   r.setpoint(0, rig::mit(0.2F, 5.0F, 0.5F, 2));
   CHECK(woken(*r.loop));  // the mailbox was empty: announced
   r.now += kStepNs;
-  r.loop->step(r.now);  // too early to send; lowers the signal, waits for the max rate
+  r.step();  // too early to send; the signal lowered, it waits for the max rate
   CHECK_FALSE(woken(*r.loop));
   for (std::uint64_t seq = 3; seq <= 100; ++seq) {
     r.setpoint(0, rig::mit(0.3F, 5.0F, 0.5F, seq));

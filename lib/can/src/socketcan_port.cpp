@@ -346,11 +346,23 @@ SendStatus SocketCanPort::send(const protocol::CanFrame& frame) noexcept {
 std::size_t SocketCanPort::receive(std::span<ReceivedFrame> out) noexcept {
   const std::int64_t now = monotonic_now();
   drain_netlink(now);
-  if (can_fd_ < 0 || out.empty()) {
-    return 0;
+  // Batches until `out` is full or the socket is empty: a short answer means nothing is left.
+  std::size_t frames = 0;
+  while (can_fd_ >= 0 && frames < out.size()) {
+    const std::span<ReceivedFrame> batch = out.subspan(frames, std::min(out.size() - frames, kBatch));
+    std::size_t taken = 0;
+    const std::size_t read = receive_batch(batch, now, taken);
+    frames += taken;
+    if (read < batch.size()) {
+      break;
+    }
   }
+  return frames;
+}
+
+std::size_t SocketCanPort::receive_batch(std::span<ReceivedFrame> out, std::int64_t now, std::size_t& taken) noexcept {
   Buffers& b = *buffers_;
-  const std::size_t want = std::min(out.size(), kBatch);
+  const std::size_t want = out.size();
   for (std::size_t i = 0; i < want; ++i) {
     b.iov[i] = iovec{&b.frames[i], sizeof(can_frame)};
     b.headers[i] = mmsghdr{};
@@ -366,7 +378,6 @@ std::size_t SocketCanPort::receive(std::span<ReceivedFrame> out) noexcept {
     }
     return 0;
   }
-  std::size_t frames = 0;
   for (int i = 0; i < got; ++i) {
     const ControlData control = parse_control(b.headers[static_cast<std::size_t>(i)].msg_hdr);
     if (control.has_drop_count && control.drop_count != last_drop_count_) {
@@ -389,9 +400,9 @@ std::size_t SocketCanPort::receive(std::span<ReceivedFrame> out) noexcept {
       continue;
     }
     ++stats_.frames_received;
-    out[frames++] = ReceivedFrame{from_kernel(kf), control.kernel_ns, now};
+    out[taken++] = ReceivedFrame{from_kernel(kf), control.kernel_ns, now};
   }
-  return frames;
+  return static_cast<std::size_t>(got);
 }
 
 std::size_t SocketCanPort::take_events(std::span<BusEvent> out) noexcept { return events_.take(out); }

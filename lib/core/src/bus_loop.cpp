@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -130,12 +131,15 @@ void BusLoop::set_estop(bool on) noexcept {
 
 std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   ++stats_.steps;
-  wake_->lower();  // before looking for work: a raise from now on wakes the next wait
   apply_estop();
   receive(now_ns);
   take_port_events();
   admin_->step(now_ns);
-  bool cycle_done = close_cycles([this](std::uint64_t members) { return !awaited(members); });
+  bool cycle_done = close_cycles([this](std::uint64_t members) { return !awaited(members); }, true, now_ns);
+  for (std::size_t c = 0; c < open_cycle_count_; ++c) {
+    OpenCycle& cycle = open_cycles_[c];
+    cycle.late = cycle.late || now_ns >= cycle.gather_ns;  // its replies are taken as they come from now
+  }
   std::uint64_t due = 0;
   schedule_.take_due(now_ns, [this, now_ns, &due](std::size_t motor, std::int64_t lateness) {
     count_lateness(lateness);
@@ -144,17 +148,9 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
   });
   const std::int64_t next_triggered = send_triggered(now_ns, due);
   // A member's own next slot came first: its missing reply counts as missed.
-  cycle_done = close_cycles([due](std::uint64_t members) { return (members & due) != 0; }) || cycle_done;
+  cycle_done = close_cycles([due](std::uint64_t members) { return (members & due) != 0; }, false, now_ns) || cycle_done;
   if (due != 0) {
-    // The slots of one step make one cycle, published once. A later slot opens a cycle of its
-    // own even while an earlier one still waits: merged, the earlier cycle would wait for the
-    // later slot's reply, and a spread bus whose round trip outlasts its slot spacing would
-    // publish each reply only at the next slot.
-    if (open_cycle_count_ < open_cycles_.size()) {
-      open_cycles_[open_cycle_count_++] = due;
-    } else {
-      open_cycles_.back() |= due;  // cannot happen (cycles are disjoint); bounded all the same
-    }
+    open_cycle(due, now_ns);
   }
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     drain_events(i);
@@ -185,6 +181,36 @@ std::int64_t BusLoop::send_triggered(std::int64_t now_ns, std::uint64_t& sent) n
   return next;
 }
 
+void BusLoop::open_cycle(std::uint64_t members, std::int64_t now_ns) noexcept {
+  // The slots of one step make one cycle, published once. A later slot opens a cycle of its
+  // own even while an earlier one still waits: merged, the earlier cycle would wait for the
+  // later slot's reply, and a spread bus whose round trip outlasts its slot spacing would
+  // publish each reply only at the next slot.
+  const std::int64_t gather_ns = gather_.deadline_ns(member_count(members), now_ns);
+  if (open_cycle_count_ < open_cycles_.size()) {
+    open_cycles_[open_cycle_count_++] = OpenCycle{members, now_ns, gather_ns, gather_ns == 0};
+  } else {
+    open_cycles_.back().members |= members;  // cannot happen (cycles are disjoint); bounded all the same
+    open_cycles_.back().late = true;
+  }
+}
+
+std::size_t BusLoop::member_count(std::uint64_t members) noexcept {
+  return static_cast<std::size_t>(std::popcount(members));
+}
+
+std::int64_t BusLoop::gather_until_ns() const noexcept {
+  std::int64_t until = 0;
+  for (std::size_t c = 0; c < open_cycle_count_; ++c) {
+    const OpenCycle& cycle = open_cycles_[c];
+    if (cycle.late) {
+      return 0;
+    }
+    until = until == 0 ? cycle.gather_ns : std::min(until, cycle.gather_ns);
+  }
+  return until;
+}
+
 bool BusLoop::awaited(std::uint64_t members) const noexcept {
   for (std::size_t i = 0; i < channels_.size(); ++i) {
     if ((members & (std::uint64_t{1} << i)) != 0 && channels_[i].awaiting_reply()) {
@@ -195,7 +221,9 @@ bool BusLoop::awaited(std::uint64_t members) const noexcept {
 }
 
 void BusLoop::receive(std::int64_t now_ns) noexcept {
-  for (std::size_t n = port_.receive(received_); n > 0; n = port_.receive(received_)) {
+  std::size_t n = 0;
+  do {
+    n = port_.receive(received_);
     for (std::size_t k = 0; k < n; ++k) {
       const protocol::CanFrame& frame = received_[k].frame;
       ++stats_.frames_received;
@@ -231,7 +259,7 @@ void BusLoop::receive(std::int64_t now_ns) noexcept {
         deliver(slot - 1U, id, decoded.value(), now_ns, protocol::Protocol::private_can);
       }
     }
-  }
+  } while (n == received_.size());  // a short batch: the port had no more
 }
 
 void BusLoop::deliver(std::size_t motor, std::uint8_t id, const protocol::Message& reply, std::int64_t now_ns,

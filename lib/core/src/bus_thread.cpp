@@ -34,7 +34,12 @@ Woken wait_for_work(const BusLoop& loop, const MonotonicClock& clock, std::int64
   if (ppoll(fds.data(), watch_port ? 2 : 1, &timeout, nullptr) <= 0) {
     return Woken::deadline;
   }
-  return fds[0].revents != 0 ? Woken::signal : Woken::port;
+  if (fds[0].revents == 0) {
+    return Woken::port;
+  }
+  // Only a wait that saw the signal lowers it: a step that always did paid a read(2) each.
+  loop.wake_signal().lower();
+  return Woken::signal;
 }
 
 // A port descriptor that stays readable with nothing to take would keep the thread spinning:
@@ -158,6 +163,9 @@ void BusThread::drive(const MonotonicClock& clock, StopProgress& stop, bool faul
       // A flood from other nodes: what it sent waits in the port for the next due time, where the
       // step takes it with the motors' replies (the wake signal, and so an e-stop, still wakes it).
       woken = wait_for_work(loop_, clock, next, false);
+    } else if (const std::int64_t gather = loop_.gather_until_ns(); gather > clock.now_ns()) {
+      // The open cycles' replies are taken together at their round trip (ReplyGather).
+      woken = wait_for_work(loop_, clock, std::min(next, gather), false);
     } else if (idle_wakeups < kIdleWakeupsBeforeBackoff) {
       woken = wait_for_work(loop_, clock, next, true);
     } else {

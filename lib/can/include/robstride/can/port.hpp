@@ -79,7 +79,9 @@ class Port {
   virtual ~Port() = default;
 
   virtual SendStatus send(const protocol::CanFrame& frame) noexcept = 0;
-  // Moves received frames into `out` (up to its size) and returns how many.
+  // Moves received frames into `out` (up to its size) and returns how many;
+  // fewer than its size only when nothing more was pending, so a reader that
+  // got a short batch need not ask again (one call less per wake-up).
   // Also processes error frames and interface changes into events.
   virtual std::size_t receive(std::span<ReceivedFrame> out) noexcept = 0;
   // Moves pending bus events into `out` and returns how many.

@@ -76,6 +76,9 @@ class SocketCanPort final : public Port {
   void close_can_socket() noexcept;
   bool apply_filters() noexcept;
   void drain_netlink(std::int64_t now) noexcept;
+  // One recvmmsg(2) of up to out.size() datagrams: returns how many it read; `taken` counts
+  // the frames among them (error frames become events).
+  std::size_t receive_batch(std::span<ReceivedFrame> out, std::int64_t now, std::size_t& taken) noexcept;
   void handle_link(unsigned type, int index, unsigned flags, std::string_view ifname, std::int64_t now) noexcept;
   void handle_read_error(int error, std::int64_t now) noexcept;
   void set_state(BusState state, std::int64_t now) noexcept;

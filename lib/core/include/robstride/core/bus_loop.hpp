@@ -15,6 +15,7 @@
 #include "robstride/core/estop_ledger.hpp"
 #include "robstride/core/lateness_stats.hpp"
 #include "robstride/core/motor_channel.hpp"
+#include "robstride/core/reply_gather.hpp"
 #include "robstride/core/schedule.hpp"
 #include "robstride/core/settings.hpp"
 #include "robstride/protocol/mit_bridge.hpp"
@@ -107,10 +108,14 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   // Readable while the port holds frames or events: the bus thread waits on it.
   [[nodiscard]] int port_wait_fd() const noexcept { return port_.wait_fd(); }
   // Raised by the inbox's submit(), e-stop, and setpoints of trigger-setpoint motors;
-  // the bus thread waits on it beside the port.
+  // the bus thread waits on it beside the port, and lowers it when its wait saw it
+  // raised, before the step looks for the work: a raise after that wakes the next wait.
   [[nodiscard]] const rt::WakeSignal& wake_signal() const noexcept { return *wake_; }
 
   // ---- the stepping thread only (or any thread once it has been joined) ----
+  // Until when the bus thread may leave the port out of its wait, the open cycles' replies to
+  // be taken together then (ReplyGather); 0: watch the port.
+  [[nodiscard]] std::int64_t gather_until_ns() const noexcept;
   MotorChannel& channel(std::size_t motor) noexcept { return channels_[motor]; }
   // Every slot's lateness since construction: for benchmarks, read after the run.
   [[nodiscard]] LatenessSummary lifetime_lateness() const noexcept { return lifetime_lateness_.summary(); }
@@ -153,12 +158,17 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   void drain_events(std::size_t motor) noexcept;
   // Whether any of `members` still awaits its reply.
   [[nodiscard]] bool awaited(std::uint64_t members) const noexcept;
-  // Closes every open cycle `done` says is complete; whether one was.
+  // Closes every open cycle whose members `done` says are through; whether one was. `answered`:
+  // they all replied (the gather learns its round trip), not missed at a member's next slot.
   template <typename Done>
-  bool close_cycles(Done done) noexcept {
+  bool close_cycles(Done done, bool answered, std::int64_t now_ns) noexcept {
     bool closed = false;
     for (std::size_t c = 0; c < open_cycle_count_;) {
-      if (done(open_cycles_[c])) {
+      const OpenCycle& cycle = open_cycles_[c];
+      if (done(cycle.members)) {
+        if (answered) {
+          gather_.completed(member_count(cycle.members), now_ns - cycle.opened_ns, cycle.late);
+        }
         open_cycles_[c] = open_cycles_[--open_cycle_count_];
         closed = true;
       } else {
@@ -167,6 +177,8 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
     }
     return closed;
   }
+  void open_cycle(std::uint64_t members, std::int64_t now_ns) noexcept;
+  static std::size_t member_count(std::uint64_t members) noexcept;
   void publish(std::int64_t now_ns) noexcept;
 
   BusSettings settings_;
@@ -188,11 +200,20 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   bool inbox_taken_ = false;
   bool outbox_taken_ = false;
   std::uint64_t setpoint_triggered_ = 0;  // bit per motor with trigger setpoint
-  // The open cycles: each the motors whose slot frames went out in one step (bit per motor). A
-  // motor is in one at most (its next slot closes the one it is in), so there are never more
-  // than motors.
-  std::array<std::uint64_t, kMaxMotorsPerBus> open_cycles_{};
+  // A cycle: the motors whose slot frames went out in one step (bit per motor), and when its
+  // replies are to be taken together (ReplyGather; 0: as they come). `late`: a step at or after
+  // that deadline found it still waiting, and the port is watched for the rest.
+  struct OpenCycle {
+    std::uint64_t members = 0;
+    std::int64_t opened_ns = 0;
+    std::int64_t gather_ns = 0;
+    bool late = false;
+  };
+  // A motor is in one open cycle at most (its next slot closes the one it is in), so there are
+  // never more than motors.
+  std::array<OpenCycle, kMaxMotorsPerBus> open_cycles_{};
   std::size_t open_cycle_count_ = 0;
+  ReplyGather gather_;
   bool estop_ = false;
   std::array<std::uint8_t, 256> index_by_id_{};  // motor index + 1; 0: not on this bus
   std::array<protocol::mit::BridgeState, kMaxMotorsPerBus> bridges_{};

@@ -98,9 +98,15 @@ int run(int argc, char** argv) {
   std::vector<std::string> problems;
   core::RealtimeSettings realtime;
   realtime.priority = priority;
+  std::vector<core::BusSettings> all_settings;
+  all_settings.reserve(static_cast<std::size_t>(buses));
+  for (int b = 0; b < buses; ++b) {
+    all_settings.push_back(bus_of(b, motors / buses, rate_hz, schedule));
+  }
+  core::stagger_buses(all_settings);  // as the daemon does
   for (int b = 0; b < buses; ++b) {
     auto bus = std::make_unique<Bus>(sim::SimBusConfig{}, clock);
-    const core::BusSettings settings = bus_of(b, motors / buses, rate_hz, schedule);
+    const core::BusSettings& settings = all_settings[static_cast<std::size_t>(b)];
     for (const auto& m : settings.motors) {
       bus->sim.add_motor(sim::default_motor_config(m.spec.model, m.id));
     }

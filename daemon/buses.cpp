@@ -68,11 +68,13 @@ void log_bus_setup(spdlog::logger& log, const core::BusSettings& bus, const core
 std::optional<std::vector<Bus>> start_buses(const config::DaemonConfig& config, const Clock& clock,
                                             const core::ThreadDeathHandler& on_thread_death, spdlog::logger& log) {
   std::vector<Bus> buses(config.buses.size());
+  std::vector<core::BusSettings> staggered = config.buses;
+  core::stagger_buses(staggered);
   for (std::size_t i = 0; i < config.buses.size(); ++i) {
     if (!open_bus(config.buses[i], config, clock, buses[i])) {
       return std::nullopt;
     }
-    buses[i].loop = std::make_unique<core::BusLoop>(config.buses[i], *buses[i].port, clock.now_ns());
+    buses[i].loop = std::make_unique<core::BusLoop>(staggered[i], *buses[i].port, clock.now_ns());
     buses[i].thread = std::make_unique<core::BusThread>(*buses[i].loop, on_thread_death);
     for (const auto& problem : buses[i].thread->start(config.realtime)) {
       log.warn("realtime: bus {}: {}", config.buses[i].name, problem);

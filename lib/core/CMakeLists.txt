@@ -27,6 +27,7 @@ add_library(robstride_core
   src/realtime.cpp
   src/scan_run.cpp
   src/schedule.cpp
+  src/settings.cpp
   src/setup_schedule.cpp)
 robstride_sdk_library(robstride_core)
 find_package(Threads REQUIRED)

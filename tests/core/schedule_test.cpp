@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <vector>
 
 #include "robstride/core/schedule.hpp"
+#include "robstride/core/settings.hpp"
 
+namespace core = robstride::core;
 using robstride::core::Schedule;
 
 namespace {
@@ -59,4 +62,29 @@ TEST_CASE("a late thread serves each motor once, counts the missed slots, and st
   CHECK(s.overruns(1) == 9);
   CHECK(s.due_ns(0) == 11'000'000);
   CHECK(s.due_ns(1) == 10'500'000);
+}
+
+TEST_CASE("schedules begun at other times share one grid, each bus at its phase of the spacing") {
+  const std::array<double, 2> rates{1000.0, 1000.0};  // spread: a slot every 500 µs
+  core::Schedule first(rates, 0);
+  core::Schedule second(rates, 0);
+  REQUIRE(first.spacing_ns() == 500'000);
+  first.start_on_grid(123'456'789, 0.0);
+  second.start_on_grid(987'654'321, 0.5);
+  CHECK(first.due_ns(0) >= 123'456'789);
+  CHECK(first.due_ns(0) - 123'456'789 < 500'000);
+  CHECK(first.due_ns(0) % 500'000 == 0);
+  CHECK(second.due_ns(0) >= 987'654'321);
+  CHECK(second.due_ns(0) % 500'000 == 250'000);
+  CHECK(second.due_ns(1) - second.due_ns(0) == 500'000);
+  std::array<core::BusSettings, 4> buses{};
+  core::stagger_buses(buses);
+  CHECK(buses[0].phase == 0.0);
+  CHECK(buses[3].phase == 0.75);
+}
+
+TEST_CASE("a grouped schedule's spacing is its shortest period") {
+  const std::array<core::SlotTiming, 3> timings{{{1000, 1000}, {500, 500}, {250, 250}}};
+  const core::Schedule grouped(timings, 0, core::SchedulePlan::grouped);
+  CHECK(grouped.spacing_ns() == 1'000'000);
 }

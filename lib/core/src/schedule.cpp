@@ -33,6 +33,16 @@ Schedule::Schedule(std::span<const SlotTiming> timings, std::int64_t start_ns, S
         plan == SchedulePlan::grouped ? 0 : shortest * static_cast<std::int64_t>(i) / static_cast<std::int64_t>(count_);
     slots_[i].due_ns = start_ns + slots_[i].offset_ns;
   }
+  if (count_ > 0) {
+    const auto divisor = plan == SchedulePlan::grouped ? 1 : static_cast<std::int64_t>(count_);
+    spacing_ns_ = std::max<std::int64_t>(shortest / divisor, 1);
+  }
+}
+
+void Schedule::start_on_grid(std::int64_t now_ns, double phase) noexcept {
+  const auto offset = static_cast<std::int64_t>(std::clamp(phase, 0.0, 1.0) * static_cast<double>(spacing_ns_));
+  const std::int64_t ahead = ((offset - now_ns) % spacing_ns_ + spacing_ns_) % spacing_ns_;
+  rebase(now_ns + ahead);
 }
 
 Schedule::Schedule(std::span<const double> rates_hz, std::int64_t start_ns) noexcept

@@ -77,9 +77,10 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
 
   BusLoop(const BusSettings& settings, can::Port& port, std::int64_t start_ns);
 
-  // Starts the schedule's grid at `now_ns`: called by the thread that runs the
-  // loop, so the first slots are not late by the time it took to start.
-  void begin(std::int64_t now_ns) noexcept { schedule_.rebase(now_ns); }
+  // Starts the schedule at the first point of its grid at or after `now_ns`, at the bus's phase:
+  // called by the thread that runs the loop, so the first slots are not late by the time it took
+  // to start.
+  void begin(std::int64_t now_ns) noexcept { schedule_.start_on_grid(now_ns, settings_.phase); }
   // Does what is due at `now_ns`; returns when it is next due.
   std::int64_t step(std::int64_t now_ns) noexcept;
 

@@ -62,6 +62,12 @@ class Schedule {
       slots_[i].due_ns = start_ns + slots_[i].offset_ns;
     }
   }
+  // The time between two slots: the shortest period over the motors (spread), or that period
+  // (grouped).
+  [[nodiscard]] std::int64_t spacing_ns() const noexcept { return spacing_ns_; }
+  // Rebases to the first time at or after `now_ns` that is `phase` (0 to 1) of a spacing past a
+  // whole number of spacings of the clock: schedules begun at other times share one grid.
+  void start_on_grid(std::int64_t now_ns, double phase) noexcept;
   // The earliest slot over all motors.
   [[nodiscard]] std::int64_t next_due_ns() const noexcept;
 
@@ -110,6 +116,7 @@ class Schedule {
   };
   std::array<Slot, kMaxMotorsPerBus> slots_{};
   std::size_t count_ = 0;
+  std::int64_t spacing_ns_ = 1;
 };
 
 }  // namespace robstride::core

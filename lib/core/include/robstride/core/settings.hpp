@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -90,8 +91,14 @@ struct BusSettings {
   std::uint8_t host_id = 0xFD;
   double max_load = 0.8;
   SchedulePlan schedule = SchedulePlan::spread;
+  // Where in its slot spacing this bus's slots fall, 0 to 1, on a grid every bus shares: buses
+  // whose threads share the host's cores, staggered (stagger_buses), do not all wake at once.
+  double phase = 0;
   std::vector<MotorSettings> motors;
 };
+
+// Gives bus i of n the phase i / n.
+void stagger_buses(std::span<BusSettings> buses) noexcept;
 
 struct RealtimeSettings {
   int priority = 0;  // SCHED_FIFO 1..99 for bus threads; 0 leaves them SCHED_OTHER

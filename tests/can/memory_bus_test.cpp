@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <poll.h>
+#include <sys/eventfd.h>
 
 #include <thread>
 
@@ -65,6 +66,28 @@ TEST_CASE("frames arrive in order and a short receive span leaves the port reada
     }
   }
   CHECK(order == std::vector<std::uint8_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+}
+
+TEST_CASE("a batch reaches each peer in order with one wake-up, and says each frame's outcome") {
+  ManualClock clock;
+  MemoryBus bus("sim0", clock);
+  auto a = bus.attach("a");
+  auto b = bus.attach("b");
+  const std::array<CanFrame, 3> frames{frame(0x0100017F, 1), frame(0x0100027F, 2), frame(0x0100037F, 3)};
+  std::array<SendStatus, 3> statuses{SendStatus::failed, SendStatus::failed, SendStatus::failed};
+  a->send_batch(frames, statuses);
+  CHECK(statuses == std::array<SendStatus, 3>{SendStatus::sent, SendStatus::sent, SendStatus::sent});
+  eventfd_t wakes = 0;
+  REQUIRE(eventfd_read(b->wait_fd(), &wakes) == 0);
+  CHECK(wakes == 1);  // sent one by one, the peer's wake-up counter would read 3
+  std::array<ReceivedFrame, 8> got{};
+  REQUIRE(b->receive(got) == 3);
+  CHECK(got[0].frame.data[0] == 1);
+  CHECK(got[2].frame.data[0] == 3);
+  bus.set_down(true);
+  a->send_batch(frames, statuses);
+  CHECK(statuses[0] == SendStatus::bus_down);
+  CHECK(statuses[2] == SendStatus::bus_down);
 }
 
 TEST_CASE("a peer that stops reading fills the queue: send says so without blocking and counts it") {

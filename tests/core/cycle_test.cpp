@@ -3,6 +3,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
 #include "sim_rig.hpp"
 
 using namespace robstride;
@@ -129,6 +136,59 @@ TEST_CASE("grouped: a tick's replies are taken in one step once their round trip
   CHECK(completions >= kTicks - 1);
   // Woken for each of 8 replies, about 9 steps a tick; gathered, the tick's slot and its replies'.
   CHECK(steps <= kTicks * 5 / 2);
+  for (std::size_t m = 0; m < r.loop->motor_count(); ++m) {
+    CHECK(r.status(m).missed_replies == 0);
+  }
+}
+
+namespace {
+
+// Counts how the loop hands frames to the port: one at a time, or as a step's batch.
+class CountingPort final : public can::Port {
+ public:
+  explicit CountingPort(std::unique_ptr<can::Port> inner) : inner_(std::move(inner)) {}
+  can::SendStatus send(const protocol::CanFrame& frame) noexcept override {
+    ++single_sends;
+    return inner_->send(frame);
+  }
+  void send_batch(std::span<const protocol::CanFrame> frames, std::span<can::SendStatus> statuses) noexcept override {
+    ++batches_by_size[std::min(frames.size(), batches_by_size.size() - 1)];
+    inner_->send_batch(frames, statuses);
+  }
+  std::size_t receive(std::span<can::ReceivedFrame> out) noexcept override { return inner_->receive(out); }
+  std::size_t take_events(std::span<can::BusEvent> out) noexcept override { return inner_->take_events(out); }
+  bool set_filters(std::span<const can::CanFilter> filters) noexcept override { return inner_->set_filters(filters); }
+  [[nodiscard]] int wait_fd() const noexcept override { return inner_->wait_fd(); }
+  [[nodiscard]] can::BusState state() const noexcept override { return inner_->state(); }
+  [[nodiscard]] can::PortStats stats() const noexcept override { return inner_->stats(); }
+  [[nodiscard]] std::string_view name() const noexcept override { return inner_->name(); }
+
+  int single_sends = 0;
+  std::array<int, 8> batches_by_size{};
+
+ private:
+  std::unique_ptr<can::Port> inner_;
+};
+
+}  // namespace
+
+TEST_CASE("grouped: a tick's slot frames go to the port in one call") {
+  std::vector<core::MotorSettings> motors;
+  for (std::uint8_t id = 1; id <= 4; ++id) {
+    motors.push_back(rig::motor("m" + std::to_string(id), id, protocol::Model::rs00, 500));
+  }
+  rig::Rig r(motors);
+  r.settings.schedule = core::SchedulePlan::grouped;
+  auto counting = std::make_unique<CountingPort>(std::move(r.port));
+  CountingPort& port = *counting;
+  r.port = std::move(counting);
+  r.restart_loop();
+  REQUIRE(r.ready());
+  port.single_sends = 0;  // from here on: the ticks alone
+  port.batches_by_size = {};
+  r.run(100 * rig::kMs);  // 50 ticks
+  CHECK(port.batches_by_size[4] >= 49);
+  CHECK(port.single_sends == 0);  // no admin operation runs: every frame is a slot's
   for (std::size_t m = 0; m < r.loop->motor_count(); ++m) {
     CHECK(r.status(m).missed_replies == 0);
   }

@@ -36,35 +36,18 @@ class MemoryPort final : public Port {
   MemoryPort& operator=(MemoryPort&&) = delete;
 
   SendStatus send(const protocol::CanFrame& frame) noexcept override {
-    bus_.started_.store(true, std::memory_order_release);
-    if (bus_.down_.load(std::memory_order_acquire)) {
-      ++stats_.send_errors;
-      return SendStatus::bus_down;
+    std::uint64_t woken = 0;
+    const SendStatus status = push(frame, woken);
+    wake_peers(woken);
+    return status;
+  }
+
+  void send_batch(std::span<const protocol::CanFrame> frames, std::span<SendStatus> statuses) noexcept override {
+    std::uint64_t woken = 0;
+    for (std::size_t i = 0; i < frames.size() && i < statuses.size(); ++i) {
+      statuses[i] = push(frames[i], woken);
     }
-    if (frame.dlc > 8) {
-      ++stats_.send_errors;
-      return SendStatus::failed;
-    }
-    const std::int64_t now = bus_.clock_.now_ns();
-    const ReceivedFrame stamped{frame, now, now};
-    bool any_full = false;
-    for (std::size_t peer = 0; peer < bus_.endpoint_count_; ++peer) {
-      if (peer == index_) {
-        continue;
-      }
-      if (bus_.link(index_, peer).frames.try_push(stamped)) {
-        bus_.endpoints_[peer]->wake();
-      } else {
-        any_full = true;
-      }
-    }
-    if (any_full) {
-      // A peer that stopped reading is like a controller whose buffer is full.
-      ++stats_.tx_queue_full;
-      return SendStatus::queue_full;
-    }
-    ++stats_.frames_sent;
-    return SendStatus::sent;
+    wake_peers(woken);  // once for the batch: each peer takes all of it in one receive
   }
 
   std::size_t receive(std::span<ReceivedFrame> out) noexcept override {
@@ -124,6 +107,47 @@ class MemoryPort final : public Port {
   }
 
  private:
+  // Queues `frame` to every peer; `woken` gets a bit per peer that has it to take.
+  SendStatus push(const protocol::CanFrame& frame, std::uint64_t& woken) noexcept {
+    bus_.started_.store(true, std::memory_order_release);
+    if (bus_.down_.load(std::memory_order_acquire)) {
+      ++stats_.send_errors;
+      return SendStatus::bus_down;
+    }
+    if (frame.dlc > 8) {
+      ++stats_.send_errors;
+      return SendStatus::failed;
+    }
+    const std::int64_t now = bus_.clock_.now_ns();
+    const ReceivedFrame stamped{frame, now, now};
+    bool any_full = false;
+    for (std::size_t peer = 0; peer < bus_.endpoint_count_; ++peer) {
+      if (peer == index_) {
+        continue;
+      }
+      if (bus_.link(index_, peer).frames.try_push(stamped)) {
+        woken |= std::uint64_t{1} << peer;
+      } else {
+        any_full = true;
+      }
+    }
+    if (any_full) {
+      // A peer that stopped reading is like a controller whose buffer is full.
+      ++stats_.tx_queue_full;
+      return SendStatus::queue_full;
+    }
+    ++stats_.frames_sent;
+    return SendStatus::sent;
+  }
+
+  void wake_peers(std::uint64_t woken) const noexcept {
+    for (std::size_t peer = 0; peer < bus_.endpoint_count_; ++peer) {
+      if ((woken & (std::uint64_t{1} << peer)) != 0) {
+        bus_.endpoints_[peer]->wake();
+      }
+    }
+  }
+
   [[nodiscard]] bool passes(const protocol::CanFrame& frame) const noexcept {
     for (std::size_t i = 0; i < filter_count_; ++i) {
       const CanFilter& f = filters_[i];

@@ -150,6 +150,9 @@ struct SocketCanPort::Buffers {
   std::array<iovec, kBatch> iov{};
   std::array<mmsghdr, kBatch> headers{};
   std::array<std::array<char, kControlBytes>, kBatch> control{};
+  std::array<can_frame, kBatch> tx_frames{};
+  std::array<iovec, kBatch> tx_iov{};
+  std::array<mmsghdr, kBatch> tx_headers{};
   std::array<char, 8192> netlink{};
 };
 
@@ -341,6 +344,34 @@ SendStatus SocketCanPort::send(const protocol::CanFrame& frame) noexcept {
     return SendStatus::bus_down;
   }
   return SendStatus::failed;
+}
+
+void SocketCanPort::send_batch(std::span<const protocol::CanFrame> frames, std::span<SendStatus> statuses) noexcept {
+  const std::size_t count = std::min(frames.size(), statuses.size());
+  Buffers& b = *buffers_;
+  std::size_t done = 0;
+  while (done < count) {
+    std::size_t n = 0;
+    while (can_fd_ >= 0 && state_ != BusState::down && n < kBatch && done + n < count && frames[done + n].dlc <= 8) {
+      b.tx_frames[n] = to_kernel(frames[done + n]);
+      b.tx_iov[n] = iovec{&b.tx_frames[n], sizeof(can_frame)};
+      b.tx_headers[n] = mmsghdr{};
+      b.tx_headers[n].msg_hdr.msg_iov = &b.tx_iov[n];
+      b.tx_headers[n].msg_hdr.msg_iovlen = 1;
+      ++n;
+    }
+    const int sent = n == 0 ? 0 : sendmmsg(can_fd_, b.tx_headers.data(), static_cast<unsigned>(n), MSG_DONTWAIT);
+    if (sent <= 0) {
+      // Down, a malformed frame, or the first frame refused: send() says which, and counts it.
+      statuses[done] = send(frames[done]);
+      ++done;
+      continue;
+    }
+    for (int i = 0; i < sent; ++i) {
+      statuses[done++] = SendStatus::sent;
+      ++stats_.frames_sent;
+    }
+  }
 }
 
 std::size_t SocketCanPort::receive(std::span<ReceivedFrame> out) noexcept {

@@ -141,12 +141,15 @@ std::int64_t BusLoop::step(std::int64_t now_ns) noexcept {
     cycle.late = cycle.late || now_ns >= cycle.gather_ns;  // its replies are taken as they come from now
   }
   std::uint64_t due = 0;
+  batching_ = true;
   schedule_.take_due(now_ns, [this, now_ns, &due](std::size_t motor, std::int64_t lateness) {
     count_lateness(lateness);
     send(motor, now_ns);
     due |= std::uint64_t{1} << motor;
   });
   const std::int64_t next_triggered = send_triggered(now_ns, due);
+  flush_outgoing();
+  batching_ = false;
   // A member's own next slot came first: its missing reply counts as missed.
   cycle_done = close_cycles([due](std::uint64_t members) { return (members & due) != 0; }, false, now_ns) || cycle_done;
   if (due != 0) {
@@ -440,7 +443,30 @@ bool BusLoop::send_frame(const protocol::Message& message, const protocol::Range
 }
 
 bool BusLoop::send_encoded(const protocol::CanFrame& frame) noexcept {
-  switch (port_.send(frame)) {
+  if (!batching_) {
+    return count_sent(frame, port_.send(frame));
+  }
+  if (outgoing_count_ == outgoing_.size()) {
+    flush_outgoing();
+  }
+  outgoing_[outgoing_count_++] = frame;
+  return true;
+}
+
+void BusLoop::flush_outgoing() noexcept {
+  if (outgoing_count_ == 0) {
+    return;
+  }
+  const std::span<const protocol::CanFrame> frames(outgoing_.data(), outgoing_count_);
+  port_.send_batch(frames, outgoing_status_);
+  for (std::size_t i = 0; i < outgoing_count_; ++i) {
+    count_sent(outgoing_[i], outgoing_status_[i]);
+  }
+  outgoing_count_ = 0;
+}
+
+bool BusLoop::count_sent(const protocol::CanFrame& frame, can::SendStatus status) noexcept {
+  switch (status) {
     case can::SendStatus::sent:
       ++stats_.frames_sent;
       window_bits_ += can::frame_bits(frame);

@@ -23,6 +23,10 @@ class HostPort final : public can::Port {
     wait_while_stalled();
     return inner_->send(frame);
   }
+  void send_batch(std::span<const protocol::CanFrame> frames, std::span<can::SendStatus> statuses) noexcept override {
+    wait_while_stalled();
+    inner_->send_batch(frames, statuses);
+  }
   std::size_t receive(std::span<can::ReceivedFrame> out) noexcept override {
     wait_while_stalled();
     return inner_->receive(out);

@@ -79,6 +79,14 @@ class Port {
   virtual ~Port() = default;
 
   virtual SendStatus send(const protocol::CanFrame& frame) noexcept = 0;
+  // Sends `frames` in order, each one's outcome in `statuses` (at least as many). A transport
+  // that can sends them in one call (sendmmsg(2), one wake of a simulated peer): a bus thread's
+  // tick pays one system call, not one a frame.
+  virtual void send_batch(std::span<const protocol::CanFrame> frames, std::span<SendStatus> statuses) noexcept {
+    for (std::size_t i = 0; i < frames.size() && i < statuses.size(); ++i) {
+      statuses[i] = send(frames[i]);
+    }
+  }
   // Moves received frames into `out` (up to its size) and returns how many;
   // fewer than its size only when nothing more was pending, so a reader that
   // got a short batch need not ask again (one call less per wake-up).

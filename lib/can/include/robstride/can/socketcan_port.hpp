@@ -49,6 +49,7 @@ class SocketCanPort final : public Port {
   SocketCanPort& operator=(SocketCanPort&&) = delete;
 
   SendStatus send(const protocol::CanFrame& frame) noexcept override;
+  void send_batch(std::span<const protocol::CanFrame> frames, std::span<SendStatus> statuses) noexcept override;
   std::size_t receive(std::span<ReceivedFrame> out) noexcept override;
   std::size_t take_events(std::span<BusEvent> out) noexcept override;
   bool set_filters(std::span<const CanFilter> filters) noexcept override;

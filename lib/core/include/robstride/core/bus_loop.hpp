@@ -148,7 +148,11 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   void send_mit(std::size_t motor, const protocol::Message& message) noexcept;
   bool send_bridged(const protocol::Message& message, protocol::mit::BridgeState& bridge,
                     const protocol::Ranges& ranges) noexcept;
+  // Sends `frame`, or while a step sends its slots, adds it to the step's batch (then true).
   bool send_encoded(const protocol::CanFrame& frame) noexcept;
+  // Sends the step's batch in one port call.
+  void flush_outgoing() noexcept;
+  bool count_sent(const protocol::CanFrame& frame, can::SendStatus status) noexcept;
   // An 11-bit frame: true when it was a reply from one of this bus's MIT-protocol motors.
   bool receive_mit(const protocol::CanFrame& frame, std::int64_t now_ns) noexcept;
   // An answer to an MIT-protocol probe (a scan's, or probe_other_protocol's) from an id without an MIT channel.
@@ -225,6 +229,11 @@ class BusLoop : private ProbeSink, private MotorMoveSink {
   bool other_standard_node_ = false;
   std::array<std::atomic<std::uint8_t>, kMaxMotorsPerBus> current_ids_{};
   std::array<can::ReceivedFrame, 64> received_{};
+  // The frames a step's slots send, handed to the port together (at most one a motor).
+  std::array<protocol::CanFrame, kMaxMotorsPerBus> outgoing_{};
+  std::array<can::SendStatus, kMaxMotorsPerBus> outgoing_status_{};
+  std::size_t outgoing_count_ = 0;
+  bool batching_ = false;
   BusLoopStats stats_;
   LatenessStats window_lateness_;
   LatenessStats lifetime_lateness_;

@@ -30,9 +30,10 @@ buses:                       # one real-time thread per bus
     bitrate: 1000000         # 1000000 (default), 500000, 250000 or 125000; must match the motors
     host_id: 0xFD            # the id this daemon uses as host (bits 15..8 of requests); default 0xFD
     max_load: 0.8            # refuse schedules above this fraction of the bitrate; the rest is for admin frames
-    schedule: spread         # spread (default): each motor at its own phase, one wake-up per frame, the bus
-                             # evenly loaded; grouped: every motor due in a tick back to back, one wake-up per
-                             # tick (less CPU with many motors; a burst on the wire, later replies for the last)
+    schedule: spread         # spread (default): each motor at its own phase, a wake-up for its frame and its
+                             # reply, the bus evenly loaded; grouped: every motor due in a tick back to back,
+                             # their replies taken together, about two wake-ups a tick (less CPU with many
+                             # motors; a burst on the wire, later replies for the last)
     # sim:                   # interface: sim only
     #   seed: 1              # wire-fault generator seed
     #   tx_queue_frames: 32

@@ -18,7 +18,7 @@ inline constexpr std::size_t kMaxMotorsPerBus = 32;
 // How the motors of one bus share its time.
 enum class SchedulePlan : std::uint8_t {
   spread,   // each motor at its own phase: frames evenly over the period, one wake-up per motor
-  grouped,  // every motor at phase 0: all due in one tick go back to back, one wake-up per tick
+  grouped,  // every motor at phase 0: all due in one tick go back to back, their replies taken together
 };
 
 inline constexpr std::array<Named<SchedulePlan>, 2> kSchedulePlans{{

@@ -23,7 +23,8 @@ SIM_REPLY_US = 250
 # The threads a setpoint wakes on its way, in the latency bench's one process. To the frame: the bus
 # thread (the setpoint's wake signal) and the simulated bus's (the frame in its port). To the state,
 # also: the simulated bus's at the reply's end, the bus thread's (the reply in its port) and the DDS
-# publisher's (the completed cycle). DDS's own wake-ups are in ddsperf's round trip.
+# publisher's (the completed cycle). DDS's own wake-ups, and those of the threads that take its
+# samples (the daemon's intake, the client), are in ddsperf's round trip: it runs with waitsets.
 WAKES_TO_FRAME = 2
 WAKES_TO_STATE = 5
 
@@ -310,6 +311,8 @@ def main(raw_dir, out_dir):
         f"{WAKES_TO_FRAME} threads: the bus thread, and the simulated bus's, which starts the frame when it "
         f"takes it (a CAN controller would start it at once). To the state it wakes {WAKES_TO_STATE}: also "
         "the simulated bus's at the reply's end, the bus thread's for the reply and the DDS publisher's. "
+        "DDS's part is ddsperf's ping/pong round trip with waitsets, as the daemon's intake and the "
+        "client take their samples, so each one-way leg holds the wake of the thread that takes it. "
         "For the 1000 Hz setpoint-triggered run: setpoint → frame = half ddsperf's round trip "
         f"({one_way:.0f} µs) + the command frame ({example_command:.0f} µs) + {WAKES_TO_FRAME} wake-ups "
         f"= **{example_floors['setpoint_to_wire']:.0f} µs**; setpoint → state = the round trip + the command "

@@ -276,15 +276,19 @@ def main(raw_dir, out_dir):
         return (wire.get("command_frame_us") or nominal, wire.get("reply_frame_us") or nominal,
                 wire.get("reply_latency_us") or SIM_REPLY_US)
 
-    def floors(run, serial=False):
+    def floors(run, serial=False, one_cpu_one_way=None):
         """The floors of one run's two paths, from what its wire and motor charged: DDS one way (or the
         round trip), the timed motor's command frame (and its reply frame and reply latency), the threads
         the path wakes (WAKES_TO_FRAME, WAKES_TO_STATE) at the least a wake-up costs here, and through the
-        adapter one AT frame each way the frame goes."""
+        adapter one AT frame each way the frame goes. A run on one CPU (`one_cpu_one_way`: DDS one way
+        there) charges no wake-up: a switch to a thread on the same CPU is no timer's wake-up, and
+        nothing here measures its least."""
         command, reply, reply_latency = wire_parts(run)
         adapter = serial_us if serial else 0
-        return {"setpoint_to_wire": one_way + command + WAKES_TO_FRAME * wake_min + adapter,
-                "setpoint_to_state": 2 * one_way + command + reply + reply_latency + WAKES_TO_STATE * wake_min
+        dds = one_way if one_cpu_one_way is None else one_cpu_one_way
+        wake = wake_min if one_cpu_one_way is None else 0
+        return {"setpoint_to_wire": dds + command + WAKES_TO_FRAME * wake + adapter,
+                "setpoint_to_state": 2 * dds + command + reply + reply_latency + WAKES_TO_STATE * wake
                 + 2 * adapter}
 
     below_floor = []
@@ -319,7 +323,11 @@ def main(raw_dir, out_dir):
         f"and reply frames ({example_reply:.0f} µs) + the motor's reply latency ({example_latency:.0f} µs) "
         f"+ {WAKES_TO_STATE} wake-ups = **{example_floors['setpoint_to_state']:.0f} µs**. No figure may be "
         "below its floor: `bench/report.py` fails when one is. With `trigger: clock` a setpoint also waits for its motor's slot, half a period "
-        "on average, which no transport removes; `trigger: setpoint` sends it when it arrives.",
+        "on average, which no transport removes; `trigger: setpoint` sends it when it arrives. The rows "
+        "*one CPU* run the setpoint-triggered bench with the whole process on one CPU (`taskset`): each "
+        "wake-up is then a switch on that CPU, where on two CPUs the intake often wakes the bus thread on "
+        "the other, idle one, and a virtual machine pays for bringing it back (docs/reliability.md). Their "
+        "floor takes DDS from a ddsperf run on that CPU and charges no wake-up at all.",
         "",
         "| motor rate | trigger / schedule | path | samples | p50 / p90 / p99 / max (µs), median | floor (µs) | "
         "÷ floor p50: median (spread) | ÷ floor p99 |",
@@ -328,10 +336,10 @@ def main(raw_dir, out_dir):
     cdf = []
     latency = {}
 
-    def latency_rows(rate, label_of, runs, serial, where):
+    def latency_rows(rate, label_of, runs, serial, where, one_cpu_one_way=None):
         ratios = {}
         for key, label in (("setpoint_to_wire", "setpoint → frame"), ("setpoint_to_state", "setpoint → state")):
-            measured = [(r[key], floors(r, serial)[key]) for r in runs if r[key] is not None]
+            measured = [(r[key], floors(r, serial, one_cpu_one_way)[key]) for r in runs if r[key] is not None]
             if not measured:
                 continue
             for k, (d, floor) in enumerate(measured, start=1):
@@ -363,9 +371,19 @@ def main(raw_dir, out_dir):
         runs = [json.loads(p.read_text()) for p in repeats(raw, f"latency_{rate}_serial", ".json")]
         if runs:
             latency_rows(rate, "clock / spread", runs, True, f"{rate} Hz serial adapter")
-    if rtt:
-        lines.append(f"| — | — | ddsperf ping/pong round trip | {rtt['count']} | {rtt['p50']:.0f} / {rtt['p90']:.0f} / "
-                     f"{rtt['p99']:.0f} / {rtt['max']:.0f} | — | — | — |")
+    # The same setpoint-triggered rows with the whole process on one CPU (taskset), beside a ddsperf
+    # run there: no wake-up crosses to an idle virtual CPU, which is what the rows above pay here.
+    rtt_one_cpu = ddsperf_rtt(raw / "ddsperf_one_cpu_ping.txt") if (raw / "ddsperf_one_cpu_ping.txt").exists() else None
+    one_cpu = {}
+    for rate in (100, 500, 1000):
+        runs = [json.loads(p.read_text()) for p in repeats(raw, f"latency_{rate}_setpoint_one_cpu", ".json")]
+        if runs and rtt_one_cpu:
+            one_cpu[rate] = latency_rows(rate, "setpoint / spread, one CPU", runs, False,
+                                         f"{rate} Hz setpoint/spread on one CPU", rtt_one_cpu["p50"] / 2)
+    for name, found in (("ddsperf ping/pong round trip", rtt), ("ddsperf round trip, one CPU", rtt_one_cpu)):
+        if found:
+            lines.append(f"| — | — | {name} | {found['count']} | {found['p50']:.0f} / {found['p90']:.0f} / "
+                         f"{found['p99']:.0f} / {found['max']:.0f} | — | — | — |")
 
     lines += [
         "",
@@ -445,7 +463,7 @@ def main(raw_dir, out_dir):
                      f"{c['bits_per_cycle']:.0f} | {c['theoretical_cycles_per_s']:.0f} | "
                      f"{ratio(c['sustained_cycles_per_s'], c['theoretical_cycles_per_s'])} |")
 
-    lines[intro_end:intro_end] = targets(timing_rows, latency, cost, memory, below_floor)
+    lines[intro_end:intro_end] = targets(timing_rows, latency, one_cpu, cost, memory, below_floor)
     lines += ["", "## Plots", "", "![period error](period_error.png)", "",
               "![cyclictest histogram](cyclictest_histogram.png)", "", "![bus load](bus_load.png)", "",
               "![latency CDF](latency_cdf.png)", ""]
@@ -493,7 +511,7 @@ def main(raw_dir, out_dir):
         sys.exit(1)
 
 
-def targets(timing_rows, latency, cost, memory, below_floor):
+def targets(timing_rows, latency, one_cpu, cost, memory, below_floor):
     """The summary at the top: each of the control path's targets, the median of its repeats, met or not."""
 
     def verdict(ok):
@@ -512,6 +530,12 @@ def targets(timing_rows, latency, cost, memory, below_floor):
         if ratios:
             worst = max(ratios)
             rows.append((f"setpoint trigger: setpoint → {label} p50 ≤ 1.2 × its floor at every rate",
+                         f"worst {worst[0]:.2f} at {worst[1]} Hz", verdict(worst[0] <= 1.2)))
+        alone = [(statistics.median(v for v in found[key] if v), rate) for rate, found in one_cpu.items()
+                 if found.get(key)]
+        if alone:
+            worst = max(alone)
+            rows.append((f"the same, the process on one CPU (no wake of an idle virtual CPU): setpoint → {label}",
                          f"worst {worst[0]:.2f} at {worst[1]} Hz", verdict(worst[0] <= 1.2)))
     rows.append(("no latency figure below its floor", f"{len(below_floor)} below" if below_floor else "none below",
                  verdict(not below_floor)))

@@ -99,14 +99,19 @@ bool readable(int fd) {
   return ::poll(&p, 1, 0) == 1;
 }
 
+// `count` rs-00 motors at ids 1.., each at `rate_hz`.
+std::vector<core::MotorSettings> rs00_motors(std::uint8_t count, double rate_hz) {
+  std::vector<core::MotorSettings> motors;
+  for (std::uint8_t id = 1; id <= count; ++id) {
+    motors.push_back(rig::motor("m" + std::to_string(id), id, protocol::Model::rs00, rate_hz));
+  }
+  return motors;
+}
+
 }  // namespace
 
 TEST_CASE("grouped: a tick's replies are taken in one step once their round trip is learned") {
-  std::vector<core::MotorSettings> motors;
-  for (std::uint8_t id = 1; id <= 8; ++id) {
-    motors.push_back(rig::motor("m" + std::to_string(id), id, protocol::Model::rs00, 250));
-  }
-  rig::Rig r(motors);
+  rig::Rig r(rs00_motors(8, 250));
   r.settings.schedule = core::SchedulePlan::grouped;
   r.restart_loop();
   REQUIRE(r.ready());
@@ -173,11 +178,7 @@ class CountingPort final : public can::Port {
 }  // namespace
 
 TEST_CASE("grouped: a tick's slot frames go to the port in one call") {
-  std::vector<core::MotorSettings> motors;
-  for (std::uint8_t id = 1; id <= 4; ++id) {
-    motors.push_back(rig::motor("m" + std::to_string(id), id, protocol::Model::rs00, 500));
-  }
-  rig::Rig r(motors);
+  rig::Rig r(rs00_motors(4, 500));
   r.settings.schedule = core::SchedulePlan::grouped;
   auto counting = std::make_unique<CountingPort>(std::move(r.port));
   CountingPort& port = *counting;

@@ -25,6 +25,8 @@ fail() {
   echo "FAILED: $*" >&2
   echo "--- robstride-web:" >&2; cat "$work/web.out" >&2 || true
   echo "--- robstrided:" >&2; tail -n 30 "$work/daemon.out" >&2 || true
+  echo "--- robstrided's lifecycle changes:" >&2; grep -e " -> " "$work/daemon.out" | tail -n 12 >&2 || true
+  [[ -e $work/sine.out ]] && { echo "--- sine_client:" >&2; grep -v "^t " "$work/sine.out" | tail -n 12 >&2; }
   exit 1
 }
 export CYCLONEDDS_URI="file://$source_dir/config/cyclonedds.xml"
@@ -181,12 +183,27 @@ PY
     kill "$wide_web_pid"
     ;;
   browser)
-    "$sine" --prefix "$prefix" --motor shoulder --amplitude 0.8 --frequency 0.5 --duration 600 >"$work/sine.out" 2>&1 &
+    # sine_client stops, rightly, once the shoulder leaves enabled. On a starved host the simulated
+    # shoulder can miss replies for long enough to go offline, or reach its own canTimeout: it is
+    # then started again (enabling the shoulder again), and sine.out says why it stopped.
+    drive_shoulder() {
+      trap 'kill "$child" 2>/dev/null; exit 0' TERM
+      while :; do
+        "$sine" --prefix "$prefix" --motor shoulder --amplitude 0.8 --frequency 0.5 --duration 600 &
+        child=$!
+        status=0
+        wait "$child" || status=$?
+        echo "sine_client exited $status; started again"
+        sleep 0.5  # a backoff, should it fail at once
+      done
+    }
+    drive_shoulder >"$work/sine.out" 2>&1 &
     sine_pid=$!
     expected=$("${ctl[@]}" param get shoulder loc_kp --json) || fail "robstridectl param get exited $?"
     "$python" "$source_dir/tests/tools/web_browser_test.py" "$url" "$build_dir/web-dashboard.png" "$expected" \
       "$work/token" "$pid" ||
       fail "the dashboard in Chromium"
+    grep -e "sine_client" "$work/sine.out" || true  # what stopped it, if anything did
     ;;
   *)
     echo "usage: $0 api|browser ..." >&2

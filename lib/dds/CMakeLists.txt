@@ -19,6 +19,7 @@ add_library(robstride_dds
   src/process_stamp.cpp
   src/request_scheduler.cpp
   src/security_files.cpp
+  src/state_rate_cap.cpp
   src/writer_sequences.cpp)
 robstride_sdk_library(robstride_dds)
 target_link_libraries(robstride_dds PUBLIC robstride::msgs robstride::core robstride::clock

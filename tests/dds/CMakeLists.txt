@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 robstride_add_test_binary(dds_tests LABEL threads
   SOURCES access_policy_test.cpp bridge_test.cpp client_isolation_test.cpp command_check_test.cpp estop_burst_test.cpp
-    event_kinds_test.cpp own_requests_test.cpp process_stamp_test.cpp request_scheduler_test.cpp writer_sequences_test.cpp
+    event_kinds_test.cpp own_requests_test.cpp process_stamp_test.cpp request_scheduler_test.cpp state_rate_cap_test.cpp
+    writer_sequences_test.cpp
   LIBS robstride::dds robstride::sim)
 # Loopback only, like the daemon's own configuration.
 target_compile_definitions(dds_tests PRIVATE

@@ -43,13 +43,11 @@ Publisher::Publisher(const BridgeSettings& settings, Participant& participant, c
       wake_intake_(wake_intake),
       parameters_(settings_of(outboxes_)),
       diagnostics_period_ns_(static_cast<std::int64_t>(1e9 / settings.diagnostics_rate_hz)),
-      state_cap_ns_(static_cast<std::int64_t>(1e9 / settings.state_rate_hz)),
       state_quiet_ns_(qos::state_deadline(settings.state_rate_hz) / 2),
       state_sequence_(outboxes_.size(), 0),
       last_state_ns_(outboxes_.size(), 0),
       cycle_pending_(outboxes_.size(), false),
-      state_credit_ns_(outboxes_.size(), 2 * state_cap_ns_),
-      credit_time_ns_(outboxes_.size(), 0),
+      state_cap_(outboxes_.size(), StateRateCap(static_cast<std::int64_t>(1e9 / settings.state_rate_hz))),
       state_age_(outboxes_.size()) {
   for (const core::BusOutbox& outbox : outboxes_) {
     fds_.push_back(pollfd{outbox.cycle_signal().fd(), POLLIN, 0});
@@ -79,9 +77,7 @@ void Publisher::run() {
 void Publisher::wait(std::int64_t next_diagnostics_ns) {
   std::int64_t deadline = next_diagnostics_ns;
   for (std::size_t b = 0; b < outboxes_.size(); ++b) {
-    const std::int64_t short_ns = std::max<std::int64_t>(0, state_cap_ns_ - state_credit_ns_[b]);
-    const std::int64_t credit_due = credit_time_ns_[b] + short_ns * kCatchUp / (kCatchUp + 1);
-    deadline = std::min(deadline, cycle_pending_[b] ? credit_due : last_state_ns_[b] + state_quiet_ns_);
+    deadline = std::min(deadline, cycle_pending_[b] ? state_cap_[b].due_ns() : last_state_ns_[b] + state_quiet_ns_);
   }
   for (pollfd& fd : fds_) {
     fd.revents = 0;
@@ -219,7 +215,7 @@ void Publisher::publish_state(std::size_t b, std::int64_t now_ns) {
   }
   ++state_samples_;
   last_state_ns_[b] = now_ns;
-  state_credit_ns_[b] = std::max<std::int64_t>(0, state_credit_ns_[b] - state_cap_ns_);
+  state_cap_[b].spend();
   cycle_pending_[b] = false;
   if (observer_ != nullptr) {
     observer_->on_snapshot(b, snapshot);
@@ -245,11 +241,9 @@ void Publisher::publish_once(bool diagnostics_due, std::int64_t now_ns, bool flu
       }
     }
     take_results(b, now_ns);
-    const std::int64_t elapsed_ns = now_ns - credit_time_ns_[b];
-    state_credit_ns_[b] = std::min(2 * state_cap_ns_, state_credit_ns_[b] + elapsed_ns + elapsed_ns / kCatchUp);
-    credit_time_ns_[b] = now_ns;
-    const bool state_due = flush || (cycle_pending_[b] && state_credit_ns_[b] >= state_cap_ns_) ||
-                           now_ns >= last_state_ns_[b] + state_quiet_ns_;
+    state_cap_[b].accrue(now_ns);
+    const bool state_due =
+        flush || (cycle_pending_[b] && state_cap_[b].allows()) || now_ns >= last_state_ns_[b] + state_quiet_ns_;
     // Only a fresh snapshot is published: a stalled bus thread must look stalled to every client.
     // Diagnostics read the newest snapshot taken (at most the quiet interval old) and take one of
     // their own only before the first: a state sample taken for them would spend the credit of the

@@ -20,6 +20,7 @@
 #include "robstride/dds/bridge.hpp"
 #include "robstride/dds/entity.hpp"
 #include "robstride/dds/messages.hpp"
+#include "robstride/dds/state_rate_cap.hpp"
 #include "robstride/rt/wake_signal.hpp"
 
 namespace robstride::dds {
@@ -98,20 +99,11 @@ class Publisher {
   std::unordered_map<std::uint64_t, Awaiting> awaiting_;  // by request tag
 
   const std::int64_t diagnostics_period_ns_;
-  // state_rate_hz as a cap: a token bucket per bus, in ns of credit, one sample costing
-  // state_cap_ns_ (1 / state_rate_hz), holding two so that a cycle a little early is not
-  // pushed to a grid of the publisher's own. Credit accrues 1/kCatchUp faster than time: cycles
-  // that come at the cap (a grouped bus at its motors' rate) would otherwise refill it no faster
-  // than they spend it, and a delay once (a host stall, a burst after it) would hold every
-  // later cycle back by as much, for good.
-  static constexpr std::int64_t kCatchUp = 20;
-  const std::int64_t state_cap_ns_;
   const std::int64_t state_quiet_ns_;  // half the state deadline: published then even without a cycle
   std::vector<std::uint64_t> state_sequence_;
   std::vector<std::int64_t> last_state_ns_;
-  std::vector<bool> cycle_pending_;  // a completed cycle not yet published
-  std::vector<std::int64_t> state_credit_ns_;
-  std::vector<std::int64_t> credit_time_ns_;
+  std::vector<bool> cycle_pending_;      // a completed cycle not yet published
+  std::vector<StateRateCap> state_cap_;  // state_rate_hz
   // Each bus's state age at its write, over the current diagnostics window.
   std::vector<core::LatenessStats> state_age_;
   std::vector<pollfd> fds_;  // each bus's cycle signal, the intake's notes, the stop signal

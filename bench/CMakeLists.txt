@@ -4,7 +4,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(benchmark REQUIRED)
 
-add_executable(loop_timing loop_timing.cpp)
+add_executable(loop_timing loop_timing.cpp answering_port.cpp)
 target_link_libraries(loop_timing PRIVATE robstride::core robstride::sim CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt robstride_project_options)
 

@@ -7,14 +7,17 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "answering_port.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/core/bus_loop.hpp"
 #include "robstride/core/bus_thread.hpp"
@@ -77,6 +80,11 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember(core::names_in(core::kSchedulePlans)));
   bool sims_only = false;
   app.add_flag("--sims-only", sims_only, "Start only the simulated buses (their share of the RSS)");
+  bool answer_in_port = false;
+  app.add_flag("--answer-in-port", answer_in_port,
+               "The simulated motors answer inside each bus's port, with no simulator thread: the loop "
+               "without the simulators' wake-ups on the same CPUs")
+      ->excludes("--sims-only");
   CLI11_PARSE(app, argc, argv);
   const core::SchedulePlan schedule = core::schedule_plan_named(schedule_name).value_or(core::SchedulePlan::spread);
   const long baseline_rss_kb = status_kb("VmRSS");
@@ -92,6 +100,7 @@ int run(int argc, char** argv) {
     std::unique_ptr<can::Port> port;
     std::unique_ptr<core::BusLoop> loop;
     std::unique_ptr<core::BusThread> thread;
+    std::optional<core::BusOutbox> outbox;  // the motors' lifecycle at the end of the run
   };
   const MonotonicClock clock;
   std::vector<std::unique_ptr<Bus>> all;
@@ -107,17 +116,26 @@ int run(int argc, char** argv) {
   for (int b = 0; b < buses; ++b) {
     auto bus = std::make_unique<Bus>(sim::SimBusConfig{}, clock);
     const core::BusSettings& settings = all_settings[static_cast<std::size_t>(b)];
+    std::vector<sim::MotorConfig> motor_configs;
     for (const auto& m : settings.motors) {
-      bus->sim.add_motor(sim::default_motor_config(m.spec.model, m.id));
+      motor_configs.push_back(sim::default_motor_config(m.spec.model, m.id));
     }
-    bus->port = bus->sim.connect("robstrided");
-    bus->sim.start();
+    if (answer_in_port) {
+      bus->port = std::make_unique<bench::AnsweringPort>(motor_configs, clock);
+    } else {
+      for (const sim::MotorConfig& config : motor_configs) {
+        bus->sim.add_motor(config);
+      }
+      bus->port = bus->sim.connect("robstrided");
+      bus->sim.start();
+    }
     if (sims_only) {
       all.push_back(std::move(bus));
       continue;
     }
     bus->loop = std::make_unique<core::BusLoop>(settings, *bus->port, clock.now_ns());
     core::BusInbox inbox = bus->loop->take_inbox();
+    bus->outbox.emplace(bus->loop->take_outbox());
     bus->thread = std::make_unique<core::BusThread>(*bus->loop);
     for (const auto& p : bus->thread->start(realtime)) {
       problems.push_back(p);
@@ -133,6 +151,15 @@ int run(int argc, char** argv) {
     all.push_back(std::move(bus));
   }
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  int enabled = 0;  // a row whose motors never enabled measured another loop
+  for (auto& bus : all) {
+    if (bus->outbox && bus->outbox->take_snapshot()) {
+      const core::BusSnapshot& snapshot = bus->outbox->snapshot();
+      enabled += static_cast<int>(
+          std::count_if(snapshot.motors.begin(), snapshot.motors.begin() + snapshot.count,
+                        [](const core::MotorStatus& m) { return m.lifecycle == core::Lifecycle::enabled; }));
+    }
+  }
   const long rss_kb = status_kb("VmRSS");
   const long rss_anon_kb = status_kb("RssAnon");
   const long rss_file_kb = status_kb("RssFile");
@@ -173,11 +200,13 @@ int run(int argc, char** argv) {
                      {"buses", buses},
                      {"schedule", schedule_name},
                      {"sims_only", sims_only},
+                     {"answer_in_port", answer_in_port},
                      {"rate_hz", rate_hz},
                      {"seconds", seconds},
                      {"priority", priority},
                      {"realtime_problems", problems},
                      {"slots", slots},
+                     {"motors_enabled", enabled},
                      {"p50_us", static_cast<double>(worst.p50_ns) / 1000.0},
                      {"p99_us", static_cast<double>(worst.p99_ns) / 1000.0},
                      {"max_us", static_cast<double>(worst.max_ns) / 1000.0},

@@ -112,6 +112,39 @@ def per(a, b):
     return a / b if b > 0 else None
 
 
+def loop_table(raw, stem, lines):
+    """The loop-timing rows of `stem` (loop, loop_answer) into lines; returns the plot's and the targets' rows."""
+    timing_plot = []
+    timing_rows = []
+    lines += [
+        "| rate | motors | buses | robstrided p50 / p99 / max (µs) | cyclictest p50 / p99 / max (µs) | ratio p50 / p99 / max: median (spread) | slots | overruns, each repeat |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for rate in (500, 1000):
+        floors = [cyclictest(p) for p in repeats(raw, f"cyclictest_{rate}", ".txt")]
+        for motors in (1, 4, 8):
+            runs = [json.loads(p.read_text()) for p in repeats(raw, f"{stem}_{rate}_{motors}", ".json")]
+            if not runs:
+                continue
+            for r in runs:
+                if r.get("motors_enabled", motors) < motors:
+                    sys.exit(f"bench/report.py: {stem} {rate} Hz × {motors}: only {r['motors_enabled']} motor(s) "
+                             "enabled at the end of a run: it measured another loop; run scripts/bench again")
+            pairs = list(zip(runs, floors))
+            med = {k: statistics.median(r[k] for r in runs) for k in ("p50_us", "p99_us", "max_us")}
+            fmed = {k: statistics.median(f[k] for f in floors) for k in ("p50", "p99", "max")}
+            ratios = {k: [per(r[f"{k}_us"], f[k]) for r, f in pairs] for k in ("p50", "p99", "max")}
+            lines.append(
+                f"| {rate} Hz | {motors} | {runs[0]['buses']} | {med['p50_us']:.0f} / {med['p99_us']:.0f} / "
+                f"{med['max_us']:.0f} | {fmed['p50']:.0f} / {fmed['p99']:.0f} / {fmed['max']:.0f} | "
+                f"{median_cell(ratios['p50'])} / {median_cell(ratios['p99'])} / {median_cell(ratios['max'])} | "
+                f"{runs[0]['slots']} | {', '.join(str(r['overruns']) for r in runs)} |")
+            timing_plot.append((f"{rate} Hz × {motors}", med["p99_us"], fmed["p99"]))
+            timing_rows.append((f"{rate} Hz × {motors}", statistics.median(v for v in ratios["p50"] if v),
+                                statistics.median(v for v in ratios["p99"] if v)))
+    return timing_plot, timing_rows
+
+
 def main(raw_dir, out_dir):
     raw = pathlib.Path(raw_dir)
     out = pathlib.Path(out_dir)
@@ -149,27 +182,22 @@ def main(raw_dir, out_dir):
         "budget needs (it refuses more on one bus), one bus thread each; with several buses the worst "
         "bus is reported.",
         "",
-        "| rate | motors | buses | robstrided p50 / p99 / max (µs) | cyclictest p50 / p99 / max (µs) | ratio p50 / p99 / max: median (spread) | slots | overruns, each repeat |",
-        "|---|---|---|---|---|---|---|---|",
     ]
-    timing_plot = []
-    timing_rows = []
-    for rate in (500, 1000):
-        floors = [cyclictest(p) for p in repeats(raw, f"cyclictest_{rate}", ".txt")]
-        for motors in (1, 4, 8):
-            runs = [json.loads(p.read_text()) for p in repeats(raw, f"loop_{rate}_{motors}", ".json")]
-            pairs = list(zip(runs, floors))
-            med = {k: statistics.median(r[k] for r in runs) for k in ("p50_us", "p99_us", "max_us")}
-            fmed = {k: statistics.median(f[k] for f in floors) for k in ("p50", "p99", "max")}
-            ratios = {k: [per(r[f"{k}_us"], f[k]) for r, f in pairs] for k in ("p50", "p99", "max")}
-            lines.append(
-                f"| {rate} Hz | {motors} | {runs[0]['buses']} | {med['p50_us']:.0f} / {med['p99_us']:.0f} / "
-                f"{med['max_us']:.0f} | {fmed['p50']:.0f} / {fmed['p99']:.0f} / {fmed['max']:.0f} | "
-                f"{median_cell(ratios['p50'])} / {median_cell(ratios['p99'])} / {median_cell(ratios['max'])} | "
-                f"{runs[0]['slots']} | {', '.join(str(r['overruns']) for r in runs)} |")
-            timing_plot.append((f"{rate} Hz × {motors}", med["p99_us"], fmed["p99"]))
-            timing_rows.append((f"{rate} Hz × {motors}", statistics.median(v for v in ratios["p50"] if v),
-                                statistics.median(v for v in ratios["p99"] if v)))
+    timing_plot, timing_rows = loop_table(raw, "loop", lines)
+    lines += [
+        "",
+        "### The same rows without simulator threads",
+        "",
+        "On a real bus the motors answer from the wire: the host's CPUs run only the bus threads. Above, "
+        "each bus also has a simulator thread on the same two CPUs, and it wakes about four times a "
+        "motor-cycle (the frame in, its end on the wire, the reply, its end). Here the same bus loop runs "
+        "with the motors answering inside its port (`loop_timing --answer-in-port`): each reply is "
+        "readable (a timerfd) when the wire and the motor would deliver it, and no simulator thread runs. "
+        "The motors' simulation then runs on the bus thread, after its frame is sent (so these runs give no "
+        "CPU figure). Same cyclictest floor as above.",
+        "",
+    ]
+    _, answered_rows = loop_table(raw, "loop_answer", lines)
 
     wake_cpu_us = cyclictest_cpu_per_wakeup_us(raw)
     lines += [
@@ -463,7 +491,7 @@ def main(raw_dir, out_dir):
                      f"{c['bits_per_cycle']:.0f} | {c['theoretical_cycles_per_s']:.0f} | "
                      f"{ratio(c['sustained_cycles_per_s'], c['theoretical_cycles_per_s'])} |")
 
-    lines[intro_end:intro_end] = targets(timing_rows, latency, one_cpu, cost, memory, below_floor)
+    lines[intro_end:intro_end] = targets(timing_rows, answered_rows, latency, one_cpu, cost, memory, below_floor)
     lines += ["", "## Plots", "", "![period error](period_error.png)", "",
               "![cyclictest histogram](cyclictest_histogram.png)", "", "![bus load](bus_load.png)", "",
               "![latency CDF](latency_cdf.png)", ""]
@@ -511,19 +539,23 @@ def main(raw_dir, out_dir):
         sys.exit(1)
 
 
-def targets(timing_rows, latency, one_cpu, cost, memory, below_floor):
+def targets(timing_rows, answered_rows, latency, one_cpu, cost, memory, below_floor):
     """The summary at the top: each of the control path's targets, the median of its repeats, met or not."""
 
     def verdict(ok):
         return "met" if ok else "**missed**"
 
     rows = []
-    worst_p99 = max(timing_rows, key=lambda t: t[2])
-    rows.append(("period error p99 ≤ 1.3 × cyclictest's p99, every row", f"worst {worst_p99[2]:.2f} ({worst_p99[0]})",
-                 verdict(worst_p99[2] <= 1.3)))
-    worst_p50 = max(timing_rows, key=lambda t: t[1])
-    rows.append(("period error p50 ≤ 1.0 × cyclictest's p50, every row", f"worst {worst_p50[1]:.2f} ({worst_p50[0]})",
-                 verdict(worst_p50[1] <= 1.0)))
+    for found, where in ((timing_rows, ""), (answered_rows, "the same, the motors answered in the port (no "
+                                                          "simulator thread on the CPUs): ")):
+        if not found:
+            continue
+        worst_p99 = max(found, key=lambda t: t[2])
+        rows.append((f"{where}period error p99 ≤ 1.3 × cyclictest's p99, every row",
+                     f"worst {worst_p99[2]:.2f} ({worst_p99[0]})", verdict(worst_p99[2] <= 1.3)))
+        worst_p50 = max(found, key=lambda t: t[1])
+        rows.append((f"{where}period error p50 ≤ 1.0 × cyclictest's p50, every row",
+                     f"worst {worst_p50[1]:.2f} ({worst_p50[0]})", verdict(worst_p50[1] <= 1.0)))
     for key, label in (("setpoint_to_wire", "frame"), ("setpoint_to_state", "state")):
         ratios = [(statistics.median(v for v in found["ratios"][key] if v), rate)
                   for (rate, trigger, _), found in latency.items() if trigger == "setpoint" and found["ratios"].get(key)]

@@ -5,6 +5,7 @@
 #include <poll.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "robstride/can/frame_bits.hpp"
@@ -244,18 +245,25 @@ TEST_CASE("in real time, a frame sent after a quiet spell takes its whole frame 
   bus.start();
   const rp::CanFrame probe = encoded(rp::GetDeviceId{kHost, 9});  // nobody at 9: nothing answers
   const std::int64_t frame_ns = robstride::can::frame_duration_ns(probe, 1'000'000);
+  // Bounded only to end a failing run: a stuck bus thread fails here, not at ctest's timeout.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto spin_until = [&give_up](const auto& done) {
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > give_up) {
+        return false;
+      }
+      std::this_thread::yield();
+    }
+    return true;
+  };
   for (int i = 0; i < 10; ++i) {
     // A quiet spell: the bus thread's last step is well behind the send below.
     const std::int64_t quiet_until = clock.now_ns() + 2 * kMs;
-    while (bus.now_ns() < quiet_until) {
-      std::this_thread::yield();
-    }
+    REQUIRE(spin_until([&] { return bus.now_ns() >= quiet_until; }));
     ended_ns.store(0);
     const std::int64_t sent_ns = clock.now_ns();
     REQUIRE(port->send(probe) == robstride::can::SendStatus::sent);
-    while (ended_ns.load() == 0) {
-      std::this_thread::yield();
-    }
+    REQUIRE(spin_until([&] { return ended_ns.load() != 0; }));
     CAPTURE(i, sent_ns, ended_ns.load(), frame_ns);
     CHECK(ended_ns.load() >= sent_ns + frame_ns);
   }

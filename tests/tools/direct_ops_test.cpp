@@ -230,6 +230,28 @@ TEST_CASE("direct mode names motors by CAN id") {
   CHECK_FALSE(DirectRequester::parse_motor_id("5x"));
 }
 
+TEST_CASE("direct mode refuses a motor name, saying what it takes, and sends nothing") {
+  Bench bench;
+  robstridectl::DirectRequester bus(bench.link, "can0", 0xFD, false);
+  robstride::dds::msg::Request r{};
+  r.op = robstride::dds::wire::to_wire(core::AdminOp::enable);
+  robstride::dds::set_text(r.motor, std::string("shoulder"));
+  const auto refused = bus.ask(r);
+  REQUIRE(refused);
+  CHECK(refused->status == core::AdminStatus::rejected);
+  const std::string expected = "direct mode names a motor by its CAN id (1..127) or can0:ID, not 'shoulder'";
+  CHECK_THAT(refused->message, Catch::Contains("enable: " + expected));
+
+  robstridectl::CalibrateOptions options;
+  options.motor = "shoulder";
+  options.confirm = true;
+  std::ostringstream out;
+  std::ostringstream err;
+  CHECK(robstridectl::run_direct_calibrate(bus, options, out, err) == robstridectl::kExitUsage);
+  CHECK(err.str() == "robstridectl: calibrate: " + expected + "\n");
+  CHECK(bench.link.frames_sent() == 0);
+}
+
 TEST_CASE(
     "robstridectl --direct runs the daemon's parameter policy: canTimeout and loc_ref only behind the flag that names "
     "it") {

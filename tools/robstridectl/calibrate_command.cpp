@@ -160,8 +160,7 @@ int run_direct_calibrate(DirectRequester& bus, CalibrateOptions options, std::os
   options.direct = true;
   const auto id = DirectRequester::parse_motor_id(options.motor);
   if (!id) {
-    err << fmt::format("robstridectl: calibrate: direct mode names a motor by its CAN id (1..127) or {}:ID, not '{}'\n",
-                       bus.interface(), options.motor);
+    err << "robstridectl: calibrate: " << bus.not_a_motor_id(options.motor) << '\n';
     return kExitUsage;
   }
   if (!options.confirm && !options.check) {

@@ -122,6 +122,10 @@ std::optional<std::uint8_t> DirectRequester::parse_motor_id(const std::string& m
   return std::nullopt;
 }
 
+std::string DirectRequester::not_a_motor_id(const std::string& motor) const {
+  return fmt::format("direct mode names a motor by its CAN id (1..127) or {}:ID, not '{}'", interface_, motor);
+}
+
 std::string DirectRequester::unreachable_message() const {
   return fmt::format("the CAN interface {} did not take the frame; is it up (ip -details link show {})?", interface_,
                      interface_);
@@ -161,8 +165,7 @@ std::optional<ReplyView> DirectRequester::ask(dds::msg::Request r,
   const std::string motor = std::string(dds::text_of(r.motor));
   const auto id = parse_motor_id(motor);
   if (!id) {
-    return refused(fmt::format("{}: direct mode names a motor by its CAN id (1..127) or {}:ID, not '{}'",
-                               core::admin_op_name(op), interface_, motor));
+    return refused(fmt::format("{}: {}", core::admin_op_name(op), not_a_motor_id(motor)));
   }
   const std::string label = fmt::format("{}:{}", interface_, *id);
   DirectOps ops(link_, DirectTarget{*id, host_id_}, disable_owned_param_guard_);

@@ -59,6 +59,8 @@ class DirectRequester final : public Requester {
 
   // 5, 0x05 or ANY:5 → 5; nothing for what names no CAN id.
   static std::optional<std::uint8_t> parse_motor_id(const std::string& motor);
+  // Why `motor`, which parse_motor_id refused, names no motor here.
+  [[nodiscard]] std::string not_a_motor_id(const std::string& motor) const;
 
  private:
   DirectLink& link_;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "robstride/can/forwarding_port.hpp"
 #include "sim_rig.hpp"
 
 using namespace robstride;
@@ -149,30 +150,20 @@ TEST_CASE("grouped: a tick's replies are taken in one step once their round trip
 namespace {
 
 // Counts how the loop hands frames to the port: one at a time, or as a step's batch.
-class CountingPort final : public can::Port {
+class CountingPort final : public can::ForwardingPort {
  public:
-  explicit CountingPort(std::unique_ptr<can::Port> inner) : inner_(std::move(inner)) {}
+  using ForwardingPort::ForwardingPort;
   can::SendStatus send(const protocol::CanFrame& frame) noexcept override {
     ++single_sends;
-    return inner_->send(frame);
+    return inner().send(frame);
   }
   void send_batch(std::span<const protocol::CanFrame> frames, std::span<can::SendStatus> statuses) noexcept override {
     ++batches_by_size[std::min(frames.size(), batches_by_size.size() - 1)];
-    inner_->send_batch(frames, statuses);
+    inner().send_batch(frames, statuses);
   }
-  std::size_t receive(std::span<can::ReceivedFrame> out) noexcept override { return inner_->receive(out); }
-  std::size_t take_events(std::span<can::BusEvent> out) noexcept override { return inner_->take_events(out); }
-  bool set_filters(std::span<const can::CanFilter> filters) noexcept override { return inner_->set_filters(filters); }
-  [[nodiscard]] int wait_fd() const noexcept override { return inner_->wait_fd(); }
-  [[nodiscard]] can::BusState state() const noexcept override { return inner_->state(); }
-  [[nodiscard]] can::PortStats stats() const noexcept override { return inner_->stats(); }
-  [[nodiscard]] std::string_view name() const noexcept override { return inner_->name(); }
 
   int single_sends = 0;
   std::array<int, 8> batches_by_size{};
-
- private:
-  std::unique_ptr<can::Port> inner_;
 };
 
 }  // namespace

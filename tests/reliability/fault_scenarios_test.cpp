@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 
+#include "robstride/can/forwarding_port.hpp"
 #include "scenario.hpp"
 
 using namespace robstride;
@@ -24,29 +25,19 @@ namespace {
 
 // Refuses every frame with queue_full while `choked`, like a SocketCAN queue
 // answering ENOBUFS; otherwise passes everything through.
-class ChokingPort final : public can::Port {
+class ChokingPort final : public can::ForwardingPort {
  public:
-  explicit ChokingPort(can::Port& inner) : inner_(inner) {}
+  using ForwardingPort::ForwardingPort;
   can::SendStatus send(const protocol::CanFrame& frame) noexcept override {
     if (choked) {
       ++refused;
       return can::SendStatus::queue_full;
     }
-    return inner_.send(frame);
+    return inner().send(frame);
   }
-  std::size_t receive(std::span<can::ReceivedFrame> out) noexcept override { return inner_.receive(out); }
-  std::size_t take_events(std::span<can::BusEvent> out) noexcept override { return inner_.take_events(out); }
-  bool set_filters(std::span<const can::CanFilter> filters) noexcept override { return inner_.set_filters(filters); }
-  [[nodiscard]] int wait_fd() const noexcept override { return inner_.wait_fd(); }
-  [[nodiscard]] can::BusState state() const noexcept override { return inner_.state(); }
-  [[nodiscard]] can::PortStats stats() const noexcept override { return inner_.stats(); }
-  [[nodiscard]] std::string_view name() const noexcept override { return inner_.name(); }
 
   bool choked = false;
   std::uint64_t refused = 0;
-
- private:
-  can::Port& inner_;
 };
 
 bool saw(const std::vector<core::BusMotorEvent>& events, std::uint8_t motor, Lifecycle to) {

@@ -7,6 +7,7 @@
 #include "direct_link.hpp"
 #include "direct_ops.hpp"
 #include "direct_requester.hpp"
+#include "robstride/can/forwarding_port.hpp"
 #include "robstride/clock/clock.hpp"
 #include "robstride/dds/wire.hpp"
 #include "robstride/protocol/codec.hpp"
@@ -58,16 +59,16 @@ struct Bench {
 
 // robstridectl's end of the bus, losing the first device-id answer that follows a set-id: the
 // motor moves, but its answer never reaches the tool.
-class SetIdAnswerLosingPort final : public robstride::can::Port {
+class SetIdAnswerLosingPort final : public robstride::can::ForwardingPort {
  public:
-  explicit SetIdAnswerLosingPort(robstride::can::Port& inner) : inner_(inner) {}
+  using ForwardingPort::ForwardingPort;
   robstride::can::SendStatus send(const rp::CanFrame& frame) noexcept override {
     const auto request = rp::decode_request(frame, rp::model_spec(rp::Model::rs00));
     set_id_sent = set_id_sent || (request && std::holds_alternative<rp::SetCanId>(*request));
-    return inner_.send(frame);
+    return inner().send(frame);
   }
   std::size_t receive(std::span<robstride::can::ReceivedFrame> out) noexcept override {
-    const std::size_t n = inner_.receive(out);
+    const std::size_t n = inner().receive(out);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const auto reply = rp::decode_reply(out[i].frame, rp::model_spec(rp::Model::rs00));
@@ -79,20 +80,9 @@ class SetIdAnswerLosingPort final : public robstride::can::Port {
     }
     return kept;
   }
-  std::size_t take_events(std::span<robstride::can::BusEvent> out) noexcept override { return inner_.take_events(out); }
-  bool set_filters(std::span<const robstride::can::CanFilter> filters) noexcept override {
-    return inner_.set_filters(filters);
-  }
-  [[nodiscard]] int wait_fd() const noexcept override { return inner_.wait_fd(); }
-  [[nodiscard]] robstride::can::BusState state() const noexcept override { return inner_.state(); }
-  [[nodiscard]] robstride::can::PortStats stats() const noexcept override { return inner_.stats(); }
-  [[nodiscard]] std::string_view name() const noexcept override { return inner_.name(); }
 
   bool set_id_sent = false;
   int answers_lost = 0;
-
- private:
-  robstride::can::Port& inner_;
 };
 
 }  // namespace
